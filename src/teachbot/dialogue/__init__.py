@@ -1,0 +1,1 @@
+"""teachbot.dialogue."""

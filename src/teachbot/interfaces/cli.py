@@ -1,0 +1,65 @@
+"""The ``teachbot`` command line.
+
+Each sub-command lives in its own module under
+:mod:`teachbot.interfaces.commands` and exposes ``register(subparsers)``,
+which adds a parser whose ``func`` attribute is called with the parsed
+arguments and the :class:`~teachbot.config.Settings`. Modules are found
+automatically, so areas of the project add commands without touching this file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import pkgutil
+import sys
+from collections.abc import Sequence
+
+from teachbot import __version__
+from teachbot.config import load_settings
+from teachbot.interfaces import commands
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="teachbot",
+        description="teachbot: a robot you teach by talking to it.",
+        epilog="Run 'teachbot COMMAND --help' for the options of one command.",
+    )
+    parser.add_argument("--version", action="version", version=f"teachbot {__version__}")
+    parser.add_argument(
+        "--config", metavar="TOML", help="settings file (defaults are built in; "
+        "TEACHBOT_<SECTION>_<KEY> environment variables override both)"
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
+        if info.name.startswith("_"):
+            continue
+        module = importlib.import_module(f"{commands.__name__}.{info.name}")
+        module.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 0
+    try:
+        settings = load_settings(args.config, environ=os.environ)
+    except (OSError, ValueError) as exc:
+        print(f"teachbot: {exc}", file=sys.stderr)
+        return 2
+    try:
+        return int(args.func(args, settings) or 0)
+    except KeyboardInterrupt:
+        print("teachbot: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""teachbot.robot.hardware."""

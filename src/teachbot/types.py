@@ -1,0 +1,154 @@
+"""Small shared dataclasses used across layers.
+
+Conventions
+-----------
+* Images handed between layers are RGB ``uint8`` arrays of shape ``(H, W, 3)``
+  unless a name says otherwise (``bgr``, ``grey``). OpenCV's BGR order is only
+  used inside functions that say so.
+* Boxes are ``(x, y, w, h)`` in pixels, ``x`` to the right, ``y`` down.
+* Hue, saturation and value are in ``[0, 1]`` (seed 000, Table 1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import StrEnum
+
+import numpy as np
+
+BBox = tuple[int, int, int, int]
+
+
+@dataclass(frozen=True)
+class RoiPic:
+    """A region of interest cut out of a frame (seed 002 "RoiPic").
+
+    Attributes
+    ----------
+    image : ndarray
+        RGB uint8 crop of the bounding box, shape ``(h, w, 3)``.
+    mask : ndarray
+        Boolean object mask of the same ``(h, w)``: True on the object.
+    """
+
+    image: np.ndarray
+    mask: np.ndarray
+
+
+@dataclass
+class Region:
+    """One object found in a frame by colour-first extraction.
+
+    Attributes
+    ----------
+    bbox : (x, y, w, h)
+        Axis-aligned bounding box in frame pixels.
+    centroid : (x, y)
+        Centre of mass of the region's mask, frame pixels (float).
+    area : float
+        Mask area in pixels (holes excluded).
+    contour : ndarray
+        Outer boundary, ``(N, 2)`` int32 points ``(x, y)`` in frame pixels.
+    holes : list of ndarray
+        Boundaries of holes inside the region, each ``(N, 2)`` int32.
+    colour : str
+        Colour name by pixel vote (see :mod:`teachbot.vision.colour`).
+    colour_confidence : float
+        Share of the region's pixels that voted for ``colour``, in [0, 1].
+    roi : RoiPic
+        The cropped picture and mask.
+    shape : str or None
+        Shape label once a shape classifier ran ("circle", "square",
+        "rectangle", "triangle", "unknown").
+    shape_confidence : float
+        Confidence of ``shape`` in [0, 1]; 0 when no classifier ran.
+    children : list of int
+        Indices (into the same region list) of regions fully inside this one.
+    """
+
+    bbox: BBox
+    centroid: tuple[float, float]
+    area: float
+    contour: np.ndarray
+    holes: list[np.ndarray]
+    colour: str
+    colour_confidence: float
+    roi: RoiPic
+    shape: str | None = None
+    shape_confidence: float = 0.0
+    children: list[int] = field(default_factory=list)
+
+    def mask_in_frame(self, frame_shape: tuple[int, ...]) -> np.ndarray:
+        """The region's boolean mask pasted into an all-False frame-sized array."""
+        full = np.zeros(frame_shape[:2], dtype=bool)
+        x, y, w, h = self.bbox
+        full[y : y + h, x : x + w] = self.roi.mask
+        return full
+
+
+class Intent(StrEnum):
+    """What an utterance asks for (seed 000 §2B, seed 002 §2)."""
+
+    LOOK = "look"
+    FIND = "find"
+    BRING = "bring"
+    GRIP = "grip"
+    RELEASE = "release"
+    TRACK = "track"
+    DESCRIBE = "describe"
+    LEARN = "learn"
+    PUT = "put"
+    STOP = "stop"
+    WHERE = "where"
+    WHAT = "what"
+    WHAT_COLOUR = "what_colour"
+    TEACH = "teach"  # "this is a red ball"
+    TELL_PLACE = "tell_place"  # "the ball is in the kitchen"
+    YES = "yes"
+    NO = "no"
+    ANSWER = "answer"  # a bare name or phrase given as an answer
+    CANCEL = "cancel"
+    UNKNOWN = "unknown"
+
+
+@dataclass
+class ObjectDescription:
+    """The object an utterance talks about. Unset slots are None.
+
+    ``type`` is the canonical concept name (English lemma, e.g. "ball").
+    ``colour`` and ``shape`` are canonical English names from the lexicon.
+    ``place`` is a canonical place name ("kitchen", "table").
+    """
+
+    type: str | None = None
+    colour: str | None = None
+    shape: str | None = None
+    size: str | None = None
+    place: str | None = None
+
+    def is_empty(self) -> bool:
+        return all(v is None for v in (self.type, self.colour, self.shape, self.size, self.place))
+
+
+@dataclass
+class SyntaxProblem:
+    """Why an utterance did not fit the grammar: never raised, always returned."""
+
+    understood: list[str]
+    missing: list[str]
+    unknown: list[str]
+    message: str
+
+
+@dataclass
+class Command:
+    """A parsed utterance."""
+
+    text: str
+    language: str  # "en" or "ar"
+    intent: Intent
+    object: ObjectDescription = field(default_factory=ObjectDescription)
+    target_place: str | None = None  # for "put X on the table"
+    answer: str | None = None  # for ANSWER / names
+    unknown_words: list[str] = field(default_factory=list)
+    problem: SyntaxProblem | None = None
