@@ -1,0 +1,185 @@
+"""Colour-first object extraction (seed 000 "edge detection based on colour",
+seed 001 §IV.C steps 1-6, seed 002 RoiPicFinder).
+
+Pipeline of :func:`extract_regions`:
+
+1. RGB -> HSV (full-range 8-bit hue, :mod:`teachbot.vision.colour`);
+2. threshold: the pixels of one named colour, or all chromatic pixels;
+3. morphological opening (removes specks) then closing (fills pinholes and
+   thin gaps), elliptical kernel scaled with the frame;
+4. border following with holes and children (Suzuki-Abe, OpenCV
+   ``findContours`` with ``RETR_TREE``): even depths of the tree are object
+   outlines, odd depths are holes, an object inside a hole is a child;
+5. regions of interest: mask, contour, holes, bounding box, centroid, area,
+   colour name by pixel vote with confidence, and the cropped RoiPic.
+
+Blobs smaller than ``min_area_fraction`` of the frame (default 0.05 %,
+154 pixels at 640x480: a 12x12 pixel object) are dropped as noise.
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+from teachbot.types import Region, RoiPic
+from teachbot.vision.colour import (
+    chromatic_mask_u8,
+    colour_labels_u8,
+    colour_mask_u8,
+    rgb_to_hsv_u8,
+    vote_colour,
+)
+from teachbot.vision.image import as_rgb
+
+DEFAULT_MIN_AREA_FRACTION = 0.0005
+
+
+def morph_kernel_size(shape: tuple[int, ...]) -> int:
+    """Odd kernel side for opening/closing: about 1 % of the shorter side, at least 3."""
+    k = max(3, round(min(shape[:2]) / 100))
+    return k if k % 2 else k + 1
+
+
+def clean_mask(mask: np.ndarray, *, ksize: int | None = None) -> np.ndarray:
+    """Opening then closing of a uint8 0/255 mask with an elliptical kernel."""
+    k = morph_kernel_size(mask.shape) if ksize is None else ksize
+    if k <= 1:
+        return mask
+    kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k))
+    opened = cv2.morphologyEx(mask, cv2.MORPH_OPEN, kernel)
+    return cv2.morphologyEx(opened, cv2.MORPH_CLOSE, kernel)
+
+
+def foreground_mask(hsv_u8: np.ndarray, colour: str | None = None) -> np.ndarray:
+    """uint8 0/255 mask of one colour's pixels, or of all chromatic pixels."""
+    if colour is None:
+        return chromatic_mask_u8(hsv_u8)
+    return colour_mask_u8(hsv_u8, colour)
+
+
+def regions_from_mask(
+    mask: np.ndarray,
+    rgb: np.ndarray,
+    hsv_u8: np.ndarray,
+    *,
+    min_area: float,
+) -> list[Region]:
+    """Trace a clean binary mask into :class:`~teachbot.types.Region` objects.
+
+    Parameters
+    ----------
+    mask : uint8 array, 0/255
+    rgb : the frame the mask came from (for the RoiPic crop)
+    hsv_u8 : the frame in full-range HSV (for the colour vote, labelled per crop only)
+    min_area : regions with a smaller filled area (pixels) are dropped
+    """
+    contours, hierarchy = cv2.findContours(mask, cv2.RETR_TREE, cv2.CHAIN_APPROX_SIMPLE)
+    if hierarchy is None or len(contours) == 0:
+        return []
+    hier = hierarchy[0]  # rows: next, previous, first child, parent
+    depth = np.zeros(len(contours), dtype=np.int32)
+    for i in range(len(contours)):
+        p = hier[i][3]
+        d = 0
+        while p != -1:
+            d += 1
+            p = hier[p][3]
+        depth[i] = d
+    regions: list[Region] = []
+    index_of: dict[int, int] = {}
+    parent_object: dict[int, int] = {}
+    for i in range(len(contours)):
+        if depth[i] % 2:
+            continue
+        contour = contours[i]
+        if cv2.contourArea(contour) < min_area:
+            continue
+        x, y, w, h = cv2.boundingRect(contour)
+        holes = []
+        child = hier[i][2]
+        while child != -1:
+            holes.append(contours[child])
+            child = hier[child][0]
+        crop_mask = np.zeros((h, w), dtype=np.uint8)
+        cv2.drawContours(crop_mask, [contour], -1, 255, thickness=cv2.FILLED, offset=(-x, -y))
+        if holes:
+            cv2.drawContours(crop_mask, holes, -1, 0, thickness=cv2.FILLED, offset=(-x, -y))
+            # a hole's own boundary pixels belong to the object
+            cv2.drawContours(crop_mask, holes, -1, 255, thickness=1, offset=(-x, -y))
+        m = cv2.moments(crop_mask, binaryImage=True)
+        area = float(m["m00"])
+        if area < min_area:
+            continue
+        boolean = crop_mask > 0
+        labels = colour_labels_u8(hsv_u8[y : y + h, x : x + w])
+        colour, confidence = vote_colour(labels, boolean)
+        centroid = (x + m["m10"] / area, y + m["m01"] / area)
+        regions.append(
+            Region(
+                bbox=(int(x), int(y), int(w), int(h)),
+                centroid=(float(centroid[0]), float(centroid[1])),
+                area=area,
+                contour=contour.reshape(-1, 2).astype(np.int32),
+                holes=[hole.reshape(-1, 2).astype(np.int32) for hole in holes],
+                colour=colour,
+                colour_confidence=confidence,
+                roi=RoiPic(image=rgb[y : y + h, x : x + w].copy(), mask=boolean),
+            )
+        )
+        index_of[i] = len(regions) - 1
+        if depth[i] >= 2:
+            parent_object[i] = hier[hier[i][3]][3]  # the object whose hole holds us
+    for i, parent in parent_object.items():
+        if parent in index_of:
+            regions[index_of[parent]].children.append(index_of[i])
+    return regions
+
+
+def extract_regions(
+    image: np.ndarray,
+    *,
+    colour: str | None = None,
+    order: str = "rgb",
+    min_area_fraction: float = DEFAULT_MIN_AREA_FRACTION,
+    morph_ksize: int | None = None,
+) -> list[Region]:
+    """Find coloured objects in a frame, colour first (seed 000 Table 2, right column).
+
+    Parameters
+    ----------
+    image : ndarray
+        Any accepted image (:mod:`teachbot.vision.image`); RGB unless
+        ``order="bgr"``.
+    colour : str, optional
+        Only objects of this colour (a name of
+        :data:`teachbot.vision.colour.COLOUR_NAMES`, e.g. "yellow", "black");
+        all chromatic objects when omitted.
+    min_area_fraction : float
+        Smallest object, as a fraction of the frame area.
+    morph_ksize : int, optional
+        Side of the opening/closing kernel; about 1 % of the shorter image
+        side by default.
+
+    Returns
+    -------
+    list of Region
+        Largest first.
+    """
+    if not 0.0 <= min_area_fraction < 1.0:
+        raise ValueError(f"min_area_fraction must be in [0, 1), got {min_area_fraction}")
+    rgb = as_rgb(image, order=order)
+    hsv = rgb_to_hsv_u8(rgb)
+    mask = clean_mask(foreground_mask(hsv, colour), ksize=morph_ksize)
+    min_area = max(1.0, min_area_fraction * rgb.shape[0] * rgb.shape[1])
+    regions = regions_from_mask(mask, rgb, hsv, min_area=min_area)
+    if colour is not None:
+        for r in regions:
+            # the colour was asked for; the confidence is its share of the region
+            r.colour = colour
+    order_idx = sorted(range(len(regions)), key=lambda i: -regions[i].area)
+    remap = {old: new for new, old in enumerate(order_idx)}
+    out = [regions[i] for i in order_idx]
+    for r in out:
+        r.children = sorted(remap[c] for c in r.children)
+    return out
