@@ -37,7 +37,7 @@ lint: venv
 	$(BIN)/ruff check src tests benchmarks
 
 test: system venv lint
-	$(BIN)/pytest
+	$(BIN)/pytest -q
 
 bench: system venv
 	@for f in benchmarks/bench_*.py; do echo "== $$f"; $(BIN)/python $$f || exit 1; done
