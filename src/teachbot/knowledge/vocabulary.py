@@ -1,0 +1,267 @@
+"""The robot's starting bilingual vocabulary, as pure data.
+
+Every entry names one concept by a canonical English id (``concept``), says
+what kind of word it is, and lists its English and Arabic surface forms. The
+first English form is the display name (``"orange"`` for the fruit whose id is
+``"orange_fruit"``). Arabic forms are written as people type them (with hamza
+and taa marbuta); :mod:`teachbot.language.arabic` normalises both these forms
+and the user's words the same way before comparing them.
+
+Conventions
+-----------
+* ``concept`` ids are unique across :data:`SEED_VOCABULARY`, so a knowledge
+  store may use them as keys. Where one English word names two concepts, the
+  rarer one gets a suffixed id (``orange`` the colour, ``orange_fruit`` the
+  fruit).
+* ``parents`` are is-a parents by concept id. Object types hang under
+  ``thing``; places under ``place`` through ``room`` and ``furniture``.
+* ``properties`` are ``(name, value)`` pairs whose values are concept ids:
+  ``("colour", "red")``, ``("shape", "circle")``, ``("used_for", "eating")``.
+* Colours are those of seed 000, Table 1 (black, white, yellow, green, cyan,
+  blue, magenta -- printed "Magnetic" there -- and red) plus orange. Shapes are
+  the four of seed 000 (circle, square, rectangle, triangle); solid names
+  (sphere, cube, cylinder, box) are listed as synonyms of the outline the
+  camera sees. A word that is both an object type and a shape synonym
+  ("cube", "box") is parsed as the type; the type's ``shape`` property keeps
+  the link.
+* Multi-word forms ("living room", "غرفة المعيشة", "look for") are allowed;
+  the lexicon matches them as phrases.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+KINDS = (
+    "colour",
+    "shape",
+    "type",
+    "place",
+    "verb",
+    "size",
+    "function",
+    "question",
+    "answer",
+    "category",
+)
+
+
+@dataclass(frozen=True)
+class VocabularyEntry:
+    """One concept with its names in English and Arabic.
+
+    Attributes
+    ----------
+    concept : str
+        Canonical English id ("red", "ball", "kitchen", "find").
+    kind : str
+        One of :data:`KINDS`.
+    en : tuple of str
+        English forms; the first is the canonical display name.
+    ar : tuple of str
+        Arabic forms including gender and number forms ("أحمر", "حمراء", "حمر").
+    parents : tuple of str
+        Is-a parents by concept id.
+    properties : tuple of (str, str)
+        Property name and value (a concept id), e.g. ``("used_for", "eating")``.
+    """
+
+    concept: str
+    kind: str
+    en: tuple[str, ...]
+    ar: tuple[str, ...]
+    parents: tuple[str, ...] = ()
+    properties: tuple[tuple[str, str], ...] = ()
+
+
+_E = VocabularyEntry
+
+_COLOURS = (
+    _E("red", "colour", ("red", "reddish"), ("أحمر", "حمراء", "حمر", "الحمر")),
+    _E("black", "colour", ("black",), ("أسود", "سوداء", "سود")),
+    _E("white", "colour", ("white",), ("أبيض", "بيضاء", "بيض")),
+    _E("yellow", "colour", ("yellow", "yellowish"), ("أصفر", "صفراء", "صفر")),
+    _E("green", "colour", ("green", "greenish"), ("أخضر", "خضراء", "خضر")),
+    _E("cyan", "colour", ("cyan", "turquoise", "sky blue"), ("سماوي", "سماوية", "تركواز")),
+    _E("blue", "colour", ("blue", "bluish"), ("أزرق", "زرقاء", "زرق")),
+    # Seed 000 Table 1 prints "Magnetic": the hue band 0.75-0.917 is magenta / purple.
+    _E(
+        "magenta",
+        "colour",
+        ("magenta", "purple", "violet", "pink"),
+        ("أرجواني", "أرجوانية", "بنفسجي", "بنفسجية", "وردي", "وردية", "ماجنتا"),
+    ),
+    _E("orange", "colour", ("orange",), ("برتقالي", "برتقالية")),
+)
+
+_SHAPES = (
+    _E(
+        "circle",
+        "shape",
+        ("circle", "circles", "round", "circular", "sphere", "spheres", "spherical"),
+        ("دائرة", "دوائر", "دائري", "دائرية", "مستدير", "مستديرة", "كروي", "كروية", "كرويه"),
+    ),
+    _E(
+        "square",
+        "shape",
+        ("square", "squares", "cube", "cubes", "cubic"),
+        ("مربع", "مربعة", "مربعات", "مكعب"),
+    ),
+    _E(
+        "rectangle",
+        "shape",
+        (
+            "rectangle",
+            "rectangles",
+            "rectangular",
+            "oblong",
+            "box",
+            "cylinder",
+            "cylinders",
+            "cylindrical",
+        ),
+        ("مستطيل", "مستطيلة", "مستطيلات", "أسطوانة", "أسطواني", "أسطوانية", "صندوق"),
+    ),
+    _E(
+        "triangle",
+        "shape",
+        ("triangle", "triangles", "triangular", "pyramid"),
+        ("مثلث", "مثلثة", "مثلثات", "هرم"),
+    ),
+)
+
+_CATEGORIES = (
+    _E("thing", "category", ("thing", "things", "object", "objects", "item", "items"),
+       ("شيء", "أشياء", "جسم", "أجسام", "غرض", "أغراض")),
+    _E("food", "category", ("food", "foods"), ("طعام", "أطعمة", "غذاء"), ("thing",)),
+    _E("fruit", "category", ("fruit", "fruits"), ("فاكهة", "فواكه", "ثمرة", "ثمار"), ("food",)),
+    _E("toy", "category", ("toy", "toys"), ("لعبة", "ألعاب", "دمية"), ("thing",),
+       (("used_for", "playing"),)),
+    _E("container", "category", ("container", "containers"), ("وعاء", "أوعية", "حاوية"),
+       ("thing",), (("used_for", "storing"),)),
+    _E("place", "category", ("place", "places", "location", "spot"),
+       ("مكان", "أماكن", "موقع", "موضع")),
+    _E("room", "category", ("room", "rooms"), ("غرفة", "غرف", "حجرة"), ("place",)),
+    _E("furniture", "category", ("furniture",), ("أثاث", "قطعة أثاث"), ("place",)),
+)
+
+_TYPES = (
+    _E("apple", "type", ("apple", "apples"), ("تفاحة", "تفاح", "تفاحات"), ("fruit",),
+       (("colour", "red"), ("shape", "circle"), ("used_for", "eating"))),
+    _E("banana", "type", ("banana", "bananas"), ("موزة", "موز", "موزات"), ("fruit",),
+       (("colour", "yellow"), ("used_for", "eating"))),
+    _E("orange_fruit", "type", ("orange", "oranges"), ("برتقالة", "برتقال", "برتقالات"),
+       ("fruit",), (("colour", "orange"), ("shape", "circle"), ("used_for", "eating"))),
+    _E("ball", "type", ("ball", "balls"), ("كرة", "كرات", "طابة"), ("toy",),
+       (("shape", "circle"), ("used_for", "playing"))),
+    _E("cube", "type", ("cube", "cubes", "dice"), ("مكعب", "مكعبات"), ("toy",),
+       (("shape", "square"), ("used_for", "playing"))),
+    _E("block", "type", ("block", "blocks", "brick", "bricks"), ("قالب", "قوالب", "لبنة"),
+       ("toy",), (("shape", "rectangle"), ("used_for", "playing"))),
+    _E("car", "type", ("car", "cars", "toy car"), ("سيارة", "سيارات"), ("toy",),
+       (("used_for", "playing"),)),
+    _E("cup", "type", ("cup", "cups", "mug", "mugs", "glass"), ("كوب", "أكواب", "فنجان", "كأس"),
+       ("container",), (("used_for", "drinking"),)),
+    _E("bottle", "type", ("bottle", "bottles"), ("زجاجة", "زجاجات", "قارورة"), ("container",),
+       (("used_for", "drinking"), ("shape", "rectangle"))),
+    # A box is both something to carry and a spot to put things in.
+    _E("box", "type", ("box", "boxes", "carton"), ("صندوق", "صناديق", "علبة", "علب"),
+       ("container",), (("shape", "rectangle"), ("used_for", "storing"))),
+    _E("pen", "type", ("pen", "pens", "pencil"), ("قلم", "أقلام"), ("thing",),
+       (("used_for", "writing"),)),
+    _E("book", "type", ("book", "books"), ("كتاب", "كتب"), ("thing",),
+       (("shape", "rectangle"), ("used_for", "reading"))),
+)
+
+_PLACES = (
+    _E("kitchen", "place", ("kitchen",), ("مطبخ",), ("room",)),
+    _E("living_room", "place", ("living room", "lounge", "sitting room"),
+       ("غرفة المعيشة", "غرفة الجلوس", "صالة", "صالون"), ("room",)),
+    _E("bedroom", "place", ("bedroom", "bed room"), ("غرفة النوم", "حجرة النوم"), ("room",)),
+    _E("bathroom", "place", ("bathroom",), ("حمام", "دورة المياه"), ("room",)),
+    _E("table", "place", ("table", "tables", "desk"), ("طاولة", "طاولات", "منضدة", "مكتب"),
+       ("furniture",)),
+    _E("shelf", "place", ("shelf", "shelves"), ("رف", "رفوف"), ("furniture",)),
+    _E("chair", "place", ("chair", "chairs"), ("كرسي", "كراسي"), ("furniture",)),
+    _E("floor", "place", ("floor", "ground"), ("أرض", "أرضية"), ("furniture",)),
+)
+
+_SIZES = (
+    _E("small", "size", ("small", "little", "tiny", "smaller", "smallest"),
+       ("صغير", "صغيرة", "صغار", "أصغر")),
+    _E("big", "size", ("big", "large", "huge", "bigger", "biggest", "larger"),
+       ("كبير", "كبيرة", "كبار", "أكبر", "ضخم")),
+)
+
+_FUNCTIONS = (
+    _E("playing", "function", ("playing", "play"), ("لعب", "اللعب")),
+    _E("eating", "function", ("eating", "eat"), ("أكل", "الأكل", "تناول الطعام")),
+    _E("drinking", "function", ("drinking", "drink"), ("شرب", "الشرب")),
+    _E("storing", "function", ("storing", "store", "storage", "keeping things"),
+       ("تخزين", "التخزين", "حفظ الأشياء")),
+    _E("writing", "function", ("writing", "write"), ("كتابة", "الكتابة")),
+    _E("reading", "function", ("reading", "read"), ("قراءة", "القراءة")),
+)
+
+# The ten command verbs of the issue (seed 000 names ten commands) plus cancel.
+# Arabic forms: masculine, feminine and plural imperatives, then the present
+# forms used after "هل يمكنك أن" (can you ...).
+_VERBS = (
+    _E("look", "verb", ("look", "looks", "looking", "watch", "observe", "view", "look at"),
+       ("انظر", "أنظر", "انظري", "انظروا", "شاهد", "شاهدي", "تنظر", "راقب")),
+    _E("find", "verb", ("find", "finds", "finding", "search", "search for", "locate", "seek",
+                        "look for", "show me", "spot"),
+       ("ابحث", "ابحثي", "ابحثوا", "جد", "فتش", "تبحث", "تجد", "أوجد", "اعثر", "تعثر")),
+    _E("bring", "verb", ("bring", "brings", "bringing", "fetch", "get", "give me", "hand me"),
+       ("أحضر", "احضر", "أحضري", "أحضروا", "هات", "هاتي", "اجلب", "اجلبي", "تحضر", "تجلب",
+        "ناولني")),
+    _E("grip", "verb", ("grip", "grab", "grasp", "hold", "pick up", "pick", "take", "catch",
+                        "seize"),
+       ("امسك", "أمسك", "امسكي", "التقط", "التقطي", "خذ", "خذي", "تمسك", "تلتقط", "قبض")),
+    _E("release", "verb", ("release", "drop", "let go", "let go of", "put down", "ungrip",
+                           "let it go", "free"),
+       ("اترك", "أترك", "اتركي", "أفلت", "أفلتي", "افلت", "أطلق", "تترك", "تفلت", "ارم")),
+    _E("track", "verb", ("track", "follow", "tracks", "tracking", "chase", "keep track of"),
+       ("تتبع", "تتبعي", "اتبع", "تابع", "تابعي", "لاحق")),
+    _E("describe", "verb", ("describe", "describes", "describing", "tell me about"),
+       ("صف", "صفي", "اوصف", "تصف", "وصف")),
+    _E("learn", "verb", ("learn", "learns", "learning", "memorize", "memorise", "remember"),
+       ("تعلم", "تعلمي", "تتعلم", "احفظ", "احفظي", "تذكر", "تحفظ")),
+    _E("put", "verb", ("put", "place", "set", "puts", "move", "lay"),
+       ("ضع", "ضعي", "ضعوا", "تضع", "حط", "انقل", "تنقل")),
+    _E("stop", "verb", ("stop", "halt", "freeze", "stops", "stand still"),
+       ("توقف", "توقفي", "قف", "قفي", "تتوقف", "كفى")),
+    _E("cancel", "verb", ("cancel", "never mind", "nevermind", "forget it", "abort"),
+       ("ألغ", "الغ", "ألغي", "إلغاء", "الغاء", "انس", "انسى")),
+)
+
+_QUESTIONS = (
+    _E("where", "question", ("where", "whereabouts"), ("أين", "وين")),
+    _E("what", "question", ("what", "which"), ("ما", "ماذا", "ما هو", "ما هي", "أي")),
+    _E("colour", "question", ("colour", "color", "colours", "colors"), ("لون", "ألوان")),
+    _E("shape", "question", ("shape", "shapes", "form"), ("شكل", "أشكال")),
+    _E("name", "question", ("name", "called", "named"), ("اسم", "يسمى", "تسمى", "اسمه", "اسمها")),
+)
+
+_ANSWERS = (
+    _E("yes", "answer", ("yes", "yeah", "yep", "yup", "correct", "right", "sure", "ok", "okay",
+                         "exactly", "indeed", "true", "affirmative"),
+       ("نعم", "أجل", "بلى", "صحيح", "صح", "طبعا", "أكيد", "ايوه", "أيوه", "تمام", "حسنا")),
+    _E("no", "answer", ("no", "nope", "nah", "wrong", "incorrect", "false", "negative"),
+       ("لا", "كلا", "خطأ", "غلط", "خاطئ")),
+)
+
+SEED_VOCABULARY: tuple[VocabularyEntry, ...] = (
+    _COLOURS
+    + _SHAPES
+    + _CATEGORIES
+    + _TYPES
+    + _PLACES
+    + _SIZES
+    + _FUNCTIONS
+    + _VERBS
+    + _QUESTIONS
+    + _ANSWERS
+)
+"""The whole starting vocabulary: colours, shapes, categories, object types,
+places, sizes, functions, command verbs, question words and answers."""
