@@ -97,8 +97,12 @@ def as_grey(image: object, *, order: str = "rgb") -> np.ndarray:
     return cv2.cvtColor(np.ascontiguousarray(arr[:, :, :3]), code)
 
 
-def read_image(path: str | os.PathLike[str]) -> np.ndarray:
+def read_image(path: str | os.PathLike[str], *, max_side: int | None = None) -> np.ndarray:
     """Read an image file (PNG, JPEG, palette, RGBA, 16-bit) as RGB uint8.
+
+    With ``max_side``, an image whose longer side exceeds it is shrunk
+    (area interpolation, aspect kept) before validation, so photos larger
+    than 4096 pixels can be read too.
 
     Raises
     ------
@@ -119,6 +123,10 @@ def read_image(path: str | os.PathLike[str]) -> np.ndarray:
         img = (img >> 8).astype(np.uint8)
     if img.dtype != np.uint8:
         raise ValueError(f"{p}: unsupported pixel type {img.dtype}")
+    if max_side is not None and max(img.shape[:2]) > max_side:
+        scale = max_side / max(img.shape[:2])
+        size = (max(1, round(img.shape[1] * scale)), max(1, round(img.shape[0] * scale)))
+        img = cv2.resize(img, size, interpolation=cv2.INTER_AREA)
     try:
         return as_rgb(img, order="bgr")
     except ValueError as exc:

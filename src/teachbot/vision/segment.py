@@ -24,6 +24,7 @@ import numpy as np
 
 from teachbot.types import Region, RoiPic
 from teachbot.vision.colour import (
+    COLOUR_NAMES,
     chromatic_mask_u8,
     colour_labels_u8,
     colour_mask_u8,
@@ -136,6 +137,54 @@ def regions_from_mask(
     return regions
 
 
+def _shifted(r: Region, dx: int, dy: int) -> Region:
+    x, y, w, h = r.bbox
+    off = np.array([dx, dy], dtype=np.int32)
+    return Region(
+        bbox=(x + dx, y + dy, w, h),
+        centroid=(r.centroid[0] + dx, r.centroid[1] + dy),
+        area=r.area,
+        contour=r.contour + off,
+        holes=[hole + off for hole in r.holes],
+        colour=r.colour,
+        colour_confidence=r.colour_confidence,
+        roi=r.roi,
+    )
+
+
+def split_by_colour(
+    region: Region,
+    rgb: np.ndarray,
+    hsv_u8: np.ndarray,
+    *,
+    min_area: float,
+    min_share: float = 0.1,
+    ksize: int | None = None,
+) -> list[Region]:
+    """Split a region of mixed colours into one region per colour.
+
+    A chromatic mask joins touching objects of different colours (an orange
+    beside a banana, red apples in an orange crate); within the region's box,
+    each chromatic colour holding at least ``min_share`` of its pixels is
+    traced on its own. Returns ``[region]`` when nothing splits off.
+    """
+    x, y, w, h = region.bbox
+    labels = colour_labels_u8(hsv_u8[y : y + h, x : x + w])
+    counts = np.bincount(labels[region.roi.mask], minlength=len(COLOUR_NAMES))
+    total = max(1, int(region.roi.mask.sum()))
+    parts: list[Region] = []
+    for code in range(3, len(COLOUR_NAMES)):
+        if counts[code] < min_share * total:
+            continue
+        sub = ((labels == code) & region.roi.mask).astype(np.uint8) * 255
+        sub = clean_mask(sub, ksize=ksize)
+        found = regions_from_mask(
+            sub, rgb[y : y + h, x : x + w], hsv_u8[y : y + h, x : x + w], min_area=min_area
+        )
+        parts.extend(_shifted(r, x, y) for r in found)
+    return parts or [region]
+
+
 def extract_regions(
     image: np.ndarray,
     *,
@@ -143,6 +192,7 @@ def extract_regions(
     order: str = "rgb",
     min_area_fraction: float = DEFAULT_MIN_AREA_FRACTION,
     morph_ksize: int | None = None,
+    split_below: float = 0.8,
 ) -> list[Region]:
     """Find coloured objects in a frame, colour first (seed 000 Table 2, right column).
 
@@ -160,6 +210,10 @@ def extract_regions(
     morph_ksize : int, optional
         Side of the opening/closing kernel; about 1 % of the shorter image
         side by default.
+    split_below : float
+        In all-colour mode, a region whose winning colour holds less than this
+        share of its pixels is split into one region per colour
+        (:func:`split_by_colour`); 0 disables splitting.
 
     Returns
     -------
@@ -173,6 +227,14 @@ def extract_regions(
     mask = clean_mask(foreground_mask(hsv, colour), ksize=morph_ksize)
     min_area = max(1.0, min_area_fraction * rgb.shape[0] * rgb.shape[1])
     regions = regions_from_mask(mask, rgb, hsv, min_area=min_area)
+    if colour is None and split_below > 0:
+        split: list[Region] = []
+        for r in regions:
+            if r.colour_confidence < split_below:
+                split.extend(split_by_colour(r, rgb, hsv, min_area=min_area, ksize=morph_ksize))
+            else:
+                split.append(r)
+        regions = split
     if colour is not None:
         for r in regions:
             # the colour was asked for; the confidence is its share of the region
