@@ -118,6 +118,9 @@ class ObjectDescription:
     ``type`` is the canonical concept name (English lemma, e.g. "ball").
     ``colour`` and ``shape`` are canonical English names from the lexicon.
     ``place`` is a canonical place name ("kitchen", "table").
+    ``function`` is what it is used for ("playing"), as in "a ball is used for
+    playing". ``category`` is an is-a parent the utterance states or asks
+    about ("an apple is a fruit", "is an apple food?").
     """
 
     type: str | None = None
@@ -125,9 +128,22 @@ class ObjectDescription:
     shape: str | None = None
     size: str | None = None
     place: str | None = None
+    function: str | None = None
+    category: str | None = None
 
     def is_empty(self) -> bool:
-        return all(v is None for v in (self.type, self.colour, self.shape, self.size, self.place))
+        return all(
+            v is None
+            for v in (
+                self.type,
+                self.colour,
+                self.shape,
+                self.size,
+                self.place,
+                self.function,
+                self.category,
+            )
+        )
 
 
 @dataclass

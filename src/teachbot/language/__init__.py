@@ -1,1 +1,15 @@
-"""teachbot.language."""
+"""teachbot.language: English and Arabic utterances -> :class:`teachbot.types.Command`.
+
+Public interface::
+
+    from teachbot.language import parse, Lexicon, detect_language
+    command = parse("please find the red ball")            # seed lexicon
+    lexicon = Lexicon(learned=[("zorb", "en", "ball")])    # + learned words
+    parse("bring the zorb", lexicon)
+"""
+
+from teachbot.language.detect import detect_language
+from teachbot.language.lexicon import Lexicon, Sense
+from teachbot.language.parser import parse
+
+__all__ = ["Lexicon", "Sense", "detect_language", "parse"]

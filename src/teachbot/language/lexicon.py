@@ -1,0 +1,307 @@
+"""The lexicon: surface words in English and Arabic -> concepts of the vocabulary.
+
+Built from :data:`teachbot.knowledge.vocabulary.SEED_VOCABULARY` (or any
+sequence of :class:`~teachbot.knowledge.vocabulary.VocabularyEntry`, e.g. one
+read back from the knowledge store) plus words learned in dialogue, given as
+``(word, language, concept)`` triples.
+
+Look-up order for one token, first hit wins:
+
+1. the exact normalised form, learned words before seed words;
+2. (Arabic) the form with clitics and endings removed, least stripped first
+   (:func:`teachbot.language.arabic.candidate_splits`);
+   (English) light inflection removal (:func:`teachbot.language.english.inflection_candidates`);
+3. (Arabic) tashaphyne's light stem, then its root, compared with the stems
+   and roots of the known forms -- only when exactly one concept answers.
+
+So known forms always beat the stemmer (issue 5; DESIGN: "bare كرة stems badly").
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+from teachbot.knowledge.vocabulary import KINDS, SEED_VOCABULARY, VocabularyEntry
+from teachbot.language import arabic, english
+
+LANGUAGES = ("en", "ar")
+# Kinds the Arabic stem / root fallback may guess; verbs and question words are
+# short and closed, a guessed root there does more harm than good.
+_STEMMABLE_KINDS = frozenset({"colour", "shape", "type", "place", "size", "function", "category"})
+
+
+@dataclass(frozen=True)
+class Sense:
+    """One meaning of a word.
+
+    Attributes
+    ----------
+    concept : str
+        Concept id ("red", "ball").
+    kind : str
+        The concept's kind ("colour", "type", ...).
+    how : str
+        How the word was matched: "learned", "exact", "clitic", "inflection",
+        "stem" or "root".
+    """
+
+    concept: str
+    kind: str
+    how: str = "exact"
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """A token after look-up.
+
+    Attributes
+    ----------
+    senses : tuple of Sense
+        Meanings, best first; empty when the word is unknown.
+    base : str
+        The normalised form that matched (without clitics), or the
+        normalised token when nothing matched.
+    preposition : str
+        An attached Arabic preposition ("ب", "ل", "ك"), else "".
+    article : bool
+        Whether an article (ال) was attached.
+    pronoun : bool
+        Whether an object pronoun was attached (أحضرها = bring it).
+    """
+
+    senses: tuple[Sense, ...]
+    base: str
+    preposition: str = ""
+    article: bool = False
+    pronoun: bool = False
+
+
+def _check_language(language: str) -> str:
+    if language not in LANGUAGES:
+        raise ValueError(f"language must be one of {LANGUAGES}, got {language!r}")
+    return language
+
+
+def normalise_phrase(text: str, language: str) -> tuple[str, ...]:
+    """Normalised words of a (possibly multi-word) form in ``language``."""
+    _check_language(language)
+    if language == "ar":
+        return tuple(arabic.words(text))
+    out: list[str] = []
+    for raw in english.normalise(text).replace("-", " ").split():
+        out.extend(english.expand(raw.strip(".,!?;:")))
+    return tuple(w for w in out if w)
+
+
+@dataclass
+class Lexicon:
+    """Bilingual word -> concept look-up.
+
+    Parameters
+    ----------
+    entries : sequence of VocabularyEntry, optional
+        The vocabulary; :data:`SEED_VOCABULARY` by default.
+    learned : iterable of (word, language, concept), optional
+        Words learned in dialogue. ``concept`` must be in ``entries`` or be
+        given with :meth:`add` and an explicit kind.
+
+    Examples
+    --------
+    >>> lex = Lexicon()
+    >>> lex.lookup("الحمراء", "ar")[0].concept
+    'red'
+    """
+
+    entries: Sequence[VocabularyEntry] = SEED_VOCABULARY
+    learned: Iterable[tuple[str, str, str]] = ()
+    _by_concept: dict[str, VocabularyEntry] = field(init=False, repr=False)
+    _words: dict[str, dict[str, list[Sense]]] = field(init=False, repr=False)
+    _phrases: dict[str, dict[str, list[tuple[tuple[str, ...], Sense]]]] = field(
+        init=False, repr=False
+    )
+    _stems: dict[str, set[tuple[str, str]]] = field(init=False, repr=False)
+    _roots: dict[str, set[tuple[str, str]]] = field(init=False, repr=False)
+    _learned_kinds: dict[str, str] = field(init=False, repr=False)
+    _learned_list: list[tuple[str, str, str]] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self._by_concept = {}
+        self._words = {lang: defaultdict(list) for lang in LANGUAGES}
+        self._phrases = {lang: defaultdict(list) for lang in LANGUAGES}
+        self._stems = defaultdict(set)
+        self._roots = defaultdict(set)
+        self._learned_kinds = {}
+        self._learned_list = []
+        for entry in self.entries:
+            if not isinstance(entry, VocabularyEntry):
+                raise ValueError(
+                    f"Lexicon entries must be VocabularyEntry, got {type(entry).__name__}"
+                )
+            if entry.kind not in KINDS:
+                raise ValueError(f"entry {entry.concept!r} has kind {entry.kind!r}; known: {KINDS}")
+            if entry.concept in self._by_concept:
+                raise ValueError(f"concept id {entry.concept!r} appears twice in the vocabulary")
+            self._by_concept[entry.concept] = entry
+            for language, forms in (("en", entry.en), ("ar", entry.ar)):
+                for form in forms:
+                    self._index(form, language, Sense(entry.concept, entry.kind))
+        learned, self.learned = list(self.learned), ()
+        for item in learned:
+            if not (isinstance(item, tuple | list) and len(item) == 3):
+                raise ValueError(
+                    f"learned words must be (word, language, concept) triples, got {item!r}"
+                )
+            self.add(*item)
+
+    # -- building -----------------------------------------------------------------
+    def _index(self, form: str, language: str, sense: Sense, *, first: bool = False) -> None:
+        words = normalise_phrase(form, language)
+        if not words:
+            return
+        if len(words) == 1:
+            bucket = self._words[language][words[0]]
+            if sense not in bucket:
+                bucket.insert(0, sense) if first else bucket.append(sense)
+            if language == "ar" and sense.kind in _STEMMABLE_KINDS and len(words[0]) >= 3:
+                self._stems[arabic.light_stem(words[0])].add((sense.concept, sense.kind))
+                self._roots[arabic.root(words[0])].add((sense.concept, sense.kind))
+        else:
+            bucket = self._phrases[language][words[0]]
+            item = (words, sense)
+            if item not in bucket:
+                bucket.insert(0, item) if first else bucket.append(item)
+                # Longest phrases are tried first.
+                bucket.sort(key=lambda p: -len(p[0]))
+
+    def add(self, word: str, language: str, concept: str, *, kind: str | None = None) -> None:
+        """Add a learned word (it wins over seed words with the same form).
+
+        Parameters
+        ----------
+        word : str
+            The surface form as the user said it (one or more words).
+        language : {"en", "ar"}
+        concept : str
+            The concept id it names.
+        kind : str, optional
+            Needed only when ``concept`` is not in the vocabulary (a new type,
+            say); defaults to the concept's own kind.
+        """
+        if not isinstance(word, str) or not word.strip():
+            raise ValueError(f"a learned word must be a non-empty str, got {word!r}")
+        _check_language(language)
+        if not isinstance(concept, str) or not concept:
+            raise ValueError(f"a learned word needs a concept id str, got {concept!r}")
+        if kind is None:
+            if concept in self._by_concept:
+                kind = self._by_concept[concept].kind
+            else:
+                kind = self._learned_kinds.get(concept, "type")
+        if kind not in KINDS:
+            raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
+        self._learned_kinds.setdefault(concept, kind)
+        self._learned_list.append((word, language, concept))
+        self._index(word, language, Sense(concept, kind, "learned"), first=True)
+
+    # -- queries --------------------------------------------------------------------
+    @property
+    def learned_words(self) -> list[tuple[str, str, str]]:
+        """The ``(word, language, concept)`` triples added so far."""
+        return list(self._learned_list)
+
+    def entry(self, concept: str) -> VocabularyEntry | None:
+        """The vocabulary entry of ``concept``, or None (e.g. a learned concept)."""
+        return self._by_concept.get(concept)
+
+    def kind_of(self, concept: str) -> str | None:
+        """The kind of a concept id, seed or learned; None when unknown."""
+        entry = self._by_concept.get(concept)
+        return entry.kind if entry else self._learned_kinds.get(concept)
+
+    def name(self, concept: str, language: str) -> str:
+        """Display name of a concept in a language (first listed form; id otherwise)."""
+        _check_language(language)
+        entry = self._by_concept.get(concept)
+        if entry:
+            forms = entry.en if language == "en" else entry.ar
+            if forms:
+                return forms[0]
+        for word, lang, learned_concept in reversed(self._learned_list):
+            if learned_concept == concept and lang == language:
+                return word
+        return concept.replace("_", " ")
+
+    def phrases_starting(self, word: str, language: str) -> list[tuple[tuple[str, ...], Sense]]:
+        """Multi-word forms whose first normalised word is ``word``, longest first."""
+        return list(self._phrases[_check_language(language)].get(word, ()))
+
+    def lookup(self, token: str, language: str) -> list[Sense]:
+        """Meanings of one token, best first (empty list: unknown word).
+
+        Parameters
+        ----------
+        token : str
+            One word as typed (any case, with or without Arabic diacritics
+            and clitics).
+        language : {"en", "ar"}
+
+        Returns
+        -------
+        list of Sense
+        """
+        if not isinstance(token, str):
+            raise ValueError(f"lookup expects a str token, got {type(token).__name__}")
+        return list(self.analyse(token, language).senses)
+
+    def analyse(self, token: str, language: str) -> Analysis:
+        """Look a token up and say which clitics it carried (see :class:`Analysis`)."""
+        _check_language(language)
+        if language == "ar":
+            return self._analyse_arabic(arabic.normalise(token))
+        return self._analyse_english(english.normalise(token))
+
+    def _analyse_english(self, word: str) -> Analysis:
+        table = self._words["en"]
+        if word in table:
+            return Analysis(tuple(table[word]), word)
+        for candidate in english.inflection_candidates(word):
+            if candidate in table:
+                senses = tuple(
+                    s if s.how == "learned" else Sense(s.concept, s.kind, "inflection")
+                    for s in table[candidate]
+                )
+                return Analysis(senses, candidate)
+        return Analysis((), word)
+
+    def _analyse_arabic(self, word: str) -> Analysis:
+        table = self._words["ar"]
+        for split in arabic.candidate_splits(word):
+            if split.base in table:
+                how = "exact" if split.base == word else "clitic"
+                senses = tuple(
+                    s if s.how == "learned" else Sense(s.concept, s.kind, how)
+                    for s in table[split.base]
+                )
+                return Analysis(senses, split.base, split.preposition, split.article, split.pronoun)
+        if len(word) >= 3:
+            splits = arabic.candidate_splits(word)
+            first = splits[0] if splits else arabic.Split(word)
+            # Strip only the clitics we are sure of before asking the stemmer.
+            best = next((s for s in splits if not s.suffix and (s.article or s.preposition)), first)
+            for index, how, key in (
+                (self._stems, "stem", arabic.light_stem(best.base)),
+                (self._roots, "root", arabic.root(best.base)),
+            ):
+                hits = index.get(key, set())
+                if len(hits) == 1 and len(best.base) >= 4:
+                    concept, kind = next(iter(hits))
+                    return Analysis(
+                        (Sense(concept, kind, how),),
+                        best.base,
+                        best.preposition,
+                        best.article,
+                        False,
+                    )
+        return Analysis((), word)

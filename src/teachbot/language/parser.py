@@ -1,0 +1,680 @@
+"""Utterance -> :class:`teachbot.types.Command`, for English and Arabic.
+
+The grammar is small and shared by both languages: each token is tagged
+either with a function role (determiner, demonstrative, copula, preposition,
+politeness, ...) or with its lexicon senses (verb, question word, colour,
+type, place, ...). Then, in order:
+
+1. cancel / stop words;
+2. a leading yes / no (the rest still fills slots: "no, it is a cube");
+3. questions: where (أين), what colour (ما لون), what (ما / ماذا), "what do you
+   see" (describe), "do you see X" / هل ترى (find), "is an apple a fruit?";
+4. imperatives: the first command verb (seed 000 §2B imperative syntax, also
+   after "can you", "please", "هل يمكنك أن", "من فضلك");
+5. statements: "this is a red ball" / هذه كرة حمراء (teach), "the ball is in
+   the kitchen" / الكرة في المطبخ (tell place), "a ball is used for playing" /
+   الكرة تستخدم للعب (teach, function), "the ball is red" / الكرة حمراء (teach);
+6. names: "my name is Ali" / اسمي علي (answer);
+7. a bare phrase: an answer ("red", "the kitchen", "Ali").
+
+Anything else is ``Intent.UNKNOWN`` with a :class:`~teachbot.types.SyntaxProblem`.
+The object slots are filled from the words that are not the intent's own:
+colour, shape, size and type words, and places after a preposition (in, on,
+في, على, or an attached ب / ل). Slot values are concept ids of the lexicon.
+"""
+
+from __future__ import annotations
+
+import re
+import unicodedata
+from dataclasses import dataclass, field
+
+from teachbot.language import arabic, english
+from teachbot.language.detect import detect_language, token_language
+from teachbot.language.lexicon import Lexicon, Sense
+from teachbot.types import Command, Intent, ObjectDescription, SyntaxProblem
+
+MAX_TOKENS = 300
+"""Only the first this many words are analysed: commands are short, and it
+keeps a pasted novel from costing seconds. The full text stays in ``Command.text``."""
+
+_TOKEN = re.compile(r"[^\W_]+(?:['\u2019][^\W_]+)*['\u2019]?")
+_QUESTION_MARKS = ("?", "\u061f")
+
+VERB_INTENTS = {
+    "look": Intent.LOOK,
+    "find": Intent.FIND,
+    "bring": Intent.BRING,
+    "grip": Intent.GRIP,
+    "release": Intent.RELEASE,
+    "track": Intent.TRACK,
+    "describe": Intent.DESCRIBE,
+    "learn": Intent.LEARN,
+    "put": Intent.PUT,
+    "stop": Intent.STOP,
+    "cancel": Intent.CANCEL,
+}
+NEEDS_OBJECT = frozenset({Intent.FIND, Intent.BRING, Intent.GRIP, Intent.TRACK, Intent.PUT})
+NEEDS_TARGET = frozenset({Intent.PUT})
+# Intents whose unknown words are new names to learn, not a failure to understand.
+NAMING_INTENTS = frozenset({Intent.TEACH, Intent.TELL_PLACE, Intent.ANSWER, Intent.YES, Intent.NO})
+_SLOT_KINDS = frozenset({"colour", "shape", "type", "place", "size", "function", "category"})
+_NOUN_KINDS = ("type", "category", "place")
+_ADJECTIVE_KINDS = frozenset({"colour", "shape", "size"})
+
+# Function roles.
+DET, DEM, PRON, COP, LOC, GOAL, SRC, USED, FOR, AUX, NEG, SEE, POLITE, NAME_INTRO = (
+    "det", "dem", "pron", "cop", "loc", "goal", "src", "used", "for", "aux", "neg", "see",
+    "polite", "name_intro",
+)  # fmt: skip
+
+_EN_ROLES: dict[str, str] = {}
+for _role, _words in (
+    (AUX, english.AUXILIARIES),
+    (NEG, english.NEGATIONS),
+    (DET, english.DETERMINERS),
+    (DEM, english.DEMONSTRATIVES),
+    (PRON, english.PRONOUNS),
+    (COP, english.COPULAS),
+    (LOC, english.LOCATIVE_PREPOSITIONS),
+    (GOAL, english.GOAL_PREPOSITIONS),
+    (SRC, english.SOURCE_PREPOSITIONS),
+    (USED, english.USED_FOR),
+    (FOR, english.FOR),
+    (SEE, english.SEE_WORDS),
+):
+    _EN_ROLES.update(dict.fromkeys(_words, _role))
+_EN_ROLES.update(dict.fromkeys(("scene", "surroundings", "around", "front", "everything"), AUX))
+
+_AR_ROLES: dict[str, str] = {}
+for _role, _words in (
+    (AUX, arabic.AUXILIARIES),
+    (NEG, arabic.NEGATIONS),
+    (DEM, arabic.DEMONSTRATIVES),
+    (PRON, arabic.PRONOUNS),
+    (COP, arabic.COPULAS),
+    (LOC, arabic.LOCATIVE_PREPOSITIONS),
+    (GOAL, arabic.GOAL_PREPOSITIONS),
+    (SRC, arabic.SOURCE_PREPOSITIONS),
+    (USED, arabic.USED_FOR),
+    (SEE, arabic.SEE_WORDS),
+):
+    _AR_ROLES.update(dict.fromkeys(_words, _role))
+_AR_ROLES.update(
+    dict.fromkeys((arabic.normalise(w) for w in ("المشهد", "مشهد", "امامك", "أمامك", "حولك")), AUX)
+)
+
+_EN_POLITE = english.POLITE_PHRASES
+_AR_POLITE = arabic.POLITE_PHRASES
+_EN_NAME_INTRO = english.NAME_INTRODUCERS
+_AR_NAME_INTRO = arabic.NAME_INTRODUCERS
+
+
+@dataclass
+class Token:
+    """One word of an utterance after tagging.
+
+    Attributes
+    ----------
+    surface : str
+        The word as written (diacritics and tatweel removed).
+    word : str
+        Normalised form.
+    lang : {"en", "ar"}
+        Language of the token's own script.
+    senses : tuple of Sense
+        Lexicon meanings, empty for function words and unknown words.
+    role : str or None
+        Function role ("det", "loc", "polite", ...), None for content words.
+    preposition : str
+        An Arabic preposition attached to the word ("ب", "ل").
+    article : bool
+        Whether it carried the article ال.
+    pronoun : bool
+        Whether it carried an object pronoun (أحضرها).
+    span : int
+        How many written words the token covers (phrases: "living room").
+    """
+
+    surface: str
+    word: str
+    lang: str
+    senses: tuple[Sense, ...] = ()
+    role: str | None = None
+    preposition: str = ""
+    article: bool = False
+    pronoun: bool = False
+    span: int = 1
+
+    def sense(self, *kinds: str) -> Sense | None:
+        """The first sense of one of ``kinds``, or None."""
+        return next((s for s in self.senses if s.kind in kinds), None)
+
+    @property
+    def unknown(self) -> bool:
+        return not self.senses and self.role is None
+
+    @property
+    def has_slot(self) -> bool:
+        return any(s.kind in _SLOT_KINDS for s in self.senses)
+
+
+def _clean(text: str) -> str:
+    """Compose, drop Arabic diacritics and tatweel, keep case (for answers)."""
+    text = unicodedata.normalize("NFKC", text)
+    return arabic.araby.strip_tatweel(arabic.araby.strip_tashkeel(text))
+
+
+def _raw_words(text: str, default_lang: str) -> list[tuple[str, str, str]]:
+    """``(surface, normalised, lang)`` per written word, contractions expanded."""
+    out: list[tuple[str, str, str]] = []
+    for match in _TOKEN.finditer(text):
+        surface = match.group(0)
+        lang = token_language(surface) or default_lang
+        if lang == "ar":
+            out.append((surface, arabic.normalise(surface), "ar"))
+        else:
+            parts = english.expand(english.normalise(surface))
+            if len(parts) == 1:
+                out.append((surface.strip("'\u2019"), parts[0], "en"))
+            else:
+                out.extend((part, part, "en") for part in parts)
+        if len(out) >= MAX_TOKENS:
+            break
+    return out[:MAX_TOKENS]
+
+
+def _match_phrase(words: list[tuple[str, str, str]], i: int, phrase: tuple[str, ...]) -> bool:
+    if i + len(phrase) > len(words):
+        return False
+    for k, expected in enumerate(phrase):
+        _surface, word, lang = words[i + k]
+        if word == expected:
+            continue
+        # Arabic phrase words may carry the article or a clitic in the utterance.
+        if lang == "ar" and any(s.base == expected for s in arabic.candidate_splits(word)):
+            continue
+        return False
+    return True
+
+
+def tokenize(text: str, lexicon: Lexicon, *, default_lang: str = "en") -> list[Token]:
+    """Split and tag an utterance (see :class:`Token`).
+
+    Multi-word forms are matched longest first: politeness phrases, name
+    introducers ("my name is", اسمي) and the lexicon's phrases ("look for",
+    "living room", "غرفة النوم").
+    """
+    words = _raw_words(_clean(text), default_lang)
+    tokens: list[Token] = []
+    i = 0
+    while i < len(words):
+        surface, word, lang = words[i]
+        polite = _EN_POLITE if lang == "en" else _AR_POLITE
+        intro = _EN_NAME_INTRO if lang == "en" else _AR_NAME_INTRO
+        matched = False
+        for role, phrases in ((POLITE, polite), (NAME_INTRO, intro)):
+            for phrase in phrases:
+                if _match_phrase(words, i, phrase):
+                    joined = " ".join(w[0] for w in words[i : i + len(phrase)])
+                    tokens.append(
+                        Token(joined, " ".join(phrase), lang, role=role, span=len(phrase))
+                    )
+                    i += len(phrase)
+                    matched = True
+                    break
+            if matched:
+                break
+        if matched:
+            continue
+        candidates = lexicon.phrases_starting(word, lang)
+        if lang == "ar" and not candidates:
+            for split in arabic.candidate_splits(word)[1:]:
+                candidates = lexicon.phrases_starting(split.base, lang)
+                if candidates:
+                    break
+        for phrase, sense in candidates:
+            if _match_phrase(words, i, phrase):
+                senses = tuple(s for p, s in candidates if p == phrase)
+                joined = " ".join(w[0] for w in words[i : i + len(phrase)])
+                prep = ""
+                if lang == "ar":
+                    first = next(
+                        (s for s in arabic.candidate_splits(word) if s.base == phrase[0]), None
+                    )
+                    prep = first.preposition if first else ""
+                tokens.append(
+                    Token(
+                        joined, " ".join(phrase), lang, senses, preposition=prep, span=len(phrase)
+                    )
+                )
+                del sense
+                i += len(phrase)
+                matched = True
+                break
+        if matched:
+            continue
+        tokens.append(_tag_word(surface, word, lang, lexicon))
+        i += 1
+    return tokens
+
+
+def _tag_word(surface: str, word: str, lang: str, lexicon: Lexicon) -> Token:
+    roles = _EN_ROLES if lang == "en" else _AR_ROLES
+    if word.isdigit():
+        return Token(surface, word, lang, role=AUX)
+    # A learned word beats a function word of the same form; otherwise
+    # closed-class words are read before the lexicon (so في is never ف + ي).
+    analysis = lexicon.analyse(word, lang)
+    learned = tuple(s for s in analysis.senses if s.how == "learned")
+    if learned:
+        return Token(
+            surface,
+            word,
+            lang,
+            learned,
+            None,
+            analysis.preposition,
+            analysis.article,
+            analysis.pronoun,
+        )
+    if word in roles:
+        return Token(surface, word, lang, role=roles[word])
+    if lang == "ar" and not analysis.senses:
+        # Function words with clitics: "وهذه", "فهل", "وفي".
+        for split in arabic.candidate_splits(word)[1:]:
+            if split.base in roles and not split.suffix:
+                return Token(surface, word, lang, role=roles[split.base])
+    return Token(
+        surface,
+        word,
+        lang,
+        analysis.senses,
+        None,
+        analysis.preposition,
+        analysis.article,
+        analysis.pronoun,
+    )
+
+
+@dataclass
+class _Slots:
+    obj: ObjectDescription = field(default_factory=ObjectDescription)
+    target_place: str | None = None
+    deictic: bool = False
+    unknown: list[str] = field(default_factory=list)
+    unknown_surface: list[str] = field(default_factory=list)
+    content_surface: list[str] = field(default_factory=list)
+    predicate_seen: bool = False
+
+
+def _is_noun(tok: Token) -> bool:
+    return tok.sense(*_NOUN_KINDS) is not None
+
+
+def _choose_object_sense(tokens: list[Token], i: int) -> Sense | None:
+    """Pick the sense of a content word used inside a noun phrase.
+
+    A word that is both a type and a shape or colour ("cube", "box",
+    "orange") is the type when it heads the phrase, i.e. when no noun
+    follows it in English (Arabic adjectives follow the noun, so there the
+    first such word is the head).
+    """
+    tok = tokens[i]
+    noun = tok.sense(*_NOUN_KINDS)
+    adjective = tok.sense(*_ADJECTIVE_KINDS)
+    if noun and adjective:
+        if tok.lang == "en":
+            nxt = next((t for t in tokens[i + 1 :] if t.role not in (DET,)), None)
+            if nxt is not None and nxt.senses and _is_noun(nxt):
+                return adjective
+        return noun
+    return noun or adjective or tok.sense("function")
+
+
+def _fill_slots(tokens: list[Token], intent: Intent, skip: set[int]) -> _Slots:
+    """Fill the object description and target place from the non-intent words."""
+    slots = _Slots()
+    obj = slots.obj
+    pp: str | None = None  # "loc", "goal", "src", "for" while inside a prepositional phrase
+    after_pp_noun = False  # Arabic adjectives after a PP noun belong to it
+    after_copula = False
+    for i, tok in enumerate(tokens):
+        if i in skip:
+            if tok.pronoun:
+                slots.deictic = True  # أحضرها: bring it
+            continue
+        if tok.role is not None:
+            after_pp_noun = False
+            if tok.role in (LOC, GOAL, SRC, FOR):
+                pp = tok.role
+            elif tok.role == USED:
+                pp = FOR
+            elif tok.role in (DEM, PRON):
+                if pp is None:
+                    slots.deictic = True
+            elif tok.role == COP:
+                after_copula = True
+            continue
+        if tok.unknown:
+            slots.unknown.append(tok.word)
+            slots.unknown_surface.append(tok.surface)
+            if pp is not None and pp != FOR:
+                pp = None
+            continue
+        if tok.sense("verb") and not tok.has_slot:
+            pp = None  # "I want you to find ...": the "to" was not a goal
+            continue
+        if tok.pronoun and pp is None:
+            slots.deictic = True
+        if not tok.has_slot:
+            continue
+        slots.content_surface.append(tok.surface)
+        local_pp = pp
+        if tok.preposition:
+            local_pp = {"ب": LOC, "ل": GOAL, "ك": None}.get(tok.preposition)
+            if tok.preposition == "ل" and tok.sense("function"):
+                local_pp = FOR
+        if after_pp_noun and tok.lang == "ar" and not _is_noun(tok) and not tok.preposition:
+            continue  # "على الطاولة الحمراء": the table is red, not the object
+        after_pp_noun = False
+        if local_pp == FOR or (tok.sense("function") and not _is_noun(tok)):
+            function = tok.sense("function")
+            if function is not None:
+                obj.function = obj.function or function.concept
+            pp = None
+            continue
+        if local_pp in (LOC, GOAL, SRC) and intent not in (Intent.LOOK,):
+            noun = tok.sense("place", "type", "category")
+            if noun is None:
+                continue  # an adjective inside the phrase ("on the red table")
+            as_target = intent in NEEDS_TARGET or (
+                intent in (Intent.BRING, Intent.RELEASE) and local_pp == GOAL
+            )
+            if as_target:
+                slots.target_place = slots.target_place or noun.concept
+            else:
+                obj.place = obj.place or noun.concept
+            pp = None
+            after_pp_noun = True
+            continue
+        sense = _choose_object_sense(tokens, i)
+        if sense is None:
+            continue
+        if sense.kind in _NOUN_KINDS:
+            if sense.concept == "thing":
+                continue
+            if obj.type is None:
+                obj.type = sense.concept
+            elif (after_copula or slots.predicate_seen) and obj.category is None:
+                obj.category = sense.concept
+        elif sense.kind == "colour":
+            obj.colour = obj.colour or sense.concept
+        elif sense.kind == "shape":
+            obj.shape = obj.shape or sense.concept
+        elif sense.kind == "size":
+            obj.size = obj.size or sense.concept
+        elif sense.kind == "function":
+            obj.function = obj.function or sense.concept
+    return slots
+
+
+def _first(tokens: list[Token], predicate, start: int = 0) -> int | None:
+    return next((i for i in range(start, len(tokens)) if predicate(tokens[i])), None)
+
+
+def _content(tokens: list[Token]) -> list[int]:
+    """Indices of tokens that are not politeness or auxiliaries."""
+    return [i for i, t in enumerate(tokens) if t.role not in (POLITE, AUX)]
+
+
+def _understood(intent: Intent, slots: _Slots) -> list[str]:
+    parts = [] if intent == Intent.UNKNOWN else [f"intent={intent.value}"]
+    for name in ("type", "colour", "shape", "size", "place", "function", "category"):
+        value = getattr(slots.obj, name)
+        if value is not None:
+            parts.append(f"{name}={value}")
+    if slots.target_place:
+        parts.append(f"target_place={slots.target_place}")
+    if slots.deictic:
+        parts.append("object=this")
+    return parts
+
+
+def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str | None]:
+    """The intent, the indices of the tokens that expressed it, and a name answer."""
+    content = _content(tokens)
+    if not content:
+        return Intent.UNKNOWN, set(), None
+    head = content[0]
+    head_tok = tokens[head]
+
+    def verb_at(i: int) -> Sense | None:
+        return tokens[i].sense("verb")
+
+    # 1. cancel anywhere near the start; stop as the head.
+    for i in content[:3]:
+        v = verb_at(i)
+        if v and v.concept == "cancel":
+            return Intent.CANCEL, {i}, None
+    # 2. yes / no.
+    answer = head_tok.sense("answer")
+    if answer is not None and (len(content) == 1 or not head_tok.has_slot):
+        return (Intent.YES if answer.concept == "yes" else Intent.NO), {head}, answer.concept
+    # 6 (early): name introducers.
+    if head_tok.role == NAME_INTRO:
+        rest = [tokens[i] for i in content[1:] if tokens[i].role not in (DET, POLITE)]
+        if rest:
+            return Intent.ANSWER, set(content[:1]), " ".join(t.surface for t in rest)
+    # 3. questions.
+    q_idx = _first(
+        tokens,
+        lambda t: (
+            t.sense("question") is not None and t.sense("question").concept in ("where", "what")
+        ),
+    )
+    if q_idx is not None and q_idx in content[:4]:
+        concept = tokens[q_idx].sense("question").concept
+        if concept == "where":
+            return Intent.WHERE, {q_idx}, None
+        colour_q = _first(
+            tokens,
+            lambda t: t.sense("question") is not None and t.sense("question").concept == "colour",
+            q_idx + 1,
+        )
+        if colour_q is not None and colour_q <= q_idx + 4:
+            return Intent.WHAT_COLOUR, {q_idx, colour_q}, None
+        see = _first(tokens, lambda t: t.role == SEE, q_idx + 1)
+        if see is not None:
+            slots = _fill_slots(tokens, Intent.DESCRIBE, {q_idx, see})
+            if slots.obj.is_empty():
+                return Intent.DESCRIBE, {q_idx, see}, None
+        extra = {
+            i
+            for i in range(q_idx + 1, min(q_idx + 3, len(tokens)))
+            if tokens[i].sense("question")
+            and tokens[i].sense("question").concept in ("shape", "name")
+        }
+        return Intent.WHAT, {q_idx} | extra, None
+    # "do you see the ball?" / "هل ترى الكرة" -> find.
+    see = _first(tokens, lambda t: t.role == SEE)
+    if see is not None and (question or see in content[:2] or head_tok.role == AUX):
+        return Intent.FIND, {see}, None
+    # 4. imperatives: the first verb (the head may be a noun in free word order).
+    for i in content:
+        v = verb_at(i)
+        tok = tokens[i]
+        if v is None:
+            continue
+        if tok.senses[0].kind == "verb" or i == head:
+            if v.concept in VERB_INTENTS:
+                return VERB_INTENTS[v.concept], {i}, None
+    # 5. statements.
+    roles = {tokens[i].role for i in content}
+    if (
+        head_tok.role in (DEM, PRON)
+        or (head_tok.role == COP and question)
+        or head_tok.has_slot
+        or head_tok.unknown
+        or head_tok.role in (DET, USED, COP)
+        or head_tok.sense("question") is not None
+    ):
+        has_loc = any(tokens[i].role in (LOC, GOAL) for i in content) or any(
+            tokens[i].preposition == "ب" and _is_noun(tokens[i]) for i in content
+        )
+        has_use = (
+            USED in roles
+            or FOR in roles
+            or any(tokens[i].preposition == "ل" and tokens[i].sense("function") for i in content)
+        )
+        name_q = {
+            i
+            for i in content
+            if tokens[i].sense("question")
+            and tokens[i].sense("question").concept in ("name", "colour", "shape")
+        }
+        if (head_tok.role == COP or tokens[head].word in arabic.QUESTION_PARTICLES) and question:
+            return Intent.WHAT, set(), None  # "is an apple a fruit?"
+        if has_use:
+            return Intent.TEACH, name_q, None
+        if has_loc and not name_q:
+            return Intent.TELL_PLACE, set(), None
+        if head_tok.role in (DEM, PRON) or name_q:
+            return Intent.TEACH, name_q, None
+        if COP in roles:
+            return Intent.TEACH, set(), None
+        if _arabic_predicate(tokens, content):
+            return Intent.TEACH, set(), None
+        if all(tokens[i].role in (None, DET) for i in content):
+            return Intent.ANSWER, set(), None
+    return Intent.UNKNOWN, set(), None
+
+
+def _arabic_predicate(tokens: list[Token], content: list[int]) -> bool:
+    """A nominal sentence: a definite noun, then an indefinite adjective or noun.
+
+    "الكرة حمراء" (the ball is red) against "الكرة الحمراء" (the red ball).
+    """
+    words = [tokens[i] for i in content if tokens[i].role is None]
+    if len(words) < 2 or words[0].lang != "ar" or not words[0].article:
+        return False
+    if not _is_noun(words[0]):
+        return False
+    return any(not w.article and w.has_slot for w in words[1:])
+
+
+def parse(text: str, lexicon: Lexicon | None = None, *, language: str | None = None) -> Command:
+    """Parse one utterance in English or Arabic into a :class:`~teachbot.types.Command`.
+
+    Parameters
+    ----------
+    text : str
+        The utterance, any Unicode.
+    lexicon : Lexicon, optional
+        Vocabulary to read words with; the seed vocabulary by default. Pass
+        one with learned words so that a word taught in dialogue is understood.
+    language : {"en", "ar"}, optional
+        Force the language recorded in the command (and used for words
+        without letters); detected from the text by default. Each word is
+        still read in its own script's language, so mixed input works.
+
+    Returns
+    -------
+    Command
+        Never raises for a str. An utterance that does not fit the grammar
+        gives ``Intent.UNKNOWN`` (or the best intent) with ``problem`` set;
+        words not in the lexicon are listed in ``unknown_words``.
+
+    Raises
+    ------
+    ValueError
+        If ``text`` is not a str or ``language`` is not "en" / "ar" / None.
+
+    Examples
+    --------
+    >>> parse("please find the red ball").object.colour
+    'red'
+    >>> parse("هذه كرة حمراء").intent.value
+    'teach'
+    """
+    if not isinstance(text, str):
+        raise ValueError(f"parse expects the utterance as a str, got {type(text).__name__}")
+    if language not in (None, "en", "ar"):
+        raise ValueError(f"language must be 'en', 'ar' or None, got {language!r}")
+    if lexicon is None:
+        lexicon = _default_lexicon()
+    elif not isinstance(lexicon, Lexicon):
+        raise ValueError(f"lexicon must be a Lexicon or None, got {type(lexicon).__name__}")
+    lang = language or detect_language(text)
+    tokens = tokenize(text, lexicon, default_lang=lang)
+    question = any(mark in text for mark in _QUESTION_MARKS)
+    intent, skip, answer = _decide(tokens, question)
+    slots = _fill_slots(tokens, intent, skip)
+    command = Command(
+        text=text,
+        language=lang,
+        intent=intent,
+        object=slots.obj,
+        target_place=slots.target_place,
+        unknown_words=list(slots.unknown),
+    )
+    if intent in (Intent.YES, Intent.NO):
+        command.answer = answer
+    elif intent == Intent.ANSWER:
+        command.answer = answer or " ".join(slots.content_surface + slots.unknown_surface) or None
+        if answer is None and slots.unknown_surface and not slots.content_surface:
+            command.answer = " ".join(slots.unknown_surface)
+    elif intent in NAMING_INTENTS and slots.unknown_surface:
+        command.answer = " ".join(slots.unknown_surface)
+    command.problem = _problem(intent, slots, tokens, lang)
+    return command
+
+
+def _problem(intent: Intent, slots: _Slots, tokens: list[Token], lang: str) -> SyntaxProblem | None:
+    understood = _understood(intent, slots)
+    missing: list[str] = []
+    unknown = list(slots.unknown)
+    if intent == Intent.UNKNOWN:
+        if not tokens or all(t.role in (POLITE, AUX) for t in tokens):
+            message = "The utterance has no words I can use."
+            missing = ["intent"]
+        else:
+            message = "I could not tell what you want me to do."
+            missing = ["intent"]
+        if unknown:
+            message += " Unknown words: " + ", ".join(unknown) + "."
+        return SyntaxProblem(understood, missing, unknown, message)
+    if intent in NEEDS_OBJECT and slots.obj.is_empty() and not slots.deictic and not unknown:
+        missing.append("object")
+    if intent == Intent.WHERE and slots.obj.is_empty() and not slots.deictic and not unknown:
+        missing.append("object")
+    if (
+        intent in NEEDS_TARGET
+        and slots.target_place is None
+        and not (unknown and not slots.obj.is_empty())
+    ):
+        missing.append("target_place")
+    if intent in NAMING_INTENTS:
+        unknown_problem: list[str] = []
+    else:
+        unknown_problem = unknown
+    if not missing and not unknown_problem:
+        return None
+    parts = []
+    if missing:
+        parts.append(
+            f"'{intent.value}' needs " + " and ".join(m.replace("_", " ") for m in missing)
+        )
+    if unknown_problem:
+        parts.append("unknown words: " + ", ".join(unknown_problem))
+    return SyntaxProblem(understood, missing, unknown_problem, "; ".join(parts) + ".")
+
+
+_DEFAULT: list[Lexicon] = []
+
+
+def _default_lexicon() -> Lexicon:
+    """The seed lexicon, built once (an input-free cache: the seed is constant)."""
+    if not _DEFAULT:
+        _DEFAULT.append(Lexicon())
+    return _DEFAULT[0]
