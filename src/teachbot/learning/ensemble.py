@@ -1,0 +1,425 @@
+"""The hybrid ensemble of seed 002 §4: learners over different features, weighted vote.
+
+Each learner is a classifier (by default the seed's :class:`RpropMLP`; any
+scikit-learn classifier with ``predict_proba`` works) over one feature type
+of :data:`teachbot.vision.features.EXTRACTORS`, with a weight ``g``. The
+seed's set-up is the default (:func:`seed_learners`): five colour and
+texture learners, three pixel-pattern (TinyPic) learners and two keypoint
+learners, networks differing by their random seed.
+
+Vote
+----
+Seed 002 eq. (1) as printed::
+
+    o_ensemble,c = max_l(o_l,c * g_l) / sum_l(o_l,c * g_l)
+
+taken literally, this is the share of the strongest learner in the total
+support of class ``c``: it is 1 for a class that only one learner supports
+even weakly, and 1 / L when all L learners agree fully, so it cannot be the
+vote the seed meant (its confidences are compared with 0.45). Two votes are
+offered (``vote=``):
+
+* ``"mean"`` (default): the weighted mean of the learners' confidences,
+  ``o_c = sum_l(g_l o_l,c) / sum_l g_l``; with confidences that sum to 1 per
+  learner, the ensemble's sum to 1 too, and 0.45 is a meaningful bar;
+* ``"eq1"``: the printed formula, kept for the comparison in
+  docs/EVALUATION.md.
+
+The winning class is the one with the highest ``o_c``, and its ``o_c`` is
+the confidence; below ``threshold`` (0.45, seed 002 §5.2) the answer is
+:data:`UNKNOWN`.
+
+Memory and incremental teaching
+-------------------------------
+The ensemble keeps every taught view's feature vectors (not the images), so
+:meth:`HybridEnsemble.add_object` only extracts the new views' features and
+retrains: RPROP learners continue from their weights (warm start, a new
+output unit for the new class), other learners are refitted from memory.
+:meth:`to_state` / :meth:`from_state` give plain arrays plus JSON metadata
+(format version :data:`STATE_VERSION`) for
+:mod:`teachbot.knowledge.appearance`.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from sklearn.base import clone
+
+from teachbot.learning.metrics import UNKNOWN_THRESHOLD
+from teachbot.learning.mlp import RpropMLP
+from teachbot.types import RoiPic
+from teachbot.vision.features import EXTRACTORS
+
+UNKNOWN = "unknown"
+STATE_VERSION = 1
+VOTES = ("mean", "eq1")
+
+#: Feature type -> learner type name used in reports.
+LEARNER_TYPES = {
+    "colour_texture": "colour & texture",
+    "tiny_pic": "pixel pattern",
+    "keypoint_sift": "keypoint hash (SIFT)",
+    "keypoint_orb": "keypoint hash (ORB)",
+    "zernike": "neuro-Zernike shape",
+}
+
+
+@dataclass
+class LearnerSpec:
+    """One member of the ensemble.
+
+    Attributes
+    ----------
+    feature : str
+        Key of the feature extractor (see ``HybridEnsemble(extractors=...)``).
+    estimator : classifier
+        An unfitted scikit-learn style classifier; it is cloned before fitting.
+    weight : float
+        The seed's ``g``.
+    name : str
+        Shown in reports; defaults to ``feature`` plus a number.
+    """
+
+    feature: str
+    estimator: object
+    weight: float = 1.0
+    name: str = ""
+    fitted: object = field(default=None, repr=False)
+
+
+def seed_learners(
+    *,
+    colour_texture: int = 5,
+    tiny_pic: int = 3,
+    keypoint: int = 2,
+    keypoint_feature: str = "keypoint_sift",
+    weights: Mapping[str, float] | None = None,
+    random_state: int = 0,
+    **mlp_options,
+) -> list[LearnerSpec]:
+    """Seed 002's set-up: 5 colour & texture, 3 pixel-pattern, 2 keypoint RPROP MLPs.
+
+    Parameters
+    ----------
+    weights : mapping, optional
+        ``g`` per feature type (default 1 for all).
+    random_state : int
+        Learner ``i`` gets seed ``random_state + i``.
+    mlp_options
+        Passed to every :class:`RpropMLP`.
+    """
+    weights = dict(weights or {})
+    specs: list[LearnerSpec] = []
+    for feature, count in (
+        ("colour_texture", colour_texture),
+        ("tiny_pic", tiny_pic),
+        (keypoint_feature, keypoint),
+    ):
+        for k in range(count):
+            seed = random_state + len(specs)
+            specs.append(LearnerSpec(
+                feature=feature,
+                estimator=RpropMLP(random_state=seed, warm_start=True, **mlp_options),
+                weight=float(weights.get(feature, 1.0)),
+                name=f"{feature}_{k}",
+            ))
+    return specs
+
+
+def _check_rois(rois: Sequence[RoiPic]) -> list[RoiPic]:
+    rois = list(rois)
+    if not rois:
+        raise ValueError("no views given; at least one RoiPic is needed")
+    return rois
+
+
+class HybridEnsemble:
+    """Seed 002's hybrid ensemble with an incremental teaching API.
+
+    Parameters
+    ----------
+    learners : list of LearnerSpec, optional
+        Members; :func:`seed_learners` by default.
+    threshold : float
+        Confidence below which the answer is ``"unknown"`` (seed: 0.45).
+    vote : {"mean", "eq1"}
+        How the learners' confidences are combined (module docstring).
+    extractors : mapping, optional
+        Feature name -> function(RoiPic) -> 1-d array; the project's
+        :data:`~teachbot.vision.features.EXTRACTORS` by default.
+    """
+
+    def __init__(
+        self,
+        learners: Sequence[LearnerSpec] | None = None,
+        *,
+        threshold: float = UNKNOWN_THRESHOLD,
+        vote: str = "mean",
+        extractors: Mapping[str, Callable[[RoiPic], np.ndarray]] | None = None,
+    ) -> None:
+        if vote not in VOTES:
+            raise ValueError(f"vote must be one of {VOTES}, got {vote!r}")
+        if not 0.0 <= threshold <= 1.0:
+            raise ValueError(f"threshold must be in [0, 1], got {threshold}")
+        self.learners = list(seed_learners() if learners is None else learners)
+        if not self.learners:
+            raise ValueError("an ensemble needs at least one learner")
+        self.extractors = dict(EXTRACTORS if extractors is None else extractors)
+        for i, spec in enumerate(self.learners):
+            if spec.feature not in self.extractors:
+                raise ValueError(f"learner {spec.name or i} uses unknown feature "
+                                 f"{spec.feature!r}; known: {sorted(self.extractors)}")
+            if spec.weight < 0:
+                raise ValueError(f"learner weight g must be >= 0, got {spec.weight}")
+            spec.name = spec.name or f"{spec.feature}_{i}"
+        self.threshold = threshold
+        self.vote = vote
+        self.memory: dict[str, np.ndarray] = {}
+        self.labels = np.array([], dtype=object)
+
+    # -- features ------------------------------------------------------------------------
+    @property
+    def feature_names(self) -> list[str]:
+        """Feature types the members use, in first-use order."""
+        return list(dict.fromkeys(s.feature for s in self.learners))
+
+    def extract(self, rois: Sequence[RoiPic]) -> dict[str, np.ndarray]:
+        """Feature matrices ``{feature: (n, d)}`` of the views, each feature computed once."""
+        rois = _check_rois(rois)
+        return {
+            name: np.stack([self.extractors[name](r) for r in rois]).astype(np.float32)
+            for name in self.feature_names
+        }
+
+    # -- teaching ------------------------------------------------------------------------
+    @property
+    def classes_(self) -> np.ndarray:
+        """Known object labels, sorted."""
+        return np.unique(self.labels) if self.labels.size else np.array([], dtype=object)
+
+    def fit_features(self, features: Mapping[str, np.ndarray], labels: Sequence[str]) -> None:
+        """Forget everything and learn from feature matrices (as from :meth:`extract`)."""
+        self.memory = {}
+        self.labels = np.array([], dtype=object)
+        for spec in self.learners:
+            spec.fitted = None
+        self._add_features(features, labels)
+
+    def fit(self, rois: Sequence[RoiPic], labels: Sequence[str]) -> HybridEnsemble:
+        """Forget everything and learn the labelled views."""
+        self.fit_features(self.extract(rois), labels)
+        return self
+
+    def add_object(self, rois: Sequence[RoiPic], label: str) -> None:
+        """Teach views of one object (new or already known) and retrain.
+
+        The stored views stay; RPROP learners warm-start from their weights.
+        """
+        if not isinstance(label, str) or not label.strip() or label == UNKNOWN:
+            raise ValueError(f"label must be a non-empty name other than {UNKNOWN!r}, "
+                             f"got {label!r}")
+        rois = _check_rois(rois)
+        self._add_features(self.extract(rois), [label] * len(rois))
+
+    def _add_features(self, features: Mapping[str, np.ndarray], labels: Sequence[str]) -> None:
+        labels = np.asarray(labels, dtype=object)
+        missing = set(self.feature_names) - set(features)
+        if missing:
+            raise ValueError(f"features missing for {sorted(missing)}")
+        for name in self.feature_names:
+            if features[name].shape[0] != labels.size:
+                raise ValueError(f"feature {name!r} has {features[name].shape[0]} rows for "
+                                 f"{labels.size} labels")
+        if UNKNOWN in set(labels.tolist()):
+            raise ValueError(f"{UNKNOWN!r} is reserved and cannot be a label")
+        for name in self.feature_names:
+            new = np.asarray(features[name], dtype=np.float32)
+            self.memory[name] = new if name not in self.memory else np.vstack(
+                [self.memory[name], new])
+        self.labels = np.concatenate([self.labels, labels])
+        self._train()
+
+    def _train(self) -> None:
+        y = self.labels.astype(str)
+        if np.unique(y).size < 2:
+            # One object only: nothing to discriminate; every view is that object.
+            for spec in self.learners:
+                spec.fitted = None
+            return
+        for spec in self.learners:
+            est = spec.fitted
+            if not (isinstance(est, RpropMLP) and est.warm_start):
+                est = clone(spec.estimator)
+            spec.fitted = est.fit(self.memory[spec.feature], y)
+
+    # -- classifying ---------------------------------------------------------------------
+    def _learner_probas(
+        self, features: Mapping[str, np.ndarray], specs: Sequence[LearnerSpec]
+    ) -> list[np.ndarray]:
+        """Each member's confidences over :attr:`classes_`, shape (n, k) each."""
+        classes = self.classes_.astype(str)
+        out = []
+        for spec in specs:
+            p = spec.fitted.predict_proba(features[spec.feature])
+            full = np.zeros((p.shape[0], classes.size))
+            cols = np.searchsorted(classes, np.asarray(spec.fitted.classes_).astype(str))
+            full[:, cols] = p
+            out.append(full)
+        return out
+
+    def combine(self, probas: Sequence[np.ndarray], weights: Sequence[float]) -> np.ndarray:
+        """Ensemble confidences ``(n, k)`` from members' ``(n, k)`` confidences by the vote."""
+        g = np.asarray(weights, dtype=float)
+        stack = np.stack(probas) * g[:, None, None]  # (L, n, k)
+        if self.vote == "mean":
+            return stack.sum(axis=0) / max(g.sum(), 1e-12)
+        total = stack.sum(axis=0)
+        return np.where(total > 0, stack.max(axis=0) / np.maximum(total, 1e-12), 0.0)
+
+    def predict_proba_features(
+        self, features: Mapping[str, np.ndarray], *, members: Sequence[int] | None = None
+    ) -> np.ndarray:
+        """Ensemble confidences over :attr:`classes_` for feature matrices.
+
+        ``members`` restricts the vote to some learners (indices), e.g. one type.
+        """
+        if self.labels.size == 0:
+            raise ValueError("the ensemble knows no object yet; teach one first")
+        n = next(iter(features.values())).shape[0]
+        if self.classes_.size == 1:
+            return np.ones((n, 1))
+        idx = range(len(self.learners)) if members is None else list(members)
+        specs = [self.learners[i] for i in idx]
+        return self.combine(self._learner_probas(features, specs), [s.weight for s in specs])
+
+    def decide(self, proba: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Labels (``"unknown"`` below the threshold) and confidences from ensemble outputs."""
+        best = np.argmax(proba, axis=1)
+        conf = proba[np.arange(proba.shape[0]), best]
+        labels = self.classes_.astype(object)[best]
+        labels[conf < self.threshold] = UNKNOWN
+        return labels, conf
+
+    def predict(self, rois: Sequence[RoiPic]) -> tuple[np.ndarray, np.ndarray]:
+        """Labels (or ``"unknown"``) and confidences of the views."""
+        return self.decide(self.predict_proba_features(self.extract(rois)))
+
+    def classify(self, roi: RoiPic) -> tuple[str, float]:
+        """One view's label (or ``"unknown"``) and confidence."""
+        labels, conf = self.predict([roi])
+        return str(labels[0]), float(conf[0])
+
+    def members_of_type(self, feature: str) -> list[int]:
+        """Indices of the learners over one feature type."""
+        return [i for i, s in enumerate(self.learners) if s.feature == feature]
+
+    # -- state ---------------------------------------------------------------------------
+    def to_state(self) -> tuple[dict[str, np.ndarray], dict]:
+        """Plain arrays and JSON-able metadata that :meth:`from_state` rebuilds exactly.
+
+        Arrays: ``memory/<feature>`` (taught views' features), ``labels``,
+        and ``learner<i>/w<j>`` for RPROP learners. Other learners are
+        described by class path and parameters and refitted from memory on
+        load (scikit-learn estimators are deterministic given their seed).
+        """
+        arrays: dict[str, np.ndarray] = {f"memory/{k}": v for k, v in self.memory.items()}
+        arrays["labels"] = self.labels.astype(str)
+        learners = []
+        for i, spec in enumerate(self.learners):
+            est = spec.estimator
+            entry = {
+                "name": spec.name,
+                "feature": spec.feature,
+                "weight": spec.weight,
+                "class": f"{type(est).__module__}.{type(est).__qualname__}",
+                "params": _jsonable_params(est),
+                "fitted": spec.fitted is not None,
+            }
+            if isinstance(spec.fitted, RpropMLP):
+                for j, w in enumerate(spec.fitted.weights_):
+                    arrays[f"learner{i}/w{j}"] = w
+                arrays[f"learner{i}/classes"] = spec.fitted.classes_.astype(str)
+            learners.append(entry)
+        meta = {
+            "format": "teachbot.hybrid_ensemble",
+            "version": STATE_VERSION,
+            "threshold": self.threshold,
+            "vote": self.vote,
+            "learners": learners,
+        }
+        return arrays, json.loads(json.dumps(meta))
+
+    @classmethod
+    def from_state(
+        cls,
+        arrays: Mapping[str, np.ndarray],
+        meta: Mapping,
+        *,
+        extractors: Mapping[str, Callable[[RoiPic], np.ndarray]] | None = None,
+    ) -> HybridEnsemble:
+        """Rebuild an ensemble saved by :meth:`to_state`; ValueError on a wrong format."""
+        if meta.get("format") != "teachbot.hybrid_ensemble":
+            raise ValueError(f"not a hybrid ensemble state (format {meta.get('format')!r})")
+        if meta.get("version") != STATE_VERSION:
+            raise ValueError(f"ensemble state version {meta.get('version')!r} is not supported; "
+                             f"this teachbot reads version {STATE_VERSION}")
+        specs = [
+            LearnerSpec(
+                feature=e["feature"],
+                estimator=_build_estimator(e["class"], e["params"]),
+                weight=float(e["weight"]),
+                name=e["name"],
+            )
+            for e in meta["learners"]
+        ]
+        ens = cls(specs, threshold=float(meta["threshold"]), vote=meta["vote"],
+                  extractors=extractors)
+        ens.memory = {
+            k.split("/", 1)[1]: np.asarray(v, dtype=np.float32)
+            for k, v in arrays.items() if k.startswith("memory/")
+        }
+        ens.labels = np.asarray(arrays["labels"]).astype(object)
+        y = ens.labels.astype(str)
+        for i, (spec, entry) in enumerate(zip(ens.learners, meta["learners"], strict=True)):
+            if not entry["fitted"]:
+                continue
+            if f"learner{i}/w0" in arrays:
+                est = clone(spec.estimator)
+                est.weights_ = [np.asarray(arrays[f"learner{i}/w{j}"], dtype=np.float32)
+                                for j in range(2)]
+                est.classes_ = np.asarray(arrays[f"learner{i}/classes"]).astype(str)
+                est.n_features_in_ = est.weights_[0].shape[0] - 1
+                spec.fitted = est
+            else:
+                spec.fitted = clone(spec.estimator).fit(ens.memory[spec.feature], y)
+        return ens
+
+
+def _jsonable_params(est) -> dict:
+    params = est.get_params(deep=False)
+    try:
+        json.dumps(params)
+    except TypeError:
+        raise ValueError(f"{type(est).__name__} parameters are not plain values and cannot be "
+                         "saved; use estimators with plain parameters") from None
+    return params
+
+
+#: Only classes from these packages are rebuilt from a state file.
+_TRUSTED_PACKAGES = ("sklearn.", "teachbot.")
+
+
+def _build_estimator(path: str, params: Mapping):
+    if not path.startswith(_TRUSTED_PACKAGES):
+        raise ValueError(f"estimator class {path!r} is not from {_TRUSTED_PACKAGES}")
+    module, _, name = path.rpartition(".")
+    try:
+        klass = getattr(importlib.import_module(module), name)
+    except (ImportError, AttributeError):
+        raise ValueError(f"estimator class {path!r} cannot be found") from None
+    return klass(**params)
