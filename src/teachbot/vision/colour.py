@@ -28,7 +28,11 @@ or value bounds for the chromatic colours. Chosen here, with reasons:
   every real white surface under indoor light; the value bound keeps mid greys
   out; pixels that are neither are "grey";
 * orange (absent from Table 1) is carved out of the seed's wide yellow:
-  hue 15-40 degrees (0.042-0.111); red keeps 330-15 degrees; yellow 40-90.
+  hue 15-40 degrees (0.042-0.111); red keeps 330-15 degrees;
+* the yellow/green border moves from the seed's 90 degrees (0.25) to 70
+  (0.194): leaves and green apples photograph at 70-100 degrees and were
+  called yellow; bananas and lemons sit at 45-60 (measured on the fruit
+  photos, docs/EVALUATION.md).
 """
 
 from __future__ import annotations
@@ -61,8 +65,8 @@ V_MIN_WHITE = 0.70
 CHROMATIC_HUES: dict[str, tuple[float, float]] = {
     "red": (330 / 360, 15 / 360),  # wraps through 0
     "orange": (15 / 360, 40 / 360),
-    "yellow": (40 / 360, 0.25),
-    "green": (0.25, 0.4167),
+    "yellow": (40 / 360, 70 / 360),
+    "green": (70 / 360, 0.4167),
     "cyan": (0.4167, 0.5833),
     "blue": (0.5833, 0.75),
     "magenta": (0.75, 0.9167),

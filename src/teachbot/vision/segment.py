@@ -25,6 +25,7 @@ import numpy as np
 from teachbot.types import Region, RoiPic
 from teachbot.vision.colour import (
     COLOUR_NAMES,
+    V_MAX_BLACK,
     chromatic_mask_u8,
     colour_labels_u8,
     colour_mask_u8,
@@ -52,10 +53,17 @@ def clean_mask(mask: np.ndarray, *, ksize: int | None = None) -> np.ndarray:
     return cv2.morphologyEx(opened, cv2.MORPH_CLOSE, kernel)
 
 
+ANY_COLOUR = "any"
+
+
 def foreground_mask(hsv_u8: np.ndarray, colour: str | None = None) -> np.ndarray:
-    """uint8 0/255 mask of one colour's pixels, or of all chromatic pixels."""
+    """uint8 0/255 mask of one colour's pixels, of all chromatic pixels (None), or of
+    every pixel that is not black (``"any"``: objects on a black background, the
+    set-up of seed 000 §3 and of COIL)."""
     if colour is None:
         return chromatic_mask_u8(hsv_u8)
+    if colour == ANY_COLOUR:
+        return cv2.inRange(hsv_u8, (0, 0, int(np.floor(V_MAX_BLACK * 255)) + 1), (255, 255, 255))
     return colour_mask_u8(hsv_u8, colour)
 
 
@@ -185,6 +193,47 @@ def split_by_colour(
     return parts or [region]
 
 
+def split_touching(
+    region: Region,
+    rgb: np.ndarray,
+    hsv_u8: np.ndarray,
+    *,
+    min_area: float,
+    solidity_below: float = 0.9,
+    peak_ratio: float = 0.55,
+) -> list[Region]:
+    """Split touching objects of one colour (a pile of oranges) by watershed.
+
+    Only regions clearly not convex (area / convex-hull area below
+    ``solidity_below``) are tried. Markers are the connected parts of the
+    distance transform above ``peak_ratio`` of its maximum; with two or more,
+    OpenCV's watershed on the crop divides the mask between them.
+    """
+    hull = cv2.convexHull(region.contour.reshape(-1, 1, 2))
+    hull_area = cv2.contourArea(hull)
+    if hull_area <= 0 or region.area / hull_area >= solidity_below:
+        return [region]
+    mask = region.roi.mask.astype(np.uint8)
+    dist = cv2.distanceTransform(mask, cv2.DIST_L2, 5)
+    peaks = (dist > peak_ratio * float(dist.max())).astype(np.uint8)
+    n, markers = cv2.connectedComponents(peaks)
+    if n <= 2:  # background + one peak: a single object
+        return [region]
+    markers = markers.astype(np.int32)
+    markers[mask == 0] = n  # one marker for the background
+    x, y, w, h = region.bbox
+    crop = np.ascontiguousarray(rgb[y : y + h, x : x + w][:, :, ::-1])
+    cv2.watershed(crop, markers)
+    parts: list[Region] = []
+    for label in range(1, n):
+        sub = ((markers == label) & (mask > 0)).astype(np.uint8) * 255
+        found = regions_from_mask(
+            sub, rgb[y : y + h, x : x + w], hsv_u8[y : y + h, x : x + w], min_area=min_area
+        )
+        parts.extend(_shifted(r, x, y) for r in found)
+    return parts or [region]
+
+
 def extract_regions(
     image: np.ndarray,
     *,
@@ -193,6 +242,7 @@ def extract_regions(
     min_area_fraction: float = DEFAULT_MIN_AREA_FRACTION,
     morph_ksize: int | None = None,
     split_below: float = 0.8,
+    separate_touching: bool = False,
 ) -> list[Region]:
     """Find coloured objects in a frame, colour first (seed 000 Table 2, right column).
 
@@ -204,7 +254,8 @@ def extract_regions(
     colour : str, optional
         Only objects of this colour (a name of
         :data:`teachbot.vision.colour.COLOUR_NAMES`, e.g. "yellow", "black");
-        all chromatic objects when omitted.
+        all chromatic objects when omitted; ``"any"`` for every object that
+        is not black (on a black background).
     min_area_fraction : float
         Smallest object, as a fraction of the frame area.
     morph_ksize : int, optional
@@ -214,6 +265,10 @@ def extract_regions(
         In all-colour mode, a region whose winning colour holds less than this
         share of its pixels is split into one region per colour
         (:func:`split_by_colour`); 0 disables splitting.
+    separate_touching : bool
+        Also split touching objects of one colour by watershed
+        (:func:`split_touching`); off by default, since it costs time and
+        can cut a single non-convex object.
 
     Returns
     -------
@@ -235,7 +290,9 @@ def extract_regions(
             else:
                 split.append(r)
         regions = split
-    if colour is not None:
+    if separate_touching:
+        regions = [p for r in regions for p in split_touching(r, rgb, hsv, min_area=min_area)]
+    if colour is not None and colour != ANY_COLOUR:
         for r in regions:
             # the colour was asked for; the confidence is its share of the region
             r.colour = colour

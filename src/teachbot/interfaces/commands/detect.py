@@ -34,9 +34,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("inputs", nargs="+", metavar="IMAGE",
                    help="image files, folders of images, or video files")
-    p.add_argument("--colour", "--color", choices=COLOUR_NAMES, metavar="NAME",
+    p.add_argument("--colour", "--color", choices=[*COLOUR_NAMES, "any"], metavar="NAME",
                    help=f"only objects of this colour ({', '.join(COLOUR_NAMES)}); "
-                   "default: all chromatic objects")
+                   "default: all chromatic objects; 'any': all that is not black")
     p.add_argument("--out", metavar="DIR", help="write annotated images (boxes, contours, labels)")
     p.add_argument("--json", action="store_true", help="print JSON lines instead of a table")
     p.add_argument("--denoise", action="store_true", help="median-filter frames first")
