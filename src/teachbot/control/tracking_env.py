@@ -1,0 +1,225 @@
+"""A gymnasium environment for centring an object in the arm camera (seed 000 §2D).
+
+The abstract state model: the object's offset from the arm camera's image
+centre, which each arm action shifts by one step. A MuJoCo-backed env of the
+simulator uses the SAME spaces, so learners and teachers work with either.
+
+Spaces (the contract)
+---------------------
+observation_space : ``Box(low=[-1, -1, 0], high=[1, 1, 1], shape=(3,), dtype=float32)``
+    ``[ex, ey, distance]``: ``ex``/``ey`` are the object's image centre minus
+    the image centre divided by half the image width / height (+x right, +y
+    down); ``distance`` is the camera-to-object distance divided by
+    ``max_distance`` (1 m by default), clipped to [0, 1].
+action_space : ``Discrete(5, start=1)``
+    The values of :class:`~teachbot.control.qlearning.Action`: 1 LEFT
+    (reduces ``ex``), 2 RIGHT (increases ``ex``), 3 UP (reduces ``ey``),
+    4 DOWN (increases ``ey``), 5 CATCH.
+
+Dynamics, rewards, ends
+-----------------------
+- A move shifts the offset by ``step_size * reference_distance / distance``
+  (a fixed arm rotation moves a near object further across the image), plus
+  optional object drift (a random walk, ``drift`` per step).
+- Reward: the seed's table ``SEED_REWARD[state - 1, action - 1]`` of the
+  state *before* the action (:func:`~teachbot.control.qlearning.offset_state`
+  at ``threshold``).
+- CATCH in state 5 ends the episode (``terminated``, ``info["outcome"] ==
+  "caught"``); CATCH elsewhere grips nothing and changes nothing.
+- A move that takes the object out of view (``|ex| > 1`` or ``|ey| > 1``)
+  ends it (``terminated``, outcome ``"lost"``).
+- ``max_steps`` steps end it (``truncated``, outcome ``"truncated"``).
+
+``info`` always holds ``state`` (the seed state of the true offset) and
+``offset`` (the true, noise-free ``(ex, ey)``): evaluation only, a learner must
+use the observation.
+
+Registered as ``"teachbot/Tracking-v0"`` on import of this module.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from numpy.typing import NDArray
+
+from teachbot.control.qlearning import SEED_REWARD, Action, offset_state
+
+__all__ = ["ENV_ID", "TrackingEnv", "action_space", "observation_space"]
+
+ENV_ID = "teachbot/Tracking-v0"
+
+
+def observation_space() -> spaces.Box:
+    """The observation space every tracking env (abstract or simulated) uses."""
+    return spaces.Box(
+        low=np.array([-1.0, -1.0, 0.0], dtype=np.float32),
+        high=np.array([1.0, 1.0, 1.0], dtype=np.float32),
+        dtype=np.float32,
+    )
+
+
+def action_space() -> spaces.Discrete:
+    """The action space every tracking env uses: the :class:`Action` values 1..5."""
+    return spaces.Discrete(5, start=1)
+
+
+class TrackingEnv(gym.Env):
+    """Centre an object in the arm camera by moving the arm, then catch it.
+
+    Parameters
+    ----------
+    threshold : float, keyword-only
+        Dead-band half width (normalised image units) for state 5.
+    step_size : float, keyword-only
+        Image shift of one move at ``reference_distance``.
+    reference_distance : float, keyword-only
+        Normalised distance at which a move shifts by exactly ``step_size``.
+    distance_range : (float, float), keyword-only
+        Normalised distances an episode's object is drawn from.
+    start_range : float, keyword-only
+        Start offsets are drawn in ``[-start_range, start_range]^2``, outside the dead band.
+    drift : float, keyword-only
+        Standard deviation of the object's own motion per step (0: still object).
+    observation_noise : float, keyword-only
+        Standard deviation of noise on the observed offset.
+    max_steps : int, keyword-only
+    render_mode : {"ansi", None}, keyword-only
+    """
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["ansi"], "render_fps": 10}
+
+    def __init__(
+        self,
+        *,
+        threshold: float = 0.1,
+        step_size: float = 0.1,
+        reference_distance: float = 0.5,
+        distance_range: tuple[float, float] = (0.3, 1.0),
+        start_range: float = 0.9,
+        drift: float = 0.0,
+        observation_noise: float = 0.0,
+        max_steps: int = 50,
+        render_mode: str | None = None,
+    ) -> None:
+        super().__init__()
+        if not 0 < threshold < 1:
+            raise ValueError(f"threshold must be in (0, 1), got {threshold!r}")
+        lo, hi = distance_range
+        if not 0 < lo <= hi <= 1:
+            raise ValueError(
+                f"distance_range must satisfy 0 < lo <= hi <= 1, got {distance_range!r}"
+            )
+        if step_size <= 0 or reference_distance <= 0:
+            raise ValueError(f"step_size and reference_distance must be positive, got "
+                             f"{step_size!r}, {reference_distance!r}")
+        if not threshold < start_range <= 1:
+            raise ValueError(f"start_range must be in (threshold, 1], got {start_range!r}")
+        if drift < 0 or observation_noise < 0:
+            raise ValueError("drift and observation_noise must be >= 0")
+        if max_steps < 1:
+            raise ValueError(f"max_steps must be >= 1, got {max_steps!r}")
+        if render_mode not in (None, "ansi"):
+            raise ValueError(f"render_mode must be None or 'ansi', got {render_mode!r}")
+        self.threshold = float(threshold)
+        self.step_size = float(step_size)
+        self.reference_distance = float(reference_distance)
+        self.distance_range = (float(lo), float(hi))
+        self.start_range = float(start_range)
+        self.drift = float(drift)
+        self.observation_noise = float(observation_noise)
+        self.max_steps = int(max_steps)
+        self.render_mode = render_mode
+        self.observation_space = observation_space()
+        self.action_space = action_space()
+        self._offset = np.zeros(2)
+        self._distance = 0.5
+        self._steps = 0
+
+    # --- gymnasium API ---
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
+              ) -> tuple[NDArray[np.float32], dict[str, Any]]:
+        """Start an episode; ``options`` may fix ``offset`` (ex, ey) and ``distance``."""
+        super().reset(seed=seed)
+        options = options or {}
+        if "offset" in options:
+            offset = np.asarray(options["offset"], dtype=float)
+            if offset.shape != (2,) or not np.all(np.abs(offset) <= 1):
+                raise ValueError(f"options['offset'] must be (ex, ey) in [-1, 1], got {offset!r}")
+            self._offset = offset.copy()
+        else:
+            while True:
+                self._offset = self.np_random.uniform(-self.start_range, self.start_range, 2)
+                if np.abs(self._offset).max() > self.threshold:
+                    break
+        distance = options.get("distance")
+        self._distance = (float(self.np_random.uniform(*self.distance_range)) if distance is None
+                          else float(distance))
+        if not 0 < self._distance <= 1:
+            raise ValueError(f"distance must be in (0, 1], got {self._distance!r}")
+        self._steps = 0
+        return self._observe(), self._info("running")
+
+    def step(self, action: int) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        if not self.action_space.contains(action):
+            raise ValueError(f"action must be one of 1..5 (Action values), got {action!r}")
+        action = Action(int(action))
+        state = self.true_state()
+        reward = float(SEED_REWARD[state - 1, action - 1])
+        self._steps += 1
+        outcome = "running"
+        terminated = False
+        if action is Action.CATCH:
+            if state == 5:
+                terminated, outcome = True, "caught"
+        else:
+            shift = self.step_size * self.reference_distance / self._distance
+            dx, dy = {Action.LEFT: (-1, 0), Action.RIGHT: (1, 0),
+                      Action.UP: (0, -1), Action.DOWN: (0, 1)}[action]
+            self._offset = self._offset + shift * np.array([dx, dy], dtype=float)
+        if self.drift > 0 and not terminated:
+            self._offset = self._offset + self.np_random.normal(0.0, self.drift, 2)
+        if not terminated and np.abs(self._offset).max() > 1.0:
+            terminated, outcome = True, "lost"
+        truncated = not terminated and self._steps >= self.max_steps
+        if truncated:
+            outcome = "truncated"
+        return self._observe(), reward, terminated, truncated, self._info(outcome)
+
+    def render(self) -> str | None:
+        if self.render_mode != "ansi":
+            return None
+        size = 11
+        grid = [["." for _ in range(size)] for _ in range(size)]
+        half = size // 2
+        grid[half][half] = "+"
+        col = round(float(np.clip(self._offset[0], -1, 1)) * half) + half
+        row = round(float(np.clip(self._offset[1], -1, 1)) * half) + half
+        grid[row][col] = "O"
+        return "\n".join("".join(r) for r in grid) + f"\nstate {self.true_state()}\n"
+
+    # --- helpers ---
+
+    def true_state(self) -> int:
+        """The seed state of the true (noise-free) offset."""
+        return offset_state(*self._offset, threshold=self.threshold)
+
+    def _observe(self) -> NDArray[np.float32]:
+        offset = self._offset
+        if self.observation_noise > 0:
+            offset = offset + self.np_random.normal(0.0, self.observation_noise, 2)
+        obs = np.array([offset[0], offset[1], self._distance], dtype=np.float32)
+        return np.clip(obs, self.observation_space.low, self.observation_space.high)
+
+    def _info(self, outcome: str) -> dict[str, Any]:
+        return {"state": self.true_state(), "offset": (float(self._offset[0]),
+                                                       float(self._offset[1])),
+                "outcome": outcome, "steps": self._steps}
+
+
+if ENV_ID not in gym.registry:
+    gym.register(id=ENV_ID, entry_point="teachbot.control.tracking_env:TrackingEnv")

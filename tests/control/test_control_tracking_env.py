@@ -1,0 +1,121 @@
+"""The abstract tracking environment and its gymnasium contract."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from teachbot.control.qlearning import Action, correct_action
+from teachbot.control.tracking_env import (
+    ENV_ID,
+    TrackingEnv,
+    action_space,
+    observation_space,
+)
+
+
+def test_registered_env_passes_check_env():
+    env = gym.make(ENV_ID)
+    check_env(env.unwrapped, skip_render_check=True)
+    env.close()
+
+
+def test_noisy_drifting_env_with_render_passes_check_env():
+    env = gym.make(ENV_ID, drift=0.02, observation_noise=0.02, render_mode="ansi")
+    check_env(env.unwrapped)
+    assert "O" in env.unwrapped.render()
+
+
+def test_spaces_are_the_documented_contract():
+    env = TrackingEnv()
+    assert env.observation_space == observation_space()
+    assert env.action_space == action_space()
+    assert env.observation_space.shape == (3,) and env.observation_space.dtype == np.float32
+    assert [int(a) for a in Action] == list(range(env.action_space.start,
+                                                   env.action_space.start + env.action_space.n))
+
+
+def test_moves_shift_the_offset_in_the_documented_directions():
+    env = TrackingEnv(step_size=0.1, reference_distance=0.5)
+    obs, _ = env.reset(seed=0, options={"offset": (0.5, 0.5), "distance": 0.5})
+    moves = {Action.LEFT: (-0.1, 0), Action.RIGHT: (0.1, 0), Action.UP: (0, -0.1),
+             Action.DOWN: (0, 0.1)}
+    for action, (dx, dy) in moves.items():
+        before = obs
+        obs, *_ = env.step(int(action))
+        np.testing.assert_allclose(obs[:2] - before[:2], (dx, dy), atol=1e-6)
+
+
+def test_near_objects_move_further_per_step():
+    env = TrackingEnv(step_size=0.1, reference_distance=0.5)
+    env.reset(seed=0, options={"offset": (0.5, 0.0), "distance": 0.25})
+    obs, *_ = env.step(int(Action.LEFT))
+    assert obs[0] == pytest.approx(0.3, abs=1e-6)
+
+
+def test_rewards_follow_seed_table_and_catch_ends_in_centre():
+    env = TrackingEnv()
+    env.reset(seed=0, options={"offset": (0.5, 0.0), "distance": 0.5})
+    _, reward, terminated, _, info = env.step(int(Action.UP))
+    assert reward == -1 and not terminated
+    _, reward, terminated, _, _ = env.step(int(Action.CATCH))
+    assert reward == 0 and not terminated  # catching off-centre grips nothing
+    env.reset(seed=0, options={"offset": (0.05, 0.0), "distance": 0.5})
+    _, reward, terminated, _, info = env.step(int(Action.CATCH))
+    assert reward == 1 and terminated and info["outcome"] == "caught"
+
+
+def test_object_pushed_out_of_view_is_lost():
+    env = TrackingEnv()
+    env.reset(seed=0, options={"offset": (0.95, 0.0), "distance": 0.5})
+    _, _, terminated, truncated, info = env.step(int(Action.RIGHT))
+    assert terminated and not truncated and info["outcome"] == "lost"
+
+
+def test_episode_truncates_after_max_steps():
+    env = TrackingEnv(max_steps=3)
+    env.reset(seed=0, options={"offset": (0.5, 0.0), "distance": 0.5})
+    ends = [env.step(int(Action.CATCH))[3] for _ in range(3)]
+    assert ends == [False, False, True]
+
+
+def test_teacher_policy_always_catches():
+    env = TrackingEnv(max_steps=60)
+    for seed in range(30):
+        _, info = env.reset(seed=seed)
+        while True:
+            ex, ey = info["offset"]
+            action = correct_action(ex, ey, threshold=0.1)
+            _, _, terminated, truncated, info = env.step(int(action))
+            if terminated or truncated:
+                break
+        assert info["outcome"] == "caught"
+
+
+@settings(max_examples=50, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), actions=st.lists(st.integers(1, 5), max_size=60),
+       drift=st.sampled_from([0.0, 0.05]), noise=st.sampled_from([0.0, 0.05]))
+def test_observations_always_inside_the_space(seed, actions, drift, noise):
+    env = TrackingEnv(drift=drift, observation_noise=noise)
+    obs, _ = env.reset(seed=seed)
+    assert env.observation_space.contains(obs)
+    for action in actions:
+        obs, reward, terminated, truncated, _ = env.step(action)
+        assert env.observation_space.contains(obs) and reward in (-1.0, 0.0, 1.0)
+        if terminated or truncated:
+            break
+
+
+def test_bad_arguments_raise():
+    with pytest.raises(ValueError, match="action"):
+        env = TrackingEnv()
+        env.reset(seed=0)
+        env.step(0)
+    with pytest.raises(ValueError, match="threshold"):
+        TrackingEnv(threshold=0)
+    with pytest.raises(ValueError, match="offset"):
+        TrackingEnv().reset(options={"offset": (2.0, 0.0)})
