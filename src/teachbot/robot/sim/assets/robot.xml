@@ -1,0 +1,127 @@
+<!--
+  teachbot robot: a differential-drive wheeled base carrying a six-servo arm
+  (base yaw, shoulder, elbow, wrist pitch, wrist roll, parallel gripper), like
+  seed 001's LD-1501MG arm on a wheeled car, with a camera on the wrist looking
+  along the gripper (seed 000 Fig. 18) and a head (scene) camera on a mast.
+
+  Units: metres, kilograms, seconds, radians.
+  Frames: world x forward of the robot's start pose, z up.
+
+  Collision groups (contype / conaffinity bits):
+    1 static world (floor, table)   2 movable objects   4 robot
+  Objects collide with everything; the robot collides with objects only (its
+  arm never touches the floor in the planned motions, and its base is driven as
+  an ideal differential drive, see world.py).
+
+  The arm joints carry a large armature (reflected rotor inertia) and viscous
+  damping so each joint behaves like the servo plant 400/(s^2 + 50 s) of seed
+  001 eq. 26: armature A, damping 50 A, actuator gain 400 A. world.py sets the
+  actuator gains (open-loop plant or position servo) from ServoParams, so the
+  numbers written here are placeholders that load.
+  {OBJECT_ASSETS} and {OBJECT_BODIES} are filled in by scenes.py.
+-->
+<mujoco model="teachbot">
+  <compiler angle="radian" autolimits="true"/>
+  <option timestep="0.002" integrator="implicitfast" gravity="0 0 -9.81"/>
+  <visual>
+    <global offwidth="640" offheight="480"/>
+    <headlight ambient="0.45 0.45 0.45" diffuse="0.35 0.35 0.35" specular="0 0 0"/>
+    <quality shadowsize="0"/>
+  </visual>
+  <default>
+    <geom solref="0.004 1" solimp="0.95 0.99 0.001"/>
+    <default class="robot">
+      <geom contype="4" conaffinity="2" rgba="0.5 0.5 0.52 1" density="500"/>
+      <joint armature="0.5" damping="25"/>
+    </default>
+    <default class="visual">
+      <geom contype="0" conaffinity="0" density="0"/>
+    </default>
+    <default class="object">
+      <geom contype="2" conaffinity="7" condim="4" friction="1.2 0.02 0.002" density="300"/>
+    </default>
+  </default>
+  <asset>
+    <texture name="sky" type="skybox" builtin="flat" rgb1="0.62 0.62 0.64" rgb2="0.62 0.62 0.64" width="8" height="8"/>
+    {OBJECT_ASSETS}
+  </asset>
+  <worldbody>
+    <light name="sun" directional="true" pos="0 0 3" dir="0.3 0.2 -1" diffuse="0.45 0.45 0.45" castshadow="false"/>
+    <geom name="floor" type="plane" size="6 6 0.1" rgba="0.56 0.56 0.54 1" contype="1" conaffinity="2" condim="3" friction="1 0.005 0.0001"/>
+    <!-- placement points: the table top and two floor pads (visual marks only) -->
+    <body name="table" pos="-0.10 0.80 0">
+      <geom name="table_top" type="box" pos="0 0 0.095" size="0.10 0.10 0.005" rgba="0.55 0.5 0.46 1" contype="1" conaffinity="2"/>
+      <geom name="table_leg" type="box" pos="0 0 0.045" size="0.08 0.08 0.045" rgba="0.45 0.42 0.4 1" contype="1" conaffinity="2"/>
+    </body>
+    <geom name="pad_tray" class="visual" type="box" pos="-0.10 -0.80 0.0005" size="0.08 0.08 0.0005" rgba="0.4 0.4 0.42 1"/>
+    <geom name="pad_user" class="visual" type="box" pos="-0.70 0.0 0.0005" size="0.08 0.08 0.0005" rgba="0.42 0.42 0.4 1"/>
+    <site name="place_table" pos="-0.10 0.80 0.10" size="0.01" rgba="0 0 0 0"/>
+    <site name="place_tray" pos="-0.10 -0.80 0.0" size="0.01" rgba="0 0 0 0"/>
+    <site name="place_user" pos="-0.70 0.0 0.0" size="0.01" rgba="0 0 0 0"/>
+
+    <!-- a fixed third-person camera that follows the robot, for videos -->
+    <camera name="overview" mode="targetbody" target="base" pos="-0.5 -1.1 1.2" fovy="60"/>
+    <body name="base" pos="0 0 0" childclass="robot">
+      <joint name="base_x" type="slide" axis="1 0 0" armature="0" damping="0"/>
+      <joint name="base_y" type="slide" axis="0 1 0" armature="0" damping="0"/>
+      <joint name="base_yaw" type="hinge" axis="0 0 1" armature="0" damping="0"/>
+      <geom name="chassis" type="box" pos="0 0 0.07" size="0.15 0.11 0.03" mass="5"/>
+      <geom name="wheel_fl" class="visual" type="cylinder" pos="0.09 0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.2 0.2 0.22 1"/>
+      <geom name="wheel_fr" class="visual" type="cylinder" pos="0.09 -0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.2 0.2 0.22 1"/>
+      <geom name="wheel_rl" class="visual" type="cylinder" pos="-0.09 0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.2 0.2 0.22 1"/>
+      <geom name="wheel_rr" class="visual" type="cylinder" pos="-0.09 -0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.2 0.2 0.22 1"/>
+      <geom name="mast" class="visual" type="box" pos="-0.10 0 0.25" size="0.012 0.012 0.15"/>
+      <geom name="head" class="visual" type="box" pos="-0.10 0 0.42" size="0.02 0.04 0.02"/>
+      <!-- head camera: 0.42 m up, 40 degrees down, image x = robot's right -->
+      <camera name="scene" pos="-0.08 0 0.42" xyaxes="0 -1 0 0.6428 0 0.7660" fovy="55"/>
+      <site name="arm_mount" pos="0.10 0 0.10" size="0.005" rgba="0 0 0 0"/>
+
+      <body name="turret" pos="0.10 0 0.10" gravcomp="1">
+        <joint name="yaw" type="hinge" axis="0 0 1" range="-3.3 3.3"/>
+        <geom name="turret" type="cylinder" pos="0 0 0.02" size="0.035 0.02"/>
+        <body name="upper_arm" pos="0 0 0.05" gravcomp="1">
+          <joint name="shoulder" type="hinge" axis="0 -1 0" range="-0.6 2.8"/>
+          <geom name="upper_arm" type="capsule" fromto="0 0 0 0.16 0 0" size="0.015"/>
+          <body name="forearm" pos="0.16 0 0" gravcomp="1">
+            <joint name="elbow" type="hinge" axis="0 -1 0" range="-2.9 2.9"/>
+            <geom name="forearm" type="capsule" fromto="0 0 0 0.14 0 0" size="0.013"/>
+            <body name="wrist" pos="0.14 0 0" gravcomp="1">
+              <joint name="wrist" type="hinge" axis="0 -1 0" range="-2.9 2.9"/>
+              <geom name="wrist_servo" type="box" pos="0.022 0 0" size="0.022 0.018 0.014"/>
+              <!-- arm camera on the pitch link (it does not roll): optical axis
+                   along the gripper, image x = arm's left, image y = away from
+                   the robot when the gripper points down -->
+              <camera name="arm" pos="0.063 0 0" xyaxes="0 1 0 0 0 -1" fovy="70"/>
+              <body name="hand" pos="0.05 0 0" gravcomp="1">
+                <joint name="roll" type="hinge" axis="1 0 0" range="-1.8 1.8"/>
+                <geom name="palm" type="box" pos="0.005 0 0" size="0.005 0.056 0.014"/>
+                <site name="grasp" pos="0.055 0 0" size="0.004" rgba="1 0 0 0"/>
+                <body name="finger_l" pos="0.01 0 0" gravcomp="1">
+                  <joint name="finger_l" type="slide" axis="0 1 0" range="0 0.045" armature="0.05" damping="4"/>
+                  <geom name="finger_l" type="box" pos="0.03 0.005 0" size="0.03 0.005 0.012" condim="4" friction="1.5 0.02 0.002" rgba="0.35 0.35 0.37 1"/>
+                </body>
+                <body name="finger_r" pos="0.01 0 0" gravcomp="1">
+                  <joint name="finger_r" type="slide" axis="0 -1 0" range="0 0.045" armature="0.05" damping="4"/>
+                  <geom name="finger_r" type="box" pos="0.03 -0.005 0" size="0.03 0.005 0.012" condim="4" friction="1.5 0.02 0.002" rgba="0.35 0.35 0.37 1"/>
+                </body>
+              </body>
+            </body>
+          </body>
+        </body>
+      </body>
+    </body>
+    {OBJECT_BODIES}
+  </worldbody>
+  <actuator>
+    <velocity name="base_x" joint="base_x" kv="600"/>
+    <velocity name="base_y" joint="base_y" kv="600"/>
+    <velocity name="base_yaw" joint="base_yaw" kv="60"/>
+    <general name="yaw" joint="yaw" gaintype="fixed" biastype="affine" gainprm="1" biasprm="0 -1 0"/>
+    <general name="shoulder" joint="shoulder" gaintype="fixed" biastype="affine" gainprm="1" biasprm="0 -1 0"/>
+    <general name="elbow" joint="elbow" gaintype="fixed" biastype="affine" gainprm="1" biasprm="0 -1 0"/>
+    <general name="wrist" joint="wrist" gaintype="fixed" biastype="affine" gainprm="1" biasprm="0 -1 0"/>
+    <general name="roll" joint="roll" gaintype="fixed" biastype="affine" gainprm="1" biasprm="0 -1 0"/>
+    <position name="finger_l" joint="finger_l" kp="300" kv="6" forcerange="-6 6" ctrlrange="0 0.045"/>
+    <position name="finger_r" joint="finger_r" kp="300" kv="6" forcerange="-6 6" ctrlrange="0 0.045"/>
+  </actuator>
+</mujoco>

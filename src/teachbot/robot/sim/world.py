@@ -1,0 +1,426 @@
+"""The MuJoCo-backed robot: :class:`SimWorld` implements :class:`~teachbot.robot.base.Robot`.
+
+Physics
+-------
+* Arm joints (yaw, shoulder, elbow, wrist, roll) are servos matched to seed 001's
+  plant ``G(s) = b / (s^2 + a s)`` with ``b = 400``, ``a = 50``: each joint has
+  armature (reflected rotor inertia) ``A``, viscous damping ``a A`` and an
+  actuator of gain ``b A``, so ``A q'' + a A q' = b A u`` is ``q/u = G(s)`` as long
+  as the links' own inertia is small beside ``A`` (it is 1-3 % here) and gravity
+  is compensated (the links are ``gravcomp`` bodies, like a servo holding its
+  load). In ``"servo"`` mode (default) the actuator closes the position loop
+  natively with a PD law on the plant input, ``u = Kp (target - q) - Kd q'``
+  (derivative on measurement); in ``"plant"`` mode ``ctrl`` is the raw plant
+  input ``u`` (used to check the plant match, and by external PID loops).
+* The gripper's two fingers are position servos with a force limit, so closing
+  on an object squeezes it with at most that force.
+* The base is an ideal differential drive: the commanded wheel speeds give a
+  forward speed and turn rate, which velocity actuators on the base's planar
+  joints follow in the heading's direction (no wheel slip). Odometry is the
+  planar joints' state.
+
+Ground truth (object poses, segmentation masks, boxes) is on
+:attr:`SimWorld.truth`, for evaluation only.
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from teachbot.control.kinematics import ARM_JOINTS, ArmGeometry
+from teachbot.robot.base import CameraIntrinsics, Frame, JointStates, Robot
+from teachbot.robot.sim.gl import import_mujoco
+from teachbot.robot.sim.scenes import PLACES, Scene, scene_mjcf
+
+#: Rest pose: arm turned back over the base, out of the head camera's view.
+STOW_POSE: dict[str, float] = {"yaw": math.pi, "shoulder": 0.5, "elbow": -0.8, "wrist": -1.27,
+                               "roll": 0.0}
+
+#: OpenGL camera axes (x right, y up, z backwards) to OpenCV axes (y down, z forwards).
+_GL_TO_CV = np.diag([1.0, -1.0, -1.0])
+
+
+@dataclass(frozen=True)
+class ServoParams:
+    """Servo plant and position loop of the arm joints.
+
+    Attributes
+    ----------
+    plant_gain, plant_pole : float
+        ``b`` and ``a`` of ``G(s) = b / (s^2 + a s)`` (seed 001: 400 and 50).
+    armature : float
+        Reflected inertia that makes each joint's own dynamics dominate.
+    kp, kd : float
+        Position-loop gains on the plant input (``u = kp e - kd q'``). The
+        defaults place both closed-loop poles at -40 rad/s (critically damped,
+        2 % settling about 0.15 s, no overshoot).
+    """
+
+    plant_gain: float = 400.0
+    plant_pole: float = 50.0
+    armature: float = 0.5
+    kp: float = 4.0
+    kd: float = 0.075
+
+
+@dataclass
+class Camera:
+    name: str
+    width: int
+    height: int
+
+
+class SimWorld(Robot):
+    """The simulated robot in a scene.
+
+    Parameters
+    ----------
+    scene : Scene, optional
+        Objects to place (default: an empty floor).
+    scene_size : (width, height)
+        Resolution of the head ("scene") camera.
+    arm_size : (width, height)
+        Resolution of the wrist ("arm") camera.
+    servo : ServoParams
+    mode : {"servo", "plant"}
+        Arm actuators as position servos (default) or raw plant inputs.
+    control_dt : float
+        Period at which wheel commands are turned into base velocities and
+        listeners are called, seconds.
+    gl_backend : str, optional
+        MuJoCo offscreen backend ("osmesa", "egl"); see :mod:`teachbot.robot.sim.gl`.
+    """
+
+    cameras = ("scene", "arm", "overview")
+    joint_names = ARM_JOINTS
+
+    def __init__(
+        self,
+        scene: Scene | None = None,
+        *,
+        scene_size: tuple[int, int] = (320, 240),
+        arm_size: tuple[int, int] = (160, 120),
+        servo: ServoParams | None = None,
+        mode: str = "servo",
+        control_dt: float = 0.01,
+        gl_backend: str | None = None,
+    ) -> None:
+        if mode not in ("servo", "plant"):
+            raise ValueError(f"mode must be 'servo' or 'plant', got {mode!r}")
+        for label, (w, h) in (("scene_size", scene_size), ("arm_size", arm_size)):
+            if not (16 <= w <= 640 and 16 <= h <= 480):
+                raise ValueError(f"{label} must be within 16x16..640x480, got {w}x{h}")
+        self._mj = import_mujoco(gl_backend)
+        mj = self._mj
+        self.scene = scene or Scene()
+        self.model = mj.MjModel.from_xml_string(scene_mjcf(self.scene))
+        self.data = mj.MjData(self.model)
+        self.servo = servo or ServoParams()
+        self.mode = mode
+        self._geometry = ArmGeometry()
+        self._n_sub = max(1, round(control_dt / self.model.opt.timestep))
+        self.control_dt = self._n_sub * self.model.opt.timestep
+        self._cams = {
+            "scene": Camera("scene", *scene_size),
+            "arm": Camera("arm", *arm_size),
+            "overview": Camera("overview", *scene_size),
+        }
+        self._renderers: dict[tuple[int, int], object] = {}
+        # Close GL contexts before interpreter teardown (MuJoCo's own __del__
+        # fails once PyOpenGL is half unloaded).
+        weakref.finalize(self, _close_renderers, self._renderers)
+        self._wheels = (0.0, 0.0)
+        self.listeners: list[Callable[[SimWorld], None]] = []
+        self._ids()
+        self._configure_servos()
+        x0, y0, yaw0 = self.scene.robot_pose
+        self.data.qpos[self._qadr["base_x"]] = x0
+        self.data.qpos[self._qadr["base_y"]] = y0
+        self.data.qpos[self._qadr["base_yaw"]] = yaw0
+        for j, v in STOW_POSE.items():
+            self.data.qpos[self._qadr[j]] = v
+        if mode == "servo":
+            self.set_joint_targets(STOW_POSE)
+        self.set_gripper(self._geometry.max_opening)
+        for f in ("finger_l", "finger_r"):
+            self.data.qpos[self._qadr[f]] = self._geometry.max_opening / 2
+        mj.mj_forward(self.model, self.data)
+        self.truth = GroundTruth(self)
+
+    # -- setup -------------------------------------------------------------
+
+    def _ids(self) -> None:
+        mj, m = self._mj, self.model
+        names = ["base_x", "base_y", "base_yaw", *ARM_JOINTS, "finger_l", "finger_r"]
+        self._jid = {n: mj.mj_name2id(m, mj.mjtObj.mjOBJ_JOINT, n) for n in names}
+        self._qadr = {n: int(m.jnt_qposadr[i]) for n, i in self._jid.items()}
+        self._dadr = {n: int(m.jnt_dofadr[i]) for n, i in self._jid.items()}
+        self._act = {n: mj.mj_name2id(m, mj.mjtObj.mjOBJ_ACTUATOR, n) for n in names}
+        self._cam_id = {n: mj.mj_name2id(m, mj.mjtObj.mjOBJ_CAMERA, n) for n in self._cams}
+        self._base_body = mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, "base")
+        self._grasp_site = mj.mj_name2id(m, mj.mjtObj.mjOBJ_SITE, "grasp")
+
+    def _configure_servos(self) -> None:
+        """Write the plant-matched joint dynamics and actuator gains into the model."""
+        s, m = self.servo, self.model
+        for j in ARM_JOINTS:
+            dof, act = self._dadr[j], self._act[j]
+            m.dof_armature[dof] = s.armature
+            m.dof_damping[dof] = s.plant_pole * s.armature
+            k = s.plant_gain * s.armature  # torque per unit of plant input
+            m.actuator_gainprm[act, :3] = 0.0
+            m.actuator_biasprm[act, :3] = 0.0
+            if self.mode == "servo":
+                m.actuator_gainprm[act, 0] = k * s.kp
+                m.actuator_biasprm[act, 1] = -k * s.kp
+                m.actuator_biasprm[act, 2] = -k * s.kd
+            else:
+                m.actuator_gainprm[act, 0] = k
+
+    # -- Robot interface ---------------------------------------------------
+
+    @property
+    def geometry(self) -> ArmGeometry:
+        return self._geometry
+
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    @property
+    def wheel_radius(self) -> float:
+        return 0.04
+
+    @property
+    def wheel_track(self) -> float:
+        return 0.25
+
+    def _renderer(self, width: int, height: int):
+        key = (width, height)
+        if key not in self._renderers:
+            self._renderers[key] = self._mj.Renderer(self.model, height, width)
+        return self._renderers[key]
+
+    def intrinsics(self, camera: str) -> CameraIntrinsics:
+        """Pinhole intrinsics of a camera at its configured resolution."""
+        cam = self._camera(camera)
+        fovy = math.radians(float(self.model.cam_fovy[self._cam_id[camera]]))
+        f = 0.5 * cam.height / math.tan(fovy / 2)
+        return CameraIntrinsics(f, f, (cam.width - 1) / 2, (cam.height - 1) / 2,
+                                cam.width, cam.height)
+
+    def _camera(self, camera: str) -> Camera:
+        try:
+            return self._cams[camera]
+        except KeyError:
+            raise ValueError(
+                f"unknown camera {camera!r}; this robot has: {', '.join(self._cams)}"
+            ) from None
+
+    def camera_pose(self, camera: str) -> np.ndarray:
+        """4x4 world_from_camera (OpenCV axes) of a camera now."""
+        self._camera(camera)
+        i = self._cam_id[camera]
+        pose = np.eye(4)
+        pose[:3, :3] = self.data.cam_xmat[i].reshape(3, 3) @ _GL_TO_CV
+        pose[:3, 3] = self.data.cam_xpos[i]
+        return pose
+
+    def frame(self, camera: str, *, depth: bool = True) -> Frame:
+        cam = self._camera(camera)
+        r = self._renderer(cam.width, cam.height)
+        r.update_scene(self.data, camera=camera)
+        rgb = r.render().copy()
+        dep = None
+        if depth:
+            r.enable_depth_rendering()
+            r.update_scene(self.data, camera=camera)
+            dep = r.render().astype(np.float32)
+            r.disable_depth_rendering()
+            # MuJoCo's depth is clipped at the far plane where nothing was hit.
+            far = float(self.model.vis.map.zfar * self.model.stat.extent)
+            dep[dep >= far * 0.999] = np.inf
+        return Frame(camera, rgb, dep, self.intrinsics(camera), self.camera_pose(camera),
+                     self.time)
+
+    def joint_states(self) -> JointStates:
+        names = (*ARM_JOINTS, "finger_l", "finger_r")
+        return JointStates(
+            positions={n: float(self.data.qpos[self._qadr[n]]) for n in names},
+            velocities={n: float(self.data.qvel[self._dadr[n]]) for n in names},
+        )
+
+    def set_joint_targets(self, targets: Mapping[str, float]) -> None:
+        for name, value in targets.items():
+            if name not in self._act or name not in ARM_JOINTS:
+                raise ValueError(f"unknown arm joint {name!r}; known: {', '.join(ARM_JOINTS)}")
+            value = float(value)
+            if not math.isfinite(value):
+                raise ValueError(f"joint target for {name} must be finite, got {value}")
+            if self.mode == "servo":
+                low, high = self._geometry.limit(name)
+                value = min(max(value, low), high)
+            self.data.ctrl[self._act[name]] = value
+
+    def joint_targets(self) -> dict[str, float]:
+        return {n: float(self.data.ctrl[self._act[n]]) for n in ARM_JOINTS}
+
+    def set_plant_inputs(self, inputs: Mapping[str, float]) -> None:
+        """Raw plant inputs ``u`` (``mode="plant"`` only)."""
+        if self.mode != "plant":
+            raise ValueError("set_plant_inputs needs SimWorld(mode='plant')")
+        for name, value in inputs.items():
+            if name not in ARM_JOINTS:
+                raise ValueError(f"unknown arm joint {name!r}; known: {', '.join(ARM_JOINTS)}")
+            self.data.ctrl[self._act[name]] = float(value)
+
+    def set_gripper(self, opening: float) -> None:
+        opening = float(opening)
+        if not math.isfinite(opening):
+            raise ValueError(f"gripper opening must be finite, got {opening}")
+        half = min(max(opening, 0.0), self._geometry.max_opening) / 2
+        self.data.ctrl[self._act["finger_l"]] = half
+        self.data.ctrl[self._act["finger_r"]] = half
+
+    def gripper_opening(self) -> float:
+        q = self.data.qpos
+        return float(q[self._qadr["finger_l"]] + q[self._qadr["finger_r"]])
+
+    def set_wheel_velocities(self, left: float, right: float) -> None:
+        left, right = float(left), float(right)
+        if not (math.isfinite(left) and math.isfinite(right)):
+            raise ValueError(f"wheel velocities must be finite, got {left}, {right}")
+        self._wheels = (left, right)
+
+    def base_pose(self) -> tuple[float, float, float]:
+        q = self.data.qpos
+        return (float(q[self._qadr["base_x"]]), float(q[self._qadr["base_y"]]),
+                float(q[self._qadr["base_yaw"]]))
+
+    def base_from_world(self) -> np.ndarray:
+        x, y, yaw = self.base_pose()
+        c, s = math.cos(yaw), math.sin(yaw)
+        t = np.eye(4)
+        t[:2, :2] = [[c, s], [-s, c]]
+        t[:2, 3] = -t[:2, :2] @ np.array([x, y])
+        return t
+
+    def _apply_wheels(self) -> None:
+        left, right = self._wheels
+        v = self.wheel_radius * (left + right) / 2
+        w = self.wheel_radius * (right - left) / self.wheel_track
+        yaw = self.base_pose()[2]
+        self.data.ctrl[self._act["base_x"]] = v * math.cos(yaw)
+        self.data.ctrl[self._act["base_y"]] = v * math.sin(yaw)
+        self.data.ctrl[self._act["base_yaw"]] = w
+
+    def wait(self, seconds: float) -> None:
+        seconds = float(seconds)
+        if not seconds >= 0 or not math.isfinite(seconds):
+            raise ValueError(f"wait needs a finite duration >= 0 seconds, got {seconds}")
+        ticks = round(seconds / self.control_dt)
+        for _ in range(ticks):
+            self._apply_wheels()
+            self._mj.mj_step(self.model, self.data, nstep=self._n_sub)
+            for listener in self.listeners:
+                listener(self)
+        if not np.all(np.isfinite(self.data.qpos)):
+            raise RuntimeError(f"simulation diverged at t={self.time:.3f} s")
+
+    def stop(self) -> None:
+        self._wheels = (0.0, 0.0)
+        self._apply_wheels()
+        if self.mode == "servo":
+            q = self.joint_states().positions
+            self.set_joint_targets({j: q[j] for j in ARM_JOINTS})
+
+    # -- simulator extras --------------------------------------------------
+
+    def body_position(self, name: str) -> np.ndarray:
+        """World position of a body (ground truth: for tests and evaluation)."""
+        i = self._mj.mj_name2id(self.model, self._mj.mjtObj.mjOBJ_BODY, name)
+        if i < 0:
+            raise ValueError(f"no body {name!r} in the model")
+        return self.data.xpos[i].copy()
+
+    def grasp_site_position(self) -> np.ndarray:
+        """World position of the grasp point between the finger pads."""
+        return self.data.site_xpos[self._grasp_site].copy()
+
+    def close(self) -> None:
+        """Free the offscreen renderers (also done at garbage collection and exit)."""
+        _close_renderers(self._renderers)
+
+    def __enter__(self) -> SimWorld:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def _close_renderers(renderers: dict) -> None:
+    for r in renderers.values():
+        r.close()
+    renderers.clear()
+
+
+class GroundTruth:
+    """What the simulator knows and the robot must not use: object poses,
+    segmentation masks and boxes. For evaluation and tests only."""
+
+    def __init__(self, world: SimWorld) -> None:
+        self._w = world
+        mj, m = world._mj, world.model
+        self._body = {o.name: mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, o.name)
+                      for o in world.scene.objects}
+        self._geoms = {
+            name: {g for g in range(m.ngeom) if m.geom_bodyid[g] == b}
+            for name, b in self._body.items()
+        }
+
+    def object_position(self, name: str) -> np.ndarray:
+        """World position of an object's centre."""
+        if name not in self._body:
+            raise ValueError(f"no object {name!r}; known: {', '.join(self._body)}")
+        return self._w.data.xpos[self._body[name]].copy()
+
+    def object_positions(self) -> dict[str, np.ndarray]:
+        return {n: self.object_position(n) for n in self._body}
+
+    def place(self, name: str) -> tuple[float, float, float]:
+        """A placement point's (x, y, surface z)."""
+        if name not in PLACES:
+            raise ValueError(f"unknown place {name!r}; known: {', '.join(PLACES)}")
+        return PLACES[name]
+
+    def segmentation(self, camera: str) -> dict[str, np.ndarray]:
+        """Boolean visible-pixel mask of each object in a camera's current view."""
+        w = self._w
+        cam = w._camera(camera)
+        r = w._renderer(cam.width, cam.height)
+        r.enable_segmentation_rendering()
+        r.update_scene(w.data, camera=camera)
+        seg = r.render()
+        r.disable_segmentation_rendering()
+        geom_type = int(w._mj.mjtObj.mjOBJ_GEOM)
+        ids, types = seg[..., 0], seg[..., 1]
+        out = {}
+        for name, geoms in self._geoms.items():
+            out[name] = (types == geom_type) & np.isin(ids, list(geoms))
+        return out
+
+    def boxes(self, camera: str, *, min_pixels: int = 1) -> dict[str, tuple[int, int, int, int]]:
+        """``(x, y, w, h)`` of every object visible with at least ``min_pixels``."""
+        out = {}
+        for name, mask in self.segmentation(camera).items():
+            if mask.sum() < min_pixels:
+                continue
+            ys, xs = np.nonzero(mask)
+            out[name] = (int(xs.min()), int(ys.min()), int(xs.max() - xs.min() + 1),
+                         int(ys.max() - ys.min() + 1))
+        return out
