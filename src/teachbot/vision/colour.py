@@ -165,12 +165,12 @@ def colour_mask_u8(hsv_u8: np.ndarray, name: str) -> np.ndarray:
 
 def colour_labels_u8(hsv_u8: np.ndarray) -> np.ndarray:
     """Per-pixel colour code (index into :data:`COLOUR_NAMES`) of a full-range HSV image."""
-    labels = cv2.LUT(hsv_u8[..., 0], _HUE_LUT)
     chroma = chromatic_mask_u8(hsv_u8)
-    labels = np.where(chroma > 0, labels, 0).astype(np.uint8)
-    s, v = hsv_u8[..., 1], hsv_u8[..., 2]
-    labels[(v >= _V_WHITE) & (s <= _S_WHITE) & (chroma == 0)] = _CODE["white"]
-    labels[v <= _V_BLACK] = _CODE["black"]
+    # codes are < 16, so AND with the 0/255 chroma mask keeps or clears them
+    labels = cv2.bitwise_and(cv2.LUT(hsv_u8[..., 0], _HUE_LUT), chroma)
+    white = cv2.inRange(hsv_u8, (0, 0, _V_WHITE), (255, _S_WHITE, 255))  # never chromatic
+    labels[white > 0] = _CODE["white"]
+    labels[hsv_u8[..., 2] <= _V_BLACK] = _CODE["black"]
     return labels
 
 
