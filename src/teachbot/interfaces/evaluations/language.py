@@ -1,0 +1,138 @@
+"""``teachbot evaluate language``: intent and slot accuracy of the parser, per language."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import asdict
+from pathlib import Path
+
+from teachbot.language.evaluate import SLOTS, evaluate_rows, parse_rows
+
+LANGUAGES = ("en", "ar")
+_PROJECT_ROOT = Path(__file__).resolve().parents[4]
+DEFAULT_DATA = Path("evaluation") / "language"
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "language",
+        help="intent and slot accuracy of the English / Arabic parser",
+        description="Parse the labelled utterance sets utterances_en.tsv and "
+        "utterances_ar.tsv and print, per language, intent accuracy, slot "
+        "accuracy (per slot, and exact match of intent plus all slots) and "
+        "parse latency. Figures are given for all rows and for the dev / test "
+        "split (dev rows were looked at while improving the parser).",
+    )
+    parser.add_argument(
+        "--data",
+        type=Path,
+        default=None,
+        help="folder holding utterances_<lang>.tsv (default: evaluation/language of the project)",
+    )
+    parser.add_argument(
+        "--lang",
+        choices=LANGUAGES,
+        action="append",
+        help="evaluate only this language (repeatable; default both)",
+    )
+    parser.add_argument(
+        "--repeats",
+        type=int,
+        default=5,
+        help="parses per utterance for the latency median (default 5)",
+    )
+    parser.add_argument(
+        "--failures",
+        action="store_true",
+        help="also list every utterance that was not exactly right",
+    )
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.set_defaults(func=handle)
+
+
+def _data_dir(arg: Path | None) -> Path:
+    if arg is not None:
+        return arg
+    if DEFAULT_DATA.is_dir():
+        return DEFAULT_DATA
+    return _PROJECT_ROOT / DEFAULT_DATA
+
+
+def handle(args: argparse.Namespace, settings: object) -> int:
+    from tqdm import tqdm
+
+    data = _data_dir(args.data)
+    languages = tuple(args.lang) if args.lang else LANGUAGES
+    if args.repeats < 1:
+        print(f"--repeats must be >= 1, got {args.repeats}", file=sys.stderr)
+        return 2
+    results: dict[str, dict] = {}
+    for lang in languages:
+        path = data / f"utterances_{lang}.tsv"
+        if not path.is_file():
+            print(f"no evaluation set at {path} (use --data DIR)", file=sys.stderr)
+            return 2
+        with path.open(encoding="utf-8") as handle_:
+            rows = parse_rows(handle_, source=str(path))
+        result = evaluate_rows(
+            rows,
+            repeats=args.repeats,
+            progress=lambda it, lang=lang: tqdm(
+                it, desc=f"language {lang}", file=sys.stderr, leave=False
+            ),
+        )
+        result["failures"] = [asdict(f) for f in result["failures"]]
+        result["data"] = str(path)
+        results[lang] = result
+    if args.json:
+        print(json.dumps(results, ensure_ascii=False, indent=2))
+        return 0
+    for lang, result in results.items():
+        _print_table(lang, result, show_failures=args.failures)
+    return 0
+
+
+def _pct(value: float | None) -> str:
+    return "  -  " if value is None else f"{100 * value:5.1f}"
+
+
+def _print_table(lang: str, result: dict, *, show_failures: bool) -> None:
+    print(f"## {lang}  ({result['data']})")
+    head = f"{'metric':28} {'all':>7} {'dev':>7} {'test':>7}"
+    print(head)
+    print("-" * len(head))
+    parts = [result[k] for k in ("all", "dev", "test")]
+    print(f"{'utterances':28} " + " ".join(f"{p['n']:>7}" for p in parts))
+    print(
+        f"{'intent accuracy %':28} " + " ".join(f"{_pct(p['intent_accuracy']):>7}" for p in parts)
+    )
+    print(
+        f"{'exact match (intent+slots) %':28} "
+        + " ".join(f"{_pct(p['exact_match']):>7}" for p in parts)
+    )
+    for slot in SLOTS:
+        print(
+            f"{'slot ' + slot + ' %':28} "
+            + " ".join(f"{_pct(p['slot_accuracy'][slot]):>7}" for p in parts)
+        )
+    for slot in SLOTS:
+        label = f"  {slot} where set %"
+        print(
+            f"{label:28} "
+            + " ".join(f"{_pct(p['slot_accuracy_where_set'][slot]):>7}" for p in parts)
+        )
+    lat = result["latency_ms"]
+    print(
+        f"parse latency ms: median {lat['median']:.3f}, p95 {lat['p95']:.3f}, max {lat['max']:.3f}"
+    )
+    if show_failures:
+        for f in result["failures"]:
+            exp = {k: v for k, v in f["expected_slots"].items() if v}
+            got = {k: v for k, v in f["got_slots"].items() if v}
+            print(
+                f"  [{f['split']}] {f['utterance']!r}: expected {f['expected_intent']} {exp}, "
+                f"got {f['got_intent']} {got}"
+            )
+    print()
