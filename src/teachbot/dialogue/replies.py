@@ -1,0 +1,287 @@
+"""Bilingual reply templates and noun-phrase rendering (English, Modern Standard Arabic).
+
+Templates are plain ``str.format`` strings keyed by a reply id; every id has
+both languages (a test checks it). Arabic noun phrases put the adjective after
+the noun and make the colour agree in gender: كرة حمراء (a feminine noun,
+ending in taa marbuta) but مكعب أحمر.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+LANGUAGES = ("en", "ar")
+
+TEMPLATES: dict[str, dict[str, str]] = {
+    "greeting": {
+        "en": "Hello! I can describe what I see, learn objects, find, bring, grip and "
+        "remember places. Say 'cancel' at any time.",
+        "ar": "مرحبا! أستطيع وصف ما أراه وتعلم الأشياء والبحث عنها وإحضارها وإمساكها وتذكر "
+        "أماكنها. قل «إلغاء» في أي وقت.",
+    },
+    "cancelled": {"en": "Okay, I stopped that.", "ar": "حسنا، توقفت عن ذلك."},
+    "stopped": {"en": "Stopping.", "ar": "أتوقف الآن."},
+    "nothing_to_cancel": {"en": "Okay.", "ar": "حسنا."},
+    "timeout": {
+        "en": "I waited a long time for your answer, so I stopped asking.",
+        "ar": "انتظرت إجابتك طويلا، لذلك توقفت عن السؤال.",
+    },
+    "not_understood": {
+        "en": "Sorry, I did not understand that. You can ask me to find, bring, grip, "
+        "describe or learn something.",
+        "ar": "عذرا، لم أفهم ذلك. يمكنك أن تطلب مني أن أبحث أو أحضر أو أمسك أو أصف أو أتعلم شيئا.",
+    },
+    "not_understood_part": {
+        "en": "Sorry, I understood '{understood}' but not the rest.",
+        "ar": "عذرا، فهمت «{understood}» ولم أفهم الباقي.",
+    },
+    "no_question": {
+        "en": "I did not ask anything. What shall I do?",
+        "ar": "لم أسأل عن شيء. ماذا تريد أن أفعل؟",
+    },
+    "internal_error": {
+        "en": "Sorry, something went wrong inside me; nothing was changed. Please try again.",
+        "ar": "عذرا، حدث خطأ داخلي ولم يتغير شيء. حاول مرة أخرى من فضلك.",
+    },
+    # describe
+    "see_nothing": {"en": "I do not see any object.", "ar": "لا أرى أي شيء."},
+    "see_objects": {"en": "I see {count}: {items}.", "ar": "أرى {count}: {items}."},
+    # teach (seed 002)
+    "ask_what_to_learn": {"en": "What should I learn?", "ar": "ماذا تريد أن أتعلم؟"},
+    "confirm_name": {
+        "en": "Did you say {this} is {phrase}?",
+        "ar": "هل قلت إن {this} {phrase}؟",
+    },
+    "ask_name_again": {
+        "en": "Sorry. Please tell me again what it is.",
+        "ar": "عذرا. أخبرني مرة أخرى ما هو من فضلك.",
+    },
+    "learned_object": {
+        "en": "Thank you, I learned that {this} is {phrase}.",
+        "ar": "شكرا، تعلمت أن {this} {phrase}.",
+    },
+    "learned_object_no_view": {
+        "en": "Thank you, I learned the word for {phrase}, but I see nothing to look at.",
+        "ar": "شكرا، تعلمت كلمة {phrase}، لكني لا أرى شيئا أنظر إليه.",
+    },
+    # classify
+    "this_is": {"en": "{this} is {phrase}. Am I right?", "ar": "{this} {phrase}. هل أنا على صواب؟"},
+    "this_is_unsure": {
+        "en": "I think {this} is {phrase}, but I am not sure. Am I right?",
+        "ar": "أظن أن {this} {phrase}، لكني لست متأكدا. هل أنا على صواب؟",
+    },
+    "glad_right": {"en": "Good, I will remember it better.", "ar": "جيد، سأتذكره بشكل أفضل."},
+    "which_object": {
+        "en": "I see several objects; I mean {phrase} {where}.",
+        "ar": "أرى عدة أشياء؛ أقصد {phrase} {where}.",
+    },
+    # learning dialogue (seed 000)
+    "unknown_object": {
+        "en": "I do not know this {phrase}. What is it?",
+        "ar": "لا أعرف هذا الشيء ({phrase}). ما هو؟",
+    },
+    "ask_type": {"en": "What is it?", "ar": "ما هو؟"},
+    "ask_category": {
+        "en": "What kind of thing is {name}? For example a toy, a fruit or a container.",
+        "ar": "ما نوع {name}؟ مثلا لعبة أو فاكهة أو وعاء.",
+    },
+    "ask_colour": {"en": "What colour is {name}?", "ar": "ما لون {name}؟"},
+    "ask_shape": {"en": "What shape is {name}?", "ar": "ما شكل {name}؟"},
+    "ask_use": {"en": "What is {name} used for?", "ar": "ما فائدة {name}؟"},
+    "learned_concept": {
+        "en": "Thank you, now I know {name}{details}.",
+        "ar": "شكرا، الآن أعرف {name}{details}.",
+    },
+    "learning_given_up": {
+        "en": "All right, I will not learn it now.",
+        "ar": "حسنا، لن أتعلمه الآن.",
+    },
+    # new words
+    "ask_word_meaning": {
+        "en": "I do not know the word '{word}'. What does it mean?",
+        "ar": "لا أعرف كلمة «{word}». ماذا تعني؟",
+    },
+    "learned_word": {
+        "en": "Thank you, '{word}' means {meaning}.",
+        "ar": "شكرا، «{word}» تعني {meaning}.",
+    },
+    # syntax errors
+    "ask_missing_object": {
+        "en": "What should I {verb}?",
+        "ar": "ما الذي تريد أن {verb}؟",
+    },
+    "ask_missing_place": {"en": "Where should I put it?", "ar": "أين أضعه؟"},
+    # find / fetch / grip
+    "found": {"en": "{phrase} is {where}.", "ar": "{phrase} {where}."},
+    "found_pointing": {
+        "en": "{phrase} is {where}. I am pointing at it.",
+        "ar": "{phrase} {where}. أنا أشير إليه.",
+    },
+    "found_several": {
+        "en": "I see {count} that could be {phrase}; the first is {where}.",
+        "ar": "أرى {count} قد تكون {phrase}؛ الأول {where}.",
+    },
+    "not_sure": {
+        "en": "I am not sure; I cannot see {phrase}.",
+        "ar": "لست متأكدا؛ لا أرى {phrase}.",
+    },
+    "fetched": {"en": "Here is {phrase}.", "ar": "تفضل، {phrase}."},
+    "gripped": {"en": "I am holding {phrase}.", "ar": "أمسك {phrase} الآن."},
+    "tracking": {"en": "I am following {phrase}.", "ar": "أتتبع {phrase}."},
+    "looking": {"en": "I am looking at {phrase}.", "ar": "أنظر إلى {phrase}."},
+    "released": {"en": "I let it go.", "ar": "تركته."},
+    "put_done": {"en": "I put it {where}.", "ar": "وضعته {where}."},
+    "motion_failed": {
+        "en": "I found {phrase} but I could not {verb} it.",
+        "ar": "وجدت {phrase} لكني لم أستطع {verb}.",
+    },
+    "motion_failed_plain": {"en": "I could not do that.", "ar": "لم أستطع فعل ذلك."},
+    # where (seed 000 Fig. 16.e-f)
+    "is_at": {"en": "{phrase} is {where}{how}.", "ar": "{phrase} {where}{how}."},
+    "ask_where": {
+        "en": "I do not know where {phrase} is. Where is it?",
+        "ar": "لا أعرف أين {phrase}. أين هو؟",
+    },
+    "ask_place_again": {
+        "en": "Please tell me a place, for example 'in the kitchen'.",
+        "ar": "أخبرني بمكان من فضلك، مثلا «في المطبخ».",
+    },
+    "place_learned": {
+        "en": "Thank you, I will remember that {phrase} is {where}.",
+        "ar": "شكرا، سأتذكر أن {phrase} {where}.",
+    },
+    # what colour / knowledge questions
+    "colour_is": {"en": "{phrase} is {colour}.", "ar": "لون {phrase} {colour}."},
+    "colour_usually": {"en": "{name} is usually {colour}.", "ar": "{name} عادة {colour}."},
+    "colour_unknown": {
+        "en": "I do not know what colour {name} is.",
+        "ar": "لا أعرف لون {name}.",
+    },
+    "kinds_known": {
+        "en": "I know these {name}: {items}.",
+        "ar": "أعرف هذه الأنواع من {name}: {items}.",
+    },
+    "kinds_none": {"en": "I do not know any {name} yet.", "ar": "لا أعرف أي {name} بعد."},
+    "is_a_yes": {"en": "Yes, {name} is {category}.", "ar": "نعم، {name} {category}."},
+    "is_a_no": {
+        "en": "No, as far as I know {name} is not {category}.",
+        "ar": "لا، على حد علمي {name} ليس {category}.",
+    },
+    "know_concept": {"en": "{name} is {parents}{details}.", "ar": "{name} {parents}{details}."},
+}
+
+POSITIONS = {
+    "left": {"en": "on the left", "ar": "على اليسار"},
+    "centre": {"en": "in the middle", "ar": "في الوسط"},
+    "right": {"en": "on the right", "ar": "على اليمين"},
+    "left_of": {"en": "to the left of {other}", "ar": "على يسار {other}"},
+    "right_of": {"en": "to the right of {other}", "ar": "على يمين {other}"},
+}
+
+PLACE_PREPOSITIONS = {
+    "room": {"en": "in the {name}", "ar": "في {name}"},
+    "furniture": {"en": "on the {name}", "ar": "على {name}"},
+    "spot": {"en": "at the {name}", "ar": "عند {name}"},
+}
+
+HOW_KNOWN = {
+    "seen": {"en": " (I saw it there)", "ar": " (رأيته هناك)"},
+    "told": {"en": " (you told me)", "ar": " (أخبرتني بذلك)"},
+}
+
+VERB_NAMES = {
+    "find": {"en": "find", "ar": "أبحث عنه"},
+    "bring": {"en": "bring", "ar": "أحضر"},
+    "grip": {"en": "grip", "ar": "أمسك"},
+    "track": {"en": "track", "ar": "أتتبع"},
+    "look": {"en": "look at", "ar": "أنظر إليه"},
+    "put": {"en": "put", "ar": "أضع"},
+    "learn": {"en": "learn", "ar": "أتعلم"},
+    "point": {"en": "point at", "ar": "أشير إليه"},
+}
+
+
+def render(key: str, language: str, **fields: object) -> str:
+    """Fill the template ``key`` in ``language`` ("en" or "ar").
+
+    Raises
+    ------
+    ValueError
+        For an unknown key or language.
+    """
+    if key not in TEMPLATES:
+        raise ValueError(f"unknown reply {key!r}; known: {sorted(TEMPLATES)}")
+    if language not in LANGUAGES:
+        raise ValueError(f"reply language must be one of {LANGUAGES}, got {language!r}")
+    text = TEMPLATES[key][language].format(**fields)
+    return text[:1].upper() + text[1:] if language == "en" else text
+
+
+#: (concept, language, form) -> word or None
+Namer = Callable[[str, str, str | None], str | None]
+
+
+def is_feminine_arabic(noun: str) -> bool:
+    """Grammatical gender of an Arabic noun by its ending: taa marbuta (ة) or
+    alif maqsura / hamza-alif (ى، اء) mark the feminine, as in كرة، دمية."""
+    noun = noun.strip()
+    return noun.endswith(("ة", "ى", "اء")) and len(noun) > 1
+
+
+def noun_phrase(
+    namer: Namer,
+    language: str,
+    *,
+    type: str | None = None,
+    colour: str | None = None,
+    shape: str | None = None,
+    article: bool = True,
+    definite: bool = False,
+) -> str:
+    """ "a red ball" / "the red circle" / "كرة حمراء" for the given slots.
+
+    The noun is the type's name, else the shape's, else "object"; unknown
+    concepts are written as they are.
+    """
+
+    def name(concept: str | None, form: str | None = None) -> str | None:
+        if concept is None:
+            return None
+        return namer(concept, language, form) or concept.replace("_", " ")
+
+    noun = name(type) or name(shape) or ("object" if language == "en" else "شيء")
+    if language == "en":
+        # A type names the thing; its shape is left out ("a red ball", not "a red circle ball").
+        words = [w for w in (name(colour), noun) if w]
+        if words[-1] == words[0] and len(words) > 1:
+            words = words[1:]
+        text = " ".join(words)
+        if definite:
+            return f"the {text}"
+        if article:
+            return f"{'an' if text[:1] in 'aeiou' else 'a'} {text}"
+        return text
+    feminine = is_feminine_arabic(noun)
+    colour_word = name(colour, "feminine" if feminine else "masculine") if colour else None
+    text = " ".join(w for w in (noun, colour_word) if w)
+    if definite:
+        return " ".join("ال" + w if not w.startswith("ال") else w for w in text.split(" "))
+    return text
+
+
+def join_items(items: Sequence[str], language: str) -> str:
+    """ "a, b and c" / "أ و ب و ج"."""
+    items = list(items)
+    if not items:
+        return ""
+    if len(items) == 1:
+        return items[0]
+    if language == "en":
+        return ", ".join(items[:-1]) + " and " + items[-1]
+    return " و".join(items)
+
+
+def count_phrase(count: int, language: str) -> str:
+    if language == "en":
+        return "one object" if count == 1 else f"{count} objects"
+    return "شيئا واحدا" if count == 1 else f"{count} أشياء"
