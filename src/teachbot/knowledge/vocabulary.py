@@ -414,7 +414,12 @@ _VERBS = (
 
 _QUESTIONS = (
     _E("where", "question", ("where", "whereabouts"), ("أين", "وين")),
-    _E("what", "question", ("what", "which"), ("ما", "ماذا", "ما هو", "ما هي", "أي")),
+    _E(
+        "what",
+        "question",
+        ("what", "which"),
+        ("ما", "ماذا", "ما هو", "ما هي", "ماهو", "ماهي", "أي"),
+    ),
     _E("colour", "question", ("colour", "color", "colours", "colors"), ("لون", "ألوان")),
     _E("shape", "question", ("shape", "shapes", "form"), ("شكل", "أشكال")),
     _E("name", "question", ("name", "called", "named"), ("اسم", "يسمى", "تسمى", "اسمه", "اسمها")),

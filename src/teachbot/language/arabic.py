@@ -204,7 +204,10 @@ def words(text: str) -> list[str]:
 
 # Function words, normalised. They are never reported as unknown.
 DEMONSTRATIVES = frozenset(normalise(w) for w in ("هذا", "هذه", "ذلك", "تلك", "هذي", "ذاك", "هاذا"))
-PRONOUNS = frozenset(normalise(w) for w in ("هو", "هي", "هم", "إياه", "إياها"))
+PRONOUNS = frozenset(
+    normalise(w) for w in ("هو", "هي", "هم", "إياه", "إياها", "إنه", "إنها", "انه", "انها")
+)
+DETERMINERS = frozenset({"ال"})
 COPULAS = frozenset(
     normalise(w)
     for w in ("يكون", "تكون", "كان", "كانت", "يوجد", "توجد", "موجود", "موجودة", "يقع", "تقع")

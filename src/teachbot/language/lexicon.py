@@ -29,7 +29,7 @@ from teachbot.language import arabic, english
 LANGUAGES = ("en", "ar")
 # Kinds the Arabic stem / root fallback may guess; verbs and question words are
 # short and closed, a guessed root there does more harm than good.
-_STEMMABLE_KINDS = frozenset({"colour", "shape", "type", "place", "size", "function", "category"})
+_STEMMABLE_KINDS = frozenset({"colour", "shape", "type", "place", "size"})
 
 
 @dataclass(frozen=True)

@@ -84,12 +84,18 @@ for _role, _words in (
     (SEE, english.SEE_WORDS),
 ):
     _EN_ROLES.update(dict.fromkeys(_words, _role))
-_EN_ROLES.update(dict.fromkeys(("scene", "surroundings", "around", "front", "everything"), AUX))
+_EN_ROLES.update(
+    dict.fromkeys(
+        ("scene", "surroundings", "around", "front", "everything", "tell", "say", "know", "new"),
+        AUX,
+    )
+)
 
 _AR_ROLES: dict[str, str] = {}
 for _role, _words in (
     (AUX, arabic.AUXILIARIES),
     (NEG, arabic.NEGATIONS),
+    (DET, arabic.DETERMINERS),
     (DEM, arabic.DEMONSTRATIVES),
     (PRON, arabic.PRONOUNS),
     (COP, arabic.COPULAS),
@@ -343,13 +349,12 @@ def _fill_slots(tokens: list[Token], intent: Intent, skip: set[int]) -> _Slots:
         if i in skip:
             if tok.pronoun:
                 slots.deictic = True  # أحضرها: bring it
+            pp = None
             continue
         if tok.role is not None:
             after_pp_noun = False
             if tok.role in (LOC, GOAL, SRC, FOR):
                 pp = tok.role
-            elif tok.role == USED:
-                pp = FOR
             elif tok.role in (DEM, PRON):
                 if pp is None:
                     slots.deictic = True
@@ -401,7 +406,9 @@ def _fill_slots(tokens: list[Token], intent: Intent, skip: set[int]) -> _Slots:
         sense = _choose_object_sense(tokens, i)
         if sense is None:
             continue
-        if sense.kind in _NOUN_KINDS:
+        if sense.kind == "place":
+            obj.place = obj.place or sense.concept
+        elif sense.kind in _NOUN_KINDS:
             if sense.concept == "thing":
                 continue
             if obj.type is None:
@@ -441,6 +448,11 @@ def _understood(intent: Intent, slots: _Slots) -> list[str]:
     return parts
 
 
+def _question_concept(tok: Token) -> str | None:
+    sense = tok.sense("question")
+    return sense.concept if sense else None
+
+
 def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str | None]:
     """The intent, the indices of the tokens that expressed it, and a name answer."""
     content = _content(tokens)
@@ -452,7 +464,7 @@ def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str 
     def verb_at(i: int) -> Sense | None:
         return tokens[i].sense("verb")
 
-    # 1. cancel anywhere near the start; stop as the head.
+    # 1. cancel near the start.
     for i in content[:3]:
         v = verb_at(i)
         if v and v.concept == "cancel":
@@ -461,27 +473,23 @@ def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str 
     answer = head_tok.sense("answer")
     if answer is not None and (len(content) == 1 or not head_tok.has_slot):
         return (Intent.YES if answer.concept == "yes" else Intent.NO), {head}, answer.concept
-    # 6 (early): name introducers.
+    # 3. names: "my name is Ali" / اسمي علي. The name is not read for slots.
     if head_tok.role == NAME_INTRO:
-        rest = [tokens[i] for i in content[1:] if tokens[i].role not in (DET, POLITE)]
+        rest = [i for i in content[1:] if tokens[i].role not in (DET, POLITE)]
         if rest:
-            return Intent.ANSWER, set(content[:1]), " ".join(t.surface for t in rest)
-    # 3. questions.
-    q_idx = _first(
-        tokens,
-        lambda t: (
-            t.sense("question") is not None and t.sense("question").concept in ("where", "what")
-        ),
-    )
+            name = " ".join(tokens[i].surface for i in rest)
+            return Intent.ANSWER, set(content), name
+    # 4. an imperative verb heading the utterance beats later question words
+    #    ("describe what you see", صف ما تراه).
+    head_verb = verb_at(head)
+    if head_verb is not None and head_verb.concept in VERB_INTENTS:
+        return VERB_INTENTS[head_verb.concept], {head}, None
+    # 5. questions.
+    q_idx = _first(tokens, lambda t: _question_concept(t) in ("where", "what"))
     if q_idx is not None and q_idx in content[:4]:
-        concept = tokens[q_idx].sense("question").concept
-        if concept == "where":
+        if _question_concept(tokens[q_idx]) == "where":
             return Intent.WHERE, {q_idx}, None
-        colour_q = _first(
-            tokens,
-            lambda t: t.sense("question") is not None and t.sense("question").concept == "colour",
-            q_idx + 1,
-        )
+        colour_q = _first(tokens, lambda t: _question_concept(t) == "colour", q_idx + 1)
         if colour_q is not None and colour_q <= q_idx + 4:
             return Intent.WHAT_COLOUR, {q_idx, colour_q}, None
         see = _first(tokens, lambda t: t.role == SEE, q_idx + 1)
@@ -492,62 +500,105 @@ def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str 
         extra = {
             i
             for i in range(q_idx + 1, min(q_idx + 3, len(tokens)))
-            if tokens[i].sense("question")
-            and tokens[i].sense("question").concept in ("shape", "name")
+            if _question_concept(tokens[i]) in ("shape", "name")
         }
         return Intent.WHAT, {q_idx} | extra, None
+    # "tell me the colour of the apple", "لون الكرة؟" (a question without ما).
+    colour_q = _first(tokens, lambda t: _question_concept(t) == "colour")
+    first_noun = next((i for i in content if tokens[i].role != DET), head)
+    if colour_q is not None and (colour_q == first_noun or question) and head_tok.role != DEM:
+        return Intent.WHAT_COLOUR, {colour_q}, None
     # "do you see the ball?" / "هل ترى الكرة" -> find.
     see = _first(tokens, lambda t: t.role == SEE)
-    if see is not None and (question or see in content[:2] or head_tok.role == AUX):
+    if see is not None and (question or see in content[:2] or tokens[0].role == AUX):
         return Intent.FIND, {see}, None
-    # 4. imperatives: the first verb (the head may be a noun in free word order).
+    # 6. imperatives in free word order: the first word that is mainly a verb.
     for i in content:
         v = verb_at(i)
-        tok = tokens[i]
-        if v is None:
-            continue
-        if tok.senses[0].kind == "verb" or i == head:
-            if v.concept in VERB_INTENTS:
-                return VERB_INTENTS[v.concept], {i}, None
-    # 5. statements.
-    roles = {tokens[i].role for i in content}
-    if (
-        head_tok.role in (DEM, PRON)
-        or (head_tok.role == COP and question)
-        or head_tok.has_slot
-        or head_tok.unknown
-        or head_tok.role in (DET, USED, COP)
-        or head_tok.sense("question") is not None
+        if v is not None and tokens[i].senses[0].kind == "verb" and v.concept in VERB_INTENTS:
+            return VERB_INTENTS[v.concept], {i}, None
+    # 7. yes / no questions about categories: "is an apple a fruit?", هل التفاحة فاكهة؟
+    first_word = tokens[0].word
+    if question and (
+        (tokens[0].role == COP and tokens[0].lang == "en")
+        or (tokens[0].lang == "ar" and first_word in arabic.QUESTION_PARTICLES)
     ):
-        has_loc = any(tokens[i].role in (LOC, GOAL) for i in content) or any(
-            tokens[i].preposition == "ب" and _is_noun(tokens[i]) for i in content
-        )
-        has_use = (
-            USED in roles
-            or FOR in roles
-            or any(tokens[i].preposition == "ل" and tokens[i].sense("function") for i in content)
-        )
-        name_q = {
-            i
-            for i in content
-            if tokens[i].sense("question")
-            and tokens[i].sense("question").concept in ("name", "colour", "shape")
-        }
-        if (head_tok.role == COP or tokens[head].word in arabic.QUESTION_PARTICLES) and question:
-            return Intent.WHAT, set(), None  # "is an apple a fruit?"
-        if has_use:
-            return Intent.TEACH, name_q, None
-        if has_loc and not name_q:
-            return Intent.TELL_PLACE, set(), None
-        if head_tok.role in (DEM, PRON) or name_q:
-            return Intent.TEACH, name_q, None
-        if COP in roles:
+        return Intent.WHAT, {0}, None
+    # 8. statements and bare phrases.
+    outside_pp = _outside_pp(tokens, content)
+    subject = [
+        i
+        for i in outside_pp
+        if tokens[i].has_slot or tokens[i].unknown or tokens[i].role in (DEM, PRON)
+    ]
+    roles = {tokens[i].role for i in content}
+    has_loc = any(tokens[i].role in (LOC, GOAL) for i in content) or any(
+        tokens[i].preposition == "ب" and _is_noun(tokens[i]) for i in content
+    )
+    has_use = USED in roles or any(
+        (tokens[i].role == FOR or tokens[i].preposition == "ل")
+        and tokens[i + 1 if tokens[i].role == FOR else i].sense("function")
+        for i in content
+        if i + 1 < len(tokens) or tokens[i].role != FOR
+    )
+    name_q = {i for i in content if _question_concept(tokens[i]) in ("name", "shape")}
+    has_words = any(tokens[i].has_slot or tokens[i].unknown for i in content)
+    if not subject and not name_q:
+        # "in the kitchen", "for playing", "Ali", "red": an answer -- unless it
+        # starts with an unknown word before a phrase, which looks like a
+        # command with an unknown verb ("fnd the ball").
+        if not has_words:
+            return Intent.UNKNOWN, set(), None
+        if USED in roles:
             return Intent.TEACH, set(), None
-        if _arabic_predicate(tokens, content):
-            return Intent.TEACH, set(), None
-        if all(tokens[i].role in (None, DET) for i in content):
+        if head_tok.unknown and len(content) > 1 and _looks_like_phrase(tokens, content[1:]):
+            return Intent.UNKNOWN, set(), None
+        if all(tokens[i].role in (None, DET, LOC, GOAL, SRC, FOR) for i in content):
             return Intent.ANSWER, set(), None
+        return Intent.UNKNOWN, set(), None
+    if has_use:
+        return Intent.TEACH, name_q, None
+    if has_loc and not name_q:
+        return Intent.TELL_PLACE, set(), None
+    if head_tok.role in (DEM, PRON) or name_q:
+        return Intent.TEACH, name_q, None
+    if COP in roles:
+        return Intent.TEACH, set(), None
+    if _arabic_predicate(tokens, content):
+        return Intent.TEACH, set(), None
+    if head_tok.unknown and len(content) > 1 and _looks_like_phrase(tokens, content[1:]):
+        return Intent.UNKNOWN, set(), None
+    if all(tokens[i].role in (None, DET) for i in content):
+        return Intent.ANSWER, set(), None
     return Intent.UNKNOWN, set(), None
+
+
+def _outside_pp(tokens: list[Token], content: list[int]) -> list[int]:
+    """Content indices not inside a prepositional phrase (nor carrying ب / ل)."""
+    out: list[int] = []
+    in_pp = False
+    for i in content:
+        tok = tokens[i]
+        if tok.role in (LOC, GOAL, SRC, FOR):
+            in_pp = True
+            continue
+        if tok.preposition in ("ب", "ل"):
+            in_pp = True
+            continue
+        if in_pp and tok.role is None and (tok.has_slot or tok.unknown):
+            if _is_noun(tok) or tok.sense("function") or tok.unknown:
+                in_pp = tok.lang == "ar"  # Arabic adjectives follow their noun
+            continue
+        if tok.role is not None and tok.role != DET:
+            in_pp = False
+        out.append(i)
+    return out
+
+
+def _looks_like_phrase(tokens: list[Token], rest: list[int]) -> bool:
+    """Whether the words after the head begin a noun or prepositional phrase."""
+    first = tokens[rest[0]]
+    return first.role in (DET, LOC, GOAL, SRC, AUX) or (first.lang == "ar" and first.article)
 
 
 def _arabic_predicate(tokens: list[Token], content: list[int]) -> bool:
