@@ -29,8 +29,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"teachbot {__version__}")
     parser.add_argument(
-        "--config", metavar="TOML", help="settings file (defaults are built in; "
-        "TEACHBOT_<SECTION>_<KEY> environment variables override both)"
+        "--config",
+        metavar="TOML",
+        help="settings file (defaults are built in; "
+        "TEACHBOT_<SECTION>_<KEY> environment variables override both)",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):

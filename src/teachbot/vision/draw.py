@@ -26,6 +26,14 @@ def annotate(image: np.ndarray, regions: list[Region]) -> np.ndarray:
         (tw, th), base = cv2.getTextSize(label, cv2.FONT_HERSHEY_SIMPLEX, 0.5 * scale, 1)
         ty = max(th + base, y - 3)
         cv2.rectangle(out, (x, ty - th - base), (x + tw, ty + base // 2), (0, 0, 0), -1)
-        cv2.putText(out, label, (x, ty - base // 2), cv2.FONT_HERSHEY_SIMPLEX, 0.5 * scale,
-                    (255, 255, 255), 1, cv2.LINE_AA)
+        cv2.putText(
+            out,
+            label,
+            (x, ty - base // 2),
+            cv2.FONT_HERSHEY_SIMPLEX,
+            0.5 * scale,
+            (255, 255, 255),
+            1,
+            cv2.LINE_AA,
+        )
     return out

@@ -56,9 +56,7 @@ def edge_size(roi: RoiPic, *, high: float = 100.0) -> tuple[int, int]:
     return int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1)
 
 
-def distance_from_height(
-    *, camera_height: float, object_height: float, tilt_rad: float
-) -> float:
+def distance_from_height(*, camera_height: float, object_height: float, tilt_rad: float) -> float:
     """Ground distance to an object by seed 001 eq. (24)-(25).
 
     ``BC = (H - h) / tan(alpha)``: a camera at height ``H`` looking down at

@@ -30,8 +30,16 @@ class SceneObject:
     bbox: BBox
 
 
-def _draw(img: np.ndarray, shape: str, cx: int, cy: int, size: int, angle: float,
-          rgb: tuple[int, int, int], rng: np.random.Generator) -> None:
+def _draw(
+    img: np.ndarray,
+    shape: str,
+    cx: int,
+    cy: int,
+    size: int,
+    angle: float,
+    rgb: tuple[int, int, int],
+    rng: np.random.Generator,
+) -> None:
     if shape == "circle":
         cv2.circle(img, (cx, cy), size // 2, rgb, -1, cv2.LINE_AA)
         return
@@ -92,8 +100,16 @@ def synthetic_scene(
         img[layer > 127] = SCENE_COLOURS[colour]
         taken[max(0, cy - m) : cy + m, max(0, cx - m) : cx + m] = True
         objects.append(
-            SceneObject(colour, shape, (int(xs.min()), int(ys.min()),
-                                        int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1)))
+            SceneObject(
+                colour,
+                shape,
+                (
+                    int(xs.min()),
+                    int(ys.min()),
+                    int(xs.max() - xs.min() + 1),
+                    int(ys.max() - ys.min() + 1),
+                ),
+            )
         )
     if noise_sigma > 0:
         noise = rng.normal(0.0, noise_sigma, img.shape)

@@ -32,11 +32,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "print each frame's regions: box, centroid, area, colour, colour confidence "
         "and shape.",
     )
-    p.add_argument("inputs", nargs="+", metavar="IMAGE",
-                   help="image files, folders of images, or video files")
-    p.add_argument("--colour", "--color", choices=[*COLOUR_NAMES, "any"], metavar="NAME",
-                   help=f"only objects of this colour ({', '.join(COLOUR_NAMES)}); "
-                   "default: all chromatic objects; 'any': all that is not black")
+    p.add_argument(
+        "inputs", nargs="+", metavar="IMAGE", help="image files, folders of images, or video files"
+    )
+    p.add_argument(
+        "--colour",
+        "--color",
+        choices=[*COLOUR_NAMES, "any"],
+        metavar="NAME",
+        help=f"only objects of this colour ({', '.join(COLOUR_NAMES)}); "
+        "default: all chromatic objects; 'any': all that is not black",
+    )
     p.add_argument("--out", metavar="DIR", help="write annotated images (boxes, contours, labels)")
     p.add_argument("--json", action="store_true", help="print JSON lines instead of a table")
     p.add_argument("--denoise", action="store_true", help="median-filter frames first")
@@ -122,10 +128,11 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         out_dir.mkdir(parents=True, exist_ok=True)
     failures = 0
     if not args.json:
-        print(f"{'file':40s} {'#':>2s} {'x':>5s} {'y':>5s} {'w':>5s} {'h':>5s} "
-              f"{'cx':>7s} {'cy':>7s} {'area':>8s} {'colour':8s} {'conf':>5s} shape")
-    bar = tqdm(total=total or None, unit="frame", file=sys.stderr, disable=None,
-               desc="detect")
+        print(
+            f"{'file':40s} {'#':>2s} {'x':>5s} {'y':>5s} {'w':>5s} {'h':>5s} "
+            f"{'cx':>7s} {'cy':>7s} {'area':>8s} {'colour':8s} {'conf':>5s} shape"
+        )
+    bar = tqdm(total=total or None, unit="frame", file=sys.stderr, disable=None, desc="detect")
     for name, rgb, error in iter_frames(paths):
         bar.update(1)
         if error is not None:
@@ -134,8 +141,9 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
             continue
         assert rgb is not None
         frame = median_denoise(rgb, ksize=settings.vision.median_ksize) if args.denoise else rgb
-        regions = extract_regions(frame, colour=args.colour,
-                                  min_area_fraction=settings.vision.min_area_fraction)
+        regions = extract_regions(
+            frame, colour=args.colour, min_area_fraction=settings.vision.min_area_fraction
+        )
         if not args.no_shapes:
             _label_shapes(regions)
         for i, r in enumerate(regions):
@@ -145,9 +153,11 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
             else:
                 x, y, w, h = r.bbox
                 shape = f"{r.shape} {r.shape_confidence:.2f}" if r.shape else "-"
-                print(f"{name[-40:]:40s} {i:2d} {x:5d} {y:5d} {w:5d} {h:5d} "
-                      f"{r.centroid[0]:7.1f} {r.centroid[1]:7.1f} {r.area:8.0f} "
-                      f"{r.colour:8s} {r.colour_confidence:5.2f} {shape}")
+                print(
+                    f"{name[-40:]:40s} {i:2d} {x:5d} {y:5d} {w:5d} {h:5d} "
+                    f"{r.centroid[0]:7.1f} {r.centroid[1]:7.1f} {r.area:8.0f} "
+                    f"{r.colour:8s} {r.colour_confidence:5.2f} {shape}"
+                )
         if not regions and not args.json:
             print(f"{name[-40:]:40s}  - no objects found")
         if out_dir:

@@ -46,17 +46,26 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--data", metavar="DIR", help="data root (default: settings data_dir)")
-    p.add_argument("--max-side", type=int, default=800,
-                   help="shrink photos to this longer side first (default 800)")
-    p.add_argument("--min-area", type=float, default=0.005,
-                   help="smallest region as a fraction of the frame (default 0.005)")
+    p.add_argument(
+        "--max-side",
+        type=int,
+        default=800,
+        help="shrink photos to this longer side first (default 800)",
+    )
+    p.add_argument(
+        "--min-area",
+        type=float,
+        default=0.005,
+        help="smallest region as a fraction of the frame (default 0.005)",
+    )
     p.add_argument("--limit", type=int, default=0, help="use only the first N images of each set")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
 
-def evaluate_fruit(folder: Path, *, max_side: int, min_area: float, limit: int = 0,
-                   separate_touching: bool = False) -> dict:
+def evaluate_fruit(
+    folder: Path, *, max_side: int, min_area: float, limit: int = 0, separate_touching: bool = False
+) -> dict:
     images = read_boxed_images(folder)
     if limit:
         images = images[:limit]
@@ -68,8 +77,9 @@ def evaluate_fruit(folder: Path, *, max_side: int, min_area: float, limit: int =
     for item in tqdm(images, desc="fruit", unit="img", file=sys.stderr, disable=None):
         img = read_image(item.path, max_side=max_side)
         scale = img.shape[1] / item.width
-        regions = extract_regions(img, min_area_fraction=min_area,
-                                  separate_touching=separate_touching)
+        regions = extract_regions(
+            img, min_area_fraction=min_area, separate_touching=separate_touching
+        )
         fruit = [r for r in regions if r.colour in {"red", "green", "yellow", "orange"}]
         truth = [(label, scale_box(box, scale)) for label, box in item.boxes]
         for label, gt in truth:
@@ -83,8 +93,10 @@ def evaluate_fruit(folder: Path, *, max_side: int, min_area: float, limit: int =
             any(r.colour in FRUIT_COLOURS[lab] and iou(r.bbox, gt) >= 0.5 for lab, gt in truth)
             for r in fruit
         )
-    per_class = {k: {"boxes": totals[k], "found": hits[k], "recall": hits[k] / totals[k]}
-                 for k in sorted(totals)}
+    per_class = {
+        k: {"boxes": totals[k], "found": hits[k], "recall": hits[k] / totals[k]}
+        for k in sorted(totals)
+    }
     return {
         "images": len(images),
         "boxes": sum(totals.values()),
@@ -111,13 +123,18 @@ def _union(regions: list[Region]) -> BBox | None:
 def coil_truth_box(img: np.ndarray) -> BBox | None:
     """Box of the object: pixels brighter than the velvet (grey level 25-26 in
     COIL) by a margin, after a 3x3 opening against sensor specks."""
-    fg = cv2.morphologyEx((img.max(axis=2) > 40).astype(np.uint8), cv2.MORPH_OPEN,
-                          np.ones((3, 3), np.uint8))
+    fg = cv2.morphologyEx(
+        (img.max(axis=2) > 40).astype(np.uint8), cv2.MORPH_OPEN, np.ones((3, 3), np.uint8)
+    )
     ys, xs = np.nonzero(fg)
     if xs.size == 0:
         return None
-    return (int(xs.min()), int(ys.min()), int(xs.max() - xs.min() + 1),
-            int(ys.max() - ys.min() + 1))
+    return (
+        int(xs.min()),
+        int(ys.min()),
+        int(xs.max() - xs.min() + 1),
+        int(ys.max() - ys.min() + 1),
+    )
 
 
 def evaluate_coil(folder: Path, *, limit: int = 0) -> dict:
@@ -127,8 +144,9 @@ def evaluate_coil(folder: Path, *, limit: int = 0) -> dict:
     result = {}
     for mode, colour in (("chromatic", None), ("not-black", "any")):
         qs = []
-        for path, _label in tqdm(items, desc=f"coil {mode}", unit="img", file=sys.stderr,
-                                 disable=None):
+        for path, _label in tqdm(
+            items, desc=f"coil {mode}", unit="img", file=sys.stderr, disable=None
+        ):
             img = read_image(path)
             gt = coil_truth_box(img)
             if gt is None:
@@ -136,9 +154,13 @@ def evaluate_coil(folder: Path, *, limit: int = 0) -> dict:
             found = _union(extract_regions(img, colour=colour, min_area_fraction=0.002))
             qs.append(roi_quality(found, gt) if found else 0.0)
         arr = np.array(qs)
-        result[mode] = {"images": int(arr.size), "mean_q": float(arr.mean()),
-                        "min_q": float(arr.min()), "max_q": float(arr.max()),
-                        "median_q": float(np.median(arr))}
+        result[mode] = {
+            "images": int(arr.size),
+            "mean_q": float(arr.mean()),
+            "min_q": float(arr.min()),
+            "max_q": float(arr.max()),
+            "median_q": float(np.median(arr)),
+        }
     return result
 
 
@@ -147,31 +169,43 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     fruit_dir = data_path(root, "fruit-detection-voc")
     coil_dir = data_path(root, "coil-100")
     report = {
-        "fruit": evaluate_fruit(fruit_dir, max_side=args.max_side, min_area=args.min_area,
-                                limit=args.limit),
+        "fruit": evaluate_fruit(
+            fruit_dir, max_side=args.max_side, min_area=args.min_area, limit=args.limit
+        ),
         "fruit_separate_touching": evaluate_fruit(
-            fruit_dir, max_side=args.max_side, min_area=args.min_area, limit=args.limit,
-            separate_touching=True),
+            fruit_dir,
+            max_side=args.max_side,
+            min_area=args.min_area,
+            limit=args.limit,
+            separate_touching=True,
+        ),
         "coil": evaluate_coil(coil_dir, limit=args.limit),
         "seed_002_table_2_hsv": SEED_Q,
     }
     if args.json:
         print(json.dumps(report, indent=2))
         return 0
-    for key, title in (("fruit", "colour-first extraction"),
-                       ("fruit_separate_touching", "+ watershed split of touching objects")):
+    for key, title in (
+        ("fruit", "colour-first extraction"),
+        ("fruit_separate_touching", "+ watershed split of touching objects"),
+    ):
         f = report[key]
         print(f"fruit-detection-voc ({f['images']} images, {f['boxes']} boxes), {title}")
         print(f"  {'class':8s} {'boxes':>6s} {'found':>6s} {'recall':>7s}")
         for k, v in f["per_class"].items():
             print(f"  {k:8s} {v['boxes']:6d} {v['found']:6d} {v['recall']:7.3f}")
-        print(f"  recall {f['recall']:.3f}  precision {f['precision']:.3f} "
-              f"({f['regions']} fruit-coloured regions)  mean q {f['mean_q']:.3f}  "
-              f"{1000 * f['seconds_per_image']:.1f} ms/image")
+        print(
+            f"  recall {f['recall']:.3f}  precision {f['precision']:.3f} "
+            f"({f['regions']} fruit-coloured regions)  mean q {f['mean_q']:.3f}  "
+            f"{1000 * f['seconds_per_image']:.1f} ms/image"
+        )
     print("COIL-100 RoI quality q (seed 002 eq. 2)")
     for mode, v in report["coil"].items():
-        print(f"  {mode:10s} images {v['images']:5d} mean {v['mean_q']:.3f} "
-              f"median {v['median_q']:.3f} min {v['min_q']:.3f} max {v['max_q']:.3f}")
-    print("seed 002 Table 2 (HSV), average q: " +
-          ", ".join(f"{k} {v:.3f}" for k, v in SEED_Q.items()))
+        print(
+            f"  {mode:10s} images {v['images']:5d} mean {v['mean_q']:.3f} "
+            f"median {v['median_q']:.3f} min {v['min_q']:.3f} max {v['max_q']:.3f}"
+        )
+    print(
+        "seed 002 Table 2 (HSV), average q: " + ", ".join(f"{k} {v:.3f}" for k, v in SEED_Q.items())
+    )
     return 0

@@ -49,11 +49,15 @@ OPERATORS: dict[str, Callable[[np.ndarray], np.ndarray]] = {
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
-        "edges", help="Sobel, fuzzy Sobel, Laplace, Canny (4 threshold pairs) measured",
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+        "edges",
+        help="Sobel, fuzzy Sobel, Laplace, Canny (4 threshold pairs) measured",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("--data", metavar="DIR", help="data root (default: settings data_dir)")
-    p.add_argument("--images", type=int, default=200,
-                   help="number of COIL-100 images (every 6th, default 200)")
+    p.add_argument(
+        "--images", type=int, default=200, help="number of COIL-100 images (every 6th, default 200)"
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -64,8 +68,13 @@ def silhouette_outline(rgb: np.ndarray) -> np.ndarray:
     return cv2.morphologyEx(fg, cv2.MORPH_GRADIENT, np.ones((3, 3), np.uint8)) > 0
 
 
-def measure(grey_images: list[np.ndarray], outlines: list[np.ndarray],
-            op: Callable[[np.ndarray], np.ndarray], *, seed: int = 0) -> dict[str, float]:
+def measure(
+    grey_images: list[np.ndarray],
+    outlines: list[np.ndarray],
+    op: Callable[[np.ndarray], np.ndarray],
+    *,
+    seed: int = 0,
+) -> dict[str, float]:
     rng = np.random.default_rng(seed)
     kernel = np.ones((5, 5), np.uint8)
     frac, recall, on, pieces, gain, times = [], [], [], [], [], []
@@ -82,28 +91,39 @@ def measure(grey_images: list[np.ndarray], outlines: list[np.ndarray],
         pieces.append(100.0 * (n - 1) / max(1, outline.sum()))
         noisy = np.clip(grey + rng.normal(0, 10, grey.shape), 0, 255).astype(np.uint8)
         gain.append(op(noisy).sum() / max(1, e.sum()))
-    return {"edge_pct": 100 * float(np.mean(frac)), "outline_recall": float(np.mean(recall)),
-            "on_outline": float(np.mean(on)), "pieces": float(np.mean(pieces)),
-            "noise_gain": float(np.median(gain)), "ms": 1000 * float(np.median(times))}
+    return {
+        "edge_pct": 100 * float(np.mean(frac)),
+        "outline_recall": float(np.mean(recall)),
+        "on_outline": float(np.mean(on)),
+        "pieces": float(np.mean(pieces)),
+        "noise_gain": float(np.median(gain)),
+        "ms": 1000 * float(np.median(times)),
+    }
 
 
 def run(args: argparse.Namespace, settings: Settings) -> int:
     items = read_labelled_images(data_path(Path(args.data or settings.data_dir), "coil-100"))
-    items = items[:: 6][: args.images]
+    items = items[::6][: args.images]
     greys, outlines = [], []
     for path, _ in tqdm(items, desc="load", unit="img", file=sys.stderr, disable=None):
         rgb = read_image(path)
         greys.append(cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY))
         outlines.append(silhouette_outline(rgb))
-    report = {name: measure(greys, outlines, op) for name, op in
-              tqdm(OPERATORS.items(), desc="operators", file=sys.stderr, disable=None)}
+    report = {
+        name: measure(greys, outlines, op)
+        for name, op in tqdm(OPERATORS.items(), desc="operators", file=sys.stderr, disable=None)
+    }
     if args.json:
         print(json.dumps({"images": len(items), "operators": report}, indent=2))
         return 0
     print(f"COIL-100, {len(items)} images (128x128)")
-    print(f"  {'operator':24s} {'edge %':>7s} {'outline recall':>15s} {'on outline':>11s} "
-          f"{'pieces':>7s} {'noise gain':>11s} {'ms':>6s}")
+    print(
+        f"  {'operator':24s} {'edge %':>7s} {'outline recall':>15s} {'on outline':>11s} "
+        f"{'pieces':>7s} {'noise gain':>11s} {'ms':>6s}"
+    )
     for name, m in report.items():
-        print(f"  {name:24s} {m['edge_pct']:7.2f} {m['outline_recall']:15.3f} "
-              f"{m['on_outline']:11.3f} {m['pieces']:7.2f} {m['noise_gain']:11.2f} {m['ms']:6.2f}")
+        print(
+            f"  {name:24s} {m['edge_pct']:7.2f} {m['outline_recall']:15.3f} "
+            f"{m['on_outline']:11.3f} {m['pieces']:7.2f} {m['noise_gain']:11.2f} {m['ms']:6.2f}"
+        )
     return 0

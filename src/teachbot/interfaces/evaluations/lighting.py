@@ -35,8 +35,11 @@ SCALES = (0.4, 0.6, 0.8, 1.0, 1.2, 1.4, 1.6)
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
-        "lighting", help="HSV table vs mean-RGB colour naming under brightness 0.4x-1.6x",
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+        "lighting",
+        help="HSV table vs mean-RGB colour naming under brightness 0.4x-1.6x",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("--data", metavar="DIR", help="data root (default: settings data_dir)")
     p.add_argument("--limit", type=int, default=0, help="use only the first N photos")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -46,8 +49,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def _samples_fruit(folder: Path, limit: int) -> list[tuple[np.ndarray, np.ndarray, set[str]]]:
     out = []
     images = read_boxed_images(folder)
-    for item in tqdm(images[:limit] if limit else images, desc="fruit", unit="img",
-                     file=sys.stderr, disable=None):
+    for item in tqdm(
+        images[:limit] if limit else images, desc="fruit", unit="img", file=sys.stderr, disable=None
+    ):
         img = read_image(item.path, max_side=600)
         scale = img.shape[1] / item.width
         regions = extract_regions(img, min_area_fraction=0.005)
@@ -80,10 +84,12 @@ def score(samples: list[tuple[np.ndarray, np.ndarray, set[str]]]) -> dict[str, l
         for crop, mask, right in samples:
             lit = np.clip(crop.astype(np.float32) * s, 0, 255).astype(np.uint8)
             if min(lit.shape[:2]) < 16:
-                lit = np.pad(lit, ((0, max(0, 16 - lit.shape[0])), (0, max(0, 16 - lit.shape[1])),
-                                   (0, 0)))
-                mask = np.pad(mask, ((0, lit.shape[0] - mask.shape[0]),
-                                     (0, lit.shape[1] - mask.shape[1])))
+                lit = np.pad(
+                    lit, ((0, max(0, 16 - lit.shape[0])), (0, max(0, 16 - lit.shape[1])), (0, 0))
+                )
+                mask = np.pad(
+                    mask, ((0, lit.shape[0] - mask.shape[0]), (0, lit.shape[1] - mask.shape[1]))
+                )
             name, _ = vote_colour(colour_labels(lit), mask)
             ok_hsv += name in right
             ok_rgb += mean_rgb_colour(lit, mask) in right
@@ -98,8 +104,9 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         "fruit photos": _samples_fruit(data_path(root, "fruit-detection-voc"), args.limit),
         "synthetic shapes": _samples_synthetic(),
     }
-    report = {name: {"objects": len(s), "scales": list(SCALES), **score(s)}
-              for name, s in sets.items()}
+    report = {
+        name: {"objects": len(s), "scales": list(SCALES), **score(s)} for name, s in sets.items()
+    }
     if args.json:
         print(json.dumps(report, indent=2))
         return 0
