@@ -1,0 +1,102 @@
+import json
+import subprocess
+import sys
+
+import cv2
+import pytest
+
+from teachbot.interfaces.cli import main
+from teachbot.vision.synthetic import synthetic_scene
+
+
+@pytest.fixture()
+def scene_file(tmp_path):
+    img, objects = synthetic_scene(seed=5, n_objects=3, width=320, height=240)
+    path = tmp_path / "scene.png"
+    cv2.imwrite(str(path), cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
+    return path, objects
+
+
+def test_help_lists_commands(capsys):
+    assert main([]) == 0
+    out = capsys.readouterr().out
+    for command in ("detect", "evaluate", "demo"):
+        assert command in out
+
+
+def test_detect_json_lines(scene_file, capsys):
+    path, objects = scene_file
+    assert main(["detect", str(path), "--json"]) == 0
+    records = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert sorted(r["colour"] for r in records) == sorted(o.colour for o in objects)
+    for r in records:
+        assert set(r) >= {"file", "bbox", "centroid", "area", "colour", "colour_confidence",
+                          "shape", "shape_confidence"}
+        assert len(r["bbox"]) == 4
+
+
+def test_detect_table_annotated_output_and_colour_filter(scene_file, tmp_path, capsys):
+    path, objects = scene_file
+    out_dir = tmp_path / "out"
+    colour = objects[0].colour
+    assert main(["detect", str(path), "--colour", colour, "--out", str(out_dir)]) == 0
+    text = capsys.readouterr().out
+    assert colour in text and "colour" in text.splitlines()[0]
+    written = cv2.imread(str(out_dir / "scene_detect.png"))
+    assert written is not None and written.shape[:2] == (240, 320)
+
+
+def test_detect_folder_and_video(scene_file, tmp_path, capsys):
+    path, _ = scene_file
+    video = tmp_path / "clip.avi"
+    frame = cv2.imread(str(path))
+    writer = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"MJPG"), 5,
+                             (frame.shape[1], frame.shape[0]))
+    for _ in range(3):
+        writer.write(frame)
+    writer.release()
+    assert main(["detect", str(path.parent), str(video), "--json", "--no-shapes"]) == 0
+    files = {json.loads(line)["file"] for line in capsys.readouterr().out.splitlines()}
+    assert str(path) in files
+    assert {f"{video}#0", f"{video}#2"} <= files
+
+
+def test_detect_bad_inputs_are_reported_and_the_rest_goes_on(scene_file, tmp_path, capsys):
+    path, _ = scene_file
+    bad = tmp_path / "broken.png"
+    bad.write_bytes(b"\x89PNG not really")
+    assert main(["detect", str(bad), str(path), "--json", "--no-shapes"]) == 1
+    captured = capsys.readouterr()
+    assert "broken.png" in captured.err and "decode" in captured.err
+    assert captured.out.strip()  # the good image was still processed
+
+
+def test_console_script_runs():
+    result = subprocess.run([sys.executable, "-m", "teachbot.interfaces.cli", "--version"],
+                            capture_output=True, text=True, check=True)
+    assert "teachbot" in result.stdout
+
+
+def test_evaluate_detection_small(data_dir, capsys):
+    assert main(["evaluate", "detection", "--data", str(data_dir), "--limit", "6", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["fruit"]["images"] == 6
+    assert 0.0 <= report["fruit"]["recall"] <= 1.0
+    assert report["coil"]["not-black"]["mean_q"] > 0.8
+
+
+def test_evaluate_lighting_and_edges_small(data_dir, capsys):
+    assert main(["evaluate", "lighting", "--data", str(data_dir), "--limit", "4", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    synth = report["synthetic shapes"]
+    assert synth["hsv_table"][3] == 1.0  # at 1.0x every drawn colour is named right
+    assert synth["mean_rgb"][0] < synth["hsv_table"][0]  # dim light: RGB fails first
+    assert main(["evaluate", "edges", "--data", str(data_dir), "--images", "5", "--json"]) == 0
+    edges = json.loads(capsys.readouterr().out)["operators"]
+    assert edges["canny 40/100"]["outline_recall"] > 0.5
+
+
+def test_demo_writes_picture(tmp_path, capsys):
+    assert main(["demo", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "vision_scene.png").is_file()
+    assert "objects found" in capsys.readouterr().out
