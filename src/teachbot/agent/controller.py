@@ -1,0 +1,296 @@
+"""The Controller: wires the dialogue to the knowledge store, the language
+layer and a perception (and motion) port.
+
+Everything above the agent layer (the CLI, a web UI) talks to a
+:class:`Controller` only. Perception ports provided here:
+
+* :class:`RegionPerception` -- objects found in an RGB image by the vision
+  pipeline (:func:`teachbot.vision.segment.extract_regions`, colour first, then
+  the neuro-Zernike shape classifier of :func:`teachbot.vision.shape.label_shapes`).
+  A still image cannot be acted on, so motion is :class:`~teachbot.dialogue.ports.NoMotion`.
+* :func:`demo_scene` -- a small scripted scene (red ball-like circle, blue
+  square, yellow triangle) for trying the dialogue without a camera.
+* ``"sim"`` -- the head camera of the MuJoCo simulation, read through the same
+  region pipeline (motion skills are not wired to the simulated arm yet).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from teachbot.dialogue.manager import DialogueManager, Turn
+from teachbot.dialogue.ports import (
+    AppearancePort,
+    MotionPort,
+    NoMotion,
+    PerceptionPort,
+    ScriptedScene,
+    SeenObject,
+    SignatureAppearance,
+)
+from teachbot.knowledge.store import KnowledgeStore
+from teachbot.types import Region
+
+#: Shape labels the dialogue knows (the vision classifier may also say "unknown").
+KNOWN_SHAPES = frozenset({"circle", "square", "rectangle", "triangle"})
+#: Colour names of the vision layer the vocabulary does not use as they are.
+_COLOUR_ALIASES = {"purple": "magenta", "violet": "magenta", "pink": "magenta"}
+
+
+def seen_objects_from_regions(
+    regions: list[Region], frame_shape: tuple[int, ...], *, small_below: float = 0.01,
+    big_above: float = 0.08,
+) -> list[SeenObject]:
+    """Turn vision :class:`~teachbot.types.Region` s into dialogue :class:`SeenObject` s.
+
+    Parameters
+    ----------
+    regions : list of Region
+        As returned by :func:`teachbot.vision.segment.extract_regions`.
+    frame_shape : tuple
+        ``(height, width, ...)`` of the frame the regions came from.
+    small_below, big_above : float
+        Area fractions under / over which an object is called "small" / "big".
+    """
+    if len(frame_shape) < 2 or frame_shape[0] <= 0 or frame_shape[1] <= 0:
+        raise ValueError(f"frame_shape must be (height, width, ...) > 0, got {frame_shape!r}")
+    height, width = int(frame_shape[0]), int(frame_shape[1])
+    seen = []
+    for index, region in enumerate(regions):
+        cx, cy = region.centroid
+        share = float(region.area) / float(width * height)
+        shape = region.shape if region.shape in KNOWN_SHAPES else None
+        colour = _COLOUR_ALIASES.get(region.colour, region.colour)
+        if colour in ("unknown", "", None):
+            colour = None
+        seen.append(
+            SeenObject(
+                id=f"r{index}",
+                colour=colour,
+                shape=shape,
+                position=(float(cx) / width, float(cy) / height),
+                area=share,
+                size="small" if share < small_below else "big" if share > big_above else None,
+                features=(index,),
+            )
+        )
+    return seen
+
+
+class RegionPerception:
+    """A :class:`PerceptionPort` over frames from any source, through the vision pipeline.
+
+    Parameters
+    ----------
+    frame_source : callable
+        Returns the current RGB uint8 frame ``(H, W, 3)``.
+    min_area_fraction : float
+        Smallest object as a share of the frame (see ``extract_regions``).
+    static : bool
+        True when the frame never changes (an image file): regions are
+        computed once and cached.
+    """
+
+    def __init__(
+        self,
+        frame_source: Callable[[], np.ndarray],
+        *,
+        min_area_fraction: float = 0.0005,
+        static: bool = False,
+    ) -> None:
+        self.frame_source = frame_source
+        self.min_area_fraction = float(min_area_fraction)
+        self.static = static
+        self._cache: list[SeenObject] | None = None
+        self.regions: list[Region] = []
+
+    @classmethod
+    def from_image(cls, path: str | Path, *, min_area_fraction: float = 0.0005,
+                   max_side: int = 640) -> RegionPerception:
+        """Perception of one still image file (RGB after reading)."""
+        from teachbot.vision.image import read_image
+
+        image = read_image(path, max_side=max_side)
+        return cls(lambda: image, min_area_fraction=min_area_fraction, static=True)
+
+    def visible_objects(self) -> list[SeenObject]:
+        if self.static and self._cache is not None:
+            return list(self._cache)
+        from teachbot.vision.segment import extract_regions
+        from teachbot.vision.shape import label_shapes
+
+        frame = self.frame_source()
+        regions = extract_regions(frame, min_area_fraction=self.min_area_fraction)
+        label_shapes(regions)
+        self.regions = regions
+        objects = seen_objects_from_regions(regions, frame.shape)
+        if self.static:
+            self._cache = objects
+        return list(objects)
+
+
+def demo_scene() -> ScriptedScene:
+    """Three objects on a table, for trying the dialogue without a camera."""
+    return ScriptedScene.of(
+        ("red", "circle", 0.2, 0.55),
+        ("blue", "square", 0.5, 0.5),
+        ("yellow", "triangle", 0.8, 0.6),
+    )
+
+
+def sim_perception(*, gl_backend: str | None = None, seed: int = 0,
+                   size: tuple[int, int] = (320, 240)) -> tuple[RegionPerception, Any]:
+    """Perception of the MuJoCo simulation's head camera (a random everyday scene).
+
+    Returns the perception port and the :class:`teachbot.robot.sim.world.SimWorld`
+    (close it when done).
+
+    Raises
+    ------
+    ValueError
+        If the simulator is not installed or cannot render here.
+    """
+    try:
+        from teachbot.robot.sim.scenes import random_scene
+        from teachbot.robot.sim.world import SimWorld
+    except ImportError as exc:
+        raise ValueError(f"simulation scene not available: {exc}") from exc
+    try:
+        world = SimWorld(random_scene(seed), scene_size=size, gl_backend=gl_backend)
+    except Exception as exc:  # MuJoCo / OpenGL set-up failures come in many types
+        raise ValueError(f"simulation scene could not start: {type(exc).__name__}: {exc}") from exc
+    perception = RegionPerception(lambda: world.frame("scene", depth=False).rgb)
+    return perception, world
+
+
+class Controller:
+    """The robot's mind as the interfaces see it: one method, :meth:`respond`.
+
+    Parameters
+    ----------
+    store : KnowledgeStore
+    perception : PerceptionPort
+    motion : MotionPort, optional
+    appearance : AppearancePort, optional
+        Default: a :class:`SignatureAppearance` (colour + shape memory).
+    language : {"en", "ar"}
+        Reply language for utterances without letters.
+    speaker : str, optional
+        The person talking (stored with what they teach).
+    clock, timeout_s
+        Passed to :class:`~teachbot.dialogue.manager.DialogueManager`.
+    """
+
+    def __init__(
+        self,
+        store: KnowledgeStore,
+        perception: PerceptionPort,
+        *,
+        motion: MotionPort | None = None,
+        appearance: AppearancePort | None = None,
+        language: str = "en",
+        speaker: str | None = None,
+        clock: Callable[[], float] | None = None,
+        timeout_s: float = 60.0,
+    ) -> None:
+        from teachbot.language import Lexicon, parse
+
+        self.store = store
+        self.perception = perception
+        self.motion = motion if motion is not None else NoMotion()
+        self.appearance = appearance if appearance is not None else SignatureAppearance()
+        self._closers: list[Callable[[], None]] = []
+        options: dict[str, Any] = {"timeout_s": timeout_s}
+        if clock is not None:
+            options["clock"] = clock
+        self.dialogue = DialogueManager(
+            store,
+            perception,
+            motion=self.motion,
+            appearance=self.appearance,
+            parse=parse,
+            lexicon=None,
+            language=language,
+            speaker=speaker,
+            **options,
+        )
+        if self.dialogue.lexicon is None:  # pragma: no cover - language layer always has Lexicon
+            self.dialogue.lexicon = Lexicon()
+
+    @classmethod
+    def open(
+        cls,
+        db_url: str,
+        *,
+        scene: str | None = None,
+        language: str = "en",
+        speaker: str | None = None,
+        min_area_fraction: float = 0.0005,
+        gl_backend: str | None = None,
+        timeout_s: float = 60.0,
+    ) -> Controller:
+        """Open the memory at ``db_url`` and a scene.
+
+        Parameters
+        ----------
+        scene : str, optional
+            ``None`` (nothing in view), ``"demo"`` (:func:`demo_scene`),
+            ``"sim"`` (the simulation's head camera) or the path of an image.
+
+        Raises
+        ------
+        ValueError
+            For a scene that is not one of these or an image that cannot be read.
+        """
+        store = KnowledgeStore(db_url)
+        closers: list[Callable[[], None]] = [store.close]
+        motion: MotionPort | None = None
+        appearance: AppearancePort | None = None
+        perception: PerceptionPort
+        if scene is None or scene == "none":
+            perception = ScriptedScene()
+        elif scene == "demo":
+            demo = demo_scene()
+            perception, motion, appearance = demo, demo, demo
+        elif scene == "sim":
+            perception, world = sim_perception(gl_backend=gl_backend)
+            closers.append(world.close)
+        else:
+            path = Path(scene)
+            if not path.is_file():
+                store.close()
+                raise ValueError(
+                    f"--scene must be an image file, 'demo', 'sim' or 'none'; got {scene!r} "
+                    "(no such file)"
+                )
+            perception = RegionPerception.from_image(path, min_area_fraction=min_area_fraction)
+        controller = cls(store, perception, motion=motion, appearance=appearance,
+                         language=language, speaker=speaker, timeout_s=timeout_s)
+        controller._closers = closers
+        return controller
+
+    def respond(self, text: str) -> Turn:
+        """Answer one utterance (see :meth:`DialogueManager.respond`)."""
+        return self.dialogue.respond(text)
+
+    def greeting(self) -> str:
+        return self.dialogue.greeting()
+
+    @property
+    def state(self) -> str:
+        return self.dialogue.state
+
+    def close(self) -> None:
+        for close in reversed(self._closers):
+            close()
+        self._closers = []
+
+    def __enter__(self) -> Controller:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

@@ -1,0 +1,135 @@
+"""``teachbot chat``: talk to the robot (interactive prompt or a script of utterances)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from teachbot.config import Settings
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "chat",
+        help="talk to the robot in English or Arabic (teach, find, ask where things are)",
+        description="Talk to the robot in English or Arabic: describe the scene, teach it "
+        "objects ('this is a red ball'), ask 'what is this?', 'find the red ball', 'bring the "
+        "ball', 'where is the ball?', teach places ('the ball is in the kitchen') and new "
+        "words. What it learns is stored in the knowledge database and survives restarts. "
+        "Say 'cancel' to drop a question, 'stop' to stop.",
+        epilog="Examples: teachbot chat --scene demo;  teachbot chat --script "
+        "examples/dialogues/teach_en.txt --scene demo --json;  teachbot chat --scene photo.png "
+        "--lang ar",
+    )
+    p.add_argument(
+        "--lang",
+        choices=("en", "ar"),
+        default="en",
+        help="reply language when an utterance has no letters to tell (each utterance is "
+        "otherwise answered in its own language); default en",
+    )
+    p.add_argument(
+        "--db",
+        metavar="URL",
+        help="SQLAlchemy database URL of the memory (default: settings knowledge.db_url, "
+        "sqlite:///var/teachbot.db); 'sqlite://' for a throw-away memory",
+    )
+    p.add_argument(
+        "--scene",
+        metavar="IMAGE|sim|demo|none",
+        default="none",
+        help="what the robot sees: an image file (objects found by the vision pipeline), "
+        "'sim' (the MuJoCo head camera), 'demo' (three scripted objects with a pretend arm) "
+        "or 'none' (default)",
+    )
+    p.add_argument(
+        "--script", metavar="FILE", help="read utterances from FILE, one a line (blank lines "
+        "and lines starting with # are skipped), instead of prompting; '-' reads stdin"
+    )
+    p.add_argument(
+        "--json", action="store_true", help="with --script: print one JSON object per turn "
+        "(utterance, language, intent, object, unknown_words, state, reply, learned)"
+    )
+    p.add_argument("--speaker", metavar="NAME", help="your name, stored with what you teach")
+    p.add_argument(
+        "--timeout", type=float, default=60.0, metavar="SECONDS",
+        help="how long a question waits for an answer (default 60)",
+    )
+    p.set_defaults(func=run)
+
+
+def _script_lines(source: str) -> list[str]:
+    if source == "-":
+        text = sys.stdin.read()
+    else:
+        path = Path(source)
+        if not path.is_file():
+            raise ValueError(f"--script: no such file {source!r}")
+        text = path.read_text(encoding="utf-8")
+    lines = []
+    for raw in text.splitlines():
+        line = raw.strip()
+        if line and not line.startswith("#"):
+            lines.append(line)
+    return lines
+
+
+def run(args: argparse.Namespace, settings: Settings) -> int:
+    from teachbot.agent.controller import Controller
+
+    if args.json and not args.script:
+        print("teachbot chat: --json needs --script FILE", file=sys.stderr)
+        return 2
+    try:
+        lines = _script_lines(args.script) if args.script else None
+        controller = Controller.open(
+            args.db or settings.knowledge.db_url,
+            scene=args.scene,
+            language=args.lang,
+            speaker=args.speaker,
+            min_area_fraction=settings.vision.min_area_fraction,
+            gl_backend=settings.sim.gl_backend,
+            timeout_s=args.timeout,
+        )
+    except ValueError as exc:
+        print(f"teachbot chat: {exc}", file=sys.stderr)
+        return 2
+    with controller:
+        if lines is not None:
+            return _run_script(controller, lines, as_json=args.json)
+        return _run_interactive(controller)
+
+
+def _run_script(controller, lines: list[str], *, as_json: bool) -> int:
+    from tqdm import tqdm
+
+    for line in tqdm(lines, desc="turns", unit="turn", file=sys.stderr, disable=len(lines) < 50):
+        turn = controller.respond(line)
+        if turn.error:
+            print(f"teachbot chat: internal error on {line!r}: {turn.error}", file=sys.stderr)
+        if as_json:
+            print(json.dumps(turn.to_dict(), ensure_ascii=False), flush=True)
+        else:
+            print(f"> {line}\n{turn.reply}", flush=True)
+    return 0
+
+
+def _run_interactive(controller) -> int:
+    print(controller.greeting(), flush=True)
+    while True:
+        try:
+            line = input("you> ")
+        except EOFError:
+            print()
+            return 0
+        line = line.strip()
+        if not line:
+            continue
+        if line in {"/quit", "/exit", "quit", "exit"}:
+            return 0
+        turn = controller.respond(line)
+        print(f"robot> {turn.reply}", flush=True)
+        if turn.error:
+            print(f"(internal error: {turn.error})", file=sys.stderr)
