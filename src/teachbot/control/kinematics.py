@@ -291,3 +291,42 @@ def radial_reach(
     r_in = math.sqrt(max(inner**2 - wz**2, 0.0))
     shift = g.tool_length * math.cos(tool_pitch) + (g.shoulder[0] - g.mount[0])
     return (r_in + shift, r_out + shift)
+
+
+def nudge(
+    point: np.ndarray | tuple[float, float, float],
+    action: int,
+    *,
+    step: float,
+    geometry: ArmGeometry | None = None,
+) -> np.ndarray:
+    """Move a top-down grasp point by one seed 000 §2D arm action (base frame).
+
+    The arm camera looks down the gripper with its image x-axis to the arm's
+    left and its image y-axis pointing away from the robot, so the seed's
+    actions, as the Q-learning module defines them (LEFT reduces the object's
+    image offset ``ex``, UP reduces ``ey``), are: 1 LEFT turns the table left
+    (counter-clockwise) by an arc of ``step`` metres, 2 RIGHT turns it right,
+    3 UP reaches ``step`` further out, 4 DOWN pulls ``step`` back in. Action 5
+    (CATCH) and any other value leave the point where it is.
+    """
+    g = geometry or ArmGeometry()
+    p = np.asarray(point, dtype=float).copy()
+    if p.shape != (3,) or not np.all(np.isfinite(p)):
+        raise ValueError(f"point must be 3 finite numbers, got {point!r}")
+    if not step > 0:
+        raise ValueError(f"step must be positive, got {step!r}")
+    dx, dy = p[0] - g.mount[0], p[1] - g.mount[1]
+    radial = math.hypot(dx, dy)
+    if radial < 1e-6:
+        raise ValueError("point lies on the yaw axis; no left/right/out direction")
+    angle = math.atan2(dy, dx)
+    if action in (1, 2):
+        angle += (step if action == 1 else -step) / radial
+    elif action in (3, 4):
+        radial += step if action == 3 else -step
+    else:
+        return p
+    p[0] = g.mount[0] + radial * math.cos(angle)
+    p[1] = g.mount[1] + radial * math.sin(angle)
+    return p

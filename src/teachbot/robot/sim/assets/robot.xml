@@ -47,7 +47,7 @@
   </asset>
   <worldbody>
     <light name="sun" directional="true" pos="0 0 3" dir="0.3 0.2 -1" diffuse="0.45 0.45 0.45" castshadow="false"/>
-    <geom name="floor" type="plane" size="6 6 0.1" rgba="0.56 0.56 0.54 1" contype="1" conaffinity="2" condim="3" friction="1 0.005 0.0001"/>
+    <geom name="floor" type="plane" size="6 6 0.1" rgba="0.42 0.42 0.41 1" contype="1" conaffinity="2" condim="3" friction="1 0.005 0.0001"/>
     <!-- placement points: the table top and two floor pads (visual marks only) -->
     <body name="table" pos="-0.10 0.80 0">
       <geom name="table_top" type="box" pos="0 0 0.095" size="0.10 0.10 0.005" rgba="0.55 0.5 0.46 1" contype="1" conaffinity="2"/>
@@ -66,10 +66,10 @@
       <joint name="base_y" type="slide" axis="0 1 0" armature="0" damping="0"/>
       <joint name="base_yaw" type="hinge" axis="0 0 1" armature="0" damping="0"/>
       <geom name="chassis" type="box" pos="0 0 0.07" size="0.15 0.11 0.03" mass="5"/>
-      <geom name="wheel_fl" class="visual" type="cylinder" pos="0.09 0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.2 0.2 0.22 1"/>
-      <geom name="wheel_fr" class="visual" type="cylinder" pos="0.09 -0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.2 0.2 0.22 1"/>
-      <geom name="wheel_rl" class="visual" type="cylinder" pos="-0.09 0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.2 0.2 0.22 1"/>
-      <geom name="wheel_rr" class="visual" type="cylinder" pos="-0.09 -0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.2 0.2 0.22 1"/>
+      <geom name="wheel_fl" class="visual" type="cylinder" pos="0.09 0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.32 0.32 0.34 1"/>
+      <geom name="wheel_fr" class="visual" type="cylinder" pos="0.09 -0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.32 0.32 0.34 1"/>
+      <geom name="wheel_rl" class="visual" type="cylinder" pos="-0.09 0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.32 0.32 0.34 1"/>
+      <geom name="wheel_rr" class="visual" type="cylinder" pos="-0.09 -0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.32 0.32 0.34 1"/>
       <geom name="mast" class="visual" type="box" pos="-0.10 0 0.25" size="0.012 0.012 0.15"/>
       <geom name="head" class="visual" type="box" pos="-0.10 0 0.42" size="0.02 0.04 0.02"/>
       <!-- head camera: 0.42 m up, 40 degrees down, image x = robot's right -->
@@ -98,11 +98,11 @@
                 <site name="grasp" pos="0.055 0 0" size="0.004" rgba="1 0 0 0"/>
                 <body name="finger_l" pos="0.01 0 0" gravcomp="1">
                   <joint name="finger_l" type="slide" axis="0 1 0" range="0 0.045" armature="0.05" damping="4"/>
-                  <geom name="finger_l" type="box" pos="0.03 0.005 0" size="0.03 0.005 0.012" condim="4" friction="1.5 0.02 0.002" rgba="0.35 0.35 0.37 1"/>
+                  <geom name="finger_l" type="box" pos="0.03 0.005 0" size="0.03 0.005 0.012" condim="4" friction="1.5 0.02 0.002" rgba="0.6 0.6 0.62 1"/>
                 </body>
                 <body name="finger_r" pos="0.01 0 0" gravcomp="1">
                   <joint name="finger_r" type="slide" axis="0 -1 0" range="0 0.045" armature="0.05" damping="4"/>
-                  <geom name="finger_r" type="box" pos="0.03 -0.005 0" size="0.03 0.005 0.012" condim="4" friction="1.5 0.02 0.002" rgba="0.35 0.35 0.37 1"/>
+                  <geom name="finger_r" type="box" pos="0.03 -0.005 0" size="0.03 0.005 0.012" condim="4" friction="1.5 0.02 0.002" rgba="0.6 0.6 0.62 1"/>
                 </body>
               </body>
             </body>
