@@ -311,7 +311,6 @@ class _Slots:
     unknown: list[str] = field(default_factory=list)
     unknown_surface: list[str] = field(default_factory=list)
     content_surface: list[str] = field(default_factory=list)
-    predicate_seen: bool = False
 
 
 def _is_noun(tok: Token) -> bool:
@@ -349,6 +348,8 @@ def _fill_slots(tokens: list[Token], intent: Intent, skip: set[int]) -> _Slots:
         if i in skip:
             if tok.pronoun:
                 slots.deictic = True  # أحضرها: bring it
+            if tok.role == COP:
+                after_copula = True  # "is an apple a fruit?"
             pp = None
             continue
         if tok.role is not None:
@@ -413,7 +414,11 @@ def _fill_slots(tokens: list[Token], intent: Intent, skip: set[int]) -> _Slots:
                 continue
             if obj.type is None:
                 obj.type = sense.concept
-            elif (after_copula or slots.predicate_seen) and obj.category is None:
+            elif obj.category is None and (
+                after_copula
+                # Arabic nominal sentence: التفاحة فاكهة (the apple is a fruit).
+                or (tok.lang == "ar" and not tok.article and intent in (Intent.TEACH, Intent.WHAT))
+            ):
                 obj.category = sense.concept
         elif sense.kind == "colour":
             obj.colour = obj.colour or sense.concept
