@@ -38,8 +38,18 @@ from teachbot.vision.image import read_image
 #: see docs/EVALUATION.md): ten objects of different kinds and colours, and
 #: three yellow toy cars.
 SUBSETS: dict[str, tuple[str, ...]] = {
-    "diverse10": ("obj2", "obj4", "obj13", "obj14", "obj28",
-                  "obj36", "obj39", "obj41", "obj43", "obj47"),
+    "diverse10": (
+        "obj2",
+        "obj4",
+        "obj13",
+        "obj14",
+        "obj28",
+        "obj36",
+        "obj39",
+        "obj41",
+        "obj43",
+        "obj47",
+    ),
     "similar3": ("obj6", "obj8", "obj15"),
 }
 
@@ -96,8 +106,10 @@ def read_labels(directory: str | os.PathLike[str]) -> list[tuple[str, str, float
     """Rows ``(file, label, pose_deg)`` of ``DIR/labels.csv``; ValueError if it is malformed."""
     path = Path(directory) / "labels.csv"
     if not path.is_file():
-        raise ValueError(f"{path} not found; a data set directory needs labels.csv "
-                         "with columns file,label,pose_deg")
+        raise ValueError(
+            f"{path} not found; a data set directory needs labels.csv "
+            "with columns file,label,pose_deg"
+        )
     with path.open(newline="") as fh:
         reader = csv.DictReader(fh)
         need = {"file", "label", "pose_deg"}
@@ -108,8 +120,9 @@ def read_labels(directory: str | os.PathLike[str]) -> list[tuple[str, str, float
             try:
                 rows.append((row["file"], row["label"], float(row["pose_deg"])))
             except (TypeError, ValueError):
-                raise ValueError(f"{path} line {i}: pose_deg {row['pose_deg']!r} is not a "
-                                 "number") from None
+                raise ValueError(
+                    f"{path} line {i}: pose_deg {row['pose_deg']!r} is not a number"
+                ) from None
     return rows
 
 
@@ -142,7 +155,7 @@ def load_labelled_dir(
     if pose_step_deg:
         rows = [r for r in rows if abs(r[2] / pose_step_deg - round(r[2] / pose_step_deg)) < 1e-6]
     views = []
-    for file, label, pose in (progress(rows) if progress else rows):
+    for file, label, pose in progress(rows) if progress else rows:
         rgb = read_image(Path(directory) / file)
         try:
             roi = roi_from_image(rgb)
@@ -171,8 +184,9 @@ def angle_block_split(
     if labels_arr.shape != poses.shape:
         raise ValueError(f"{labels_arr.size} labels but {poses.size} poses")
     if n_train < 1 or n_blocks < 1 or n_train % n_blocks:
-        raise ValueError(f"n_train ({n_train}) must be a positive multiple of n_blocks "
-                         f"({n_blocks})")
+        raise ValueError(
+            f"n_train ({n_train}) must be a positive multiple of n_blocks ({n_blocks})"
+        )
     per_block = n_train // n_blocks
     train, test = [], []
     for label in dict.fromkeys(labels_arr.tolist()):
@@ -183,8 +197,10 @@ def angle_block_split(
         sectors = np.array_split(idx, n_blocks)
         for sector in sectors:
             if sector.size <= per_block:
-                raise ValueError(f"object {label!r}: an angle block of {sector.size} views "
-                                 f"leaves none for testing")
+                raise ValueError(
+                    f"object {label!r}: an angle block of {sector.size} views "
+                    f"leaves none for testing"
+                )
             train.extend(sector[:per_block].tolist())
             test.extend(sector[per_block:].tolist())
     return np.array(sorted(train), dtype=int), np.array(sorted(test), dtype=int)

@@ -100,6 +100,7 @@ def seed_learners(
     keypoint_feature: str = "keypoint_sift",
     weights: Mapping[str, float] | None = None,
     random_state: int = 0,
+    error_per: str = "sample",
     **mlp_options,
 ) -> list[LearnerSpec]:
     """Seed 002's set-up: 5 colour & texture, 3 pixel-pattern, 2 keypoint RPROP MLPs.
@@ -110,6 +111,11 @@ def seed_learners(
         ``g`` per feature type (default 1 for all).
     random_state : int
         Learner ``i`` gets seed ``random_state + i``.
+    error_per : {"sample", "output"}
+        The RPROP stop rule (:class:`RpropMLP`). The seed's ``"output"``
+        (mean over all outputs <= 0.01) stops far too early with many
+        classes (recall 0.22 on 50 COIL objects, docs/EVALUATION.md), so the
+        default bounds the error summed over each sample's outputs instead.
     mlp_options
         Passed to every :class:`RpropMLP`.
     """
@@ -122,12 +128,15 @@ def seed_learners(
     ):
         for k in range(count):
             seed = random_state + len(specs)
-            specs.append(LearnerSpec(
-                feature=feature,
-                estimator=RpropMLP(random_state=seed, warm_start=True, **mlp_options),
-                weight=float(weights.get(feature, 1.0)),
-                name=f"{feature}_{k}",
-            ))
+            specs.append(
+                LearnerSpec(
+                    feature=feature,
+                    estimator=RpropMLP(random_state=seed, warm_start=True, error_per=error_per,
+                                   **mlp_options),
+                    weight=float(weights.get(feature, 1.0)),
+                    name=f"{feature}_{k}",
+                )
+            )
     return specs
 
 
@@ -172,8 +181,10 @@ class HybridEnsemble:
         self.extractors = dict(EXTRACTORS if extractors is None else extractors)
         for i, spec in enumerate(self.learners):
             if spec.feature not in self.extractors:
-                raise ValueError(f"learner {spec.name or i} uses unknown feature "
-                                 f"{spec.feature!r}; known: {sorted(self.extractors)}")
+                raise ValueError(
+                    f"learner {spec.name or i} uses unknown feature "
+                    f"{spec.feature!r}; known: {sorted(self.extractors)}"
+                )
             if spec.weight < 0:
                 raise ValueError(f"learner weight g must be >= 0, got {spec.weight}")
             spec.name = spec.name or f"{spec.feature}_{i}"
@@ -221,8 +232,9 @@ class HybridEnsemble:
         The stored views stay; RPROP learners warm-start from their weights.
         """
         if not isinstance(label, str) or not label.strip() or label == UNKNOWN:
-            raise ValueError(f"label must be a non-empty name other than {UNKNOWN!r}, "
-                             f"got {label!r}")
+            raise ValueError(
+                f"label must be a non-empty name other than {UNKNOWN!r}, got {label!r}"
+            )
         rois = _check_rois(rois)
         self._add_features(self.extract(rois), [label] * len(rois))
 
@@ -233,14 +245,16 @@ class HybridEnsemble:
             raise ValueError(f"features missing for {sorted(missing)}")
         for name in self.feature_names:
             if features[name].shape[0] != labels.size:
-                raise ValueError(f"feature {name!r} has {features[name].shape[0]} rows for "
-                                 f"{labels.size} labels")
+                raise ValueError(
+                    f"feature {name!r} has {features[name].shape[0]} rows for {labels.size} labels"
+                )
         if UNKNOWN in set(labels.tolist()):
             raise ValueError(f"{UNKNOWN!r} is reserved and cannot be a label")
         for name in self.feature_names:
             new = np.asarray(features[name], dtype=np.float32)
-            self.memory[name] = new if name not in self.memory else np.vstack(
-                [self.memory[name], new])
+            self.memory[name] = (
+                new if name not in self.memory else np.vstack([self.memory[name], new])
+            )
         self.labels = np.concatenate([self.labels, labels])
         self._train()
 
@@ -366,8 +380,10 @@ class HybridEnsemble:
         if meta.get("format") != "teachbot.hybrid_ensemble":
             raise ValueError(f"not a hybrid ensemble state (format {meta.get('format')!r})")
         if meta.get("version") != STATE_VERSION:
-            raise ValueError(f"ensemble state version {meta.get('version')!r} is not supported; "
-                             f"this teachbot reads version {STATE_VERSION}")
+            raise ValueError(
+                f"ensemble state version {meta.get('version')!r} is not supported; "
+                f"this teachbot reads version {STATE_VERSION}"
+            )
         specs = [
             LearnerSpec(
                 feature=e["feature"],
@@ -377,11 +393,13 @@ class HybridEnsemble:
             )
             for e in meta["learners"]
         ]
-        ens = cls(specs, threshold=float(meta["threshold"]), vote=meta["vote"],
-                  extractors=extractors)
+        ens = cls(
+            specs, threshold=float(meta["threshold"]), vote=meta["vote"], extractors=extractors
+        )
         ens.memory = {
             k.split("/", 1)[1]: np.asarray(v, dtype=np.float32)
-            for k, v in arrays.items() if k.startswith("memory/")
+            for k, v in arrays.items()
+            if k.startswith("memory/")
         }
         ens.labels = np.asarray(arrays["labels"]).astype(object)
         y = ens.labels.astype(str)
@@ -390,8 +408,9 @@ class HybridEnsemble:
                 continue
             if f"learner{i}/w0" in arrays:
                 est = clone(spec.estimator)
-                est.weights_ = [np.asarray(arrays[f"learner{i}/w{j}"], dtype=np.float32)
-                                for j in range(2)]
+                est.weights_ = [
+                    np.asarray(arrays[f"learner{i}/w{j}"], dtype=np.float32) for j in range(2)
+                ]
                 est.classes_ = np.asarray(arrays[f"learner{i}/classes"]).astype(str)
                 est.n_features_in_ = est.weights_[0].shape[0] - 1
                 spec.fitted = est
@@ -405,8 +424,10 @@ def _jsonable_params(est) -> dict:
     try:
         json.dumps(params)
     except TypeError:
-        raise ValueError(f"{type(est).__name__} parameters are not plain values and cannot be "
-                         "saved; use estimators with plain parameters") from None
+        raise ValueError(
+            f"{type(est).__name__} parameters are not plain values and cannot be "
+            "saved; use estimators with plain parameters"
+        ) from None
     return params
 
 

@@ -55,8 +55,10 @@ def seed_precision_recall(
     t, p = np.asarray(y_true), np.asarray(y_pred)
     c = np.asarray(confidence, dtype=float)
     if not (t.shape == p.shape == c.shape) or t.ndim != 1:
-        raise ValueError(f"y_true {t.shape}, y_pred {p.shape} and confidence {c.shape} must be "
-                         "1-d arrays of the same length")
+        raise ValueError(
+            f"y_true {t.shape}, y_pred {p.shape} and confidence {c.shape} must be "
+            "1-d arrays of the same length"
+        )
     if np.isnan(c).any():
         raise ValueError("confidence contains NaN")
     confident = c >= threshold

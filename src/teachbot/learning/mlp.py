@@ -27,14 +27,17 @@ from __future__ import annotations
 
 import numpy as np
 from sklearn.base import BaseEstimator, ClassifierMixin
+from threadpoolctl import threadpool_limits
 
 _ETA_PLUS, _ETA_MINUS = 1.2, 0.5
 _STEP_MIN, _STEP_MAX = 1e-6, 50.0
 
 
 def _sigmoid(z: np.ndarray) -> np.ndarray:
-    # Clipped so exp never overflows in float32.
-    return 1.0 / (1.0 + np.exp(-np.clip(z, -40.0, 40.0)))
+    # Clipped at +-15 (outputs within 3e-7 of 0 and 1): products of derivatives of
+    # saturated units otherwise underflow into float32 denormals, which made
+    # training several times slower; exp never overflows either.
+    return 1.0 / (1.0 + np.exp(-np.clip(z, -15.0, 15.0)))
 
 
 class RpropMLP(ClassifierMixin, BaseEstimator):
@@ -103,8 +106,9 @@ class RpropMLP(ClassifierMixin, BaseEstimator):
     def _check_X(self, X) -> np.ndarray:
         X = np.asarray(X, dtype=np.float32)
         if X.ndim != 2 or X.shape[0] == 0:
-            raise ValueError(f"X must be a non-empty 2-d array (n_samples, n_features), got "
-                             f"shape {X.shape}")
+            raise ValueError(
+                f"X must be a non-empty 2-d array (n_samples, n_features), got shape {X.shape}"
+            )
         if not np.isfinite(X).all():
             raise ValueError("X contains NaN or infinity")
         return X
@@ -117,8 +121,9 @@ class RpropMLP(ClassifierMixin, BaseEstimator):
             return [w1, w2]
         old_w1, old_w2 = self.weights_
         if old_w1.shape != w1.shape:
-            raise ValueError(f"warm start with {n_features} features, the network has "
-                             f"{old_w1.shape[0] - 1}")
+            raise ValueError(
+                f"warm start with {n_features} features, the network has {old_w1.shape[0] - 1}"
+            )
         # Known classes keep their output unit; a new class gets the fresh column.
         old_index = {c: i for i, c in enumerate(self.classes_.tolist())}
         for j, c in enumerate(classes.tolist()):
@@ -141,20 +146,28 @@ class RpropMLP(ClassifierMixin, BaseEstimator):
         if self.error_per not in ("output", "sample"):
             raise ValueError(f"error_per must be 'output' or 'sample', got {self.error_per!r}")
         if self.hidden < 1 or self.max_epochs < 0:
-            raise ValueError(f"hidden must be >= 1 and max_epochs >= 0, got {self.hidden}, "
-                             f"{self.max_epochs}")
+            raise ValueError(
+                f"hidden must be >= 1 and max_epochs >= 0, got {self.hidden}, {self.max_epochs}"
+            )
         classes, y_index = np.unique(y, return_inverse=True)
         self.weights_ = self._init_weights(X.shape[1], classes)
         self.classes_ = classes
         self.n_features_in_ = X.shape[1]
         targets = np.zeros((X.shape[0], classes.size), dtype=np.float32)
         targets[np.arange(X.shape[0]), y_index] = 1.0
-        steps = [np.full_like(w, self.step_init) for w in self.weights_]
-        prev = [np.zeros_like(w) for w in self.weights_]
-        n_out = targets.size
         error_scale = 1.0 if self.error_per == "output" else float(classes.size)
         self.errors_ = []
         self.n_epochs_ = 0
+        # One BLAS thread: these matrices are small, and on a shared machine more
+        # threads only wait for each other (measured 5x slower with 2 busy cores).
+        with threadpool_limits(limits=1, user_api="blas"):
+            self._rprop(X, targets, error_scale)
+        return self
+
+    def _rprop(self, X: np.ndarray, targets: np.ndarray, error_scale: float) -> None:
+        steps = [np.full_like(w, self.step_init) for w in self.weights_]
+        prev = [np.zeros_like(w) for w in self.weights_]
+        n_out = targets.size
         for _ in range(self.max_epochs):
             hidden, out = self._forward(X)
             diff = out - targets
@@ -178,7 +191,6 @@ class RpropMLP(ClassifierMixin, BaseEstimator):
                 w -= np.sign(g) * step
                 g_prev[...] = g
             self.n_epochs_ += 1
-        return self
 
     def decision_function(self, X) -> np.ndarray:
         """Raw sigmoid outputs, shape ``(n, n_classes)``, each in (0, 1)."""
@@ -186,8 +198,9 @@ class RpropMLP(ClassifierMixin, BaseEstimator):
             raise ValueError("this RpropMLP is not fitted yet; call fit first")
         X = self._check_X(X)
         if X.shape[1] != self.n_features_in_:
-            raise ValueError(f"X has {X.shape[1]} features, the network expects "
-                             f"{self.n_features_in_}")
+            raise ValueError(
+                f"X has {X.shape[1]} features, the network expects {self.n_features_in_}"
+            )
         return self._forward(X)[1]
 
     def predict_proba(self, X) -> np.ndarray:

@@ -52,11 +52,7 @@ SPECTRUM_BINS = 8
 COLOUR_TEXTURE_LAYOUT: tuple[tuple[str, int], ...] = (
     # proportion of the coloured pixels falling in each overlapping hue bin
     # (6, 9, 12 bins, each unshifted then shifted by 30 degrees): 54 slots
-    *(
-        (f"hue_bins_{n}_shift{int(s)}", n)
-        for s in HUE_SHIFTS_DEG
-        for n in HUE_BIN_COUNTS
-    ),
+    *((f"hue_bins_{n}_shift{int(s)}", n) for s in HUE_SHIFTS_DEG for n in HUE_BIN_COUNTS),
     ("coloured_proportion", 1),  # coloured pixels / object pixels
     ("mean_hue_sin", 1),  # circular mean hue of the coloured pixels
     ("mean_hue_cos", 1),

@@ -1,0 +1,130 @@
+"""The hybrid ensemble of seed 002 on real COIL-100 views."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from sklearn.linear_model import LogisticRegression
+from sklearn.neighbors import KNeighborsClassifier
+
+from teachbot.learning.datasets import angle_block_split, load_labelled_dir
+from teachbot.learning.ensemble import (
+    UNKNOWN,
+    HybridEnsemble,
+    LearnerSpec,
+    seed_learners,
+)
+from teachbot.learning.metrics import seed_precision_recall
+from teachbot.learning.mlp import RpropMLP
+
+OBJECTS = ["obj1", "obj4", "obj13", "obj28", "obj47"]
+
+
+@pytest.fixture(scope="module")
+def coil(data_dir):
+    views = load_labelled_dir(data_dir / "coil-100", labels=OBJECTS)
+    y = np.array([v.label for v in views])
+    train, test = angle_block_split(y, [v.pose_deg for v in views])
+    rois = [v.roi for v in views]
+    feats = HybridEnsemble().extract(rois)
+    return rois, y, train, test, feats
+
+
+def _subset(feats, idx):
+    return {k: v[idx] for k, v in feats.items()}
+
+
+def test_seed_set_up_is_the_default():
+    ens = HybridEnsemble()
+    kinds = [s.feature for s in ens.learners]
+    assert kinds.count("colour_texture") == 5 and kinds.count("tiny_pic") == 3
+    assert kinds.count("keypoint_sift") == 2
+    seeds = {s.estimator.random_state for s in ens.learners}
+    assert len(seeds) == 10 and all(isinstance(s.estimator, RpropMLP) for s in ens.learners)
+
+
+def test_learns_and_recognises_held_out_poses(coil):
+    rois, y, train, test, feats = coil
+    ens = HybridEnsemble()
+    ens.fit_features(_subset(feats, train), y[train])
+    pred, conf = ens.decide(ens.predict_proba_features(_subset(feats, test)))
+    r = seed_precision_recall(y[test], pred, conf)
+    assert r.precision >= 0.95 and r.recall >= 0.9
+    label, c = ens.classify(rois[test[0]])
+    assert label == y[test[0]] and 0.45 <= c <= 1.0
+
+
+def test_threshold_makes_unsure_answers_unknown(coil):
+    _rois, y, train, test, feats = coil
+    ens = HybridEnsemble(threshold=1.0)
+    ens.fit_features(_subset(feats, train), y[train])
+    pred, _ = ens.decide(ens.predict_proba_features(_subset(feats, test)))
+    assert (pred == UNKNOWN).all()
+
+
+def test_votes_follow_their_formulas():
+    ens = HybridEnsemble(seed_learners(colour_texture=2, tiny_pic=0, keypoint=0))
+    a = np.array([[0.8, 0.2]])
+    b = np.array([[0.4, 0.6]])
+    assert np.allclose(ens.combine([a, b], [1.0, 3.0]), [[(0.8 + 1.2) / 4, (0.2 + 1.8) / 4]])
+    ens.vote = "eq1"  # seed eq. (1) as printed: max_l(o g) / sum_l(o g)
+    assert np.allclose(ens.combine([a, b], [1.0, 3.0]), [[1.2 / 2.0, 1.8 / 2.0]])
+
+
+def test_add_object_is_incremental_and_keeps_the_memory(coil):
+    rois, y, train, test, feats = coil
+    first = train[y[train] != "obj47"]
+    ens = HybridEnsemble()
+    ens.fit_features(_subset(feats, first), y[first])
+    before = {k: v.copy() for k, v in ens.memory.items()}
+    new_views = [rois[i] for i in train[y[train] == "obj47"]]
+    ens.add_object(new_views, "obj47")
+    assert ens.classes_.tolist() == sorted(OBJECTS)
+    for k, v in before.items():
+        assert np.array_equal(ens.memory[k][: len(v)], v) and len(ens.memory[k]) == train.size
+    pred, _ = ens.predict([rois[i] for i in test[y[test] == "obj47"]])
+    assert (pred == "obj47").mean() >= 0.8
+    with pytest.raises(ValueError, match="label"):
+        ens.add_object(new_views, UNKNOWN)
+    with pytest.raises(ValueError, match="no views"):
+        ens.add_object([], "obj99")
+
+
+def test_any_scikit_learn_classifier_can_be_a_learner(coil):
+    _rois, y, train, test, feats = coil
+    learners = [
+        LearnerSpec("colour_texture", KNeighborsClassifier(n_neighbors=3), weight=1.0),
+        LearnerSpec("tiny_pic", LogisticRegression(max_iter=300), weight=2.0),
+    ]
+    ens = HybridEnsemble(learners)
+    ens.fit_features(_subset(feats, train), y[train])
+    pred, _conf = ens.decide(ens.predict_proba_features(_subset(feats, test)))
+    assert (pred == y[test]).mean() >= 0.9
+
+
+def test_state_round_trip_gives_identical_answers(coil):
+    _rois, y, train, test, feats = coil
+    learners = [*seed_learners(colour_texture=1, tiny_pic=1, keypoint=1),
+                LearnerSpec("colour_texture", LogisticRegression(max_iter=300))]
+    ens = HybridEnsemble(learners)
+    ens.fit_features(_subset(feats, train), y[train])
+    arrays, meta = ens.to_state()
+    assert all(isinstance(v, np.ndarray) and v.dtype != object for v in arrays.values())
+    again = HybridEnsemble.from_state(arrays, meta)
+    p1 = ens.predict_proba_features(_subset(feats, test))
+    p2 = again.predict_proba_features(_subset(feats, test))
+    assert np.allclose(p1, p2)
+    with pytest.raises(ValueError, match="version"):
+        HybridEnsemble.from_state(arrays, {**meta, "version": 99})
+    bad = {**meta, "learners": [{**meta["learners"][0], "class": "os.system"}]}
+    with pytest.raises(ValueError, match="not from"):
+        HybridEnsemble.from_state(arrays, bad)
+
+
+def test_bad_configuration():
+    with pytest.raises(ValueError, match="vote"):
+        HybridEnsemble(vote="max")
+    with pytest.raises(ValueError, match="unknown feature"):
+        HybridEnsemble([LearnerSpec("smell", RpropMLP())])
+    with pytest.raises(ValueError, match="knows no object"):
+        HybridEnsemble().predict_proba_features({"tiny_pic": np.zeros((1, 768))})
