@@ -160,13 +160,13 @@ def evaluate_rows(
     Returns
     -------
     dict
-        ``{"all": Score dict, "dev": ..., "test": ..., "latency_ms": {...},
-        "failures": [Failure, ...]}``.
+        ``{"all": Score dict, "dev": ..., "test": ..., "heldout": ...,
+        "latency_ms": {...}, "failures": [Failure, ...]}``.
     """
     if repeats < 1:
         raise ValueError(f"repeats must be >= 1, got {repeats}")
     lexicon = lexicon if lexicon is not None else Lexicon()
-    scores = {"all": Score(), "dev": Score(), "test": Score()}
+    scores = {"all": Score(), "dev": Score(), "test": Score(), "heldout": Score()}
     latencies: list[float] = []
     failures: list[Failure] = []
     iterable = progress(rows) if progress else rows

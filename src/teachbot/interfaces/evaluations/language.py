@@ -22,8 +22,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="Parse the labelled utterance sets utterances_en.tsv and "
         "utterances_ar.tsv and print, per language, intent accuracy, slot "
         "accuracy (per slot, and exact match of intent plus all slots) and "
-        "parse latency. Figures are given for all rows and for the dev / test "
-        "split (dev rows were looked at while improving the parser).",
+        "parse latency. Figures are given for all rows and per split: dev rows "
+        "were looked at while improving the parser, test rows were written at "
+        "the same time but not looked at, heldout rows were written after the "
+        "parser was frozen.",
     )
     parser.add_argument(
         "--data",
@@ -100,10 +102,10 @@ def _pct(value: float | None) -> str:
 
 def _print_table(lang: str, result: dict, *, show_failures: bool) -> None:
     print(f"## {lang}  ({result['data']})")
-    head = f"{'metric':28} {'all':>7} {'dev':>7} {'test':>7}"
+    head = f"{'metric':28} {'all':>7} {'dev':>7} {'test':>7} {'heldout':>7}"
     print(head)
     print("-" * len(head))
-    parts = [result[k] for k in ("all", "dev", "test")]
+    parts = [result[k] for k in ("all", "dev", "test", "heldout")]
     print(f"{'utterances':28} " + " ".join(f"{p['n']:>7}" for p in parts))
     print(
         f"{'intent accuracy %':28} " + " ".join(f"{_pct(p['intent_accuracy']):>7}" for p in parts)
