@@ -38,8 +38,13 @@ from teachbot.robot.sim.gl import import_mujoco
 from teachbot.robot.sim.scenes import PLACES, Scene, scene_mjcf
 
 #: Rest pose: arm turned back over the base, out of the head camera's view.
-STOW_POSE: dict[str, float] = {"yaw": math.pi, "shoulder": 0.5, "elbow": -0.8, "wrist": -1.27,
-                               "roll": 0.0}
+STOW_POSE: dict[str, float] = {
+    "yaw": math.pi,
+    "shoulder": 0.5,
+    "elbow": -0.8,
+    "wrist": -1.27,
+    "roll": 0.0,
+}
 
 #: OpenGL camera axes (x right, y up, z backwards) to OpenCV axes (y down, z forwards).
 _GL_TO_CV = np.diag([1.0, -1.0, -1.0])
@@ -211,8 +216,9 @@ class SimWorld(Robot):
         cam = self._camera(camera)
         fovy = math.radians(float(self.model.cam_fovy[self._cam_id[camera]]))
         f = 0.5 * cam.height / math.tan(fovy / 2)
-        return CameraIntrinsics(f, f, (cam.width - 1) / 2, (cam.height - 1) / 2,
-                                cam.width, cam.height)
+        return CameraIntrinsics(
+            f, f, (cam.width - 1) / 2, (cam.height - 1) / 2, cam.width, cam.height
+        )
 
     def _camera(self, camera: str) -> Camera:
         try:
@@ -245,8 +251,7 @@ class SimWorld(Robot):
             # MuJoCo's depth is clipped at the far plane where nothing was hit.
             far = float(self.model.vis.map.zfar * self.model.stat.extent)
             dep[dep >= far * 0.999] = np.inf
-        return Frame(camera, rgb, dep, self.intrinsics(camera), self.camera_pose(camera),
-                     self.time)
+        return Frame(camera, rgb, dep, self.intrinsics(camera), self.camera_pose(camera), self.time)
 
     def joint_states(self) -> JointStates:
         names = (*ARM_JOINTS, "finger_l", "finger_r")
@@ -299,8 +304,11 @@ class SimWorld(Robot):
 
     def base_pose(self) -> tuple[float, float, float]:
         q = self.data.qpos
-        return (float(q[self._qadr["base_x"]]), float(q[self._qadr["base_y"]]),
-                float(q[self._qadr["base_yaw"]]))
+        return (
+            float(q[self._qadr["base_x"]]),
+            float(q[self._qadr["base_y"]]),
+            float(q[self._qadr["base_yaw"]]),
+        )
 
     def base_from_world(self) -> np.ndarray:
         x, y, yaw = self.base_pose()
@@ -376,8 +384,9 @@ class GroundTruth:
     def __init__(self, world: SimWorld) -> None:
         self._w = world
         mj, m = world._mj, world.model
-        self._body = {o.name: mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, o.name)
-                      for o in world.scene.objects}
+        self._body = {
+            o.name: mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, o.name) for o in world.scene.objects
+        }
         self._geoms = {
             name: {g for g in range(m.ngeom) if m.geom_bodyid[g] == b}
             for name, b in self._body.items()
@@ -397,6 +406,33 @@ class GroundTruth:
         if name not in PLACES:
             raise ValueError(f"unknown place {name!r}; known: {', '.join(PLACES)}")
         return PLACES[name]
+
+    def judge(self, name: str, *, place: str | None = None, place_tolerance: float = 0.05
+              ) -> tuple[bool, str | None]:
+        """Did the task on object ``name`` succeed, by ground truth?
+
+        Without ``place`` the object must be held up: at least 5 cm above its
+        resting height and within 6 cm of the grasp point. With ``place`` it
+        must rest on that placement point: within ``place_tolerance`` of it
+        horizontally, on its surface (1.5 cm) and out of the gripper.
+
+        Returns ``(success, cause)``; ``cause`` names what is wrong, else None.
+        """
+        obj = self._w.scene.get(name)
+        p = self.object_position(name)
+        grasp = self._w.grasp_site_position()
+        if place is None:
+            if p[2] < obj.height / 2 + 0.05:
+                return False, "not_lifted"
+            if np.linalg.norm(p - grasp) > 0.06:
+                return False, "not_in_gripper"
+            return True, None
+        px, py, pz = self.place(place)
+        if math.hypot(p[0] - px, p[1] - py) > place_tolerance:
+            return False, "off_target"
+        if abs(p[2] - (pz + obj.height / 2)) > 0.015:
+            return False, "not_resting"
+        return True, None
 
     def segmentation(self, camera: str) -> dict[str, np.ndarray]:
         """Boolean visible-pixel mask of each object in a camera's current view."""
@@ -421,6 +457,10 @@ class GroundTruth:
             if mask.sum() < min_pixels:
                 continue
             ys, xs = np.nonzero(mask)
-            out[name] = (int(xs.min()), int(ys.min()), int(xs.max() - xs.min() + 1),
-                         int(ys.max() - ys.min() + 1))
+            out[name] = (
+                int(xs.min()),
+                int(ys.min()),
+                int(xs.max() - xs.min() + 1),
+                int(ys.max() - ys.min() + 1),
+            )
         return out

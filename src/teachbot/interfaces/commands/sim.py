@@ -1,0 +1,193 @@
+"""``teachbot sim``: run the find-approach-grip skill headless in a seeded MuJoCo scene.
+
+Writes the run as a video (``sim.mp4``, mp4v: the overview camera beside the
+head camera, with the arm camera inset) and key images of each phase
+(``phase_<n>_<name>.png``) to ``--out``, and prints the outcome.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from teachbot.config import Settings
+
+#: Verbs and places a random task is drawn from (grip, put on table / in tray, bring).
+_TASK_FORMS = (("grip", None), ("put", "table"), ("put", "tray"), ("bring", "user"))
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "sim",
+        help="find, approach, grip (and carry) an object in the MuJoCo simulation",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("--seed", type=int, default=0, help="scene seed (default 0)")
+    p.add_argument(
+        "--task",
+        help='e.g. "grip the red cube", "put the blue ball on the table", "bring the green '
+        'box"; default: a task on a random object of the scene',
+    )
+    p.add_argument("--out", metavar="DIR", help="write sim.mp4 and key PNGs here")
+    p.add_argument("--fps", type=float, default=10.0, help="video frames per simulated second")
+    p.add_argument("--json", action="store_true", help="print the outcome as one JSON object")
+    p.set_defaults(func=run)
+
+
+@dataclass
+class Episode:
+    """One simulated task: the skill's outcome plus the ground-truth verdict."""
+
+    outcome: dict
+    truth_success: bool
+    truth_cause: str | None
+    object_name: str | None
+    true_final_position: list[float] | None
+
+
+def task_for_scene(scene, seed: int) -> str:
+    """A task sentence about a random object of ``scene`` (reproducible by seed)."""
+    rng = np.random.default_rng(seed + 7919)
+    obj = scene.objects[int(rng.integers(len(scene.objects)))]
+    verb, place = _TASK_FORMS[seed % len(_TASK_FORMS)]
+    if place is None:
+        return f"{verb} the {obj.colour} {obj.kind}"
+    if verb == "bring":
+        return f"bring the {obj.colour} {obj.kind}"
+    return f"{verb} the {obj.colour} {obj.kind} {'on' if place == 'table' else 'in'} the {place}"
+
+
+def run_episode(
+    seed: int,
+    task_text: str | None = None,
+    *,
+    settings: Settings | None = None,
+    recorder=None,
+    on_phase=None,
+) -> Episode:
+    """Build scene ``seed``, run the skill on the task, judge it by ground truth.
+
+    Raises ValueError for a task that cannot be parsed or names no object of
+    the scene.
+    """
+    from teachbot.agent.grip import KIND_WORDS, GripTask, find_approach_grip
+    from teachbot.robot.sim.scenes import PLACES, random_scene
+    from teachbot.robot.sim.world import SimWorld
+
+    settings = settings or Settings()
+    scene = random_scene(seed)
+    text = task_text or task_for_scene(scene, seed)
+    task = GripTask.from_text(text, places=tuple(PLACES))
+    kinds = KIND_WORDS[task.kind][0]
+    matches = [o for o in scene.objects if o.colour == task.colour and o.kind in kinds]
+    backend = settings.sim.gl_backend or None
+    with SimWorld(scene, scene_size=(settings.sim.width, settings.sim.height),
+                  gl_backend=backend) as world:
+        if recorder is not None:
+            world.listeners.append(recorder)
+        outcome = find_approach_grip(world, task, places=PLACES, on_phase=on_phase)
+        world.wait(0.5)  # let a released object settle before judging
+        if not matches:  # the robot searched for something the scene lacks
+            return Episode(outcome.to_dict(), False, outcome.failure_cause or "no_such_object",
+                           None, None)
+        name = matches[0].name
+        ok, cause = world.truth.judge(name, place=task.place)
+        final = world.truth.object_position(name).round(4).tolist()
+    if not ok and outcome.failure_cause:
+        cause = outcome.failure_cause
+    return Episode(outcome.to_dict(), ok, cause, name, final)
+
+
+class _Recorder:
+    """Renders the overview and head cameras every ``1/fps`` simulated seconds."""
+
+    def __init__(self, fps: float) -> None:
+        self.period = 1.0 / fps
+        self.next = 0.0
+        self.frames: list[np.ndarray] = []
+
+    def compose(self, world) -> np.ndarray:
+        over = world.frame("overview", depth=False).rgb
+        head = world.frame("scene", depth=False).rgb
+        arm = world.frame("arm", depth=False).rgb
+        h, w = arm.shape[:2]
+        head = head.copy()
+        head[-h:, -w:] = arm  # arm camera inset, bottom right
+        return np.hstack([over, head])
+
+    def __call__(self, world) -> None:
+        if world.time + 1e-9 >= self.next:
+            self.next += self.period
+            self.frames.append(self.compose(world))
+
+
+def run(args: argparse.Namespace, settings: Settings) -> int:
+    import cv2
+
+    out = Path(args.out) if args.out else None
+    if args.fps <= 0:
+        print(f"teachbot sim: --fps must be positive, got {args.fps}", file=sys.stderr)
+        return 2
+    recorder = _Recorder(args.fps) if out else None
+    keys: list[tuple[str, np.ndarray]] = []
+
+    def on_phase(name: str, robot) -> None:
+        if recorder is not None:
+            keys.append((name, recorder.compose(robot)))
+        print(f"[{robot.time:6.2f} s] {name}", file=sys.stderr)
+
+    try:
+        episode = run_episode(args.seed, args.task, settings=settings, recorder=recorder,
+                              on_phase=on_phase)
+    except ValueError as exc:
+        print(f"teachbot sim: {exc}", file=sys.stderr)
+        return 2
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        if recorder.frames:
+            h, w = recorder.frames[0].shape[:2]
+            writer = cv2.VideoWriter(str(out / "sim.mp4"), cv2.VideoWriter_fourcc(*"mp4v"),
+                                     args.fps, (w, h))
+            for f in recorder.frames:
+                writer.write(cv2.cvtColor(f, cv2.COLOR_RGB2BGR))
+            writer.release()
+        for i, (name, img) in enumerate(keys):
+            cv2.imwrite(str(out / f"phase_{i}_{name}.png"), cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
+    o = episode.outcome
+    result = {
+        "task": o["task"],
+        "seed": args.seed,
+        "success": episode.truth_success,
+        "target": o["target"],
+        "final_object_position": episode.true_final_position,
+        "estimated_final_position": o["final_object_position"],
+        "sim_seconds": o["sim_seconds"],
+        "wall_seconds": o["wall_seconds"],
+        "failure_cause": None if episode.truth_success else episode.truth_cause,
+        "robot_believed_success": o["success"],
+        "estimated_width": o["estimated_width"],
+        "estimated_height": o["estimated_height"],
+        "distance_depth": o["distance_depth"],
+        "distance_eq24": o["distance_eq24"],
+        "centring_steps": o["centring_steps"],
+        "phases": o["phases"],
+    }
+    if out is not None:
+        result["video"] = str(out / "sim.mp4")
+    if args.json:
+        print(json.dumps(result))
+    else:
+        verdict = "success" if result["success"] else f"FAILED ({result['failure_cause']})"
+        print(f"{result['task']}: {verdict}")
+        print(f"  final object position {result['final_object_position']} (robot's estimate "
+              f"{result['estimated_final_position']})")
+        print(f"  {result['sim_seconds']:.2f} s simulated, {result['wall_seconds']:.2f} s wall")
+        if out is not None:
+            print(f"  video and key images in {out}")
+    return 0 if result["success"] else 1

@@ -1,0 +1,149 @@
+"""``teachbot evaluate grasp``: the find-approach-grip skill over seeded random scenes.
+
+For scenes ``--first`` .. ``--first + --scenes - 1`` (default 0-49) it runs one
+task on a random object of the scene (grip / put on the table / put in the
+tray / bring to the user, in turn) and judges it by the simulator's ground
+truth; failure causes are counted. It also measures the RoI quality ``q``
+(seed 002 eq. 2, :func:`teachbot.vision.metrics.roi_quality`) of the vision
+pipeline on each scene's first head-camera frame: for every object with at
+least ``--min-pixels`` visible pixels, the best region of its colour against
+the box of its visible pixels from the simulator's segmentation. Goal: grasp
+success >= 95 %; the seed's best average q is 0.960.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from collections import Counter, defaultdict
+
+import numpy as np
+from tqdm import tqdm
+
+from teachbot.config import Settings
+
+SEED_BEST_Q = 0.960
+GOAL_SUCCESS = 0.95
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "grasp",
+        help="grasp success over seeded MuJoCo scenes, failure causes, RoI quality q",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("--scenes", type=int, default=50, help="number of scenes (default 50)")
+    p.add_argument("--first", type=int, default=0, help="first scene seed (default 0)")
+    p.add_argument("--min-pixels", type=int, default=30,
+                   help="smallest visible object counted for q (default 30 pixels)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def roi_quality_of_scene(world, *, min_pixels: int = 30) -> list[dict]:
+    """q of the vision pipeline's regions against ground truth in the head camera now."""
+    from teachbot.vision.metrics import roi_quality
+    from teachbot.vision.segment import extract_regions
+
+    frame = world.frame("scene", depth=False)
+    truth = world.truth.boxes("scene", min_pixels=min_pixels)
+    regions = extract_regions(frame.rgb)
+    rows = []
+    for name, box in truth.items():
+        obj = world.scene.get(name)
+        own = [r for r in regions if r.colour == obj.colour]
+        if not own and obj.colour in ("black", "white"):
+            # achromatic objects are only extracted when their colour is asked for
+            own = extract_regions(frame.rgb, colour=obj.colour)
+        q = max((roi_quality(r.bbox, box) for r in own), default=0.0)
+        rows.append({"object": name, "kind": obj.kind, "colour": obj.colour, "q": q,
+                     "found": bool(own), "pixels": int(box[2] * box[3])})
+    return rows
+
+
+def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int = 30,
+             progress: bool = True) -> dict:
+    from teachbot.interfaces.commands.sim import run_episode
+    from teachbot.robot.sim.scenes import random_scene
+    from teachbot.robot.sim.world import SimWorld
+
+    episodes = []
+    q_rows: list[dict] = []
+    t0 = time.perf_counter()
+    for seed in tqdm(range(first, first + n_scenes), desc="grasp", unit="scene",
+                     file=sys.stderr, disable=not progress):
+        with SimWorld(random_scene(seed), scene_size=(settings.sim.width, settings.sim.height),
+                      gl_backend=settings.sim.gl_backend or None) as world:
+            world.wait(0.2)
+            for row in roi_quality_of_scene(world, min_pixels=min_pixels):
+                q_rows.append({"seed": seed, **row})
+        ep = run_episode(seed, settings=settings)
+        episodes.append({
+            "seed": seed,
+            "task": ep.outcome["task"],
+            "success": ep.truth_success,
+            "cause": ep.truth_cause,
+            "believed": ep.outcome["success"],
+            "sim_seconds": ep.outcome["sim_seconds"],
+            "wall_seconds": ep.outcome["wall_seconds"],
+            "centring_steps": ep.outcome["centring_steps"],
+        })
+    wall = time.perf_counter() - t0
+    successes = sum(e["success"] for e in episodes)
+    causes = Counter(e["cause"] for e in episodes if not e["success"])
+    by_verb: dict[str, list[bool]] = defaultdict(list)
+    for e in episodes:
+        by_verb[e["task"].split()[0]].append(e["success"])
+    by_kind: dict[str, list[float]] = defaultdict(list)
+    for r in q_rows:
+        by_kind[r["kind"]].append(r["q"])
+    qs = [r["q"] for r in q_rows]
+    return {
+        "scenes": n_scenes,
+        "first_seed": first,
+        "success_rate": successes / max(n_scenes, 1),
+        "goal_success_rate": GOAL_SUCCESS,
+        "failures": dict(causes),
+        "success_by_task": {v: sum(s) / len(s) for v, s in sorted(by_verb.items())},
+        "false_beliefs": sum(e["believed"] != e["success"] for e in episodes),
+        "mean_sim_seconds": float(np.mean([e["sim_seconds"] for e in episodes])),
+        "mean_wall_seconds": float(np.mean([e["wall_seconds"] for e in episodes])),
+        "mean_centring_steps": float(np.mean([e["centring_steps"] for e in episodes])),
+        "roi_q_mean": float(np.mean(qs)) if qs else float("nan"),
+        "roi_q_median": float(np.median(qs)) if qs else float("nan"),
+        "roi_objects": len(qs),
+        "roi_found_rate": float(np.mean([r["found"] for r in q_rows])) if q_rows else 0.0,
+        "roi_q_by_kind": {k: float(np.mean(v)) for k, v in sorted(by_kind.items())},
+        "seed_best_q": SEED_BEST_Q,
+        "wall_seconds": wall,
+        "episodes": episodes,
+    }
+
+
+def run(args: argparse.Namespace, settings: Settings) -> int:
+    if args.scenes < 1:
+        print(f"teachbot evaluate grasp: --scenes must be >= 1, got {args.scenes}",
+              file=sys.stderr)
+        return 2
+    result = evaluate(args.first, args.scenes, settings=settings, min_pixels=args.min_pixels)
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    print(f"grasp success {result['success_rate']:.1%} over {args.scenes} scenes "
+          f"(goal >= {GOAL_SUCCESS:.0%})")
+    for verb, rate in result["success_by_task"].items():
+        print(f"  {verb:6s} {rate:.1%}")
+    if result["failures"]:
+        print("failure causes: " + ", ".join(f"{k} {v}" for k, v in result["failures"].items()))
+    print(f"robot's belief wrong in {result['false_beliefs']} episodes")
+    print(f"mean {result['mean_sim_seconds']:.1f} s simulated, "
+          f"{result['mean_wall_seconds']:.2f} s wall per task, "
+          f"{result['mean_centring_steps']:.1f} Q-centring steps")
+    print(f"RoI quality q: mean {result['roi_q_mean']:.3f}, median {result['roi_q_median']:.3f} "
+          f"over {result['roi_objects']} objects (seed's best average {SEED_BEST_Q})")
+    for kind, q in result["roi_q_by_kind"].items():
+        print(f"  {kind:9s} {q:.3f}")
+    return 0
