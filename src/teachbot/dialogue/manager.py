@@ -513,6 +513,14 @@ class DialogueManager:
 
     def _matches(self, desc: ObjectDescription) -> tuple[list[SeenObject], bool]:
         """Objects in view fitting ``desc``, best first, and whether the robot is sure."""
+        found, level = self._graded_matches(desc)
+        return found, level >= 2
+
+    def _graded_matches(self, desc: ObjectDescription) -> tuple[list[SeenObject], int]:
+        """Objects in view fitting ``desc``, best first, with the evidence level:
+        3 recognised (learned appearance or remembered object), 2 colour and shape
+        both fit what is known of the type (or no type asked), 1 one of them fits,
+        0 nothing known about the type's look."""
         scored: list[tuple[int, SeenObject]] = []
         type_known = desc.type not in (None, "thing")
         props = self.store.properties(desc.type) if type_known else {}
@@ -537,14 +545,21 @@ class DialogueManager:
                         expected_shape and obj.shape and expected_shape != obj.shape
                     ):
                         continue
-                    score = 2 if (expected_colour or expected_shape) else 1
+                    score = sum(
+                        1
+                        for known, seen in (
+                            (desc.colour or expected_colour, obj.colour),
+                            (desc.shape or expected_shape, obj.shape),
+                        )
+                        if known is not None and known == seen
+                    )
             scored.append((score, obj))
         if not scored:
-            return [], False
+            return [], 0
         best = max(s for s, _ in scored)
         chosen = [o for s, o in scored if s == best]
         chosen.sort(key=lambda o: (o.position[0], o.position[1]))
-        return chosen, best >= 2
+        return chosen, best
 
     def _where_in_view(self, obj: SeenObject) -> str:
         x = obj.position[0]
@@ -660,9 +675,16 @@ class DialogueManager:
 
     def _act(self, command: Command) -> str:
         desc = command.object
-        found, sure = self._matches(desc)
+        found, level = self._graded_matches(desc)
         phrase = self._desc_phrase(desc)
-        if not found or not sure:
+        if found and level == 1 and command.intent == Intent.FIND:
+            # Seed 002 find dialogue: point, but say that it is not sure.
+            target = found[0]
+            self.motion.point_at(target)
+            return self._say("found_unsure", phrase=phrase, where=self._where_in_view(target))
+        if found and level == 1 and len(found) == 1:
+            level = 2  # the only object that fits what is known: act on it
+        if not found or level < 2:
             if command.object.type and not self.store.has_concept(command.object.type):
                 return self._start_learning(
                     _Learning(name=command.object.type, retry=command, language=self.language)

@@ -117,6 +117,10 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "en": "{phrase} is {where}. I am pointing at it.",
         "ar": "{phrase} {where}. أنا أشير إليه.",
     },
+    "found_unsure": {
+        "en": "I think {phrase} is {where}, but I am not sure.",
+        "ar": "أظن أن {phrase} {where}، لكني لست متأكدا.",
+    },
     "found_several": {
         "en": "I see {count} that could be {phrase}; the first is {where}.",
         "ar": "أرى {count} قد تكون {phrase}؛ الأول {where}.",
