@@ -141,5 +141,5 @@ NAME_INTRODUCERS = (
     ("this", "is", "me"),
 )
 QUESTION_AUXILIARIES = frozenset("do does did can could is are will would have has".split())
-NEGATIONS = frozenset("not never".split())
+NEGATIONS = frozenset({"not"})
 TEACHING_VERBS = frozenset("called named call name".split())

@@ -295,6 +295,10 @@ class Lexicon:
                 (self._roots, "root", arabic.root(best.base)),
             ):
                 hits = index.get(key, set())
+                if how == "root":
+                    # Roots guess well for colour forms (حمر for الحمراء / أحمر) but
+                    # turn names into objects elsewhere (سارة -> سيارة).
+                    hits = {hit for hit in hits if hit[1] == "colour"}
                 if len(hits) == 1 and len(best.base) >= 4:
                     concept, kind = next(iter(hits))
                     return Analysis(

@@ -61,6 +61,8 @@ NAMING_INTENTS = frozenset({Intent.TEACH, Intent.TELL_PLACE, Intent.ANSWER, Inte
 _SLOT_KINDS = frozenset({"colour", "shape", "type", "place", "size", "function", "category"})
 _NOUN_KINDS = ("type", "category", "place")
 _ADJECTIVE_KINDS = frozenset({"colour", "shape", "size"})
+# Categories too general to name the object ("the red thing", مكانك "your place").
+_GENERIC = frozenset({"thing", "place"})
 
 # Function roles.
 DET, DEM, PRON, COP, LOC, GOAL, SRC, USED, FOR, AUX, NEG, SEE, POLITE, NAME_INTRO = (
@@ -379,6 +381,8 @@ def _fill_slots(tokens: list[Token], intent: Intent, skip: set[int]) -> _Slots:
         local_pp = pp
         if tok.preposition:
             local_pp = {"ب": LOC, "ل": GOAL, "ك": None}.get(tok.preposition)
+            if tok.preposition == "ب" and i - 1 in skip and tok.sense("place") is None:
+                local_pp = None  # أمسك بالصندوق: the verb's object, not a place
             if tok.preposition == "ل" and tok.sense("function"):
                 local_pp = FOR
         if after_pp_noun and tok.lang == "ar" and not _is_noun(tok) and not tok.preposition:
@@ -410,7 +414,7 @@ def _fill_slots(tokens: list[Token], intent: Intent, skip: set[int]) -> _Slots:
         if sense.kind == "place":
             obj.place = obj.place or sense.concept
         elif sense.kind in _NOUN_KINDS:
-            if sense.concept == "thing":
+            if sense.concept in _GENERIC:
                 continue
             if obj.type is None:
                 obj.type = sense.concept
@@ -478,6 +482,16 @@ def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str 
     answer = head_tok.sense("answer")
     if answer is not None and (len(content) == 1 or not head_tok.has_slot):
         return (Intent.YES if answer.concept == "yes" else Intent.NO), {head}, answer.concept
+    # "that's correct", "هذا صحيح", "that is wrong": a verdict, not a teaching.
+    words = [i for i in content if tokens[i].role not in (DEM, PRON, COP, DET)]
+    if len(words) == 1 and head_tok.role in (DEM, PRON):
+        verdict = tokens[words[0]].sense("answer")
+        if verdict is not None and not tokens[words[0]].has_slot:
+            return (
+                (Intent.YES if verdict.concept == "yes" else Intent.NO),
+                set(content),
+                (verdict.concept),
+            )
     # 3. names: "my name is Ali" / اسمي علي. The name is not read for slots.
     if head_tok.role == NAME_INTRO:
         rest = [i for i in content[1:] if tokens[i].role not in (DET, POLITE)]
@@ -573,8 +587,8 @@ def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str 
         return Intent.TEACH, set(), None
     if head_tok.unknown and len(content) > 1 and _looks_like_phrase(tokens, content[1:]):
         return Intent.UNKNOWN, set(), None
-    if all(tokens[i].role in (None, DET) for i in content):
-        return Intent.ANSWER, set(), None
+    if all(tokens[i].role in (None, DET, PRON) for i in content):
+        return Intent.ANSWER, set(), None  # "a red ball", "the blue one"
     return Intent.UNKNOWN, set(), None
 
 
