@@ -49,7 +49,7 @@ def test_step_metrics_agree_with_python_control_step_info():
     loop = closed_loop(pid_tf(*SEED_GAINS), servo_plant())
     t = long_time_grid()
     ours = step_metrics(t, step_response_continuous(loop, t))
-    info = ct.step_info(loop, T=np.linspace(0, 1000, 1_000_001))
+    info = ct.step_info(loop, T=np.linspace(0, 400, 400_001))
     assert ours.settling_time == pytest.approx(info["SettlingTime"], abs=2e-3)
     assert ours.overshoot == pytest.approx(info["Overshoot"], abs=1e-3)
     assert ours.rise_time == pytest.approx(info["RiseTime"], abs=1.5e-3)

@@ -62,11 +62,19 @@ def test_rewards_follow_seed_table_and_catch_ends_in_centre():
     env.reset(seed=0, options={"offset": (0.5, 0.0), "distance": 0.5})
     _, reward, terminated, _, info = env.step(int(Action.UP))
     assert reward == -1 and not terminated
-    _, reward, terminated, _, _ = env.step(int(Action.CATCH))
-    assert reward == 0 and not terminated  # catching off-centre grips nothing
+    _, reward, terminated, _, info = env.step(int(Action.CATCH))
+    assert reward == 0 and terminated and info["outcome"] == "missed"  # gripped air
     env.reset(seed=0, options={"offset": (0.05, 0.0), "distance": 0.5})
     _, reward, terminated, _, info = env.step(int(Action.CATCH))
     assert reward == 1 and terminated and info["outcome"] == "caught"
+
+
+def test_missed_catch_can_leave_the_episode_running():
+    env = TrackingEnv(missed_catch_ends=False)
+    obs, _ = env.reset(seed=0, options={"offset": (0.5, 0.0), "distance": 0.5})
+    after, reward, terminated, _, _ = env.step(int(Action.CATCH))
+    assert reward == 0 and not terminated
+    np.testing.assert_array_equal(after, obs)
 
 
 def test_object_pushed_out_of_view_is_lost():
@@ -79,7 +87,8 @@ def test_object_pushed_out_of_view_is_lost():
 def test_episode_truncates_after_max_steps():
     env = TrackingEnv(max_steps=3)
     env.reset(seed=0, options={"offset": (0.5, 0.0), "distance": 0.5})
-    ends = [env.step(int(Action.CATCH))[3] for _ in range(3)]
+    moves = [Action.UP, Action.DOWN, Action.UP]
+    ends = [env.step(int(a))[3] for a in moves]
     assert ends == [False, False, True]
 
 

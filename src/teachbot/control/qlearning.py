@@ -63,6 +63,7 @@ __all__ = [
     "evaluate_policy",
     "greedy_is_optimal",
     "offset_state",
+    "optimality_trace",
     "run_episode",
     "train_until_optimal",
 ]
@@ -98,8 +99,7 @@ SEED_TRAINER_Q: dict[str, NDArray[np.float64]] = {
     # The text lost the first column of trainer 2's table; every printed row has four
     # values, and a stray "12" fits the first row's diagonal, so that column is 12, 0, 0, 0, 0.
     "trainer 2": np.array(
-        [[12, 0, 1, 0, -1], [0, 12, 0, 0, 0], [0, 0, 10, 0, -1], [0, 0, 0, 8, 0],
-         [0, 0, 0, 0, 11]],
+        [[12, 0, 1, 0, -1], [0, 12, 0, 0, 0], [0, 0, 10, 0, -1], [0, 0, 0, 8, 0], [0, 0, 0, 0, 11]],
         dtype=float,
     ),
 }
@@ -240,7 +240,10 @@ class QLearner:
     n_states : int, default 5
     n_actions : int, default 5
     alpha : float, keyword-only
-        Learning rate in (0, 1].
+        Learning rate in (0, 1]. The seed gives none; 0.1 by default because
+        the seed's states alias near and far offsets (not Markov), and larger
+        rates let the last few returns flip the greedy action (measured in
+        docs/EVALUATION.md, Control).
     gamma : float, keyword-only
         Discount, 0.8 in the seed.
     selection : {"q_weighted", "epsilon_greedy"}, keyword-only
@@ -262,7 +265,7 @@ class QLearner:
         n_states: int = 5,
         n_actions: int = 5,
         *,
-        alpha: float = 0.5,
+        alpha: float = 0.1,
         gamma: float = GAMMA,
         selection: Selection = "q_weighted",
         temperature: float = 0.5,
@@ -280,8 +283,9 @@ class QLearner:
                 f"selection must be 'q_weighted' or 'epsilon_greedy', got {selection!r}"
             )
         if temperature <= 0 or not 0 <= epsilon <= 1:
-            raise ValueError(f"need temperature > 0 and epsilon in [0, 1], got "
-                             f"{temperature!r}, {epsilon!r}")
+            raise ValueError(
+                f"need temperature > 0 and epsilon in [0, 1], got {temperature!r}, {epsilon!r}"
+            )
         self.alpha, self.gamma = float(alpha), float(gamma)
         self.selection: Selection = selection
         self.temperature, self.epsilon = float(temperature), float(epsilon)
@@ -320,8 +324,9 @@ class QLearner:
         weights = np.exp(logits)
         return Action(int(self.rng.choice(row.size, p=weights / weights.sum())) + 1)
 
-    def update(self, state: int, action: int, reward: float, next_state: int, *,
-               terminal: bool) -> float:
+    def update(
+        self, state: int, action: int, reward: float, next_state: int, *, terminal: bool
+    ) -> float:
         """Seed step 14; returns the TD error. A terminal step does not bootstrap."""
         i, j = self._row(state), int(action) - 1
         bootstrap = 0.0 if terminal else self.gamma * self.q[self._row(next_state)].max()
@@ -333,9 +338,14 @@ class QLearner:
     # --- persistence (the caller chooses where; nothing is written implicitly) ---
 
     def to_dict(self) -> dict[str, Any]:
-        return {"q": self.q.tolist(), "alpha": self.alpha, "gamma": self.gamma,
-                "selection": self.selection, "temperature": self.temperature,
-                "epsilon": self.epsilon}
+        return {
+            "q": self.q.tolist(),
+            "alpha": self.alpha,
+            "gamma": self.gamma,
+            "selection": self.selection,
+            "temperature": self.temperature,
+            "epsilon": self.epsilon,
+        }
 
     def save(self, path: str | Path) -> None:
         """Write the Q table and options to ``.json`` or ``.npz`` (by suffix)."""
@@ -368,8 +378,9 @@ class QLearner:
         return learner
 
 
-def greedy_is_optimal(learner: QLearner, model: StateModel,
-                      states: Iterable[int] | None = None) -> bool:
+def greedy_is_optimal(
+    learner: QLearner, model: StateModel, states: Iterable[int] | None = None
+) -> bool:
     """True when the greedy action of every state (or of ``states``) is acceptable.
 
     A state whose row is still all equal (never tried) does not count as learned.
@@ -406,14 +417,21 @@ class SimulatedTeacher:
     seed : int or Generator, keyword-only
     """
 
-    def __init__(self, *, threshold: float = 0.1, budget: int | None = 20,
-                 probability: float = 1.0, accuracy: float = 1.0,
-                 seed: int | np.random.Generator | None = None) -> None:
+    def __init__(
+        self,
+        *,
+        threshold: float = 0.1,
+        budget: int | None = 20,
+        probability: float = 1.0,
+        accuracy: float = 1.0,
+        seed: int | np.random.Generator | None = None,
+    ) -> None:
         if budget is not None and budget < 0:
             raise ValueError(f"budget must be >= 0 or None, got {budget!r}")
         if not (0 <= probability <= 1 and 0 <= accuracy <= 1):
-            raise ValueError(f"probability and accuracy must be in [0, 1], got "
-                             f"{probability!r}, {accuracy!r}")
+            raise ValueError(
+                f"probability and accuracy must be in [0, 1], got {probability!r}, {accuracy!r}"
+            )
         self.threshold = threshold
         self.remaining = budget
         self.probability = probability
@@ -436,9 +454,18 @@ class SimulatedTeacher:
         return frozenset({right})
 
 
-_KEYS = {"l": Action.LEFT, "left": Action.LEFT, "r": Action.RIGHT, "right": Action.RIGHT,
-         "u": Action.UP, "up": Action.UP, "d": Action.DOWN, "down": Action.DOWN,
-         "c": Action.CATCH, "catch": Action.CATCH}
+_KEYS = {
+    "l": Action.LEFT,
+    "left": Action.LEFT,
+    "r": Action.RIGHT,
+    "right": Action.RIGHT,
+    "u": Action.UP,
+    "up": Action.UP,
+    "d": Action.DOWN,
+    "down": Action.DOWN,
+    "c": Action.CATCH,
+    "catch": Action.CATCH,
+}
 
 
 class PromptTeacher:
@@ -449,8 +476,13 @@ class PromptTeacher:
     guidance, ``q`` to stop guiding. Unknown answers are asked again.
     """
 
-    def __init__(self, *, input_fn: Callable[[str], str] = input,
-                 output: TextIO | None = None, budget: int | None = None) -> None:
+    def __init__(
+        self,
+        *,
+        input_fn: Callable[[str], str] = input,
+        output: TextIO | None = None,
+        budget: int | None = None,
+    ) -> None:
         self.input_fn = input_fn
         self.output = output
         self.remaining = budget
@@ -469,15 +501,19 @@ class PromptTeacher:
             elif word.isdigit() and 1 <= int(word) <= 5:
                 actions.add(Action(int(word)))
             else:
-                raise ValueError(f"unknown action {word!r}; answer l, r, u, d, c, 1-5, "
-                                 "empty for none, or q to stop")
+                raise ValueError(
+                    f"unknown action {word!r}; answer l, r, u, d, c, 1-5, "
+                    "empty for none, or q to stop"
+                )
         return frozenset(actions)
 
     def suggest(self, observation: NDArray[np.float64], state: int) -> frozenset[Action] | None:
         if self.stopped or (self.remaining is not None and self.remaining <= 0):
             return None
-        prompt = (f"object offset ex={observation[0]:+.2f} ey={observation[1]:+.2f} "
-                  f"(state {state}); action [l/r/u/d/c, empty=none, q=quit]: ")
+        prompt = (
+            f"object offset ex={observation[0]:+.2f} ey={observation[1]:+.2f} "
+            f"(state {state}); action [l/r/u/d/c, empty=none, q=quit]: "
+        )
         while True:
             try:
                 answer = self.input_fn(prompt)
@@ -583,8 +619,34 @@ def train_until_optimal(
     return TrainingResult(max_episodes, steps, guidance, False)
 
 
-def evaluate_policy(env: Any, learner: QLearner, model: StateModel, *, episodes: int = 200,
-                seed: int = 10**6) -> dict[str, float]:
+def optimality_trace(
+    env: Any,
+    learner: QLearner,
+    model: StateModel,
+    *,
+    episodes: int,
+    teacher: Teacher | None = None,
+    seed: int = 0,
+) -> tuple[list[bool], int, int]:
+    """Train ``episodes`` episodes; whether the greedy policy was optimal after each.
+
+    Returns ``(trace, steps, guidance)``. ``first = trace.index(True) + 1`` is when
+    the policy was first optimal; the episode after the last ``False`` is when it
+    became optimal *for good* (within this horizon). Episode seeds are those of
+    :func:`train_until_optimal`, so both see the same episodes.
+    """
+    trace, steps, guidance = [], 0, 0
+    for episode in range(1, episodes + 1):
+        log = run_episode(env, learner, model, teacher=teacher, seed=seed * 100_003 + episode)
+        steps += log.steps
+        guidance += log.guided_steps
+        trace.append(greedy_is_optimal(learner, model))
+    return trace, steps, guidance
+
+
+def evaluate_policy(
+    env: Any, learner: QLearner, model: StateModel, *, episodes: int = 200, seed: int = 10**6
+) -> dict[str, float]:
     """Run the greedy policy without learning: success rate and mean steps of caught episodes."""
     caught, steps = 0, []
     outcomes: dict[str, int] = {}
@@ -594,6 +656,8 @@ def evaluate_policy(env: Any, learner: QLearner, model: StateModel, *, episodes:
         if log.outcome == "caught":
             caught += 1
             steps.append(log.steps)
-    return {"success_rate": caught / episodes,
-            "mean_steps": float(np.mean(steps)) if steps else float("nan"),
-            **{f"outcome_{k}": v / episodes for k, v in sorted(outcomes.items())}}
+    return {
+        "success_rate": caught / episodes,
+        "mean_steps": float(np.mean(steps)) if steps else float("nan"),
+        **{f"outcome_{k}": v / episodes for k, v in sorted(outcomes.items())},
+    }

@@ -25,7 +25,13 @@ Dynamics, rewards, ends
   state *before* the action (:func:`~teachbot.control.qlearning.offset_state`
   at ``threshold``).
 - CATCH in state 5 ends the episode (``terminated``, ``info["outcome"] ==
-  "caught"``); CATCH elsewhere grips nothing and changes nothing.
+  "caught"``). CATCH elsewhere closes the gripper on air: by default that
+  ends the attempt too (outcome ``"missed"``, reward 0 from the table); with
+  ``missed_catch_ends=False`` it changes nothing and the episode goes on.
+  Ending it matters for learning: a CATCH that changes nothing is a
+  self-loop worth ``gamma * V(s)``, close enough to the right move's value
+  that with the seed's aliased states (one state for near and far offsets)
+  Q-learning at ``alpha = 0.5`` often ends up preferring it.
 - A move that takes the object out of view (``|ex| > 1`` or ``|ey| > 1``)
   ends it (``terminated``, outcome ``"lost"``).
 - ``max_steps`` steps end it (``truncated``, outcome ``"truncated"``).
@@ -87,6 +93,8 @@ class TrackingEnv(gym.Env):
     observation_noise : float, keyword-only
         Standard deviation of noise on the observed offset.
     max_steps : int, keyword-only
+    missed_catch_ends : bool, keyword-only
+        Whether CATCH off-centre ends the episode (outcome ``"missed"``).
     render_mode : {"ansi", None}, keyword-only
     """
 
@@ -103,6 +111,7 @@ class TrackingEnv(gym.Env):
         drift: float = 0.0,
         observation_noise: float = 0.0,
         max_steps: int = 50,
+        missed_catch_ends: bool = True,
         render_mode: str | None = None,
     ) -> None:
         super().__init__()
@@ -114,8 +123,10 @@ class TrackingEnv(gym.Env):
                 f"distance_range must satisfy 0 < lo <= hi <= 1, got {distance_range!r}"
             )
         if step_size <= 0 or reference_distance <= 0:
-            raise ValueError(f"step_size and reference_distance must be positive, got "
-                             f"{step_size!r}, {reference_distance!r}")
+            raise ValueError(
+                f"step_size and reference_distance must be positive, got "
+                f"{step_size!r}, {reference_distance!r}"
+            )
         if not threshold < start_range <= 1:
             raise ValueError(f"start_range must be in (threshold, 1], got {start_range!r}")
         if drift < 0 or observation_noise < 0:
@@ -132,6 +143,7 @@ class TrackingEnv(gym.Env):
         self.drift = float(drift)
         self.observation_noise = float(observation_noise)
         self.max_steps = int(max_steps)
+        self.missed_catch_ends = bool(missed_catch_ends)
         self.render_mode = render_mode
         self.observation_space = observation_space()
         self.action_space = action_space()
@@ -141,8 +153,9 @@ class TrackingEnv(gym.Env):
 
     # --- gymnasium API ---
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
-              ) -> tuple[NDArray[np.float32], dict[str, Any]]:
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[NDArray[np.float32], dict[str, Any]]:
         """Start an episode; ``options`` may fix ``offset`` (ex, ey) and ``distance``."""
         super().reset(seed=seed)
         options = options or {}
@@ -157,8 +170,11 @@ class TrackingEnv(gym.Env):
                 if np.abs(self._offset).max() > self.threshold:
                     break
         distance = options.get("distance")
-        self._distance = (float(self.np_random.uniform(*self.distance_range)) if distance is None
-                          else float(distance))
+        self._distance = (
+            float(self.np_random.uniform(*self.distance_range))
+            if distance is None
+            else float(distance)
+        )
         if not 0 < self._distance <= 1:
             raise ValueError(f"distance must be in (0, 1], got {self._distance!r}")
         self._steps = 0
@@ -176,10 +192,16 @@ class TrackingEnv(gym.Env):
         if action is Action.CATCH:
             if state == 5:
                 terminated, outcome = True, "caught"
+            elif self.missed_catch_ends:
+                terminated, outcome = True, "missed"
         else:
             shift = self.step_size * self.reference_distance / self._distance
-            dx, dy = {Action.LEFT: (-1, 0), Action.RIGHT: (1, 0),
-                      Action.UP: (0, -1), Action.DOWN: (0, 1)}[action]
+            dx, dy = {
+                Action.LEFT: (-1, 0),
+                Action.RIGHT: (1, 0),
+                Action.UP: (0, -1),
+                Action.DOWN: (0, 1),
+            }[action]
             self._offset = self._offset + shift * np.array([dx, dy], dtype=float)
         if self.drift > 0 and not terminated:
             self._offset = self._offset + self.np_random.normal(0.0, self.drift, 2)
@@ -216,9 +238,12 @@ class TrackingEnv(gym.Env):
         return np.clip(obs, self.observation_space.low, self.observation_space.high)
 
     def _info(self, outcome: str) -> dict[str, Any]:
-        return {"state": self.true_state(), "offset": (float(self._offset[0]),
-                                                       float(self._offset[1])),
-                "outcome": outcome, "steps": self._steps}
+        return {
+            "state": self.true_state(),
+            "offset": (float(self._offset[0]), float(self._offset[1])),
+            "outcome": outcome,
+            "steps": self._steps,
+        }
 
 
 if ENV_ID not in gym.registry:

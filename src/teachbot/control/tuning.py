@@ -1,0 +1,192 @@
+"""Automatic PID tuning: minimise ITAE of a step under actuator saturation.
+
+The loop tuned is the one the robot runs: :class:`~teachbot.control.pid.PositionalPID`
+(derivative on measurement, conditional anti-windup, output limits) at sample
+time ``dt`` against the zero-order-hold sampled plant. The cost is the
+integral of time-weighted absolute error (ITAE) of a unit step, plus penalties
+that push overshoot and 2 % settling below the goals, so the optimum found
+meets them whenever the actuator can. scipy's differential evolution searches
+the gains in log space (seeded, so a tuning run is repeatable), then
+Nelder-Mead polishes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import optimize
+
+import control as ct
+from teachbot.control.pid import PositionalPID
+from teachbot.control.servo import StepMetrics, discretise, simulate_loop, step_metrics
+
+__all__ = ["TuningResult", "simulate_step", "tune_pid"]
+
+
+@dataclass(frozen=True)
+class TuningResult:
+    kp: float
+    ki: float
+    kd: float
+    dt: float
+    output_limits: tuple[float, float]
+    derivative_filter_tau: float
+    metrics: StepMetrics
+    """Step metrics of the tuned loop over ``verify_time`` seconds."""
+    itae: float
+    evaluations: int
+
+    @property
+    def gains(self) -> tuple[float, float, float]:
+        return self.kp, self.ki, self.kd
+
+    def as_dict(self) -> dict[str, object]:
+        return {
+            "kp": self.kp,
+            "ki": self.ki,
+            "kd": self.kd,
+            "dt": self.dt,
+            "output_limits": list(self.output_limits),
+            "derivative_filter_tau": self.derivative_filter_tau,
+            "itae": self.itae,
+            "evaluations": self.evaluations,
+            **self.metrics.as_dict(),
+        }
+
+
+def simulate_step(
+    gains: tuple[float, float, float],
+    plant: ct.TransferFunction,
+    *,
+    dt: float,
+    duration: float,
+    output_limits: tuple[float, float] = (-10.0, 10.0),
+    derivative_filter_tau: float = 0.0,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Unit step of the saturated sampled loop the tuner optimises: ``(t, y, u)``."""
+    controller = PositionalPID(
+        *gains,
+        dt=dt,
+        output_limits=output_limits,
+        derivative_on_measurement=True,
+        derivative_filter_tau=derivative_filter_tau,
+    )
+    plant_d = plant if plant.dt else discretise(plant, dt=dt)
+    return simulate_loop(controller, plant_d, n_steps=round(duration / dt) + 1)
+
+
+def tune_pid(
+    plant: ct.TransferFunction,
+    *,
+    dt: float = 0.001,
+    output_limits: tuple[float, float] = (-10.0, 10.0),
+    max_overshoot: float = 2.0,
+    max_settling_time: float = 0.08,
+    horizon: float = 0.3,
+    verify_time: float = 3.0,
+    derivative_filter_tau: float = 0.0,
+    bounds: tuple[tuple[float, float], ...] = ((0.1, 100.0), (0.01, 1000.0), (1e-4, 1.0)),
+    maxiter: int = 60,
+    seed: int = 0,
+) -> TuningResult:
+    """Tune ``(kp, ki, kd)`` for the smallest ITAE that keeps overshoot and settling in bounds.
+
+    Parameters
+    ----------
+    plant : TransferFunction
+        Continuous plant (sampled here with a zero-order hold at ``dt``).
+    dt : float, keyword-only
+        Controller sample time in seconds.
+    output_limits : (float, float), keyword-only
+        Actuator saturation for a unit step.
+    max_overshoot : float, keyword-only
+        Percent; the penalty starts at 90 % of it, to leave a margin.
+    max_settling_time : float, keyword-only
+        Seconds to reach the 2 % band for good; penalty starts at 90 % of it.
+    horizon : float, keyword-only
+        Seconds simulated per cost evaluation.
+    verify_time : float, keyword-only
+        Seconds of the final simulation the reported metrics come from (long,
+        so a slow integral creep would show).
+    bounds : three (lo, hi) pairs, keyword-only
+        Search ranges of kp, ki (1/s), kd (s); searched in log space.
+    maxiter : int, keyword-only
+        Differential-evolution generations.
+    seed : int, keyword-only
+    """
+    lo, hi = output_limits
+    if not lo < 0 < hi:
+        raise ValueError(f"output_limits must bracket 0 as (lo < 0 < hi), got {output_limits!r}")
+    if max_overshoot < 0 or max_settling_time <= 0 or horizon <= max_settling_time:
+        raise ValueError(
+            "need max_overshoot >= 0, max_settling_time > 0 and "
+            f"horizon > max_settling_time, got {max_overshoot!r}, "
+            f"{max_settling_time!r}, {horizon!r}"
+        )
+    if len(bounds) != 3 or any(not 0 < b0 < b1 for b0, b1 in bounds):
+        raise ValueError(f"bounds must be three (lo, hi) pairs with 0 < lo < hi, got {bounds!r}")
+    plant_d = plant if plant.dt else discretise(plant, dt=dt)
+    evaluations = 0
+
+    def cost(log_gains: NDArray[np.float64]) -> float:
+        nonlocal evaluations
+        evaluations += 1
+        gains = tuple(float(g) for g in np.exp(log_gains))
+        t, y, _ = simulate_step(
+            gains,
+            plant_d,
+            dt=dt,
+            duration=horizon,
+            output_limits=output_limits,
+            derivative_filter_tau=derivative_filter_tau,
+        )
+        if not np.all(np.isfinite(y)) or np.abs(y).max() > 1e3:
+            return 1e6
+        error = np.abs(1.0 - y)
+        itae = float(np.sum(t * error) * dt)
+        m = step_metrics(t, y, final_value=1.0)
+        settling = m.settling_time if np.isfinite(m.settling_time) else 10 * horizon
+        penalty = (
+            max(0.0, m.overshoot - 0.9 * max_overshoot) ** 2 * 1e-2
+            + max(0.0, settling - 0.9 * max_settling_time) * 10.0
+            # A tail still drifting at the end of the horizon would settle later.
+            + abs(1.0 - float(y[-1])) * 10.0
+        )
+        return itae + penalty
+
+    log_bounds = [(np.log(b0), np.log(b1)) for b0, b1 in bounds]
+    found = optimize.differential_evolution(
+        cost, log_bounds, maxiter=maxiter, seed=seed, tol=1e-8, polish=False, popsize=12
+    )
+    polished = optimize.minimize(
+        cost,
+        found.x,
+        method="Nelder-Mead",
+        bounds=log_bounds,
+        options={"xatol": 1e-4, "fatol": 1e-9, "maxiter": 400},
+    )
+    best = polished.x if polished.fun < found.fun else found.x
+    kp, ki, kd = (float(g) for g in np.exp(best))
+    t, y, _ = simulate_step(
+        (kp, ki, kd),
+        plant_d,
+        dt=dt,
+        duration=verify_time,
+        output_limits=output_limits,
+        derivative_filter_tau=derivative_filter_tau,
+    )
+    horizon_mask = t <= horizon
+    itae = float(np.sum(t[horizon_mask] * np.abs(1 - y[horizon_mask])) * dt)
+    return TuningResult(
+        kp=kp,
+        ki=ki,
+        kd=kd,
+        dt=dt,
+        output_limits=(float(lo), float(hi)),
+        derivative_filter_tau=derivative_filter_tau,
+        metrics=step_metrics(t, y, final_value=1.0),
+        itae=itae,
+        evaluations=evaluations,
+    )

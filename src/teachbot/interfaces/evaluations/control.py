@@ -1,0 +1,444 @@
+"""``teachbot evaluate pid`` and ``teachbot evaluate qlearning``: the Control tables.
+
+``pid``: step metrics of seed 001's gains under each reading of eq. 8/10
+(continuous ideal, gains per sample at 1 ms and 10 ms, gains in continuous
+units sampled), positional vs incremental, and the project's tuned gains;
+writes the step plot (default ``docs/images/pid_step.png``).
+
+``qlearning``: episodes until the greedy policy is optimal, guided vs
+unguided, over many seeds (seed 000 §2D), the learned Q tables next to the
+seed's, and the seed's 5-state model against a finer one.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from tqdm import tqdm
+
+from teachbot.config import Settings
+from teachbot.control.pid import IncrementalPID, PositionalPID, from_per_sample
+from teachbot.control.qlearning import (
+    SEED_TRAINER_Q,
+    Action,
+    FineStateModel,
+    QLearner,
+    SeedStateModel,
+    SimulatedTeacher,
+    evaluate_policy,
+    optimality_trace,
+    run_episode,
+)
+from teachbot.control.servo import (
+    SEED_GAINS,
+    closed_loop,
+    discrete_pid_tf,
+    discretise,
+    long_time_grid,
+    pid_tf,
+    servo_plant,
+    simulate_loop,
+    step_metrics,
+    step_response_continuous,
+)
+from teachbot.control.tracking_env import TrackingEnv
+from teachbot.control.tuning import simulate_step, tune_pid
+
+SEED_FIG7 = {"overshoot": 20.0, "settling_time": 0.2}
+DEFAULT_PLOT = Path("docs/images/pid_step.png")
+
+
+# --- pid ---------------------------------------------------------------------------------------
+
+
+def _discrete_row(name: str, gains: tuple[float, float, float], dt: float, *,
+                  duration: float, limits: tuple[float | None, float | None] = (None, None)
+                  ) -> tuple[dict[str, Any], tuple[np.ndarray, np.ndarray]]:
+    n = round(duration / dt) + 1
+    row: dict[str, Any] = {"loop": name, "dt": dt, "kp": gains[0], "ki": gains[1],
+                           "kd": gains[2]}
+    poles = closed_loop(discrete_pid_tf(*gains, dt=dt), discretise(servo_plant(), dt=dt)).poles()
+    row["max_pole_magnitude"] = float(np.abs(poles).max())
+    if row["max_pole_magnitude"] >= 1.0:
+        row.update(rise_time=None, overshoot=None, settling_time=None, peak_u=None,
+                   positional_vs_incremental_max_gap=None,
+                   note=f"unstable: closed-loop pole |z| = {row['max_pole_magnitude']:.2f}")
+        return row, (np.empty(0), np.empty(0))
+    t, y_pos, u_pos = simulate_loop(PositionalPID(*gains, dt=dt, output_limits=limits),
+                                    servo_plant(), n_steps=n)
+    _, y_inc, _ = simulate_loop(IncrementalPID(*gains, dt=dt, output_limits=limits),
+                                servo_plant(), n_steps=n)
+    row["positional_vs_incremental_max_gap"] = float(np.abs(y_pos - y_inc).max())
+    m = step_metrics(t, y_pos)
+    row.update(m.as_dict())
+    row["peak_u"] = float(np.abs(u_pos).max())
+    return row, (t, y_pos)
+
+
+def run_pid(args: argparse.Namespace) -> dict[str, Any]:
+    kp, ki, kd = SEED_GAINS
+    rows: list[dict[str, Any]] = []
+    curves: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+    steps = tqdm(total=7, desc="pid", file=sys.stderr, disable=args.quiet)
+
+    loop = closed_loop(pid_tf(kp, ki, kd), servo_plant())
+    t = long_time_grid()
+    y = step_response_continuous(loop, t)
+    m = step_metrics(t, y)
+    rows.append({"loop": "seed gains, continuous ideal PID", "dt": 0.0, "kp": kp, "ki": ki,
+                 "kd": kd, **m.as_dict(), "peak_u": None,
+                 "slow_pole": float(max(loop.poles().real))})
+    curves["seed, continuous ideal"] = (t, y)
+    steps.update()
+    for dt in (0.001, 0.01):
+        gains = from_per_sample(kp, ki, kd, dt=dt)
+        row, curve = _discrete_row(f"seed gains per sample (eq. 8/10 as printed), dt={dt*1e3:g} ms",
+                                   gains, dt, duration=args.duration)
+        rows.append(row)
+        curves[f"seed per sample, {dt*1e3:g} ms"] = curve
+        steps.update()
+    for dt in (0.001, 0.01):
+        row, curve = _discrete_row(f"seed gains in continuous units, sampled at {dt*1e3:g} ms",
+                                   (kp, ki, kd), dt, duration=args.duration)
+        rows.append(row)
+        if curve[0].size:
+            curves[f"seed continuous units, {dt*1e3:g} ms"] = curve
+        steps.update()
+    tuned_rows = []
+    for dt in (0.001, 0.01):
+        tuned = tune_pid(servo_plant(), dt=dt, output_limits=(-args.u_max, args.u_max),
+                         maxiter=args.tune_iterations, seed=0)
+        tt, yy, uu = simulate_step(tuned.gains, servo_plant(), dt=dt, duration=args.duration,
+                                   output_limits=tuned.output_limits)
+        row = {"loop": f"tuned (ITAE, |u| <= {args.u_max:g}), dt={dt*1e3:g} ms", "dt": dt,
+               "kp": tuned.kp, "ki": tuned.ki, "kd": tuned.kd,
+               **step_metrics(tt, yy).as_dict(), "peak_u": float(np.abs(uu).max()),
+               "itae": tuned.itae, "evaluations": tuned.evaluations,
+               "goal_met": bool(tuned.metrics.overshoot <= 2.0
+                                and tuned.metrics.settling_time <= 0.08)}
+        rows.append(row)
+        tuned_rows.append(row)
+        curves[f"tuned, {dt*1e3:g} ms"] = (tt, yy)
+        steps.update()
+    steps.close()
+    plot = None
+    if args.plot != "none":
+        plot = _plot_pid(curves, Path(args.plot))
+    return {"plant": "400/(s^2+50s)", "seed_fig7": SEED_FIG7, "rows": rows,
+            "plot": None if plot is None else str(plot)}
+
+
+def _plot_pid(curves: dict[str, tuple[np.ndarray, np.ndarray]], path: Path) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), dpi=110, sharey=True)
+    panels = {axes[0]: ("seed 001 gains Kp=5.8, Ki=0.041, Kd=4.98", "seed"),
+              axes[1]: ("tuned by ITAE under |u| <= limit", "tuned")}
+    for ax, (title, prefix) in panels.items():
+        for label, (t, y) in curves.items():
+            # The continuous-units loops ring near Nyquist and would hide the rest.
+            if not label.startswith(prefix) or "continuous units" in label:
+                continue
+            keep = t <= 0.4
+            ax.plot(t[keep], y[keep], label=label,
+                    drawstyle="default" if "ideal" in label else "steps-post")
+        ax.axhspan(0.98, 1.02, color="green", alpha=0.12, lw=0)
+        ax.axvline(0.08, color="grey", lw=0.8, ls="--")
+        ax.set_xlabel("time (s)")
+        ax.set_title(title, fontsize=10)
+        ax.legend(fontsize=8, loc="lower right")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("servo position, unit step on 400/(s²+50s)")
+    axes[0].set_ylim(0, 1.4)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def _print_pid(result: dict[str, Any]) -> None:
+    print(f"plant {result['plant']}; seed 001 Fig. 7: about {SEED_FIG7['overshoot']:g} % "
+          f"overshoot, settled near {SEED_FIG7['settling_time']:g} s")
+    print(f"{'loop':62} {'Kp':>8} {'Ki':>9} {'Kd':>8} {'rise ms':>8} {'OS %':>7} "
+          f"{'settle ms':>9} {'peak|u|':>8} {'pos-inc':>8}")
+    for r in result["rows"]:
+        if r.get("overshoot") is None:
+            print(f"{r['loop']:62} {r['kp']:8.3g} {r['ki']:9.4g} {r['kd']:8.3g}  {r['note']}")
+            continue
+
+        def ms(v: float) -> str:
+            return "inf" if v == float("inf") else f"{v * 1e3:.1f}"
+
+        peak_u = "-" if r.get("peak_u") is None else f"{r['peak_u']:.3g}"
+        gap = r.get("positional_vs_incremental_max_gap")
+        gap_s = "-" if gap is None else f"{gap:.1e}"
+        print(f"{r['loop']:62} {r['kp']:8.3g} {r['ki']:9.4g} {r['kd']:8.3g} "
+              f"{ms(r['rise_time']):>8} {r['overshoot']:7.2f} {ms(r['settling_time']):>9} "
+              f"{peak_u:>8} {gap_s:>8}")
+    if result["plot"]:
+        print(f"plot: {result['plot']}")
+
+
+def handle_pid(args: argparse.Namespace, settings: Settings) -> int:
+    result = run_pid(args)
+    if args.json:
+        json.dump(result, sys.stdout, indent=1, default=_json_default)
+        print()
+    else:
+        _print_pid(result)
+    return 0
+
+
+# --- qlearning ---------------------------------------------------------------------------------
+
+
+def _summary(values: list[float]) -> dict[str, float]:
+    a = np.asarray(values, dtype=float)
+    return {"mean": float(a.mean()), "std": float(a.std(ddof=1)) if a.size > 1 else 0.0,
+            "median": float(np.median(a)), "min": float(a.min()), "max": float(a.max())}
+
+
+def run_qlearning(args: argparse.Namespace) -> dict[str, Any]:
+    model = SeedStateModel(threshold=args.threshold)
+    variants: dict[str, dict[str, Any]] = {
+        "unguided (seed step 10: Q-weighted random)": {"guided": False, "selection": "q_weighted"},
+        "unguided, epsilon-greedy (plain Q-learning)": {"guided": False,
+                                                        "selection": "epsilon_greedy"},
+        f"guided, teacher budget {args.budget}": {"guided": True, "budget": args.budget},
+        f"guided, budget {args.budget}, teacher answers 50 % of steps":
+            {"guided": True, "budget": args.budget, "probability": 0.5},
+        f"guided, budget {args.budget}, teacher 80 % right":
+            {"guided": True, "budget": args.budget, "accuracy": 0.8},
+        "guided, unlimited budget": {"guided": True, "budget": None},
+    }
+    results: dict[str, Any] = {}
+    tables: dict[str, list[list[float]]] = {}
+    sweep_alphas = [a for a in (0.5, 0.3, 0.1) if a != args.alpha]
+    bar = tqdm(total=(len(variants) + 2 * len(sweep_alphas)) * args.seeds, desc="qlearning",
+               file=sys.stderr, disable=args.quiet)
+    for name, spec in variants.items():
+        results[name] = _run_variant(args, model, spec, alpha=args.alpha, bar=bar,
+                                     tables=tables, name=name)
+    sweep = []
+    for alpha in sweep_alphas:
+        for guided in (False, True):
+            spec = {"guided": guided, "budget": args.budget}
+            r = _run_variant(args, model, spec, alpha=alpha, bar=bar)
+            sweep.append({"alpha": alpha, "guided": guided, **r})
+    bar.close()
+    unguided = results["unguided (seed step 10: Q-weighted random)"]
+    guided = results[f"guided, teacher budget {args.budget}"]
+    ratio = {key: guided[key]["mean"] / unguided[key]["mean"]
+             for key in ("episodes", "settled", "steps")}
+    models = _compare_state_models(args)
+    return {"seeds": args.seeds, "threshold": args.threshold, "alpha": args.alpha,
+            "gamma": 0.8, "budget": args.budget, "variants": results,
+            "horizon": args.horizon, "guided_over_unguided": ratio, "goal_ratio": 1 / 3,
+            "alpha_sweep": sweep,
+            "q_tables_seed0": tables,
+            "seed_q_tables": {k: v.tolist() for k, v in SEED_TRAINER_Q.items()},
+            "state_models": models}
+
+
+def _run_variant(args: argparse.Namespace, model: SeedStateModel, spec: dict[str, Any], *,
+                 alpha: float, bar: tqdm, tables: dict[str, Any] | None = None,
+                 name: str = "") -> dict[str, Any]:
+    episodes, settled, steps, guidance, optimal = [], [], [], [], 0
+    for seed in range(args.seeds):
+        learner = QLearner(model.n_states, alpha=alpha,
+                           selection=spec.get("selection", "q_weighted"), seed=seed)
+        teacher = (SimulatedTeacher(threshold=args.threshold, budget=spec["budget"],
+                                    probability=spec.get("probability", 1.0),
+                                    accuracy=spec.get("accuracy", 1.0), seed=10_000 + seed)
+                   if spec["guided"] else None)
+        trace, n_steps, n_guidance = optimality_trace(_env(args), learner, model,
+                                                      episodes=args.horizon, teacher=teacher,
+                                                      seed=seed)
+        # A run never optimal counts as the horizon (a lower bound on the true figure).
+        first = trace.index(True) + 1 if any(trace) else args.horizon
+        last_bad = max((k + 1 for k, ok in enumerate(trace) if not ok), default=0)
+        episodes.append(first)
+        settled.append(min(last_bad + 1, args.horizon))
+        steps.append(n_steps)
+        guidance.append(n_guidance)
+        optimal += bool(trace[-1])
+        if tables is not None and seed == 0:
+            tables[name] = np.round(learner.q, 2).tolist()
+        bar.update()
+    return {"episodes": _summary(episodes), "settled": _summary(settled),
+            "steps": _summary(steps), "guidance": _summary(guidance),
+            "optimal_at_horizon": optimal}
+
+
+def _env(args: argparse.Namespace, **overrides: float) -> TrackingEnv:
+    options = {"threshold": args.threshold, "max_steps": args.max_steps, **overrides}
+    return TrackingEnv(**options)
+
+
+def _compare_state_models(args: argparse.Namespace) -> list[dict[str, Any]]:
+    """Greedy tracking after a fixed number of training episodes, per state model."""
+    models = {"seed 5 states": SeedStateModel(threshold=args.threshold),
+              "fine 5x5 offset bins x 2 distance bins (50)": FineStateModel(
+                  threshold=args.threshold, bins=5, distance_bins=2)}
+    conditions = {"still object": {}, "drift 0.02 + noise 0.02": {"drift": 0.02,
+                                                                  "observation_noise": 0.02}}
+    rows = []
+    bar = tqdm(total=len(models) * len(conditions) * 2 * args.seeds, desc="state models",
+               file=sys.stderr, disable=args.quiet)
+    for model_name, model in models.items():
+        for cond_name, cond in conditions.items():
+            for guided in (False, True):
+                scores: dict[int, list[dict[str, float]]] = {n: [] for n in args.train_episodes}
+                for seed in range(args.seeds):
+                    learner = QLearner(model.n_states, alpha=args.alpha, seed=seed)
+                    teacher = (SimulatedTeacher(threshold=args.threshold, budget=args.budget,
+                                                seed=10_000 + seed) if guided else None)
+                    env = _env(args, **cond)
+                    done = 0
+                    for n in sorted(args.train_episodes):
+                        while done < n:
+                            done += 1
+                            run_episode(env, learner, model, teacher=teacher,
+                                        seed=seed * 100_003 + done)
+                        scores[n].append(evaluate_policy(_env(args, **cond), learner, model,
+                                                         episodes=args.test_episodes))
+                    bar.update()
+                for n in sorted(args.train_episodes):
+                    rows.append({
+                        "model": model_name, "condition": cond_name, "guided": guided,
+                        "train_episodes": n,
+                        "success_rate": _summary([s["success_rate"] for s in scores[n]]),
+                        "mean_steps": _nanmean([s["mean_steps"] for s in scores[n]]),
+                    })
+    bar.close()
+    return rows
+
+
+def _nanmean(values: list[float]) -> float:
+    finite = [v for v in values if np.isfinite(v)]
+    return float(np.mean(finite)) if finite else float("nan")
+
+
+def _print_qlearning(result: dict[str, Any]) -> None:
+    print(f"episodes until the greedy policy is optimal in all 5 states (first time, and for "
+          f"good within {result['horizon']} episodes), {result['seeds']} seeds, alpha "
+          f"{result['alpha']}, gamma {result['gamma']}, threshold {result['threshold']}")
+    print(f"{'variant':58} {'first: mean±sd (min-max)':>25} {'for good: mean±sd':>18} "
+          f"{'steps(horizon)':>14} {'guidance':>8} {'optimal@end':>11}")
+    for name, r in result["variants"].items():
+        print(f"{name:58} {_fmt(r['episodes'], True):>25} {_fmt(r['settled']):>18} "
+              f"{r['steps']['mean']:14.0f} {r['guidance']['mean']:8.1f} "
+              f"{r['optimal_at_horizon']:>6}/{result['seeds']}")
+    ratio = result["guided_over_unguided"]
+    print(f"guided / unguided (budget {result['budget']}): first optimal {ratio['episodes']:.2f}, "
+          f"optimal for good {ratio['settled']:.2f} (goal <= {result['goal_ratio']:.2f})")
+    print("\nlearning rate: episodes to first optimal (and for good), guided vs unguided")
+    for r in result["alpha_sweep"]:
+        kind = f"guided, budget {result['budget']}" if r["guided"] else "unguided"
+        print(f"  alpha {r['alpha']:<4} {kind:20} first {_fmt(r['episodes']):>14}   "
+              f"for good {_fmt(r['settled']):>14}")
+    print("\nlearned Q tables (seed 0; rows states 1-5, columns L R U D C):")
+    named = dict(result["q_tables_seed0"])
+    named.update({f"seed 000 {k}": v for k, v in result["seed_q_tables"].items()})
+    for name, table in named.items():
+        print(f"  {name}")
+        for s, row in enumerate(table, start=1):
+            best = Action(int(np.argmax(row)) + 1).name
+            print(f"    S{s} " + " ".join(f"{v:6.2f}" for v in row) + f"   greedy {best}")
+    print("\nstate models: greedy tracking after N training episodes "
+          "(success rate mean±sd, mean steps to catch)")
+    print(f"{'model':44} {'condition':24} {'guided':>6} {'N':>4} {'success':>14} {'steps':>6}")
+    for r in result["state_models"]:
+        s = r["success_rate"]
+        print(f"{r['model']:44} {r['condition']:24} {('yes' if r['guided'] else 'no'):>6} "
+              f"{r['train_episodes']:>4} {s['mean']:7.3f}±{s['std']:5.3f} {r['mean_steps']:6.1f}")
+
+
+def _fmt(summary: dict[str, float], with_range: bool = False) -> str:
+    text = f"{summary['mean']:.2f} ± {summary['std']:.2f}"
+    if with_range:
+        text += f" ({summary['min']:.0f}-{summary['max']:.0f})"
+    return text
+
+
+def handle_qlearning(args: argparse.Namespace, settings: Settings) -> int:
+    result = run_qlearning(args)
+    if args.json:
+        json.dump(result, sys.stdout, indent=1, default=_json_default)
+        print()
+    else:
+        _print_qlearning(result)
+    return 0
+
+
+def _json_default(value: Any) -> Any:
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
+    return value
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    pid = subparsers.add_parser(
+        "pid",
+        help="servo PID: step metrics of seed 001's gains per discretisation, and tuned gains",
+        description="Step metrics (10-90 %% rise, overshoot, 2 %% settling) of the servo "
+        "400/(s^2+50s) under seed 001's gains Kp=5.8, Ki=0.041, Kd=4.98 read as a continuous "
+        "ideal PID, as per-sample coefficients of eq. 8/10 at 1 ms and 10 ms, and as continuous "
+        "gains sampled; positional against incremental form; and gains tuned by minimising "
+        "ITAE under actuator saturation. Writes a step plot.",
+    )
+    pid.add_argument("--duration", type=float, default=5.0, metavar="S",
+                     help="seconds simulated for sampled loops (default 5)")
+    pid.add_argument("--u-max", type=float, default=10.0, metavar="U",
+                     help="actuator limit |u| for the tuned loops (default 10)")
+    pid.add_argument("--tune-iterations", type=_positive_int, default=40, metavar="N",
+                     help="differential-evolution generations of the tuner (default 40)")
+    pid.add_argument("--plot", default=str(DEFAULT_PLOT), metavar="PNG",
+                     help=f"where to write the plot (default {DEFAULT_PLOT}; 'none' skips)")
+    pid.add_argument("--json", action="store_true", help="print the results as JSON")
+    pid.add_argument("--quiet", action="store_true", help="no progress bar")
+    pid.set_defaults(func=handle_pid)
+
+    q = subparsers.add_parser(
+        "qlearning",
+        help="interactive Q-learning: episodes to an optimal policy, guided vs unguided",
+        description="Seed 000 §2D on the abstract tracking environment: episodes (and steps, "
+        "i.e. rewards a trainer gives) until the greedy policy is optimal in all five states, "
+        "guided by a simulated teacher with a budget against unguided Q-learning, over many "
+        "seeds; the learned Q tables beside the seed's; and the seed's five-state model "
+        "against a finer one (offset bins and distance).",
+    )
+    q.add_argument("--seeds", type=_positive_int, default=20, help="random seeds (default 20)")
+    q.add_argument("--budget", type=int, default=20,
+                   help="teacher's suggestions per training run (default 20)")
+    q.add_argument("--alpha", type=float, default=0.1, help="learning rate (default 0.1)")
+    q.add_argument("--threshold", type=float, default=0.1,
+                   help="dead band, fraction of the half image (default 0.1)")
+    q.add_argument("--max-steps", type=_positive_int, default=50,
+                   help="steps per episode before it is cut (default 50)")
+    q.add_argument("--horizon", type=_positive_int, default=100,
+                   help="training episodes per run; first/for-good optimal are measured "
+                   "within it (default 100)")
+    q.add_argument("--train-episodes", type=_positive_int, nargs="+", default=[5, 20, 50, 100],
+                   metavar="N", help="training lengths for the state-model comparison")
+    q.add_argument("--test-episodes", type=_positive_int, default=100,
+                   help="greedy test episodes per learner (default 100)")
+    q.add_argument("--json", action="store_true", help="print the results as JSON")
+    q.add_argument("--quiet", action="store_true", help="no progress bar")
+    q.set_defaults(func=handle_qlearning)
