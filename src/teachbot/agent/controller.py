@@ -107,6 +107,7 @@ class RegionPerception:
         self.static = static
         self._cache: list[SeenObject] | None = None
         self.regions: list[Region] = []
+        self.shape_error: str | None = None
 
     @classmethod
     def from_image(cls, path: str | Path, *, min_area_fraction: float = 0.0005,
@@ -125,7 +126,12 @@ class RegionPerception:
 
         frame = self.frame_source()
         regions = extract_regions(frame, min_area_fraction=self.min_area_fraction)
-        label_shapes(regions)
+        try:
+            label_shapes(regions)
+            self.shape_error = None
+        except (OSError, ValueError) as exc:
+            # No trained shape model here: colours and positions still work.
+            self.shape_error = str(exc)
         self.regions = regions
         objects = seen_objects_from_regions(regions, frame.shape)
         if self.static:

@@ -592,9 +592,16 @@ class DialogueManager:
         """The object "this" refers to: the one matching ``desc``, else the only
         or the most central, largest object in view."""
         if desc is not None and (desc.colour or desc.shape):
-            found, _sure = self._matches(replace(desc, type=None))
-            if found:
-                return found[0]
+            # Perception may miss a slot (no shape model): relax one slot at a time.
+            for probe in (
+                replace(desc, type=None),
+                replace(desc, type=None, shape=None),
+                replace(desc, type=None, colour=None),
+            ):
+                if probe.colour or probe.shape:
+                    found, _sure = self._matches(probe)
+                    if found:
+                        return found[0]
         objects = self._visible()
         if not objects:
             return None

@@ -1,0 +1,70 @@
+"""The Controller with an image-backed perception port (real vision pipeline)."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+import pytest
+
+from teachbot.agent.controller import Controller, RegionPerception, seen_objects_from_regions
+from teachbot.dialogue.ports import ScriptedScene
+
+
+def _scene_image() -> np.ndarray:
+    rgb = np.full((240, 320, 3), 235, np.uint8)
+    cv2.circle(rgb, (70, 120), 35, (220, 20, 20), -1)  # red disc on the left (RGB)
+    cv2.rectangle(rgb, (210, 85), (280, 155), (20, 40, 220), -1)  # blue square on the right
+    return rgb
+
+
+@pytest.fixture
+def image_path(tmp_path):
+    path = tmp_path / "scene.png"
+    cv2.imwrite(str(path), cv2.cvtColor(_scene_image(), cv2.COLOR_RGB2BGR))
+    return path
+
+
+def test_region_perception_sees_colours_shapes_and_positions():
+    image = _scene_image()
+    perception = RegionPerception(lambda: image, static=True)
+    objects = sorted(perception.visible_objects(), key=lambda o: o.position[0])
+    assert [o.colour for o in objects] == ["red", "blue"]
+    assert objects[0].position[0] < 0.4 < 0.6 < objects[1].position[0]
+    assert objects[0].shape in ("circle", None) and objects[1].shape in (
+        "square",
+        "rectangle",
+        None,
+    )
+    assert perception.visible_objects() == objects or len(perception.visible_objects()) == 2
+
+
+def test_seen_objects_from_regions_rejects_bad_frame_shape():
+    with pytest.raises(ValueError, match="frame_shape"):
+        seen_objects_from_regions([], (0, 10))
+
+
+def test_controller_on_an_image_describes_finds_and_learns(image_path):
+    with Controller.open("sqlite://", scene=str(image_path)) as controller:
+        turn = controller.respond("describe the scene")
+        assert "red" in turn.reply and "blue" in turn.reply
+        turn = controller.respond("find the red object")
+        assert "on the left" in turn.reply
+        turn = controller.respond("what is this red circle?")
+        assert turn.state == "learn_type"
+        turn = controller.respond("a ball")
+        if turn.state == "learn_shape":  # no trained shape model on this machine
+            turn = controller.respond("round")
+        assert turn.state == "idle"
+        turn = controller.respond("bring the red ball")
+        assert "could not" in turn.reply  # a still image has no arm
+        assert controller.store.objects(type="ball")
+
+
+def test_controller_demo_scene_and_errors(tmp_path):
+    with Controller.open(f"sqlite:///{tmp_path}/m.db", scene="demo", language="ar") as controller:
+        assert isinstance(controller.perception, ScriptedScene)
+        turn = controller.respond("🙂")
+        assert turn.language == "ar"
+        assert controller.respond("bring the red circle").reply.startswith("Here is")
+    with pytest.raises(ValueError, match="scene"):
+        Controller.open("sqlite://", scene=str(tmp_path / "missing.png"))

@@ -1,0 +1,126 @@
+"""Scripted dialogues through the real parser, in English and Arabic, plus fuzzing."""
+
+from __future__ import annotations
+
+import re
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from teachbot.dialogue.manager import DialogueManager
+from teachbot.dialogue.ports import ScriptedScene
+from teachbot.knowledge.store import KnowledgeStore
+
+ARABIC = re.compile(r"[\u0600-\u06ff]")
+
+
+def make(url="sqlite://", scene=None):
+    scene = scene or ScriptedScene.of(("red", "circle", 0.2, 0.5), ("blue", "square", 0.8, 0.5))
+    return DialogueManager(KnowledgeStore(url), scene, motion=scene, appearance=scene), scene
+
+
+def run(dm, lines):
+    return [dm.respond(line) for line in lines]
+
+
+def test_english_find_where_and_new_word():
+    dm, scene = make()
+    turns = run(
+        dm,
+        [
+            "please find the red ball",
+            "where is the ball?",
+            "in the kitchen",
+            "where is the ball?",
+            "bring the zorb",
+            "a ball",
+        ],
+    )
+    assert turns[0].intent == "find" and "left" in turns[0].reply
+    assert turns[1].state == "where_place"
+    assert "kitchen" in turns[3].reply
+    assert turns[4].state == "word_meaning" and turns[4].unknown_words == ["zorb"]
+    assert turns[5].state == "idle" and ("fetch", "o1") in scene.actions
+    assert all(t.error is None for t in turns)
+
+
+def test_arabic_dialogue_replies_in_arabic():
+    dm, _scene = make()
+    turns = run(dm, ["صف المشهد", "ابحث عن الكرة الحمراء", "أين الكرة؟", "في المطبخ", "أين الكرة؟"])
+    assert all(t.language == "ar" for t in turns)
+    assert all(ARABIC.search(t.reply) for t in turns)
+    assert "دائرة حمراء" in turns[0].reply
+    assert turns[2].state == "where_place"
+    assert "المطبخ" in turns[4].reply and turns[4].state == "idle"
+
+
+def test_teaching_then_restart_same_file(tmp_path):
+    url = f"sqlite:///{tmp_path}/robot.db"
+    dm, _scene = make(url)
+    turns = run(dm, ["learn", "this is a red ball", "yes", "bring the zorb", "a ball"])
+    assert turns[2].learned and turns[4].learned
+    dm.store.close()
+    dm2, scene2 = make(url)
+    turns = run(dm2, ["what is this red circle?", "bring the zorb"])
+    assert "ball" in turns[0].reply
+    assert turns[1].state == "idle" and scene2.actions[-1] == ("fetch", "o1")
+
+
+def test_cancel_mid_dialogue_both_languages():
+    dm, _ = make()
+    assert dm.respond("where is the cup?").state == "where_place"
+    assert dm.respond("cancel").state == "idle"
+    assert dm.respond("أين الكوب؟").state == "where_place"
+    turn = dm.respond("ألغ")
+    assert turn.state == "idle" and ARABIC.search(turn.reply)
+
+
+_store = KnowledgeStore("sqlite://")
+_scene = ScriptedScene.of(("red", "circle", 0.2, 0.5), ("blue", "square", 0.8, 0.5))
+_dm = DialogueManager(_store, _scene, motion=_scene, appearance=_scene)
+
+_words = st.sampled_from(
+    [
+        "find",
+        "the",
+        "red",
+        "ball",
+        "where",
+        "is",
+        "this",
+        "yes",
+        "no",
+        "cancel",
+        "learn",
+        "كرة",
+        "ابحث",
+        "أين",
+        "هذه",
+        "حمراء",
+        "نعم",
+        "لا",
+        "zorb",
+        "in",
+        "kitchen",
+        "المطبخ",
+        "?",
+    ]
+)
+_text = st.one_of(
+    st.text(max_size=80),
+    st.lists(_words, max_size=8).map(" ".join),
+    st.text(alphabet=st.characters(min_codepoint=0x600, max_codepoint=0x6FF), max_size=40),
+    st.text(max_size=3000).map(lambda t: t * 2),
+    st.just("🙂🤖 " * 200),
+)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(_text, min_size=1, max_size=4))
+def test_any_text_gets_a_reply_and_db_stays_consistent(utterances):
+    for text in utterances:
+        turn = _dm.respond(text)
+        assert isinstance(turn.reply, str) and turn.reply.strip()
+        assert turn.language in ("en", "ar")
+        assert turn.error is None, turn.error
+    assert _store.check_integrity() == []
