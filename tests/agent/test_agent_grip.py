@@ -1,0 +1,95 @@
+"""The find-approach-grip skill on the real simulator, judged by ground truth."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from teachbot.agent.grip import GripParams, GripTask, default_centring_policy, find_approach_grip
+from teachbot.control.qlearning import Action
+from teachbot.robot.sim.scenes import PLACES, Scene, make_object
+from teachbot.robot.sim.world import SimWorld
+
+
+def _scene(*objects):
+    return Scene(objects=list(objects))
+
+
+def test_grips_a_cube_it_must_drive_to_and_lifts_it():
+    cube = make_object("cube", "red", (0.85, -0.15), yaw=0.5, size=(0.04, 0.04, 0.04))
+    ball = make_object("sphere", "blue", (0.5, 0.2), size=(0.05,))
+    with SimWorld(_scene(cube, ball)) as world:
+        outcome = find_approach_grip(world, GripTask("grip", "red", "cube"), places=PLACES)
+        ok, cause = world.truth.judge("red_cube")
+        assert outcome.success and ok, (outcome, cause)
+        assert "approach" in [p for p, _ in outcome.phases]
+        assert outcome.estimated_width == pytest.approx(0.04, abs=0.01)
+        # the robot's own estimate of where the object is agrees with the truth
+        est = np.array(outcome.final_object_position)
+        assert np.linalg.norm(est - world.truth.object_position("red_cube")) < 0.03
+        # the blue ball was not disturbed
+        assert np.linalg.norm(world.truth.object_position("blue_sphere")[:2] - (0.5, 0.2)) < 0.01
+
+
+def test_puts_a_turned_box_on_the_table():
+    box = make_object("box", "green", (0.5, 0.05), yaw=1.0, size=(0.035, 0.07, 0.04))
+    with SimWorld(_scene(box)) as world:
+        task = GripTask.from_text("put the green box on the table")
+        outcome = find_approach_grip(world, task, places=PLACES)
+        ok, cause = world.truth.judge("green_box", place="table")
+        assert outcome.success and ok, (outcome, cause)
+        assert outcome.sim_seconds > 5 and outcome.wall_seconds > 0
+
+
+def test_searches_by_turning_when_the_object_is_not_in_view():
+    disc = make_object("disc", "yellow", (0.1, 0.6), size=(0.06, 0.022))
+    with SimWorld(_scene(disc)) as world:
+        outcome = find_approach_grip(world, GripTask("grip", "yellow", "disc"), places=PLACES)
+        assert world.truth.judge("yellow_disc")[0], outcome
+        assert abs(world.base_pose()[2]) > math.radians(30)  # it had to turn
+
+
+def test_reports_not_found_for_an_absent_object():
+    cube = make_object("cube", "red", (0.6, 0.0))
+    with SimWorld(_scene(cube), scene_size=(160, 120)) as world:
+        params = GripParams(max_search_turns=2)
+        outcome = find_approach_grip(world, GripTask("grip", "magenta", "ball"), params=params)
+        assert not outcome.success and outcome.failure_cause == "not_found"
+
+
+def test_default_policy_is_the_seed_tables_optimum():
+    policy = default_centring_policy()
+    assert [policy.greedy(s) for s in range(1, 6)] == list(Action)
+
+
+def test_task_parser_reads_verbs_colours_kinds_and_places():
+    assert GripTask.from_text("Grip the red cube") == GripTask("grip", "red", "cube")
+    assert GripTask.from_text("bring me the blue ball").place == "user"
+    t = GripTask.from_text("put the orange disc in the tray")
+    assert (t.verb, t.colour, t.kind, t.place) == ("put", "orange", "disc", "tray")
+    assert t.text == "put the orange disc in the tray"
+    with pytest.raises(ValueError, match="not where"):
+        GripTask.from_text("put the red cube")
+    with pytest.raises(ValueError, match="no colour"):
+        GripTask.from_text("grip the cube")
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.text(max_size=60))
+def test_task_parser_never_crashes_on_arbitrary_text(text):
+    try:
+        task = GripTask.from_text(text)
+    except ValueError as exc:
+        assert "task" in str(exc)
+    else:
+        assert task.verb in ("grip", "bring", "put")
+
+
+def test_unknown_place_raises():
+    with SimWorld(scene_size=(32, 24), arm_size=(32, 24)) as world:
+        with pytest.raises(ValueError, match="unknown place"):
+            find_approach_grip(world, GripTask("put", "red", "cube", "moon"), places=PLACES)
