@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from teachbot.interfaces.cli import main
-from teachbot.language.evaluate import SLOTS, evaluate_rows, parse_rows
+from teachbot.language.evaluate import SLOTS, SPLITS, evaluate_rows, parse_rows
 from teachbot.types import Intent
 
 SETS = Path(__file__).resolve().parents[2] / "evaluation" / "language"
@@ -45,7 +45,7 @@ def test_sets_are_well_formed_and_large_enough(lang):
         "unknown",
     } <= covered
     assert len({r.utterance for r in rows}) == len(rows), "duplicate utterances"
-    assert {r.split for r in rows} <= {"dev", "test", "heldout"}
+    assert {r.split for r in rows} <= set(SPLITS)
 
 
 def test_parse_rows_reports_bad_lines():

@@ -19,6 +19,10 @@ from teachbot.types import Command
 
 SLOTS = ("type", "colour", "shape", "size", "place", "target_place", "function")
 COLUMNS = ("utterance", "intent", *SLOTS, "split")
+SPLITS = ("dev", "test", "heldout", "heldout2")
+"""dev: looked at while improving the parser; test: written with dev, not looked
+at; heldout: written after freezing the parser, scored once, then looked at;
+heldout2: written after the last change, scored once, not looked at for fixes."""
 
 
 @dataclass(frozen=True)
@@ -161,12 +165,15 @@ def evaluate_rows(
     -------
     dict
         ``{"all": Score dict, "dev": ..., "test": ..., "heldout": ...,
-        "latency_ms": {...}, "failures": [Failure, ...]}``.
+        "heldout2": ..., "latency_ms": {...}, "failures": [Failure, ...]}``
+        (one Score dict per split of :data:`SPLITS` and any other split found).
     """
     if repeats < 1:
         raise ValueError(f"repeats must be >= 1, got {repeats}")
     lexicon = lexicon if lexicon is not None else Lexicon()
-    scores = {"all": Score(), "dev": Score(), "test": Score(), "heldout": Score()}
+    scores = {"all": Score()}
+    for split in SPLITS:
+        scores[split] = Score()
     latencies: list[float] = []
     failures: list[Failure] = []
     iterable = progress(rows) if progress else rows
@@ -180,8 +187,7 @@ def evaluate_rows(
         assert command is not None
         latencies.append(statistics.median(times))
         ok = scores["all"].add(row, command)
-        if row.split in scores:
-            scores[row.split].add(row, command)
+        scores.setdefault(row.split, Score()).add(row, command)
         if not ok:
             failures.append(
                 Failure(

@@ -8,7 +8,7 @@ import sys
 from dataclasses import asdict
 from pathlib import Path
 
-from teachbot.language.evaluate import SLOTS, evaluate_rows, parse_rows
+from teachbot.language.evaluate import SLOTS, SPLITS, evaluate_rows, parse_rows
 
 LANGUAGES = ("en", "ar")
 _PROJECT_ROOT = Path(__file__).resolve().parents[4]
@@ -25,7 +25,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "parse latency. Figures are given for all rows and per split: dev rows "
         "were looked at while improving the parser, test rows were written at "
         "the same time but not looked at, heldout rows were written after the "
-        "parser was frozen.",
+        "parser was frozen (scored once, then fixed), heldout2 rows after the "
+        "last change (scored once, never fixed for).",
     )
     parser.add_argument(
         "--data",
@@ -102,28 +103,29 @@ def _pct(value: float | None) -> str:
 
 def _print_table(lang: str, result: dict, *, show_failures: bool) -> None:
     print(f"## {lang}  ({result['data']})")
-    head = f"{'metric':28} {'all':>7} {'dev':>7} {'test':>7} {'heldout':>7}"
+    names = ["all", *(k for k in SPLITS if result.get(k, {}).get("n"))]
+    head = f"{'metric':28} " + " ".join(f"{k:>8}" for k in names)
     print(head)
     print("-" * len(head))
-    parts = [result[k] for k in ("all", "dev", "test", "heldout")]
-    print(f"{'utterances':28} " + " ".join(f"{p['n']:>7}" for p in parts))
+    parts = [result[k] for k in names]
+    print(f"{'utterances':28} " + " ".join(f"{p['n']:>8}" for p in parts))
     print(
-        f"{'intent accuracy %':28} " + " ".join(f"{_pct(p['intent_accuracy']):>7}" for p in parts)
+        f"{'intent accuracy %':28} " + " ".join(f"{_pct(p['intent_accuracy']):>8}" for p in parts)
     )
     print(
         f"{'exact match (intent+slots) %':28} "
-        + " ".join(f"{_pct(p['exact_match']):>7}" for p in parts)
+        + " ".join(f"{_pct(p['exact_match']):>8}" for p in parts)
     )
     for slot in SLOTS:
         print(
             f"{'slot ' + slot + ' %':28} "
-            + " ".join(f"{_pct(p['slot_accuracy'][slot]):>7}" for p in parts)
+            + " ".join(f"{_pct(p['slot_accuracy'][slot]):>8}" for p in parts)
         )
     for slot in SLOTS:
         label = f"  {slot} where set %"
         print(
             f"{label:28} "
-            + " ".join(f"{_pct(p['slot_accuracy_where_set'][slot]):>7}" for p in parts)
+            + " ".join(f"{_pct(p['slot_accuracy_where_set'][slot]):>8}" for p in parts)
         )
     lat = result["latency_ms"]
     print(
