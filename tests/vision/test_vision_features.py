@@ -193,3 +193,13 @@ def test_real_coil_views_red_tomato_and_blue_bottle(data_dir):
     # Two views of the same object are closer than views of different objects.
     t2 = colour_texture_features(roi("obj4__15.png"))
     assert np.linalg.norm(tomato - t2) < np.linalg.norm(tomato - bottle)
+
+
+def test_laplacian_sign_bit_tells_dark_from_bright_blobs():
+    from teachbot.vision.features import _laplacian_signs
+
+    grey = np.full((100, 100), 128, np.uint8)
+    cv2.circle(grey, (30, 30), 6, 20, -1)  # dark blob: Laplacian > 0
+    cv2.circle(grey, (70, 70), 6, 250, -1)  # bright blob: Laplacian < 0
+    kps = [cv2.KeyPoint(30, 30, 12), cv2.KeyPoint(70, 70, 12)]
+    assert _laplacian_signs(grey, kps).tolist() == [True, False]

@@ -214,31 +214,39 @@ def _detector(kind: str):
     return cv2.ORB_create(nfeatures=500, edgeThreshold=15, patchSize=15, fastThreshold=10)
 
 
-_LOG_SIGMAS = np.array([1.0, 1.6, 2.5, 4.0, 6.4, 10.0])
+def _box_sums(integral: np.ndarray, x0, y0, x1, y1) -> np.ndarray:
+    """Sums of ``image[y0:y1, x0:x1]`` for arrays of boxes, from an integral image."""
+    return integral[y1, x1] - integral[y0, x1] - integral[y1, x0] + integral[y0, x0]
 
 
 def _laplacian_signs(grey: np.ndarray, keypoints) -> np.ndarray:
-    """Sign of the Laplacian of Gaussian at each keypoint, at the nearest of a few scales.
+    """True where the Laplacian at a keypoint is positive (a dark blob on bright ground).
 
     SURF's "Laplacian" bit is the sign of the Hessian's trace at the
-    keypoint's scale: bright blob on dark ground or the reverse. OpenCV's
-    SIFT stores only ``|DoG response|`` and ORB none, so the sign is computed
-    here: LoG images at six fixed sigmas, the keypoint's sigma taken as
-    ``size / 2`` (SIFT's convention) and rounded to the nearest in log scale.
+    keypoint's scale, computed there with box filters. OpenCV's SIFT keeps
+    only ``|DoG response|`` and ORB none, so the sign is computed here the
+    SURF way: with an integral image, the mean of a box of side ``2 sigma``
+    around the keypoint minus the mean of the ring out to ``4 sigma``
+    (a box-filter difference of Gaussians, whose sign is the negative of
+    the Laplacian's), ``sigma = size / 2`` as in SIFT's keypoint sizes.
     """
-    g = grey.astype(np.float32)
-    pts = np.array([kp.pt for kp in keypoints], dtype=np.float32).reshape(-1, 2)
-    sig = np.array([kp.size for kp in keypoints], dtype=np.float32) / 2.0
-    level = np.abs(np.log(np.maximum(sig, 1e-3))[:, None] - np.log(_LOG_SIGMAS)).argmin(axis=1)
-    xs = np.clip(np.round(pts[:, 0]).astype(int), 0, g.shape[1] - 1)
-    ys = np.clip(np.round(pts[:, 1]).astype(int), 0, g.shape[0] - 1)
-    signs = np.zeros(len(keypoints), dtype=bool)
-    for li in np.unique(level):
-        blurred = cv2.GaussianBlur(g, (0, 0), float(_LOG_SIGMAS[li]))
-        lap = cv2.Laplacian(blurred, cv2.CV_32F, ksize=3)
-        sel = level == li
-        signs[sel] = lap[ys[sel], xs[sel]] > 0
-    return signs
+    integral = cv2.integral(grey, sdepth=cv2.CV_64F)
+    h, w = grey.shape
+    pts = np.array([kp.pt for kp in keypoints], dtype=np.float64).reshape(-1, 2)
+    sigma = np.maximum(np.array([kp.size for kp in keypoints], dtype=np.float64) / 2.0, 1.0)
+
+    def box(r):
+        x0 = np.clip(np.round(pts[:, 0] - r).astype(int), 0, w)
+        x1 = np.clip(np.round(pts[:, 0] + r).astype(int) + 1, 0, w)
+        y0 = np.clip(np.round(pts[:, 1] - r).astype(int), 0, h)
+        y1 = np.clip(np.round(pts[:, 1] + r).astype(int) + 1, 0, h)
+        area = np.maximum((x1 - x0) * (y1 - y0), 1)
+        return _box_sums(integral, x0, y0, x1, y1), area
+
+    inner, inner_area = box(sigma)
+    outer, outer_area = box(2.0 * sigma)
+    ring_mean = (outer - inner) / np.maximum(outer_area - inner_area, 1)
+    return inner / inner_area < ring_mean
 
 
 def standardise_descriptors(descriptors: np.ndarray, laplacian_positive: np.ndarray) -> np.ndarray:

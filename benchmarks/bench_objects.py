@@ -1,0 +1,144 @@
+"""Benchmark of object learning (seed 002 ensemble) against scikit-learn baselines.
+
+Measured on one BLAS thread (the "one core" of the issue), medians of
+repeated runs, COIL-100 views from ``../shared/data`` (or argv[1]):
+
+1. features per RoI: TinyPic, colour & texture, SIFT and ORB keypoint hash;
+   baseline OpenCV ``calcHist`` 8x8x8 HSV histogram, and plain SIFT
+   ``detectAndCompute`` (what the hash adds to SIFT);
+2. training the ensemble (10 RPROP learners) on 10 objects x 15 views, from
+   features; baseline: the same ten learners as scikit-learn
+   ``MLPClassifier(100 hidden, max_iter=100)``;
+3. teaching one more object (15 views, features included) to a memory of 10;
+   baseline: refitting the ensemble from scratch on all 11;
+4. classifying one RoI (features + 10 learners + vote; and from features);
+   baseline: scikit-learn 1-NN on raw pixels of the whole image, one query.
+
+Run: ``.venv/bin/python benchmarks/bench_objects.py [DATA_DIR]``.
+"""
+
+from __future__ import annotations
+
+import statistics
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import cv2
+import numpy as np
+from sklearn.exceptions import ConvergenceWarning
+from sklearn.neighbors import KNeighborsClassifier
+from sklearn.neural_network import MLPClassifier
+from threadpoolctl import threadpool_limits
+
+from teachbot.learning.datasets import angle_block_split, load_labelled_dir
+from teachbot.learning.ensemble import HybridEnsemble, LearnerSpec, seed_learners
+from teachbot.vision.features import EXTRACTORS
+from teachbot.vision.image import read_image
+
+
+def median_time(fn, *, repeat: int = 5, number: int = 1) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            fn()
+        times.append((time.perf_counter() - t0) / number)
+    return statistics.median(times)
+
+
+def line(name: str, ours: float, base: float, base_name: str, unit: str = "ms") -> None:
+    k = 1e3 if unit == "ms" else 1.0
+    print(f"{name:<44} ours {ours * k:9.3f} {unit}   {base_name:<34} {base * k:9.3f} {unit}"
+          f"   ratio ours/baseline {ours / base:6.2f}")
+
+
+def main() -> int:
+    data = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("../shared/data")
+    labels = [f"obj{i}" for i in range(1, 12)]
+    views = load_labelled_dir(data / "coil-100", labels=labels)
+    y = np.array([v.label for v in views])
+    train, test = angle_block_split(y, [v.pose_deg for v in views])
+    rois = [v.roi for v in views]
+    sample = rois[::5][:50]
+
+    print("## features per RoI (COIL-100 crops, median of 5 runs over 50 RoIs)")
+    hsv_hist = lambda r: cv2.calcHist(  # noqa: E731
+        [cv2.cvtColor(r.image, cv2.COLOR_RGB2HSV)], [0, 1, 2],
+        r.mask.astype(np.uint8), [8, 8, 8], [0, 180, 0, 256, 0, 256])
+    sift = cv2.SIFT_create()
+    plain_sift = lambda r: sift.detectAndCompute(  # noqa: E731
+        cv2.cvtColor(r.image, cv2.COLOR_RGB2GRAY), r.mask.astype(np.uint8) * 255)
+    t_hist = median_time(lambda: [hsv_hist(r) for r in sample]) / len(sample)
+    t_sift = median_time(lambda: [plain_sift(r) for r in sample]) / len(sample)
+    for name, fn in EXTRACTORS.items():
+        t = median_time(lambda fn=fn: [fn(r) for r in sample]) / len(sample)
+        if name.startswith("keypoint"):
+            line(f"{name}", t, t_sift, "OpenCV SIFT detectAndCompute")
+        else:
+            line(f"{name}", t, t_hist, "OpenCV calcHist HSV 8x8x8")
+
+    with threadpool_limits(1):
+        ens = HybridEnsemble()
+        feats = ens.extract(rois)
+        first = train[y[train] != "obj11"]
+        new = train[y[train] == "obj11"]
+        sub = {k: v[first] for k, v in feats.items()}
+        full = {k: v[train] for k, v in feats.items()}
+
+        print("\n## training, 10 objects x 15 views (from features, median of 5)")
+        t_ours = median_time(lambda: ens.fit_features(sub, y[first]))
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        sk_learners = [
+            LearnerSpec(s.feature, MLPClassifier(hidden_layer_sizes=(100,), max_iter=100,
+                                                 random_state=i))
+            for i, s in enumerate(seed_learners())
+        ]
+        sk = HybridEnsemble(sk_learners)
+        t_sk = median_time(lambda: sk.fit_features(sub, y[first]))
+        line("ensemble fit (10 RPROP MLPs)", t_ours, t_sk, "10 x sklearn MLPClassifier (adam)", "s")
+        print(f"{'':<44} RPROP epochs: {[s.fitted.n_epochs_ for s in ens.learners]}")
+
+        print("\n## teaching one more object (15 views, features included), memory of 10")
+        new_rois = [rois[i] for i in new]
+
+        def teach():
+            ens.fit_features(sub, y[first])  # back to the memory of 10 (not timed below)
+            t0 = time.perf_counter()
+            ens.add_object(new_rois, "obj11")
+            return time.perf_counter() - t0
+
+        t_add = statistics.median(teach() for _ in range(5))
+
+        def refit():
+            fresh = HybridEnsemble()
+            t0 = time.perf_counter()
+            extra = fresh.extract(new_rois)
+            fresh.fit_features(full, y[train])
+            return time.perf_counter() - t0 + 0 * len(extra)
+
+        t_refit = statistics.median(refit() for _ in range(5))
+        line("add_object (warm-started RPROP)", t_add, t_refit, "ensemble refit from scratch", "s")
+        print(f"{'':<44} target <= 1 s: {'met' if t_add <= 1.0 else 'NOT met'}")
+
+        print("\n## classifying one RoI (median of 5 x 50 RoIs)")
+        probe = [rois[i] for i in test[:50]]
+        t_one = median_time(lambda: [ens.classify(r) for r in probe]) / len(probe)
+        one_feats = [{k: v[i : i + 1] for k, v in feats.items()} for i in test[:50]]
+        t_vote = median_time(
+            lambda: [ens.predict_proba_features(f) for f in one_feats]) / len(probe)
+        raw = np.stack([read_image(data / "coil-100" / v.file).reshape(-1)
+                        for v in views]).astype(np.float32)
+        knn = KNeighborsClassifier(n_neighbors=1).fit(raw[train], y[train])
+        t_knn = median_time(lambda: [knn.predict(raw[i : i + 1]) for i in test[:50]]) / 50
+        line("classify (features + 10 learners + vote)", t_one, t_knn, "sklearn 1-NN raw pixels")
+        line("vote only (10 learners, from features)", t_vote, t_knn, "sklearn 1-NN raw pixels")
+        print(f"{'':<44} target <= 2 ms: end to end "
+              f"{'met' if t_one <= 2e-3 else 'NOT met'}, from features "
+              f"{'met' if t_vote <= 2e-3 else 'NOT met'}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
