@@ -57,3 +57,13 @@ def test_chat_interactive(monkeypatch, capsys):
     assert main(["chat", "--scene", "demo", "--db", "sqlite://"]) == 0
     out = capsys.readouterr().out
     assert "robot> I see 3 objects" in out
+
+
+def test_evaluate_dialogue_learning_test_and_latency(capsys):
+    assert main(["evaluate", "dialogue", "--repeats", "1", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    learning = report["learning_test"]
+    assert learning["worked_before"] == 0
+    assert learning["same_session"] == learning["cases"] == learning["after_restart"]
+    assert report["latency"]["all"]["internal_errors"] == 0
+    assert report["latency"]["all"]["turns"] > 40

@@ -1,0 +1,215 @@
+"""``teachbot evaluate dialogue``: reply latency per turn and the seed 000 learning test.
+
+Runs the example dialogues (``examples/dialogues/*.txt``) through the full
+:class:`~teachbot.agent.controller.Controller` (parser, dialogue FSM, SQLite
+knowledge store in a temporary file, WAL mode; scripted demo scene; no
+speech) and times every ``respond`` call. Each script is run ``--repeats``
+times, each time with a fresh database, so learning turns (writes) are
+measured as often as questions (reads).
+
+It also runs the seed 000 learning test: a command the robot cannot carry
+out, the learning dialogue, then the same command again -- in the same
+session and after a restart on the same database file -- and counts how often
+the command works afterwards.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+_PROJECT_ROOT = Path(__file__).resolve().parents[4]
+DEFAULT_SCRIPTS = Path("examples") / "dialogues"
+TARGET_MS = 20.0
+
+#: (language, setup utterances that teach, the command to repeat, what a working reply contains)
+LEARNING_TESTS: tuple[tuple[str, tuple[str, ...], str, str], ...] = (
+    ("en", ("bring the zorb", "a ball"), "bring the zorb", "Here is"),
+    ("en", ("where is the ball?", "in the kitchen"), "where is the ball?", "kitchen"),
+    (
+        "en",
+        ("what is this yellow triangle?", "a gizmo", "a toy", "no"),
+        "find the gizmo",
+        "pointing",
+    ),
+    (
+        "en",
+        ("find the wug", "I don't know", "an animal", "blue", "square", "no"),
+        "find the wug",
+        "pointing",
+    ),
+    ("en", ("learn", "this is a blue cube", "yes"), "what is this blue square?", "cube"),
+    ("ar", ("أحضر الزورب", "كرة"), "أحضر الزورب", "تفضل"),
+    ("ar", ("أين الكرة؟", "في المطبخ"), "أين الكرة؟", "المطبخ"),
+    ("ar", ("ما هذا المثلث الأصفر؟", "لعبة"), "ما هذا المثلث الأصفر؟", "لعبة"),
+)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "dialogue",
+        help="reply latency per dialogue turn and the 'same command after learning' test",
+        description="Time every turn of the example dialogues through the full controller "
+        "(parser + dialogue + SQLite store, demo scene, no speech; target <= 20 ms a turn) "
+        "and run the seed 000 learning test: after a learning dialogue, the same command "
+        "works, in the same session and after a restart on the same database file.",
+    )
+    parser.add_argument(
+        "--scripts",
+        type=Path,
+        default=None,
+        help="folder of dialogue scripts *.txt (default: examples/dialogues of the project)",
+    )
+    parser.add_argument(
+        "--repeats",
+        type=int,
+        default=5,
+        help="runs of each script, fresh database each (default 5)",
+    )
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.set_defaults(func=handle)
+
+
+def _scripts_dir(arg: Path | None) -> Path:
+    if arg is not None:
+        return arg
+    if DEFAULT_SCRIPTS.is_dir():
+        return DEFAULT_SCRIPTS
+    return _PROJECT_ROOT / DEFAULT_SCRIPTS
+
+
+def _lines(path: Path) -> list[str]:
+    return [
+        line.strip()
+        for line in path.read_text(encoding="utf-8").splitlines()
+        if line.strip() and not line.strip().startswith("#")
+    ]
+
+
+def _percentile(values: list[float], share: float) -> float:
+    ordered = sorted(values)
+    index = min(len(ordered) - 1, max(0, round(share * (len(ordered) - 1))))
+    return ordered[index]
+
+
+def _summary(times_ms: list[float]) -> dict[str, float]:
+    return {
+        "turns": len(times_ms),
+        "median_ms": round(statistics.median(times_ms), 2),
+        "p95_ms": round(_percentile(times_ms, 0.95), 2),
+        "max_ms": round(max(times_ms), 2),
+        "within_target": round(sum(t <= TARGET_MS for t in times_ms) / len(times_ms), 3),
+    }
+
+
+def measure_latency(scripts: list[Path], *, repeats: int, progress=None) -> dict[str, dict]:
+    """Per-language latency summaries over ``repeats`` runs of each script."""
+    from teachbot.agent.controller import Controller
+
+    per_language: dict[str, list[float]] = {}
+    learning_turns: list[float] = []
+    errors = 0
+    with tempfile.TemporaryDirectory() as folder:
+        for run in range(repeats):
+            for script in scripts:
+                url = f"sqlite:///{folder}/run{run}_{script.stem}.db"
+                with Controller.open(url, scene="demo") as controller:
+                    for line in _lines(script):
+                        start = time.perf_counter()
+                        turn = controller.respond(line)
+                        elapsed = (time.perf_counter() - start) * 1000.0
+                        per_language.setdefault(turn.language, []).append(elapsed)
+                        if turn.learned:
+                            learning_turns.append(elapsed)
+                        errors += turn.error is not None
+                        if progress is not None:
+                            progress.update(1)
+    result = {lang: _summary(times) for lang, times in sorted(per_language.items())}
+    result["all"] = _summary([t for times in per_language.values() for t in times])
+    if learning_turns:
+        result["learning_turns"] = _summary(learning_turns)
+    result["all"]["internal_errors"] = errors
+    return result
+
+
+def learning_test() -> dict[str, object]:
+    """The seed 000 test: the same command works after the learning dialogue."""
+    from teachbot.agent.controller import Controller
+
+    rows = []
+    with tempfile.TemporaryDirectory() as folder:
+        for index, (lang, setup, command, expect) in enumerate(LEARNING_TESTS):
+            url = f"sqlite:///{folder}/learn{index}.db"
+            with Controller.open(url, scene="demo") as controller:
+                before = controller.respond(command).reply
+                controller.respond("cancel" if lang == "en" else "ألغ")
+                for line in setup:
+                    controller.respond(line)
+                same_session = controller.respond(command).reply
+            with Controller.open(url, scene="demo") as controller:
+                after_restart = controller.respond(command).reply
+            rows.append(
+                {
+                    "language": lang,
+                    "command": command,
+                    "before": before,
+                    "worked_before": expect in before,
+                    "same_session": expect in same_session,
+                    "after_restart": expect in after_restart,
+                    "reply_after_restart": after_restart,
+                }
+            )
+    return {
+        "cases": len(rows),
+        "worked_before": sum(r["worked_before"] for r in rows),
+        "same_session": sum(r["same_session"] for r in rows),
+        "after_restart": sum(r["after_restart"] for r in rows),
+        "rows": rows,
+    }
+
+
+def handle(args: argparse.Namespace, settings: object) -> int:
+    from tqdm import tqdm
+
+    if args.repeats < 1:
+        print(f"--repeats must be >= 1, got {args.repeats}", file=sys.stderr)
+        return 2
+    folder = _scripts_dir(args.scripts)
+    scripts = sorted(folder.glob("*.txt"))
+    if not scripts:
+        print(f"no dialogue scripts (*.txt) in {folder} (use --scripts DIR)", file=sys.stderr)
+        return 2
+    total = args.repeats * sum(len(_lines(s)) for s in scripts)
+    with tqdm(total=total, desc="turns", unit="turn", file=sys.stderr) as bar:
+        latency = measure_latency(scripts, repeats=args.repeats, progress=bar)
+    learning = learning_test()
+    if args.json:
+        print(json.dumps({"latency": latency, "learning_test": learning}, ensure_ascii=False))
+        return 0
+    print(
+        f"Reply latency per turn ({len(scripts)} scripts x {args.repeats} runs, "
+        f"target <= {TARGET_MS:g} ms)"
+    )
+    print("| set | turns | median ms | p95 ms | max ms | share <= 20 ms |")
+    print("|---|---|---|---|---|---|")
+    for name, row in latency.items():
+        print(
+            f"| {name} | {row['turns']} | {row['median_ms']} | {row['p95_ms']} | "
+            f"{row['max_ms']} | {row['within_target']:.3f} |"
+        )
+    print(f"internal errors: {latency['all']['internal_errors']}")
+    print()
+    print("Learning test (seed 000: the same command works after the learning dialogue)")
+    print(
+        f"cases {learning['cases']}: worked before {learning['worked_before']}, "
+        f"same session {learning['same_session']}, after restart {learning['after_restart']}"
+    )
+    for row in learning["rows"]:  # type: ignore[union-attr]
+        mark = "ok" if row["same_session"] and row["after_restart"] else "FAIL"
+        print(f"  [{mark}] {row['language']} {row['command']!r} -> {row['reply_after_restart']}")
+    return 0
