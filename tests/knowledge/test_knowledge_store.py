@@ -233,3 +233,16 @@ def test_import_rejects_bad_exports(store, payload):
     with pytest.raises(ValueError, match=r"memory|export"):
         store.import_json(payload if payload.lstrip().startswith("{") else "{" + payload + "}")
     assert store.counts() == before
+
+
+def test_is_a_cycles_taught_by_users_terminate(store):
+    store.add_concept("gadget", parents=["widget"])
+    store.add_concept("widget", parents=["gadget"])
+    assert store.is_a("gadget", "widget") and store.is_a("widget", "gadget")
+    assert store.ancestors("gadget").count("widget") == 1
+    assert "gadget" in store.kinds_of("widget")
+
+
+def test_ancestors_nearest_first(store):
+    assert store.ancestors("apple")[:2] == ["fruit", "food"]
+    assert store.ancestors("no_such_thing") == []

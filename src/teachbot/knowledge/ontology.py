@@ -4,55 +4,66 @@ Seed 000 §2B (Fig. 14.a): "the object ontology provides inheritance
 information and defines properties that can be associated with objects".
 These functions answer "is an apple food?" (:func:`is_a`), "what fruit do
 you know?" (:func:`descendants`) and "what colour is an apple?"
-(:func:`inherited_properties`) from the stored arcs. The network is small (a
-few hundred concepts), so each call reads the is-a arcs once and walks them in
-memory, which is faster than a recursive SQL query and works on every backend.
+(:func:`inherited_properties`) from the stored arcs, with recursive SQL
+queries that SQLite and PostgreSQL both run.
 """
 
 from __future__ import annotations
 
-from collections import deque
-
-from sqlalchemy import select
+from sqlalchemy import select, text
 from sqlalchemy.orm import Session
 
-from teachbot.knowledge.schema import Concept, ConceptProperty, IsA, Place
+from teachbot.knowledge.schema import Concept, ConceptProperty, Place
 
 #: Properties that hold one value: a nearer definition hides an inherited one
 #: (an apple's own colour wins over "fruit" colours). Others accumulate.
 SINGLE_VALUED = frozenset({"colour", "shape", "size", "level"})
 
 
-def _arcs(session: Session) -> tuple[dict[int, list[int]], dict[int, str], dict[str, int]]:
-    names = dict(session.execute(select(Concept.id, Concept.name)).all())
-    parents: dict[int, list[int]] = {}
-    for child, parent in session.execute(select(IsA.child_id, IsA.parent_id)).all():
-        parents.setdefault(child, []).append(parent)
-    ids = {name: cid for cid, name in names.items()}
-    return parents, names, ids
+#: Deepest is-a chain followed; also what stops a cycle a user taught
+#: ("a toy is a ball" after "a ball is a toy").
+MAX_DEPTH = 32
+
+_ANCESTORS = text(
+    """
+    WITH RECURSIVE up(id, depth) AS (
+        SELECT p.parent_id, 1 FROM concept_parents p
+        JOIN concepts c ON c.id = p.child_id WHERE c.name = :name
+        UNION
+        SELECT p.parent_id, up.depth + 1 FROM concept_parents p
+        JOIN up ON p.child_id = up.id WHERE up.depth < :max_depth
+    )
+    SELECT c.name, MIN(up.depth) AS depth FROM up JOIN concepts c ON c.id = up.id
+    WHERE c.name != :name
+    GROUP BY c.name ORDER BY depth, c.name
+    """
+)
+
+_DESCENDANTS = text(
+    """
+    WITH RECURSIVE down(id, depth) AS (
+        SELECT p.child_id, 1 FROM concept_parents p
+        JOIN concepts c ON c.id = p.parent_id WHERE c.name = :name
+        UNION
+        SELECT p.child_id, down.depth + 1 FROM concept_parents p
+        JOIN down ON p.parent_id = down.id WHERE down.depth < :max_depth
+    )
+    SELECT DISTINCT c.name, c.kind FROM down JOIN concepts c ON c.id = down.id
+    WHERE c.name != :name ORDER BY c.name
+    """
+)
 
 
 def ancestors(session: Session, name: str) -> list[str]:
-    """All concepts ``name`` is a kind of, nearest first (breadth-first), without itself.
+    """All concepts ``name`` is a kind of, nearest first, without itself.
 
-    Returns an empty list for an unknown name. Cycles (a user may teach
-    "a toy is a ball" after "a ball is a toy") are walked once.
+    One recursive SQL query (``WITH RECURSIVE``, on SQLite and PostgreSQL
+    alike); measured faster than reading all arcs and walking them in Python
+    (``benchmarks/bench_knowledge.py``). Returns ``[]`` for an unknown name;
+    cycles are cut at :data:`MAX_DEPTH`.
     """
-    parents, names, ids = _arcs(session)
-    start = ids.get(name)
-    if start is None:
-        return []
-    seen = {start}
-    order: list[str] = []
-    queue = deque(parents.get(start, []))
-    while queue:
-        cid = queue.popleft()
-        if cid in seen:
-            continue
-        seen.add(cid)
-        order.append(names[cid])
-        queue.extend(parents.get(cid, []))
-    return order
+    rows = session.execute(_ANCESTORS, {"name": name, "max_depth": MAX_DEPTH}).all()
+    return [row[0] for row in rows]
 
 
 def is_a(session: Session, name: str, category: str) -> bool:
@@ -77,30 +88,8 @@ def descendants(
     list of str
         Sorted names, ``category`` itself excluded.
     """
-    parents, names, ids = _arcs(session)
-    root = ids.get(category)
-    if root is None:
-        return []
-    children: dict[int, list[int]] = {}
-    for child, plist in parents.items():
-        for parent in plist:
-            children.setdefault(parent, []).append(child)
-    seen = {root}
-    queue = deque(children.get(root, []))
-    found: list[int] = []
-    while queue:
-        cid = queue.popleft()
-        if cid in seen:
-            continue
-        seen.add(cid)
-        found.append(cid)
-        queue.extend(children.get(cid, []))
-    if kinds is not None:
-        kind_of = dict(
-            session.execute(select(Concept.id, Concept.kind).where(Concept.id.in_(found))).all()
-        )
-        found = [cid for cid in found if kind_of.get(cid) in kinds]
-    return sorted(names[cid] for cid in found)
+    rows = session.execute(_DESCENDANTS, {"name": category, "max_depth": MAX_DEPTH}).all()
+    return [name for name, kind in rows if kinds is None or kind in kinds]
 
 
 def inherited_properties(session: Session, name: str) -> dict[str, list[str]]:

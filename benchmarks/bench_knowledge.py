@@ -1,0 +1,141 @@
+"""Benchmark: inheritance queries of the semantic network, recursive SQL vs a Python walk.
+
+Ours (:mod:`teachbot.knowledge.ontology`) asks the database with one
+``WITH RECURSIVE`` query; the baseline (our first version) reads all is-a
+arcs per call and walks them breadth-first in Python. Both run on the
+same seeded SQLite file, grown with ``--extra`` learned concepts so the
+network is bigger than the seed. Also times a whole dialogue turn.
+
+Run: ``.venv/bin/python benchmarks/bench_knowledge.py [--repeats N] [--extra N]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import tempfile
+import time
+from collections import deque
+
+from sqlalchemy import select
+
+from teachbot.knowledge import ontology
+from teachbot.knowledge.schema import Concept, IsA
+from teachbot.knowledge.store import KnowledgeStore
+
+
+def walk_ancestors(session, name: str) -> list[str]:
+    """Baseline: read every is-a arc, then walk them breadth-first in Python."""
+    names = dict(session.execute(select(Concept.id, Concept.name)).all())
+    parents: dict[int, list[int]] = {}
+    for child, parent in session.execute(select(IsA.child_id, IsA.parent_id)).all():
+        parents.setdefault(child, []).append(parent)
+    ids = {n: i for i, n in names.items()}
+    if name not in ids:
+        return []
+    seen, order, queue = {ids[name]}, [], deque(parents.get(ids[name], []))
+    while queue:
+        cid = queue.popleft()
+        if cid not in seen:
+            seen.add(cid)
+            order.append(names[cid])
+            queue.extend(parents.get(cid, []))
+    return order
+
+
+def walk_descendants(session, name: str) -> list[str]:
+    """Baseline: read every is-a arc, then walk them downwards in Python."""
+    names = dict(session.execute(select(Concept.id, Concept.name)).all())
+    children: dict[int, list[int]] = {}
+    for child, parent in session.execute(select(IsA.child_id, IsA.parent_id)).all():
+        children.setdefault(parent, []).append(child)
+    ids = {n: i for i, n in names.items()}
+    if name not in ids:
+        return []
+    seen, found, queue = {ids[name]}, [], deque(children.get(ids[name], []))
+    while queue:
+        cid = queue.popleft()
+        if cid not in seen:
+            seen.add(cid)
+            found.append(names[cid])
+            queue.extend(children.get(cid, []))
+    return sorted(found)
+
+
+def median_ms(fn, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append((time.perf_counter() - start) * 1000.0)
+    return statistics.median(times)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=200)
+    parser.add_argument("--extra", type=int, default=300, help="learned concepts to add")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as folder:
+        url = f"sqlite:///{folder}/bench.db"
+        start = time.perf_counter()
+        store = KnowledgeStore(url)
+        create_ms = (time.perf_counter() - start) * 1000.0
+        with store.transaction():
+            for i in range(args.extra):
+                store.add_concept(f"toy{i}", parents=["toy" if i % 2 else "fruit"])
+        store.close()
+        start = time.perf_counter()
+        store = KnowledgeStore(url)
+        reopen_ms = (time.perf_counter() - start) * 1000.0
+        n_concepts = len(store.concepts())
+        with store.transaction() as session:
+            ours_up = sorted(ontology.ancestors(session, "toy7"))
+            base_up = sorted(walk_ancestors(session, "toy7"))
+            assert ours_up == base_up, (ours_up, base_up)
+            assert ontology.descendants(session, "thing") == walk_descendants(session, "thing")
+            rows = [
+                (
+                    f"{query}('{arg}')",
+                    median_ms(lambda f=ours, a=arg: f(session, a), args.repeats),
+                    median_ms(lambda f=base, a=arg: f(session, a), args.repeats),
+                )
+                for query, ours, base, arg in (
+                    ("ancestors", ontology.ancestors, walk_ancestors, "toy7"),
+                    ("ancestors", ontology.ancestors, walk_ancestors, "apple"),
+                    ("descendants", ontology.descendants, walk_descendants, "thing"),
+                    ("descendants", ontology.descendants, walk_descendants, "fruit"),
+                )
+            ]
+        from teachbot.dialogue.manager import DialogueManager
+        from teachbot.dialogue.ports import ScriptedScene
+
+        scene = ScriptedScene.of(("red", "circle", 0.2, 0.5), ("blue", "square", 0.8, 0.5))
+        dm = DialogueManager(store, scene, motion=scene, appearance=scene)
+        turn_ms = {
+            utterance: median_ms(lambda u=utterance: dm.respond(u), max(20, args.repeats // 5))
+            for utterance in (
+                "find the red ball",
+                "where is the apple?",
+                "cancel",
+                "ابحث عن الكرة الحمراء",
+                "what fruit do you know?",
+            )
+        }
+        store.close()
+    print(
+        f"network: {n_concepts} concepts; create+seed {create_ms:.0f} ms, reopen {reopen_ms:.1f} ms"
+    )
+    print("| query | ours (WITH RECURSIVE) ms | baseline (Python walk) ms | baseline / ours |")
+    print("|---|---|---|---|")
+    for name, ours, base in rows:
+        print(f"| {name} | {ours:.3f} | {base:.3f} | {base / ours:.2f} |")
+    print()
+    print("| dialogue turn (warm, demo scene) | median ms |")
+    print("|---|---|")
+    for utterance, ms in turn_ms.items():
+        print(f"| {utterance} | {ms:.2f} |")
+
+
+if __name__ == "__main__":
+    main()
