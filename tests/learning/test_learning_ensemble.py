@@ -38,7 +38,7 @@ def test_seed_set_up_is_the_default():
     ens = HybridEnsemble()
     kinds = [s.feature for s in ens.learners]
     assert kinds.count("colour_texture") == 5 and kinds.count("tiny_pic") == 3
-    assert kinds.count("keypoint_sift") == 2
+    assert kinds.count("keypoint_orb") == 2
     seeds = {s.estimator.random_state for s in ens.learners}
     assert len(seeds) == 10 and all(isinstance(s.estimator, RpropMLP) for s in ens.learners)
 

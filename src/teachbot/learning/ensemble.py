@@ -97,7 +97,8 @@ def seed_learners(
     colour_texture: int = 5,
     tiny_pic: int = 3,
     keypoint: int = 2,
-    keypoint_feature: str = "keypoint_sift",
+    keypoint_feature: str = "keypoint_orb",
+    zernike: int = 0,
     weights: Mapping[str, float] | None = None,
     random_state: int = 0,
     error_per: str = "sample",
@@ -107,6 +108,8 @@ def seed_learners(
 
     Parameters
     ----------
+    zernike : int
+        Extra neuro-Zernike shape learners (not in the seed; default none).
     weights : mapping, optional
         ``g`` per feature type (default 1 for all).
     random_state : int
@@ -120,11 +123,16 @@ def seed_learners(
         Passed to every :class:`RpropMLP`.
     """
     weights = dict(weights or {})
+    used = {"colour_texture", "tiny_pic", keypoint_feature, "zernike"}
+    if set(weights) - used:
+        raise ValueError(f"weights given for {sorted(set(weights) - used)}; the learners use "
+                         f"{sorted(used)}")
     specs: list[LearnerSpec] = []
     for feature, count in (
         ("colour_texture", colour_texture),
         ("tiny_pic", tiny_pic),
         (keypoint_feature, keypoint),
+        ("zernike", zernike),
     ):
         for k in range(count):
             seed = random_state + len(specs)

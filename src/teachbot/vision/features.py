@@ -320,10 +320,26 @@ def keypoint_hash_orb(roi: RoiPic) -> np.ndarray:
     return keypoint_hash(roi, detector="orb")
 
 
+def zernike_shape_features(roi: RoiPic) -> np.ndarray:
+    """Neuro-Zernike shape features (issue 3) of the RoiPic's mask, squashed into [-1, 1].
+
+    The 12 magnitude coefficients of
+    :func:`teachbot.vision.shape.zernike_magnitude_features` through
+    ``tanh``; the 12 phase coefficients are left out (they swing by tens
+    between neighbouring poses, measured on COIL-100). About 10-30 ms per
+    RoI, so this learner is not in the default ensemble.
+    """
+    from teachbot.vision.shape import zernike_magnitude_features  # optional, heavy
+
+    _check_roi(roi)
+    return np.tanh(zernike_magnitude_features(roi.mask)).astype(np.float32)
+
+
 #: Name -> extractor, the feature types the ensemble knows.
 EXTRACTORS = {
     "colour_texture": colour_texture_features,
     "tiny_pic": tiny_pic,
     "keypoint_sift": keypoint_hash,
     "keypoint_orb": keypoint_hash_orb,
+    "zernike": zernike_shape_features,
 }

@@ -93,9 +93,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--keypoints",
         choices=("sift", "orb"),
-        default="sift",
-        help="detector of the keypoint hash learners (default sift)",
+        default="orb",
+        help="detector of the keypoint hash learners (default orb)",
     )
+    p.add_argument("--zernike", type=int, default=0, metavar="K",
+                   help="add K neuro-Zernike shape learners (not in the seed; slow features)")
+    p.add_argument("--weights", default="", metavar="F=G,...",
+                   help="learner weights g per feature type, e.g. keypoint_sift=0.5 "
+                        "(default 1 for all)")
     p.add_argument("--seed", type=int, default=0, help="random seed of the learners")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
@@ -112,6 +117,19 @@ def _select_labels(directory: Path, args: argparse.Namespace) -> list[str] | Non
     if args.subset != "all":
         return list(SUBSETS[args.subset])
     return None
+
+
+def _parse_weights(text: str) -> dict[str, float]:
+    weights = {}
+    for item in filter(None, (t.strip() for t in text.split(","))):
+        name, sep, value = item.partition("=")
+        try:
+            weights[name.strip()] = float(value)
+        except ValueError:
+            sep = ""
+        if not sep:
+            raise ValueError(f"--weights item {item!r} is not FEATURE=NUMBER")
+    return weights
 
 
 def raw_pixel_baseline(
@@ -182,6 +200,7 @@ def evaluate(directory: Path, args: argparse.Namespace) -> dict:
         "vote": args.vote,
         "stop_rule": args.stop,
         "keypoints": args.keypoints,
+        "weights": {s.name: s.weight for s in ens.learners},
         "threshold": ens.threshold,
         "results": rows,
         "baseline_1nn_raw_pixels": baseline,
