@@ -261,3 +261,40 @@ def test_forced_language_and_bad_arguments():
         parse("find", language="fr")
     with pytest.raises(ValueError, match="Lexicon"):
         parse("find", lexicon={"ball": "ball"})  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    ("text", "verb"),
+    [
+        ("don't grab the ball", "grip"),
+        ("do not drop it", "release"),
+        ("never drop the cup", "release"),
+        ("لا تمسك الكرة", "grip"),
+        ("لا تتوقف", "stop"),
+    ],
+)
+def test_negated_commands_are_not_acted_on(text, verb):
+    command = parse(text)
+    assert command.intent == Intent.UNKNOWN
+    assert command.problem is not None
+    assert command.problem.understood[:2] == [f"intent={verb}", "negated"]
+
+
+@pytest.mark.parametrize(
+    ("text", "intent"),
+    [
+        ("no, find the ball", Intent.FIND),
+        ("لا، ابحث عن الكرة", Intent.FIND),
+        ("yes, put it on the table", Intent.PUT),
+    ],
+)
+def test_answer_word_then_command_is_the_command(text, intent):
+    assert parse(text).intent == intent
+
+
+def test_unknown_arabic_word_is_reported_without_its_article():
+    command = parse("أحضر الزورب")
+    assert command.unknown_words == ["زورب"]
+    lexicon = Lexicon(learned=[(command.unknown_words[0], "ar", "ball")])
+    for text in ("أحضر الزورب", "أحضر زورب", "ابحث بالزورب"):
+        assert parse(text, lexicon).object.type == "ball", text

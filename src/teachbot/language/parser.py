@@ -315,6 +315,43 @@ class _Slots:
     content_surface: list[str] = field(default_factory=list)
 
 
+def _unknown_form(tok: Token) -> str:
+    """How an unknown word is reported: English lower case; Arabic as written
+    (diacritics removed) without a leading article, so the dialogue can store
+    the bare word ("الزورب" -> "زورب") and later read it with any clitics."""
+    if tok.lang != "ar":
+        return tok.word
+    for prefix in ("وال", "فال", "بال", "كال", "لل", "ال"):
+        rest = len(tok.word) - len(prefix)
+        if tok.word.startswith(prefix) and rest >= 2:
+            if len(tok.surface) == len(tok.word):
+                return tok.surface[len(prefix) :]
+            return tok.word[len(prefix) :]
+    return tok.surface if len(tok.surface) == len(tok.word) else tok.word
+
+
+def _negated_verb(tokens: list[Token], content: list[int]) -> tuple[int, int] | None:
+    """``(negation index, verb index)`` of a negated command, else None.
+
+    "don't grab the ball", "never drop it", "لا تمسك الكرة" (لا + a present-tense
+    verb is the Arabic negative imperative). The robot must not act on these.
+    """
+    if len(content) < 2:
+        return None
+    neg, nxt = tokens[content[0]], tokens[content[1]]
+    verb = nxt.sense("verb")
+    if verb is None or verb.concept not in VERB_INTENTS:
+        return None
+    if neg.lang == "en" and (neg.role == NEG or neg.word == "never"):
+        return content[0], content[1]
+    if neg.lang == "ar" and neg.word in _AR_NEG_IMPERATIVE and nxt.word[:1] in ("ت", "ي"):
+        return content[0], content[1]
+    return None
+
+
+_AR_NEG_IMPERATIVE = frozenset({arabic.normalise("لا")})
+
+
 def _is_noun(tok: Token) -> bool:
     return tok.sense(*_NOUN_KINDS) is not None
 
@@ -365,7 +402,7 @@ def _fill_slots(tokens: list[Token], intent: Intent, skip: set[int]) -> _Slots:
                 after_copula = True
             continue
         if tok.unknown:
-            slots.unknown.append(tok.word)
+            slots.unknown.append(_unknown_form(tok))
             slots.unknown_surface.append(tok.surface)
             if pp is not None and pp != FOR:
                 pp = None
@@ -478,8 +515,12 @@ def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str 
         v = verb_at(i)
         if v and v.concept == "cancel":
             return Intent.CANCEL, {i}, None
-    # 2. yes / no.
+    # 2. yes / no -- unless a command follows: "no, find the ball", "لا، ابحث عن الكرة".
     answer = head_tok.sense("answer")
+    then_verb = tokens[content[1]].sense("verb") if len(content) > 1 else None
+    if answer is not None and then_verb is not None and then_verb.concept in VERB_INTENTS:
+        if tokens[content[1]].senses[0].kind == "verb":
+            return VERB_INTENTS[then_verb.concept], {head, content[1]}, None
     if answer is not None and (len(content) == 1 or not head_tok.has_slot):
         return (Intent.YES if answer.concept == "yes" else Intent.NO), {head}, answer.concept
     # "that's correct", "هذا صحيح", "that is wrong": a verdict, not a teaching.
@@ -678,7 +719,12 @@ def parse(text: str, lexicon: Lexicon | None = None, *, language: str | None = N
     lang = language or detect_language(text)
     tokens = tokenize(text, lexicon, default_lang=lang)
     question = any(mark in text for mark in _QUESTION_MARKS)
-    intent, skip, answer = _decide(tokens, question)
+    content = _content(tokens)
+    negated = _negated_verb(tokens, content)
+    if negated is not None:
+        intent, skip, answer = Intent.UNKNOWN, set(negated), None
+    else:
+        intent, skip, answer = _decide(tokens, question)
     slots = _fill_slots(tokens, intent, skip)
     command = Command(
         text=text,
@@ -697,6 +743,19 @@ def parse(text: str, lexicon: Lexicon | None = None, *, language: str | None = N
     elif intent in NAMING_INTENTS and slots.unknown_surface:
         command.answer = " ".join(slots.unknown_surface)
     command.problem = _problem(intent, slots, tokens, lang)
+    if negated is not None:
+        verb = tokens[negated[1]].sense("verb")
+        assert verb is not None and command.problem is not None
+        command.problem.understood = [
+            f"intent={verb.concept}",
+            "negated",
+            *command.problem.understood,
+        ]
+        command.problem.missing = []
+        command.problem.message = (
+            f"A negated command ('do not {verb.concept}'): I do not act on it; "
+            "say stop or cancel to make me stop."
+        )
     return command
 
 
