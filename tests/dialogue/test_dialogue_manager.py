@@ -17,9 +17,15 @@ ARABIC = re.compile(r"[\u0600-\u06ff]")
 
 
 def C(intent, lang="en", *, unknown=(), answer=None, target_place=None, text="", **slots):
-    return Command(text=text, language=lang, intent=Intent(intent),
-                   object=ObjectDescription(**slots), target_place=target_place,
-                   answer=answer, unknown_words=list(unknown))
+    return Command(
+        text=text,
+        language=lang,
+        intent=Intent(intent),
+        object=ObjectDescription(**slots),
+        target_place=target_place,
+        answer=answer,
+        unknown_words=list(unknown),
+    )
 
 
 class FakeClock:
@@ -32,8 +38,9 @@ class FakeClock:
 
 @pytest.fixture
 def scene():
-    return ScriptedScene.of(("red", "circle", 0.2, 0.5), ("blue", "square", 0.5, 0.5),
-                            ("yellow", "triangle", 0.8, 0.5))
+    return ScriptedScene.of(
+        ("red", "circle", 0.2, 0.5), ("blue", "square", 0.5, 0.5), ("yellow", "triangle", 0.8, 0.5)
+    )
 
 
 @pytest.fixture
@@ -48,15 +55,18 @@ def clock():
 
 @pytest.fixture
 def dm(store, scene, clock):
-    return DialogueManager(store, scene, motion=scene, appearance=scene, speaker="Sara",
-                           clock=clock, timeout_s=30)
+    return DialogueManager(
+        store, scene, motion=scene, appearance=scene, speaker="Sara", clock=clock, timeout_s=30
+    )
 
 
 def test_templates_complete_in_both_languages():
     for key, texts in replies.TEMPLATES.items():
         assert set(texts) == {"en", "ar"}, key
-        fields = [{f for _, f, _, _ in string.Formatter().parse(texts[lang]) if f}
-                  for lang in ("en", "ar")]
+        fields = [
+            {f for _, f, _, _ in string.Formatter().parse(texts[lang]) if f}
+            for lang in ("en", "ar")
+        ]
         assert fields[0] == fields[1], key
         literal = re.sub(r"\{\w+\}", "", texts["ar"])
         assert not re.search("[A-Za-z]", literal), key
@@ -214,15 +224,24 @@ def reach(dm, state):
     paths = {
         "teach_name": [C("learn")],
         "teach_confirm": [C("teach", type="ball")],
-        "classify_confirm": [C("teach", type="ball", colour="red"), C("yes"),
-                             C("what", colour="red")],
+        "classify_confirm": [
+            C("teach", type="ball", colour="red"),
+            C("yes"),
+            C("what", colour="red"),
+        ],
         "learn_type": [C("what", colour="yellow", shape="triangle")],
         "learn_category": [C("what", colour="yellow"), C("answer", unknown=["gizmo"])],
         "learn_colour": [C("find", unknown=["wug"]), C("answer", unknown=["animal"])],
-        "learn_shape": [C("find", unknown=["wug"]), C("answer", unknown=["animal"]),
-                        C("answer", colour="red")],
-        "learn_use": [C("what", colour="yellow"), C("answer", unknown=["gizmo"]),
-                      C("answer", type="toy")],
+        "learn_shape": [
+            C("find", unknown=["wug"]),
+            C("answer", unknown=["animal"]),
+            C("answer", colour="red"),
+        ],
+        "learn_use": [
+            C("what", colour="yellow"),
+            C("answer", unknown=["gizmo"]),
+            C("answer", type="toy"),
+        ],
         "word_meaning": [C("bring", unknown=["zorb"])],
         "syntax_missing": [C("grip")],
         "where_place": [C("where", type="cup")],
@@ -322,3 +341,12 @@ def test_restart_with_same_file_keeps_what_was_learned(tmp_path, scene):
     assert turn.state == "idle" and fresh_scene.actions[-1] == ("fetch", "o2")
     assert "kitchen" in second.handle(C("where", type="ball")).reply
     assert second.store.check_integrity() == []
+
+
+def test_facts_about_kinds(dm, store):
+    turn = dm.handle(C("teach", type="kite", category="toy"))
+    assert store.is_a("kite", "toy") and turn.reply.startswith("Thank you")
+    assert dm.handle(C("teach", type="apple", category="fruit")).reply.startswith("Yes, I know")
+    dm.handle(C("teach", "ar", type="kite", function="playing"))
+    assert "playing" in store.properties("kite")["used_for"]
+    assert turn.state == "idle"

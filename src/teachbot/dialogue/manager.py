@@ -457,8 +457,11 @@ class DialogueManager:
             self._pending = {"teach": command}
             return self._say("ask_what_to_learn")
         if intent == Intent.TEACH:
+            category = getattr(obj, "category", None)
+            function = getattr(obj, "function", None)
+            if obj.type is not None and (category is not None or function is not None):
+                return self._teach_fact(obj.type, category=category, function=function)
             if obj.type is None and command.unknown_words:
-                obj = replace(obj, type=None)
                 return self._confirm_new_name(command, " ".join(command.unknown_words))
             if obj.type is None:
                 self.ask_teach_name()
@@ -654,6 +657,35 @@ class DialogueManager:
             if ancestors
             else parents,
             details=(sep + sep.join(details)) if details else "",
+        )
+
+    def _teach_fact(self, name: str, *, category: str | None, function: str | None) -> str:
+        """ "an apple is a fruit" / "a ball is used for playing": a fact about a kind."""
+        known = (category is None or self.store.is_a(name, category)) and (
+            function is None or function in self.store.properties(name).get("used_for", [])
+        )
+        if not known:
+            self.store.add_concept(
+                name,
+                parents=[category] if category else [],
+                properties={"used_for": function} if function else None,
+                speaker=self.speaker,
+            )
+        details = []
+        if category:
+            details.append(
+                ("a kind of " if self.language == "en" else "نوع من ")
+                + self._concept_name(category)
+            )
+        if function:
+            details.append(
+                ("for " if self.language == "en" else "لل") + self._concept_name(function)
+            )
+        sep = ", " if self.language == "en" else "، "
+        return self._say(
+            "fact_known" if known else "fact_learned",
+            name=self._phrase(type=name, definite=True),
+            details=sep.join(details),
         )
 
     def _is_a(self, name: str, category: str) -> str:

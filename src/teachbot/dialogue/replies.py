@@ -166,6 +166,14 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "ar": "أعرف هذه الأنواع من {name}: {items}.",
     },
     "kinds_none": {"en": "I do not know any {name} yet.", "ar": "لا أعرف أي {name} بعد."},
+    "fact_learned": {
+        "en": "Thank you, I will remember: {name} is {details}.",
+        "ar": "شكرا، سأتذكر أن {name} {details}.",
+    },
+    "fact_known": {
+        "en": "Yes, I know: {name} is {details}.",
+        "ar": "نعم، أعرف أن {name} {details}.",
+    },
     "is_a_yes": {"en": "Yes, {name} is {category}.", "ar": "نعم، {name} {category}."},
     "is_a_no": {
         "en": "No, as far as I know {name} is not {category}.",
