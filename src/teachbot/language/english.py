@@ -140,6 +140,4 @@ NAME_INTRODUCERS = (
     ("call", "me"),
     ("this", "is", "me"),
 )
-QUESTION_AUXILIARIES = frozenset("do does did can could is are will would have has".split())
 NEGATIONS = frozenset({"not"})
-TEACHING_VERBS = frozenset("called named call name".split())

@@ -241,7 +241,7 @@ def tokenize(text: str, lexicon: Lexicon, *, default_lang: str = "en") -> list[T
                 candidates = lexicon.phrases_starting(split.base, lang)
                 if candidates:
                     break
-        for phrase, sense in candidates:
+        for phrase, _sense in candidates:
             if _match_phrase(words, i, phrase):
                 senses = tuple(s for p, s in candidates if p == phrase)
                 joined = " ".join(w[0] for w in words[i : i + len(phrase)])
@@ -256,7 +256,6 @@ def tokenize(text: str, lexicon: Lexicon, *, default_lang: str = "en") -> list[T
                         joined, " ".join(phrase), lang, senses, preposition=prep, span=len(phrase)
                     )
                 )
-                del sense
                 i += len(phrase)
                 matched = True
                 break
