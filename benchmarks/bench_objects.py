@@ -12,7 +12,8 @@ repeated runs, COIL-100 views from ``../shared/data`` (or argv[1]):
 3. teaching one more object (15 views, features included) to a memory of 10;
    baseline: refitting the ensemble from scratch on all 11;
 4. classifying one RoI (features + 10 learners + vote; and from features);
-   baseline: scikit-learn 1-NN on raw pixels of the whole image, one query.
+   baselines: scikit-learn 1-NN on raw pixels of the whole image, one query,
+   and the vote of the ten scikit-learn MLPs from the same features.
 
 Run: ``.venv/bin/python benchmarks/bench_objects.py [DATA_DIR]``.
 """
@@ -132,8 +133,13 @@ def main() -> int:
                         for v in views]).astype(np.float32)
         knn = KNeighborsClassifier(n_neighbors=1).fit(raw[train], y[train])
         t_knn = median_time(lambda: [knn.predict(raw[i : i + 1]) for i in test[:50]]) / 50
+        sk.fit_features(full, y[train])
+        t_sk_vote = median_time(
+            lambda: [sk.predict_proba_features(f) for f in one_feats]) / len(probe)
         line("classify (features + 10 learners + vote)", t_one, t_knn, "sklearn 1-NN raw pixels")
         line("vote only (10 learners, from features)", t_vote, t_knn, "sklearn 1-NN raw pixels")
+        line("vote only (10 learners, from features)", t_vote, t_sk_vote,
+             "10 x sklearn MLPClassifier vote")
         print(f"{'':<44} target <= 2 ms: end to end "
               f"{'met' if t_one <= 2e-3 else 'NOT met'}, from features "
               f"{'met' if t_vote <= 2e-3 else 'NOT met'}")
