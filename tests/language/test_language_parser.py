@@ -298,3 +298,9 @@ def test_unknown_arabic_word_is_reported_without_its_article():
     lexicon = Lexicon(learned=[(command.unknown_words[0], "ar", "ball")])
     for text in ("أحضر الزورب", "أحضر زورب", "ابحث بالزورب"):
         assert parse(text, lexicon).object.type == "ball", text
+
+
+def test_ali_is_a_name_unless_a_noun_follows():
+    assert parse("علي").answer == "علي"
+    assert parse("علي").intent == Intent.ANSWER
+    assert parse("ضع الكرة علي الطاولة").target_place == "table"

@@ -263,6 +263,13 @@ def tokenize(text: str, lexicon: Lexicon, *, default_lang: str = "en") -> list[T
             continue
         tokens.append(_tag_word(surface, word, lang, lexicon))
         i += 1
+    # "علي" is the name Ali, or "على" (on) typed with a dotted yeh: a
+    # preposition only when a noun follows it.
+    for k, tok in enumerate(tokens):
+        if tok.lang == "ar" and tok.word == _ALI and tok.role == LOC:
+            nxt = tokens[k + 1] if k + 1 < len(tokens) else None
+            if nxt is None or not (nxt.article or _is_noun(nxt)):
+                tokens[k] = Token(tok.surface, tok.word, "ar")
     return tokens
 
 
@@ -349,6 +356,7 @@ def _negated_verb(tokens: list[Token], content: list[int]) -> tuple[int, int] | 
 
 
 _AR_NEG_IMPERATIVE = frozenset({arabic.normalise("لا")})
+_ALI = arabic.normalise("علي")
 
 
 def _is_noun(tok: Token) -> bool:
