@@ -128,3 +128,13 @@ def test_bad_arguments_raise():
         TrackingEnv(threshold=0)
     with pytest.raises(ValueError, match="offset"):
         TrackingEnv().reset(options={"offset": (2.0, 0.0)})
+
+
+def test_reward_table_can_be_replaced():
+    table = np.zeros((5, 5))
+    table[4, 4] = 5.0
+    env = TrackingEnv(reward_table=table)
+    env.reset(seed=0, options={"offset": (0.0, 0.05), "distance": 0.5})
+    assert env.step(int(Action.CATCH))[1] == 5.0
+    with pytest.raises(ValueError, match="5x5"):
+        TrackingEnv(reward_table=np.zeros((4, 5)))

@@ -21,9 +21,9 @@ Dynamics, rewards, ends
 - A move shifts the offset by ``step_size * reference_distance / distance``
   (a fixed arm rotation moves a near object further across the image), plus
   optional object drift (a random walk, ``drift`` per step).
-- Reward: the seed's table ``SEED_REWARD[state - 1, action - 1]`` of the
-  state *before* the action (:func:`~teachbot.control.qlearning.offset_state`
-  at ``threshold``).
+- Reward: the seed's table ``SEED_REWARD[state - 1, action - 1]`` (or
+  ``reward_table``) of the state *before* the action
+  (:func:`~teachbot.control.qlearning.offset_state` at ``threshold``).
 - CATCH in state 5 ends the episode (``terminated``, ``info["outcome"] ==
   "caught"``). CATCH elsewhere closes the gripper on air: by default that
   ends the attempt too (outcome ``"missed"``, reward 0 from the table); with
@@ -95,6 +95,8 @@ class TrackingEnv(gym.Env):
     max_steps : int, keyword-only
     missed_catch_ends : bool, keyword-only
         Whether CATCH off-centre ends the episode (outcome ``"missed"``).
+    reward_table : array_like (5, 5), optional, keyword-only
+        ``R[state - 1, action - 1]``; the seed's table by default.
     render_mode : {"ansi", None}, keyword-only
     """
 
@@ -112,6 +114,7 @@ class TrackingEnv(gym.Env):
         observation_noise: float = 0.0,
         max_steps: int = 50,
         missed_catch_ends: bool = True,
+        reward_table: Any = None,
         render_mode: str | None = None,
     ) -> None:
         super().__init__()
@@ -144,6 +147,10 @@ class TrackingEnv(gym.Env):
         self.observation_noise = float(observation_noise)
         self.max_steps = int(max_steps)
         self.missed_catch_ends = bool(missed_catch_ends)
+        table = SEED_REWARD if reward_table is None else np.asarray(reward_table, dtype=float)
+        if table.shape != (5, 5) or not np.all(np.isfinite(table)):
+            raise ValueError(f"reward_table must be a finite 5x5 array, got shape {table.shape}")
+        self.reward_table = table
         self.render_mode = render_mode
         self.observation_space = observation_space()
         self.action_space = action_space()
@@ -185,7 +192,7 @@ class TrackingEnv(gym.Env):
             raise ValueError(f"action must be one of 1..5 (Action values), got {action!r}")
         action = Action(int(action))
         state = self.true_state()
-        reward = float(SEED_REWARD[state - 1, action - 1])
+        reward = float(self.reward_table[state - 1, action - 1])
         self._steps += 1
         outcome = "running"
         terminated = False

@@ -24,6 +24,7 @@ from tqdm import tqdm
 from teachbot.config import Settings
 from teachbot.control.pid import IncrementalPID, PositionalPID, from_per_sample
 from teachbot.control.qlearning import (
+    SEED_REWARD,
     SEED_TRAINER_Q,
     Action,
     FineStateModel,
@@ -51,6 +52,10 @@ from teachbot.control.tuning import simulate_step, tune_pid
 
 SEED_FIG7 = {"overshoot": 20.0, "settling_time": 0.2}
 DEFAULT_PLOT = Path("docs/images/pid_step.png")
+_CATCH_5_TABLE = SEED_REWARD.astype(float)
+_CATCH_5_TABLE[4, 4] = 5.0
+# 5 = 1 / (1 - gamma): a catch is then worth at least as much as any run of +1 steps.
+CATCH_5 = {"reward_table": _CATCH_5_TABLE}
 
 
 # --- pid ---------------------------------------------------------------------------------------
@@ -219,6 +224,9 @@ def run_qlearning(args: argparse.Namespace) -> dict[str, Any]:
         f"guided, budget {args.budget}, teacher 80 % right":
             {"guided": True, "budget": args.budget, "accuracy": 0.8},
         "guided, unlimited budget": {"guided": True, "budget": None},
+        "unguided, catch reward 5 instead of 1": {"guided": False, "env": CATCH_5},
+        f"guided, budget {args.budget}, catch reward 5 instead of 1":
+            {"guided": True, "budget": args.budget, "env": CATCH_5},
     }
     results: dict[str, Any] = {}
     tables: dict[str, list[list[float]]] = {}
@@ -260,7 +268,8 @@ def _run_variant(args: argparse.Namespace, model: SeedStateModel, spec: dict[str
                                     probability=spec.get("probability", 1.0),
                                     accuracy=spec.get("accuracy", 1.0), seed=10_000 + seed)
                    if spec["guided"] else None)
-        trace, n_steps, n_guidance = optimality_trace(_env(args), learner, model,
+        trace, n_steps, n_guidance = optimality_trace(_env(args, **spec.get("env", {})),
+                                                      learner, model,
                                                       episodes=args.horizon, teacher=teacher,
                                                       seed=seed)
         # A run never optimal counts as the horizon (a lower bound on the true figure).
@@ -279,7 +288,7 @@ def _run_variant(args: argparse.Namespace, model: SeedStateModel, spec: dict[str
             "optimal_at_horizon": optimal}
 
 
-def _env(args: argparse.Namespace, **overrides: float) -> TrackingEnv:
+def _env(args: argparse.Namespace, **overrides: Any) -> TrackingEnv:
     options = {"threshold": args.threshold, "max_steps": args.max_steps, **overrides}
     return TrackingEnv(**options)
 
