@@ -132,3 +132,13 @@ def test_every_seed_form_looks_up_to_its_concept(lexicon):
                 if entry.concept not in _concepts(lexicon, form, lang):
                     misses.append((form, entry.concept))
     assert misses == []
+
+
+def test_forms_lists_seed_and_learned_words():
+    lexicon = Lexicon(learned=[("zorb", "en", "ball")])
+    forms = lexicon.forms("en")
+    assert ("ball", "ball", "type") in forms
+    assert ("look for", "find", "verb") in forms
+    assert ("zorb", "ball", "type") in forms
+    assert all(lang_form[0] for lang_form in lexicon.forms("ar"))
+    assert ("حمراء", "red", "colour") in lexicon.forms("ar")

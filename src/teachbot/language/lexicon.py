@@ -233,6 +233,22 @@ class Lexicon:
                 return word
         return concept.replace("_", " ")
 
+    def forms(self, language: str) -> list[tuple[str, str, str]]:
+        """Every known surface form in a language as ``(form, concept, kind)``.
+
+        Seed forms as written in the vocabulary (first form of each concept
+        first), then learned words; e.g. to build a speech-recognition grammar.
+        """
+        _check_language(language)
+        out: list[tuple[str, str, str]] = []
+        for entry in self.entries:
+            for form in entry.en if language == "en" else entry.ar:
+                out.append((form, entry.concept, entry.kind))
+        for word, lang, concept in self._learned_list:
+            if lang == language:
+                out.append((word, concept, self.kind_of(concept) or "type"))
+        return out
+
     def phrases_starting(self, word: str, language: str) -> list[tuple[tuple[str, ...], Sense]]:
         """Multi-word forms whose first normalised word is ``word``, longest first."""
         return list(self._phrases[_check_language(language)].get(word, ()))
