@@ -34,6 +34,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help='e.g. "grip the red cube", "put the blue ball on the table", "bring the green '
         'box"; default: a task on a random object of the scene',
     )
+    p.add_argument("--layout", choices=("front", "around"), default="front",
+                   help="objects in view in front of the robot (default) or anywhere around it")
     p.add_argument("--out", metavar="DIR", help="write sim.mp4 and key PNGs here")
     p.add_argument("--fps", type=float, default=10.0, help="video frames per simulated second")
     p.add_argument("--json", action="store_true", help="print the outcome as one JSON object")
@@ -68,6 +70,7 @@ def run_episode(
     task_text: str | None = None,
     *,
     settings: Settings | None = None,
+    layout: str = "front",
     recorder=None,
     on_phase=None,
 ) -> Episode:
@@ -81,7 +84,7 @@ def run_episode(
     from teachbot.robot.sim.world import SimWorld
 
     settings = settings or Settings()
-    scene = random_scene(seed)
+    scene = random_scene(seed, layout=layout)
     text = task_text or task_for_scene(scene, seed)
     task = GripTask.from_text(text, places=tuple(PLACES))
     kinds = KIND_WORDS[task.kind][0]
@@ -143,8 +146,8 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         print(f"[{robot.time:6.2f} s] {name}", file=sys.stderr)
 
     try:
-        episode = run_episode(args.seed, args.task, settings=settings, recorder=recorder,
-                              on_phase=on_phase)
+        episode = run_episode(args.seed, args.task, settings=settings, layout=args.layout,
+                              recorder=recorder, on_phase=on_phase)
     except ValueError as exc:
         print(f"teachbot sim: {exc}", file=sys.stderr)
         return 2
@@ -163,6 +166,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     result = {
         "task": o["task"],
         "seed": args.seed,
+        "layout": args.layout,
         "success": episode.truth_success,
         "target": o["target"],
         "final_object_position": episode.true_final_position,

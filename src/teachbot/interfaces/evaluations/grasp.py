@@ -39,6 +39,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--first", type=int, default=0, help="first scene seed (default 0)")
     p.add_argument("--min-pixels", type=int, default=30,
                    help="smallest visible object counted for q (default 30 pixels)")
+    p.add_argument("--layout", choices=("front", "around"), default="front",
+                   help="objects in front of the robot (default) or anywhere around it "
+                   "(search and longer drives)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -65,7 +68,7 @@ def roi_quality_of_scene(world, *, min_pixels: int = 30) -> list[dict]:
 
 
 def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int = 30,
-             progress: bool = True) -> dict:
+             layout: str = "front", progress: bool = True) -> dict:
     from teachbot.interfaces.commands.sim import run_episode
     from teachbot.robot.sim.scenes import random_scene
     from teachbot.robot.sim.world import SimWorld
@@ -75,12 +78,13 @@ def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int =
     t0 = time.perf_counter()
     for seed in tqdm(range(first, first + n_scenes), desc="grasp", unit="scene",
                      file=sys.stderr, disable=not progress):
-        with SimWorld(random_scene(seed), scene_size=(settings.sim.width, settings.sim.height),
+        size = (settings.sim.width, settings.sim.height)
+        with SimWorld(random_scene(seed, layout=layout), scene_size=size,
                       gl_backend=settings.sim.gl_backend or None) as world:
             world.wait(0.2)
             for row in roi_quality_of_scene(world, min_pixels=min_pixels):
                 q_rows.append({"seed": seed, **row})
-        ep = run_episode(seed, settings=settings)
+        ep = run_episode(seed, settings=settings, layout=layout)
         episodes.append({
             "seed": seed,
             "task": ep.outcome["task"],
@@ -104,6 +108,7 @@ def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int =
     return {
         "scenes": n_scenes,
         "first_seed": first,
+        "layout": layout,
         "success_rate": successes / max(n_scenes, 1),
         "goal_success_rate": GOAL_SUCCESS,
         "failures": dict(causes),
@@ -128,11 +133,12 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         print(f"teachbot evaluate grasp: --scenes must be >= 1, got {args.scenes}",
               file=sys.stderr)
         return 2
-    result = evaluate(args.first, args.scenes, settings=settings, min_pixels=args.min_pixels)
+    result = evaluate(args.first, args.scenes, settings=settings, min_pixels=args.min_pixels,
+                      layout=args.layout)
     if args.json:
         print(json.dumps(result))
         return 0
-    print(f"grasp success {result['success_rate']:.1%} over {args.scenes} scenes "
+    print(f"grasp success {result['success_rate']:.1%} over {args.scenes} {args.layout} scenes "
           f"(goal >= {GOAL_SUCCESS:.0%})")
     for verb, rate in result["success_by_task"].items():
         print(f"  {verb:6s} {rate:.1%}")

@@ -190,6 +190,7 @@ def random_scene(
     everyday: bool = True,
     area: tuple[float, float, float, float] = (0.38, 0.95, -0.35, 0.35),
     min_spacing: float = 0.13,
+    layout: str = "front",
 ) -> Scene:
     """A reproducible random scene.
 
@@ -205,7 +206,14 @@ def random_scene(
         Floor area in front of the robot where objects are placed.
     min_spacing : float
         Minimum centre-to-centre distance, so the gripper fits between objects.
+    layout : {"front", "around"}
+        ``"front"``: objects in ``area``, in the head camera's view at the
+        start. ``"around"``: objects anywhere 0.45-1.1 m around the robot
+        (kept 0.3 m clear of the placement points), so the robot must often
+        search by turning and drive past other objects.
     """
+    if layout not in ("front", "around"):
+        raise ValueError(f"layout must be 'front' or 'around', got {layout!r}")
     rng = np.random.default_rng(seed)
     if n_objects is None:
         n_objects = int(rng.integers(3, 6))
@@ -219,8 +227,14 @@ def random_scene(
         # Primitive shapes twice as likely as everyday ones.
         weights = np.array([2.0 if k in PRIMITIVE_KINDS else 1.0 for k in kinds_pool])
         kind = str(rng.choice(kinds_pool, p=weights / weights.sum()))
-        for _ in range(200):
-            xy = (rng.uniform(area[0], area[1]), rng.uniform(area[2], area[3]))
+        for _ in range(500):
+            if layout == "front":
+                xy = (rng.uniform(area[0], area[1]), rng.uniform(area[2], area[3]))
+            else:
+                r, a = rng.uniform(0.45, 1.1), rng.uniform(-math.pi, math.pi)
+                xy = (r * math.cos(a), r * math.sin(a))
+                if any(math.dist(xy, p[:2]) < 0.3 for p in PLACES.values()):
+                    continue
             if all(math.dist(xy, p) >= min_spacing for p in placed):
                 break
         else:
@@ -254,7 +268,7 @@ def object_mjcf(obj: SceneObject) -> tuple[str, str]:
     rgba = _f(COLOUR_RGBA[obj.colour])
     h = obj.height
     quat = (math.cos(obj.yaw / 2), 0.0, 0.0, math.sin(obj.yaw / 2))
-    pos = (obj.position[0], obj.position[1], h / 2 + 0.0005)
+    pos = (obj.position[0], obj.position[1], h / 2)
     asset = ""
     g = f'class="object" rgba="{rgba}"'
     k, s = obj.kind, obj.size

@@ -29,7 +29,7 @@
     <quality shadowsize="0"/>
   </visual>
   <default>
-    <geom solref="0.004 1" solimp="0.95 0.99 0.001"/>
+    <geom solref="0.01 1" solimp="0.95 0.99 0.001"/>
     <default class="robot">
       <geom contype="4" conaffinity="2" rgba="0.5 0.5 0.52 1" density="500"/>
       <joint armature="0.5" damping="25"/>
