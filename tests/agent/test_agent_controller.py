@@ -68,3 +68,30 @@ def test_controller_demo_scene_and_errors(tmp_path):
         assert controller.respond("bring the red circle").reply.startswith("Here is")
     with pytest.raises(ValueError, match="scene"):
         Controller.open("sqlite://", scene=str(tmp_path / "missing.png"))
+
+
+def test_image_scene_learns_appearance_and_keeps_it_after_restart(image_path, tmp_path):
+    from teachbot.agent.controller import EnsembleAppearance
+
+    url = f"sqlite:///{tmp_path}/img.db"
+    with Controller.open(url, scene=str(image_path)) as controller:
+        assert isinstance(controller.appearance, EnsembleAppearance)
+        assert controller.respond("this is a red ball").state == "teach_confirm"
+        assert controller.respond("yes").learned
+        assert controller.respond("this is a blue box").state == "teach_confirm"
+        assert controller.respond("yes").learned
+        assert controller.appearance.ensemble.classes_.tolist() == ["ball", "box"]
+    assert (tmp_path / "img.db.appearance.npz").is_file()
+    with Controller.open(url, scene=str(image_path)) as controller:
+        assert controller.appearance.ensemble.classes_.tolist() == ["ball", "box"]
+        turn = controller.respond("what is this red object?")
+        assert "ball" in turn.reply and turn.state == "classify_confirm"
+        turn = controller.respond("find the box")
+        assert "on the right" in turn.reply
+
+
+def test_sim_scene_is_seen_through_the_vision_pipeline():
+    with Controller.open("sqlite://", scene="sim") as controller:
+        objects = controller.perception.visible_objects()
+        assert objects and all(o.colour for o in objects)
+        assert "I see" in controller.respond("describe the scene").reply

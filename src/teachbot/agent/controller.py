@@ -42,7 +42,10 @@ _COLOUR_ALIASES = {"purple": "magenta", "violet": "magenta", "pink": "magenta"}
 
 
 def seen_objects_from_regions(
-    regions: list[Region], frame_shape: tuple[int, ...], *, small_below: float = 0.01,
+    regions: list[Region],
+    frame_shape: tuple[int, ...],
+    *,
+    small_below: float = 0.01,
     big_above: float = 0.08,
 ) -> list[SeenObject]:
     """Turn vision :class:`~teachbot.types.Region` s into dialogue :class:`SeenObject` s.
@@ -110,8 +113,9 @@ class RegionPerception:
         self.shape_error: str | None = None
 
     @classmethod
-    def from_image(cls, path: str | Path, *, min_area_fraction: float = 0.0005,
-                   max_side: int = 640) -> RegionPerception:
+    def from_image(
+        cls, path: str | Path, *, min_area_fraction: float = 0.0005, max_side: int = 640
+    ) -> RegionPerception:
         """Perception of one still image file (RGB after reading)."""
         from teachbot.vision.image import read_image
 
@@ -139,6 +143,93 @@ class RegionPerception:
         return list(objects)
 
 
+class EnsembleAppearance:
+    """An :class:`AppearancePort` over seed 002's hybrid ensemble, for region perception.
+
+    Learning adds the object's RoiPic (the region the perception port found)
+    to :class:`teachbot.learning.ensemble.HybridEnsemble` and retrains; the
+    ensemble is saved beside the database (:mod:`teachbot.knowledge.appearance`)
+    so it survives restarts. Recognition asks the ensemble; because an ensemble
+    that knows one object answers that object for everything, its answer is
+    kept only when the object's colour is one this label was seen with
+    (``colours_of``, from the knowledge store).
+
+    Parameters
+    ----------
+    perception : RegionPerception
+        The port whose last regions the objects' ``features`` index.
+    colours_of : callable
+        ``label -> set of colours`` remembered for that label.
+    path : path, optional
+        Appearance file to load from and save to; None keeps it in memory.
+    """
+
+    def __init__(
+        self,
+        perception: RegionPerception,
+        *,
+        colours_of: Callable[[str], set[str | None]],
+        path: Path | None = None,
+    ) -> None:
+        from teachbot.learning.ensemble import HybridEnsemble
+
+        self.perception = perception
+        self.colours_of = colours_of
+        self.path = path
+        self.fallback = SignatureAppearance()
+        self.load_error: str | None = None
+        # (regions list identity, object id) -> answer; a turn asks about the same
+        # objects several times, a new frame or a lesson clears it.
+        self._cache: dict[tuple[int, str], tuple[str, float] | None] = {}
+        self.ensemble = HybridEnsemble()
+        if path is not None and path.is_file():
+            from teachbot.knowledge.appearance import load_appearance
+
+            try:
+                self.ensemble = load_appearance(path)
+            except ValueError as exc:  # a damaged file: start afresh, never crash the chat
+                self.load_error = str(exc)
+
+    def _roi(self, obj: SeenObject):
+        if not obj.features:
+            return None
+        index = obj.features[0]
+        regions = self.perception.regions
+        return regions[index].roi if isinstance(index, int) and 0 <= index < len(regions) else None
+
+    def learn(self, obj: SeenObject, label: str) -> str | None:
+        self.fallback.learn(obj, label)
+        self._cache.clear()
+        roi = self._roi(obj)
+        if roi is None:
+            return None
+        self.ensemble.add_object([roi], label)
+        if self.path is not None:
+            from teachbot.knowledge.appearance import save_appearance
+
+            save_appearance(self.ensemble, self.path)
+        return f"ensemble:{label}:{int((self.ensemble.labels == label).sum())}"
+
+    def recognise(self, obj: SeenObject) -> tuple[str, float] | None:
+        key = (id(self.perception.regions), obj.id)
+        if key not in self._cache:
+            self._cache = {k: v for k, v in self._cache.items() if k[0] == key[0]}
+            self._cache[key] = self._recognise(obj)
+        return self._cache[key]
+
+    def _recognise(self, obj: SeenObject) -> tuple[str, float] | None:
+        roi = self._roi(obj)
+        if roi is None or self.ensemble.labels.size == 0:
+            return self.fallback.recognise(obj)
+        label, confidence = self.ensemble.classify(roi)
+        if label == "unknown":
+            return None
+        colours = self.colours_of(label)
+        if colours and obj.colour not in colours:
+            return None
+        return label, confidence
+
+
 def demo_scene() -> ScriptedScene:
     """Three objects on a table, for trying the dialogue without a camera."""
     return ScriptedScene.of(
@@ -148,8 +239,9 @@ def demo_scene() -> ScriptedScene:
     )
 
 
-def sim_perception(*, gl_backend: str | None = None, seed: int = 0,
-                   size: tuple[int, int] = (320, 240)) -> tuple[RegionPerception, Any]:
+def sim_perception(
+    *, gl_backend: str | None = None, seed: int = 0, size: tuple[int, int] = (320, 240)
+) -> tuple[RegionPerception, Any]:
     """Perception of the MuJoCo simulation's head camera (a random everyday scene).
 
     Returns the perception port and the :class:`teachbot.robot.sim.world.SimWorld`
@@ -171,6 +263,27 @@ def sim_perception(*, gl_backend: str | None = None, seed: int = 0,
         raise ValueError(f"simulation scene could not start: {type(exc).__name__}: {exc}") from exc
     perception = RegionPerception(lambda: world.frame("scene", depth=False).rgb)
     return perception, world
+
+
+def _ensemble_for(
+    perception: RegionPerception, store: KnowledgeStore, db_url: str
+) -> AppearancePort:
+    """The learned-appearance port for region perception, saved beside a SQLite file."""
+    path: Path | None
+    try:
+        from teachbot.knowledge.appearance import appearance_path
+
+        path = appearance_path(db_url)
+    except (ImportError, ValueError):  # memory or server database: keep it in memory
+        path = None
+
+    def colours_of(label: str) -> set[str | None]:
+        return {o.colour for o in store.objects(type=label, include_subtypes=False)}
+
+    try:
+        return EnsembleAppearance(perception, colours_of=colours_of, path=path)
+    except ImportError:  # learning layer missing: colour + shape memory only
+        return SignatureAppearance()
 
 
 class Controller:
@@ -265,6 +378,7 @@ class Controller:
         elif scene == "sim":
             perception, world = sim_perception(gl_backend=gl_backend)
             closers.append(world.close)
+            appearance = _ensemble_for(perception, store, db_url)
         else:
             path = Path(scene)
             if not path.is_file():
@@ -274,8 +388,16 @@ class Controller:
                     "(no such file)"
                 )
             perception = RegionPerception.from_image(path, min_area_fraction=min_area_fraction)
-        controller = cls(store, perception, motion=motion, appearance=appearance,
-                         language=language, speaker=speaker, timeout_s=timeout_s)
+            appearance = _ensemble_for(perception, store, db_url)
+        controller = cls(
+            store,
+            perception,
+            motion=motion,
+            appearance=appearance,
+            language=language,
+            speaker=speaker,
+            timeout_s=timeout_s,
+        )
         controller._closers = closers
         return controller
 
