@@ -154,7 +154,11 @@ def evaluate(directory: Path, args: argparse.Namespace) -> dict:
     poses = np.array([v.pose_deg for v in views])
     train, test = angle_block_split(y, poses, n_train=args.train, n_blocks=args.blocks)
     learners = seed_learners(
-        keypoint_feature=f"keypoint_{args.keypoints}", random_state=args.seed, error_per=args.stop
+        keypoint_feature=f"keypoint_{args.keypoints}",
+        zernike=args.zernike,
+        weights=_parse_weights(args.weights),
+        random_state=args.seed,
+        error_per=args.stop,
     )
     ens = HybridEnsemble(learners, vote=args.vote)
     t0 = time.perf_counter()
