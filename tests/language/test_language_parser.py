@@ -304,3 +304,21 @@ def test_ali_is_a_name_unless_a_noun_follows():
     assert parse("علي").answer == "علي"
     assert parse("علي").intent == Intent.ANSWER
     assert parse("ضع الكرة علي الطاولة").target_place == "table"
+
+
+@pytest.mark.parametrize(
+    ("text", "intent", "slots"),
+    [
+        ("is the ball in the kitchen?", Intent.WHERE, {"type": "ball", "place": "kitchen"}),
+        ("هل الكرة في المطبخ؟", Intent.WHERE, {"type": "ball", "place": "kitchen"}),
+        ("هل التفاح طعام؟", Intent.WHAT, {"type": "apple", "category": "food"}),
+        ("what fruit do you know?", Intent.WHAT, {"type": "fruit"}),
+        ("ما الفواكه التي تعرفها؟", Intent.WHAT, {"type": "fruit"}),
+    ],
+)
+def test_knowledge_questions(text, intent, slots):
+    command = parse(text)
+    assert command.intent == intent
+    for name, value in slots.items():
+        assert getattr(command.object, name) == value
+    assert command.problem is None

@@ -584,12 +584,15 @@ def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str 
         v = verb_at(i)
         if v is not None and tokens[i].senses[0].kind == "verb" and v.concept in VERB_INTENTS:
             return VERB_INTENTS[v.concept], {i}, None
-    # 7. yes / no questions about categories: "is an apple a fruit?", هل التفاحة فاكهة؟
+    # 7. yes / no questions: "is an apple a fruit?", هل التفاحة فاكهة؟ (what, with
+    #    the category); "is the ball in the kitchen?", هل الكرة في المطبخ؟ (where).
     first_word = tokens[0].word
     if question and (
         (tokens[0].role == COP and tokens[0].lang == "en")
         or (tokens[0].lang == "ar" and first_word in arabic.QUESTION_PARTICLES)
     ):
+        if any(t.role in (LOC, GOAL) or (t.preposition == "ب" and _is_noun(t)) for t in tokens):
+            return Intent.WHERE, {0}, None
         return Intent.WHAT, {0}, None
     # 8. statements and bare phrases.
     outside_pp = _outside_pp(tokens, content)
