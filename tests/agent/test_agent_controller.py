@@ -90,8 +90,15 @@ def test_image_scene_learns_appearance_and_keeps_it_after_restart(image_path, tm
         assert "on the right" in turn.reply
 
 
-def test_sim_scene_is_seen_through_the_vision_pipeline():
+def test_sim_scene_is_seen_and_fetched_through_the_skill():
+    from teachbot.agent.controller import SimMotion
+
     with Controller.open("sqlite://", scene="sim") as controller:
         objects = controller.perception.visible_objects()
         assert objects and all(o.colour for o in objects)
         assert "I see" in controller.respond("describe the scene").reply
+        assert isinstance(controller.motion, SimMotion)
+        turn = controller.respond("bring the blue object")
+        outcome = controller.motion.outcomes[-1]
+        assert outcome["task"] == "bring the blue block to the user"
+        assert turn.reply.startswith("Here is") == outcome["success"]

@@ -104,10 +104,13 @@ class RegionPerception:
         *,
         min_area_fraction: float = 0.0005,
         static: bool = False,
+        frame_key: Callable[[], object] | None = None,
     ) -> None:
         self.frame_source = frame_source
         self.min_area_fraction = float(min_area_fraction)
         self.static = static
+        self.frame_key = frame_key
+        self._key: object = None
         self._cache: list[SeenObject] | None = None
         self.regions: list[Region] = []
         self.shape_error: str | None = None
@@ -123,8 +126,12 @@ class RegionPerception:
         return cls(lambda: image, min_area_fraction=min_area_fraction, static=True)
 
     def visible_objects(self) -> list[SeenObject]:
-        if self.static and self._cache is not None:
+        if self._cache is not None and (
+            self.static or (self.frame_key is not None and self.frame_key() == self._key)
+        ):
             return list(self._cache)
+        if self.frame_key is not None:
+            self._key = self.frame_key()
         from teachbot.vision.segment import extract_regions
         from teachbot.vision.shape import label_shapes
 
@@ -138,7 +145,7 @@ class RegionPerception:
             self.shape_error = str(exc)
         self.regions = regions
         objects = seen_objects_from_regions(regions, frame.shape)
-        if self.static:
+        if self.static or self.frame_key is not None:
             self._cache = objects
         return list(objects)
 
@@ -261,8 +268,84 @@ def sim_perception(
         world = SimWorld(random_scene(seed), scene_size=size, gl_backend=gl_backend)
     except Exception as exc:  # MuJoCo / OpenGL set-up failures come in many types
         raise ValueError(f"simulation scene could not start: {type(exc).__name__}: {exc}") from exc
-    perception = RegionPerception(lambda: world.frame("scene", depth=False).rgb)
+    # One frame per simulated instant: a turn asks several times.
+    perception = RegionPerception(
+        lambda: world.frame("scene", depth=False).rgb, frame_key=lambda: world.time
+    )
     return perception, world
+
+
+#: Shape seen -> the grip skill's object word (its shape preference is soft;
+#: the skill finds the target by colour first).
+_KIND_FOR_SHAPE = {"circle": "ball", "square": "cube", "rectangle": "box", "triangle": "prism"}
+
+
+class SimMotion:
+    """A :class:`MotionPort` on the simulated robot through the find-approach-grip
+    skill (:func:`teachbot.agent.grip.find_approach_grip`).
+
+    fetch = "bring" (to the user), grip = "grip", put = carry the held object to
+    a placement point the simulator knows (table, tray, user). Pointing and
+    tracking are not skills of the simulated robot yet, so they return False
+    and the dialogue says so. ``outcomes`` keeps each skill run's report.
+    """
+
+    def __init__(
+        self, world: Any, *, places: dict[str, tuple[float, float, float]] | None = None
+    ) -> None:
+        from teachbot.robot.sim.scenes import PLACES
+
+        self.world = world
+        self.places = dict(PLACES if places is None else places)
+        self.holding: SeenObject | None = None
+        self.outcomes: list[dict] = []
+
+    def _run(self, verb: str, obj: SeenObject, place: str | None = None) -> bool:
+        from teachbot.agent.grip import GripTask, find_approach_grip
+
+        if obj.colour is None:
+            return False
+        task = GripTask(
+            verb=verb,
+            colour=obj.colour,
+            kind=_KIND_FOR_SHAPE.get(obj.shape or "", "block"),
+            place=place,
+        )
+        outcome = find_approach_grip(self.world, task, places=self.places)
+        self.outcomes.append(outcome.to_dict())
+        return bool(outcome.success)
+
+    def point_at(self, obj: SeenObject) -> bool:
+        return False
+
+    def track(self, obj: SeenObject) -> bool:
+        return False
+
+    def fetch(self, obj: SeenObject) -> bool:
+        ok = self._run("bring", obj, "user")
+        self.holding = None
+        return ok
+
+    def grip(self, obj: SeenObject) -> bool:
+        ok = self._run("grip", obj)
+        self.holding = obj if ok else None
+        return ok
+
+    def put(self, place: str) -> bool:
+        if self.holding is None or place not in self.places:
+            return False
+        ok = self._run("put", self.holding, place)
+        self.holding = None
+        return ok
+
+    def release(self) -> bool:
+        self.world.set_gripper(self.world.geometry.max_opening)
+        self.world.wait(0.5)
+        self.holding = None
+        return True
+
+    def stop(self) -> None:
+        self.world.stop()
 
 
 def _ensemble_for(
@@ -378,6 +461,7 @@ class Controller:
         elif scene == "sim":
             perception, world = sim_perception(gl_backend=gl_backend)
             closers.append(world.close)
+            motion = SimMotion(world)
             appearance = _ensemble_for(perception, store, db_url)
         else:
             path = Path(scene)
