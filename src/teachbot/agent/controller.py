@@ -11,7 +11,8 @@ Everything above the agent layer (the CLI, a web UI) talks to a
 * :func:`demo_scene` -- a small scripted scene (red ball-like circle, blue
   square, yellow triangle) for trying the dialogue without a camera.
 * ``"sim"`` -- the head camera of the MuJoCo simulation, read through the same
-  region pipeline (motion skills are not wired to the simulated arm yet).
+  region pipeline; fetch, grip and put run the find-approach-grip skill
+  (:class:`SimMotion`); pointing and tracking are not simulated skills yet.
 """
 
 from __future__ import annotations
