@@ -67,3 +67,22 @@ def test_evaluate_dialogue_learning_test_and_latency(capsys):
     assert learning["same_session"] == learning["cases"] == learning["after_restart"]
     assert report["latency"]["all"]["internal_errors"] == 0
     assert report["latency"]["all"]["turns"] > 40
+
+
+def test_chat_export_and_import_memory(tmp_path, capsys):
+    db = f"sqlite:///{tmp_path}/a.db"
+    script = tmp_path / "t.txt"
+    script.write_text("where is the ball?\nin the kitchen\n", encoding="utf-8")
+    assert main(["chat", "--script", str(script), "--db", db]) == 0
+    out = tmp_path / "memory.json"
+    assert main(["chat", "--db", db, "--export", str(out)]) == 0
+    assert json.loads(out.read_text(encoding="utf-8"))["format"] == "teachbot-memory"
+    other = f"sqlite:///{tmp_path}/b.db"
+    assert main(["chat", "--db", other, "--import", str(out), "--replace"]) == 0
+    capsys.readouterr()
+    script.write_text("where is the ball?\n", encoding="utf-8")
+    assert main(["chat", "--script", str(script), "--db", other]) == 0
+    assert "kitchen" in capsys.readouterr().out
+    bad = tmp_path / "bad.json"
+    bad.write_text("{}", encoding="utf-8")
+    assert main(["chat", "--db", other, "--import", str(bad)]) == 2

@@ -45,16 +45,37 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "or 'none' (default)",
     )
     p.add_argument(
-        "--script", metavar="FILE", help="read utterances from FILE, one a line (blank lines "
-        "and lines starting with # are skipped), instead of prompting; '-' reads stdin"
+        "--script",
+        metavar="FILE",
+        help="read utterances from FILE, one a line (blank lines "
+        "and lines starting with # are skipped), instead of prompting; '-' reads stdin",
     )
     p.add_argument(
-        "--json", action="store_true", help="with --script: print one JSON object per turn "
-        "(utterance, language, intent, object, unknown_words, state, reply, learned)"
+        "--json",
+        action="store_true",
+        help="with --script: print one JSON object per turn "
+        "(utterance, language, intent, object, unknown_words, state, reply, learned)",
     )
     p.add_argument("--speaker", metavar="NAME", help="your name, stored with what you teach")
+    memory = p.add_argument_group("memory (instead of chatting)")
+    memory.add_argument(
+        "--export",
+        metavar="FILE",
+        help="write the whole memory of --db as JSON to FILE ('-' for stdout) and exit",
+    )
+    memory.add_argument(
+        "--import",
+        dest="import_",
+        metavar="FILE",
+        help="merge the JSON memory in FILE into "
+        "--db and exit (with --replace: replace the memory by it)",
+    )
+    memory.add_argument("--replace", action="store_true", help="with --import: replace, not merge")
     p.add_argument(
-        "--timeout", type=float, default=60.0, metavar="SECONDS",
+        "--timeout",
+        type=float,
+        default=60.0,
+        metavar="SECONDS",
         help="how long a question waits for an answer (default 60)",
     )
     p.set_defaults(func=run)
@@ -82,6 +103,8 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     if args.json and not args.script:
         print("teachbot chat: --json needs --script FILE", file=sys.stderr)
         return 2
+    if args.export or args.import_:
+        return _memory(args, settings)
     try:
         lines = _script_lines(args.script) if args.script else None
         controller = Controller.open(
@@ -100,6 +123,27 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         if lines is not None:
             return _run_script(controller, lines, as_json=args.json)
         return _run_interactive(controller)
+
+
+def _memory(args: argparse.Namespace, settings: Settings) -> int:
+    from teachbot.knowledge.store import KnowledgeStore
+
+    try:
+        with KnowledgeStore(args.db or settings.knowledge.db_url) as store:
+            if args.import_:
+                added = store.import_json(Path(args.import_), replace=args.replace)
+                print(json.dumps({"imported": added}))
+            if args.export:
+                payload = store.export_json()
+                if args.export == "-":
+                    print(payload)
+                else:
+                    Path(args.export).write_text(payload, encoding="utf-8")
+                    print(f"wrote {args.export}", file=sys.stderr)
+    except (OSError, ValueError) as exc:
+        print(f"teachbot chat: {exc}", file=sys.stderr)
+        return 2
+    return 0
 
 
 def _run_script(controller, lines: list[str], *, as_json: bool) -> int:
