@@ -19,10 +19,11 @@ from teachbot.types import Command
 
 SLOTS = ("type", "colour", "shape", "size", "place", "target_place", "function")
 COLUMNS = ("utterance", "intent", *SLOTS, "split")
-SPLITS = ("dev", "test", "heldout", "heldout2")
+SPLITS = ("dev", "test", "heldout", "heldout2", "heldout3")
 """dev: looked at while improving the parser; test: written with dev, not looked
 at; heldout: written after freezing the parser, scored once, then looked at;
-heldout2: written after the last change, scored once, not looked at for fixes."""
+heldout2: written after a second freeze, scored once, not fixed for; heldout3:
+written after the session's last parser change, scored once, not fixed for."""
 
 
 @dataclass(frozen=True)
