@@ -66,6 +66,15 @@ def test_teaching_then_restart_same_file(tmp_path):
     assert turns[1].state == "idle" and scene2.actions[-1] == ("fetch", "o1")
 
 
+def test_speaker_name_is_stored_with_learned_words():
+    dm, _ = make()
+    assert dm.respond("my name is Sara").reply == "Nice to meet you, Sara."
+    run(dm, ["bring the zorb", "a ball"])
+    word = next(w for w in dm.store.concept("ball").words if w.text == "zorb")
+    assert word.learned_from == "Sara"
+    assert "سارة" in dm.respond("اسمي سارة").reply and dm.speaker == "سارة"
+
+
 def test_cancel_mid_dialogue_both_languages():
     dm, _ = make()
     assert dm.respond("where is the cup?").state == "where_place"

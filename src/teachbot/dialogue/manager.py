@@ -25,6 +25,7 @@ committed together, or (on an internal error) not at all.
 
 from __future__ import annotations
 
+import re
 import time
 import traceback
 from collections.abc import Callable
@@ -486,6 +487,11 @@ class DialogueManager:
             return self._where(command)
         if intent == Intent.TELL_PLACE:
             return self._tell_place(command)
+        name = _introduced_name(command)
+        if name is not None:
+            # "my name is Sara" / اسمي سارة: who teaches from now on (stored with words).
+            self.speaker = name
+            return self._say("nice_to_meet", name=name)
         if intent in (Intent.YES, Intent.NO, Intent.ANSWER):
             return self._say("no_question")
         if command.problem is not None and command.problem.understood:
@@ -1354,6 +1360,21 @@ def _is_dont_know(command: Command) -> bool:
         return True
     text = " ".join(command.text.casefold().replace("’", "'").split())
     return any(phrase in text for phrase in _DONT_KNOW)
+
+
+_INTRODUCTION = re.compile(
+    r"^\s*(my name is|my name's|i am|i'm|call me|اسمي|أنا|انا)\s", re.IGNORECASE
+)
+
+
+def _introduced_name(command: Command) -> str | None:
+    """The speaker's name in "my name is Sara" / اسمي سارة (parsed as an answer)."""
+    if command.intent != Intent.ANSWER or not command.answer:
+        return None
+    if not _INTRODUCTION.match(command.text):
+        return None
+    name = command.answer.strip()
+    return name[:100] if name else None
 
 
 def _answer_words(command: Command) -> list[str]:

@@ -19,6 +19,7 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "ar": "مرحبا! أستطيع وصف ما أراه وتعلم الأشياء والبحث عنها وإحضارها وإمساكها وتذكر "
         "أماكنها. قل «إلغاء» في أي وقت.",
     },
+    "nice_to_meet": {"en": "Nice to meet you, {name}.", "ar": "تشرفت بمعرفتك يا {name}."},
     "cancelled": {"en": "Okay, I stopped that.", "ar": "حسنا، توقفت عن ذلك."},
     "stopped": {"en": "Stopping.", "ar": "أتوقف الآن."},
     "nothing_to_cancel": {"en": "Okay.", "ar": "حسنا."},
