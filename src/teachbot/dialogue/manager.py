@@ -285,6 +285,23 @@ class DialogueManager:
     def _desc_phrase(self, desc: ObjectDescription, *, definite: bool = True) -> str:
         return self._phrase(type=desc.type, colour=desc.colour, shape=desc.shape, definite=definite)
 
+    def _property_name(self, key: str, value: str, noun: str) -> str:
+        """A colour agrees with the noun in Arabic (التفاحة حمراء); others as they are."""
+        if key == "colour" and self.language == "ar":
+            noun_word = self.name_of(noun, "ar", None) or ""
+            form = "feminine" if replies.is_feminine_arabic(noun_word) else "masculine"
+            return self.name_of(value, "ar", form) or self._concept_name(value)
+        return self._concept_name(value)
+
+    def _for_use(self, function: str) -> str:
+        """ "for playing" / للعب (ل + ال: one lam drops before a word starting with lam)."""
+        word = self._concept_name(function)
+        if self.language == "en":
+            return "for " + word
+        if word.startswith("ال"):
+            word = word[2:]
+        return ("ل" if word.startswith("ل") else "لل") + word
+
     def _concept_name(self, concept: str) -> str:
         return self.name_of(concept, self.language) or concept.replace("_", " ")
 
@@ -644,9 +661,9 @@ class DialogueManager:
         details = []
         for key in ("colour", "shape"):
             if props.get(key):
-                details.append(self._concept_name(props[key][0]))
+                details.append(self._property_name(key, props[key][0], concept))
         for use in props.get("used_for", [])[:2]:
-            details.append(("for " if self.language == "en" else "لل") + self._concept_name(use))
+            details.append(self._for_use(use))
         parents = replies.join_items(
             [
                 replies.noun_phrase(self.name_of, self.language, type=a, article=False)
@@ -684,9 +701,7 @@ class DialogueManager:
                 + self._concept_name(category)
             )
         if function:
-            details.append(
-                ("for " if self.language == "en" else "لل") + self._concept_name(function)
-            )
+            details.append(self._for_use(function))
         sep = ", " if self.language == "en" else "، "
         return self._say(
             "fact_known" if known else "fact_learned",
@@ -1033,11 +1048,9 @@ class DialogueManager:
             )
         for key in ("colour", "shape"):
             if properties.get(key):
-                details.append(self._concept_name(properties[key]))
+                details.append(self._property_name(key, properties[key], name))
         if learning.use:
-            details.append(
-                ("for " if self.language == "en" else "لل") + self._concept_name(learning.use)
-            )
+            details.append(self._for_use(learning.use))
         sep = ", " if self.language == "en" else "، "
         reply = self._say(
             "learned_concept",
