@@ -348,6 +348,8 @@ class DialogueManager:
                 "shape": obj.shape,
                 "size": obj.size,
                 "place": obj.place,
+                "function": getattr(obj, "function", None),
+                "category": getattr(obj, "category", None),
             },
             unknown_words=list(command.unknown_words),
             state=self.state,

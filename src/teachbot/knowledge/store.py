@@ -1025,9 +1025,11 @@ class KnowledgeStore:
                     taught_by=speaker,
                 )
                 session.add(record)
-                summary = f"object: {' '.join(x for x in (colour, shape, type) if x)}"
+                looks = ", ".join(x for x in (colour, shape) if x)
+                summary = f"object: {type}" + (f" ({looks})" if looks else "")
             else:
-                summary = f"seen again: {' '.join(x for x in (colour, shape, type) if x)}"
+                looks = ", ".join(x for x in (colour, shape) if x)
+                summary = f"seen again: {type}" + (f" ({looks})" if looks else "")
             record.last_seen_at = now
             if size is not None:
                 record.size = size
