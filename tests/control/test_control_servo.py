@@ -105,3 +105,24 @@ def test_bad_arguments_raise_clear_errors():
         step_response_continuous(servo_plant(), [0.0, 1.0])
     with pytest.raises(ValueError, match="n_steps"):
         simulate_loop(PositionalPID(1, 0, 0, dt=0.01), servo_plant(), n_steps=0)
+
+
+def test_loop_starts_at_rest_at_the_initial_output():
+    pid = PositionalPID(5.0, 0.0, 0.0, dt=0.01)
+    _, y, u = simulate_loop(pid, servo_plant(), n_steps=50, setpoint=0.7, initial_output=0.7)
+    np.testing.assert_allclose(y, 0.7, atol=1e-12)
+    np.testing.assert_allclose(u, 0.0, atol=1e-12)
+
+
+def test_load_disturbance_needs_integral_action():
+    load = np.full(3000, -1.0)
+    _, y_p, _ = simulate_loop(PositionalPID(5.0, 0.0, 0.05, dt=0.001), servo_plant(),
+                              n_steps=3000, input_disturbance=load)
+    _, y_pi, _ = simulate_loop(PositionalPID(5.0, 20.0, 0.05, dt=0.001), servo_plant(),
+                               n_steps=3000, input_disturbance=load)
+    # P-D alone keeps an offset of load / Kp = 0.2; the integral removes it.
+    assert y_p[-1] == pytest.approx(0.8, abs=1e-3)
+    assert abs(y_pi[-1] - 1.0) < 0.01
+    with pytest.raises(ValueError, match="input_disturbance"):
+        simulate_loop(PositionalPID(1, 0, 0, dt=0.01), servo_plant(), n_steps=3,
+                      input_disturbance=[0.0])

@@ -32,3 +32,17 @@ def test_tuner_rejects_bad_arguments():
         tune_pid(servo_plant(), output_limits=(0, 10))
     with pytest.raises(ValueError, match="bounds"):
         tune_pid(servo_plant(), bounds=((1, 0.5), (1, 2), (1, 2)))
+
+
+def test_load_aware_tuning_adds_integral_action_and_recovers():
+    from teachbot.control.tuning import load_recovery
+
+    plain = tune_pid(servo_plant(), dt=0.01, maxiter=4, seed=0)
+    loaded = tune_pid(servo_plant(), dt=0.01, maxiter=4, seed=0, load_step=-2.0)
+    assert loaded.ki > 10 * plain.ki
+    assert loaded.metrics.overshoot <= 2.0 and loaded.metrics.settling_time <= 0.08
+    plain_peak, plain_recovery = load_recovery(plain.gains, servo_plant(), dt=0.01,
+                                               load_step=-2.0)
+    assert plain_recovery == float("inf")  # P-D keeps an offset of 2 / Kp > 2 %
+    assert plain_peak == pytest.approx(2.0 / plain.kp, rel=0.05)
+    assert loaded.load_peak_error < plain_peak

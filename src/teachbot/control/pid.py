@@ -42,8 +42,9 @@ AntiWindup = Literal["clamp", "conditional", "none"]
 _ANTI_WINDUP = ("clamp", "conditional", "none")
 
 
-def from_per_sample(kp: float, ki_per_sample: float, kd_per_sample: float, *, dt: float
-                    ) -> tuple[float, float, float]:
+def from_per_sample(
+    kp: float, ki_per_sample: float, kd_per_sample: float, *, dt: float
+) -> tuple[float, float, float]:
     """Continuous-unit gains from the seed's per-sample coefficients (eq. 8 as printed)."""
     _check_dt(dt)
     return kp, ki_per_sample / dt, kd_per_sample * dt
@@ -135,13 +136,16 @@ class _PIDBase:
         sp = float(setpoint)
         y = float(measurement)
         if not (math.isfinite(sp) and math.isfinite(y)):
-            raise ValueError(f"setpoint and measurement must be finite, got {setpoint!r}, "
-                             f"{measurement!r}")
+            raise ValueError(
+                f"setpoint and measurement must be finite, got {setpoint!r}, {measurement!r}"
+            )
         return sp, y
 
     def __repr__(self) -> str:
-        return (f"{type(self).__name__}({self.kp!r}, {self.ki!r}, {self.kd!r}, dt={self.dt!r}, "
-                f"output_limits={self.output_limits!r})")
+        return (
+            f"{type(self).__name__}({self.kp!r}, {self.ki!r}, {self.kd!r}, dt={self.dt!r}, "
+            f"output_limits={self.output_limits!r})"
+        )
 
 
 class PositionalPID(_PIDBase):
@@ -185,9 +189,15 @@ class PositionalPID(_PIDBase):
         if anti_windup not in _ANTI_WINDUP:
             raise ValueError(f"anti_windup must be one of {_ANTI_WINDUP}, got {anti_windup!r}")
         self.anti_windup = anti_windup
-        super().__init__(kp, ki, kd, dt=dt, output_limits=output_limits,
-                         derivative_on_measurement=derivative_on_measurement,
-                         derivative_filter_tau=derivative_filter_tau)
+        super().__init__(
+            kp,
+            ki,
+            kd,
+            dt=dt,
+            output_limits=output_limits,
+            derivative_on_measurement=derivative_on_measurement,
+            derivative_filter_tau=derivative_filter_tau,
+        )
 
     def reset(self) -> None:
         super().reset()

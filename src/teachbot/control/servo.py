@@ -86,8 +86,10 @@ def discrete_pid_tf(kp: float, ki: float, kd: float, *, dt: float) -> ct.Transfe
     _check_dt(dt)
     ki_s, kd_s = ki * dt, kd / dt
     # Common denominator z (z - 1).
-    num = np.polyadd(np.polyadd(kp * np.array([1.0, -1.0, 0.0]), ki_s * np.array([1.0, 0.0, 0.0])),
-                     kd_s * np.array([1.0, -2.0, 1.0]))
+    num = np.polyadd(
+        np.polyadd(kp * np.array([1.0, -1.0, 0.0]), ki_s * np.array([1.0, 0.0, 0.0])),
+        kd_s * np.array([1.0, -2.0, 1.0]),
+    )
     return ct.tf(num, [1.0, -1.0, 0.0], dt)
 
 
@@ -202,8 +204,13 @@ def step_metrics(
     )
 
 
-def long_time_grid(*, fine_until: float = 1.0, fine_dt: float = 1e-4, until: float = 2000.0,
-                   coarse_points: int = 4000) -> NDArray[np.float64]:
+def long_time_grid(
+    *,
+    fine_until: float = 1.0,
+    fine_dt: float = 1e-4,
+    until: float = 2000.0,
+    coarse_points: int = 4000,
+) -> NDArray[np.float64]:
     """A time grid fine at the start (for rise and overshoot) and long (for slow poles)."""
     head = np.arange(0.0, fine_until, fine_dt)
     tail = np.geomspace(fine_until, until, coarse_points)
@@ -258,12 +265,16 @@ def simulate_loop(
     n_steps: int,
     setpoint: float = 1.0,
     initial_output: float = 0.0,
+    input_disturbance: ArrayLike | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Run ``controller`` against a sampled ``plant`` for ``n_steps`` samples.
 
     The plant is discretised with a zero-order hold at the controller's own
     ``dt`` (it must have one), so this is the loop a servo sees when its
-    controller holds each output for one sample.
+    controller holds each output for one sample. ``initial_output`` starts
+    the plant at rest at that output; ``input_disturbance`` (one value per
+    sample) is added to the controller output before the plant, like a load
+    torque on the servo.
 
     Returns
     -------
@@ -280,6 +291,13 @@ def simulate_loop(
     a, b, c, d = _ss_matrices(plant_d)
     if abs(d) > 0:
         raise ValueError("plant must be strictly proper for a sampled loop (no feedthrough)")
+    if input_disturbance is None:
+        disturbance = np.zeros(n_steps)
+    else:
+        disturbance = np.asarray(input_disturbance, dtype=float)
+        if disturbance.shape != (n_steps,) or not np.all(np.isfinite(disturbance)):
+            raise ValueError(f"input_disturbance must be {n_steps} finite values, got shape "
+                             f"{disturbance.shape}")
     x = np.zeros(a.shape[0])
     if initial_output:
         # Start at rest at the given output: for a type-1 plant an integrator
@@ -291,7 +309,7 @@ def simulate_loop(
     for k in range(n_steps):
         y = float(c @ x)
         u = controller.update(setpoint, y)
-        x = a @ x + b * u
+        x = a @ x + b * (u + disturbance[k])
         y_out[k] = y
         u_out[k] = u
     return np.arange(n_steps) * dt, y_out, u_out
@@ -299,8 +317,12 @@ def simulate_loop(
 
 def _ss_matrices(sys: ct.TransferFunction) -> tuple[NDArray, NDArray, NDArray, float]:
     ss = ct.ss(sys)
-    return (np.asarray(ss.A, dtype=float), np.asarray(ss.B, dtype=float)[:, 0],
-            np.asarray(ss.C, dtype=float)[0], float(np.asarray(ss.D)[0, 0]))
+    return (
+        np.asarray(ss.A, dtype=float),
+        np.asarray(ss.B, dtype=float)[:, 0],
+        np.asarray(ss.C, dtype=float)[0],
+        float(np.asarray(ss.D)[0, 0]),
+    )
 
 
 def _check_dt(dt: float) -> None:

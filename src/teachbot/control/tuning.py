@@ -22,7 +22,7 @@ import control as ct
 from teachbot.control.pid import PositionalPID
 from teachbot.control.servo import StepMetrics, discretise, simulate_loop, step_metrics
 
-__all__ = ["TuningResult", "simulate_step", "tune_pid"]
+__all__ = ["TuningResult", "load_recovery", "simulate_step", "tune_pid"]
 
 
 @dataclass(frozen=True)
@@ -37,6 +37,11 @@ class TuningResult:
     """Step metrics of the tuned loop over ``verify_time`` seconds."""
     itae: float
     evaluations: int
+    load_step: float = 0.0
+    load_peak_error: float | None = None
+    """Largest |1 - y| after the load step (None without one)."""
+    load_recovery_time: float | None = None
+    """Seconds from the load step until y stays within 2 % again."""
 
     @property
     def gains(self) -> tuple[float, float, float]:
@@ -52,6 +57,9 @@ class TuningResult:
             "derivative_filter_tau": self.derivative_filter_tau,
             "itae": self.itae,
             "evaluations": self.evaluations,
+            "load_step": self.load_step,
+            "load_peak_error": self.load_peak_error,
+            "load_recovery_time": self.load_recovery_time,
             **self.metrics.as_dict(),
         }
 
@@ -64,8 +72,14 @@ def simulate_step(
     duration: float,
     output_limits: tuple[float, float] = (-10.0, 10.0),
     derivative_filter_tau: float = 0.0,
+    load_step: float = 0.0,
+    load_time: float = 0.0,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-    """Unit step of the saturated sampled loop the tuner optimises: ``(t, y, u)``."""
+    """Unit step of the saturated sampled loop the tuner optimises: ``(t, y, u)``.
+
+    ``load_step`` (in units of the controller output) is added to the plant
+    input from ``load_time`` seconds on, like a load torque on the servo.
+    """
     controller = PositionalPID(
         *gains,
         dt=dt,
@@ -74,7 +88,36 @@ def simulate_step(
         derivative_filter_tau=derivative_filter_tau,
     )
     plant_d = plant if plant.dt else discretise(plant, dt=dt)
-    return simulate_loop(controller, plant_d, n_steps=round(duration / dt) + 1)
+    n = round(duration / dt) + 1
+    disturbance = np.where(np.arange(n) * dt >= load_time - 1e-12, float(load_step), 0.0)
+    return simulate_loop(controller, plant_d, n_steps=n, input_disturbance=disturbance)
+
+
+def load_recovery(
+    gains: tuple[float, float, float],
+    plant: ct.TransferFunction,
+    *,
+    dt: float,
+    load_step: float,
+    output_limits: tuple[float, float] = (-10.0, 10.0),
+    load_time: float = 0.3,
+    duration: float = 3.0,
+    derivative_filter_tau: float = 0.0,
+) -> tuple[float, float]:
+    """How the step-settled loop copes with a load step at ``load_time``.
+
+    Returns the largest ``|1 - y|`` after the load and the seconds until ``y``
+    stays within 2 % of 1 again (``inf`` if it never does within ``duration``,
+    e.g. without integral action).
+    """
+    t, y, _ = simulate_step(gains, plant, dt=dt, duration=load_time + duration,
+                            output_limits=output_limits,
+                            derivative_filter_tau=derivative_filter_tau,
+                            load_step=load_step, load_time=load_time)
+    after = t >= load_time - 1e-12
+    peak = float(np.abs(1.0 - y[after]).max())
+    recovery = step_metrics(t[after] - load_time + dt, y[after]).settling_time
+    return peak, float(recovery)
 
 
 def tune_pid(
@@ -88,6 +131,7 @@ def tune_pid(
     verify_time: float = 3.0,
     derivative_filter_tau: float = 0.0,
     bounds: tuple[tuple[float, float], ...] = ((0.1, 100.0), (0.01, 1000.0), (1e-4, 1.0)),
+    load_step: float = 0.0,
     maxiter: int = 60,
     seed: int = 0,
 ) -> TuningResult:
@@ -112,6 +156,10 @@ def tune_pid(
         so a slow integral creep would show).
     bounds : three (lo, hi) pairs, keyword-only
         Search ranges of kp, ki (1/s), kd (s); searched in log space.
+    load_step : float, keyword-only
+        If non-zero, each evaluation also applies this step load at the plant
+        input at ``t = horizon`` and adds the ITAE of the recovery (time from
+        the load step) to the cost, so the integral term has work to do.
     maxiter : int, keyword-only
         Differential-evolution generations.
     seed : int, keyword-only
@@ -130,30 +178,31 @@ def tune_pid(
     plant_d = plant if plant.dt else discretise(plant, dt=dt)
     evaluations = 0
 
+    loaded = load_step != 0.0
+    duration = 2 * horizon if loaded else horizon
+
     def cost(log_gains: NDArray[np.float64]) -> float:
         nonlocal evaluations
         evaluations += 1
         gains = tuple(float(g) for g in np.exp(log_gains))
-        t, y, _ = simulate_step(
-            gains,
-            plant_d,
-            dt=dt,
-            duration=horizon,
-            output_limits=output_limits,
-            derivative_filter_tau=derivative_filter_tau,
-        )
+        t, y, _ = simulate_step(gains, plant_d, dt=dt, duration=duration,
+                                output_limits=output_limits,
+                                derivative_filter_tau=derivative_filter_tau,
+                                load_step=load_step, load_time=horizon if loaded else np.inf)
         if not np.all(np.isfinite(y)) or np.abs(y).max() > 1e3:
             return 1e6
         error = np.abs(1.0 - y)
-        itae = float(np.sum(t * error) * dt)
-        m = step_metrics(t, y, final_value=1.0)
+        head = t < horizon
+        itae = float(np.sum(t[head] * error[head]) * dt)
+        if loaded:
+            itae += float(np.sum((t[~head] - horizon) * error[~head]) * dt)
+        m = step_metrics(t[head], y[head], final_value=1.0)
         settling = m.settling_time if np.isfinite(m.settling_time) else 10 * horizon
-        penalty = (
-            max(0.0, m.overshoot - 0.9 * max_overshoot) ** 2 * 1e-2
-            + max(0.0, settling - 0.9 * max_settling_time) * 10.0
-            # A tail still drifting at the end of the horizon would settle later.
-            + abs(1.0 - float(y[-1])) * 10.0
-        )
+        # Penalties dwarf any ITAE (about 1e-3 here): the goals act as constraints.
+        penalty = (max(0.0, m.overshoot - 0.9 * max_overshoot) * 1.0
+                   + max(0.0, settling - 0.9 * max_settling_time) * 100.0
+                   # A tail still off at the end would settle later (or never, under load).
+                   + abs(1.0 - float(y[head][-1])) * 10.0 + abs(1.0 - float(y[-1])) * 10.0)
         return itae + penalty
 
     log_bounds = [(np.log(b0), np.log(b1)) for b0, b1 in bounds]
@@ -169,24 +218,19 @@ def tune_pid(
     )
     best = polished.x if polished.fun < found.fun else found.x
     kp, ki, kd = (float(g) for g in np.exp(best))
-    t, y, _ = simulate_step(
-        (kp, ki, kd),
-        plant_d,
-        dt=dt,
-        duration=verify_time,
-        output_limits=output_limits,
-        derivative_filter_tau=derivative_filter_tau,
-    )
+    t, y, _ = simulate_step((kp, ki, kd), plant_d, dt=dt, duration=verify_time,
+                            output_limits=output_limits,
+                            derivative_filter_tau=derivative_filter_tau)
     horizon_mask = t <= horizon
     itae = float(np.sum(t[horizon_mask] * np.abs(1 - y[horizon_mask])) * dt)
-    return TuningResult(
-        kp=kp,
-        ki=ki,
-        kd=kd,
-        dt=dt,
-        output_limits=(float(lo), float(hi)),
-        derivative_filter_tau=derivative_filter_tau,
-        metrics=step_metrics(t, y, final_value=1.0),
-        itae=itae,
-        evaluations=evaluations,
-    )
+    peak = recovery = None
+    if loaded:
+        peak, recovery = load_recovery((kp, ki, kd), plant_d, dt=dt, load_step=load_step,
+                                       output_limits=output_limits, load_time=horizon,
+                                       duration=verify_time,
+                                       derivative_filter_tau=derivative_filter_tau)
+    return TuningResult(kp=kp, ki=ki, kd=kd, dt=dt, output_limits=(float(lo), float(hi)),
+                        derivative_filter_tau=derivative_filter_tau,
+                        metrics=step_metrics(t, y, final_value=1.0), itae=itae,
+                        evaluations=evaluations, load_step=float(load_step),
+                        load_peak_error=peak, load_recovery_time=recovery)

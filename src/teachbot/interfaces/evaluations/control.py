@@ -48,7 +48,7 @@ from teachbot.control.servo import (
     step_response_continuous,
 )
 from teachbot.control.tracking_env import TrackingEnv
-from teachbot.control.tuning import simulate_step, tune_pid
+from teachbot.control.tuning import load_recovery, simulate_step, tune_pid
 
 SEED_FIG7 = {"overshoot": 20.0, "settling_time": 0.2}
 DEFAULT_PLOT = Path("docs/images/pid_step.png")
@@ -89,7 +89,7 @@ def run_pid(args: argparse.Namespace) -> dict[str, Any]:
     kp, ki, kd = SEED_GAINS
     rows: list[dict[str, Any]] = []
     curves: dict[str, tuple[np.ndarray, np.ndarray]] = {}
-    steps = tqdm(total=7, desc="pid", file=sys.stderr, disable=args.quiet)
+    steps = tqdm(total=9, desc="pid", file=sys.stderr, disable=args.quiet)
 
     loop = closed_loop(pid_tf(kp, ki, kd), servo_plant())
     t = long_time_grid()
@@ -114,22 +114,28 @@ def run_pid(args: argparse.Namespace) -> dict[str, Any]:
         if curve[0].size:
             curves[f"seed continuous units, {dt*1e3:g} ms"] = curve
         steps.update()
-    tuned_rows = []
+    load = -abs(args.load)
     for dt in (0.001, 0.01):
-        tuned = tune_pid(servo_plant(), dt=dt, output_limits=(-args.u_max, args.u_max),
-                         maxiter=args.tune_iterations, seed=0)
-        tt, yy, uu = simulate_step(tuned.gains, servo_plant(), dt=dt, duration=args.duration,
-                                   output_limits=tuned.output_limits)
-        row = {"loop": f"tuned (ITAE, |u| <= {args.u_max:g}), dt={dt*1e3:g} ms", "dt": dt,
-               "kp": tuned.kp, "ki": tuned.ki, "kd": tuned.kd,
-               **step_metrics(tt, yy).as_dict(), "peak_u": float(np.abs(uu).max()),
-               "itae": tuned.itae, "evaluations": tuned.evaluations,
-               "goal_met": bool(tuned.metrics.overshoot <= 2.0
-                                and tuned.metrics.settling_time <= 0.08)}
-        rows.append(row)
-        tuned_rows.append(row)
-        curves[f"tuned, {dt*1e3:g} ms"] = (tt, yy)
-        steps.update()
+        for load_aware in (False, True):
+            tuned = tune_pid(servo_plant(), dt=dt, output_limits=(-args.u_max, args.u_max),
+                             maxiter=args.tune_iterations, seed=0,
+                             load_step=load if load_aware else 0.0)
+            tt, yy, uu = simulate_step(tuned.gains, servo_plant(), dt=dt,
+                                       duration=args.duration,
+                                       output_limits=tuned.output_limits)
+            peak, recovery = load_recovery(tuned.gains, servo_plant(), dt=dt, load_step=load,
+                                           output_limits=tuned.output_limits)
+            kind = f"ITAE + load {load:g}" if load_aware else "ITAE"
+            row = {"loop": f"tuned ({kind}, |u| <= {args.u_max:g}), dt={dt*1e3:g} ms",
+                   "dt": dt, "kp": tuned.kp, "ki": tuned.ki, "kd": tuned.kd,
+                   **step_metrics(tt, yy).as_dict(), "peak_u": float(np.abs(uu).max()),
+                   "itae": tuned.itae, "evaluations": tuned.evaluations,
+                   "load_step": load, "load_peak_error": peak, "load_recovery_time": recovery,
+                   "goal_met": bool(tuned.metrics.overshoot <= 2.0
+                                    and tuned.metrics.settling_time <= 0.08)}
+            rows.append(row)
+            curves[f"tuned ({kind}), {dt*1e3:g} ms"] = (tt, yy)
+            steps.update()
     steps.close()
     plot = None
     if args.plot != "none":
@@ -174,7 +180,7 @@ def _print_pid(result: dict[str, Any]) -> None:
     print(f"plant {result['plant']}; seed 001 Fig. 7: about {SEED_FIG7['overshoot']:g} % "
           f"overshoot, settled near {SEED_FIG7['settling_time']:g} s")
     print(f"{'loop':62} {'Kp':>8} {'Ki':>9} {'Kd':>8} {'rise ms':>8} {'OS %':>7} "
-          f"{'settle ms':>9} {'peak|u|':>8} {'pos-inc':>8}")
+          f"{'settle ms':>9} {'peak|u|':>8} {'pos-inc':>8} {'load err':>8} {'recover ms':>10}")
     for r in result["rows"]:
         if r.get("overshoot") is None:
             print(f"{r['loop']:62} {r['kp']:8.3g} {r['ki']:9.4g} {r['kd']:8.3g}  {r['note']}")
@@ -186,9 +192,11 @@ def _print_pid(result: dict[str, Any]) -> None:
         peak_u = "-" if r.get("peak_u") is None else f"{r['peak_u']:.3g}"
         gap = r.get("positional_vs_incremental_max_gap")
         gap_s = "-" if gap is None else f"{gap:.1e}"
+        load_err = "-" if r.get("load_peak_error") is None else f"{r['load_peak_error']:.3f}"
+        recover = "-" if r.get("load_recovery_time") is None else ms(r["load_recovery_time"])
         print(f"{r['loop']:62} {r['kp']:8.3g} {r['ki']:9.4g} {r['kd']:8.3g} "
               f"{ms(r['rise_time']):>8} {r['overshoot']:7.2f} {ms(r['settling_time']):>9} "
-              f"{peak_u:>8} {gap_s:>8}")
+              f"{peak_u:>8} {gap_s:>8} {load_err:>8} {recover:>10}")
     if result["plot"]:
         print(f"plot: {result['plot']}")
 
@@ -416,6 +424,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                      help="seconds simulated for sampled loops (default 5)")
     pid.add_argument("--u-max", type=float, default=10.0, metavar="U",
                      help="actuator limit |u| for the tuned loops (default 10)")
+    pid.add_argument("--load", type=float, default=2.0, metavar="U",
+                     help="size of the load step (plant input units) applied after the step "
+                     "settles, for the load-aware tuning and the load columns (default 2)")
     pid.add_argument("--tune-iterations", type=_positive_int, default=40, metavar="N",
                      help="differential-evolution generations of the tuner (default 40)")
     pid.add_argument("--plot", default=str(DEFAULT_PLOT), metavar="PNG",
