@@ -322,3 +322,39 @@ def test_knowledge_questions(text, intent, slots):
     for name, value in slots.items():
         assert getattr(command.object, name) == value
     assert command.problem is None
+
+
+@pytest.mark.parametrize(
+    ("text", "intent", "slots"),
+    [
+        ("look, this is a green apple", Intent.TEACH, {"type": "apple", "colour": "green"}),
+        ("انظر، هذه تفاحة خضراء", Intent.TEACH, {"type": "apple", "colour": "green"}),
+        ("look at this", Intent.LOOK, {}),
+        ("do you remember where the book is?", Intent.WHERE, {"type": "book"}),
+        ("remember this cup", Intent.LEARN, {"type": "cup"}),
+        ("is the ball red?", Intent.WHAT_COLOUR, {"type": "ball", "colour": "red"}),
+        ("هل الكرة حمراء؟", Intent.WHAT_COLOUR, {"type": "ball", "colour": "red"}),
+        (
+            "search the living room for the ball",
+            Intent.FIND,
+            {"type": "ball", "place": "living_room"},
+        ),
+        ("place it on top of the shelf", Intent.PUT, {}),
+        ("لكي تلعب", Intent.ANSWER, {"function": "playing"}),
+    ],
+)
+def test_discourse_markers_embedded_and_yes_no_questions(text, intent, slots):
+    command = parse(text)
+    assert command.intent == intent, command
+    for name, value in slots.items():
+        assert getattr(command.object, name) == value, command
+
+
+@pytest.mark.parametrize("text", ["hmm", "umm", "امم"])
+def test_fillers_alone_are_not_answers(text):
+    assert parse(text).intent == Intent.UNKNOWN
+
+
+def test_multi_word_preposition_gives_the_target():
+    assert parse("place it on top of the shelf").target_place == "shelf"
+    assert parse("put the cup next to the box").target_place == "box"

@@ -304,17 +304,22 @@ _SIZES = (
 )
 
 _FUNCTIONS = (
-    _E("playing", "function", ("playing", "play"), ("لعب", "اللعب")),
-    _E("eating", "function", ("eating", "eat"), ("أكل", "الأكل", "تناول الطعام")),
-    _E("drinking", "function", ("drinking", "drink"), ("شرب", "الشرب")),
+    _E("playing", "function", ("playing", "play"), ("لعب", "اللعب", "تلعب", "يلعب", "نلعب")),
+    _E(
+        "eating",
+        "function",
+        ("eating", "eat"),
+        ("أكل", "الأكل", "تناول الطعام", "تأكل", "يأكل", "نأكل"),
+    ),
+    _E("drinking", "function", ("drinking", "drink"), ("شرب", "الشرب", "تشرب", "يشرب", "نشرب")),
     _E(
         "storing",
         "function",
         ("storing", "store", "storage", "keeping things"),
         ("تخزين", "التخزين", "حفظ الأشياء"),
     ),
-    _E("writing", "function", ("writing", "write"), ("كتابة", "الكتابة")),
-    _E("reading", "function", ("reading", "read"), ("قراءة", "القراءة")),
+    _E("writing", "function", ("writing", "write"), ("كتابة", "الكتابة", "تكتب", "يكتب")),
+    _E("reading", "function", ("reading", "read"), ("قراءة", "القراءة", "تقرأ", "يقرأ")),
 )
 
 # The ten command verbs of the issue (seed 000 names ten commands) plus cancel.
@@ -360,7 +365,18 @@ _VERBS = (
     _E(
         "bring",
         "verb",
-        ("bring", "brings", "bringing", "fetch", "get", "give me", "hand me"),
+        (
+            "bring",
+            "brings",
+            "bringing",
+            "fetch",
+            "get",
+            "give me",
+            "hand me",
+            "pass me",
+            "give",
+            "carry",
+        ),
         (
             "أحضر",
             "احضر",
@@ -373,19 +389,50 @@ _VERBS = (
             "تحضر",
             "تجلب",
             "ناولني",
+            "أعطني",
+            "أعطيني",
+            "اعطني",
+            "جب",
+            "احمل",
         ),
     ),
     _E(
         "grip",
         "verb",
-        ("grip", "grab", "grasp", "hold", "pick up", "pick", "take", "catch", "seize"),
-        ("امسك", "أمسك", "امسكي", "التقط", "التقطي", "خذ", "خذي", "تمسك", "تلتقط", "قبض"),
+        ("grip", "grab", "grasp", "hold", "pick up", "pick", "take", "catch", "seize", "lift"),
+        (
+            "امسك",
+            "أمسك",
+            "امسكي",
+            "التقط",
+            "التقطي",
+            "خذ",
+            "خذي",
+            "تمسك",
+            "تلتقط",
+            "قبض",
+            "ارفع",
+            "ترفع",
+        ),
     ),
     _E(
         "release",
         "verb",
         ("release", "drop", "let go", "let go of", "put down", "ungrip", "let it go", "free"),
-        ("اترك", "أترك", "اتركي", "أفلت", "أفلتي", "افلت", "أطلق", "تترك", "تفلت", "ارم"),
+        (
+            "اترك",
+            "أترك",
+            "اتركي",
+            "أفلت",
+            "أفلتي",
+            "افلت",
+            "أطلق",
+            "تترك",
+            "تفلت",
+            "ارم",
+            "أسقط",
+            "دع",
+        ),
     ),
     _E(
         "track",
@@ -413,7 +460,7 @@ _VERBS = (
         "learn",
         "verb",
         ("learn", "learns", "learning", "memorize", "memorise", "remember"),
-        ("تعلم", "تعلمي", "تتعلم", "احفظ", "احفظي", "تذكر", "تحفظ"),
+        ("تعلم", "تعلمي", "تتعلم", "احفظ", "احفظي", "تذكر", "تحفظ", "تتذكر", "تذكري"),
     ),
     _E(
         "put",
@@ -424,8 +471,8 @@ _VERBS = (
     _E(
         "stop",
         "verb",
-        ("stop", "halt", "freeze", "stops", "stand still"),
-        ("توقف", "توقفي", "قف", "قفي", "تتوقف", "كفى"),
+        ("stop", "halt", "freeze", "stops", "stand still", "wait", "hold on", "enough"),
+        ("توقف", "توقفي", "قف", "قفي", "تتوقف", "كفى", "أوقف", "انتظر", "انتظري"),
     ),
     _E(
         "cancel",

@@ -329,6 +329,14 @@ AUXILIARIES = frozenset(
         "بعض",
     )
 )
+FOR_WORDS = frozenset(normalise(w) for w in ("لكي", "كي", "لأجل"))
+FILLERS = frozenset(normalise(w) for w in ("امم", "اممم", "ممم", "اه", "آه", "يعني"))
+# Multi-word prepositions, read as one word of the given role.
+PREPOSITION_PHRASES = (
+    (tuple(normalise(w) for w in "إلى جانب".split()), "loc"),
+    (tuple(normalise(w) for w in "بالقرب من".split()), "loc"),
+    (tuple(normalise(w) for w in "من أجل".split()), "for"),
+)
 SEE_WORDS = frozenset(normalise(w) for w in ("ترى", "تري", "تشاهد", "رأيت", "ترين"))
 NAME_INTRODUCERS = (
     (normalise("اسمي"),),

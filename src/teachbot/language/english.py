@@ -133,6 +133,20 @@ AUXILIARIES = frozenset(
     """.split()
 )
 SEE_WORDS = frozenset("see sees seeing saw notice".split())
+FILLERS = frozenset("hmm hm umm um uh uhm er erm ah eh".split())
+# Multi-word prepositions, read as one word of the given role.
+PREPOSITION_PHRASES = tuple(
+    (tuple(p.split()), role)
+    for p, role in (
+        ("on top of", "loc"),
+        ("next to", "loc"),
+        ("in front of", "loc"),
+        ("inside of", "loc"),
+        ("close to", "loc"),
+        ("so that", "for"),
+        ("in order to", "for"),
+    )
+)
 NAME_INTRODUCERS = (
     ("my", "name", "is"),
     ("i", "am", "called"),

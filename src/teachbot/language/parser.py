@@ -84,6 +84,7 @@ for _role, _words in (
     (USED, english.USED_FOR),
     (FOR, english.FOR),
     (SEE, english.SEE_WORDS),
+    (AUX, english.FILLERS),
 ):
     _EN_ROLES.update(dict.fromkeys(_words, _role))
 _EN_ROLES.update(
@@ -106,6 +107,8 @@ for _role, _words in (
     (SRC, arabic.SOURCE_PREPOSITIONS),
     (USED, arabic.USED_FOR),
     (SEE, arabic.SEE_WORDS),
+    (FOR, arabic.FOR_WORDS),
+    (AUX, arabic.FILLERS),
 ):
     _AR_ROLES.update(dict.fromkeys(_words, _role))
 _AR_ROLES.update(
@@ -116,6 +119,8 @@ _EN_POLITE = english.POLITE_PHRASES
 _AR_POLITE = arabic.POLITE_PHRASES
 _EN_NAME_INTRO = english.NAME_INTRODUCERS
 _AR_NAME_INTRO = arabic.NAME_INTRODUCERS
+_EN_PREP_PHRASES = tuple((role, (phrase,)) for phrase, role in english.PREPOSITION_PHRASES)
+_AR_PREP_PHRASES = tuple((role, (phrase,)) for phrase, role in arabic.PREPOSITION_PHRASES)
 
 
 @dataclass
@@ -142,6 +147,8 @@ class Token:
         Whether it carried an object pronoun (أحضرها).
     span : int
         How many written words the token covers (phrases: "living room").
+    comma : bool
+        Whether a comma follows the token.
     """
 
     surface: str
@@ -153,6 +160,7 @@ class Token:
     article: bool = False
     pronoun: bool = False
     span: int = 1
+    comma: bool = False
 
     def sense(self, *kinds: str) -> Sense | None:
         """The first sense of one of ``kinds``, or None."""
@@ -173,9 +181,11 @@ def _clean(text: str) -> str:
     return arabic.araby.strip_tatweel(arabic.araby.strip_tashkeel(text))
 
 
-def _raw_words(text: str, default_lang: str) -> list[tuple[str, str, str]]:
-    """``(surface, normalised, lang)`` per written word, contractions expanded."""
+def _raw_words(text: str, default_lang: str) -> tuple[list[tuple[str, str, str]], set[int]]:
+    """``(surface, normalised, lang)`` per written word, contractions expanded,
+    and the indices of the words a comma follows ("look, this is ...")."""
     out: list[tuple[str, str, str]] = []
+    commas: set[int] = set()
     for match in _TOKEN.finditer(text):
         surface = match.group(0)
         lang = token_language(surface) or default_lang
@@ -187,9 +197,11 @@ def _raw_words(text: str, default_lang: str) -> list[tuple[str, str, str]]:
                 out.append((surface.strip("'\u2019"), parts[0], "en"))
             else:
                 out.extend((part, part, "en") for part in parts)
+        if text[match.end() : match.end() + 2].lstrip()[:1] in (",", "\u060c"):
+            commas.add(len(out) - 1)
         if len(out) >= MAX_TOKENS:
             break
-    return out[:MAX_TOKENS]
+    return out[:MAX_TOKENS], commas
 
 
 def _match_phrase(words: list[tuple[str, str, str]], i: int, phrase: tuple[str, ...]) -> bool:
@@ -213,7 +225,7 @@ def tokenize(text: str, lexicon: Lexicon, *, default_lang: str = "en") -> list[T
     introducers ("my name is", اسمي) and the lexicon's phrases ("look for",
     "living room", "غرفة النوم").
     """
-    words = _raw_words(_clean(text), default_lang)
+    words, commas = _raw_words(_clean(text), default_lang)
     tokens: list[Token] = []
     i = 0
     while i < len(words):
@@ -221,7 +233,8 @@ def tokenize(text: str, lexicon: Lexicon, *, default_lang: str = "en") -> list[T
         polite = _EN_POLITE if lang == "en" else _AR_POLITE
         intro = _EN_NAME_INTRO if lang == "en" else _AR_NAME_INTRO
         matched = False
-        for role, phrases in ((POLITE, polite), (NAME_INTRO, intro)):
+        preps = _EN_PREP_PHRASES if lang == "en" else _AR_PREP_PHRASES
+        for role, phrases in ((POLITE, polite), (NAME_INTRO, intro), *preps):
             for phrase in phrases:
                 if _match_phrase(words, i, phrase):
                     joined = " ".join(w[0] for w in words[i : i + len(phrase)])
@@ -263,6 +276,10 @@ def tokenize(text: str, lexicon: Lexicon, *, default_lang: str = "en") -> list[T
             continue
         tokens.append(_tag_word(surface, word, lang, lexicon))
         i += 1
+    last = -1
+    for tok in tokens:
+        last += tok.span
+        tok.comma = last in commas
     # "علي" is the name Ali, or "على" (on) typed with a dotted yeh: a
     # preposition only when a noun follows it.
     for k, tok in enumerate(tokens):
@@ -336,6 +353,19 @@ def _unknown_form(tok: Token) -> str:
     return tok.surface if len(tok.surface) == len(tok.word) else tok.word
 
 
+def _drop_discourse_markers(tokens: list[Token]) -> None:
+    """ "look, this is a green apple" / انظر، هذه تفاحة: the verb before the comma
+    only draws attention; the statement after it is what is said."""
+    content = _content(tokens)
+    if len(content) < 2:
+        return
+    first, second = tokens[content[0]], tokens[content[1]]
+    verb = first.sense("verb")
+    if first.comma and verb is not None and verb.concept in _DISCOURSE_VERBS:
+        if second.role in (DEM, PRON):
+            tokens[content[0]] = Token(first.surface, first.word, first.lang, role=AUX)
+
+
 def _negated_verb(tokens: list[Token], content: list[int]) -> tuple[int, int] | None:
     """``(negation index, verb index)`` of a negated command, else None.
 
@@ -357,6 +387,8 @@ def _negated_verb(tokens: list[Token], content: list[int]) -> tuple[int, int] | 
 
 _AR_NEG_IMPERATIVE = frozenset({arabic.normalise("لا")})
 _ALI = arabic.normalise("علي")
+_REMEMBER = frozenset({"remember", "recall", arabic.normalise("تتذكر"), arabic.normalise("تذكر")})
+_DISCOURSE_VERBS = frozenset({"look", "learn"})
 
 
 def _is_noun(tok: Token) -> bool:
@@ -432,6 +464,8 @@ def _fill_slots(tokens: list[Token], intent: Intent, skip: set[int]) -> _Slots:
         if after_pp_noun and tok.lang == "ar" and not _is_noun(tok) and not tok.preposition:
             continue  # "على الطاولة الحمراء": the table is red, not the object
         after_pp_noun = False
+        if local_pp == FOR and intent in (Intent.FIND, Intent.LOOK) and _is_noun(tok):
+            local_pp = None  # "search the living room for the ball": the ball is sought
         if local_pp == FOR or (tok.sense("function") and not _is_noun(tok)):
             function = tok.sense("function")
             if function is not None:
@@ -549,7 +583,12 @@ def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str 
     # 4. an imperative verb heading the utterance beats later question words
     #    ("describe what you see", صف ما تراه).
     head_verb = verb_at(head)
-    if head_verb is not None and head_verb.concept in VERB_INTENTS:
+    embedded_question = (
+        head_tok.word in _REMEMBER
+        and len(content) > 1
+        and _question_concept(tokens[content[1]]) in ("where", "what")
+    )  # "do you remember where the book is?" asks where it is
+    if head_verb is not None and head_verb.concept in VERB_INTENTS and not embedded_question:
         return VERB_INTENTS[head_verb.concept], {head}, None
     # 5. questions.
     q_idx = _first(tokens, lambda t: _question_concept(t) in ("where", "what"))
@@ -593,6 +632,8 @@ def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str 
     ):
         if any(t.role in (LOC, GOAL) or (t.preposition == "ب" and _is_noun(t)) for t in tokens):
             return Intent.WHERE, {0}, None
+        if any(t.sense("colour") and not _is_noun(t) for t in tokens):
+            return Intent.WHAT_COLOUR, {0}, None  # "is the ball red?" / هل الكرة حمراء؟
         return Intent.WHAT, {0}, None
     # 8. statements and bare phrases.
     outside_pp = _outside_pp(tokens, content)
@@ -729,6 +770,7 @@ def parse(text: str, lexicon: Lexicon | None = None, *, language: str | None = N
     lang = language or detect_language(text)
     tokens = tokenize(text, lexicon, default_lang=lang)
     question = any(mark in text for mark in _QUESTION_MARKS)
+    _drop_discourse_markers(tokens)
     content = _content(tokens)
     negated = _negated_verb(tokens, content)
     if negated is not None:
