@@ -211,7 +211,11 @@ def _detector(kind: str):
     if kind == "sift":
         return cv2.SIFT_create()
     # Small RoIs: a patch of 31 with edge threshold 31 finds nothing on a 64 px crop.
-    return cv2.ORB_create(nfeatures=500, edgeThreshold=15, patchSize=15, fastThreshold=10)
+    # Four pyramid levels (scale range 1.7): RoIs arrive at roughly one size, and the
+    # default eight cost 40 % more time for no better hash (docs/EVALUATION.md).
+    return cv2.ORB_create(
+        nfeatures=500, nlevels=4, edgeThreshold=15, patchSize=15, fastThreshold=10
+    )
 
 
 def _box_sums(integral: np.ndarray, x0, y0, x1, y1) -> np.ndarray:
