@@ -273,6 +273,13 @@ class DialogueManager:
             article=article,
         )
 
+    def _it(self, concept: str | None) -> str:
+        """ "it" / هو / هي agreeing with the noun."""
+        if self.language == "en":
+            return "it"
+        noun = self.name_of(concept, "ar", None) if concept else None
+        return "هي" if noun and replies.is_feminine_arabic(noun) else "هو"
+
     def _this(self, type_: str | None, shape: str | None = None) -> str:
         """The demonstrative agreeing with the noun: "this" / هذا / هذه."""
         if self.language == "en":
@@ -1054,11 +1061,19 @@ class DialogueManager:
         if learning.use:
             details.append(self._for_use(learning.use))
         sep = ", " if self.language == "en" else "، "
-        reply = self._say(
-            "learned_concept",
-            name=self._phrase(type=name, definite=True),
-            details=(": " + sep.join(details)) if details else "",
-        )
+        if not learning.is_new and learning.obj is not None:
+            # A known kind seen in a new object: "this is a ball", not "now I know the ball".
+            reply = self._say(
+                "learned_object",
+                phrase=self._phrase(type=name, colour=learning.obj.colour),
+                this=self._this(name),
+            )
+        else:
+            reply = self._say(
+                "learned_concept",
+                name=self._phrase(type=name, definite=True),
+                details=(": " + sep.join(details)) if details else "",
+            )
         self.finish()
         if learning.retry is not None:
             reply += " " + self._command(self._reparse(learning.retry))
@@ -1234,7 +1249,7 @@ class DialogueManager:
             self._pending = {"desc": desc}
             self.ask_where_place()
             self._pending = {"desc": desc, "asked_again": False}
-            return self._say("ask_where", phrase=phrase)
+            return self._say("ask_where", phrase=phrase, it=self._it(desc.type or desc.shape))
         how = replies.HOW_KNOWN.get(answer.source or "", {}).get(self.language, "")
         return self._say("is_at", phrase=phrase, where=self._place_words(answer.chain), how=how)
 

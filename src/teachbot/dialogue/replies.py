@@ -144,8 +144,8 @@ TEMPLATES: dict[str, dict[str, str]] = {
     # where (seed 000 Fig. 16.e-f)
     "is_at": {"en": "{phrase} is {where}{how}.", "ar": "{phrase} {where}{how}."},
     "ask_where": {
-        "en": "I do not know where {phrase} is. Where is it?",
-        "ar": "لا أعرف أين {phrase}. أين هو؟",
+        "en": "I do not know where {phrase} is. Where is {it}?",
+        "ar": "لا أعرف أين {phrase}. أين {it}؟",
     },
     "ask_place_again": {
         "en": "Please tell me a place, for example 'in the kitchen'.",
