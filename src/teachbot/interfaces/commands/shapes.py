@@ -1,0 +1,153 @@
+"""``teachbot shapes train``: train the shape classifiers and write the model file.
+
+The shipped default model (``teachbot/vision/models/shapes_default.npz``) is
+reproduced by::
+
+    teachbot shapes train --data ../shared/data/four-shapes
+
+which trains on the seeded synthetic set (rotations within +-30 degrees,
+object radii 22-43 px; see :mod:`teachbot.vision.shape_data`) plus the
+*training* part of the labelled directory (:func:`is_held_out` keeps every
+fourth block of 150 sample numbers out for evaluation).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+from pathlib import Path
+
+import cv2
+import numpy as np
+from tqdm import tqdm
+
+from teachbot.config import Settings
+from teachbot.vision.shape import (
+    CLASSIFIER_NAMES,
+    DEFAULT_MODEL_PATH,
+    image_to_mask,
+    save_models,
+    train_classifiers,
+)
+from teachbot.vision.shape_data import TRAINING_RANGES, is_held_out, synthetic_shapes
+
+
+def read_labelled_dir(
+    directory: str | Path, *, part: str = "all", progress: bool = True
+) -> tuple[list[np.ndarray], list[str], list[str]]:
+    """Masks, labels and file names of ``directory/labels.csv`` (``file,label``).
+
+    ``part`` is ``"all"``, ``"train"`` or ``"test"`` (see :func:`is_held_out`).
+    Images may be silhouettes or outlines, dark on light or light on dark.
+    """
+    directory = Path(directory)
+    table = directory / "labels.csv"
+    if not table.is_file():
+        raise ValueError(f"{table} not found; a data directory needs labels.csv with file,label")
+    if part not in ("all", "train", "test"):
+        raise ValueError(f"part must be 'all', 'train' or 'test'; received {part!r}")
+    with table.open(newline="", encoding="utf-8") as handle:
+        reader = csv.DictReader(handle)
+        fields = set(reader.fieldnames or ())
+        if not {"file", "label"} <= fields:
+            raise ValueError(
+                f"{table} has columns {sorted(fields)}; it needs at least 'file' and 'label'"
+            )
+        rows = [(r["file"], r["label"]) for r in reader]
+    if part != "all":
+        rows = [r for r in rows if is_held_out(r[0]) == (part == "test")]
+    masks, labels, files = [], [], []
+    for name, label in tqdm(
+        rows, desc=f"reading {directory.name}", disable=not progress, file=sys.stderr, leave=False
+    ):
+        image = cv2.imread(str(directory / name), cv2.IMREAD_GRAYSCALE)
+        if image is None:
+            raise ValueError(f"cannot read image {directory / name}")
+        mask = image_to_mask(image)
+        if not mask.any():
+            raise ValueError(f"image {directory / name} has no object")
+        masks.append(mask)
+        labels.append(label)
+        files.append(name)
+    return masks, labels, files
+
+
+def training_set(
+    data: str | Path | None, *, n_synthetic: int, seed: int, progress: bool = True
+) -> tuple[list[np.ndarray], list[str]]:
+    """The synthetic training masks plus the training part of ``data`` (if given)."""
+    masks, labels = synthetic_shapes(n_synthetic, seed=seed, size=96, ranges=TRAINING_RANGES)
+    if data is not None:
+        more, more_labels, _ = read_labelled_dir(data, part="train", progress=progress)
+        masks += more
+        labels += more_labels
+    return masks, labels
+
+
+def handler(args: argparse.Namespace, settings: Settings) -> int:
+    try:
+        masks, labels = training_set(
+            args.data, n_synthetic=args.synthetic, seed=args.seed, progress=not args.quiet
+        )
+    except ValueError as exc:
+        print(f"teachbot shapes train: {exc}", file=sys.stderr)
+        return 2
+    names = args.only or CLASSIFIER_NAMES
+    bar = tqdm(total=len(names), desc="training", file=sys.stderr, disable=args.quiet)
+
+    def step(name: str) -> None:
+        bar.set_postfix_str(name)
+        bar.update(1)
+
+    models = train_classifiers(masks, labels, names=names, seed=args.seed, progress=step)
+    bar.close()
+    path = save_models(models.values(), args.out)
+    print(f"trained {len(models)} classifiers on {len(masks)} masks -> {path}")
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "shapes",
+        help="shape recognition: train the classifiers",
+        description="Shape recognition (neuro-Zernike and the seed 000 Table 3 baselines).",
+    )
+    sub = parser.add_subparsers(dest="shapes_command", metavar="ACTION")
+    train = sub.add_parser(
+        "train",
+        help="train all shape classifiers and write the model file",
+        description="Train on the seeded synthetic set plus the training part of --data "
+        "(labels.csv with file,label; every 4th block of 150 sample numbers is held out) "
+        "and write the MLP weights as .npz.",
+    )
+    train.add_argument(
+        "--data",
+        metavar="DIR",
+        default=None,
+        help="labelled image directory to add (e.g. ../shared/data/four-shapes)",
+    )
+    train.add_argument(
+        "--out",
+        metavar="FILE",
+        default=str(DEFAULT_MODEL_PATH),
+        help="model file to write (default: the shipped model)",
+    )
+    train.add_argument(
+        "--synthetic",
+        type=int,
+        default=400,
+        metavar="N",
+        help="synthetic masks per class (default 400)",
+    )
+    train.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    train.add_argument(
+        "--only",
+        nargs="+",
+        choices=CLASSIFIER_NAMES,
+        default=None,
+        help="train only these classifiers",
+    )
+    train.add_argument("--quiet", action="store_true", help="no progress bars")
+    train.set_defaults(func=handler)
+    parser.set_defaults(func=lambda args, settings: parser.print_help() or 0)

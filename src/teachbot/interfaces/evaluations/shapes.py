@@ -1,0 +1,204 @@
+"""``teachbot evaluate shapes``: seed 000 Table 3, measured.
+
+For each classifier: accuracy per true class (labels outside circle, square,
+rectangle, triangle count as ``unknown``) and a confusion matrix, on
+
+* the labelled directory ``--data`` (its held-out part by default), and
+* a synthetic set rotated and scaled beyond the training range
+  (``--synthetic N`` per class; 0 to skip).
+
+The shipped models are used unless ``--train`` is given (then the classifiers
+are trained first on the synthetic training set plus the training part of
+``--data``, exactly as ``teachbot shapes train`` does).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from teachbot.config import Settings
+from teachbot.vision.shape import (
+    CLASSIFIER_NAMES,
+    DEFAULT_MODEL_PATH,
+    SHAPE_LABELS,
+    ShapeClassifier,
+    load_models,
+    train_classifiers,
+)
+from teachbot.vision.shape_data import beyond_training_set
+
+#: Seed 000 Table 3 (percent correct: circle, triangle, rectangle).
+SEED_TABLE3 = {
+    "Hough Transform": (98, 96, 97),
+    "Neuro HT": (98, 97, 96),
+    "Harris Corner Detection": (99, 95, 95),
+    "Neuro HCD": (99, 96, 95),
+    "Neural Network": (99, 99, 99),
+    "Neuro WT": (99, 99, 98),
+    "Neuro Zernike moments": (100, 100, 100),
+}
+
+
+def true_label(label: str) -> str:
+    label = label.strip().lower()
+    return label if label in SHAPE_LABELS else "unknown"
+
+
+def score(classifier: ShapeClassifier, masks: Sequence[np.ndarray], labels: Sequence[str]) -> dict:
+    """Per-class accuracy, overall accuracy, confusion matrix and time per mask."""
+    start = time.perf_counter()
+    predicted = [p for p, _ in classifier.predict(masks)]
+    elapsed = time.perf_counter() - start
+    truth = [true_label(t) for t in labels]
+    present = [c for c in SHAPE_LABELS if c in truth]
+    confusion = {t: {p: 0 for p in SHAPE_LABELS} for t in present}
+    for t, p in zip(truth, predicted, strict=True):
+        confusion[t][p] += 1
+    per_class = {t: 100.0 * confusion[t][t] / max(sum(confusion[t].values()), 1) for t in present}
+    correct = sum(confusion[t][t] for t in present)
+    return {
+        "accuracy": 100.0 * correct / max(len(truth), 1),
+        "per_class": per_class,
+        "counts": {t: sum(confusion[t].values()) for t in present},
+        "confusion": confusion,
+        "ms_per_mask": 1000.0 * elapsed / max(len(masks), 1),
+    }
+
+
+def _print_set(name: str, results: dict[str, dict]) -> None:
+    first = next(iter(results.values()))
+    classes = list(first["per_class"])
+    counts = ", ".join(f"{c} {first['counts'][c]}" for c in classes)
+    print(f"\n== {name} ({counts})")
+    header = f"{'classifier':<14}" + "".join(f"{c:>10}" for c in classes)
+    print(header + f"{'all':>8}{'ms':>7}")
+    for clf, res in results.items():
+        cells = "".join(f"{res['per_class'][c]:>10.1f}" for c in classes)
+        print(f"{clf:<14}{cells}{res['accuracy']:>8.2f}{res['ms_per_mask']:>7.2f}")
+    for clf, res in results.items():
+        print(f"\nconfusion {clf} (rows true, columns predicted)")
+        print(" " * 11 + "".join(f"{p[:9]:>10}" for p in SHAPE_LABELS))
+        for t, row in res["confusion"].items():
+            print(f"{t:<11}" + "".join(f"{row[p]:>10}" for p in SHAPE_LABELS))
+
+
+def handler(args: argparse.Namespace, settings: Settings) -> int:
+    from teachbot.interfaces.commands.shapes import read_labelled_dir, training_set
+
+    data = Path(args.data) if args.data else Path(settings.data_dir) / "four-shapes"
+    names = args.classifiers or list(CLASSIFIER_NAMES)
+    try:
+        if args.train:
+            masks, labels = training_set(
+                data, n_synthetic=args.train_synthetic, seed=0, progress=not args.quiet
+            )
+            bar = tqdm(total=len(names), desc="training", file=sys.stderr, disable=args.quiet)
+            models = train_classifiers(
+                masks, labels, names=names, progress=lambda _n: bar.update(1)
+            )
+            bar.close()
+        else:
+            models = load_models(args.model)
+        test_masks, test_labels, _ = read_labelled_dir(
+            data, part=args.part, progress=not args.quiet
+        )
+    except ValueError as exc:
+        print(f"teachbot evaluate shapes: {exc}", file=sys.stderr)
+        return 2
+    missing = [n for n in names if n not in models]
+    if missing:
+        print(f"teachbot evaluate shapes: model file lacks {missing}; use --train", file=sys.stderr)
+        return 2
+    sets = {f"{data.name} ({args.part})": (test_masks, test_labels)}
+    if args.synthetic > 0:
+        sets["synthetic beyond training"] = beyond_training_set(args.synthetic, seed=1000)
+    report: dict[str, dict] = {}
+    for set_name, (masks, labels) in sets.items():
+        results = {}
+        for name in tqdm(names, desc=set_name, file=sys.stderr, disable=args.quiet, leave=False):
+            results[name] = score(models[name], masks, labels)
+        report[set_name] = results
+    if args.json:
+        json.dump(
+            {
+                "model": "trained now" if args.train else str(args.model),
+                "sets": report,
+                "seed_table3": SEED_TABLE3,
+            },
+            sys.stdout,
+            indent=1,
+        )
+        print()
+    else:
+        print(f"model: {'trained now (--train)' if args.train else args.model}")
+        for set_name, results in report.items():
+            _print_set(set_name, results)
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "shapes",
+        help="shape classifiers: accuracy per class and confusion (seed 000 Table 3)",
+        description="Accuracy per class and confusion matrices of every shape classifier "
+        "on a labelled directory (labels.csv: file,label; labels other than circle, square, "
+        "rectangle, triangle count as unknown) and on a synthetic set rotated and scaled "
+        "beyond the training range.",
+    )
+    parser.add_argument(
+        "--data",
+        metavar="DIR",
+        default=None,
+        help="labelled directory (default: <data_dir>/four-shapes)",
+    )
+    parser.add_argument(
+        "--part",
+        choices=("test", "train", "all"),
+        default="test",
+        help="which part of DIR: the held-out blocks (default), the "
+        "training blocks, or all files (use 'all' for a directory that "
+        "was never trained on)",
+    )
+    parser.add_argument(
+        "--train",
+        action="store_true",
+        help="train the classifiers now instead of using the shipped model",
+    )
+    parser.add_argument(
+        "--train-synthetic",
+        type=int,
+        default=300,
+        metavar="N",
+        help="with --train: synthetic training masks per class (default 400)",
+    )
+    parser.add_argument(
+        "--model",
+        default=str(DEFAULT_MODEL_PATH),
+        metavar="FILE",
+        help="model file (default: the shipped one)",
+    )
+    parser.add_argument(
+        "--synthetic",
+        type=int,
+        default=100,
+        metavar="N",
+        help="synthetic beyond-training masks per class (default 100; 0 skips)",
+    )
+    parser.add_argument(
+        "--classifiers",
+        nargs="+",
+        choices=CLASSIFIER_NAMES,
+        default=None,
+        help="evaluate only these",
+    )
+    parser.add_argument("--json", action="store_true", help="print the results as JSON")
+    parser.add_argument("--quiet", action="store_true", help="no progress bars")
+    parser.set_defaults(func=handler)

@@ -1,0 +1,210 @@
+"""Seeded synthetic shape masks for training and testing shape classifiers.
+
+Every mask is drawn from polygon vertices in a unit frame, then stretched
+(aspect ratio), rotated, put through a mild random perspective, scaled,
+shifted, drawn filled or as an outline, blurred and noised, and thresholded
+again (which leaves ragged edges like a segmented camera image).
+
+Classes: ``circle``, ``square`` (aspect 1, perspective only), ``rectangle``
+(aspect 1.5 to 3), ``triangle`` (every angle >= 25 degrees) and the
+distractor class ``other`` (stars with 5 to 8 points, crosses, L shapes and
+elongated ellipses; no pentagons or hexagons, which at small sizes are
+circles to every method).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+SYNTHETIC_CLASSES = ("circle", "square", "rectangle", "triangle", "other")
+
+
+@dataclass(frozen=True)
+class ShapeRanges:
+    """Ranges the generator draws from (uniform unless said)."""
+
+    rotation_deg: tuple[float, float] = (0.0, 360.0)
+    scale: tuple[float, float] = (0.35, 0.9)  # object radius / half canvas
+    rectangle_aspect: tuple[float, float] = (1.5, 3.0)
+    perspective: float = 0.08  # max corner displacement / canvas
+    outline_probability: float = 0.2
+    noise: float = 0.4  # std of additive pixel noise, before the blur
+    blur_sigma: tuple[float, float] = (0.7, 1.5)
+
+
+def _unit_polygon(kind: str, rng: np.random.Generator, ranges: ShapeRanges) -> np.ndarray:
+    """Vertices (K, 2) of a shape of radius about 1 centred on 0."""
+    if kind == "circle":
+        t = np.linspace(0, 2 * np.pi, 180, endpoint=False)
+        return np.stack([np.cos(t), np.sin(t)], axis=1)
+    if kind == "square":
+        return np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=float) / np.sqrt(2)
+    if kind == "rectangle":
+        a = rng.uniform(*ranges.rectangle_aspect)
+        w, h = 1.0, 1.0 / a
+        return np.array([[-w, -h], [w, -h], [w, h], [-w, h]]) / np.hypot(w, h)
+    if kind == "triangle":
+        while True:
+            angles = rng.dirichlet([4, 4, 4]) * np.pi
+            if angles.min() >= np.radians(25):
+                break
+        a, b, _ = angles
+        # Vertices: A at 0, B on the x axis, C from the angles at A and B.
+        ab = 1.0
+        ac = ab * np.sin(b) / np.sin(np.pi - a - b)
+        pts = np.array([[0, 0], [ab, 0], [ac * np.cos(a), ac * np.sin(a)]])
+        pts -= pts.mean(axis=0)
+        return pts / np.linalg.norm(pts, axis=1).max()
+    if kind == "other":
+        # No pentagons or hexagons: a small one is a circle to any method.
+        choice = rng.integers(2, 7)  # 2-3 star, 4 cross, 5 L, 6 ellipse
+        if choice <= 3:  # star
+            k = int(rng.integers(5, 9))
+            inner = rng.uniform(0.35, 0.6)
+            t = np.arange(2 * k) * np.pi / k
+            r = np.where(np.arange(2 * k) % 2 == 0, 1.0, inner)
+            return np.stack([r * np.cos(t), r * np.sin(t)], axis=1)
+        if choice == 4:  # cross
+            a = rng.uniform(0.25, 0.4)
+            p = [
+                (a, 1),
+                (a, a),
+                (1, a),
+                (1, -a),
+                (a, -a),
+                (a, -1),
+                (-a, -1),
+                (-a, -a),
+                (-1, -a),
+                (-1, a),
+                (-a, a),
+                (-a, 1),
+            ]
+            return np.array(p, dtype=float) / np.hypot(1, a)
+        if choice == 5:  # L shape
+            a = rng.uniform(0.3, 0.5)
+            p = [(-1, -1), (1, -1), (1, -1 + a), (-1 + a, -1 + a), (-1 + a, 1), (-1, 1)]
+            return np.array(p, dtype=float) / np.sqrt(2)
+        t = np.linspace(0, 2 * np.pi, 180, endpoint=False)  # elongated ellipse
+        a = rng.uniform(1.8, 3.0)
+        return np.stack([np.cos(t), np.sin(t) / a], axis=1)
+    raise ValueError(f"unknown shape kind {kind!r}; accepted: {SYNTHETIC_CLASSES}")
+
+
+def render_shape(
+    kind: str,
+    *,
+    rng: np.random.Generator,
+    size: int = 96,
+    ranges: ShapeRanges | None = None,
+) -> np.ndarray:
+    """One random ``size x size`` boolean mask of a shape of class ``kind``."""
+    if size < 16:
+        raise ValueError(f"size must be >= 16 pixels; received {size}")
+    ranges = ranges or ShapeRanges()
+    pts = _unit_polygon(kind, rng, ranges)
+    angle = np.radians(rng.uniform(*ranges.rotation_deg))
+    rot = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+    radius = rng.uniform(*ranges.scale) * size / 2
+    pts = pts @ rot.T * radius
+    # Shift so that the object stays inside the canvas.
+    free = max(0.0, size / 2 - radius - 2)
+    pts += size / 2 + rng.uniform(-free, free, size=2) * 0.6
+    if ranges.perspective > 0:
+        src = np.float32([[0, 0], [size, 0], [size, size], [0, size]])
+        dst = src + rng.uniform(-1, 1, size=(4, 2)).astype(np.float32) * (ranges.perspective * size)
+        homography = cv2.getPerspectiveTransform(src, dst)
+        pts = cv2.perspectiveTransform(pts[None].astype(np.float32), homography)[0]
+    canvas = np.zeros((size, size), np.uint8)
+    poly = [np.round(pts * 16).astype(np.int32)]  # 4 fractional bits: sub-pixel vertices
+    if rng.random() < ranges.outline_probability:
+        thick = int(rng.integers(2, 5))
+        cv2.polylines(canvas, poly, True, 255, thick, cv2.LINE_AA, shift=4)
+    else:
+        cv2.fillPoly(canvas, poly, 255, cv2.LINE_AA, shift=4)
+    grey = canvas.astype(np.float32) / 255.0
+    # Noise first, then blur: the blur turns pixel noise into the slightly
+    # ragged edge of a segmented camera image instead of a frayed one.
+    grey += rng.normal(0, ranges.noise, grey.shape).astype(np.float32)
+    grey = cv2.GaussianBlur(grey, (0, 0), rng.uniform(*ranges.blur_sigma))
+    return grey > 0.5
+
+
+def synthetic_shapes(
+    n_per_class: int,
+    *,
+    seed: int = 0,
+    size: int = 96,
+    classes: Sequence[str] = SYNTHETIC_CLASSES,
+    ranges: ShapeRanges | None = None,
+) -> tuple[list[np.ndarray], list[str]]:
+    """``n_per_class`` masks of each class, reproducible from ``seed``.
+
+    Returns
+    -------
+    masks : list of bool ndarray (size, size)
+    labels : list of str
+    """
+    if n_per_class < 1:
+        raise ValueError(f"n_per_class must be >= 1; received {n_per_class}")
+    unknown = set(classes) - set(SYNTHETIC_CLASSES)
+    if unknown:
+        raise ValueError(f"unknown classes {sorted(unknown)}; accepted: {SYNTHETIC_CLASSES}")
+    rng = np.random.default_rng(seed)
+    masks: list[np.ndarray] = []
+    labels: list[str] = []
+    for _ in range(n_per_class):
+        for kind in classes:
+            mask = render_shape(kind, rng=rng, size=size, ranges=ranges)
+            if mask.sum() < 20:  # noise ate the object: draw again
+                mask = render_shape(kind, rng=rng, size=size, ranges=ranges)
+            masks.append(mask)
+            labels.append(kind)
+    return masks, labels
+
+
+#: Training ranges of the shipped model: rotations within +-30 degrees and
+#: objects of 22-43 px radius, so that :data:`BEYOND_TRAINING` is a real test.
+TRAINING_RANGES = ShapeRanges(rotation_deg=(-30.0, 30.0), scale=(0.45, 0.9))
+#: Rotations 30-330 degrees and object radii of 13-21 px (canvas 96) ...
+BEYOND_TRAINING_SMALL = ShapeRanges(rotation_deg=(30.0, 330.0), scale=(0.28, 0.44))
+#: ... and 50-90 px (canvas 200): outside the training range on both sides.
+BEYOND_TRAINING_LARGE = ShapeRanges(rotation_deg=(30.0, 330.0), scale=(0.5, 0.9))
+
+
+def beyond_training_set(
+    n_per_class: int, *, seed: int = 1000
+) -> tuple[list[np.ndarray], list[str]]:
+    """Synthetic test set rotated and scaled beyond :data:`TRAINING_RANGES`.
+
+    Half the masks small (96 px canvas), half large (200 px canvas).
+    """
+    small = synthetic_shapes(
+        (n_per_class + 1) // 2, seed=seed, size=96, ranges=BEYOND_TRAINING_SMALL
+    )
+    large = synthetic_shapes(
+        max(n_per_class // 2, 1), seed=seed + 1, size=200, ranges=BEYOND_TRAINING_LARGE
+    )
+    return small[0] + large[0], small[1] + large[1]
+
+
+def is_held_out(file: str, *, block: int = 150, every: int = 4) -> bool:
+    """Deterministic held-out split of a labelled image list by sample number.
+
+    Four-shapes' sample numbers are consecutive video frames, so a random split
+    would put near-duplicates on both sides; whole blocks of ``block``
+    consecutive numbers are held out instead (every ``every``-th block, 25 %).
+    Names without a number fall back to a CRC of the name.
+    """
+    import re
+    import zlib
+
+    stem = file.replace("\\", "/").rsplit("/", 1)[-1]
+    digits = re.findall(r"\d+", stem)
+    if digits:
+        return (int(digits[-1]) // block) % every == every - 1
+    return zlib.crc32(file.encode("utf-8")) % every == every - 1
