@@ -93,3 +93,16 @@ def test_unknown_place_raises():
     with SimWorld(scene_size=(32, 24), arm_size=(32, 24)) as world:
         with pytest.raises(ValueError, match="unknown place"):
             find_approach_grip(world, GripTask("put", "red", "cube", "moon"), places=PLACES)
+
+
+def test_head_camera_without_depth_locates_by_eq_24_25_and_the_q_policy_centres():
+    cyl = make_object("cylinder", "orange", (0.75, 0.1), size=(0.045, 0.06))
+    with SimWorld(_scene(cyl)) as world:
+        outcome = find_approach_grip(world, GripTask("grip", "orange", "cylinder"),
+                                     params=GripParams(head_depth=False))
+        assert world.truth.judge("orange_cylinder")[0], outcome
+        assert outcome.distance_depth is None
+        # eq. 24-25 ground distance to the front foot, from the head camera
+        cam = np.array([-0.08, 0.0])
+        true_front = np.linalg.norm(np.array([0.75, 0.1]) - cam) - 0.0225
+        assert outcome.distance_eq24 == pytest.approx(true_front, abs=0.03)

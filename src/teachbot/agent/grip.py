@@ -157,6 +157,8 @@ class GripParams:
     search_turn: float = math.radians(40)
     max_search_turns: int = 9
     min_region_pixels: int = 12
+    min_area_fraction: float = 0.0002  # head camera: far objects are small
+    head_depth: bool = True  # False: locate by seed 001 eq. 24-25 from RGB alone
     drive_speed: float = 0.25
     turn_speed: float = 1.2
     drive_timeout: float = 25.0
@@ -257,12 +259,46 @@ class _Sighting:
     distance_eq24: float | None
 
 
+def _sight_mono(frame: Frame, region: Region) -> _Sighting | None:
+    """Position and size from one RGB image and the camera pose alone (seed 001
+    eq. 24-25): the object stands on the floor, so its silhouette's lowest row
+    is at ground distance ``BC = H / tan(alpha_bottom)`` (eq. 24 with h = 0);
+    its top row then gives the height ``h = H - (BC + depth) tan(alpha_top)``,
+    taking the object's depth as its width."""
+    k = frame.intrinsics
+    rot, cam = frame.pose[:3, :3], frame.pose[:3, 3]
+    camera_height = float(cam[2])
+    _, y, w, h = region.bbox
+    u = float(region.centroid[0])
+
+    def ray(v: float) -> tuple[float, np.ndarray]:
+        d = rot @ np.array([(u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0])
+        return math.atan2(-d[2], math.hypot(d[0], d[1])), d
+
+    alpha_bottom, d_bottom = ray(y + h - 0.5)
+    alpha_top, _ = ray(y + 0.5)
+    if not 0 < alpha_bottom < math.pi / 2:
+        return None
+    ground = distance_from_height(camera_height=camera_height, object_height=0.0,
+                                  tilt_rad=alpha_bottom)
+    width = w * math.hypot(ground, camera_height) / k.fx
+    height = camera_height - (ground + width) * math.tan(alpha_top)
+    height = float(np.clip(height, 0.01, camera_height - 0.05))
+    horizontal = d_bottom[:2] / max(np.linalg.norm(d_bottom[:2]), 1e-9)
+    xy = cam[:2] + horizontal * (ground + width / 2)
+    return _Sighting(region, frame, np.array([xy[0], xy[1], height]), width, height,
+                     float("nan"), ground)
+
+
 def _sight(robot: Robot, task: GripTask, params: GripParams) -> _Sighting | None:
-    frame = robot.frame("scene", depth=True)
-    regions = extract_regions(frame.rgb, colour=task.colour)
+    frame = robot.frame("scene", depth=params.head_depth)
+    regions = extract_regions(frame.rgb, colour=task.colour,
+                              min_area_fraction=params.min_area_fraction)
     region = _pick_region(regions, KIND_WORDS[task.kind][1], params.min_region_pixels)
     if region is None:
         return None
+    if not params.head_depth:
+        return _sight_mono(frame, region)
     mask = region.mask_in_frame(frame.rgb.shape)
     pts = _world_points(frame, mask)
     if len(pts) < params.min_region_pixels:
@@ -488,7 +524,8 @@ def find_approach_grip(
             seen = _sight(robot, task, params)
         if seen is None:
             raise GripFailure("not_found", f"no {task.target} in view after {turns} turns")
-        outcome.distance_depth = seen.distance_depth
+        outcome.distance_depth = (None if math.isnan(seen.distance_depth)
+                                  else seen.distance_depth)
         outcome.distance_eq24 = seen.distance_eq24
         outcome.estimated_height = seen.height
         outcome.estimated_width = seen.width
@@ -498,14 +535,19 @@ def find_approach_grip(
         if not _in_range(robot, target_world, params):
             phase("approach")
             _drive_to(robot, target_world[:2], params)
-            seen = _sight(robot, task, params)
-            if seen is None:
-                raise GripFailure("lost_after_approach", "target left the head camera's view")
-            target_world = seen.centre
+            if params.head_depth:
+                # look again from close by; without depth the base hides the
+                # object's foot at this range, so the far estimate (in the world
+                # frame, through odometry) is kept for the arm camera to refine
+                seen = _sight(robot, task, params)
+                if seen is None:
+                    raise GripFailure("lost_after_approach", "target left the head camera's view")
+                target_world = seen.centre
             if not _in_range(robot, target_world, params):
                 _drive_to(robot, target_world[:2], params)
-                seen = _sight(robot, task, params) or seen
-                target_world = seen.centre
+                if params.head_depth:
+                    seen = _sight(robot, task, params) or seen
+                    target_world = seen.centre
         p = _to_base(robot, target_world)
         if not within_reach(p, g, margin=params.reach_margin / 2):
             raise GripFailure("unreachable", f"target at {np.round(p, 3).tolist()} (base frame)")
@@ -516,9 +558,19 @@ def find_approach_grip(
         _arm_over(robot, hover, 0.0, 1.2)
         robot.set_gripper(g.max_opening)
         observed = None
+        raised = False
         for step in range(params.max_centre_steps + 1):
             frame = robot.frame("arm", depth=True)
             observed = _arm_observation(frame, task.colour, params.min_region_pixels)
+            if observed is None and not raised:
+                # not in view: look once from higher up, where the view is wider
+                raised = True
+                hover = hover + np.array([0.0, 0.0, 0.06])
+                if within_reach(hover, g):
+                    _line_to(robot, hover, 0.0, 0.4)
+                    robot.wait(0.1)
+                    frame = robot.frame("arm", depth=True)
+                    observed = _arm_observation(frame, task.colour, params.min_region_pixels)
             if observed is None:
                 raise GripFailure("lost_in_arm_camera", f"after {step} centring steps")
             _, ex, ey, d_top = observed

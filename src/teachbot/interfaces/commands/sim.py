@@ -36,6 +36,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--layout", choices=("front", "around"), default="front",
                    help="objects in view in front of the robot (default) or anywhere around it")
+    p.add_argument("--mono", action="store_true",
+                   help="locate the target from the head camera's RGB alone (seed 001 eq. 24-25) "
+                   "instead of its depth image")
     p.add_argument("--out", metavar="DIR", help="write sim.mp4 and key PNGs here")
     p.add_argument("--fps", type=float, default=10.0, help="video frames per simulated second")
     p.add_argument("--json", action="store_true", help="print the outcome as one JSON object")
@@ -71,6 +74,7 @@ def run_episode(
     *,
     settings: Settings | None = None,
     layout: str = "front",
+    mono: bool = False,
     recorder=None,
     on_phase=None,
 ) -> Episode:
@@ -79,7 +83,7 @@ def run_episode(
     Raises ValueError for a task that cannot be parsed or names no object of
     the scene.
     """
-    from teachbot.agent.grip import KIND_WORDS, GripTask, find_approach_grip
+    from teachbot.agent.grip import KIND_WORDS, GripParams, GripTask, find_approach_grip
     from teachbot.robot.sim.scenes import PLACES, random_scene
     from teachbot.robot.sim.world import SimWorld
 
@@ -94,7 +98,8 @@ def run_episode(
                   gl_backend=backend) as world:
         if recorder is not None:
             world.listeners.append(recorder)
-        outcome = find_approach_grip(world, task, places=PLACES, on_phase=on_phase)
+        outcome = find_approach_grip(world, task, places=PLACES, on_phase=on_phase,
+                                     params=GripParams(head_depth=not mono))
         world.wait(0.5)  # let a released object settle before judging
         if not matches:  # the robot searched for something the scene lacks
             return Episode(outcome.to_dict(), False, outcome.failure_cause or "no_such_object",
@@ -147,7 +152,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
 
     try:
         episode = run_episode(args.seed, args.task, settings=settings, layout=args.layout,
-                              recorder=recorder, on_phase=on_phase)
+                              mono=args.mono, recorder=recorder, on_phase=on_phase)
     except ValueError as exc:
         print(f"teachbot sim: {exc}", file=sys.stderr)
         return 2
@@ -167,6 +172,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         "task": o["task"],
         "seed": args.seed,
         "layout": args.layout,
+        "mono": args.mono,
         "success": episode.truth_success,
         "target": o["target"],
         "final_object_position": episode.true_final_position,

@@ -42,33 +42,42 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--layout", choices=("front", "around"), default="front",
                    help="objects in front of the robot (default) or anywhere around it "
                    "(search and longer drives)")
+    p.add_argument("--mono", action="store_true",
+                   help="head camera without depth: locate by seed 001 eq. 24-25 from RGB")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
 
 def roi_quality_of_scene(world, *, min_pixels: int = 30) -> list[dict]:
-    """q of the vision pipeline's regions against ground truth in the head camera now."""
+    """q of the vision pipeline's regions against ground truth in the head camera now.
+
+    Two modes per visible object: ``q`` asks the pipeline for the object's
+    colour (as the robot does when it looks for "the red cube"; the best
+    region of that colour counts), ``q_all`` takes the best region of that
+    colour from one all-colour extraction (touching objects of different
+    colours may merge there).
+    """
     from teachbot.vision.metrics import roi_quality
     from teachbot.vision.segment import extract_regions
 
     frame = world.frame("scene", depth=False)
     truth = world.truth.boxes("scene", min_pixels=min_pixels)
-    regions = extract_regions(frame.rgb)
+    all_regions = extract_regions(frame.rgb)
     rows = []
     for name, box in truth.items():
         obj = world.scene.get(name)
-        own = [r for r in regions if r.colour == obj.colour]
-        if not own and obj.colour in ("black", "white"):
-            # achromatic objects are only extracted when their colour is asked for
-            own = extract_regions(frame.rgb, colour=obj.colour)
-        q = max((roi_quality(r.bbox, box) for r in own), default=0.0)
+        asked = extract_regions(frame.rgb, colour=obj.colour)
+        q = max((roi_quality(r.bbox, box) for r in asked), default=0.0)
+        own = [r for r in all_regions if r.colour == obj.colour]
+        q_all = max((roi_quality(r.bbox, box) for r in own), default=0.0)
         rows.append({"object": name, "kind": obj.kind, "colour": obj.colour, "q": q,
-                     "found": bool(own), "pixels": int(box[2] * box[3])})
+                     "q_all": q_all if obj.colour not in ("black", "white") else q,
+                     "found": bool(asked), "pixels": int(box[2] * box[3])})
     return rows
 
 
 def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int = 30,
-             layout: str = "front", progress: bool = True) -> dict:
+             layout: str = "front", mono: bool = False, progress: bool = True) -> dict:
     from teachbot.interfaces.commands.sim import run_episode
     from teachbot.robot.sim.scenes import random_scene
     from teachbot.robot.sim.world import SimWorld
@@ -84,7 +93,7 @@ def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int =
             world.wait(0.2)
             for row in roi_quality_of_scene(world, min_pixels=min_pixels):
                 q_rows.append({"seed": seed, **row})
-        ep = run_episode(seed, settings=settings, layout=layout)
+        ep = run_episode(seed, settings=settings, layout=layout, mono=mono)
         episodes.append({
             "seed": seed,
             "task": ep.outcome["task"],
@@ -102,13 +111,17 @@ def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int =
     for e in episodes:
         by_verb[e["task"].split()[0]].append(e["success"])
     by_kind: dict[str, list[float]] = defaultdict(list)
+    by_colour: dict[str, list[float]] = defaultdict(list)
     for r in q_rows:
         by_kind[r["kind"]].append(r["q"])
+        by_colour[r["colour"]].append(r["q"])
+    big = [r["q"] for r in q_rows if r["pixels"] >= 400]
     qs = [r["q"] for r in q_rows]
     return {
         "scenes": n_scenes,
         "first_seed": first,
         "layout": layout,
+        "mono": mono,
         "success_rate": successes / max(n_scenes, 1),
         "goal_success_rate": GOAL_SUCCESS,
         "failures": dict(causes),
@@ -119,9 +132,14 @@ def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int =
         "mean_centring_steps": float(np.mean([e["centring_steps"] for e in episodes])),
         "roi_q_mean": float(np.mean(qs)) if qs else float("nan"),
         "roi_q_median": float(np.median(qs)) if qs else float("nan"),
+        "roi_q_all_colours_mean": float(np.mean([r["q_all"] for r in q_rows])) if q_rows
+        else float("nan"),
         "roi_objects": len(qs),
         "roi_found_rate": float(np.mean([r["found"] for r in q_rows])) if q_rows else 0.0,
         "roi_q_by_kind": {k: float(np.mean(v)) for k, v in sorted(by_kind.items())},
+        "roi_q_by_colour": {k: float(np.mean(v)) for k, v in sorted(by_colour.items())},
+        "roi_q_mean_boxes_400px_up": float(np.mean(big)) if big else float("nan"),
+        "roi_objects_400px_up": len(big),
         "seed_best_q": SEED_BEST_Q,
         "wall_seconds": wall,
         "episodes": episodes,
@@ -134,11 +152,13 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
               file=sys.stderr)
         return 2
     result = evaluate(args.first, args.scenes, settings=settings, min_pixels=args.min_pixels,
-                      layout=args.layout)
+                      layout=args.layout, mono=args.mono)
     if args.json:
         print(json.dumps(result))
         return 0
-    print(f"grasp success {result['success_rate']:.1%} over {args.scenes} {args.layout} scenes "
+    mode = " (head camera RGB only)" if args.mono else ""
+    print(f"grasp success {result['success_rate']:.1%} over {args.scenes} {args.layout} scenes"
+          f"{mode} "
           f"(goal >= {GOAL_SUCCESS:.0%})")
     for verb, rate in result["success_by_task"].items():
         print(f"  {verb:6s} {rate:.1%}")
@@ -150,6 +170,12 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
           f"{result['mean_centring_steps']:.1f} Q-centring steps")
     print(f"RoI quality q: mean {result['roi_q_mean']:.3f}, median {result['roi_q_median']:.3f} "
           f"over {result['roi_objects']} objects (seed's best average {SEED_BEST_Q})")
+    print(f"  one all-colour extraction instead of asking for the colour: "
+          f"{result['roi_q_all_colours_mean']:.3f}")
+    print(f"  boxes of >= 400 px: {result['roi_q_mean_boxes_400px_up']:.3f} "
+          f"({result['roi_objects_400px_up']} objects)")
     for kind, q in result["roi_q_by_kind"].items():
         print(f"  {kind:9s} {q:.3f}")
+    for colour, q in result["roi_q_by_colour"].items():
+        print(f"  {colour:9s} {q:.3f}")
     return 0

@@ -25,7 +25,7 @@
   <option timestep="0.002" integrator="implicitfast" gravity="0 0 -9.81"/>
   <visual>
     <global offwidth="640" offheight="480"/>
-    <headlight ambient="0.45 0.45 0.45" diffuse="0.35 0.35 0.35" specular="0 0 0"/>
+    <headlight ambient="0.55 0.55 0.55" diffuse="0.4 0.4 0.4" specular="0 0 0"/>
     <quality shadowsize="0"/>
   </visual>
   <default>
