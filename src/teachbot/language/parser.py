@@ -3,19 +3,27 @@
 The grammar is small and shared by both languages: each token is tagged
 either with a function role (determiner, demonstrative, copula, preposition,
 politeness, ...) or with its lexicon senses (verb, question word, colour,
-type, place, ...). Then, in order:
+type, place, ...). Then, first match wins:
 
-1. cancel / stop words;
-2. a leading yes / no (the rest still fills slots: "no, it is a cube");
-3. questions: where (أين), what colour (ما لون), what (ما / ماذا), "what do you
-   see" (describe), "do you see X" / هل ترى (find), "is an apple a fruit?";
-4. imperatives: the first command verb (seed 000 §2B imperative syntax, also
-   after "can you", "please", "هل يمكنك أن", "من فضلك");
-5. statements: "this is a red ball" / هذه كرة حمراء (teach), "the ball is in
+1. a negated command ("don't grab it", لا تمسك الكرة) is never acted on:
+   ``Intent.UNKNOWN`` with the verb in ``problem.understood``;
+2. cancel words;
+3. a leading yes / no (the rest still fills slots: "no, it is a cube"),
+   unless a command follows ("no, find the ball"); verdicts ("that's
+   correct", هذا صحيح); names ("my name is Ali", اسمي علي);
+4. an imperative verb heading the utterance (seed 000 §2B imperative syntax,
+   also after "please", "can you", "من فضلك", "هل يمكنك أن"; a leading "look,"
+   / "انظر،" before a statement only draws attention);
+5. questions: where (أين), what colour (ما لون), what (ما / ماذا), "what do
+   you see" (describe), "do you see X" / هل ترى (find), "do you remember
+   where ..." (where);
+6. an imperative verb anywhere (free word order: "the red ball, find it");
+7. yes / no questions: "is an apple a fruit?" (what + category), "is the
+   ball in the kitchen?" (where), "is the ball red?" (what colour);
+8. statements: "this is a red ball" / هذه كرة حمراء (teach), "the ball is in
    the kitchen" / الكرة في المطبخ (tell place), "a ball is used for playing" /
    الكرة تستخدم للعب (teach, function), "the ball is red" / الكرة حمراء (teach);
-6. names: "my name is Ali" / اسمي علي (answer);
-7. a bare phrase: an answer ("red", "the kitchen", "Ali").
+9. a bare phrase: an answer ("red", "in the kitchen", "Ali").
 
 Anything else is ``Intent.UNKNOWN`` with a :class:`~teachbot.types.SyntaxProblem`.
 The object slots are filled from the words that are not the intent's own:
