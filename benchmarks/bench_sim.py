@@ -74,6 +74,9 @@ def main() -> None:
         raw_r.render()
 
     k = 20
+    for _ in range(5):  # warm up the GL context like the world's own renderer was
+        raw_render()
+    world.frame("scene")
     t_raw_r = median_time(lambda: [raw_render() for _ in range(k)], r) / k
     t_rgb = median_time(lambda: [world.frame("scene", depth=False) for _ in range(k)], r) / k
     t_rgbd = median_time(lambda: [world.frame("scene") for _ in range(k)], r) / k
@@ -119,18 +122,28 @@ def main() -> None:
 
     # one whole grip (seed 0: put on the table), versus bare physics + bare renders of
     # the same simulated duration and frame count
+    frames = {"n": 0}
+    original_frame = SimWorld.frame
+
+    def counted_frame(self, camera, *, depth=True):
+        frames["n"] += 1 + bool(depth)  # a depth image is a second render
+        return original_frame(self, camera, depth=depth)
+
+    SimWorld.frame = counted_frame
     grips = []
     for _ in range(max(1, r // 2)):
+        frames["n"] = 0
         t0 = time.perf_counter()
-        ep = run_episode(0)
-        grips.append((time.perf_counter() - t0, ep.outcome["sim_seconds"]))
+        ep = run_episode(1)  # "put the black disc on the table": find, drive, grip, carry, place
+        grips.append((time.perf_counter() - t0, ep.outcome["sim_seconds"], frames["n"]))
+    SimWorld.frame = original_frame
     t_grip = statistics.median(g[0] for g in grips)
-    sim_s = grips[0][1]
+    sim_s, n_renders = grips[0][1], grips[0][2]
     steps = int(sim_s / raw_model.opt.timestep)
     t_phys = median_time(lambda: mj.mj_step(raw_model, raw_data, nstep=steps), 1)
-    base = t_phys + 60 * t_raw_r  # about 60 camera frames are taken by one task
-    rows.append((f"whole task s (seed 0, {sim_s:.1f} s sim)", t_grip,
-                 "raw physics + 60 raw renders s", base, base / t_grip))
+    base = t_phys + n_renders * t_raw_r
+    rows.append((f"whole task s (seed 1, {sim_s:.1f} s sim)", t_grip,
+                 f"raw physics + {n_renders} raw renders s", base, base / t_grip))
 
     print(f"{'measure':38s} {'ours':>10s}   {'baseline':32s} {'value':>10s} {'base/ours':>9s}")
     for name, ours, bname, bval, ratio in rows:
