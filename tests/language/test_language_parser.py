@@ -358,3 +358,13 @@ def test_fillers_alone_are_not_answers(text):
 def test_multi_word_preposition_gives_the_target():
     assert parse("place it on top of the shelf").target_place == "shelf"
     assert parse("put the cup next to the box").target_place == "box"
+
+
+@pytest.mark.parametrize(
+    "text",
+    ["put the ball from the kitchen on the table", "انقل الكرة من المطبخ إلى الطاولة"],
+)
+def test_put_from_a_place_onto_another(text):
+    command = parse(text)
+    assert command.intent == Intent.PUT
+    assert (command.object.place, command.target_place) == ("kitchen", "table")

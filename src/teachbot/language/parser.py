@@ -484,8 +484,8 @@ def _fill_slots(tokens: list[Token], intent: Intent, skip: set[int]) -> _Slots:
             noun = tok.sense("place", "type", "category")
             if noun is None:
                 continue  # an adjective inside the phrase ("on the red table")
-            as_target = intent in NEEDS_TARGET or (
-                intent in (Intent.BRING, Intent.RELEASE) and local_pp == GOAL
+            as_target = (intent in NEEDS_TARGET and local_pp != SRC) or (
+                intent in (Intent.BRING, Intent.RELEASE, Intent.TRACK) and local_pp == GOAL
             )
             if as_target:
                 slots.target_place = slots.target_place or noun.concept
