@@ -19,11 +19,12 @@ from teachbot.types import Command
 
 SLOTS = ("type", "colour", "shape", "size", "place", "target_place", "function")
 COLUMNS = ("utterance", "intent", *SLOTS, "split")
-SPLITS = ("dev", "test", "heldout", "heldout2", "heldout3")
+SPLITS = ("dev", "test", "heldout", "heldout2", "heldout3", "heldout4")
 """dev: looked at while improving the parser; test: written with dev, not looked
 at; heldout: written after freezing the parser, scored once, then looked at;
 heldout2: written after a second freeze, scored once, not fixed for; heldout3:
-written after the session's last parser change, scored once, not fixed for."""
+written after a third freeze, scored once, then fixed; heldout4: written at
+the end of the session, scored once, not fixed for."""
 
 
 @dataclass(frozen=True)
