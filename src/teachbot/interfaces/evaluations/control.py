@@ -304,10 +304,13 @@ def _env(args: argparse.Namespace, **overrides: Any) -> TrackingEnv:
 def _compare_state_models(args: argparse.Namespace) -> list[dict[str, Any]]:
     """Greedy tracking after a fixed number of training episodes, per state model."""
     models = {"seed 5 states": SeedStateModel(threshold=args.threshold),
+              "fine 5x5 offset bins (25)": FineStateModel(
+                  threshold=args.threshold, bins=5, distance_bins=1),
               "fine 5x5 offset bins x 2 distance bins (50)": FineStateModel(
                   threshold=args.threshold, bins=5, distance_bins=2)}
-    conditions = {"still object": {}, "drift 0.02 + noise 0.02": {"drift": 0.02,
-                                                                  "observation_noise": 0.02}}
+    conditions = {"still object": {},
+                  "still, catch reward 5": CATCH_5,
+                  "drift 0.02 + noise 0.02": {"drift": 0.02, "observation_noise": 0.02}}
     rows = []
     bar = tqdm(total=len(models) * len(conditions) * 2 * args.seeds, desc="state models",
                file=sys.stderr, disable=args.quiet)
