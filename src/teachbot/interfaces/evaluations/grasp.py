@@ -44,6 +44,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    "(search and longer drives)")
     p.add_argument("--mono", action="store_true",
                    help="head camera without depth: locate by seed 001 eq. 24-25 from RGB")
+    p.add_argument("--tracking", type=int, default=0, metavar="N",
+                   help="also learn centring inside the simulator's tracking env over N seeds, "
+                   "guided vs unguided, and run the shipped policy there (default 0: skip)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -146,6 +149,51 @@ def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int =
     }
 
 
+def evaluate_tracking(n_seeds: int, *, max_episodes: int = 80, budget: int = 20,
+                      progress: bool = True) -> dict:
+    """Seed 000 §2D inside the simulator: episodes until the greedy policy is
+    optimal, guided (simulated teacher, ``budget`` suggestions) vs unguided,
+    and the shipped (abstract-env trained) policy's catch rate in the simulator."""
+    from teachbot.agent.grip import default_centring_policy
+    from teachbot.control.qlearning import (
+        QLearner,
+        SeedStateModel,
+        SimulatedTeacher,
+        evaluate_policy,
+        train_until_optimal,
+    )
+    from teachbot.robot.sim.tracking_env import SimTrackingEnv
+
+    env = SimTrackingEnv()
+    model = SeedStateModel(threshold=env.threshold)
+    runs: dict[str, list[int]] = {"guided": [], "unguided": []}
+    optimal: dict[str, int] = {"guided": 0, "unguided": 0}
+    bar = tqdm(total=2 * n_seeds, desc="sim tracking", file=sys.stderr, disable=not progress)
+    for seed in range(n_seeds):
+        for mode in ("guided", "unguided"):
+            teacher = (SimulatedTeacher(threshold=env.threshold, budget=budget, seed=seed)
+                       if mode == "guided" else None)
+            learner = QLearner(seed=seed)
+            result = train_until_optimal(env, learner, model, teacher=teacher,
+                                         max_episodes=max_episodes, seed=seed)
+            runs[mode].append(result.episodes)
+            optimal[mode] += result.optimal
+            bar.update()
+    bar.close()
+    shipped = evaluate_policy(env, default_centring_policy(), model, episodes=30)
+    env.close()
+    return {
+        "seeds": n_seeds,
+        "max_episodes": max_episodes,
+        "teacher_budget": budget,
+        **{f"{m}_episodes_mean": float(np.mean(v)) for m, v in runs.items()},
+        **{f"{m}_episodes_std": float(np.std(v)) for m, v in runs.items()},
+        **{f"{m}_optimal": optimal[m] for m in runs},
+        "episodes": runs,
+        "shipped_policy_in_sim": shipped,
+    }
+
+
 def run(args: argparse.Namespace, settings: Settings) -> int:
     if args.scenes < 1:
         print(f"teachbot evaluate grasp: --scenes must be >= 1, got {args.scenes}",
@@ -153,6 +201,8 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         return 2
     result = evaluate(args.first, args.scenes, settings=settings, min_pixels=args.min_pixels,
                       layout=args.layout, mono=args.mono)
+    if args.tracking > 0:
+        result["tracking"] = evaluate_tracking(args.tracking)
     if args.json:
         print(json.dumps(result))
         return 0
@@ -178,4 +228,13 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         print(f"  {kind:9s} {q:.3f}")
     for colour, q in result["roi_q_by_colour"].items():
         print(f"  {colour:9s} {q:.3f}")
+    if "tracking" in result:
+        t = result["tracking"]
+        print(f"centring learnt in the simulator over {t['seeds']} seeds: guided "
+              f"{t['guided_episodes_mean']:.1f} +- {t['guided_episodes_std']:.1f} episodes "
+              f"({t['guided_optimal']} optimal), unguided {t['unguided_episodes_mean']:.1f} +- "
+              f"{t['unguided_episodes_std']:.1f} ({t['unguided_optimal']} optimal)")
+        s = t["shipped_policy_in_sim"]
+        print(f"shipped policy in the simulator: caught {s['success_rate']:.0%}, "
+              f"{s['mean_steps']:.1f} steps")
     return 0
