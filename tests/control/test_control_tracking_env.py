@@ -24,6 +24,11 @@ def test_registered_env_passes_check_env():
     env.close()
 
 
+def test_make_with_module_prefix_registers_and_builds():
+    env = gym.make("teachbot.control.tracking_env:teachbot/Tracking-v0", max_steps=7)
+    assert env.spec.id == ENV_ID and env.unwrapped.max_steps == 7
+
+
 def test_noisy_drifting_env_with_render_passes_check_env():
     env = gym.make(ENV_ID, drift=0.02, observation_noise=0.02, render_mode="ansi")
     check_env(env.unwrapped)

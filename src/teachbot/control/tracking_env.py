@@ -40,7 +40,9 @@ Dynamics, rewards, ends
 ``offset`` (the true, noise-free ``(ex, ey)``): evaluation only, a learner must
 use the observation.
 
-Registered as ``"teachbot/Tracking-v0"`` on import of this module.
+Registered as ``"teachbot/Tracking-v0"`` on import of this module; without
+importing it first, ``gymnasium.make("teachbot.control.tracking_env:teachbot/Tracking-v0")``
+imports and registers it in one go.
 """
 
 from __future__ import annotations
