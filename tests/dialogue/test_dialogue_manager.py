@@ -6,6 +6,8 @@ import re
 import string
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from teachbot.dialogue import replies
 from teachbot.dialogue.manager import WAITING_STATES, DialogueManager
@@ -350,3 +352,35 @@ def test_facts_about_kinds(dm, store):
     dm.handle(C("teach", "ar", type="kite", function="playing"))
     assert "playing" in store.properties("kite")["used_for"]
     assert turn.state == "idle"
+
+
+_FUZZ_STORE = KnowledgeStore("sqlite://")
+_slot = st.one_of(st.none(), st.sampled_from(["ball", "apple", "toy", "fruit", "gizmo", "thing"]))
+_commands = st.builds(
+    C,
+    st.sampled_from([i.value for i in Intent]),
+    st.sampled_from(["en", "ar"]),
+    unknown=st.lists(st.sampled_from(["zorb", "wug", "know", "كلمة"]), max_size=2),
+    answer=st.one_of(st.none(), st.sampled_from(["yes", "gizmo", "Sara", ""])),
+    target_place=st.one_of(st.none(), st.sampled_from(["table", "kitchen", "garage"])),
+    type=_slot,
+    colour=st.one_of(st.none(), st.sampled_from(["red", "blue", "yellow", "green"])),
+    shape=st.one_of(st.none(), st.sampled_from(["circle", "square", "triangle"])),
+    place=st.one_of(st.none(), st.sampled_from(["table", "kitchen", "shelf"])),
+    function=st.one_of(st.none(), st.just("playing")),
+    category=st.one_of(st.none(), st.sampled_from(["toy", "food"])),
+)
+
+
+@settings(max_examples=50, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(_commands, min_size=1, max_size=8))
+def test_any_command_sequence_keeps_the_machine_sane(commands):
+    store = _FUZZ_STORE  # shared: what earlier examples taught stays, as in a long session
+    scene = ScriptedScene.of(("red", "circle", 0.2, 0.5), ("blue", "square", 0.8, 0.5))
+    dm = DialogueManager(store, scene, motion=scene, appearance=scene)
+    for command in commands:
+        turn = dm.handle(command)
+        assert turn.error is None, turn.error
+        assert turn.reply.strip()
+        assert turn.state == "idle" or turn.state in WAITING_STATES
+    assert store.check_integrity() == []

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+import tempfile
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -84,7 +85,7 @@ def test_cancel_mid_dialogue_both_languages():
     assert turn.state == "idle" and ARABIC.search(turn.reply)
 
 
-_store = KnowledgeStore("sqlite://")
+_store = KnowledgeStore(f"sqlite:///{tempfile.mkdtemp(prefix='teachbot-fuzz-')}/fuzz.db")
 _scene = ScriptedScene.of(("red", "circle", 0.2, 0.5), ("blue", "square", 0.8, 0.5))
 _dm = DialogueManager(_store, _scene, motion=_scene, appearance=_scene)
 

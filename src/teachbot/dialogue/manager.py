@@ -508,7 +508,7 @@ class DialogueManager:
         if intent == Intent.WHAT_COLOUR:
             return self._what_colour(command)
         if intent == Intent.WHERE:
-            if obj.is_empty():
+            if obj.type is None and obj.colour is None and obj.shape is None:
                 return self._ask_missing(command)
             return self._where(command)
         if intent == Intent.TELL_PLACE:
