@@ -14,7 +14,10 @@ from teachbot.control.tracking_env import (
     ENV_ID,
     TrackingEnv,
     action_space,
+    make_observation,
     observation_space,
+    offset_from_pixels,
+    score_action,
 )
 
 
@@ -143,3 +146,19 @@ def test_reward_table_can_be_replaced():
     assert env.step(int(Action.CATCH))[1] == 5.0
     with pytest.raises(ValueError, match="5x5"):
         TrackingEnv(reward_table=np.zeros((4, 5)))
+
+
+def test_helpers_for_robot_backed_envs():
+    assert offset_from_pixels(160, 120, width=320, height=240) == (0.0, 0.0)
+    assert offset_from_pixels(320, 0, width=320, height=240) == (1.0, -1.0)
+    obs = make_observation(0.5, -2.0, 1.5, max_distance=1.0)
+    assert observation_space().contains(obs)
+    np.testing.assert_allclose(obs, [0.5, -1.0, 1.0])
+    assert score_action(0.5, 0.0, Action.LEFT, threshold=0.1) == (1.0, "running")
+    assert score_action(0.5, 0.0, Action.CATCH, threshold=0.1) == (0.0, "missed")
+    assert score_action(0.0, 0.05, Action.CATCH, threshold=0.1) == (1.0, "caught")
+    assert score_action(0.0, 0.5, Action.LEFT, threshold=0.1) == (-1.0, "running")
+    with pytest.raises(ValueError, match="image size"):
+        offset_from_pixels(0, 0, width=0, height=10)
+    with pytest.raises(ValueError, match="finite"):
+        make_observation(float("nan"), 0.0, 0.5)

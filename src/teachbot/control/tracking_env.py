@@ -16,6 +16,10 @@ action_space : ``Discrete(5, start=1)``
     (reduces ``ex``), 2 RIGHT (increases ``ex``), 3 UP (reduces ``ey``),
     4 DOWN (increases ``ey``), 5 CATCH.
 
+A robot-backed env builds its observations with
+``make_observation(*offset_from_pixels(cx, cy, width=w, height=h), distance_m)``
+and scores each step with :func:`score_action`, so both envs share the rules.
+
 Dynamics, rewards, ends
 -----------------------
 - A move shifts the offset by ``step_size * reference_distance / distance``
@@ -56,7 +60,15 @@ from numpy.typing import NDArray
 
 from teachbot.control.qlearning import SEED_REWARD, Action, offset_state
 
-__all__ = ["ENV_ID", "TrackingEnv", "action_space", "observation_space"]
+__all__ = [
+    "ENV_ID",
+    "TrackingEnv",
+    "action_space",
+    "make_observation",
+    "observation_space",
+    "offset_from_pixels",
+    "score_action",
+]
 
 ENV_ID = "teachbot/Tracking-v0"
 
@@ -73,6 +85,58 @@ def observation_space() -> spaces.Box:
 def action_space() -> spaces.Discrete:
     """The action space every tracking env uses: the :class:`Action` values 1..5."""
     return spaces.Discrete(5, start=1)
+
+
+def offset_from_pixels(x: float, y: float, *, width: int, height: int) -> tuple[float, float]:
+    """Normalised offset ``(ex, ey)`` of an image point ``(x, y)`` (pixels, origin top left).
+
+    ``ex = (x - w/2) / (w/2)``, ``ey = (y - h/2) / (h/2)``: +x right, +y down,
+    +-1 at the image borders.
+    """
+    if width < 1 or height < 1:
+        raise ValueError(f"image size must be positive, got {width}x{height}")
+    half_w, half_h = width / 2.0, height / 2.0
+    return (float(x) - half_w) / half_w, (float(y) - half_h) / half_h
+
+
+def make_observation(ex: float, ey: float, distance: float, *, max_distance: float = 1.0
+                     ) -> NDArray[np.float32]:
+    """The observation vector of the contract: ``[ex, ey, distance / max_distance]`` clipped."""
+    if max_distance <= 0:
+        raise ValueError(f"max_distance must be positive, got {max_distance!r}")
+    space = observation_space()
+    obs = np.array([ex, ey, float(distance) / max_distance], dtype=np.float32)
+    if not np.all(np.isfinite(obs)):
+        raise ValueError(f"observation must be finite, got {obs!r}")
+    return np.clip(obs, space.low, space.high)
+
+
+def score_action(
+    ex: float,
+    ey: float,
+    action: int,
+    *,
+    threshold: float,
+    reward_table: Any = SEED_REWARD,
+    missed_catch_ends: bool = True,
+) -> tuple[float, str]:
+    """Reward and outcome of ``action`` taken at the true offset ``(ex, ey)``.
+
+    The rules every tracking env shares: the reward is ``reward_table[state -
+    1, action - 1]`` of the seed state before the action; the outcome is
+    ``"caught"`` for CATCH in state 5, ``"missed"`` for CATCH elsewhere (when
+    ``missed_catch_ends``), else ``"running"``. Losing the object from view and
+    truncation are the env's to decide.
+    """
+    action = Action(int(action))
+    state = offset_state(ex, ey, threshold=threshold)
+    reward = float(np.asarray(reward_table)[state - 1, action - 1])
+    if action is Action.CATCH:
+        if state == 5:
+            return reward, "caught"
+        if missed_catch_ends:
+            return reward, "missed"
+    return reward, "running"
 
 
 class TrackingEnv(gym.Env):
@@ -193,17 +257,12 @@ class TrackingEnv(gym.Env):
         if not self.action_space.contains(action):
             raise ValueError(f"action must be one of 1..5 (Action values), got {action!r}")
         action = Action(int(action))
-        state = self.true_state()
-        reward = float(self.reward_table[state - 1, action - 1])
+        reward, outcome = score_action(*self._offset, action, threshold=self.threshold,
+                                       reward_table=self.reward_table,
+                                       missed_catch_ends=self.missed_catch_ends)
         self._steps += 1
-        outcome = "running"
-        terminated = False
-        if action is Action.CATCH:
-            if state == 5:
-                terminated, outcome = True, "caught"
-            elif self.missed_catch_ends:
-                terminated, outcome = True, "missed"
-        else:
+        terminated = outcome != "running"
+        if action is not Action.CATCH:
             shift = self.step_size * self.reference_distance / self._distance
             dx, dy = {
                 Action.LEFT: (-1, 0),
@@ -243,8 +302,7 @@ class TrackingEnv(gym.Env):
         offset = self._offset
         if self.observation_noise > 0:
             offset = offset + self.np_random.normal(0.0, self.observation_noise, 2)
-        obs = np.array([offset[0], offset[1], self._distance], dtype=np.float32)
-        return np.clip(obs, self.observation_space.low, self.observation_space.high)
+        return make_observation(offset[0], offset[1], self._distance)
 
     def _info(self, outcome: str) -> dict[str, Any]:
         return {
