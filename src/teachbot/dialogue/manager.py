@@ -198,6 +198,7 @@ class DialogueManager:
         self._learning: _Learning | None = None
         self._pending: dict[str, Any] = {}
         self._names: dict[tuple[str, str, str | None], str | None] = {}
+        self._recognised: dict[tuple[str, str | None, str | None], tuple[str, float] | None] = {}
         self.state = "idle"
         self.machine = HierarchicalMachine(
             model=self,
@@ -238,6 +239,7 @@ class DialogueManager:
 
     def _teach_lexicon(self, word: str, language: str, concept: str, kind: str) -> None:
         self._names.clear()
+        self._recognised = {}
         if self.lexicon is not None and hasattr(self.lexicon, "add"):
             try:
                 self.lexicon.add(word, language, concept, kind=kind)
@@ -327,21 +329,24 @@ class DialogueManager:
         self.language = (
             command.language if command.language in replies.LANGUAGES else (self.default_language)
         )
-        before = self.store.last_event_id()
         parts: list[str] = []
         if self.timed_out():
             parts.append(self._say("timeout"))
             self.finish()
         self.last_error = None
+        self._recognised = {}
+        learned: list[str] = []
         try:
             with self.store.transaction():
+                before = self.store.last_event_id()
                 parts.append(self._dispatch(command))
+                learned = [summary for _id, _kind, summary in self.store.events_since(before)]
         except Exception:  # the dialogue must always reply; the transaction rolled back
             self.last_error = traceback.format_exc()
             self.machine.set_state("idle", model=self)
             self._state_changed()
             parts.append(self._say("internal_error"))
-        learned = [summary for _id, _kind, summary in self.store.events_since(before)]
+            learned = []
         obj = command.object
         return Turn(
             utterance=utterance if utterance is not None else command.text,
@@ -530,8 +535,15 @@ class DialogueManager:
         return list(self.perception.visible_objects())
 
     def _recognise(self, obj: SeenObject) -> tuple[str, float] | None:
-        """The label of an object in view: the appearance port first, then memory of
-        objects with the same colour and shape."""
+        """The label of an object in view (memoised within a turn until something is
+        learned): the appearance port first, then memory of objects with the same
+        colour and shape."""
+        key = (obj.id, obj.colour, obj.shape)
+        if key not in self._recognised:
+            self._recognised[key] = self._recognise_now(obj)
+        return self._recognised[key]
+
+    def _recognise_now(self, obj: SeenObject) -> tuple[str, float] | None:
         if self.appearance is not None:
             result = self.appearance.recognise(obj)
             if result is not None and result[1] >= 0.5:
@@ -786,6 +798,7 @@ class DialogueManager:
             self.store.record_object(
                 label, colour=obj.colour, shape=obj.shape, speaker=self.speaker
             )
+            self._recognised = {}
 
     def _put(self, command: Command) -> str:
         place = command.target_place or command.object.place
@@ -973,6 +986,7 @@ class DialogueManager:
         return None
 
     def _learn_instance(self, name: str, target: SeenObject) -> None:
+        self._recognised = {}
         ref = self.appearance.learn(target, name) if self.appearance is not None else None
         self.store.record_object(
             name,
