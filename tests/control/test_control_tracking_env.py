@@ -18,6 +18,7 @@ from teachbot.control.tracking_env import (
     observation_space,
     offset_from_pixels,
     score_action,
+    train_policy,
 )
 
 
@@ -162,3 +163,11 @@ def test_helpers_for_robot_backed_envs():
         offset_from_pixels(0, 0, width=0, height=10)
     with pytest.raises(ValueError, match="finite"):
         make_observation(float("nan"), 0.0, 0.5)
+
+
+def test_train_policy_is_repeatable_and_optimal():
+    from teachbot.control.qlearning import SeedStateModel, greedy_is_optimal
+
+    a, b = train_policy(seed=3), train_policy(seed=3)
+    np.testing.assert_array_equal(a.q, b.q)
+    assert greedy_is_optimal(a, SeedStateModel())

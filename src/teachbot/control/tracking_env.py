@@ -58,7 +58,15 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
-from teachbot.control.qlearning import SEED_REWARD, Action, offset_state
+from teachbot.control.qlearning import (
+    SEED_REWARD,
+    Action,
+    QLearner,
+    SeedStateModel,
+    SimulatedTeacher,
+    offset_state,
+    run_episode,
+)
 
 __all__ = [
     "ENV_ID",
@@ -68,6 +76,7 @@ __all__ = [
     "observation_space",
     "offset_from_pixels",
     "score_action",
+    "train_policy",
 ]
 
 ENV_ID = "teachbot/Tracking-v0"
@@ -315,3 +324,27 @@ class TrackingEnv(gym.Env):
 
 if ENV_ID not in gym.registry:
     gym.register(id=ENV_ID, entry_point="teachbot.control.tracking_env:TrackingEnv")
+
+
+def train_policy(
+    *,
+    episodes: int = 50,
+    budget: int | None = 20,
+    threshold: float = 0.1,
+    seed: int = 0,
+) -> QLearner:
+    """A five-state tracking policy learned here with a simulated teacher (about 0.1 s).
+
+    For callers that need a learned Q-policy without a saved file (the
+    simulator's find-approach-grip pipeline): seeded, so always the same
+    table; check it with :func:`~teachbot.control.qlearning.greedy_is_optimal`.
+    """
+    if episodes < 1:
+        raise ValueError(f"episodes must be >= 1, got {episodes!r}")
+    model = SeedStateModel(threshold=threshold)
+    learner = QLearner(model.n_states, seed=seed)
+    teacher = SimulatedTeacher(threshold=threshold, budget=budget, seed=seed + 1)
+    env = TrackingEnv(threshold=threshold)
+    for episode in range(1, episodes + 1):
+        run_episode(env, learner, model, teacher=teacher, seed=seed * 100_003 + episode)
+    return learner
