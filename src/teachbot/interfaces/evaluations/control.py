@@ -417,7 +417,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     pid = subparsers.add_parser(
         "pid",
         help="servo PID: step metrics of seed 001's gains per discretisation, and tuned gains",
-        description="Step metrics (10-90 %% rise, overshoot, 2 %% settling) of the servo "
+        description="Step metrics (10-90 % rise, overshoot, 2 % settling) of the servo "
         "400/(s^2+50s) under seed 001's gains Kp=5.8, Ki=0.041, Kd=4.98 read as a continuous "
         "ideal PID, as per-sample coefficients of eq. 8/10 at 1 ms and 10 ms, and as continuous "
         "gains sampled; positional against incremental form; and gains tuned by minimising "
