@@ -368,3 +368,24 @@ def test_put_from_a_place_onto_another(text):
     command = parse(text)
     assert command.intent == Intent.PUT
     assert (command.object.place, command.target_place) == ("kitchen", "table")
+
+
+@pytest.mark.parametrize(
+    ("text", "intent", "slots", "target"),
+    [
+        ("i want the blue bottle", Intent.BRING, {"type": "bottle", "colour": "blue"}, None),
+        ("أريد الزجاجة الزرقاء", Intent.BRING, {"type": "bottle", "colour": "blue"}, None),
+        ("point at the yellow cube", Intent.LOOK, {"type": "cube"}, None),
+        ("أسقط التفاحة في الصندوق", Intent.RELEASE, {"type": "apple"}, "box"),
+        ("learn this object as a cup", Intent.LEARN, {"type": "cup"}, None),
+        ("تعلم هذا الشيء على أنه كوب", Intent.LEARN, {"type": "cup"}, None),
+        ("أين أجد كوبا؟", Intent.WHERE, {"type": "cup"}, None),
+    ],
+)
+def test_wishes_pointing_drop_targets_and_as(text, intent, slots, target):
+    command = parse(text)
+    assert command.intent == intent, command
+    for name, value in slots.items():
+        assert getattr(command.object, name) == value, command
+    assert command.target_place == target
+    assert command.problem is None, command.problem

@@ -329,8 +329,8 @@ _VERBS = (
     _E(
         "look",
         "verb",
-        ("look", "looks", "looking", "watch", "observe", "view", "look at"),
-        ("انظر", "أنظر", "انظري", "انظروا", "شاهد", "شاهدي", "تنظر", "راقب"),
+        ("look", "looks", "looking", "watch", "observe", "view", "look at", "point at", "point to"),
+        ("انظر", "أنظر", "انظري", "انظروا", "شاهد", "شاهدي", "تنظر", "راقب", "أشر", "تشير"),
     ),
     _E(
         "find",

@@ -51,7 +51,8 @@ ARTICLE = "ال"
 # Enclitics (pronouns) and number / gender endings, longest first. "ه" is
 # left out on purpose: after normalisation it is also the taa marbuta.
 PRONOUN_SUFFIXES = ("هما", "هم", "هن", "كم", "كن", "ها", "نا", "ني", "ك", "ي")
-NUMBER_SUFFIXES = ("ات", "ون", "ين", "ان")
+# Number endings, and the alef of the indefinite accusative (أجد كوبا).
+NUMBER_SUFFIXES = ("ات", "ون", "ين", "ان", "ا")
 MIN_BASE = 2
 
 
@@ -318,6 +319,8 @@ AUXILIARIES = frozenset(
         "ايضا",
         "جيدا",
         "أرى",
+        "أجد",
+        "نجد",
         "تعرف",
         "تعرفه",
         "تعرفها",
@@ -336,6 +339,8 @@ PREPOSITION_PHRASES = (
     (tuple(normalise(w) for w in "إلى جانب".split()), "loc"),
     (tuple(normalise(w) for w in "بالقرب من".split()), "loc"),
     (tuple(normalise(w) for w in "من أجل".split()), "for"),
+    (tuple(normalise(w) for w in "على أنه".split()), "aux"),  # "as": تعلمه على أنه كوب
+    (tuple(normalise(w) for w in "على أنها".split()), "aux"),
 )
 SEE_WORDS = frozenset(normalise(w) for w in ("ترى", "تري", "تشاهد", "رأيت", "ترين"))
 NAME_INTRODUCERS = (

@@ -129,7 +129,7 @@ POLITE_PHRASES = tuple(
 AUXILIARIES = frozenset(
     """can could would will shall should may might must do does did you i we me us now
     just quickly again also then and so go try want need like to of for let let's please
-    there too very really now up down away over here what's now okay well oh um uh
+    there too very really now up down away over here what's now okay well oh um uh as
     """.split()
 )
 SEE_WORDS = frozenset("see sees seeing saw notice".split())

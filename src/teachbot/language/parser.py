@@ -70,7 +70,7 @@ _SLOT_KINDS = frozenset({"colour", "shape", "type", "place", "size", "function",
 _NOUN_KINDS = ("type", "category", "place")
 _ADJECTIVE_KINDS = frozenset({"colour", "shape", "size"})
 # Categories too general to name the object ("the red thing", مكانك "your place").
-_GENERIC = frozenset({"thing", "place"})
+_GENERIC = frozenset({"thing", "place", "room", "furniture"})
 
 # Function roles.
 DET, DEM, PRON, COP, LOC, GOAL, SRC, USED, FOR, AUX, NEG, SEE, POLITE, NAME_INTRO = (
@@ -397,6 +397,9 @@ _AR_NEG_IMPERATIVE = frozenset({arabic.normalise("لا")})
 _ALI = arabic.normalise("علي")
 _REMEMBER = frozenset({"remember", "recall", arabic.normalise("تتذكر"), arabic.normalise("تذكر")})
 _DISCOURSE_VERBS = frozenset({"look", "learn"})
+_WANT = frozenset(
+    {"want", "need", *(arabic.normalise(w) for w in ("أريد", "أحتاج", "نريد", "نحتاج", "أود"))}
+)
 
 
 def _is_noun(tok: Token) -> bool:
@@ -484,8 +487,8 @@ def _fill_slots(tokens: list[Token], intent: Intent, skip: set[int]) -> _Slots:
             noun = tok.sense("place", "type", "category")
             if noun is None:
                 continue  # an adjective inside the phrase ("on the red table")
-            as_target = (intent in NEEDS_TARGET and local_pp != SRC) or (
-                intent in (Intent.BRING, Intent.RELEASE, Intent.TRACK) and local_pp == GOAL
+            as_target = (intent in (Intent.PUT, Intent.RELEASE) and local_pp != SRC) or (
+                intent in (Intent.BRING, Intent.TRACK) and local_pp == GOAL
             )
             if as_target:
                 slots.target_place = slots.target_place or noun.concept
@@ -631,6 +634,12 @@ def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str 
         v = verb_at(i)
         if v is not None and tokens[i].senses[0].kind == "verb" and v.concept in VERB_INTENTS:
             return VERB_INTENTS[v.concept], {i}, None
+    # "I want the blue bottle", أريد الزجاجة الزرقاء: a wish for an object is a fetch.
+    if any(tokens[i].word in _WANT for i in range(min(3, len(tokens)))) and any(
+        tokens[i].sense("type") for i in content
+    ):
+        want = next(i for i in range(min(3, len(tokens))) if tokens[i].word in _WANT)
+        return Intent.BRING, {want}, None
     # 7. yes / no questions: "is an apple a fruit?", هل التفاحة فاكهة؟ (what, with
     #    the category); "is the ball in the kitchen?", هل الكرة في المطبخ؟ (where).
     first_word = tokens[0].word
