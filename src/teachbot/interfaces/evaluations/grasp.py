@@ -149,6 +149,58 @@ def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int =
     }
 
 
+def model_checks(*, configurations: int = 100, seed: int = 0) -> dict:
+    """How well the simulator matches its models: each arm joint's open-loop
+    step against the plant 400/(s^2+50s), the position loop against its
+    closed-loop transfer function (both as the largest error over 0.3 s, in
+    % of the response), and seed 001 eq. 1-6 forward kinematics against
+    MuJoCo's body positions (largest error, metres, over random poses)."""
+    import control as ct
+    from teachbot.control.kinematics import ARM_JOINTS, forward_kinematics
+    from teachbot.robot.sim.world import ServoParams, SimWorld
+
+    out: dict = {"open_loop_error_pct": {}, "closed_loop_error_pct": {}}
+    params = ServoParams()
+    b, a = params.plant_gain, params.plant_pole
+    for joint in ARM_JOINTS[:4]:
+        for mode in ("plant", "servo"):
+            with SimWorld(mode=mode, scene_size=(32, 24), arm_size=(32, 24)) as w:
+                q0 = w.joint_states().positions[joint]
+                if mode == "plant":
+                    w.set_plant_inputs({joint: 0.05})
+                    system = 0.05 * ct.tf([b], [1.0, a, 0.0])
+                else:
+                    step = 0.2 if q0 + 0.2 <= w.geometry.limit(joint)[1] else -0.2
+                    w.set_joint_targets({joint: q0 + step})
+                    system = step * ct.tf([b * params.kp], [1.0, a + b * params.kd, b * params.kp])
+                t, q = [0.0], [0.0]
+                for _ in range(30):
+                    w.wait(0.01)
+                    t.append(w.time)
+                    q.append(w.joint_states().positions[joint] - q0)
+            _, y = ct.step_response(system, T=np.array(t))
+            err = float(np.max(np.abs(np.array(q) - y)) / np.max(np.abs(y)) * 100)
+            key = "open_loop_error_pct" if mode == "plant" else "closed_loop_error_pct"
+            out[key][joint] = err
+    rng = np.random.default_rng(seed)
+    worst = 0.0
+    bodies = {"yaw": "turret", "shoulder": "upper_arm", "elbow": "forearm", "wrist": "wrist",
+              "roll": "hand"}
+    with SimWorld(scene_size=(32, 24), arm_size=(32, 24)) as w:
+        for _ in range(configurations):
+            q = {j: float(rng.uniform(*w.geometry.limit(j))) for j in ARM_JOINTS}
+            for j, v in q.items():
+                w.data.qpos[w._qadr[j]] = v
+            w._mj.mj_forward(w.model, w.data)
+            points = forward_kinematics(q, w.geometry)
+            for point, body in bodies.items():
+                worst = max(worst, float(np.linalg.norm(points[point] - w.body_position(body))))
+            worst = max(worst, float(np.linalg.norm(points["grasp"] - w.grasp_site_position())))
+    out["fk_max_error_m"] = worst
+    out["fk_configurations"] = configurations
+    return out
+
+
 def evaluate_tracking(n_seeds: int, *, max_episodes: int = 80, budget: int = 20,
                       progress: bool = True) -> dict:
     """Seed 000 §2D inside the simulator: episodes until the greedy policy is
@@ -203,6 +255,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
                       layout=args.layout, mono=args.mono)
     if args.tracking > 0:
         result["tracking"] = evaluate_tracking(args.tracking)
+    result["model_checks"] = model_checks()
     if args.json:
         print(json.dumps(result))
         return 0
@@ -228,6 +281,13 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         print(f"  {kind:9s} {q:.3f}")
     for colour, q in result["roi_q_by_colour"].items():
         print(f"  {colour:9s} {q:.3f}")
+    m = result["model_checks"]
+    print("servo match, largest error in % of the response over 0.3 s: open loop "
+          + ", ".join(f"{j} {v:.2f}" for j, v in m["open_loop_error_pct"].items())
+          + "; closed loop " + ", ".join(f"{j} {v:.2f}" for j, v in
+                                         m["closed_loop_error_pct"].items()))
+    print(f"forward kinematics vs MuJoCo bodies: largest error {m['fk_max_error_m']:.2e} m "
+          f"over {m['fk_configurations']} poses")
     if "tracking" in result:
         t = result["tracking"]
         print(f"centring learnt in the simulator over {t['seeds']} seeds: guided "
