@@ -237,6 +237,20 @@ class DialogueManager:
                 continue  # a kind the lexicon does not take (e.g. the root): skip the word
         return lexicon
 
+    def _wait(
+        self,
+        state: str,
+        *,
+        pending: dict[str, Any] | None = None,
+        learning: _Learning | None = None,
+    ) -> None:
+        """Enter a waiting state (trigger ``ask_<state>``) holding what its answer needs."""
+        getattr(self, f"ask_{state}")()
+        if pending is not None:
+            self._pending = pending
+        if learning is not None:
+            self._learning = learning
+
     def _teach_lexicon(self, word: str, language: str, concept: str, kind: str) -> None:
         self._names.clear()
         self._recognised = {}
@@ -858,20 +872,16 @@ class DialogueManager:
             return self._say("see_nothing")
         label = self._recognise(target)
         if label is None:
-            self._learning = _Learning(
+            learning = _Learning(
                 obj=target, colour=target.colour, shape=target.shape, language=self.language
             )
-            self._learning.asked.add("type")
-            learning = self._learning
-            self.ask_learn_type()
-            self._learning = learning
+            learning.asked.add("type")
+            self._wait("learn_type", learning=learning)
             return self._say(
                 "unknown_object",
                 phrase=self._phrase(colour=target.colour, shape=target.shape, article=False),
             )
-        self._pending = {"obj": target, "label": label[0]}
-        self.ask_classify_confirm()
-        self._pending = {"obj": target, "label": label[0]}
+        self._wait("classify_confirm", pending={"obj": target, "label": label[0]})
         phrase = self._phrase(type=label[0], colour=target.colour, shape=target.shape)
         return self._say(
             "this_is" if label[1] >= 0.6 else "this_is_unsure",
@@ -906,9 +916,7 @@ class DialogueManager:
     def _start_teaching(self, command: Command) -> str:
         name = command.object.type
         assert name is not None
-        self._pending = {"name": name, "surface": None, "command": command}
-        self.ask_teach_confirm()
-        self._pending = {"name": name, "surface": None, "command": command}
+        self._wait("teach_confirm", pending={"name": name, "surface": None, "command": command})
         target = self._in_focus(command.object)
         colour = command.object.colour or (target.colour if target else None)
         return self._say(
@@ -1260,9 +1268,7 @@ class DialogueManager:
         answer = self.store.where_is(type=desc.type, colour=desc.colour, shape=desc.shape)
         phrase = self._desc_phrase(desc)
         if answer is None:
-            self._pending = {"desc": desc}
-            self.ask_where_place()
-            self._pending = {"desc": desc, "asked_again": False}
+            self._wait("where_place", pending={"desc": desc, "asked_again": False})
             return self._say("ask_where", phrase=phrase, it=self._it(desc.type or desc.shape))
         how = replies.HOW_KNOWN.get(answer.source or "", {}).get(self.language, "")
         return self._say("is_at", phrase=phrase, where=self._place_words(answer.chain), how=how)
