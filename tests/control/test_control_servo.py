@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import control as ct
 from teachbot.control.pid import IncrementalPID, PositionalPID, from_per_sample
@@ -126,3 +128,13 @@ def test_load_disturbance_needs_integral_action():
     with pytest.raises(ValueError, match="input_disturbance"):
         simulate_loop(PositionalPID(1, 0, 0, dt=0.01), servo_plant(), n_steps=3,
                       input_disturbance=[0.0])
+
+
+@settings(max_examples=50, deadline=None)
+@given(values=st.lists(st.floats(-1e3, 1e3), min_size=2, max_size=200),
+       band=st.floats(0.001, 0.5))
+def test_step_metrics_never_crash_on_finite_responses(values, band):
+    t = np.arange(len(values), dtype=float) * 0.01
+    m = step_metrics(t, values, settling_band=band)
+    assert m.overshoot >= 0
+    assert m.settling_time == np.inf or 0 <= m.settling_time <= t[-1]
