@@ -10,7 +10,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from simple_pid import PID
 
-from teachbot.control.pid import IncrementalPID, PositionalPID, from_per_sample, to_per_sample
+from teachbot.control.pid import (
+    IncrementalPID,
+    PositionalPID,
+    from_per_sample,
+    from_standard_form,
+    to_per_sample,
+)
 from teachbot.control.servo import SEED_GAINS, servo_plant, simulate_loop
 
 FORMS = [PositionalPID, IncrementalPID]
@@ -103,6 +109,29 @@ def test_simple_pid_converge_system(cls, on_measurement):
         c = pid.update(5, pv)
         pv = pv + c * 1.0 - 1.0
     assert abs(pv - 5) < 0.1
+
+
+@pytest.mark.parametrize("cls", FORMS)
+def test_simple_pid_starting_output(cls):
+    # simple-pid: PID(1, 0, 0, setpoint=10, starting_output=25); pid(10) == 25.
+    pid = cls(1, 0, 0, dt=0.01, starting_output=25)
+    assert pid.update(10, 10) == 25
+
+
+@settings(max_examples=30, deadline=None)
+@given(u0=st.floats(-5, 5), errors=st.lists(st.floats(-2, 2), min_size=1, max_size=20))
+def test_both_forms_agree_with_a_starting_output(u0, errors):
+    a = PositionalPID(2.0, 3.0, 0.01, dt=0.01, starting_output=u0)
+    b = IncrementalPID(2.0, 3.0, 0.01, dt=0.01, starting_output=u0)
+    for e in errors:
+        assert a.update(e, 0.0) == pytest.approx(b.update(e, 0.0), abs=1e-9)
+
+
+def test_standard_form_of_eq7():
+    assert from_standard_form(2.0, 0.5, 0.1) == pytest.approx((2.0, 4.0, 0.2))
+    assert from_standard_form(2.0, float("inf"), 0.0) == (2.0, 0.0, 0.0)
+    with pytest.raises(ValueError, match="Ti"):
+        from_standard_form(1.0, 0.0, 0.1)
 
 
 def test_clamp_limits_with_none():

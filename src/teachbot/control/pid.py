@@ -25,6 +25,8 @@ Options shared by both:
   set-point step gives no derivative kick.
 - ``derivative_filter_tau``: first-order low-pass (backward Euler) on the D
   term, time constant in seconds (0 = no filter).
+- ``starting_output``: the constant ``u0`` of eq. 7, the output while the
+  error is zero (in the positional form it starts the integral sum).
 - Initial state: past errors are 0 (the difference equation with zero initial
   conditions, so the loop equals :func:`teachbot.control.servo.discrete_pid_tf`);
   the past measurement is taken equal to the first measurement, so derivative
@@ -36,10 +38,26 @@ from __future__ import annotations
 import math
 from typing import Literal
 
-__all__ = ["IncrementalPID", "PositionalPID", "from_per_sample", "to_per_sample"]
+__all__ = [
+    "IncrementalPID",
+    "PositionalPID",
+    "from_per_sample",
+    "from_standard_form",
+    "to_per_sample",
+]
 
 AntiWindup = Literal["clamp", "conditional", "none"]
 _ANTI_WINDUP = ("clamp", "conditional", "none")
+
+
+def from_standard_form(kp: float, ti: float, td: float) -> tuple[float, float, float]:
+    """Parallel gains ``(Kp, Kp/Ti, Kp Td)`` of seed 001 eq. 7's ``Kp [e + 1/Ti ∫e + Td de/dt]``.
+
+    ``ti = inf`` means no integral action.
+    """
+    if not ti > 0 or not td >= 0:
+        raise ValueError(f"need Ti > 0 (inf for none) and Td >= 0 seconds, got {ti!r}, {td!r}")
+    return kp, (0.0 if ti == float("inf") else kp / ti), kp * td
 
 
 def from_per_sample(
@@ -86,6 +104,7 @@ class _PIDBase:
         output_limits: tuple[float | None, float | None] = (None, None),
         derivative_on_measurement: bool = False,
         derivative_filter_tau: float = 0.0,
+        starting_output: float = 0.0,
     ) -> None:
         self.kp = _check_number("kp", kp)
         self.ki = _check_number("ki", ki)
@@ -107,6 +126,7 @@ class _PIDBase:
         if tau < 0:
             raise ValueError(f"derivative_filter_tau must be >= 0 seconds, got {tau!r}")
         self.derivative_filter_tau = tau
+        self.starting_output = _check_number("starting_output", starting_output)
         self.reset()
 
     @property
@@ -118,7 +138,8 @@ class _PIDBase:
         self._prev_error = 0.0
         self._prev_measurement: float | None = None
         self._derivative = 0.0
-        self.output = 0.0
+        # u0 of seed 001 eq. 7: the output before any error (clamped to the limits).
+        self.output = _clamp(self.starting_output, self._lo, self._hi)
         self.components = (0.0, 0.0, 0.0)
 
     def _derivative_term(self, error: float, measurement: float) -> float:
@@ -166,6 +187,8 @@ class PositionalPID(_PIDBase):
     derivative_on_measurement : bool, keyword-only
     derivative_filter_tau : float, keyword-only
         Low-pass time constant of the D term in seconds (0: none).
+    starting_output : float, keyword-only
+        ``u0`` of seed 001 eq. 7 (default 0).
 
     Examples
     --------
@@ -185,6 +208,7 @@ class PositionalPID(_PIDBase):
         anti_windup: AntiWindup = "conditional",
         derivative_on_measurement: bool = False,
         derivative_filter_tau: float = 0.0,
+        starting_output: float = 0.0,
     ) -> None:
         if anti_windup not in _ANTI_WINDUP:
             raise ValueError(f"anti_windup must be one of {_ANTI_WINDUP}, got {anti_windup!r}")
@@ -197,11 +221,13 @@ class PositionalPID(_PIDBase):
             output_limits=output_limits,
             derivative_on_measurement=derivative_on_measurement,
             derivative_filter_tau=derivative_filter_tau,
+            starting_output=starting_output,
         )
 
     def reset(self) -> None:
         super().reset()
-        self._integral = 0.0
+        # The integral carries u0, so a loop at its set point starts at u0.
+        self._integral = self.output
 
     def update(self, setpoint: float, measurement: float) -> float:
         """One sample: return the clamped control output for this error."""
