@@ -59,12 +59,12 @@
     <site name="place_tray" pos="-0.10 -0.80 0.0" size="0.01" rgba="0 0 0 0"/>
     <site name="place_user" pos="-0.70 0.0 0.0" size="0.01" rgba="0 0 0 0"/>
 
-    <!-- a fixed third-person camera that follows the robot, for videos -->
-    <camera name="overview" mode="targetbody" target="base" pos="-0.5 -1.1 1.2" fovy="60"/>
     <body name="base" pos="0 0 0" childclass="robot">
       <joint name="base_x" type="slide" axis="1 0 0" armature="0" damping="0"/>
       <joint name="base_y" type="slide" axis="0 1 0" armature="0" damping="0"/>
       <joint name="base_yaw" type="hinge" axis="0 0 1" armature="0" damping="0"/>
+      <!-- third-person camera for videos: follows the base, keeps its world orientation -->
+      <camera name="overview" mode="track" pos="-0.45 -0.6 0.75" xyaxes="0.8 -0.6 0 0.401 0.535 0.744" fovy="60"/>
       <geom name="chassis" type="box" pos="0 0 0.07" size="0.15 0.11 0.03" mass="5"/>
       <geom name="wheel_fl" class="visual" type="cylinder" pos="0.09 0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.32 0.32 0.34 1"/>
       <geom name="wheel_fr" class="visual" type="cylinder" pos="0.09 -0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.32 0.32 0.34 1"/>
