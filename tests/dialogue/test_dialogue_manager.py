@@ -120,6 +120,13 @@ def test_classification_correction_goes_to_learning(dm, store):
     assert {o.type for o in store.objects(colour="red", shape="circle")} == {"ball", "apple"}
 
 
+def test_a_new_name_as_the_answer_to_a_classification(dm, store):
+    store.record_object("ball", colour="red", shape="circle")
+    dm.handle(C("what", colour="red", shape="circle"))
+    turn = dm.handle(C("answer", unknown=["gizmo"]))
+    assert turn.state == "teach_confirm" and "gizmo" in turn.reply
+
+
 def test_learning_dialogue_for_unknown_object_then_find(dm, store, scene):
     turn = dm.handle(C("what", colour="yellow", shape="triangle"))
     assert turn.state == "learn_type" and "yellow triangle" in turn.reply

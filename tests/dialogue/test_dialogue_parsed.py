@@ -67,6 +67,45 @@ def test_teaching_then_restart_same_file(tmp_path):
     assert turns[1].state == "idle" and scene2.actions[-1] == ("fetch", "o1")
 
 
+def test_arabic_teaching_learning_and_syntax_dialogues():
+    dm, scene = make()
+    turns = run(
+        dm,
+        [
+            "تعلم",
+            "هذه كرة حمراء",
+            "لا",
+            "هذه كرة حمراء",
+            "نعم",  # teach, refuse, confirm
+            "ما هذه الدائرة الحمراء؟",
+            "نعم",  # classification confirmed
+            "ما هذا المربع الأزرق؟",
+            "أداة",
+            "لعبة",
+            "للعب",  # learning dialogue
+            "ابحث عن الأداة",  # the learned thing is found
+            "أحضر",
+            "المربع الأزرق",  # syntax error: missing object
+            "ما هذا المثلث الأصفر؟",  # not in view
+        ],
+    )
+    assert [t.state for t in turns[:5]] == [
+        "teach_name",
+        "teach_confirm",
+        "teach_name",
+        "teach_confirm",
+        "idle",
+    ]
+    assert "كرة حمراء" in turns[5].reply and turns[5].state == "classify_confirm"
+    assert turns[8].state == "learn_category" and turns[10].state == "idle"
+    assert dm.store.is_a("أداة", "toy")
+    assert "على اليمين" in turns[11].reply
+    assert turns[12].state == "syntax_missing"
+    assert scene.actions[-2:] == [("point_at", "o2"), ("fetch", "o2")]
+    assert "لست متأكدا" in turns[14].reply
+    assert all(ARABIC.search(t.reply) for t in turns) and all(t.error is None for t in turns)
+
+
 def test_speaker_name_is_stored_with_learned_words():
     dm, _ = make()
     assert dm.respond("my name is Sara").reply == "Nice to meet you, Sara."

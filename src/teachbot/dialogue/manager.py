@@ -652,18 +652,26 @@ class DialogueManager:
     def _in_focus(self, desc: ObjectDescription | None = None) -> SeenObject | None:
         """The object "this" refers to: the one matching ``desc``, else the only
         or the most central, largest object in view."""
-        if desc is not None and (desc.colour or desc.shape):
-            # Perception may miss a slot (no shape model): relax one slot at a time.
-            for probe in (
-                replace(desc, type=None),
-                replace(desc, type=None, shape=None),
-                replace(desc, type=None, colour=None),
-            ):
-                if probe.colour or probe.shape:
-                    found, _sure = self._matches(probe)
-                    if found:
-                        return found[0]
         objects = self._visible()
+        if desc is not None and (desc.colour or desc.shape):
+            # A slot perception could not tell (no shape model, say) does not
+            # rule an object out; one that contradicts the description does.
+            def fits(obj: SeenObject) -> int | None:
+                score = 0
+                for wanted, seen in ((desc.colour, obj.colour), (desc.shape, obj.shape)):
+                    if wanted is None:
+                        continue
+                    if seen is not None and seen != wanted:
+                        return None
+                    score += seen == wanted
+                return score
+
+            scored = [(fits(o), o) for o in objects]
+            candidates = [(score, o) for score, o in scored if score is not None]
+            if not candidates:
+                return None
+            best = max(score for score, _ in candidates)
+            objects = [o for score, o in candidates if score == best]
         if not objects:
             return None
         return min(
@@ -868,6 +876,8 @@ class DialogueManager:
 
     def _classify(self, command: Command) -> str:
         target = self._in_focus(command.object)
+        if target is None and (command.object.colour or command.object.shape):
+            return self._say("not_sure", phrase=self._desc_phrase(command.object, definite=False))
         if target is None:
             return self._say("see_nothing")
         label = self._recognise(target)
@@ -904,11 +914,12 @@ class DialogueManager:
             self.ask_learn_type()
             self._learning = learning
             return self._say("ask_type")
-        if command.intent in (Intent.TEACH, Intent.ANSWER) and (
-            command.object.type or command.unknown_words
-        ):
+        if command.intent in (Intent.TEACH, Intent.ANSWER) and command.object.type:
             self.finish()
             return self._start_teaching(command)
+        if command.intent in (Intent.TEACH, Intent.ANSWER) and command.unknown_words:
+            self.finish()
+            return self._confirm_new_name(command, " ".join(command.unknown_words))
         return None
 
     # ------------------------------------------------------------------ teaching (seed 002)
