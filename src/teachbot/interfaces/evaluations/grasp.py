@@ -106,9 +106,14 @@ def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int =
             "sim_seconds": ep.outcome["sim_seconds"],
             "wall_seconds": ep.outcome["wall_seconds"],
             "centring_steps": ep.outcome["centring_steps"],
+            "position_error": (
+                float(np.linalg.norm(np.subtract(ep.outcome["final_object_position"],
+                                                 ep.true_final_position)))
+                if ep.outcome["final_object_position"] and ep.true_final_position else None),
         })
     wall = time.perf_counter() - t0
     successes = sum(e["success"] for e in episodes)
+    errors = [e["position_error"] for e in episodes if e["position_error"] is not None]
     causes = Counter(e["cause"] for e in episodes if not e["success"])
     by_verb: dict[str, list[bool]] = defaultdict(list)
     for e in episodes:
@@ -133,6 +138,8 @@ def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int =
         "mean_sim_seconds": float(np.mean([e["sim_seconds"] for e in episodes])),
         "mean_wall_seconds": float(np.mean([e["wall_seconds"] for e in episodes])),
         "mean_centring_steps": float(np.mean([e["centring_steps"] for e in episodes])),
+        "mean_position_error_m": float(np.mean(errors)) if errors else float("nan"),
+        "max_position_error_m": float(np.max(errors)) if errors else float("nan"),
         "roi_q_mean": float(np.mean(qs)) if qs else float("nan"),
         "roi_q_median": float(np.median(qs)) if qs else float("nan"),
         "roi_q_all_colours_mean": float(np.mean([r["q_all"] for r in q_rows])) if q_rows
@@ -271,6 +278,9 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     print(f"mean {result['mean_sim_seconds']:.1f} s simulated, "
           f"{result['mean_wall_seconds']:.2f} s wall per task, "
           f"{result['mean_centring_steps']:.1f} Q-centring steps")
+    print(f"robot's estimate of the final object position: mean error "
+          f"{result['mean_position_error_m'] * 100:.1f} cm, largest "
+          f"{result['max_position_error_m'] * 100:.1f} cm")
     print(f"RoI quality q: mean {result['roi_q_mean']:.3f}, median {result['roi_q_median']:.3f} "
           f"over {result['roi_objects']} objects (seed's best average {SEED_BEST_Q})")
     print(f"  one all-colour extraction instead of asking for the colour: "
