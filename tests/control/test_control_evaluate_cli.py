@@ -12,7 +12,9 @@ def test_evaluate_pid_json_and_plot(tmp_path, capsys):
     code = main(["evaluate", "pid", "--json", "--quiet", "--tune-iterations", "3",
                  "--duration", "1", "--plot", str(plot)])
     assert code == 0
-    result = json.loads(capsys.readouterr().out)
+    text = capsys.readouterr().out
+    assert "Infinity" not in text and "NaN" not in text  # strict JSON
+    result = json.loads(text)
     rows = {r["loop"]: r for r in result["rows"]}
     assert plot.stat().st_size > 10_000
     ideal = rows["seed gains, continuous ideal PID"]

@@ -26,6 +26,7 @@ from teachbot.control.qlearning import (
     run_episode,
 )
 from teachbot.control.tracking_env import TrackingEnv
+from teachbot.interfaces.evaluations.control import strict_json
 
 
 def handle(args: argparse.Namespace, settings: Settings) -> int:
@@ -94,7 +95,7 @@ def handle(args: argparse.Namespace, settings: Settings) -> int:
         "test": scores, "q": np.round(learner.q, 3).tolist(), "saved": args.out,
     }
     if args.json:
-        json.dump(result, sys.stdout, indent=1)
+        json.dump(strict_json(result), sys.stdout, indent=1, allow_nan=False)
         print()
         return 0
     print(f"trained {result['episodes']} episodes with teacher '{args.teacher}' "

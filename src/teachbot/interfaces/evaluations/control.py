@@ -204,7 +204,7 @@ def _print_pid(result: dict[str, Any]) -> None:
 def handle_pid(args: argparse.Namespace, settings: Settings) -> int:
     result = run_pid(args)
     if args.json:
-        json.dump(result, sys.stdout, indent=1, default=_json_default)
+        json.dump(strict_json(result), sys.stdout, indent=1, allow_nan=False)
         print()
     else:
         _print_pid(result)
@@ -393,17 +393,26 @@ def _fmt(summary: dict[str, float], with_range: bool = False) -> str:
 def handle_qlearning(args: argparse.Namespace, settings: Settings) -> int:
     result = run_qlearning(args)
     if args.json:
-        json.dump(result, sys.stdout, indent=1, default=_json_default)
+        json.dump(strict_json(result), sys.stdout, indent=1, allow_nan=False)
         print()
     else:
         _print_qlearning(result)
     return 0
 
 
-def _json_default(value: Any) -> Any:
+def strict_json(value: Any) -> Any:
+    """``value`` with numpy scalars as Python numbers and inf / nan as None (strict JSON)."""
+    if isinstance(value, dict):
+        return {str(k): strict_json(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [strict_json(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return strict_json(value.tolist())
     if isinstance(value, np.generic):
-        return value.item()
-    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+        value = value.item()
+    if isinstance(value, float) and not np.isfinite(value):
+        return None
+    return value
 
 
 def _positive_int(text: str) -> int:
