@@ -389,3 +389,22 @@ def test_wishes_pointing_drop_targets_and_as(text, intent, slots, target):
         assert getattr(command.object, name) == value, command
     assert command.target_place == target
     assert command.problem is None, command.problem
+
+
+@pytest.mark.parametrize(
+    ("text", "intent"),
+    [
+        ("you will find the ball in the living room", Intent.TELL_PLACE),
+        ("can you find the ball in the kitchen", Intent.FIND),
+        ("الزجاجة فارغة", Intent.TEACH),
+        ("أخبرني بلونه", Intent.WHAT_COLOUR),
+        ("forget about it", Intent.CANCEL),
+    ],
+)
+def test_statements_and_requests_without_a_head_verb(text, intent):
+    assert parse(text).intent == intent
+
+
+def test_unknown_predicate_is_the_new_word():
+    command = parse("الزجاجة فارغة")
+    assert command.object.type == "bottle" and command.answer == "فارغة"

@@ -476,7 +476,7 @@ _VERBS = (
     _E(
         "cancel",
         "verb",
-        ("cancel", "never mind", "nevermind", "forget it", "abort"),
+        ("cancel", "never mind", "nevermind", "forget it", "forget about it", "abort"),
         ("ألغ", "الغ", "ألغي", "إلغاء", "الغاء", "انس", "انسى"),
     ),
 )

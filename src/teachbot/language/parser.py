@@ -594,6 +594,17 @@ def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str 
     # 4. an imperative verb heading the utterance beats later question words
     #    ("describe what you see", صف ما تراه).
     head_verb = verb_at(head)
+    # "you will find the ball in the kitchen": a statement of where it is.
+    if (
+        not question
+        and len(tokens) > 2
+        and tokens[0].word == "you"
+        and tokens[1].word in ("will", "can", "could", "may", "might", "should")
+        and head_verb is not None
+        and head_verb.concept == "find"
+        and any(t.role == LOC for t in tokens)
+    ):
+        return Intent.TELL_PLACE, {head}, None
     embedded_question = (
         head_tok.word in _REMEMBER
         and len(content) > 1
@@ -739,7 +750,11 @@ def _arabic_predicate(tokens: list[Token], content: list[int]) -> bool:
         return False
     if not _is_noun(words[0]):
         return False
-    return any(not w.article and w.has_slot for w in words[1:])
+    # An unknown indefinite predicate is a new word for the subject: الزجاجة فارغة.
+    return any(
+        not w.article and (w.has_slot or (w.unknown and not w.word.startswith("ال")))
+        for w in words[1:]
+    )
 
 
 def parse(text: str, lexicon: Lexicon | None = None, *, language: str | None = None) -> Command:
