@@ -19,12 +19,13 @@ from teachbot.types import Command
 
 SLOTS = ("type", "colour", "shape", "size", "place", "target_place", "function")
 COLUMNS = ("utterance", "intent", *SLOTS, "split")
-SPLITS = ("dev", "test", "heldout", "heldout2", "heldout3", "heldout4", "heldout5")
+SPLITS = ("dev", "test", "heldout", "heldout2", "heldout3", "heldout4", "heldout5", "heldout6")
 """dev: looked at while improving the parser; test: written with dev, not looked
 at; heldout: written after freezing the parser, scored once, then looked at;
 heldout2: written after a second freeze, scored once, not fixed for; heldout3:
 written after a third freeze, scored once, then fixed; heldout4: written later,
-scored once, then fixed; heldout5: written after the final parser change,
+scored once, then fixed; heldout5: written after a later change, scored
+once, then fixed; heldout6: written after the session's final parser change,
 scored once, never fixed for."""
 
 
