@@ -16,6 +16,7 @@ from teachbot.control.servo import (
     discretise,
     long_time_grid,
     pid_tf,
+    servo_open_loop_response,
     servo_plant,
     simulate_loop,
     step_metrics,
@@ -138,3 +139,12 @@ def test_step_metrics_never_crash_on_finite_responses(values, band):
     m = step_metrics(t, values, settling_band=band)
     assert m.overshoot >= 0
     assert m.settling_time == np.inf or 0 <= m.settling_time <= t[-1]
+
+
+def test_open_loop_response_matches_python_control():
+    t = np.linspace(0, 0.2, 2001)
+    position, velocity = servo_open_loop_response(t, u=0.5)
+    reference = ct.forced_response(servo_plant(), t, np.full(t.shape, 0.5))
+    np.testing.assert_allclose(position, np.asarray(reference.outputs).ravel(), atol=1e-6)
+    assert velocity[-1] == pytest.approx(4.0, rel=1e-3)  # 400/50 * 0.5
+    np.testing.assert_allclose(np.gradient(position, t)[1:], velocity[1:], atol=5e-3)

@@ -34,6 +34,7 @@ __all__ = [
     "discretise",
     "long_time_grid",
     "pid_tf",
+    "servo_open_loop_response",
     "servo_plant",
     "simulate_loop",
     "step_metrics",
@@ -57,6 +58,25 @@ def servo_plant(*, gain: float = 400.0, pole: float = 50.0) -> ct.TransferFuncti
     if not (np.isfinite(pole) and pole > 0):
         raise ValueError(f"plant pole must be a positive finite number, got {pole!r}")
     return ct.tf([gain], [1.0, pole, 0.0])
+
+
+def servo_open_loop_response(
+    t: ArrayLike, *, u: float = 1.0, gain: float = 400.0, pole: float = 50.0
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Position and velocity of the plant ``gain / (s^2 + pole s)`` under a constant input.
+
+    Exact: ``v(t) = (gain/pole) u (1 - e^{-pole t})`` and
+    ``y(t) = (gain/pole) u (t - (1 - e^{-pole t}) / pole)``, from rest at 0.
+    A simulated joint driven by a constant actuator signal should follow
+    these (the simulator matches its actuators to them).
+    """
+    servo_plant(gain=gain, pole=pole)  # validates
+    t = np.asarray(t, dtype=float)
+    if np.any(t < 0) or not np.all(np.isfinite(t)):
+        raise ValueError("t must be finite and >= 0")
+    k = gain / pole
+    decay = np.exp(-pole * t)
+    return k * u * (t - (1.0 - decay) / pole), k * u * (1.0 - decay)
 
 
 def discretise(
