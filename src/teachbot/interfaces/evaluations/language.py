@@ -24,9 +24,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "accuracy (per slot, and exact match of intent plus all slots) and "
         "parse latency. Figures are given for all rows and per split: dev rows "
         "were looked at while improving the parser, test rows were written at "
-        "the same time but not looked at, heldout rows were written after the "
-        "parser was frozen (scored once, then fixed), heldout2 rows after the "
-        "last change (scored once, never fixed for).",
+        "the same time but not looked at, heldout .. heldout6 rows were each "
+        "written after a freeze of the parser and scored once before any fix "
+        "(docs/EVALUATION.md ## Language gives those first scores).",
     )
     parser.add_argument(
         "--data",
