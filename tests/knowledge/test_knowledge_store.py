@@ -246,3 +246,13 @@ def test_is_a_cycles_taught_by_users_terminate(store):
 def test_ancestors_nearest_first(store):
     assert store.ancestors("apple")[:2] == ["fruit", "food"]
     assert store.ancestors("no_such_thing") == []
+
+
+def test_very_long_names_are_clipped_consistently(store):
+    long_name = "x" * 500
+    assert store.add_concept(long_name, parents=["toy"])
+    assert store.has_concept(long_name) and store.is_a(long_name, "toy")
+    store.add_word("y" * 400, "en", long_name)
+    assert store.concept_for_word("y" * 400, "en") == "x" * 200
+    store.set_place("z" * 300, type=long_name)
+    assert store.where_is(type=long_name).chain == ("z" * 200,)

@@ -1466,8 +1466,8 @@ def _concept_id(surface: str, language: str) -> str:
     without the article ال (the lexicon strips it from what people type)."""
     words = surface.strip().split()
     if language == "en":
-        return "_".join(w.casefold() for w in words)
-    return " ".join(_strip_article(w) for w in words)
+        return "_".join(w.casefold() for w in words)[:200]
+    return " ".join(_strip_article(w) for w in words)[:200]
 
 
 def _strip_article(word: str) -> str:

@@ -13,7 +13,7 @@ from __future__ import annotations
 from sqlalchemy import select, text
 from sqlalchemy.orm import Session
 
-from teachbot.knowledge.schema import Concept, ConceptProperty, Place
+from teachbot.knowledge.schema import Concept, ConceptProperty, Place, clip_name
 
 #: Properties that hold one value: a nearer definition hides an inherited one
 #: (an apple's own colour wins over "fruit" colours). Others accumulate.
@@ -62,12 +62,13 @@ def ancestors(session: Session, name: str) -> list[str]:
     (``benchmarks/bench_knowledge.py``). Returns ``[]`` for an unknown name;
     cycles are cut at :data:`MAX_DEPTH`.
     """
-    rows = session.execute(_ANCESTORS, {"name": name, "max_depth": MAX_DEPTH}).all()
+    rows = session.execute(_ANCESTORS, {"name": clip_name(name), "max_depth": MAX_DEPTH}).all()
     return [row[0] for row in rows]
 
 
 def is_a(session: Session, name: str, category: str) -> bool:
     """True if ``name`` is ``category`` or inherits from it ("is an apple food?")."""
+    name, category = clip_name(name), clip_name(category)
     return name == category or category in ancestors(session, name)
 
 
@@ -88,7 +89,9 @@ def descendants(
     list of str
         Sorted names, ``category`` itself excluded.
     """
-    rows = session.execute(_DESCENDANTS, {"name": category, "max_depth": MAX_DEPTH}).all()
+    rows = session.execute(
+        _DESCENDANTS, {"name": clip_name(category), "max_depth": MAX_DEPTH}
+    ).all()
     return [name for name, kind in rows if kinds is None or kind in kinds]
 
 
@@ -99,7 +102,7 @@ def inherited_properties(session: Session, name: str) -> dict[str, list[str]]:
     others (``used_for`` ...) collect values from the concept and all its
     ancestors, nearest first, without repeats.
     """
-    chain = [name, *ancestors(session, name)]
+    chain = [clip_name(name), *ancestors(session, name)]
     rows = session.execute(
         select(Concept.name, ConceptProperty.key, ConceptProperty.value)
         .join(ConceptProperty, ConceptProperty.concept_id == Concept.id)
@@ -128,7 +131,7 @@ def place_chain(session: Session, name: str) -> list[str]:
 
     Returns ``[]`` for an unknown place; a containment cycle is cut where it repeats.
     """
-    place = session.scalar(select(Place).where(Place.name == name))
+    place = session.scalar(select(Place).where(Place.name == clip_name(name)))
     chain: list[str] = []
     seen: set[int] = set()
     while place is not None and place.id not in seen:

@@ -58,6 +58,15 @@ CONCEPT_KINDS = (
 #: Where a fact came from.
 ORIGINS = ("seed", "dialogue", "import", "upgrade", "perception")
 
+#: Longest name or word stored (the columns are String(200); PostgreSQL enforces it).
+MAX_NAME = 200
+
+
+def clip_name(name: str) -> str:
+    """A name as stored and looked up: at most :data:`MAX_NAME` characters."""
+    return name[:MAX_NAME].strip()
+
+
 #: Levels of the place hierarchy, outermost first.
 PLACE_LEVELS = ("room", "furniture", "spot")
 

@@ -40,7 +40,10 @@ from teachbot.knowledge.schema import (
     Place,
     SchemaVersion,
     Word,
+    clip_name,
 )
+
+_clip = clip_name
 
 EXPORT_FORMAT = "teachbot-memory"
 ROOT_CONCEPT = "thing"
@@ -49,11 +52,11 @@ _ARABIC_DIACRITICS = {chr(c) for c in range(0x064B, 0x0653)} | {"\u0670", "\u064
 
 def normalise_word(text_: str, language: str) -> str:
     """The form words are stored and looked up in: NFC, trimmed, English case-folded,
-    Arabic without diacritics and tatweel."""
+    Arabic without diacritics and tatweel, at most ``MAX_NAME`` (200) characters."""
     word = unicodedata.normalize("NFC", text_).strip()
     if language == "ar":
-        return "".join(ch for ch in word if ch not in _ARABIC_DIACRITICS)
-    return " ".join(word.casefold().split())
+        return _clip("".join(ch for ch in word if ch not in _ARABIC_DIACRITICS))
+    return _clip(" ".join(word.casefold().split()))
 
 
 def _now() -> datetime:
@@ -484,7 +487,7 @@ class KnowledgeStore:
     # ------------------------------------------------------------------ internal helpers
 
     def _concept(self, session: Session, name: str) -> Concept | None:
-        return session.scalar(select(Concept).where(Concept.name == name))
+        return session.scalar(select(Concept).where(Concept.name == _clip(name)))
 
     def _ensure_concept(
         self,
@@ -495,6 +498,7 @@ class KnowledgeStore:
         origin: str = "dialogue",
         speaker: str | None = None,
     ) -> Concept:
+        name = _clip(name)
         concept = self._concept(session, name)
         if concept is not None:
             return concept
@@ -565,6 +569,7 @@ class KnowledgeStore:
         origin: str = "dialogue",
         by_name: Mapping[str, _Vocab] | None = None,
     ) -> Place:
+        name = _clip(name)
         place = session.scalar(select(Place).where(Place.name == name))
         if place is None:
             place = Place(name=name, level=self._level_for(session, name, by_name), origin=origin)
@@ -657,7 +662,7 @@ class KnowledgeStore:
             rows = session.execute(
                 select(Word.text, Word.form, Word.is_synonym)
                 .join(Concept, Concept.id == Word.concept_id)
-                .where(Concept.name == concept, Word.language == language)
+                .where(Concept.name == _clip(concept), Word.language == language)
                 .order_by(Word.id)
             ).all()
         if not rows:
@@ -734,7 +739,7 @@ class KnowledgeStore:
                 joinedload(ObjectRecord.concept), joinedload(ObjectRecord.place)
             )
             if type is not None:
-                names = [type]
+                names = [_clip(type)]
                 if include_subtypes:
                     names += ontology.descendants(session, type)
                 query = query.join(Concept, Concept.id == ObjectRecord.concept_id).where(
@@ -844,7 +849,7 @@ class KnowledgeStore:
         name = (
             normalise_word(name, "en")
             if name.isascii()
-            else unicodedata.normalize("NFC", name).strip()
+            else _clip(unicodedata.normalize("NFC", name).strip())
         )
         if not name:
             raise ValueError("concept name must contain a visible character, got an empty name")
@@ -1299,6 +1304,14 @@ class KnowledgeStore:
                     )
                     added["events"] += 1
                 session.flush()
+                if replace and self.engine.dialect.name == "postgresql":
+                    # Explicit object ids do not move PostgreSQL's sequence: do it here.
+                    session.execute(
+                        text(
+                            "SELECT setval(pg_get_serial_sequence('objects', 'id'), "
+                            "COALESCE(MAX(id), 1)) FROM objects"
+                        )
+                    )
         except (KeyError, TypeError) as exc:
             raise ValueError(
                 f"memory import: malformed export ({type(exc).__name__}: {exc})"
