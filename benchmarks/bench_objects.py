@@ -1,7 +1,8 @@
 """Benchmark of object learning (seed 002 ensemble) against scikit-learn baselines.
 
-Measured on one BLAS thread (the "one core" of the issue), medians of
-repeated runs, COIL-100 views from ``../shared/data`` (or argv[1]):
+Measured as CPU time of this process on one BLAS and one OpenCV thread
+(the "one core" of the issue), medians of repeated runs, COIL-100 views
+from ``../shared/data`` (or argv[1]):
 
 1. features per RoI: TinyPic, colour & texture, SIFT and ORB keypoint hash;
    baseline OpenCV ``calcHist`` 8x8x8 HSV histogram, and plain SIFT
@@ -39,13 +40,20 @@ from teachbot.vision.features import EXTRACTORS
 from teachbot.vision.image import read_image
 
 
+def clock() -> float:
+    """CPU seconds of this process: with one BLAS and one OpenCV thread this is the
+    one-core time, and other users of the shared machine do not inflate it as
+    much as they inflate wall time (both are printed in the header)."""
+    return time.process_time()
+
+
 def median_time(fn, *, repeat: int = 5, number: int = 1) -> float:
     times = []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = clock()
         for _ in range(number):
             fn()
-        times.append((time.perf_counter() - t0) / number)
+        times.append((clock() - t0) / number)
     return statistics.median(times)
 
 
@@ -57,6 +65,9 @@ def line(name: str, ours: float, base: float, base_name: str, unit: str = "ms") 
 
 def main() -> int:
     data = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("../shared/data")
+    cv2.setNumThreads(1)
+    wall0 = time.perf_counter()
+    cpu0 = time.process_time()
     labels = [f"obj{i}" for i in range(1, 12)]
     views = load_labelled_dir(data / "coil-100", labels=labels)
     y = np.array([v.label for v in views])
@@ -106,18 +117,18 @@ def main() -> int:
 
         def teach():
             ens.fit_features(sub, y[first])  # back to the memory of 10 (not timed below)
-            t0 = time.perf_counter()
+            t0 = clock()
             ens.add_object(new_rois, "obj11")
-            return time.perf_counter() - t0
+            return clock() - t0
 
         t_add = statistics.median(teach() for _ in range(5))
 
         def refit():
             fresh = HybridEnsemble()
-            t0 = time.perf_counter()
-            extra = fresh.extract(new_rois)
+            t0 = clock()
+            fresh.extract(new_rois)
             fresh.fit_features(full, y[train])
-            return time.perf_counter() - t0 + 0 * len(extra)
+            return clock() - t0
 
         t_refit = statistics.median(refit() for _ in range(5))
         line("add_object (warm-started RPROP)", t_add, t_refit, "ensemble refit from scratch", "s")
@@ -133,16 +144,27 @@ def main() -> int:
                         for v in views]).astype(np.float32)
         knn = KNeighborsClassifier(n_neighbors=1).fit(raw[train], y[train])
         t_knn = median_time(lambda: [knn.predict(raw[i : i + 1]) for i in test[:50]]) / 50
+        raw_train, y_train = raw[train], y[train]
+        sq_train = (raw_train**2).sum(axis=1)
+
+        def numpy_1nn(x):
+            return y_train[np.argmin(sq_train - 2.0 * (raw_train @ x))]
+
+        t_np = median_time(lambda: [numpy_1nn(raw[i]) for i in test[:50]]) / 50
         sk.fit_features(full, y[train])
         t_sk_vote = median_time(
             lambda: [sk.predict_proba_features(f) for f in one_feats]) / len(probe)
         line("classify (features + 10 learners + vote)", t_one, t_knn, "sklearn 1-NN raw pixels")
+        line("classify (features + 10 learners + vote)", t_one, t_np, "numpy 1-NN raw pixels")
         line("vote only (10 learners, from features)", t_vote, t_knn, "sklearn 1-NN raw pixels")
         line("vote only (10 learners, from features)", t_vote, t_sk_vote,
              "10 x sklearn MLPClassifier vote")
         print(f"{'':<44} target <= 2 ms: end to end "
               f"{'met' if t_one <= 2e-3 else 'NOT met'}, from features "
               f"{'met' if t_vote <= 2e-3 else 'NOT met'}")
+    wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
+    print(f"\nwhole run: wall {wall:.1f} s, CPU {cpu:.1f} s (wall/CPU {wall / cpu:.2f}: "
+          "above 1 means the machine was shared)")
     return 0
 
 
