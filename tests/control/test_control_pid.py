@@ -270,3 +270,35 @@ def test_bad_gain_and_inputs_raise():
         PositionalPID(1, 0, 0, dt=0.01, anti_windup="bogus")
     with pytest.raises(ValueError, match="finite"):
         PositionalPID(1, 0, 0, dt=0.01).update(float("inf"), 0)
+
+
+@settings(max_examples=30, deadline=None)
+@given(b=st.floats(0, 1), steps=st.lists(st.tuples(st.floats(-2, 2), st.floats(-2, 2)),
+                                        min_size=1, max_size=20))
+def test_both_forms_agree_with_a_setpoint_weight(b, steps):
+    a = PositionalPID(2.0, 3.0, 0.01, dt=0.01, setpoint_weight=b)
+    c = IncrementalPID(2.0, 3.0, 0.01, dt=0.01, setpoint_weight=b)
+    for sp, y in steps:
+        assert a.update(sp, y) == pytest.approx(c.update(sp, y), abs=1e-9)
+
+
+def test_setpoint_weight_softens_steps_but_not_load_rejection():
+    gains = (15.0, 400.0, 0.15)
+    step = {}
+    load = {}
+    for b in (1.0, 0.1):
+        _, y, _ = simulate_loop(PositionalPID(*gains, dt=0.01, setpoint_weight=b,
+                                              derivative_on_measurement=True),
+                                servo_plant(), n_steps=200)
+        step[b] = y.max()
+        # A load after the step has settled (2 s): the weight only scales the set point.
+        disturbance = np.where(np.arange(400) >= 200, -2.0, 0.0)
+        _, y_load, _ = simulate_loop(
+            PositionalPID(*gains, dt=0.01, setpoint_weight=b, derivative_on_measurement=True),
+            servo_plant(), n_steps=400, input_disturbance=disturbance)
+        load[b] = y_load[200:]
+    assert step[0.1] < step[1.0] - 0.1
+    np.testing.assert_allclose(load[0.1], load[1.0], atol=1e-6)
+    assert np.abs(1 - load[1.0]).max() > 0.05  # the load did disturb the loop
+    with pytest.raises(ValueError, match="setpoint_weight"):
+        PositionalPID(1, 0, 0, dt=0.01, setpoint_weight=1.5)

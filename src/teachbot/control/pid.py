@@ -25,6 +25,9 @@ Options shared by both:
   set-point step gives no derivative kick.
 - ``derivative_filter_tau``: first-order low-pass (backward Euler) on the D
   term, time constant in seconds (0 = no filter).
+- ``setpoint_weight`` b in [0, 1]: the P term acts on ``b r - y`` (a
+  two-degree-of-freedom PID; b = 1 is eq. 8). A smaller b softens the
+  response to set-point steps without weakening the rejection of loads.
 - ``starting_output``: the constant ``u0`` of eq. 7, the output while the
   error is zero (in the positional form it starts the integral sum).
 - Initial state: past errors are 0 (the difference equation with zero initial
@@ -105,6 +108,7 @@ class _PIDBase:
         derivative_on_measurement: bool = False,
         derivative_filter_tau: float = 0.0,
         starting_output: float = 0.0,
+        setpoint_weight: float = 1.0,
     ) -> None:
         self.kp = _check_number("kp", kp)
         self.ki = _check_number("ki", ki)
@@ -127,6 +131,10 @@ class _PIDBase:
             raise ValueError(f"derivative_filter_tau must be >= 0 seconds, got {tau!r}")
         self.derivative_filter_tau = tau
         self.starting_output = _check_number("starting_output", starting_output)
+        weight = _check_number("setpoint_weight", setpoint_weight)
+        if not 0 <= weight <= 1:
+            raise ValueError(f"setpoint_weight must be in [0, 1], got {setpoint_weight!r}")
+        self.setpoint_weight = weight
         self.reset()
 
     @property
@@ -136,6 +144,7 @@ class _PIDBase:
     def reset(self) -> None:
         """Forget all past errors, measurements and outputs."""
         self._prev_error = 0.0
+        self._prev_p_error = 0.0
         self._prev_measurement: float | None = None
         self._derivative = 0.0
         # u0 of seed 001 eq. 7: the output before any error (clamped to the limits).
@@ -189,6 +198,8 @@ class PositionalPID(_PIDBase):
         Low-pass time constant of the D term in seconds (0: none).
     starting_output : float, keyword-only
         ``u0`` of seed 001 eq. 7 (default 0).
+    setpoint_weight : float, keyword-only
+        Set-point weight b of the P term (default 1: plain PID).
 
     Examples
     --------
@@ -209,6 +220,7 @@ class PositionalPID(_PIDBase):
         derivative_on_measurement: bool = False,
         derivative_filter_tau: float = 0.0,
         starting_output: float = 0.0,
+        setpoint_weight: float = 1.0,
     ) -> None:
         if anti_windup not in _ANTI_WINDUP:
             raise ValueError(f"anti_windup must be one of {_ANTI_WINDUP}, got {anti_windup!r}")
@@ -222,6 +234,7 @@ class PositionalPID(_PIDBase):
             derivative_on_measurement=derivative_on_measurement,
             derivative_filter_tau=derivative_filter_tau,
             starting_output=starting_output,
+            setpoint_weight=setpoint_weight,
         )
 
     def reset(self) -> None:
@@ -233,7 +246,8 @@ class PositionalPID(_PIDBase):
         """One sample: return the clamped control output for this error."""
         sp, y = self._inputs(setpoint, measurement)
         error = sp - y
-        p = self.kp * error
+        p_error = self.setpoint_weight * sp - y
+        p = self.kp * p_error
         d = self._derivative_term(error, y)
         integral = self._integral + self.ki * self.dt * error
         if self.anti_windup == "clamp":
@@ -248,6 +262,7 @@ class PositionalPID(_PIDBase):
         self._integral = integral
         self._derivative = d
         self._prev_error = error
+        self._prev_p_error = p_error
         self._prev_measurement = y
         self.output = output
         self.components = (p, integral, d)
@@ -266,13 +281,15 @@ class IncrementalPID(_PIDBase):
         """One sample: ``u_k = clamp(u_{k-1} + du_k)``; returns ``u_k``."""
         sp, y = self._inputs(setpoint, measurement)
         error = sp - y
-        dp = self.kp * (error - self._prev_error)
+        p_error = self.setpoint_weight * sp - y
+        dp = self.kp * (p_error - self._prev_p_error)
         di = self.ki * self.dt * error
         d = self._derivative_term(error, y)
         dd = d - self._derivative
         output = _clamp(self.output + dp + di + dd, self._lo, self._hi)
         self._derivative = d
         self._prev_error = error
+        self._prev_p_error = p_error
         self._prev_measurement = y
         self.output = output
         self.components = (dp, di, dd)

@@ -38,6 +38,8 @@ class TuningResult:
     itae: float
     evaluations: int
     load_step: float = 0.0
+    setpoint_weight: float = 1.0
+    """Set-point weight b of the P term (1 unless tuned)."""
     load_peak_error: float | None = None
     """Largest |1 - y| after the load step (None without one)."""
     load_recovery_time: float | None = None
@@ -58,6 +60,7 @@ class TuningResult:
             "itae": self.itae,
             "evaluations": self.evaluations,
             "load_step": self.load_step,
+            "setpoint_weight": self.setpoint_weight,
             "load_peak_error": self.load_peak_error,
             "load_recovery_time": self.load_recovery_time,
             **self.metrics.as_dict(),
@@ -74,6 +77,7 @@ def simulate_step(
     derivative_filter_tau: float = 0.0,
     load_step: float = 0.0,
     load_time: float = 0.0,
+    setpoint_weight: float = 1.0,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Unit step of the saturated sampled loop the tuner optimises: ``(t, y, u)``.
 
@@ -86,6 +90,7 @@ def simulate_step(
         output_limits=output_limits,
         derivative_on_measurement=True,
         derivative_filter_tau=derivative_filter_tau,
+        setpoint_weight=setpoint_weight,
     )
     plant_d = plant if plant.dt else discretise(plant, dt=dt)
     n = round(duration / dt) + 1
@@ -103,6 +108,7 @@ def load_recovery(
     load_time: float = 0.3,
     duration: float = 3.0,
     derivative_filter_tau: float = 0.0,
+    setpoint_weight: float = 1.0,
 ) -> tuple[float, float]:
     """How the step-settled loop copes with a load step at ``load_time``.
 
@@ -113,7 +119,8 @@ def load_recovery(
     t, y, _ = simulate_step(gains, plant, dt=dt, duration=load_time + duration,
                             output_limits=output_limits,
                             derivative_filter_tau=derivative_filter_tau,
-                            load_step=load_step, load_time=load_time)
+                            load_step=load_step, load_time=load_time,
+                            setpoint_weight=setpoint_weight)
     after = t >= load_time - 1e-12
     peak = float(np.abs(1.0 - y[after]).max())
     recovery = step_metrics(t[after] - load_time + dt, y[after]).settling_time
@@ -132,6 +139,7 @@ def tune_pid(
     derivative_filter_tau: float = 0.0,
     bounds: tuple[tuple[float, float], ...] = ((0.1, 100.0), (0.01, 1000.0), (1e-4, 1.0)),
     load_step: float = 0.0,
+    tune_setpoint_weight: bool = False,
     maxiter: int = 60,
     seed: int = 0,
 ) -> TuningResult:
@@ -160,6 +168,10 @@ def tune_pid(
         If non-zero, each evaluation also applies this step load at the plant
         input at ``t = horizon`` and adds the ITAE of the recovery (time from
         the load step) to the cost, so the integral term has work to do.
+    tune_setpoint_weight : bool, keyword-only
+        Also tune the set-point weight b in [0.05, 1] of the P term (a 2-DOF
+        PID), which lets a strong integral term coexist with a step without
+        overshoot.
     maxiter : int, keyword-only
         Differential-evolution generations.
     seed : int, keyword-only
@@ -184,11 +196,14 @@ def tune_pid(
     def cost(log_gains: NDArray[np.float64]) -> float:
         nonlocal evaluations
         evaluations += 1
-        gains = tuple(float(g) for g in np.exp(log_gains))
+        values = np.exp(log_gains)
+        gains = (float(values[0]), float(values[1]), float(values[2]))
+        weight = float(values[3]) if tune_setpoint_weight else 1.0
         t, y, _ = simulate_step(gains, plant_d, dt=dt, duration=duration,
                                 output_limits=output_limits,
                                 derivative_filter_tau=derivative_filter_tau,
-                                load_step=load_step, load_time=horizon if loaded else np.inf)
+                                load_step=load_step, load_time=horizon if loaded else np.inf,
+                                setpoint_weight=weight)
         if not np.all(np.isfinite(y)) or np.abs(y).max() > 1e3:
             return 1e6
         error = np.abs(1.0 - y)
@@ -206,6 +221,8 @@ def tune_pid(
         return itae + penalty
 
     log_bounds = [(np.log(b0), np.log(b1)) for b0, b1 in bounds]
+    if tune_setpoint_weight:
+        log_bounds.append((np.log(0.05), 0.0))
     found = optimize.differential_evolution(
         cost, log_bounds, maxiter=maxiter, seed=seed, tol=1e-8, polish=False, popsize=12
     )
@@ -217,10 +234,13 @@ def tune_pid(
         options={"xatol": 1e-4, "fatol": 1e-9, "maxiter": 400},
     )
     best = polished.x if polished.fun < found.fun else found.x
-    kp, ki, kd = (float(g) for g in np.exp(best))
+    values = np.exp(best)
+    kp, ki, kd = (float(g) for g in values[:3])
+    weight = float(values[3]) if tune_setpoint_weight else 1.0
     t, y, _ = simulate_step((kp, ki, kd), plant_d, dt=dt, duration=verify_time,
                             output_limits=output_limits,
-                            derivative_filter_tau=derivative_filter_tau)
+                            derivative_filter_tau=derivative_filter_tau,
+                            setpoint_weight=weight)
     horizon_mask = t <= horizon
     itae = float(np.sum(t[horizon_mask] * np.abs(1 - y[horizon_mask])) * dt)
     peak = recovery = None
@@ -228,9 +248,11 @@ def tune_pid(
         peak, recovery = load_recovery((kp, ki, kd), plant_d, dt=dt, load_step=load_step,
                                        output_limits=output_limits, load_time=horizon,
                                        duration=verify_time,
-                                       derivative_filter_tau=derivative_filter_tau)
+                                       derivative_filter_tau=derivative_filter_tau,
+                                       setpoint_weight=weight)
     return TuningResult(kp=kp, ki=ki, kd=kd, dt=dt, output_limits=(float(lo), float(hi)),
                         derivative_filter_tau=derivative_filter_tau,
                         metrics=step_metrics(t, y, final_value=1.0), itae=itae,
                         evaluations=evaluations, load_step=float(load_step),
+                        setpoint_weight=weight,
                         load_peak_error=peak, load_recovery_time=recovery)

@@ -89,7 +89,7 @@ def run_pid(args: argparse.Namespace) -> dict[str, Any]:
     kp, ki, kd = SEED_GAINS
     rows: list[dict[str, Any]] = []
     curves: dict[str, tuple[np.ndarray, np.ndarray]] = {}
-    steps = tqdm(total=9, desc="pid", file=sys.stderr, disable=args.quiet)
+    steps = tqdm(total=11, desc="pid", file=sys.stderr, disable=args.quiet)
 
     loop = closed_loop(pid_tf(kp, ki, kd), servo_plant())
     t = long_time_grid()
@@ -116,21 +116,27 @@ def run_pid(args: argparse.Namespace) -> dict[str, Any]:
         steps.update()
     load = -abs(args.load)
     for dt in (0.001, 0.01):
-        for load_aware in (False, True):
+        for load_aware, two_dof in ((False, False), (True, False), (True, True)):
             tuned = tune_pid(servo_plant(), dt=dt, output_limits=(-args.u_max, args.u_max),
                              maxiter=args.tune_iterations, seed=0,
-                             load_step=load if load_aware else 0.0)
+                             load_step=load if load_aware else 0.0,
+                             tune_setpoint_weight=two_dof)
+            b = tuned.setpoint_weight
             tt, yy, uu = simulate_step(tuned.gains, servo_plant(), dt=dt,
                                        duration=args.duration,
-                                       output_limits=tuned.output_limits)
+                                       output_limits=tuned.output_limits, setpoint_weight=b)
             peak, recovery = load_recovery(tuned.gains, servo_plant(), dt=dt, load_step=load,
-                                           output_limits=tuned.output_limits)
-            kind = f"ITAE + load {load:g}" if load_aware else "ITAE"
+                                           output_limits=tuned.output_limits,
+                                           setpoint_weight=b)
+            kind = "ITAE" if not load_aware else f"ITAE + load {load:g}"
+            if two_dof:
+                kind += f", b={b:.2f}"
             row = {"loop": f"tuned ({kind}, |u| <= {args.u_max:g}), dt={dt*1e3:g} ms",
                    "dt": dt, "kp": tuned.kp, "ki": tuned.ki, "kd": tuned.kd,
                    **step_metrics(tt, yy).as_dict(), "peak_u": float(np.abs(uu).max()),
                    "itae": tuned.itae, "evaluations": tuned.evaluations,
                    "load_step": load, "load_peak_error": peak, "load_recovery_time": recovery,
+                   "setpoint_weight": b,
                    "goal_met": bool(tuned.metrics.overshoot <= 2.0
                                     and tuned.metrics.settling_time <= 0.08)}
             rows.append(row)
