@@ -82,3 +82,20 @@ def test_wrong_or_damaged_files_are_refused(views, tmp_path):
     np.savez(path, **arrays)
     with pytest.raises(ValueError, match="version 7"):
         load_appearance(path)
+
+
+def test_appearance_memory_learns_saves_and_reopens(views, tmp_path):
+    from teachbot.knowledge.appearance import AppearanceMemory
+
+    path = appearance_path(tmp_path / "kb.db")
+    memory = AppearanceMemory(path)
+    assert memory.recognise(views[0].roi) is None and not path.exists()
+    memory.learn(views[0].roi, views[0].label)  # one view: nothing to tell it from
+    assert memory.recognise(views[5].roi) == (views[0].label, 1.0)
+    for label in ("obj4", "obj13", "obj28"):
+        memory.learn([v.roi for v in views[::2] if v.label == label], label)
+    again = AppearanceMemory(path)
+    assert again.labels == ["obj13", "obj28", "obj4"]
+    test = list(views[1::2])
+    hits = sum(again.recognise(v.roi)[0] == v.label for v in test)
+    assert hits >= 0.8 * len(test)

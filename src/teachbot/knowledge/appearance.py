@@ -19,7 +19,7 @@ import json
 import os
 import tempfile
 import zipfile
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -119,3 +119,54 @@ def load_appearance(
         return HybridEnsemble.from_state(arrays, meta, extractors=extractors)
     except KeyError as exc:
         raise ValueError(f"{path}: entry {exc} missing; the file is damaged") from None
+
+
+class AppearanceMemory:
+    """The taught appearances of objects, kept in one file and saved after every lesson.
+
+    A thin owner of a :class:`HybridEnsemble` for the agent layer: it loads
+    the file if it exists (an empty memory otherwise), and every
+    :meth:`learn` retrains and writes the file atomically, so a lesson is
+    never lost by a later crash.
+
+    Parameters
+    ----------
+    path : path-like
+        The appearance file, e.g. ``appearance_path(settings.knowledge.db_url)``.
+    ensemble_factory : callable, optional
+        Builds the empty ensemble when there is no file (the seed's set-up
+        by default).
+    """
+
+    def __init__(
+        self,
+        path: str | os.PathLike[str],
+        *,
+        ensemble_factory: Callable[[], HybridEnsemble] = HybridEnsemble,
+    ) -> None:
+        self.path = Path(path)
+        try:
+            self.ensemble = load_appearance(self.path)
+        except FileNotFoundError:
+            self.ensemble = ensemble_factory()
+
+    @property
+    def labels(self) -> list[str]:
+        """The objects taught so far, sorted."""
+        return [str(c) for c in self.ensemble.classes_]
+
+    def learn(self, rois: RoiPic | Sequence[RoiPic], label: str) -> None:
+        """Teach one or more views of ``label`` (new or known), then save."""
+        views = [rois] if isinstance(rois, RoiPic) else list(rois)
+        self.ensemble.add_object(views, label)
+        save_appearance(self.ensemble, self.path)
+
+    def recognise(self, roi: RoiPic) -> tuple[str, float] | None:
+        """``(label, confidence)``, label ``"unknown"`` below 0.45; None if nothing taught.
+
+        With a single object taught there is nothing to tell it from: every
+        view is that object, with confidence 1.
+        """
+        if self.ensemble.labels.size == 0:
+            return None
+        return self.ensemble.classify(roi)
