@@ -188,6 +188,12 @@ def evaluate(directory: Path, args: argparse.Namespace) -> dict:
         **seed_precision_recall(y[test], pred, conf).to_dict(),
         "learners": len(ens.learners),
     }
+    # Every test view the ensemble did not get right and confident (fp or fn).
+    misses = [
+        {"file": views[i].file, "label": str(y[i]), "predicted": str(p), "confidence": float(c)}
+        for i, p, c in zip(test, pred, conf, strict=True)
+        if p != y[i] or c < ens.threshold
+    ]
     baseline = raw_pixel_baseline(directory, [v.file for v in views], y, train, test)
     per_block = args.train // args.blocks
     return {
@@ -209,6 +215,7 @@ def evaluate(directory: Path, args: argparse.Namespace) -> dict:
         "results": rows,
         "baseline_1nn_raw_pixels": baseline,
         "seconds": {"features_per_roi": t_feat, "fit": t_fit, "classify_per_roi": t_pred},
+        "ensemble_misses": misses,
     }
 
 
