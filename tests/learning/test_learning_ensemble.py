@@ -128,3 +128,28 @@ def test_bad_configuration():
         HybridEnsemble([LearnerSpec("smell", RpropMLP())])
     with pytest.raises(ValueError, match="knows no object"):
         HybridEnsemble().predict_proba_features({"tiny_pic": np.zeros((1, 768))})
+
+
+def test_learns_from_the_regions_of_the_vision_pipeline():
+    from teachbot.vision.segment import extract_regions
+    from teachbot.vision.synthetic import synthetic_scene
+
+    rois, labels = [], []
+    for seed in range(16):
+        frame, truth = synthetic_scene(seed=seed, n_objects=4, width=320, height=240)
+        for region in extract_regions(frame):
+            cx, cy = region.centroid
+            # the ground-truth object whose box holds the region's centre names it
+            names = [t.colour for t in truth
+                     if t.bbox[0] <= cx < t.bbox[0] + t.bbox[2]
+                     and t.bbox[1] <= cy < t.bbox[1] + t.bbox[3]]
+            if len(names) == 1:
+                rois.append(region.roi)
+                labels.append(names[0])
+    labels = np.array(labels)
+    half = len(rois) // 2
+    ens = HybridEnsemble().fit(rois[:half], labels[:half])
+    pred, _ = ens.predict(rois[half:])
+    known = np.isin(labels[half:], ens.classes_)
+    assert known.sum() >= 10
+    assert (pred[known] == labels[half:][known]).mean() >= 0.9
