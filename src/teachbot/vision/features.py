@@ -9,7 +9,10 @@ Three extractors, each a pure function of a :class:`~teachbot.types.RoiPic`
 * :func:`colour_texture_features` -- the twelve colour and texture features
   of seed 002 Table 1, 79 values (layout in :data:`COLOUR_TEXTURE_LAYOUT`).
 * :func:`keypoint_hash` -- the seed's "standardised SURF" with a free
-  detector (SIFT by default, ORB on request), a 256-bin histogram.
+  detector (``detector="sift"`` or ``"orb"``; the ensemble uses ORB, as
+  fast and as good here, docs/EVALUATION.md), a 256-bin histogram.
+* :func:`zernike_shape_features` -- optional, issue 3's neuro-Zernike
+  magnitudes of the mask (12 values).
 
 Degenerate input
 ----------------
