@@ -32,3 +32,16 @@ def test_table_output_and_bad_options(data_dir, capsys):
     assert "FEATURE=NUMBER" in capsys.readouterr().err
     assert main(["evaluate", "objects", "--data", str(data_dir)]) == 2
     assert "labels.csv" in capsys.readouterr().err
+
+
+def test_open_set_report(data_dir, capsys):
+    rc = main(["evaluate", "objects", "--data", str(data_dir / "coil-100"), "--objects", "4",
+               "--unseen", "1", "--outputs", "raw", "--json"])
+    assert rc == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["objects"] == 3 and report["outputs"] == "raw"
+    open_set = report["unseen_objects"]
+    assert open_set["objects"] == ["obj4"] and open_set["views"] == 24
+    assert 0.0 <= open_set["ensemble"]["unknown_rate"] <= 1.0
+    assert main(["evaluate", "objects", "--data", str(data_dir / "coil-100"), "--objects", "3",
+                 "--unseen", "2"]) == 2

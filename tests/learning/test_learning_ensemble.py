@@ -121,7 +121,23 @@ def test_state_round_trip_gives_identical_answers(coil):
         HybridEnsemble.from_state(arrays, bad)
 
 
+def test_raw_outputs_are_the_networks_own_and_survive_the_state(coil):
+    _rois, y, train, test, feats = coil
+    ens = HybridEnsemble(seed_learners(colour_texture=2, tiny_pic=0, keypoint=0),
+                         outputs="raw")
+    ens.fit_features(_subset(feats, train), y[train])
+    x = feats["colour_texture"][test]
+    expected = np.mean([s.fitted.decision_function(x) for s in ens.learners], axis=0)
+    got = ens.predict_proba_features(_subset(feats, test))
+    assert np.allclose(got, expected)
+    again = HybridEnsemble.from_state(*ens.to_state())
+    assert again.outputs == "raw"
+    assert np.allclose(again.predict_proba_features(_subset(feats, test)), got)
+
+
 def test_bad_configuration():
+    with pytest.raises(ValueError, match="outputs"):
+        HybridEnsemble(outputs="softmax")
     with pytest.raises(ValueError, match="vote"):
         HybridEnsemble(vote="max")
     with pytest.raises(ValueError, match="unknown feature"):

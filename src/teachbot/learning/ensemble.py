@@ -58,6 +58,7 @@ from teachbot.vision.features import EXTRACTORS
 UNKNOWN = "unknown"
 STATE_VERSION = 1
 VOTES = ("mean", "eq1")
+OUTPUTS = ("normalised", "raw")
 
 #: Feature type -> learner type name used in reports.
 LEARNER_TYPES = {
@@ -166,6 +167,12 @@ class HybridEnsemble:
         Confidence below which the answer is ``"unknown"`` (seed: 0.45).
     vote : {"mean", "eq1"}
         How the learners' confidences are combined (module docstring).
+    outputs : {"normalised", "raw"}
+        What an RPROP learner contributes: its sigmoid outputs divided by
+        their sum (``predict_proba``), or the raw outputs, the seed's ``o``
+        (``decision_function``). Raw outputs stay low for an object never
+        taught, so more of those come out "unknown" (docs/EVALUATION.md);
+        other learners always give ``predict_proba``.
     extractors : mapping, optional
         Feature name -> function(RoiPic) -> 1-d array; the project's
         :data:`~teachbot.vision.features.EXTRACTORS` by default.
@@ -177,10 +184,13 @@ class HybridEnsemble:
         *,
         threshold: float = UNKNOWN_THRESHOLD,
         vote: str = "mean",
+        outputs: str = "normalised",
         extractors: Mapping[str, Callable[[RoiPic], np.ndarray]] | None = None,
     ) -> None:
         if vote not in VOTES:
             raise ValueError(f"vote must be one of {VOTES}, got {vote!r}")
+        if outputs not in OUTPUTS:
+            raise ValueError(f"outputs must be one of {OUTPUTS}, got {outputs!r}")
         if not 0.0 <= threshold <= 1.0:
             raise ValueError(f"threshold must be in [0, 1], got {threshold}")
         self.learners = list(seed_learners() if learners is None else learners)
@@ -198,6 +208,7 @@ class HybridEnsemble:
             spec.name = spec.name or f"{spec.feature}_{i}"
         self.threshold = threshold
         self.vote = vote
+        self.outputs = outputs
         self.memory: dict[str, np.ndarray] = {}
         self.labels = np.array([], dtype=object)
 
@@ -287,7 +298,10 @@ class HybridEnsemble:
         classes = self.classes_.astype(str)
         out = []
         for spec in specs:
-            p = spec.fitted.predict_proba(features[spec.feature])
+            if self.outputs == "raw" and isinstance(spec.fitted, RpropMLP):
+                p = spec.fitted.decision_function(features[spec.feature])
+            else:
+                p = spec.fitted.predict_proba(features[spec.feature])
             full = np.zeros((p.shape[0], classes.size))
             cols = np.searchsorted(classes, np.asarray(spec.fitted.classes_).astype(str))
             full[:, cols] = p
@@ -372,6 +386,7 @@ class HybridEnsemble:
             "version": STATE_VERSION,
             "threshold": self.threshold,
             "vote": self.vote,
+            "outputs": self.outputs,
             "learners": learners,
         }
         return arrays, json.loads(json.dumps(meta))
@@ -402,7 +417,11 @@ class HybridEnsemble:
             for e in meta["learners"]
         ]
         ens = cls(
-            specs, threshold=float(meta["threshold"]), vote=meta["vote"], extractors=extractors
+            specs,
+            threshold=float(meta["threshold"]),
+            vote=meta["vote"],
+            outputs=meta.get("outputs", "normalised"),
+            extractors=extractors,
         )
         ens.memory = {
             k.split("/", 1)[1]: np.asarray(v, dtype=np.float32)

@@ -24,7 +24,13 @@ from tqdm import tqdm
 
 from teachbot.config import Settings
 from teachbot.learning.datasets import SUBSETS, angle_block_split, load_labelled_dir, read_labels
-from teachbot.learning.ensemble import LEARNER_TYPES, VOTES, HybridEnsemble, seed_learners
+from teachbot.learning.ensemble import (
+    LEARNER_TYPES,
+    UNKNOWN,
+    VOTES,
+    HybridEnsemble,
+    seed_learners,
+)
 from teachbot.learning.metrics import seed_precision_recall
 from teachbot.vision.image import read_image
 
@@ -96,6 +102,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default="orb",
         help="detector of the keypoint hash learners (default orb)",
     )
+    p.add_argument(
+        "--outputs",
+        choices=("normalised", "raw"),
+        default="normalised",
+        help="what RPROP learners vote with: outputs divided by their sum (default) or "
+        "the raw sigmoid outputs (the seed's o)",
+    )
+    p.add_argument(
+        "--unseen",
+        type=int,
+        default=0,
+        metavar="K",
+        help="never teach the last K selected objects; report how many of their views "
+        'come out "unknown" (open set)',
+    )
     p.add_argument("--zernike", type=int, default=0, metavar="K",
                    help="add K neuro-Zernike shape learners (not in the seed; slow features)")
     p.add_argument("--weights", default="", metavar="F=G,...",
@@ -153,6 +174,14 @@ def evaluate(directory: Path, args: argparse.Namespace) -> dict:
     y = np.array([v.label for v in views])
     poses = np.array([v.pose_deg for v in views])
     train, test = angle_block_split(y, poses, n_train=args.train, n_blocks=args.blocks)
+    order = list(dict.fromkeys(y.tolist()))
+    if not 0 <= args.unseen <= len(order) - 2:
+        raise ValueError(f"--unseen must leave at least 2 objects to teach, got {args.unseen} "
+                         f"of {len(order)}")
+    unseen_labels = order[len(order) - args.unseen :] if args.unseen else []
+    is_unseen = np.isin(y, unseen_labels)
+    unseen = np.flatnonzero(is_unseen)
+    train, test = train[~is_unseen[train]], test[~is_unseen[test]]
     learners = seed_learners(
         keypoint_feature=f"keypoint_{args.keypoints}",
         zernike=args.zernike,
@@ -160,7 +189,7 @@ def evaluate(directory: Path, args: argparse.Namespace) -> dict:
         random_state=args.seed,
         error_per=args.stop,
     )
-    ens = HybridEnsemble(learners, vote=args.vote)
+    ens = HybridEnsemble(learners, vote=args.vote, outputs=args.outputs)
     t0 = time.perf_counter()
     feats = {name: [] for name in ens.feature_names}
     for v in tqdm(views, desc="features", unit="roi", file=sys.stderr, disable=None):
@@ -194,11 +223,22 @@ def evaluate(directory: Path, args: argparse.Namespace) -> dict:
         for i, p, c in zip(test, pred, conf, strict=True)
         if p != y[i] or c < ens.threshold
     ]
+    open_set = None
+    if unseen.size:
+        # Views of objects never taught: the right answer is "unknown".
+        unseen_feats = {k: v[unseen] for k, v in feats.items()}
+        open_set = {"objects": unseen_labels, "views": int(unseen.size)}
+        for name, members in [
+            *((LEARNER_TYPES.get(f, f), ens.members_of_type(f)) for f in ens.feature_names),
+            ("ensemble", None),
+        ]:
+            u_pred, _ = ens.decide(ens.predict_proba_features(unseen_feats, members=members))
+            open_set[name] = {"unknown_rate": float(np.mean(u_pred == UNKNOWN))}
     baseline = raw_pixel_baseline(directory, [v.file for v in views], y, train, test)
     per_block = args.train // args.blocks
     return {
         "data": str(directory),
-        "objects": int(np.unique(y).size),
+        "objects": int(np.unique(y).size) - len(unseen_labels),
         "views": len(views),
         "train_views": int(train.size),
         "test_views": int(test.size),
@@ -208,6 +248,7 @@ def evaluate(directory: Path, args: argparse.Namespace) -> dict:
             f"test ({args.train} training views per object)"
         ),
         "vote": args.vote,
+        "outputs": args.outputs,
         "stop_rule": args.stop,
         "keypoints": args.keypoints,
         "weights": {s.name: s.weight for s in ens.learners},
@@ -216,6 +257,7 @@ def evaluate(directory: Path, args: argparse.Namespace) -> dict:
         "baseline_1nn_raw_pixels": baseline,
         "seconds": {"features_per_roi": t_feat, "fit": t_fit, "classify_per_roi": t_pred},
         "ensemble_misses": misses,
+        "unseen_objects": open_set,
     }
 
 
@@ -226,7 +268,8 @@ def _print_table(report: dict) -> None:
     )
     print(f"split: {report['split']}")
     print(
-        f"vote: {report['vote']}  stop rule: {report['stop_rule']}  "
+        f"vote: {report['vote']} ({report['outputs']} outputs)  stop rule: "
+        f"{report['stop_rule']}  "
         f"unknown below confidence {report['threshold']}"
     )
     print(f"{'classifier':<28}{'precision':>10}{'recall':>8}{'tp':>6}{'fp':>6}{'fn':>6}")
@@ -237,6 +280,13 @@ def _print_table(report: dict) -> None:
             f"{name:<28}{r['precision']:>10.3f}{r['recall']:>8.3f}"
             f"{r['tp']:>6}{r['fp']:>6}{r['fn']:>6}"
         )
+    open_set = report.get("unseen_objects")
+    if open_set:
+        print(f"never taught: {len(open_set['objects'])} objects, {open_set['views']} views; "
+              'share answered "unknown" (higher is better):')
+        for name, r in open_set.items():
+            if isinstance(r, dict):
+                print(f"  {name:<26}{r['unknown_rate']:>10.3f}")
     s = report["seconds"]
     print(
         f"time: features {s['features_per_roi'] * 1e3:.2f} ms/RoI, training "
