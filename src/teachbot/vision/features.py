@@ -1,6 +1,6 @@
 """Feature extractors of seed 002 §4: fixed-length vectors in [-1, 1] from a RoiPic.
 
-Three extractors, each a pure function of a :class:`~teachbot.types.RoiPic`
+The extractors, each a pure function of a :class:`~teachbot.types.RoiPic`
 (RGB uint8 crop plus boolean object mask):
 
 * :func:`tiny_pic` -- the "pixel pattern" (TinyPic): the isolated object
@@ -9,8 +9,8 @@ Three extractors, each a pure function of a :class:`~teachbot.types.RoiPic`
 * :func:`colour_texture_features` -- the twelve colour and texture features
   of seed 002 Table 1, 79 values (layout in :data:`COLOUR_TEXTURE_LAYOUT`).
 * :func:`keypoint_hash` -- the seed's "standardised SURF" with a free
-  detector (``detector="sift"`` or ``"orb"``; the ensemble uses ORB, as
-  fast and as good here, docs/EVALUATION.md), a 256-bin histogram.
+  detector (``detector="sift"`` or ``"orb"``; the ensemble uses ORB,
+  3x faster and no worse here, docs/EVALUATION.md), a 256-bin histogram.
 * :func:`zernike_shape_features` -- optional, issue 3's neuro-Zernike
   magnitudes of the mask (12 values).
 
