@@ -120,7 +120,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--zernike", type=int, default=0, metavar="K",
                    help="add K neuro-Zernike shape learners (not in the seed; slow features)")
     p.add_argument("--weights", default="", metavar="F=G,...",
-                   help="learner weights g per feature type, e.g. keypoint_sift=0.5 "
+                   help="learner weights g per feature type, e.g. keypoint_orb=0.5 "
                         "(default 1 for all)")
     p.add_argument("--seed", type=int, default=0, help="random seed of the learners")
     p.add_argument("--json", action="store_true", help="print one JSON object")
