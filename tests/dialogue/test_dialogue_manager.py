@@ -391,3 +391,12 @@ def test_any_command_sequence_keeps_the_machine_sane(commands):
         assert turn.reply.strip()
         assert turn.state == "idle" or turn.state in WAITING_STATES
     assert store.check_integrity() == []
+
+
+def test_place_hierarchy_refuses_cycles(dm, store):
+    dm.handle(C("tell_place", type="table", place="kitchen"))
+    turn = dm.handle(C("tell_place", type="kitchen", place="table"))
+    assert turn.reply.startswith("That cannot be") and "on the table" not in turn.reply
+    assert store.place_chain("table") == ["table", "kitchen"]
+    turn = dm.handle(C("tell_place", type="kitchen", place="kitchen"))
+    assert "itself" in turn.reply and turn.error is None

@@ -1227,6 +1227,8 @@ class DialogueManager:
             return None
         obj = command.object
         meaning = obj.type or obj.colour or obj.shape or obj.place or obj.size
+        if meaning is not None and not self.store.has_concept(meaning):
+            meaning = None  # a slot naming nothing the robot knows: learn it as new below
         if meaning is not None and command.intent != Intent.NO:
             self.store.add_word(word, language, meaning, speaker=self.speaker)
             info = self.store.concept(meaning)
@@ -1288,7 +1290,10 @@ class DialogueManager:
         command = self._resolve_words(command)
         desc: ObjectDescription = self._pending["desc"]
         place = command.object.place or command.target_place
-        container = command.target_place if command.object.place and command.target_place else None
+        container = self._safe_container(
+            place,
+            command.target_place if command.object.place and command.target_place else None,
+        )
         if place is None:
             if command.intent not in _ANSWERISH:
                 return None
@@ -1330,6 +1335,12 @@ class DialogueManager:
             "place_learned", phrase=self._desc_phrase(desc), where=self._place_words(chain)
         )
 
+    def _safe_container(self, place: str, container: str | None) -> str | None:
+        """The containing place, unless it would make the hierarchy circular (dropped)."""
+        if container is None or container == place or place in self.store.place_chain(container):
+            return None
+        return container
+
     def _tell_place(self, command: Command) -> str:
         desc = command.object
         place = desc.place or command.target_place
@@ -1338,15 +1349,29 @@ class DialogueManager:
         info = self.store.concept(desc.type) if desc.type else None
         if info is not None and info.kind == "place":
             # "the table is in the kitchen": the place hierarchy, not an object.
+            inner = (
+                self._place_words([desc.type]).split(" ", 1)[-1]
+                if self.language == "en"
+                else self._concept_name(desc.type)
+            )
+            if desc.type == place or desc.type in self.store.place_chain(place):
+                chain = self.store.place_chain(place)
+                outer = self._phrase(type=place, definite=True)
+                if len(chain) > 1:
+                    fact = f"{outer} {'is ' if self.language == 'en' else ''}"
+                    fact += self._place_words(chain[1:])
+                else:
+                    fact = replies.TEMPLATES["place_in_itself"][self.language]
+                return self._say("place_conflict", fact=fact)
             self.store.add_place(desc.type, parent=place, speaker=self.speaker)
             return self._say(
                 "place_learned",
-                phrase=self._place_words([desc.type]).split(" ", 1)[-1]
-                if self.language == "en"
-                else self._concept_name(desc.type),
+                phrase=inner,
                 where=self._place_words(self.store.place_chain(place)),
             )
-        container = command.target_place if desc.place and command.target_place else None
+        container = self._safe_container(
+            place, command.target_place if desc.place and command.target_place else None
+        )
         self.store.set_place(
             place,
             type=desc.type,

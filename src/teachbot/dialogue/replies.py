@@ -151,6 +151,11 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "en": "Please tell me a place, for example 'in the kitchen'.",
         "ar": "أخبرني بمكان من فضلك، مثلا «في المطبخ».",
     },
+    "place_conflict": {"en": "That cannot be: {fact}.", "ar": "لا يمكن ذلك: {fact}."},
+    "place_in_itself": {
+        "en": "a place cannot be inside itself",
+        "ar": "لا يكون المكان داخل نفسه",
+    },
     "place_learned": {
         "en": "Thank you, I will remember that {phrase} is {where}.",
         "ar": "شكرا، سأتذكر أن {phrase} {where}.",
