@@ -136,3 +136,29 @@ def test_bad_requests_raise_clear_errors():
             world.wait(-1)
     with pytest.raises(ValueError, match="mode"):
         SimWorld(mode="magic")
+
+
+def test_the_robots_own_body_is_never_white_or_black_to_the_colour_table():
+    # otherwise the robot would find "the white cube" on its own chassis
+    from teachbot.vision.colour import COLOUR_NAMES, colour_labels
+
+    with SimWorld() as world:
+        m = world.model
+        base_root = m.body_rootid[world._base_body]
+        robot_geoms = [g for g in range(m.ngeom) if m.body_rootid[m.geom_bodyid[g]] == base_root]
+        bad = {COLOUR_NAMES.index("white"), COLOUR_NAMES.index("black")}
+        for heading in (0.0, 1.5, 3.0, -2.0):
+            world.data.qpos[world._qadr["base_yaw"]] = heading
+            world.set_joint_targets({"yaw": heading / 3, "shoulder": 0.8, "elbow": -1.5})
+            world.wait(0.4)
+            for camera in ("scene", "arm"):  # the robot's own cameras
+                frame = world.frame(camera, depth=False)
+                r = world._renderer(frame.intrinsics.width, frame.intrinsics.height)
+                r.enable_segmentation_rendering()
+                r.update_scene(world.data, camera=camera)
+                seg = r.render()
+                r.disable_segmentation_rendering()
+                robot = np.isin(seg[..., 0], robot_geoms) & (seg[..., 1] == 5)
+                labels = colour_labels(frame.rgb)[robot]
+                assert robot.sum() > 0 or camera == "arm"
+                assert np.isin(labels, list(bad)).mean() < 0.01, (camera, heading)

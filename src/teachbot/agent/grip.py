@@ -233,9 +233,12 @@ def _world_points(frame: Frame, mask: np.ndarray) -> np.ndarray:
     return (frame.pose @ cam)[:3].T
 
 
-def _pick_region(regions: list[Region], shapes: tuple[str, ...], min_pixels: int
-                 ) -> Region | None:
-    candidates = [r for r in regions if r.area >= min_pixels]
+def _pick_region(regions: list[Region], shapes: tuple[str, ...], min_pixels: int,
+                 height: int | None = None) -> Region | None:
+    # The head camera sees the robot's own base along its bottom edge; nothing
+    # the robot can reach reaches that edge, so regions touching it are its body.
+    candidates = [r for r in regions if r.area >= min_pixels
+                  and (height is None or r.bbox[1] + r.bbox[3] < height - 1)]
     if not candidates:
         return None
     try:
@@ -294,7 +297,8 @@ def _sight(robot: Robot, task: GripTask, params: GripParams) -> _Sighting | None
     frame = robot.frame("scene", depth=params.head_depth)
     regions = extract_regions(frame.rgb, colour=task.colour,
                               min_area_fraction=params.min_area_fraction)
-    region = _pick_region(regions, KIND_WORDS[task.kind][1], params.min_region_pixels)
+    region = _pick_region(regions, KIND_WORDS[task.kind][1], params.min_region_pixels,
+                          frame.rgb.shape[0])
     if region is None:
         return None
     if not params.head_depth:

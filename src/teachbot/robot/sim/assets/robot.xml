@@ -31,7 +31,7 @@
   <default>
     <geom solref="0.01 1" solimp="0.95 0.99 0.001"/>
     <default class="robot">
-      <geom contype="4" conaffinity="2" rgba="0.5 0.5 0.52 1" density="500"/>
+      <geom contype="4" conaffinity="2" rgba="0.42 0.42 0.44 1" density="500"/>
       <joint armature="0.5" damping="25"/>
     </default>
     <default class="visual">
@@ -66,10 +66,10 @@
       <!-- third-person camera for videos: follows the base, keeps its world orientation -->
       <camera name="overview" mode="track" pos="-0.45 -0.6 0.75" xyaxes="0.8 -0.6 0 0.401 0.535 0.744" fovy="60"/>
       <geom name="chassis" type="box" pos="0 0 0.07" size="0.15 0.11 0.03" mass="5"/>
-      <geom name="wheel_fl" class="visual" type="cylinder" pos="0.09 0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.32 0.32 0.34 1"/>
-      <geom name="wheel_fr" class="visual" type="cylinder" pos="0.09 -0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.32 0.32 0.34 1"/>
-      <geom name="wheel_rl" class="visual" type="cylinder" pos="-0.09 0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.32 0.32 0.34 1"/>
-      <geom name="wheel_rr" class="visual" type="cylinder" pos="-0.09 -0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.32 0.32 0.34 1"/>
+      <geom name="wheel_fl" class="visual" type="cylinder" pos="0.09 0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.38 0.38 0.4 1"/>
+      <geom name="wheel_fr" class="visual" type="cylinder" pos="0.09 -0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.38 0.38 0.4 1"/>
+      <geom name="wheel_rl" class="visual" type="cylinder" pos="-0.09 0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.38 0.38 0.4 1"/>
+      <geom name="wheel_rr" class="visual" type="cylinder" pos="-0.09 -0.125 0.04" zaxis="0 1 0" size="0.04 0.012" rgba="0.38 0.38 0.4 1"/>
       <geom name="mast" class="visual" type="box" pos="-0.10 0 0.25" size="0.012 0.012 0.15"/>
       <geom name="head" class="visual" type="box" pos="-0.10 0 0.42" size="0.02 0.04 0.02"/>
       <!-- head camera: 0.42 m up, 40 degrees down, image x = robot's right -->
@@ -98,11 +98,11 @@
                 <site name="grasp" pos="0.055 0 0" size="0.004" rgba="1 0 0 0"/>
                 <body name="finger_l" pos="0.01 0 0" gravcomp="1">
                   <joint name="finger_l" type="slide" axis="0 1 0" range="0 0.045" armature="0.05" damping="4"/>
-                  <geom name="finger_l" type="box" pos="0.03 0.005 0" size="0.03 0.005 0.012" condim="4" friction="1.5 0.02 0.002" rgba="0.6 0.6 0.62 1"/>
+                  <geom name="finger_l" type="box" pos="0.03 0.005 0" size="0.03 0.005 0.012" condim="4" friction="1.5 0.02 0.002" rgba="0.44 0.44 0.46 1"/>
                 </body>
                 <body name="finger_r" pos="0.01 0 0" gravcomp="1">
                   <joint name="finger_r" type="slide" axis="0 -1 0" range="0 0.045" armature="0.05" damping="4"/>
-                  <geom name="finger_r" type="box" pos="0.03 -0.005 0" size="0.03 0.005 0.012" condim="4" friction="1.5 0.02 0.002" rgba="0.6 0.6 0.62 1"/>
+                  <geom name="finger_r" type="box" pos="0.03 -0.005 0" size="0.03 0.005 0.012" condim="4" friction="1.5 0.02 0.002" rgba="0.44 0.44 0.46 1"/>
                 </body>
               </body>
             </body>
