@@ -116,7 +116,7 @@ def main() -> None:
 
     k = 20
     t_loop = median_time(lambda: [centring_iteration() for _ in range(k)], r) / k
-    rows.append(("perception-action loop Hz", 1 / t_loop, "raw arm render Hz",
+    rows.append(("perception-action loop Hz", 1 / t_loop, "arm frame alone Hz",
                  1 / t_arm, t_arm / t_loop))
     world.close()
 
