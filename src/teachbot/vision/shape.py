@@ -63,6 +63,8 @@ FEATURE_ORDERS = (8, 10, 120, 140)
 FEATURE_REPETITIONS = (0, 2, 4, 6)
 #: Side of the canonical crop the features are computed on (cached basis).
 FEATURE_CROP = 128
+#: Gaussian low-pass (crop pixels) applied before the moments, against aliasing.
+FEATURE_BLUR_SIGMA = 1.0
 
 DEFAULT_MODEL_PATH = Path(__file__).with_name("models") / "shapes_default.npz"
 
@@ -162,6 +164,11 @@ _QUADRATIC_FIT = np.linalg.pinv(np.stack([_M**2, _M, np.ones_like(_M)], axis=1))
 def neuro_zernike_moments(mask: np.ndarray) -> np.ndarray:
     """The 16 complex moments of step (f), shape ``(4 orders, 4 repetitions)``."""
     crop = canonical_crop(mask, FEATURE_CROP)
+    # Orders 120 and 140 oscillate faster than a 64-pixel radius can resolve;
+    # a light low-pass keeps the staircase of the pixel grid (which turns with
+    # the object) from aliasing into them. Measured: four-shapes held-out
+    # triangles 98.7 % -> 100 % (docs/EVALUATION.md).
+    crop = cv2.GaussianBlur(crop, (0, 0), FEATURE_BLUR_SIGMA)
     basis = zernike_basis(FEATURE_CROP, _FEATURE_MOMENTS)
     return basis.moments(crop).reshape(len(FEATURE_ORDERS), len(FEATURE_REPETITIONS))
 
@@ -170,7 +177,8 @@ def neuro_zernike_features(mask: np.ndarray) -> np.ndarray:
     """The seed's 24-value neuro-Zernike vector of one object mask.
 
     Steps: centroid-centred, radius-normalised unit disc (translation and
-    scale invariant; the seed's image-centred disc is not); moments
+    scale invariant; the seed's image-centred disc is not) on a 128 x 128
+    crop, low-passed with sigma 1 px against aliasing; moments
     ``n in (8, 10, 120, 140)``, ``m in (0, 2, 4, 6)`` (f); magnitudes divided
     by their maximum (g); per order, a quadratic fitted over ``m`` to the
     magnitudes and one to the phases (unwrapped along ``m``) (h); their three

@@ -30,10 +30,10 @@ class ShapeRanges:
     rotation_deg: tuple[float, float] = (0.0, 360.0)
     scale: tuple[float, float] = (0.35, 0.9)  # object radius / half canvas
     rectangle_aspect: tuple[float, float] = (1.5, 3.0)
-    perspective: float = 0.08  # max corner displacement / canvas
+    perspective: float = 0.08  # max corner displacement / canvas (uniform from 0)
     outline_probability: float = 0.2
-    noise: float = 0.4  # std of additive pixel noise, before the blur
-    blur_sigma: tuple[float, float] = (0.7, 1.5)
+    noise: float = 0.4  # max std of additive pixel noise (uniform from 0), before the blur
+    blur_sigma: tuple[float, float] = (0.3, 1.5)
 
 
 def _unit_polygon(kind: str, rng: np.random.Generator, ranges: ShapeRanges) -> np.ndarray:
@@ -116,7 +116,9 @@ def render_shape(
     pts += size / 2 + rng.uniform(-free, free, size=2) * 0.6
     if ranges.perspective > 0:
         src = np.float32([[0, 0], [size, 0], [size, size], [0, size]])
-        dst = src + rng.uniform(-1, 1, size=(4, 2)).astype(np.float32) * (ranges.perspective * size)
+        # Strength drawn per shape, so square-on views (no distortion) occur too.
+        strength = rng.uniform(0.0, ranges.perspective) * size
+        dst = src + rng.uniform(-1, 1, size=(4, 2)).astype(np.float32) * strength
         homography = cv2.getPerspectiveTransform(src, dst)
         pts = cv2.perspectiveTransform(pts[None].astype(np.float32), homography)[0]
     canvas = np.zeros((size, size), np.uint8)
@@ -129,7 +131,7 @@ def render_shape(
     grey = canvas.astype(np.float32) / 255.0
     # Noise first, then blur: the blur turns pixel noise into the slightly
     # ragged edge of a segmented camera image instead of a frayed one.
-    grey += rng.normal(0, ranges.noise, grey.shape).astype(np.float32)
+    grey += rng.normal(0, rng.uniform(0.0, ranges.noise), grey.shape).astype(np.float32)
     grey = cv2.GaussianBlur(grey, (0, 0), rng.uniform(*ranges.blur_sigma))
     return grey > 0.5
 

@@ -54,9 +54,13 @@ def true_label(label: str) -> str:
 
 def score(classifier: ShapeClassifier, masks: Sequence[np.ndarray], labels: Sequence[str]) -> dict:
     """Per-class accuracy, overall accuracy, confusion matrix and time per mask."""
-    start = time.perf_counter()
-    predicted = [p for p, _ in classifier.predict(masks)]
-    elapsed = time.perf_counter() - start
+    # One mask at a time, as detect calls it; the median resists the other
+    # jobs of a shared machine.
+    predicted, times = [], []
+    for mask in masks:
+        start = time.perf_counter()
+        predicted.append(classifier.predict([mask])[0][0])
+        times.append(time.perf_counter() - start)
     truth = [true_label(t) for t in labels]
     present = [c for c in SHAPE_LABELS if c in truth]
     confusion = {t: {p: 0 for p in SHAPE_LABELS} for t in present}
@@ -69,7 +73,7 @@ def score(classifier: ShapeClassifier, masks: Sequence[np.ndarray], labels: Sequ
         "per_class": per_class,
         "counts": {t: sum(confusion[t].values()) for t in present},
         "confusion": confusion,
-        "ms_per_mask": 1000.0 * elapsed / max(len(masks), 1),
+        "median_ms_per_mask": 1000.0 * float(np.median(times)) if times else 0.0,
     }
 
 
@@ -82,7 +86,7 @@ def _print_set(name: str, results: dict[str, dict]) -> None:
     print(header + f"{'all':>8}{'ms':>7}")
     for clf, res in results.items():
         cells = "".join(f"{res['per_class'][c]:>10.1f}" for c in classes)
-        print(f"{clf:<14}{cells}{res['accuracy']:>8.2f}{res['ms_per_mask']:>7.2f}")
+        print(f"{clf:<14}{cells}{res['accuracy']:>8.2f}{res['median_ms_per_mask']:>7.2f}")
     for clf, res in results.items():
         print(f"\nconfusion {clf} (rows true, columns predicted)")
         print(" " * 11 + "".join(f"{p[:9]:>10}" for p in SHAPE_LABELS))
