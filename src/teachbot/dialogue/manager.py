@@ -227,10 +227,8 @@ class DialogueManager:
         except ImportError:
             return None
         lexicon = Lexicon()
-        kinds = {name: self.store.concept(name) for _w, _l, name in self.store.learned_words()}
         for word, language, concept in self.store.learned_words():
-            info = kinds.get(concept)
-            kind = info.kind if info is not None else "type"
+            kind = self.store.kind_of(concept) or "type"
             try:
                 lexicon.add(word, language, concept, kind=kind)
             except ValueError:
@@ -436,12 +434,12 @@ class DialogueManager:
         left = []
         for word in command.unknown_words:
             concept = self.store.concept_for_word(word, command.language)
-            info = self.store.concept(concept) if concept else None
-            if info is None:
+            kind = self.store.kind_of(concept) if concept else None
+            if kind is None:
                 left.append(word)
                 continue
             slot = {"colour": "colour", "shape": "shape", "place": "place", "size": "size"}.get(
-                info.kind, "type"
+                kind, "type"
             )
             if getattr(obj, slot) is None:
                 setattr(obj, slot, concept)
@@ -1231,8 +1229,7 @@ class DialogueManager:
             meaning = None  # a slot naming nothing the robot knows: learn it as new below
         if meaning is not None and command.intent != Intent.NO:
             self.store.add_word(word, language, meaning, speaker=self.speaker)
-            info = self.store.concept(meaning)
-            self._teach_lexicon(word, language, meaning, info.kind if info else "type")
+            self._teach_lexicon(word, language, meaning, self.store.kind_of(meaning) or "type")
             self.finish()
             reply = self._say("learned_word", word=word, meaning=self._concept_name(meaning))
             if retry.text or retry.unknown_words:
@@ -1346,8 +1343,7 @@ class DialogueManager:
         place = desc.place or command.target_place
         if place is None or (desc.type is None and desc.colour is None and desc.shape is None):
             return self._say("not_understood")
-        info = self.store.concept(desc.type) if desc.type else None
-        if info is not None and info.kind == "place":
+        if desc.type is not None and self.store.kind_of(desc.type) == "place":
             # "the table is in the kitchen": the place hierarchy, not an object.
             inner = (
                 self._place_words([desc.type]).split(" ", 1)[-1]

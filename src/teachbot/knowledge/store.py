@@ -635,6 +635,11 @@ class KnowledgeStore:
                 ),
             )
 
+    def kind_of(self, name: str) -> str | None:
+        """The kind of a concept ("type", "colour", "place" ...), or None if unknown."""
+        with self._read() as session:
+            return session.scalar(select(Concept.kind).where(Concept.name == _clip(name)))
+
     def concepts(self, *, kind: str | None = None) -> list[str]:
         """Names of all concepts (of one kind), sorted."""
         with self._read() as session:
