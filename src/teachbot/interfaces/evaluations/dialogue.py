@@ -137,6 +137,27 @@ def measure_latency(scripts: list[Path], *, repeats: int, progress=None) -> dict
     return result
 
 
+def warm_session(cycles: int = 40) -> dict[str, dict]:
+    """One long session on one database: ``cycles`` times a new word ("bring the
+    zorbNN" -> the robot asks) and its meaning ("a ball" -> stores the synonym,
+    then fetches). Times the question turns and the learning turns after the
+    first five cycles (SQLAlchemy compiles each statement once per engine)."""
+    from teachbot.agent.controller import Controller
+
+    ask: list[float] = []
+    learn: list[float] = []
+    with tempfile.TemporaryDirectory() as folder:
+        with Controller.open(f"sqlite:///{folder}/warm.db", scene="demo") as controller:
+            for i in range(cycles):
+                word = "zorb" + chr(97 + i % 26) + chr(97 + i // 26 % 26)
+                for text, bucket in ((f"bring the {word}", ask), ("a ball", learn)):
+                    start = time.perf_counter()
+                    controller.respond(text)
+                    if i >= 5:
+                        bucket.append((time.perf_counter() - start) * 1000.0)
+    return {"question_turns": _summary(ask), "learning_turns": _summary(learn)}
+
+
 def learning_test() -> dict[str, object]:
     """The seed 000 test: the same command works after the learning dialogue."""
     from teachbot.agent.controller import Controller
@@ -187,9 +208,15 @@ def handle(args: argparse.Namespace, settings: object) -> int:
     total = args.repeats * sum(len(_lines(s)) for s in scripts)
     with tqdm(total=total, desc="turns", unit="turn", file=sys.stderr) as bar:
         latency = measure_latency(scripts, repeats=args.repeats, progress=bar)
+    warm = warm_session()
     learning = learning_test()
     if args.json:
-        print(json.dumps({"latency": latency, "learning_test": learning}, ensure_ascii=False))
+        print(
+            json.dumps(
+                {"latency": latency, "warm_session": warm, "learning_test": learning},
+                ensure_ascii=False,
+            )
+        )
         return 0
     print(
         f"Reply latency per turn ({len(scripts)} scripts x {args.repeats} runs, "
@@ -203,6 +230,15 @@ def handle(args: argparse.Namespace, settings: object) -> int:
             f"{row['max_ms']} | {row['within_target']:.3f} |"
         )
     print(f"internal errors: {latency['all']['internal_errors']}")
+    print()
+    print("One long session (new word, then its meaning, 40 times; first 5 left out)")
+    print("| turns | n | median ms | p95 ms | max ms | share <= 20 ms |")
+    print("|---|---|---|---|---|---|")
+    for name, row in warm.items():
+        print(
+            f"| {name} | {row['turns']} | {row['median_ms']} | {row['p95_ms']} | "
+            f"{row['max_ms']} | {row['within_target']:.3f} |"
+        )
     print()
     print("Learning test (seed 000: the same command works after the learning dialogue)")
     print(
