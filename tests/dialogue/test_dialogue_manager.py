@@ -400,3 +400,12 @@ def test_place_hierarchy_refuses_cycles(dm, store):
     assert store.place_chain("table") == ["table", "kitchen"]
     turn = dm.handle(C("tell_place", type="kitchen", place="kitchen"))
     assert "itself" in turn.reply and turn.error is None
+
+
+def test_put_carries_the_object_in_view_and_remembers_where(dm, scene, store):
+    turn = dm.handle(C("put", type="apple", target_place="table"))  # red circle fits an apple
+    assert scene.actions[-2:] == [("grip", "o1"), ("put", "table")]
+    assert "on the table" in turn.reply
+    assert store.where_is(type="apple").source == "seen"
+    turn = dm.handle(C("put", type="cup", target_place="shelf"))  # no cup, nothing held
+    assert "could not" in turn.reply and store.where_is(type="cup") is None

@@ -332,10 +332,11 @@ class SimMotion:
         self.holding = obj if ok else None
         return ok
 
-    def put(self, place: str) -> bool:
-        if self.holding is None or place not in self.places:
+    def put(self, place: str, obj: SeenObject | None = None) -> bool:
+        target = obj or self.holding
+        if target is None or place not in self.places:
             return False
-        ok = self._run("put", self.holding, place)
+        ok = self._run("put", target, place)
         self.holding = None
         return ok
 

@@ -827,9 +827,14 @@ class DialogueManager:
             self.ask_syntax_missing()
             return self._say("ask_missing_place")
         where = self._place_words([place])
-        if not self.motion.put(place):
-            return self._say("motion_failed_plain")
         desc = replace(command.object, place=None)
+        target = None
+        if desc.type or desc.colour or desc.shape:
+            found, sure = self._matches(desc)
+            if found and sure:
+                target = found[0]
+        if not self.motion.put(place, target):
+            return self._say("motion_failed_plain")
         if desc.type or desc.colour or desc.shape:
             self.store.set_place(
                 place,

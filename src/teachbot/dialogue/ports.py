@@ -70,7 +70,9 @@ class MotionPort(Protocol):
 
     def track(self, obj: SeenObject) -> bool: ...
 
-    def put(self, place: str) -> bool: ...
+    def put(self, place: str, obj: SeenObject | None = None) -> bool:
+        """Carry ``obj`` (or what the robot holds, when None) to ``place``."""
+        ...
 
     def stop(self) -> None: ...
 
@@ -106,7 +108,7 @@ class NoMotion:
     def track(self, obj: SeenObject) -> bool:
         return False
 
-    def put(self, place: str) -> bool:
+    def put(self, place: str, obj: SeenObject | None = None) -> bool:
         return False
 
     def stop(self) -> None:
@@ -206,7 +208,12 @@ class ScriptedScene:
     def track(self, obj: SeenObject) -> bool:
         return self._act("track", obj.id)
 
-    def put(self, place: str) -> bool:
+    def put(self, place: str, obj: SeenObject | None = None) -> bool:
+        if obj is None and self.holding is None:
+            self.actions.append(("put", place))
+            return False  # nothing to put
+        if obj is not None:
+            self.actions.append(("grip", obj.id))
         ok = self._act("put", place)
         if ok:
             self.holding = None
