@@ -93,11 +93,14 @@ def main() -> None:
           f"max |difference| of magnitudes {np.abs(np.abs(z) - theirs).max():.1e}")
 
     big = test_image(512).astype(float)
-    zernike._octant.cache_clear()
-    zernike._radial_chebyshev_coefficients.cache_clear()
-    start = time.perf_counter()
+
+    def cold_run() -> None:
+        zernike._octant.cache_clear()
+        zernike._coefficients_by_m.cache_clear()
+        zernike.all_zernike_moments(big, 500)
+
+    cold = median_time(cold_run, r)
     pairs, z = zernike.all_zernike_moments(big, 500)
-    cold = time.perf_counter() - start
     warm = median_time(lambda: zernike.all_zernike_moments(big, 500), r)
     print(f"[3] all {len(pairs)} moments to order 500, 512x512, image-centred disc")
     print(f"    cold (tables built) {cold:.2f} s   warm (tables cached) {warm:.2f} s   "

@@ -50,6 +50,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+from scipy.fft import dct
 
 Moment = tuple[int, int]
 
@@ -446,7 +447,6 @@ def _chebyshev_table(s: np.ndarray, k_max: int) -> np.ndarray:
     return table
 
 
-@lru_cache(maxsize=8)
 def _radial_chebyshev_coefficients(degree: int) -> tuple[tuple[Moment, ...], np.ndarray]:
     """Chebyshev coefficients (in ``s = 2 rho^2 - 1``) of ``R_nm / rho^(m mod 2)``."""
     pairs = moment_set(degree)
@@ -457,10 +457,21 @@ def _radial_chebyshev_coefficients(degree: int) -> tuple[tuple[Moment, ...], np.
     values = _radial_all(rho, degree)
     odd = np.array([p[1] % 2 for p in pairs], dtype=bool)
     np.divide(values, rho[None, :], out=values, where=odd[:, None])
-    cheb_at_nodes = _chebyshev_table(nodes, k_max)  # (nodes, k)
-    coeffs = values @ cheb_at_nodes * (2.0 / (k_max + 1))
+    # Values at first-kind Chebyshev points -> coefficients is a DCT-II.
+    coeffs = dct(values, type=2, axis=1) / (k_max + 1)
     coeffs[:, 0] /= 2.0
     return pairs, coeffs
+
+
+@lru_cache(maxsize=4)
+def _coefficients_by_m(degree: int) -> tuple[tuple[np.ndarray, ...], tuple[np.ndarray, ...]]:
+    """Per repetition m: positions of its moments in :func:`moment_set` order
+    and their Chebyshev coefficient rows as one contiguous block."""
+    pairs, coeffs = _radial_chebyshev_coefficients(degree)
+    m_of = np.array([p[1] for p in pairs])
+    order = np.argsort(m_of, kind="stable")
+    indices = tuple(np.split(order, np.cumsum(np.bincount(m_of, minlength=degree + 1))[:-1]))
+    return indices, tuple(np.ascontiguousarray(coeffs[idx]) for idx in indices)
 
 
 @lru_cache(maxsize=4)
@@ -472,6 +483,12 @@ def _octant(size: int, degree: int) -> tuple[np.ndarray, ...]:
     u, v = np.meshgrid(half, half, indexing="ij")
     keep = (v <= u) & (u * u + v * v <= size * size)
     u, v = u[keep], v[keep]
+    # Sorted by radius, so that pixels sharing a radius (about 40 % of them)
+    # can be summed before the product with the Chebyshev table.
+    r2 = u * u + v * v
+    by_radius = np.argsort(r2, kind="stable")
+    u, v, r2 = u[by_radius], v[by_radius], r2[by_radius]
+    starts = np.flatnonzero(np.concatenate([[True], r2[1:] != r2[:-1]]))
     weight = np.ones(u.size)
     weight[u == v] *= 0.5  # the diagonal is its own mirror image
     weight[v == 0] *= 0.5  # so is the axis (odd N only)
@@ -484,16 +501,24 @@ def _octant(size: int, degree: int) -> tuple[np.ndarray, ...]:
 
     plus = np.stack([flat(u, v), flat(-v, u), flat(-u, -v), flat(v, -u)])
     minus = np.stack([flat(u, -v), flat(v, u), flat(-u, v), flat(-v, -u)])
-    rho = np.sqrt(u * u + v * v) / size
+    rho = np.sqrt(r2) / size
     phi = np.arctan2(v, u)
-    table = _chebyshev_table(2.0 * rho * rho - 1.0, degree // 2)
-    return plus, minus, weight, rho, phi, table
+    rho_unique = rho[starts]
+    table = _chebyshev_table(2.0 * rho_unique * rho_unique - 1.0, degree // 2)
+    return plus, minus, weight, rho, phi, table, starts
 
 
 def _sum_chebyshev(
-    g_rows: Iterable[tuple[int, np.ndarray]], table: np.ndarray, degree: int
+    g_rows: Iterable[tuple[int, np.ndarray]],
+    table: np.ndarray,
+    degree: int,
+    starts: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Chebyshev moments ``C[m, k] = sum_p g_m(p) T_k(s_p)`` from rows ``(m, g_m)``."""
+    """Chebyshev moments ``C[m, k] = sum_p g_m(p) T_k(s_p)`` from rows ``(m, g_m)``.
+
+    With ``starts``, pixels come sorted by radius, ``table`` has one row per
+    distinct radius and ``starts`` gives where each radius begins.
+    """
     cheb = np.zeros((degree + 1, table.shape[1]), dtype=np.complex128)
     batch: list[tuple[int, np.ndarray]] = []
 
@@ -502,6 +527,8 @@ def _sum_chebyshev(
             return
         ms = [m for m, _ in batch]
         g = np.stack([row for _, row in batch])
+        if starts is not None:
+            g = np.add.reduceat(g, starts, axis=1)
         # Real BLAS product on stacked real and imaginary parts (a complex
         # product would upcast the real table and cost twice as much).
         prod = np.concatenate([g.real, g.imag]) @ table
@@ -539,12 +566,12 @@ def all_zernike_moments(
     """
     degree = _check_nonneg_int(degree, "degree")
     arr = _as_image(image)
-    pairs, coeffs = _radial_chebyshev_coefficients(degree)
+    pairs = moment_set(degree)
     if mapping == "image":
         size = arr.shape[0]
         if arr.shape[0] != arr.shape[1]:
             raise ValueError(f"mapping='image' needs a square image; received shape {arr.shape}")
-        plus, minus, weight, rho, phi, table = _octant(size, degree)
+        plus, minus, weight, rho, phi, table, starts = _octant(size, degree)
         flat = arr.ravel()
         fp = flat[plus] * weight  # (4, P)
         fm = flat[minus] * weight
@@ -562,7 +589,7 @@ def all_zernike_moments(
                 yield m, (g * odd_rho if m % 2 else g)
                 e = e * step
 
-        cheb = _sum_chebyshev(rows(), table, degree)
+        cheb = _sum_chebyshev(rows(), table, degree, starts)
         in_disc = (
             np.bincount(np.concatenate([plus.ravel(), minus.ravel()]), minlength=flat.size) > 0
         )
@@ -594,8 +621,14 @@ def all_zernike_moments(
             raise ValueError("normalisation='count' is only defined for mapping='image'")
     else:
         raise ValueError(f"mapping must be one of {MAPPINGS}; received {mapping!r}")
-    m_of = np.array([p[1] for p in pairs])
-    z = np.einsum("ik,ik->i", coeffs, cheb[m_of])
+    # Per repetition m, one small product (gathering cheb[m] for every moment
+    # would allocate len(pairs) x (K + 1) complex values: 250 MB at order 500).
+    z = np.empty(len(pairs), dtype=np.complex128)
+    for m, (idx, block) in enumerate(zip(*_coefficients_by_m(degree), strict=True)):
+        # Real products on (re, im) columns: a complex product would first
+        # copy the real block into a complex array.
+        part = block @ np.stack([cheb[m].real, cheb[m].imag], axis=1)
+        z[idx] = part[:, 0] + 1j * part[:, 1]
     return pairs, _norm_factors(pairs, values_in_disc, pixel_area, normalisation) * z
 
 
