@@ -256,3 +256,13 @@ def test_very_long_names_are_clipped_consistently(store):
     assert store.concept_for_word("y" * 400, "en") == "x" * 200
     store.set_place("z" * 300, type=long_name)
     assert store.where_is(type=long_name).chain == ("z" * 200,)
+
+
+def test_unopenable_database_is_a_clear_error(tmp_path):
+    (tmp_path / "not_a_db.db").write_bytes(b"this is not an SQLite file" * 100)
+    with pytest.raises(ValueError, match="cannot open the knowledge database"):
+        KnowledgeStore(f"sqlite:///{tmp_path}/not_a_db.db")
+    folder = tmp_path / "a_folder.db"
+    folder.mkdir()
+    with pytest.raises(ValueError, match="cannot open"):
+        KnowledgeStore(f"sqlite:///{folder}")

@@ -25,6 +25,7 @@ from typing import Any
 
 from sqlalchemy import Engine, create_engine, delete, event, func, inspect, select, text
 from sqlalchemy.engine import make_url
+from sqlalchemy.exc import DBAPIError
 from sqlalchemy.orm import Session, joinedload, sessionmaker
 
 from teachbot.knowledge import ontology
@@ -314,7 +315,14 @@ class KnowledgeStore:
             vocabulary if vocabulary is not None else _default_vocabulary()
         )
         self.upgrade_log: list[str] = []
-        self._open()
+        try:
+            self._open()
+        except DBAPIError as exc:  # unreachable server, unwritable file, not a database ...
+            self.engine.dispose()
+            raise ValueError(
+                f"cannot open the knowledge database {make_url(url).render_as_string()!r}: "
+                f"{exc.orig}"
+            ) from exc
 
     # ------------------------------------------------------------------ sessions
 
