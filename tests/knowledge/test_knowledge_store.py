@@ -195,11 +195,17 @@ def test_newer_layout_is_refused(tmp_path):
 
 
 def test_export_import_round_trip(store, tmp_path):
-    store.add_concept("gizmo", parents=["toy"], properties={"colour": "yellow"},
-                      words=[("gizmo", "en"), ("أداة", "ar")], speaker="Sara")
+    store.add_concept(
+        "gizmo",
+        parents=["toy"],
+        properties={"colour": "yellow"},
+        words=[("gizmo", "en"), ("أداة", "ar")],
+        speaker="Sara",
+    )
     store.add_place("table", parent="kitchen")
-    store.record_object("gizmo", colour="yellow", shape="triangle", place="table",
-                        appearance_ref="sig:1")
+    store.record_object(
+        "gizmo", colour="yellow", shape="triangle", place="table", appearance_ref="sig:1"
+    )
     exported = store.export_json(tmp_path / "memory.json")
     other = KnowledgeStore("sqlite://")
     other.import_json(tmp_path / "memory.json", replace=True)
@@ -266,3 +272,18 @@ def test_unopenable_database_is_a_clear_error(tmp_path):
     folder.mkdir()
     with pytest.raises(ValueError, match="cannot open"):
         KnowledgeStore(f"sqlite:///{folder}")
+
+
+def test_a_grown_vocabulary_reaches_an_old_database(tmp_path):
+    from dataclasses import replace
+
+    url = f"sqlite:///{tmp_path}/old.db"
+    KnowledgeStore(url).close()
+    grown = [
+        replace(e, en=(*e.en, "footie")) if e.concept == "ball" else e for e in SEED_VOCABULARY
+    ]
+    grown.append(type(SEED_VOCABULARY[0])("kite", "type", ("kite",), ("طائرة ورقية",), ("toy",)))
+    store = KnowledgeStore(url, vocabulary=grown)
+    assert store.concept_for_word("footie", "en") == "ball"
+    assert store.is_a("kite", "toy")
+    assert store.learned_words() == []  # seed words are not "learned"

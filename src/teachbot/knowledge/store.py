@@ -453,10 +453,25 @@ class KnowledgeStore:
             session.add(root)
             session.flush()
             existing[ROOT_CONCEPT] = root.id
-        if not fresh:
-            return
         by_name = {v.concept: v for v in fresh}
         known_words = set(session.execute(select(Word.text, Word.language, Word.concept_id)).all())
+        for vocab in self._vocabulary:
+            # Seed words an older vocabulary lacked reach old databases too.
+            cid = existing[vocab.concept]
+            for word, language, form in vocab.words:
+                stored = normalise_word(word, language)
+                if stored and (stored, language, cid) not in known_words:
+                    known_words.add((stored, language, cid))
+                    session.add(
+                        Word(
+                            text=stored,
+                            language=language,
+                            concept_id=cid,
+                            form=form,
+                            is_synonym=form == "synonym",
+                            origin="seed",
+                        )
+                    )
         for vocab in fresh:
             cid = existing[vocab.concept]
             for parent in vocab.parents or (
@@ -472,20 +487,6 @@ class KnowledgeStore:
                     session.add(IsA(child_id=cid, parent_id=existing[parent]))
             for key, value in dict.fromkeys(vocab.properties):
                 session.add(ConceptProperty(concept_id=cid, key=key, value=value, origin="seed"))
-            for word, language, form in vocab.words:
-                stored = normalise_word(word, language)
-                if stored and (stored, language, cid) not in known_words:
-                    known_words.add((stored, language, cid))
-                    session.add(
-                        Word(
-                            text=stored,
-                            language=language,
-                            concept_id=cid,
-                            form=form,
-                            is_synonym=form == "synonym",
-                            origin="seed",
-                        )
-                    )
         session.flush()
         for vocab in fresh:
             if vocab.kind == "place":
