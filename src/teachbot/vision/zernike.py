@@ -344,6 +344,13 @@ class ZernikeBasis:
         m = np.array([p[1] for p in self.moments_set], dtype=np.float64)
         self.conj_basis = radial * np.exp(-1j * m[:, None] * self.coords.theta[None, :])
         self.conj_basis.setflags(write=False)
+        # Real and imaginary rows stacked: a real matrix-vector product. (A
+        # complex one goes to a threaded zgemv that stalls for ~15 ms on a
+        # busy machine; the real one takes ~0.1 ms either way.)
+        self._stacked = np.ascontiguousarray(
+            np.concatenate([self.conj_basis.real, self.conj_basis.imag])
+        )
+        self._stacked.setflags(write=False)
 
     def moments(self, image: np.ndarray, *, normalisation: str = "area") -> np.ndarray:
         """Complex moments of a ``size x size`` image, aligned with ``moments_set``."""
@@ -354,7 +361,9 @@ class ZernikeBasis:
             )
         values = arr.ravel()[self.flat_index]
         factor = _norm_factors(self.moments_set, values, self.coords.pixel_area, normalisation)
-        return factor * (self.conj_basis @ values)
+        prod = self._stacked @ values
+        k = len(self.moments_set)
+        return factor * (prod[:k] + 1j * prod[k:])
 
     def reconstruct(self, values: np.ndarray) -> np.ndarray:
         """Eq. 6 on this crop's grid; values must come from an ``area``-normalised full set."""
@@ -426,9 +435,9 @@ def zernike_moments(
     values = arr[coords.rows, coords.cols]
     radial = radial_polynomials(coords.rho, pairs)
     m = np.array([p[1] for p in pairs], dtype=np.float64)
-    conj_basis = radial * np.exp(-1j * m[:, None] * coords.theta[None, :])
+    angle = m[:, None] * coords.theta[None, :]
     factor = _norm_factors(pairs, values, coords.pixel_area, normalisation)
-    return factor * (conj_basis @ values)
+    return factor * ((radial * np.cos(angle)) @ values - 1j * ((radial * np.sin(angle)) @ values))
 
 
 # --------------------------------------------------------------------------- all moments, fast
