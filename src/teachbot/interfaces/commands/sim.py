@@ -36,6 +36,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--layout", choices=("front", "around"), default="front",
                    help="objects in view in front of the robot (default) or anywhere around it")
+    p.add_argument("--objects", type=int, metavar="N",
+                   help="objects in the scene (default: 3-5 drawn from the seed; at most 9)")
+    p.add_argument("--spacing", type=float, default=0.13, metavar="M",
+                   help="least distance between object centres, metres (default 0.13)")
     p.add_argument("--mono", action="store_true",
                    help="locate the target from the head camera's RGB alone (seed 001 eq. 24-25) "
                    "instead of its depth image")
@@ -75,6 +79,8 @@ def run_episode(
     settings: Settings | None = None,
     layout: str = "front",
     mono: bool = False,
+    n_objects: int | None = None,
+    spacing: float = 0.13,
     recorder=None,
     on_phase=None,
 ) -> Episode:
@@ -88,7 +94,7 @@ def run_episode(
     from teachbot.robot.sim.world import SimWorld
 
     settings = settings or Settings()
-    scene = random_scene(seed, layout=layout)
+    scene = random_scene(seed, layout=layout, n_objects=n_objects, min_spacing=spacing)
     text = task_text or task_for_scene(scene, seed)
     task = GripTask.from_text(text, places=tuple(PLACES))
     kinds = KIND_WORDS[task.kind][0]
@@ -152,7 +158,8 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
 
     try:
         episode = run_episode(args.seed, args.task, settings=settings, layout=args.layout,
-                              mono=args.mono, recorder=recorder, on_phase=on_phase)
+                              mono=args.mono, n_objects=args.objects, spacing=args.spacing,
+                              recorder=recorder, on_phase=on_phase)
     except ValueError as exc:
         print(f"teachbot sim: {exc}", file=sys.stderr)
         return 2

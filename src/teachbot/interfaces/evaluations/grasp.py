@@ -42,6 +42,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--layout", choices=("front", "around"), default="front",
                    help="objects in front of the robot (default) or anywhere around it "
                    "(search and longer drives)")
+    p.add_argument("--objects", type=int, metavar="N",
+                   help="objects per scene (default: 3-5 drawn from each seed; at most 9)")
+    p.add_argument("--spacing", type=float, default=0.13, metavar="M",
+                   help="least distance between object centres, metres (default 0.13)")
     p.add_argument("--mono", action="store_true",
                    help="head camera without depth: locate by seed 001 eq. 24-25 from RGB")
     p.add_argument("--tracking", type=int, default=0, metavar="N",
@@ -80,7 +84,8 @@ def roi_quality_of_scene(world, *, min_pixels: int = 30) -> list[dict]:
 
 
 def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int = 30,
-             layout: str = "front", mono: bool = False, progress: bool = True) -> dict:
+             layout: str = "front", mono: bool = False, n_objects: int | None = None,
+             spacing: float = 0.13, progress: bool = True) -> dict:
     from teachbot.interfaces.commands.sim import run_episode
     from teachbot.robot.sim.scenes import random_scene
     from teachbot.robot.sim.world import SimWorld
@@ -91,12 +96,14 @@ def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int =
     for seed in tqdm(range(first, first + n_scenes), desc="grasp", unit="scene",
                      file=sys.stderr, disable=not progress):
         size = (settings.sim.width, settings.sim.height)
-        with SimWorld(random_scene(seed, layout=layout), scene_size=size,
+        scene = random_scene(seed, layout=layout, n_objects=n_objects, min_spacing=spacing)
+        with SimWorld(scene, scene_size=size,
                       gl_backend=settings.sim.gl_backend or None) as world:
             world.wait(0.2)
             for row in roi_quality_of_scene(world, min_pixels=min_pixels):
                 q_rows.append({"seed": seed, **row})
-        ep = run_episode(seed, settings=settings, layout=layout, mono=mono)
+        ep = run_episode(seed, settings=settings, layout=layout, mono=mono,
+                         n_objects=n_objects, spacing=spacing)
         episodes.append({
             "seed": seed,
             "task": ep.outcome["task"],
@@ -130,6 +137,8 @@ def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int =
         "first_seed": first,
         "layout": layout,
         "mono": mono,
+        "objects": n_objects,
+        "spacing": spacing,
         "success_rate": successes / max(n_scenes, 1),
         "goal_success_rate": GOAL_SUCCESS,
         "failures": dict(causes),
@@ -259,7 +268,8 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
               file=sys.stderr)
         return 2
     result = evaluate(args.first, args.scenes, settings=settings, min_pixels=args.min_pixels,
-                      layout=args.layout, mono=args.mono)
+                      layout=args.layout, mono=args.mono, n_objects=args.objects,
+                      spacing=args.spacing)
     if args.tracking > 0:
         result["tracking"] = evaluate_tracking(args.tracking)
     result["model_checks"] = model_checks()
