@@ -160,11 +160,31 @@ def _run_script(controller, lines: list[str], *, as_json: bool) -> int:
     return 0
 
 
+def _read_line(controller) -> str:
+    """One line from the user. At a terminal, a question that waits too long is
+    dropped with a polite note while the prompt waits (the dialogue's ``tick``)."""
+    if not sys.stdin.isatty():
+        return input("you> ")
+    import select
+
+    print("you> ", end="", flush=True)
+    while True:
+        ready, _, _ = select.select([sys.stdin], [], [], 0.5)
+        if ready:
+            line = sys.stdin.readline()
+            if line == "":
+                raise EOFError
+            return line
+        note = controller.dialogue.tick()
+        if note:
+            print(f"\nrobot> {note}\nyou> ", end="", flush=True)
+
+
 def _run_interactive(controller) -> int:
     print(controller.greeting(), flush=True)
     while True:
         try:
-            line = input("you> ")
+            line = _read_line(controller)
         except EOFError:
             print()
             return 0
