@@ -106,3 +106,16 @@ def test_head_camera_without_depth_locates_by_eq_24_25_and_the_q_policy_centres(
         cam = np.array([-0.08, 0.0])
         true_front = np.linalg.norm(np.array([0.75, 0.1]) - cam) - 0.0225
         assert outcome.distance_eq24 == pytest.approx(true_front, abs=0.03)
+
+
+def test_two_tasks_in_a_row_in_one_world():
+    cube = make_object("cube", "magenta", (0.55, -0.15), size=(0.04, 0.04, 0.04))
+    ball = make_object("ball", "cyan", (0.7, 0.2))
+    with SimWorld(_scene(cube, ball)) as world:
+        first = find_approach_grip(world, GripTask.from_text("put the magenta cube in the tray"),
+                                   places=PLACES)
+        second = find_approach_grip(world, GripTask.from_text("bring the cyan ball"),
+                                    places=PLACES)
+        assert first.success and second.success, (first, second)
+        assert world.truth.judge("magenta_cube", place="tray")[0]
+        assert world.truth.judge("cyan_ball", place="user")[0]

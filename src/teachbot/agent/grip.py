@@ -374,9 +374,7 @@ def _line_to(robot: Robot, goal: np.ndarray, roll: float, duration: float, tick:
 def _arm_over(robot: Robot, point_base: np.ndarray, roll: float, duration: float) -> None:
     """Bring the arm from any pose to a top-down pose at ``point_base``."""
     q = inverse_kinematics(point_base, robot.geometry, tool_pitch=TOP_DOWN, roll=roll)
-    current = robot.joint_targets()
-    if abs(forward_kinematics(current, robot.geometry)["grasp"][2] - point_base[2]) < 0.3 and \
-            _is_top_down(current):
+    if _is_top_down(robot.joint_targets()):
         _line_to(robot, point_base, roll, duration)
     else:
         _joints_to(robot, q, duration)
@@ -648,6 +646,8 @@ def find_approach_grip(
         robot.wait(0.5)
         released = _to_world(robot, forward_kinematics(robot.joint_states().positions, g)["grasp"])
         _line_to(robot, np.array([release[0], release[1], carry_z]), roll, 0.6)
+        if robot.rest_pose:  # clear the head camera's view for the next task
+            _joints_to(robot, robot.rest_pose, 1.2)
         released[2] = pz + height / 2
         outcome.final_object_position = released.round(4).tolist()
         outcome.success = True

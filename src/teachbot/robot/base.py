@@ -93,6 +93,12 @@ class Robot(abc.ABC):
     joint_names: tuple[str, ...] = ()
 
     @property
+    def rest_pose(self) -> dict[str, float]:
+        """Arm joint set points that keep the arm out of the head camera's view
+        (empty when the robot has none)."""
+        return {}
+
+    @property
     @abc.abstractmethod
     def geometry(self) -> ArmGeometry:
         """The arm's link lengths and limits (for kinematics)."""

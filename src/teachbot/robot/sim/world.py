@@ -194,6 +194,10 @@ class SimWorld(Robot):
         return self._geometry
 
     @property
+    def rest_pose(self) -> dict[str, float]:
+        return dict(STOW_POSE)
+
+    @property
     def time(self) -> float:
         return float(self.data.time)
 
