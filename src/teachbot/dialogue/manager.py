@@ -314,6 +314,17 @@ class DialogueManager:
             return self.name_of(value, "ar", form) or self._concept_name(value)
         return self._concept_name(value)
 
+    def _kind_name(self, category: str) -> str:
+        """A kind after "a kind of" / "نوع من": bare in English, definite in Arabic
+        (نوع من الفاكهة)."""
+        return replies.noun_phrase(
+            self.name_of,
+            self.language,
+            type=category,
+            article=False,
+            definite=self.language == "ar",
+        )
+
     def _for_use(self, function: str) -> str:
         """ "for playing" / للعب (ل + ال: one lam drops before a word starting with lam)."""
         word = self._concept_name(function)
@@ -706,11 +717,7 @@ class DialogueManager:
         for use in props.get("used_for", [])[:2]:
             details.append(self._for_use(use))
         parents = replies.join_items(
-            [
-                replies.noun_phrase(self.name_of, self.language, type=a, article=False)
-                for a in ancestors
-            ]
-            or [self._phrase(type="thing")],
+            [self._kind_name(a) for a in ancestors] or [self._phrase(type="thing")],
             self.language,
         )
         sep = ", " if self.language == "en" else "، "
@@ -738,8 +745,7 @@ class DialogueManager:
         details = []
         if category:
             details.append(
-                ("a kind of " if self.language == "en" else "نوع من ")
-                + self._concept_name(category)
+                ("a kind of " if self.language == "en" else "نوع من ") + self._kind_name(category)
             )
         if function:
             details.append(self._for_use(function))
@@ -1089,7 +1095,7 @@ class DialogueManager:
         if learning.category:
             details.append(
                 ("a kind of " if self.language == "en" else "نوع من ")
-                + self._concept_name(learning.category)
+                + self._kind_name(learning.category)
             )
         for key in ("colour", "shape"):
             if properties.get(key):
