@@ -287,3 +287,20 @@ def test_a_grown_vocabulary_reaches_an_old_database(tmp_path):
     assert store.concept_for_word("footie", "en") == "ball"
     assert store.is_a("kite", "toy")
     assert store.learned_words() == []  # seed words are not "learned"
+
+
+def test_schema_and_queries_compile_for_postgresql():
+    # No PostgreSQL server here: check at least that the layout and the ORM
+    # queries the store uses compile for that dialect.
+    from sqlalchemy import select
+    from sqlalchemy.dialects import postgresql
+    from sqlalchemy.schema import CreateTable
+
+    from teachbot.knowledge.schema import Base, Concept, ObjectRecord
+
+    dialect = postgresql.dialect()
+    ddl = [str(CreateTable(t).compile(dialect=dialect)) for t in Base.metadata.sorted_tables]
+    assert any("CREATE TABLE concepts" in d for d in ddl)
+    assert any("TIMESTAMP WITH TIME ZONE" in d for d in ddl)
+    query = select(ObjectRecord).join(Concept).where(Concept.name.in_(["ball"]))
+    assert "JOIN concepts" in str(query.compile(dialect=dialect))
