@@ -409,3 +409,11 @@ def test_put_carries_the_object_in_view_and_remembers_where(dm, scene, store):
     assert store.where_is(type="apple").source == "seen"
     turn = dm.handle(C("put", type="cup", target_place="shelf"))  # no cup, nothing held
     assert "could not" in turn.reply and store.where_is(type="cup") is None
+
+
+def test_put_it_means_what_the_robot_holds(dm, store, scene):
+    dm.handle(C("grip", type="ball", colour="red"))
+    turn = dm.handle(C("put", target_place="table"))
+    assert "on the table" in turn.reply and turn.learned
+    assert store.where_is(type="ball").chain == ("table",)
+    assert dm.holding is None

@@ -195,6 +195,8 @@ class DialogueManager:
         self.timeout_s = float(timeout_s)
         self.waiting_since: float | None = None
         self.last_error: str | None = None
+        #: What the robot holds after bring / grip: (object, its label or None).
+        self.holding: tuple[SeenObject, str | None] | None = None
         self._learning: _Learning | None = None
         self._pending: dict[str, Any] = {}
         self._names: dict[tuple[str, str, str | None], str | None] = {}
@@ -504,7 +506,10 @@ class DialogueManager:
         if intent == Intent.PUT:
             return self._put(command)
         if intent == Intent.RELEASE:
-            return self._say("released" if self.motion.release() else "motion_failed_plain")
+            if not self.motion.release():
+                return self._say("motion_failed_plain")
+            self.holding = None
+            return self._say("released")
         if intent == Intent.LEARN:
             if obj.type is not None:
                 return self._start_teaching(command)
@@ -813,10 +818,16 @@ class DialogueManager:
         }[intent]
         if action(target):
             self._remember_seen(target, desc)
+            if intent in (Intent.BRING, Intent.GRIP):
+                self.holding = (target, self._label_for(target, desc))
             return self._say(done, phrase=phrase)
         return self._say(
             "motion_failed", phrase=phrase, verb=replies.VERB_NAMES[verb][self.language]
         )
+
+    def _label_for(self, obj: SeenObject, desc: ObjectDescription) -> str | None:
+        label = desc.type or (self._recognise(obj) or (None, 0))[0]
+        return label if label and label != "thing" and self.store.has_concept(label) else None
 
     def _remember_seen(self, obj: SeenObject, desc: ObjectDescription) -> None:
         label = desc.type or (self._recognise(obj) or (None, 0))[0]
@@ -841,6 +852,11 @@ class DialogueManager:
                 target = found[0]
         if not self.motion.put(place, target):
             return self._say("motion_failed_plain")
+        if not (desc.type or desc.colour or desc.shape) and self.holding is not None:
+            # "put it on the table": what the robot holds.
+            held, label = self.holding
+            desc = ObjectDescription(type=label, colour=held.colour, shape=held.shape)
+        self.holding = None
         if desc.type or desc.colour or desc.shape:
             self.store.set_place(
                 place,
