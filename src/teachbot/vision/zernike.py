@@ -46,16 +46,37 @@ Speed
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
+from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 from scipy.fft import dct
+from threadpoolctl import ThreadpoolController
 
 Moment = tuple[int, int]
 
 MAPPINGS = ("image", "centroid")
 NORMALISATIONS = ("area", "mass", "count")
+
+
+# --------------------------------------------------------------------------- BLAS threads
+
+
+@lru_cache(maxsize=1)
+def _blas_controller() -> ThreadpoolController:
+    return ThreadpoolController()
+
+
+def _single_thread_blas() -> AbstractContextManager[object]:
+    """BLAS limited to one thread for the products in here.
+
+    Measured on the shared 2-core machine: a threaded OpenBLAS spins against
+    the other jobs, and the order-500 moments took 2.5 s cold / 3.2 s warm
+    with two threads against 1.7 s / 0.45 s with one; a degree-40 set 25 ms
+    against 6 ms. The limit costs a few microseconds and is undone on exit.
+    """
+    return _blas_controller().limit(limits=1, user_api="blas")
 
 
 # --------------------------------------------------------------------------- moment sets
@@ -361,7 +382,8 @@ class ZernikeBasis:
             )
         values = arr.ravel()[self.flat_index]
         factor = _norm_factors(self.moments_set, values, self.coords.pixel_area, normalisation)
-        prod = self._stacked @ values
+        with _single_thread_blas():
+            prod = self._stacked @ values
         k = len(self.moments_set)
         return factor * (prod[:k] + 1j * prod[k:])
 
@@ -437,7 +459,10 @@ def zernike_moments(
     m = np.array([p[1] for p in pairs], dtype=np.float64)
     angle = m[:, None] * coords.theta[None, :]
     factor = _norm_factors(pairs, values, coords.pixel_area, normalisation)
-    return factor * ((radial * np.cos(angle)) @ values - 1j * ((radial * np.sin(angle)) @ values))
+    with _single_thread_blas():
+        real = (radial * np.cos(angle)) @ values
+        imag = (radial * np.sin(angle)) @ values
+    return factor * (real - 1j * imag)
 
 
 # --------------------------------------------------------------------------- all moments, fast
@@ -529,24 +554,33 @@ def _sum_chebyshev(
     distinct radius and ``starts`` gives where each radius begins.
     """
     cheb = np.zeros((degree + 1, table.shape[1]), dtype=np.complex128)
-    batch: list[tuple[int, np.ndarray]] = []
+    batch_size = 64
+    buffer: np.ndarray | None = None  # rows: real parts, then imaginary parts
+    ms: list[int] = []
 
     def flush() -> None:
-        if not batch:
+        if not ms:
             return
-        ms = [m for m, _ in batch]
-        g = np.stack([row for _, row in batch])
+        b = len(ms)
+        block = buffer[: 2 * b] if b == batch_size else np.concatenate(
+            [buffer[:b], buffer[batch_size : batch_size + b]]
+        )
         if starts is not None:
-            g = np.add.reduceat(g, starts, axis=1)
+            block = np.add.reduceat(block, starts, axis=1)
         # Real BLAS product on stacked real and imaginary parts (a complex
         # product would upcast the real table and cost twice as much).
-        prod = np.concatenate([g.real, g.imag]) @ table
-        cheb[ms] = prod[: len(ms)] + 1j * prod[len(ms) :]
-        batch.clear()
+        prod = block @ table
+        cheb[ms] = prod[:b] + 1j * prod[b:]
+        ms.clear()
 
     for m, row in g_rows:
-        batch.append((m, row))
-        if len(batch) == 64:
+        if buffer is None:
+            buffer = np.empty((2 * batch_size, row.size))
+        i = len(ms)
+        buffer[i] = row.real
+        buffer[batch_size + i] = row.imag
+        ms.append(m)
+        if len(ms) == batch_size:
             flush()
     flush()
     return cheb
@@ -573,6 +607,20 @@ def all_zernike_moments(
         :func:`moment_set` order.
     values : ndarray of complex
     """
+    with _single_thread_blas():
+        return _all_zernike_moments(
+            image, degree, mapping=mapping, radius=radius, normalisation=normalisation
+        )
+
+
+def _all_zernike_moments(
+    image: np.ndarray,
+    degree: int,
+    *,
+    mapping: str = "image",
+    radius: float | None = None,
+    normalisation: str = "area",
+) -> tuple[tuple[Moment, ...], np.ndarray]:
     degree = _check_nonneg_int(degree, "degree")
     arr = _as_image(image)
     pairs = moment_set(degree)
@@ -633,10 +681,11 @@ def all_zernike_moments(
     # Per repetition m, one small product (gathering cheb[m] for every moment
     # would allocate len(pairs) x (K + 1) complex values: 250 MB at order 500).
     z = np.empty(len(pairs), dtype=np.complex128)
+    # Real products on (re, im) columns: a complex product would first copy
+    # the real coefficient block into a complex array.
+    cheb_re_im = np.ascontiguousarray(np.stack([cheb.real, cheb.imag], axis=-1))
     for m, (idx, block) in enumerate(zip(*_coefficients_by_m(degree), strict=True)):
-        # Real products on (re, im) columns: a complex product would first
-        # copy the real block into a complex array.
-        part = block @ np.stack([cheb[m].real, cheb[m].imag], axis=1)
+        part = block @ cheb_re_im[m]
         z[idx] = part[:, 0] + 1j * part[:, 1]
     return pairs, _norm_factors(pairs, values_in_disc, pixel_area, normalisation) * z
 
