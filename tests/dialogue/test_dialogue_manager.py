@@ -417,3 +417,21 @@ def test_put_it_means_what_the_robot_holds(dm, store, scene):
     assert "on the table" in turn.reply and turn.learned
     assert store.where_is(type="ball").chain == ("table",)
     assert dm.holding is None
+
+
+def test_what_is_in_a_place_from_memory(dm, store):
+    assert "not know of anything" in dm.handle(C("what", place="kitchen")).reply
+    store.add_place("table", parent="kitchen")
+    store.set_place("table", type="ball", colour="red")
+    store.set_place("kitchen", type="cup")
+    turn = dm.handle(C("describe", place="kitchen"))
+    assert "red ball on the table" in turn.reply and "cup" in turn.reply
+    turn = dm.handle(C("what", "ar", place="table"))
+    assert "كرة حمراء" in turn.reply and "كوب" not in turn.reply
+
+
+def test_tell_place_with_an_unknown_word_asks_its_meaning(dm, store):
+    turn = dm.handle(C("tell_place", unknown=["zorb"], place="kitchen", text=""))
+    assert turn.state == "word_meaning"
+    turn = dm.handle(C("answer", type="ball"))
+    assert store.where_is(type="ball").chain == ("kitchen",)

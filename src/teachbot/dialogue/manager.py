@@ -490,9 +490,11 @@ class DialogueManager:
         if (
             command.unknown_words
             and obj.type is None
-            and (needs_object or intent in (Intent.UNKNOWN, Intent.WHAT))
+            and (needs_object or intent in (Intent.UNKNOWN, Intent.WHAT, Intent.TELL_PLACE))
         ):
             return self._ask_word(command.unknown_words[0], command)
+        if intent in (Intent.DESCRIBE, Intent.WHAT) and _only_place(obj):
+            return self._contents(obj.place)  # type: ignore[arg-type]
         if intent == Intent.DESCRIBE:
             if obj.type is not None:
                 return self._about_concept(obj.type)
@@ -1365,6 +1367,24 @@ class DialogueManager:
             return None
         return container
 
+    def _contents(self, place: str) -> str:
+        """What the robot remembers at a place and the places inside it."""
+        where = self._place_words([place])
+        objects = self.store.objects_at(place)
+        if not objects:
+            return self._say("contents_none", where=where)
+        items = []
+        for info in objects[:8]:
+            phrase = self._phrase(
+                type=None if info.type == "thing" else info.type,
+                colour=info.colour,
+                shape=info.shape,
+            )
+            if info.place and info.place != place:
+                phrase += " " + self._place_words([info.place])
+            items.append(phrase)
+        return self._say("contents", where=where, items=replies.join_items(items, self.language))
+
     def _tell_place(self, command: Command) -> str:
         desc = command.object
         place = desc.place or command.target_place
@@ -1484,6 +1504,11 @@ def _introduced_name(command: Command) -> str | None:
         return None
     name = command.answer.strip()
     return name[:100] if name else None
+
+
+def _only_place(obj: ObjectDescription) -> bool:
+    """True when a description names a place and nothing else ("the kitchen")."""
+    return obj.place is not None and obj.type is None and obj.colour is None and (obj.shape is None)
 
 
 def _answer_words(command: Command) -> list[str]:

@@ -151,6 +151,11 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "en": "Please tell me a place, for example 'in the kitchen'.",
         "ar": "أخبرني بمكان من فضلك، مثلا «في المطبخ».",
     },
+    "contents": {"en": "{where}, I know of {items}.", "ar": "{where} أعرف: {items}."},
+    "contents_none": {
+        "en": "I do not know of anything {where}.",
+        "ar": "لا أعرف شيئا {where}.",
+    },
     "place_conflict": {"en": "That cannot be: {fact}.", "ar": "لا يمكن ذلك: {fact}."},
     "place_in_itself": {
         "en": "a place cannot be inside itself",

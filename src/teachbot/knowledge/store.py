@@ -767,6 +767,30 @@ class KnowledgeStore:
             infos = [self._object_info(r) for r in records]
         return sorted(infos, key=lambda o: (o.place_at or "", o.id), reverse=True)
 
+    def objects_at(self, place: str) -> list[ObjectInfo]:
+        """Remembered objects at ``place`` or at any place inside it ("what is in the
+        kitchen?" finds the ball on the table in the kitchen), most recent first."""
+        with self._read() as session:
+            parents = dict(session.execute(select(Place.id, Place.parent_id)).all())
+            root = session.scalar(select(Place.id).where(Place.name == _clip(place)))
+            if root is None:
+                return []
+            inside = {root}
+            changed = True
+            while changed:  # places are few: a fixpoint over the parent links
+                changed = False
+                for pid, parent in parents.items():
+                    if parent in inside and pid not in inside:
+                        inside.add(pid)
+                        changed = True
+            records = session.scalars(
+                select(ObjectRecord)
+                .options(joinedload(ObjectRecord.concept), joinedload(ObjectRecord.place))
+                .where(ObjectRecord.place_id.in_(inside))
+            ).all()
+            infos = [self._object_info(r) for r in records]
+        return sorted(infos, key=lambda o: (o.place_at or "", o.id), reverse=True)
+
     def where_is(
         self,
         *,
