@@ -102,3 +102,13 @@ def test_sim_scene_is_seen_and_fetched_through_the_skill():
         outcome = controller.motion.outcomes[-1]
         assert outcome["task"] == "bring the blue block to the user"
         assert turn.reply.startswith("Here is") == outcome["success"]
+
+
+def test_a_damaged_appearance_file_does_not_stop_the_chat(image_path, tmp_path):
+    url = f"sqlite:///{tmp_path}/bad.db"
+    (tmp_path / "bad.db.appearance.npz").write_bytes(b"not an npz")
+    with Controller.open(url, scene=str(image_path)) as controller:
+        assert controller.appearance.load_error
+        controller.respond("this is a red ball")
+        assert controller.respond("yes").learned
+    assert (tmp_path / "bad.db.appearance.npz").read_bytes() == b"not an npz"  # kept as it was

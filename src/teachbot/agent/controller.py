@@ -189,13 +189,17 @@ class EnsembleAppearance:
         # (regions list identity, object id) -> answer; a turn asks about the same
         # objects several times, a new frame or a lesson clears it.
         self._cache: dict[tuple[int, str], tuple[str, float] | None] = {}
+        # The file is owned by knowledge.appearance.AppearanceMemory (load or new,
+        # every lesson saved atomically); without a file the ensemble lives in memory.
+        self.memory: Any = None
         self.ensemble = HybridEnsemble()
-        if path is not None and path.is_file():
-            from teachbot.knowledge.appearance import load_appearance
+        if path is not None:
+            from teachbot.knowledge.appearance import AppearanceMemory
 
             try:
-                self.ensemble = load_appearance(path)
-            except ValueError as exc:  # a damaged file: start afresh, never crash the chat
+                self.memory = AppearanceMemory(path)
+                self.ensemble = self.memory.ensemble
+            except ValueError as exc:  # a damaged file: keep it, learn in memory only
                 self.load_error = str(exc)
 
     def _roi(self, obj: SeenObject):
@@ -211,11 +215,10 @@ class EnsembleAppearance:
         roi = self._roi(obj)
         if roi is None:
             return None
-        self.ensemble.add_object([roi], label)
-        if self.path is not None:
-            from teachbot.knowledge.appearance import save_appearance
-
-            save_appearance(self.ensemble, self.path)
+        if self.memory is not None:
+            self.memory.learn(roi, label)
+        else:
+            self.ensemble.add_object([roi], label)
         return f"ensemble:{label}:{int((self.ensemble.labels == label).sum())}"
 
     def recognise(self, obj: SeenObject) -> tuple[str, float] | None:
