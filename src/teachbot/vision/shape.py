@@ -28,6 +28,7 @@ Classifiers (all :class:`ShapeClassifier`: ``fit(masks, labels)``,
 ``harris``          rules on the number of Harris corners
 ``neuro_harris``    Harris corner statistics -> MLP
 ``raw_nn``          16x16 centred raw region -> MLP (not rotation invariant)
+``neuro_wt``        Haar wavelet approximation and band energies -> MLP
 ``contour``         polygon approximation, circularity, solidity (fast rules)
 ``neuro_contour``   the 8 contour-geometry values -> MLP
 ``zernike_contour`` the seed's 24 values plus the 8 contour values -> MLP:
@@ -247,6 +248,28 @@ def contour_features(mask: np.ndarray) -> np.ndarray:
 def neuro_zernike_contour_features(mask: np.ndarray) -> np.ndarray:
     """The 24 neuro-Zernike values followed by the 8 :func:`contour_features`."""
     return np.concatenate([neuro_zernike_features(mask), contour_features(mask)])
+
+
+def _haar_level(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """One level of the orthonormal 2-D Haar transform: approximation and 3 details."""
+    a, b = x[0::2, 0::2], x[0::2, 1::2]
+    c, d = x[1::2, 0::2], x[1::2, 1::2]
+    return (a + b + c + d) / 2, (a - b + c - d) / 2, (a + b - c - d) / 2, (a - b - c + d) / 2
+
+
+def wavelet_features(mask: np.ndarray, *, levels: int = 3) -> np.ndarray:
+    """Haar wavelet features of the centred 64x64 region (seed 000 Table 3 "Neuro WT").
+
+    The ``8 x 8`` approximation after three levels plus the energy of each
+    detail band (horizontal, vertical, diagonal per level): 73 values. Like
+    the raw region, not rotation invariant.
+    """
+    x = canonical_crop(mask, 64).astype(np.float64)
+    energies = []
+    for _ in range(levels):
+        x, *details = _haar_level(x)
+        energies.extend(float((d * d).mean()) for d in details)
+    return np.concatenate([x.ravel() / 2**levels, energies])
 
 
 _HOUGH_CROP = 128
@@ -627,6 +650,7 @@ MLP_FEATURES: dict[str, Callable[[np.ndarray], np.ndarray]] = {
     "neuro_hough": hough_features,
     "neuro_harris": harris_features,
     "raw_nn": raw_region_features,
+    "neuro_wt": wavelet_features,
 }
 RULE_CLASSIFIERS: dict[str, type[ShapeClassifier]] = {
     "hough": HoughShapeClassifier,
@@ -639,6 +663,7 @@ CLASSIFIER_NAMES = (
     "harris",
     "neuro_harris",
     "raw_nn",
+    "neuro_wt",
     "contour",
     "neuro_contour",
     "zernike_mag",
