@@ -304,3 +304,27 @@ def test_schema_and_queries_compile_for_postgresql():
     assert any("TIMESTAMP WITH TIME ZONE" in d for d in ddl)
     query = select(ObjectRecord).join(Concept).where(Concept.name.in_(["ball"]))
     assert "JOIN concepts" in str(query.compile(dialect=dialect))
+
+
+def test_two_processes_worth_of_stores_share_one_file(tmp_path):
+    import threading
+    import time
+
+    url = f"sqlite:///{tmp_path}/shared.db"
+    first, second = KnowledgeStore(url), KnowledgeStore(url)
+    holding = threading.Event()
+
+    def slow_lesson():
+        with first.transaction():
+            first.add_concept("kite", parents=["toy"])
+            holding.set()
+            time.sleep(0.3)  # the other writer must wait (busy timeout), not fail
+
+    worker = threading.Thread(target=slow_lesson)
+    worker.start()
+    holding.wait(5)
+    assert second.where_is(type="kite") is None  # WAL: readers do not block
+    second.add_word("kora", "en", "ball")
+    worker.join()
+    assert second.is_a("kite", "toy") and first.concept_for_word("kora", "en") == "ball"
+    assert first.check_integrity() == []

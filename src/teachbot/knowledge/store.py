@@ -213,7 +213,12 @@ def _install_sqlite_behaviour(engine: Engine) -> None:
 
     @event.listens_for(engine, "begin")
     def _on_begin(connection: Any) -> None:
-        connection.exec_driver_sql("BEGIN")
+        # A step that may write takes the write lock at once (IMMEDIATE): a
+        # deferred transaction that reads first and writes later fails with
+        # "database is locked" at once, without waiting, when another process
+        # wrote in between (SQLite's WAL snapshot rule).
+        immediate = connection.get_execution_options().get("teachbot_write", False)
+        connection.exec_driver_sql("BEGIN IMMEDIATE" if immediate else "BEGIN")
 
 
 def _prepare_sqlite_path(url: str) -> None:
@@ -339,6 +344,7 @@ class KnowledgeStore:
         self._active = session
         try:
             with session.begin():
+                session.connection(execution_options={"teachbot_write": True})
                 yield session
         finally:
             self._active = None
