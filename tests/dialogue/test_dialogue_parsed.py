@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import atexit
 import re
+import shutil
 import tempfile
 
 from hypothesis import HealthCheck, given, settings
@@ -124,7 +126,9 @@ def test_cancel_mid_dialogue_both_languages():
     assert turn.state == "idle" and ARABIC.search(turn.reply)
 
 
-_store = KnowledgeStore(f"sqlite:///{tempfile.mkdtemp(prefix='teachbot-fuzz-')}/fuzz.db")
+_FUZZ_DIR = tempfile.mkdtemp(prefix="teachbot-fuzz-")
+atexit.register(shutil.rmtree, _FUZZ_DIR, ignore_errors=True)
+_store = KnowledgeStore(f"sqlite:///{_FUZZ_DIR}/fuzz.db")
 _scene = ScriptedScene.of(("red", "circle", 0.2, 0.5), ("blue", "square", 0.8, 0.5))
 _dm = DialogueManager(_store, _scene, motion=_scene, appearance=_scene)
 
