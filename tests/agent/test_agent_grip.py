@@ -119,3 +119,19 @@ def test_two_tasks_in_a_row_in_one_world():
         assert first.success and second.success, (first, second)
         assert world.truth.judge("magenta_cube", place="tray")[0]
         assert world.truth.judge("cyan_ball", place="user")[0]
+
+
+def test_tasks_from_parsed_english_and_arabic_commands():
+    from teachbot.agent.grip import task_from_command
+    from teachbot.language.parser import parse
+
+    assert task_from_command(parse("grip the red cube")) == GripTask("grip", "red", "cube")
+    assert task_from_command(parse("put the green box on the table")) == GripTask(
+        "put", "green", "box", "table")
+    arabic = task_from_command(parse("أحضر الكرة الحمراء"))  # bring the red ball
+    assert (arabic.verb, arabic.colour, arabic.kind, arabic.place) == ("bring", "red", "ball",
+                                                                       "user")
+    with pytest.raises(ValueError, match="no colour"):
+        task_from_command(parse("grip the cube"))
+    with pytest.raises(ValueError, match="not grip"):
+        task_from_command(parse("where is the red cube?"))

@@ -40,3 +40,10 @@ def test_evaluate_grasp_reports_success_causes_and_roi_quality(capsys):
     assert sum(result["failures"].values()) == sum(not e["success"] for e in result["episodes"])
     assert 0.5 < result["roi_q_mean"] <= 1.0
     assert result["model_checks"]["fk_max_error_m"] < 1e-3
+
+
+def test_sim_takes_an_arabic_task_through_the_language_parser(capsys):
+    # أحضر الكرة الخضراء: "bring the green ball" (scene 4 has one)
+    assert main(["sim", "--seed", "4", "--task", "أحضر الكرة الخضراء", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["task"] == "bring the green ball to the user" and result["success"]

@@ -55,7 +55,7 @@ from teachbot.control.qlearning import (
 )
 from teachbot.control.tracking_env import TrackingEnv
 from teachbot.robot.base import Frame, Robot
-from teachbot.types import Region
+from teachbot.types import Command, Intent, Region
 from teachbot.vision.colour import COLOUR_NAMES
 from teachbot.vision.geometry import distance_from_height
 from teachbot.vision.segment import extract_regions
@@ -140,6 +140,47 @@ class GripTask:
         if verb == "grip":
             place = None
         return cls(verb=verb, colour=colour, kind=kind, place=place)
+
+
+#: 2-D shape words (seed 000's shape classes) -> the object kind they stand for.
+SHAPE_TO_KIND: dict[str, str] = {"square": "cube", "rectangle": "box", "circle": "disc",
+                                 "triangle": "prism", "round": "ball", "sphere": "sphere"}
+_INTENT_VERBS = {Intent.GRIP: "grip", Intent.BRING: "bring", Intent.PUT: "put"}
+
+
+def task_from_command(command: Command, *, places: tuple[str, ...] = ("table", "tray", "user")
+                      ) -> GripTask:
+    """A :class:`GripTask` from a parsed :class:`~teachbot.types.Command` (English or
+    Arabic, from :mod:`teachbot.language`).
+
+    Raises
+    ------
+    ValueError
+        If the intent is not grip / bring / put, or the colour, the object or
+        (for put) a known place is missing; the message says which.
+    """
+    verb = _INTENT_VERBS.get(command.intent)
+    if verb is None:
+        raise ValueError(f"command {command.text!r} is a {command.intent.value!r}, not "
+                         "grip / bring / put")
+    obj = command.object
+    kind = obj.type if obj.type in KIND_WORDS else SHAPE_TO_KIND.get(obj.shape or "")
+    problems = []
+    if obj.colour is None:
+        problems.append("no colour")
+    if kind is None:
+        problems.append(f"no object the gripper knows (type {obj.type!r}, shape {obj.shape!r}; "
+                        f"known: {', '.join(sorted(KIND_WORDS))})")
+    place = command.target_place or obj.place
+    if verb == "bring":
+        place = "user"
+    elif verb == "grip":
+        place = None
+    elif place not in places:
+        problems.append(f"no known place (got {place!r}; known: {', '.join(places)})")
+    if problems:
+        raise ValueError(f"cannot run {command.text!r}: " + "; ".join(problems))
+    return GripTask(verb=verb, colour=obj.colour, kind=kind, place=place)
 
 
 @dataclass(frozen=True)

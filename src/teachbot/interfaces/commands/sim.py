@@ -32,7 +32,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--task",
         help='e.g. "grip the red cube", "put the blue ball on the table", "bring the green '
-        'box"; default: a task on a random object of the scene',
+        'box", or Arabic such as "أحضر الكرة الحمراء"; default: a task on a random object '
+        'of the scene',
     )
     p.add_argument("--layout", choices=("front", "around"), default="front",
                    help="objects in view in front of the robot (default) or anywhere around it")
@@ -96,7 +97,18 @@ def run_episode(
     settings = settings or Settings()
     scene = random_scene(seed, layout=layout, n_objects=n_objects, min_spacing=spacing)
     text = task_text or task_for_scene(scene, seed)
-    task = GripTask.from_text(text, places=tuple(PLACES))
+    try:
+        task = GripTask.from_text(text, places=tuple(PLACES))
+    except ValueError as own_error:
+        # not in the simple English form: try the language layer's parser
+        # (English and Arabic), and report the simple parser's reason if that fails too
+        from teachbot.agent.grip import task_from_command
+        from teachbot.language.parser import parse
+
+        try:
+            task = task_from_command(parse(text), places=tuple(PLACES))
+        except ValueError:
+            raise own_error from None
     kinds = KIND_WORDS[task.kind][0]
     matches = [o for o in scene.objects if o.colour == task.colour and o.kind in kinds]
     backend = settings.sim.gl_backend or None
