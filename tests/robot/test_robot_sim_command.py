@@ -47,3 +47,15 @@ def test_sim_takes_an_arabic_task_through_the_language_parser(capsys):
     assert main(["sim", "--seed", "4", "--task", "أحضر الكرة الخضراء", "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
     assert result["task"] == "bring the green ball to the user" and result["success"]
+
+
+def test_sim_uses_a_saved_q_table(tmp_path, capsys):
+    from teachbot.agent.grip import default_centring_policy
+
+    path = tmp_path / "q.json"
+    default_centring_policy().save(path)
+    assert main(["sim", "--seed", "5", "--policy", str(path), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["success"]
+    bad = tmp_path / "bad.txt"
+    bad.write_text("x")
+    assert main(["sim", "--policy", str(bad)]) == 2

@@ -44,6 +44,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--mono", action="store_true",
                    help="locate the target from the head camera's RGB alone (seed 001 eq. 24-25) "
                    "instead of its depth image")
+    p.add_argument("--policy", metavar="FILE",
+                   help="centring Q-table saved by QLearner.save (.json or .npz, seed's 5 "
+                   "states); default: one learnt on the abstract tracking env at start")
     p.add_argument("--out", metavar="DIR", help="write sim.mp4 and key PNGs here")
     p.add_argument("--fps", type=float, default=10.0, help="video frames per simulated second")
     p.add_argument("--json", action="store_true", help="print the outcome as one JSON object")
@@ -82,6 +85,7 @@ def run_episode(
     mono: bool = False,
     n_objects: int | None = None,
     spacing: float = 0.13,
+    policy=None,
     recorder=None,
     on_phase=None,
 ) -> Episode:
@@ -117,7 +121,7 @@ def run_episode(
         if recorder is not None:
             world.listeners.append(recorder)
         outcome = find_approach_grip(world, task, places=PLACES, on_phase=on_phase,
-                                     params=GripParams(head_depth=not mono))
+                                     policy=policy, params=GripParams(head_depth=not mono))
         world.wait(0.5)  # let a released object settle before judging
         if not matches:  # the robot searched for something the scene lacks
             return Episode(outcome.to_dict(), False, outcome.failure_cause or "no_such_object",
@@ -168,10 +172,23 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
             keys.append((name, recorder.compose(robot)))
         print(f"[{robot.time:6.2f} s] {name}", file=sys.stderr)
 
+    policy = None
+    if args.policy:
+        from teachbot.control.qlearning import QLearner
+
+        try:
+            policy = QLearner.load(args.policy)
+        except (OSError, ValueError, KeyError) as exc:
+            print(f"teachbot sim: cannot load policy {args.policy}: {exc}", file=sys.stderr)
+            return 2
+        if policy.q.shape != (5, 5):
+            print(f"teachbot sim: policy {args.policy} has a {policy.q.shape} Q-table; the "
+                  "skill uses the seed's 5 states x 5 actions", file=sys.stderr)
+            return 2
     try:
         episode = run_episode(args.seed, args.task, settings=settings, layout=args.layout,
                               mono=args.mono, n_objects=args.objects, spacing=args.spacing,
-                              recorder=recorder, on_phase=on_phase)
+                              policy=policy, recorder=recorder, on_phase=on_phase)
     except ValueError as exc:
         print(f"teachbot sim: {exc}", file=sys.stderr)
         return 2
