@@ -19,14 +19,26 @@ from teachbot.types import Command
 
 SLOTS = ("type", "colour", "shape", "size", "place", "target_place", "function")
 COLUMNS = ("utterance", "intent", *SLOTS, "split")
-SPLITS = ("dev", "test", "heldout", "heldout2", "heldout3", "heldout4", "heldout5", "heldout6")
+SPLITS = (
+    "dev",
+    "test",
+    "heldout",
+    "heldout2",
+    "heldout3",
+    "heldout4",
+    "heldout5",
+    "heldout6",
+    "followup",
+)
 """dev: looked at while improving the parser; test: written with dev, not looked
 at; heldout: written after freezing the parser, scored once, then looked at;
 heldout2: written after a second freeze, scored once, not fixed for; heldout3:
 written after a third freeze, scored once, then fixed; heldout4: written later,
 scored once, then fixed; heldout5: written after a later change, scored
 once, then fixed; heldout6: written after the session's final parser change,
-scored once, never fixed for."""
+scored once, never fixed for; followup: written with the follow-up fixes the
+dialogue asked for (place chains, new words said to be a kind, shape questions),
+looked at while fixing."""
 
 
 @dataclass(frozen=True)

@@ -73,9 +73,9 @@ _ADJECTIVE_KINDS = frozenset({"colour", "shape", "size"})
 _GENERIC = frozenset({"thing", "place", "room", "furniture"})
 
 # Function roles.
-DET, DEM, PRON, COP, LOC, GOAL, SRC, USED, FOR, AUX, NEG, SEE, POLITE, NAME_INTRO = (
+DET, DEM, PRON, COP, LOC, GOAL, SRC, USED, FOR, AUX, NEG, SEE, POLITE, NAME_INTRO, KIND = (
     "det", "dem", "pron", "cop", "loc", "goal", "src", "used", "for", "aux", "neg", "see",
-    "polite", "name_intro",
+    "polite", "name_intro", "kind",
 )  # fmt: skip
 
 _EN_ROLES: dict[str, str] = {}
@@ -129,6 +129,20 @@ _EN_NAME_INTRO = english.NAME_INTRODUCERS
 _AR_NAME_INTRO = arabic.NAME_INTRODUCERS
 _EN_PREP_PHRASES = tuple((role, (phrase,)) for phrase, role in english.PREPOSITION_PHRASES)
 _AR_PREP_PHRASES = tuple((role, (phrase,)) for phrase, role in arabic.PREPOSITION_PHRASES)
+# "a kind of" / نوع من: works like a copula before the kind ("a gizmo is a kind of
+# toy", الزورب نوع من الألعاب), so that من is not read as "from" a place.
+_EN_KIND_PHRASES = (
+    (KIND, tuple((k, "of") for k in ("kind", "kinds", "type", "types", "sort", "sorts"))),
+)
+_AR_KIND_PHRASES = (
+    (
+        KIND,
+        tuple(
+            tuple(arabic.normalise(w) for w in p.split())
+            for p in ("نوع من أنواع", "من أنواع", "نوع من", "من نوع")
+        ),
+    ),
+)
 
 
 @dataclass
@@ -242,7 +256,8 @@ def tokenize(text: str, lexicon: Lexicon, *, default_lang: str = "en") -> list[T
         intro = _EN_NAME_INTRO if lang == "en" else _AR_NAME_INTRO
         matched = False
         preps = _EN_PREP_PHRASES if lang == "en" else _AR_PREP_PHRASES
-        for role, phrases in ((POLITE, polite), (NAME_INTRO, intro), *preps):
+        kinds = _EN_KIND_PHRASES if lang == "en" else _AR_KIND_PHRASES
+        for role, phrases in ((POLITE, polite), (NAME_INTRO, intro), *kinds, *preps):
             for phrase in phrases:
                 if _match_phrase(words, i, phrase):
                     joined = " ".join(w[0] for w in words[i : i + len(phrase)])
@@ -426,13 +441,22 @@ def _choose_object_sense(tokens: list[Token], i: int) -> Sense | None:
     return noun or adjective or tok.sense("function")
 
 
-def _fill_slots(tokens: list[Token], intent: Intent, skip: set[int]) -> _Slots:
+def _fill_slots(
+    tokens: list[Token], intent: Intent, skip: set[int], *, lexicon: Lexicon | None = None
+) -> _Slots:
     """Fill the object description and target place from the non-intent words."""
     slots = _Slots()
     obj = slots.obj
     pp: str | None = None  # "loc", "goal", "src", "for" while inside a prepositional phrase
     after_pp_noun = False  # Arabic adjectives after a PP noun belong to it
+    after_pp_article = True  # whether that PP noun carried ال (else an idafa may follow)
     after_copula = False
+    chained = intent in _PLACE_CHAIN_INTENTS
+    subject_places: list[str] = []  # place words outside any PP ("the table is ...")
+    pp_places: list[str] = []  # places after a preposition, in order of mention
+    modifier_place: str | None = None  # "on the kitchen table": the kitchen
+    subject_unknown: list[int] = []  # unknown words before the first noun ("a gizmo is ...")
+    type_at: int | None = None  # index of the word that gave obj.type
     for i, tok in enumerate(tokens):
         if i in skip:
             if tok.pronoun:
@@ -448,12 +472,14 @@ def _fill_slots(tokens: list[Token], intent: Intent, skip: set[int]) -> _Slots:
             elif tok.role in (DEM, PRON):
                 if pp is None:
                     slots.deictic = True
-            elif tok.role == COP:
+            elif tok.role in (COP, KIND):
                 after_copula = True
             continue
         if tok.unknown:
             slots.unknown.append(_unknown_form(tok))
             slots.unknown_surface.append(tok.surface)
+            if pp is None and obj.type is None:
+                subject_unknown.append(i)
             if pp is not None and pp != FOR:
                 pp = None
             continue
@@ -474,6 +500,19 @@ def _fill_slots(tokens: list[Token], intent: Intent, skip: set[int]) -> _Slots:
                 local_pp = FOR
         if after_pp_noun and tok.lang == "ar" and not _is_noun(tok) and not tok.preposition:
             continue  # "على الطاولة الحمراء": the table is red, not the object
+        if (
+            chained
+            and after_pp_noun
+            and tok.lang == "ar"
+            and not after_pp_article
+            and tok.article
+            and not tok.preposition
+            and tok.sense("place")
+        ):
+            # "على طاولة المطبخ" (idafa, "on the table of the kitchen"): the kitchen holds it.
+            pp_places.append(tok.sense("place").concept)  # type: ignore[union-attr]
+            after_pp_noun = False
+            continue
         after_pp_noun = False
         if local_pp == FOR and intent in (Intent.FIND, Intent.LOOK) and _is_noun(tok):
             local_pp = None  # "search the living room for the ball": the ball is sought
@@ -492,21 +531,41 @@ def _fill_slots(tokens: list[Token], intent: Intent, skip: set[int]) -> _Slots:
             )
             if as_target:
                 slots.target_place = slots.target_place or noun.concept
+            elif chained:
+                nxt = tokens[i + 1] if i + 1 < len(tokens) else None
+                if (
+                    tok.lang == "en"
+                    and nxt is not None
+                    and nxt.role is None
+                    and nxt.sense("place") is not None
+                    and noun.kind == "place"
+                ):
+                    modifier_place = modifier_place or noun.concept  # "kitchen" of "kitchen table"
+                    continue
+                pp_places.append(noun.concept)
+                if modifier_place is not None:
+                    pp_places.append(modifier_place)
+                    modifier_place = None
             else:
                 obj.place = obj.place or noun.concept
             pp = None
             after_pp_noun = True
+            after_pp_article = tok.article or tok.lang != "ar"
             continue
         sense = _choose_object_sense(tokens, i)
         if sense is None:
             continue
         if sense.kind == "place":
-            obj.place = obj.place or sense.concept
+            if intent == Intent.TELL_PLACE:
+                subject_places.append(sense.concept)
+            else:
+                obj.place = obj.place or sense.concept
         elif sense.kind in _NOUN_KINDS:
             if sense.concept in _GENERIC:
                 continue
             if obj.type is None:
                 obj.type = sense.concept
+                type_at = i
             elif obj.category is None and (
                 after_copula
                 # Arabic nominal sentence: التفاحة فاكهة (the apple is a fruit).
@@ -521,7 +580,104 @@ def _fill_slots(tokens: list[Token], intent: Intent, skip: set[int]) -> _Slots:
             obj.size = obj.size or sense.concept
         elif sense.kind == "function":
             obj.function = obj.function or sense.concept
+    if chained:
+        _place_chain(slots, intent, subject_places, pp_places, modifier_place, lexicon)
+    if intent in (Intent.TEACH, Intent.WHAT) and type_at is not None:
+        _unknown_subject_is_a(
+            tokens, slots, subject_unknown, type_at, slots_question=intent == Intent.WHAT
+        )
     return slots
+
+
+# Intents whose places form a chain: "the ball is on the table in the kitchen".
+_PLACE_CHAIN_INTENTS = frozenset({Intent.TELL_PLACE, Intent.ANSWER})
+
+
+def _place_chain(
+    slots: _Slots,
+    intent: Intent,
+    subject_places: list[str],
+    pp_places: list[str],
+    modifier_place: str | None,
+    lexicon: Lexicon | None,
+) -> None:
+    """Set ``object.place`` and the containing ``target_place`` from the places said.
+
+    "the table is in the kitchen" / الطاولة في المطبخ: a place word as the
+    subject of a place statement is the thing located (``object.type``), the
+    place after the preposition is where it is. "the ball is on the table in
+    the kitchen" / الكرة على الطاولة في المطبخ: the first place is where the
+    object is, the next one holds that place (``target_place``, which the
+    dialogue stores as the container). A room named before furniture ("in the
+    kitchen on the table") is still the container.
+    """
+    obj = slots.obj
+    if modifier_place is not None:
+        pp_places.append(modifier_place)  # "on the kitchen" with no noun after it
+    if (
+        intent == Intent.TELL_PLACE
+        and subject_places
+        and pp_places
+        and obj.type is None
+        and subject_places[0] not in pp_places
+    ):
+        obj.type = subject_places.pop(0)
+    chain: list[str] = []
+    for place in ([obj.place] if obj.place else []) + subject_places + pp_places:
+        if place not in chain:
+            chain.append(place)
+    if not chain:
+        return
+    if len(chain) >= 2 and _is_room(chain[0], lexicon) and not _is_room(chain[1], lexicon):
+        chain[0], chain[1] = chain[1], chain[0]
+    obj.place = chain[0]
+    if len(chain) >= 2 and slots.target_place is None:
+        slots.target_place = chain[1]
+
+
+def _is_room(place: str, lexicon: Lexicon | None) -> bool:
+    entry = (lexicon or _default_lexicon()).entry(place)
+    return entry is not None and "room" in entry.parents
+
+
+def _unknown_subject_is_a(
+    tokens: list[Token],
+    slots: _Slots,
+    subject_unknown: list[int],
+    type_at: int,
+    *,
+    slots_question: bool,
+) -> None:
+    """ "a gizmo is a toy" / الزورب لعبة / الزورب نوع من الألعاب: an unknown word
+    stated to be a known kind. The kind is ``object.category``; the new word
+    stays in ``unknown_words`` and also names ``object.type`` (the concept id
+    the dialogue makes for a new name: English words joined by "_", Arabic
+    without the article), so that the fact can be stored at once. In the
+    question "is a gizmo a toy?" / هل الزورب لعبة؟ only the category is set:
+    the word is not known yet, so there is no concept to ask about.
+    """
+    obj = slots.obj
+    if obj.category is not None or not subject_unknown or slots.deictic:
+        return
+    if any(i > type_at for i in subject_unknown):
+        return
+    head = tokens[type_at]
+    before = tokens[:type_at]
+    stated = any(t.role in (COP, KIND) for t in before)
+    if head.lang == "ar" and not stated:
+        # A nominal sentence: a definite unknown subject, an indefinite predicate.
+        first = tokens[subject_unknown[0]]
+        stated = not head.article and first.lang == "ar" and first.word.startswith("ال")
+    if not stated or any(t.role is None and _is_noun(t) for t in before):
+        return
+    words = [_unknown_form(tokens[i]) for i in subject_unknown]
+    obj.category = obj.type
+    if slots_question:
+        obj.type = None  # "is a gizmo a toy?": the dialogue asks what the word means
+    elif head.lang == "ar":
+        obj.type = " ".join(words)
+    else:
+        obj.type = "_".join(w.casefold() for w in words)
 
 
 def _first(tokens: list[Token], predicate, start: int = 0) -> int | None:
@@ -636,6 +792,17 @@ def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str 
     first_noun = next((i for i in content if tokens[i].role != DET), head)
     if colour_q is not None and (colour_q == first_noun or question) and head_tok.role != DEM:
         return Intent.WHAT_COLOUR, {colour_q}, None
+    # "tell me the shape of the ball", "شكل الكرة؟": there is no shape intent the
+    # dialogue answers, so it is a what-question about the object (whose answer
+    # names its shape), like "what shape is the ball?" / ما شكل الكرة؟.
+    shape_q = _first(tokens, lambda t: _question_concept(t) == "shape")
+    if (
+        shape_q is not None
+        and (shape_q == first_noun or question)
+        and head_tok.role != DEM
+        and (question or not any(t.role == COP for t in tokens[shape_q:]))
+    ):
+        return Intent.WHAT, {shape_q}, None
     # "do you see the ball?" / "هل ترى الكرة" -> find.
     see = _first(tokens, lambda t: t.role == SEE)
     if see is not None and (question or see in content[:2] or tokens[0].role == AUX):
@@ -701,7 +868,7 @@ def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str 
         return Intent.TELL_PLACE, set(), None
     if head_tok.role in (DEM, PRON) or name_q:
         return Intent.TEACH, name_q, None
-    if COP in roles:
+    if COP in roles or KIND in roles:
         return Intent.TEACH, set(), None
     if _arabic_predicate(tokens, content):
         return Intent.TEACH, set(), None
@@ -746,6 +913,11 @@ def _arabic_predicate(tokens: list[Token], content: list[int]) -> bool:
     "الكرة حمراء" (the ball is red) against "الكرة الحمراء" (the red ball).
     """
     words = [tokens[i] for i in content if tokens[i].role is None]
+    if len(words) >= 2 and words[0].lang == "ar" and words[0].unknown:
+        # A new word said to be a known kind: الزورب لعبة (the zorb is a toy).
+        return words[0].word.startswith("ال") and any(
+            _is_noun(w) and not w.article and not w.preposition for w in words[1:]
+        )
     if len(words) < 2 or words[0].lang != "ar" or not words[0].article:
         return False
     if not _is_noun(words[0]):
@@ -809,7 +981,7 @@ def parse(text: str, lexicon: Lexicon | None = None, *, language: str | None = N
         intent, skip, answer = Intent.UNKNOWN, set(negated), None
     else:
         intent, skip, answer = _decide(tokens, question)
-    slots = _fill_slots(tokens, intent, skip)
+    slots = _fill_slots(tokens, intent, skip, lexicon=lexicon)
     command = Command(
         text=text,
         language=lang,
