@@ -581,7 +581,17 @@ def _fill_slots(
         elif sense.kind == "function":
             obj.function = obj.function or sense.concept
     if chained:
-        _place_chain(slots, intent, subject_places, pp_places, modifier_place, lexicon)
+        _place_chain(
+            slots,
+            intent,
+            subject_places,
+            pp_places,
+            modifier_place,
+            lexicon,
+            # a copula, or the verb of "you will find the table in the kitchen"
+            stated=bool(skip) or any(t.role == COP for t in tokens),
+            lang=next((t.lang for t in tokens if t.role is None), "en"),
+        )
     if intent in (Intent.TEACH, Intent.WHAT) and type_at is not None:
         _unknown_subject_is_a(
             tokens, slots, subject_unknown, type_at, slots_question=intent == Intent.WHAT
@@ -600,6 +610,9 @@ def _place_chain(
     pp_places: list[str],
     modifier_place: str | None,
     lexicon: Lexicon | None,
+    *,
+    stated: bool,
+    lang: str,
 ) -> None:
     """Set ``object.place`` and the containing ``target_place`` from the places said.
 
@@ -609,7 +622,9 @@ def _place_chain(
     the kitchen" / الكرة على الطاولة في المطبخ: the first place is where the
     object is, the next one holds that place (``target_place``, which the
     dialogue stores as the container). A room named before furniture ("in the
-    kitchen on the table") is still the container.
+    kitchen on the table") is still the container. In English the subject
+    needs a copula ("the table is in ..."): "the table in the kitchen" is a
+    noun phrase, a place answer.
     """
     obj = slots.obj
     if modifier_place is not None:
@@ -620,6 +635,7 @@ def _place_chain(
         and pp_places
         and obj.type is None
         and subject_places[0] not in pp_places
+        and (stated or lang == "ar")
     ):
         obj.type = subject_places.pop(0)
     chain: list[str] = []
