@@ -155,6 +155,27 @@ def test_new_word_is_a_kind(text, word, category):
     assert command.problem is None
 
 
+@pytest.mark.parametrize(
+    ("text", "word"),
+    [
+        ("a gizmo is used for playing", "gizmo"),
+        ("a red gizmo is used for playing", "gizmo"),
+        ("الزورب يستخدم للعب", "زورب"),
+    ],
+)
+def test_new_word_used_for(text, word):
+    command = parse(text)
+    assert command.intent == Intent.TEACH
+    assert (command.object.type, command.object.function) == (word, "playing")
+    assert command.unknown_words == [word]
+
+
+def test_deictic_use_has_no_type():
+    for text in ("this is used for playing", "هذا يستخدم للعب"):
+        command = parse(text)
+        assert command.object.type is None and command.object.function == "playing", text
+
+
 def test_known_word_is_a_kind_of():
     for text in ("an apple is a kind of fruit", "التفاحة نوع من الفاكهة", "التفاحة فاكهة"):
         command = parse(text)
@@ -263,6 +284,26 @@ def test_dialogue_learns_that_a_new_word_is_a_kind():
         turn = dm.respond(text)
         assert turn.error is None and turn.state == "idle", text
         assert dm.store.is_a(concept, "toy"), text
+
+
+def test_dialogue_learns_a_use_of_a_new_word():
+    for text, concept in (("a gizmo is used for playing", "gizmo"), ("الزورب يستخدم للعب", "زورب")):
+        dm = _dialogue()
+        turn = dm.respond(text)
+        assert turn.error is None and turn.state == "idle", text
+        assert "playing" in dm.store.properties(concept).get("used_for", []), text
+
+
+def test_dialogue_where_answer_with_container():
+    for lines in (
+        ["where is the ball?", "on the table in the kitchen"],
+        ["أين الكرة؟", "على الطاولة في المطبخ"],
+    ):
+        dm = _dialogue()
+        turns = [dm.respond(line) for line in lines]
+        assert turns[0].state == "where_place" and turns[1].state == "idle", lines
+        assert dm.store.place_chain("table") == ["table", "kitchen"], lines
+        assert tuple(dm.store.where_is(type="ball").chain[:2]) == ("table", "kitchen"), lines
 
 
 def test_dialogue_answers_shape_questions_with_the_shape():

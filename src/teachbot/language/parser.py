@@ -592,6 +592,8 @@ def _fill_slots(
             stated=bool(skip) or any(t.role == COP for t in tokens),
             lang=next((t.lang for t in tokens if t.role is None), "en"),
         )
+    if intent == Intent.TEACH and type_at is None and obj.function and subject_unknown:
+        _unknown_subject_used_for(tokens, slots, subject_unknown)
     if intent in (Intent.TEACH, Intent.WHAT) and type_at is not None:
         _unknown_subject_is_a(
             tokens, slots, subject_unknown, type_at, slots_question=intent == Intent.WHAT
@@ -656,6 +658,30 @@ def _is_room(place: str, lexicon: Lexicon | None) -> bool:
     return entry is not None and "room" in entry.parents
 
 
+def _new_word_id(tokens: list[Token], indices: list[int]) -> str:
+    """The concept id the dialogue makes for a new name (``_concept_id`` there):
+    English words in lower case joined by "_", Arabic words without the article."""
+    words = [_unknown_form(tokens[i]) for i in indices]
+    if tokens[indices[0]].lang == "ar":
+        return " ".join(words)
+    return "_".join(w.casefold() for w in words)
+
+
+def _unknown_subject_used_for(
+    tokens: list[Token], slots: _Slots, subject_unknown: list[int]
+) -> None:
+    """ "a gizmo is used for playing" / الزورب يستخدم للعب: a use stated for a new
+    word; like :func:`_unknown_subject_is_a`, the word also names ``object.type``."""
+    if slots.deictic or slots.obj.type is not None:
+        return
+    verb = next((i for i, t in enumerate(tokens) if t.role in (COP, USED, FOR)), None)
+    if verb is None or any(i > verb for i in subject_unknown):
+        return
+    if any(t.role is None and _is_noun(t) for t in tokens[:verb]):
+        return
+    slots.obj.type = _new_word_id(tokens, subject_unknown)
+
+
 def _unknown_subject_is_a(
     tokens: list[Token],
     slots: _Slots,
@@ -686,14 +712,9 @@ def _unknown_subject_is_a(
         stated = not head.article and first.lang == "ar" and first.word.startswith("ال")
     if not stated or any(t.role is None and _is_noun(t) for t in before):
         return
-    words = [_unknown_form(tokens[i]) for i in subject_unknown]
     obj.category = obj.type
-    if slots_question:
-        obj.type = None  # "is a gizmo a toy?": the dialogue asks what the word means
-    elif head.lang == "ar":
-        obj.type = " ".join(words)
-    else:
-        obj.type = "_".join(w.casefold() for w in words)
+    # "is a gizmo a toy?": the dialogue asks what the word means first.
+    obj.type = None if slots_question else _new_word_id(tokens, subject_unknown)
 
 
 def _first(tokens: list[Token], predicate, start: int = 0) -> int | None:
