@@ -26,7 +26,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "were looked at while improving the parser, test rows were written at "
         "the same time but not looked at, heldout .. heldout6 rows were each "
         "written after a freeze of the parser and scored once before any fix "
-        "(docs/EVALUATION.md ## Language gives those first scores).",
+        "(docs/EVALUATION.md ## Language gives those first scores); followup rows "
+        "were written with the follow-up fixes the dialogue asked for.",
     )
     parser.add_argument(
         "--data",
