@@ -22,10 +22,17 @@ type, place, ...). Then, first match wins:
    ball in the kitchen?" (where), "is the ball red?" (what colour);
 8. statements: "this is a red ball" / هذه كرة حمراء (teach), "the ball is in
    the kitchen" / الكرة في المطبخ (tell place), "a ball is used for playing" /
-   الكرة تستخدم للعب (teach, function), "the ball is red" / الكرة حمراء (teach);
+   الكرة تستخدم للعب (teach, function), "the ball is red" / الكرة حمراء (teach),
+   "a gizmo is a kind of toy" / الزورب نوع من الألعاب (teach, category);
 9. a bare phrase: an answer ("red", "in the kitchen", "Ali").
 
 Anything else is ``Intent.UNKNOWN`` with a :class:`~teachbot.types.SyntaxProblem`.
+
+Place statements: a place word as the subject ("the table is in the kitchen")
+is ``object.type``; a second place holds the first ("on the table in the
+kitchen": ``object.place`` table, ``target_place`` kitchen). A new word said to
+be a kind or to have a use ("a gizmo is a toy") stays in ``unknown_words`` and
+also names ``object.type``, so the dialogue can store the fact at once.
 The object slots are filled from the words that are not the intent's own:
 colour, shape, size and type words, and places after a preposition (in, on,
 في, على, or an attached ب / ل). Slot values are concept ids of the lexicon.
