@@ -12,7 +12,8 @@ Everything above the agent layer (the CLI, a web UI) talks to a
   square, yellow triangle) for trying the dialogue without a camera.
 * ``"sim"`` -- the head camera of the MuJoCo simulation, read through the same
   region pipeline; fetch, grip and put run the find-approach-grip skill
-  (:class:`SimMotion`); pointing and tracking are not simulated skills yet.
+  (:class:`SimMotion`), find points the arm at the object and track follows it
+  with the arm camera (:mod:`teachbot.agent.skills`).
 """
 
 from __future__ import annotations
@@ -289,9 +290,9 @@ class SimMotion:
     skill (:func:`teachbot.agent.grip.find_approach_grip`).
 
     fetch = "bring" (to the user), grip = "grip", put = carry the held object to
-    a placement point the simulator knows (table, tray, user). Pointing and
-    tracking are not skills of the simulated robot yet, so they return False
-    and the dialogue says so. ``outcomes`` keeps each skill run's report.
+    a placement point the simulator knows (table, tray, user), point_at and
+    track run :func:`teachbot.agent.skills.point_at` and
+    :func:`teachbot.agent.skills.track`. ``outcomes`` keeps each skill run's report.
     """
 
     def __init__(
@@ -320,10 +321,31 @@ class SimMotion:
         return bool(outcome.success)
 
     def point_at(self, obj: SeenObject) -> bool:
-        return False
+        """Point the arm at ``obj`` (:func:`teachbot.agent.skills.point_at`); the arm
+        stays pointing."""
+        from teachbot.agent.grip import GripTask
+        from teachbot.agent.skills import point_at
+
+        if obj.colour is None:
+            return False
+        kind = _KIND_FOR_SHAPE.get(obj.shape or "", "block")
+        outcome = point_at(self.world, GripTask(verb="grip", colour=obj.colour, kind=kind))
+        self.outcomes.append(outcome.to_dict())
+        return bool(outcome.success)
 
     def track(self, obj: SeenObject) -> bool:
-        return False
+        """Follow ``obj`` with the arm camera for a few seconds
+        (:func:`teachbot.agent.skills.track`), then stow the arm."""
+        from teachbot.agent.grip import GripTask
+        from teachbot.agent.skills import DEFAULT_TRACK_SECONDS, track
+
+        if obj.colour is None:
+            return False
+        kind = _KIND_FOR_SHAPE.get(obj.shape or "", "block")
+        task = GripTask(verb="grip", colour=obj.colour, kind=kind)
+        outcome = track(self.world, task, seconds=DEFAULT_TRACK_SECONDS)
+        self.outcomes.append(outcome.to_dict())
+        return bool(outcome.success)
 
     def fetch(self, obj: SeenObject) -> bool:
         ok = self._run("bring", obj, "user")
