@@ -743,12 +743,18 @@ class DialogueManager:
             function is None or function in self.store.properties(name).get("used_for", [])
         )
         if not known:
+            # a kind named here for the first time ("a gizmo is a toy") gets its word
+            # too, so "find the gizmo" is understood afterwards
+            is_new = self.store.concept(name) is None
             self.store.add_concept(
                 name,
                 parents=[category] if category else [],
                 properties={"used_for": function} if function else None,
+                words=[(name, self.language)] if is_new else [],
                 speaker=self.speaker,
             )
+            if is_new:
+                self._teach_lexicon(name, self.language, name, "type")
         details = []
         if category:
             details.append(
