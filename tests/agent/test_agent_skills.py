@@ -219,3 +219,17 @@ def test_chat_track_follows_the_object_in_the_arm_camera():
         assert outcome["skill"] == "track" and outcome["success"], outcome
         assert "following" in turn.reply
         assert outcome["frames"] > 10 and outcome["mean_offset_px"] < 20
+
+
+def test_evaluate_skills_command_reports_ground_truth_figures(capsys):
+    from teachbot.interfaces.cli import main
+
+    assert main(["evaluate", "skills", "--scenes", "2", "--tracks", "1", "--seconds", "1",
+                 "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    pointing, tracking = result["pointing"], result["tracking"]
+    assert pointing["scenes"] == 2 and pointing["error_deg_max"] < 10
+    assert pointing["success_rate"] == 1.0
+    assert tracking["q_policy"]["frames"] >= 5
+    assert tracking["q_policy"]["mean_offset_px"] <= tracking["hold_still"]["max_offset_px"] + 1
+    assert main(["evaluate", "skills", "--tracks", "-1"]) == 2

@@ -1,0 +1,268 @@
+"""``teachbot evaluate skills``: pointing and tracking in seeded MuJoCo scenes.
+
+Pointing (:func:`teachbot.agent.skills.point_at`): for scenes ``--first`` ..
+``--first + --scenes - 1`` (default 0-19) the robot points at a random object
+of the scene; the simulator's ground truth gives the angle between the real
+gripper axis (hand body -> grasp site) and the line to the object's true
+centre, in 3-D and in the horizontal plane (bearing). Success: within
+``--max-angle`` degrees (default 10) in 3-D.
+
+Tracking (:func:`teachbot.agent.skills.track`): for ``--tracks`` seeds an
+object of a random primitive kind and colour is put 0.3-0.6 m ahead, the robot
+finds it, centres it in the arm camera, and then, while the evaluation pushes
+the object (a ground-truth handle) at ``--speed`` m/s in a random direction,
+keeps it centred for ``--seconds`` with the learned Q-policy. Reported: the
+robot's mean and largest pixel offset of the object from the arm image's
+centre, lost frames, and by ground truth the object's visible-pixel centroid
+offset at the end and the grasp point's horizontal distance to the object.
+The same pushes with the arm held still after centring (a policy that always
+says CATCH) are the baseline.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+
+import numpy as np
+from tqdm import tqdm
+
+from teachbot.config import Settings
+
+GOAL_POINT_DEG = 10.0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "skills",
+        help="pointing error and tracking offset over seeded MuJoCo scenes (ground truth)",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("--skill", choices=("point", "track", "both"), default="both",
+                   help="which skill to evaluate (default both)")
+    p.add_argument("--scenes", type=int, default=20, help="pointing scenes (default 20)")
+    p.add_argument("--first", type=int, default=0, help="first seed (default 0)")
+    p.add_argument("--max-angle", type=float, default=GOAL_POINT_DEG,
+                   help="pointing success threshold, degrees (default 10)")
+    p.add_argument("--tracks", type=int, default=10, help="tracking runs (default 10)")
+    p.add_argument("--seconds", type=float, default=3.0,
+                   help="tracking time per run, simulated seconds (default 3)")
+    p.add_argument("--speed", type=float, default=0.02,
+                   help="speed the object is pushed at while tracked, m/s (default 0.02)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def true_pointing_errors(world, name: str) -> tuple[float, float]:
+    """Degrees between the simulated gripper axis and the line from the grasp
+    site to object ``name``'s true centre: in 3-D and in the horizontal plane."""
+    hand, grasp = world.body_position("hand"), world.grasp_site_position()
+    axis = grasp - hand
+    to_object = world.truth.object_position(name) - grasp
+
+    def angle(a: np.ndarray, b: np.ndarray) -> float:
+        cos = float(np.dot(a, b) / (np.linalg.norm(a) * np.linalg.norm(b)))
+        return math.degrees(math.acos(float(np.clip(cos, -1.0, 1.0))))
+
+    return angle(axis, to_object), angle(axis[:2], to_object[:2])
+
+
+class Pusher:
+    """A world listener that slides object ``name`` at ``velocity`` (m/s, world
+    x/y) while ``on`` is True, by its free joint (ground truth: evaluation only)."""
+
+    def __init__(self, world, name: str, velocity: tuple[float, float]) -> None:
+        mj = world._mj
+        joint = mj.mj_name2id(world.model, mj.mjtObj.mjOBJ_JOINT, f"{name}_free")
+        if joint < 0:
+            raise ValueError(f"no free joint for object {name!r}")
+        self.qadr = int(world.model.jnt_qposadr[joint])
+        self.dadr = int(world.model.jnt_dofadr[joint])
+        self.velocity = np.asarray(velocity, dtype=float)
+        self.on = False
+
+    def __call__(self, world) -> None:
+        if self.on:
+            world.data.qpos[self.qadr:self.qadr + 2] += self.velocity * world.control_dt
+            world.data.qvel[self.dadr:self.dadr + 6] = 0.0
+
+
+def _sim_options(settings: Settings) -> dict:
+    return {"scene_size": (settings.sim.width, settings.sim.height),
+            "gl_backend": settings.sim.gl_backend or None}
+
+
+def evaluate_pointing(first: int, n_scenes: int, *, settings: Settings,
+                      max_angle: float = GOAL_POINT_DEG, progress: bool = True) -> dict:
+    """Point at a random object of each seeded scene; errors by ground truth."""
+    from teachbot.agent.skills import point_at
+    from teachbot.robot.sim.scenes import random_scene
+    from teachbot.robot.sim.world import SimWorld
+
+    rows = []
+    for seed in tqdm(range(first, first + n_scenes), desc="point", unit="scene",
+                     file=sys.stderr, disable=not progress):
+        scene = random_scene(seed)
+        rng = np.random.default_rng(seed + 104729)
+        obj = scene.objects[int(rng.integers(len(scene.objects)))]
+        with SimWorld(scene, **_sim_options(settings)) as world:
+            outcome = point_at(world, f"{obj.colour} {obj.kind}")
+            error, bearing = true_pointing_errors(world, obj.name)
+        rows.append({
+            "seed": seed, "object": obj.name, "believed": outcome.success,
+            "cause": outcome.failure_cause, "error_deg": error, "bearing_error_deg": bearing,
+            "robot_error_deg": outcome.pointing_error_deg,
+            "from_above": outcome.pointing_from_above, "sim_seconds": outcome.sim_seconds,
+            "wall_seconds": outcome.wall_seconds,
+            "success": outcome.success and error <= max_angle,
+        })
+    errors = np.array([r["error_deg"] for r in rows])
+    bearings = np.array([r["bearing_error_deg"] for r in rows])
+    return {
+        "scenes": n_scenes, "first_seed": first, "max_angle_deg": max_angle,
+        "success_rate": float(np.mean([r["success"] for r in rows])),
+        "false_beliefs": sum(r["believed"] != r["success"] for r in rows),
+        "error_deg_mean": float(errors.mean()), "error_deg_median": float(np.median(errors)),
+        "error_deg_max": float(errors.max()),
+        "bearing_error_deg_mean": float(bearings.mean()),
+        "bearing_error_deg_max": float(bearings.max()),
+        "from_above": sum(r["from_above"] for r in rows),
+        "mean_sim_seconds": float(np.mean([r["sim_seconds"] for r in rows])),
+        "mean_wall_seconds": float(np.mean([r["wall_seconds"] for r in rows])),
+        "runs": rows,
+    }
+
+
+def hold_still_policy():
+    """The baseline: a Q-table whose greedy action is always CATCH (the arm stays)."""
+    from teachbot.control.qlearning import Action, QLearner
+
+    learner = QLearner()
+    learner.q[:, int(Action.CATCH) - 1] = 1.0
+    return learner
+
+
+def _track_once(seed: int, *, settings: Settings, seconds: float, speed: float,
+                policy) -> dict:
+    from teachbot.agent.skills import TrackParams, track
+    from teachbot.robot.sim.scenes import COLOUR_RGBA, PRIMITIVE_KINDS, Scene, make_object
+    from teachbot.robot.sim.world import SimWorld
+
+    rng = np.random.default_rng(seed + 15485863)
+    kind = str(rng.choice([k for k in PRIMITIVE_KINDS if k != "sphere"]))
+    colour = str(rng.choice([c for c in COLOUR_RGBA if c not in ("black", "white")]))
+    xy = (float(rng.uniform(0.30, 0.60)), float(rng.uniform(-0.2, 0.2)))
+    heading = float(rng.uniform(-math.pi, math.pi))
+    obj = make_object(kind, colour, xy, yaw=float(rng.uniform(-math.pi, math.pi)), rng=rng)
+    with SimWorld(Scene(objects=[obj]), **_sim_options(settings)) as world:
+        pusher = Pusher(world, obj.name, (speed * math.cos(heading), speed * math.sin(heading)))
+        world.listeners.append(pusher)
+        outcome = track(world, f"{colour} {kind}", seconds=seconds, policy=policy,
+                        params=TrackParams(rest_after=False),
+                        on_phase=lambda name, _: setattr(pusher, "on", name == "track"))
+        pusher.on = False
+        mask = world.truth.segmentation("arm")[obj.name]
+        k = world.intrinsics("arm")
+        if mask.any():
+            ys, xs = np.nonzero(mask)
+            true_offset = float(math.hypot(xs.mean() - k.cx, ys.mean() - k.cy))
+        else:
+            true_offset = None
+        p = world.truth.object_position(obj.name)
+        follow = float(np.linalg.norm(world.grasp_site_position()[:2] - p[:2]))
+    return {
+        "seed": seed, "object": obj.name, "success": outcome.success,
+        "cause": outcome.failure_cause, "frames": outcome.frames,
+        "lost_frames": outcome.lost_frames, "moves": outcome.moves,
+        "mean_offset_px": outcome.mean_offset_px, "max_offset_px": outcome.max_offset_px,
+        "true_final_offset_px": true_offset, "grasp_to_object_m": follow,
+        "image_size": list(outcome.image_size or (k.width, k.height)),
+        "wall_seconds": outcome.wall_seconds,
+    }
+
+
+def evaluate_tracking(first: int, n_runs: int, *, settings: Settings, seconds: float = 3.0,
+                      speed: float = 0.02, progress: bool = True) -> dict:
+    """Tracking with the learned Q-policy against the arm held still, same pushes."""
+    from teachbot.agent.grip import default_centring_policy
+
+    out: dict = {"runs_per_mode": n_runs, "first_seed": first, "seconds": seconds,
+                 "speed_m_s": speed}
+    modes = {"q_policy": default_centring_policy(), "hold_still": hold_still_policy()}
+    bar = tqdm(total=len(modes) * n_runs, desc="track", unit="run", file=sys.stderr,
+               disable=not progress)
+    for mode, policy in modes.items():
+        rows = []
+        for seed in range(first, first + n_runs):
+            rows.append(_track_once(seed, settings=settings, seconds=seconds, speed=speed,
+                                    policy=policy))
+            bar.update()
+        means = [r["mean_offset_px"] for r in rows if r["mean_offset_px"] is not None]
+        maxes = [r["max_offset_px"] for r in rows if r["max_offset_px"] is not None]
+        truths = [r["true_final_offset_px"] for r in rows]
+        seen = [t for t in truths if t is not None]
+        out[mode] = {
+            "success_rate": float(np.mean([r["success"] for r in rows])),
+            "mean_offset_px": float(np.mean(means)) if means else float("nan"),
+            "max_offset_px": float(np.max(maxes)) if maxes else float("nan"),
+            "lost_frames": int(sum(r["lost_frames"] for r in rows)),
+            "frames": int(sum(r["frames"] for r in rows)),
+            "true_final_in_view": len(seen),
+            "true_final_offset_px_mean": float(np.mean(seen)) if seen else float("nan"),
+            "grasp_to_object_m_mean": float(np.mean([r["grasp_to_object_m"] for r in rows])),
+            "mean_wall_seconds": float(np.mean([r["wall_seconds"] for r in rows])),
+            "runs": rows,
+        }
+    bar.close()
+    if n_runs:
+        out["image_size"] = out["q_policy"]["runs"][0]["image_size"]
+    return out
+
+
+def run(args: argparse.Namespace, settings: Settings) -> int:
+    for name in ("scenes", "tracks"):
+        if getattr(args, name) < 0:
+            print(f"teachbot evaluate skills: --{name} must be >= 0", file=sys.stderr)
+            return 2
+    if not (args.seconds >= 0 and math.isfinite(args.seconds)) or not args.speed >= 0:
+        print("teachbot evaluate skills: --seconds and --speed must be >= 0", file=sys.stderr)
+        return 2
+    t0 = time.perf_counter()
+    result: dict = {}
+    if args.skill in ("point", "both") and args.scenes:
+        result["pointing"] = evaluate_pointing(args.first, args.scenes, settings=settings,
+                                               max_angle=args.max_angle)
+    if args.skill in ("track", "both") and args.tracks:
+        result["tracking"] = evaluate_tracking(args.first, args.tracks, settings=settings,
+                                               seconds=args.seconds, speed=args.speed)
+    result["wall_seconds"] = time.perf_counter() - t0
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    if "pointing" in result:
+        r = result["pointing"]
+        print(f"pointing over {r['scenes']} scenes (seeds {r['first_seed']}-"
+              f"{r['first_seed'] + r['scenes'] - 1}): success {r['success_rate']:.0%} "
+              f"(error <= {r['max_angle_deg']:g} deg by ground truth)")
+        print(f"  error mean {r['error_deg_mean']:.2f} deg, median {r['error_deg_median']:.2f}, "
+              f"max {r['error_deg_max']:.2f}; bearing mean {r['bearing_error_deg_mean']:.2f}, "
+              f"max {r['bearing_error_deg_max']:.2f}; pointed from above {r['from_above']}; "
+              f"false beliefs {r['false_beliefs']}")
+    if "tracking" in result:
+        r = result["tracking"]
+        w, h = r.get("image_size", ("?", "?"))
+        print(f"tracking {r['runs_per_mode']} runs, {r['seconds']:g} s at {r['speed_m_s']:g} m/s, "
+              f"arm camera {w}x{h}:")
+        for mode in ("q_policy", "hold_still"):
+            m = r[mode]
+            print(f"  {mode:10s} success {m['success_rate']:.0%}, offset mean "
+                  f"{m['mean_offset_px']:.1f} px, max {m['max_offset_px']:.1f} px, lost "
+                  f"{m['lost_frames']}/{m['frames']} frames; at the end (truth) "
+                  f"{m['true_final_in_view']} in view, offset {m['true_final_offset_px_mean']:.1f}"
+                  f" px, grasp-object {m['grasp_to_object_m_mean'] * 100:.1f} cm")
+    print(f"  {result['wall_seconds']:.1f} s wall")
+    return 0
