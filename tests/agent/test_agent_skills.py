@@ -233,3 +233,23 @@ def test_evaluate_skills_command_reports_ground_truth_figures(capsys):
     assert tracking["q_policy"]["frames"] >= 5
     assert tracking["q_policy"]["mean_offset_px"] <= tracking["hold_still"]["max_offset_px"] + 1
     assert main(["evaluate", "skills", "--tracks", "-1"]) == 2
+
+
+def test_sim_command_points_and_tracks(tmp_path, capsys):
+    from teachbot.interfaces.cli import main
+
+    assert main(["sim", "--seed", "0", "--task", "point at the cyan prism", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["skill"] == "point" and result["success"]
+    assert result["true_error_deg"] < 10 and result["target"] == "cyan prism"
+    out = tmp_path / "track"
+    assert main(["sim", "--seed", "0", "--task", "track the magenta mug", "--seconds", "1",
+                 "--out", str(out), "--fps", "3", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["skill"] == "track" and result["success"] and result["true_in_arm_view_at_end"]
+    assert result["outcome"]["frames"] >= 5 and (out / "sim.mp4").stat().st_size > 0
+    assert any("track" in p.name for p in out.glob("phase_*.png"))
+    assert main(["sim", "--seed", "0", "--task", "point at the red cube", "--json"]) == 1
+    assert json.loads(capsys.readouterr().out)["failure_cause"] == "not_found"
+    assert main(["sim", "--task", "track the cube"]) == 2
+    assert "no colour" in capsys.readouterr().err

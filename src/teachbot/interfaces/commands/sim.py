@@ -1,5 +1,10 @@
 """``teachbot sim``: run the find-approach-grip skill headless in a seeded MuJoCo scene.
 
+Tasks "point at the <colour> <object>" and "track the <colour> <object>" run
+the pointing and tracking skills (:mod:`teachbot.agent.skills`) instead; while
+tracking, the object is pushed sideways (``--push``) so the arm has something
+to follow.
+
 Writes the run as a video (``sim.mp4``, mp4v: the overview camera beside the
 head camera, with the arm camera inset) and key images of each phase
 (``phase_<n>_<name>.png``) to ``--out``, and prints the outcome.
@@ -32,8 +37,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--task",
         help='e.g. "grip the red cube", "put the blue ball on the table", "bring the green '
-        'box", or Arabic such as "أحضر الكرة الحمراء"; default: a task on a random object '
-        'of the scene',
+        'box", "point at the red cube", "track the red cube", or Arabic such as '
+        '"أحضر الكرة الحمراء"; default: a task on a random object of the scene',
     )
     p.add_argument("--layout", choices=("front", "around"), default="front",
                    help="objects in view in front of the robot (default) or anywhere around it")
@@ -47,6 +52,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--policy", metavar="FILE",
                    help="centring Q-table saved by QLearner.save (.json or .npz, seed's 5 "
                    "states); default: one learnt on the abstract tracking env at start")
+    p.add_argument("--seconds", type=float, default=3.0,
+                   help="tracking time for a track task, simulated seconds (default 3)")
+    p.add_argument("--push", type=float, default=0.02, metavar="M/S",
+                   help="speed the object is pushed to the robot's left while tracked "
+                   "(default 0.02; 0 leaves it still)")
     p.add_argument("--out", metavar="DIR", help="write sim.mp4 and key PNGs here")
     p.add_argument("--fps", type=float, default=10.0, help="video frames per simulated second")
     p.add_argument("--json", action="store_true", help="print the outcome as one JSON object")
@@ -157,9 +167,120 @@ class _Recorder:
             self.frames.append(self.compose(world))
 
 
-def run(args: argparse.Namespace, settings: Settings) -> int:
+#: Words that make a task a pointing or tracking one.
+_SKILL_WORDS = {"point": "point", "show": "point", "track": "track", "follow": "track"}
+
+
+def skill_of(text: str) -> str | None:
+    """``"point"`` or ``"track"`` if the task's first verb asks for that skill, else None."""
+    import re
+
+    for word in re.findall(r"[a-z]+", text.lower()):
+        if word in _SKILL_WORDS:
+            return _SKILL_WORDS[word]
+    return None
+
+
+def run_skill_episode(
+    seed: int,
+    task_text: str,
+    *,
+    settings: Settings | None = None,
+    layout: str = "front",
+    mono: bool = False,
+    n_objects: int | None = None,
+    spacing: float = 0.13,
+    seconds: float = 3.0,
+    push: float = 0.02,
+    policy=None,
+    recorder=None,
+    on_phase=None,
+) -> dict:
+    """Point at or track the object the task names in scene ``seed``; judge by ground truth.
+
+    Pointing succeeds when the real gripper axis is within 10 degrees of the
+    object's true centre; tracking when the robot kept the object and it is in
+    the arm camera's view at the end. Raises ValueError for an unreadable task.
+    """
+    from teachbot.agent.grip import KIND_WORDS, GripParams
+    from teachbot.agent.skills import TrackParams, point_at, target_task, track
+    from teachbot.interfaces.evaluations.skills import GOAL_POINT_DEG, Pusher, true_pointing_errors
+    from teachbot.robot.sim.scenes import random_scene
+    from teachbot.robot.sim.world import SimWorld
+
+    settings = settings or Settings()
+    skill = skill_of(task_text)
+    if skill is None:
+        raise ValueError(f"task {task_text!r} is not a point or track task")
+    task = target_task(task_text)
+    scene = random_scene(seed, layout=layout, n_objects=n_objects, min_spacing=spacing)
+    kinds = KIND_WORDS[task.kind][0]
+    matches = [o for o in scene.objects if o.colour == task.colour and o.kind in kinds]
+    matches = matches or [o for o in scene.objects if o.colour == task.colour]
+    name = matches[0].name if matches else None
+    grip_params = GripParams(head_depth=not mono)
+    with SimWorld(scene, scene_size=(settings.sim.width, settings.sim.height),
+                  gl_backend=settings.sim.gl_backend or None) as world:
+        if recorder is not None:
+            world.listeners.append(recorder)
+        truth: dict = {}
+        if skill == "point":
+            outcome = point_at(world, task, grip_params=grip_params, on_phase=on_phase)
+            if name is not None:
+                error, bearing = true_pointing_errors(world, name)
+                truth = {"true_error_deg": round(error, 3), "true_bearing_error_deg":
+                         round(bearing, 3)}
+                ok = outcome.success and error <= GOAL_POINT_DEG
+        else:
+            pusher = None
+            if name is not None and push > 0:
+                pusher = Pusher(world, name, (0.0, push))
+                world.listeners.append(pusher)
+
+            def phases(phase: str, robot) -> None:
+                if pusher is not None:
+                    pusher.on = phase == "track"
+                if on_phase is not None:
+                    on_phase(phase, robot)
+
+            outcome = track(world, task, seconds=seconds, policy=policy, grip_params=grip_params,
+                            params=TrackParams(rest_after=False), on_phase=phases)
+            if pusher is not None:
+                pusher.on = False
+            if name is not None:
+                in_view = bool(world.truth.segmentation("arm")[name].any())
+                truth = {"true_in_arm_view_at_end": in_view}
+                ok = outcome.success and in_view
+        if name is None:
+            ok = False
+        final = None if name is None else world.truth.object_position(name).round(4).tolist()
+    o = outcome.to_dict()
+    o.pop("offsets_px", None)
+    cause = None if ok else (outcome.failure_cause or ("no_such_object" if name is None
+                                                       else "off_target"))
+    return {"task": task_text, "skill": skill, "seed": seed, "layout": layout, "mono": mono,
+            "success": ok, "target": task.target, "final_object_position": final,
+            "sim_seconds": outcome.sim_seconds, "wall_seconds": outcome.wall_seconds,
+            "failure_cause": cause, "robot_believed_success": outcome.success, **truth,
+            "outcome": o, "phases": outcome.phases}
+
+
+def _write_video(out: Path, recorder, keys, fps: float) -> None:
     import cv2
 
+    out.mkdir(parents=True, exist_ok=True)
+    if recorder.frames:
+        h, w = recorder.frames[0].shape[:2]
+        writer = cv2.VideoWriter(str(out / "sim.mp4"), cv2.VideoWriter_fourcc(*"mp4v"), fps,
+                                 (w, h))
+        for f in recorder.frames:
+            writer.write(cv2.cvtColor(f, cv2.COLOR_RGB2BGR))
+        writer.release()
+    for i, (name, img) in enumerate(keys):
+        cv2.imwrite(str(out / f"phase_{i}_{name}.png"), cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
+
+
+def run(args: argparse.Namespace, settings: Settings) -> int:
     out = Path(args.out) if args.out else None
     if args.fps <= 0:
         print(f"teachbot sim: --fps must be positive, got {args.fps}", file=sys.stderr)
@@ -185,6 +306,36 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
             print(f"teachbot sim: policy {args.policy} has a {policy.q.shape} Q-table; the "
                   "skill uses the seed's 5 states x 5 actions", file=sys.stderr)
             return 2
+    if args.task and skill_of(args.task):
+        if not (args.seconds >= 0 and args.push >= 0):
+            print("teachbot sim: --seconds and --push must be >= 0", file=sys.stderr)
+            return 2
+        try:
+            result = run_skill_episode(args.seed, args.task, settings=settings,
+                                       layout=args.layout, mono=args.mono,
+                                       n_objects=args.objects, spacing=args.spacing,
+                                       seconds=args.seconds, push=args.push, policy=policy,
+                                       recorder=recorder, on_phase=on_phase)
+        except ValueError as exc:
+            print(f"teachbot sim: {exc}", file=sys.stderr)
+            return 2
+        if out is not None:
+            _write_video(out, recorder, keys, args.fps)
+            result["video"] = str(out / "sim.mp4")
+        if args.json:
+            print(json.dumps(result))
+        else:
+            verdict = "success" if result["success"] else f"FAILED ({result['failure_cause']})"
+            print(f"{result['task']}: {verdict}")
+            o = result["outcome"]
+            if result["skill"] == "point":
+                print(f"  pointing error {result.get('true_error_deg')} deg by ground truth "
+                      f"(robot's estimate {o['pointing_error_deg']} deg)")
+            else:
+                print(f"  {o['frames']} arm-camera frames, offset mean {o['mean_offset_px']} px, "
+                      f"max {o['max_offset_px']} px, lost {o['lost_frames']}")
+            print(f"  {result['sim_seconds']:.2f} s simulated, {result['wall_seconds']:.2f} s wall")
+        return 0 if result["success"] else 1
     try:
         episode = run_episode(args.seed, args.task, settings=settings, layout=args.layout,
                               mono=args.mono, n_objects=args.objects, spacing=args.spacing,
@@ -193,16 +344,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         print(f"teachbot sim: {exc}", file=sys.stderr)
         return 2
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-        if recorder.frames:
-            h, w = recorder.frames[0].shape[:2]
-            writer = cv2.VideoWriter(str(out / "sim.mp4"), cv2.VideoWriter_fourcc(*"mp4v"),
-                                     args.fps, (w, h))
-            for f in recorder.frames:
-                writer.write(cv2.cvtColor(f, cv2.COLOR_RGB2BGR))
-            writer.release()
-        for i, (name, img) in enumerate(keys):
-            cv2.imwrite(str(out / f"phase_{i}_{name}.png"), cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
+        _write_video(out, recorder, keys, args.fps)
     o = episode.outcome
     result = {
         "task": o["task"],
