@@ -71,6 +71,7 @@ def test_turns_to_search_and_points_at_an_object_beside_the_robot():
         outcome = point_at(world, GripTask("grip", "yellow", "disc"))
         assert outcome.success, outcome
         assert abs(world.base_pose()[2]) > math.radians(30)  # it had to turn to see it
+        assert outcome.search_turns >= 1
         assert max(_true_pointing_errors(world, "yellow_disc")) < 10
 
 

@@ -2,8 +2,8 @@
 
 * :func:`point_at` finds the target in the head camera with the vision
   pipeline (as :func:`teachbot.agent.grip.find_approach_grip` does, turning
-  the base to search when it is not in view), turns the arm's table (and the
-  base, for targets far to the side) towards it and raises the arm, extended,
+  the base to search when it is not in view, so it is then within the head
+  camera's field of view), turns the arm's table towards it and raises the arm, extended,
   so that its gripper axis points at the object, without gripping. Success is
   the robot's own estimate: the angle between the gripper axis (forward
   kinematics of the measured joint angles) and the line from the gripper to
@@ -74,7 +74,6 @@ class PointParams:
     max_extension: float = 0.38  # furthest grasp point from the shoulder
     min_extension: float = 0.18  # nearer than this: point from above instead
     from_above: float = math.radians(55)  # tool elevation (down) when pointing from above
-    turn_base_above: float = math.radians(75)  # turn the base for targets further aside
     move_seconds: float = 1.4
     settle_seconds: float = 0.4
     success_angle: float = math.radians(10)
@@ -106,7 +105,7 @@ class PointOutcome:
     pointing_error_deg: float | None = None
     bearing_error_deg: float | None = None
     pointing_from_above: bool = False
-    base_turn_deg: float = 0.0
+    search_turns: int = 0
     joints: dict[str, float] = field(default_factory=dict)
     sim_seconds: float = 0.0
     wall_seconds: float = 0.0
@@ -192,8 +191,9 @@ def target_task(target: Target) -> GripTask:
     return GripTask(verb="grip", colour=colour, kind=kind)
 
 
-def _find(robot: Robot, task: GripTask, params: GripParams) -> _Sighting | None:
-    """Look with the head camera, turning the base in steps until the target is seen."""
+def _find(robot: Robot, task: GripTask, params: GripParams) -> tuple[_Sighting | None, int]:
+    """Look with the head camera, turning the base in steps until the target is
+    seen; returns the sighting (or None) and the number of turns."""
     seen = _sight(robot, task, params)
     turns = 0
     while seen is None and turns < params.max_search_turns:
@@ -205,21 +205,7 @@ def _find(robot: Robot, task: GripTask, params: GripParams) -> _Sighting | None:
         robot.wait(0.1)
         turns += 1
         seen = _sight(robot, task, params)
-    return seen
-
-
-def _turn_by(robot: Robot, angle: float, params: GripParams, tol: float = 0.02) -> None:
-    """Turn the base on the spot by ``angle`` (odometry, proportional control)."""
-    goal = robot.base_pose()[2] + angle
-    t_end = robot.time + params.drive_timeout
-    while robot.time < t_end:
-        error = math.remainder(goal - robot.base_pose()[2], 2 * math.pi)
-        if abs(error) < tol:
-            break
-        robot.drive(0.0, float(np.clip(3.0 * error, -params.turn_speed, params.turn_speed)))
-        robot.wait(0.05)
-    robot.stop()
-    robot.wait(0.1)
+    return seen, turns
 
 
 # ---------------------------------------------------------------------------
@@ -336,20 +322,12 @@ def point_at(
 
     try:
         phase("find")
-        seen = _find(robot, task, gp)
+        seen, outcome.search_turns = _find(robot, task, gp)
         if seen is None:
             raise GripFailure("not_found", f"no {task.target} in view")
         centre = np.array([seen.centre[0], seen.centre[1], seen.height / 2])
         outcome.object_position = centre.round(4).tolist()
         p = _to_base(robot, centre)
-        bearing = math.atan2(p[1] - g.mount[1], p[0] - g.mount[0])
-        if abs(bearing) > params.turn_base_above:
-            phase("turn")
-            yaw0 = robot.base_pose()[2]
-            _turn_by(robot, bearing, gp)
-            outcome.base_turn_deg = round(math.degrees(math.remainder(
-                robot.base_pose()[2] - yaw0, 2 * math.pi)), 2)
-            p = _to_base(robot, centre)
         phase("point")
         q, outcome.pointing_from_above = pointing_pose(p, g, params)
         _joints_to(robot, q, params.move_seconds)
@@ -474,7 +452,7 @@ def track(
 
     try:
         phase("find")
-        seen = _find(robot, task, gp)
+        seen, _ = _find(robot, task, gp)
         if seen is None:
             raise GripFailure("not_found", f"no {task.target} in view")
         target_world = seen.centre

@@ -46,6 +46,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="which skill to evaluate (default both)")
     p.add_argument("--scenes", type=int, default=20, help="pointing scenes (default 20)")
     p.add_argument("--first", type=int, default=0, help="first seed (default 0)")
+    p.add_argument("--layout", choices=("front", "around"), default="front",
+                   help="pointing scenes: objects in front (default) or anywhere around the "
+                   "robot (it must search by turning)")
     p.add_argument("--max-angle", type=float, default=GOAL_POINT_DEG,
                    help="pointing success threshold, degrees (default 10)")
     p.add_argument("--tracks", type=int, default=10, help="tracking runs (default 10)")
@@ -97,7 +100,8 @@ def _sim_options(settings: Settings) -> dict:
 
 
 def evaluate_pointing(first: int, n_scenes: int, *, settings: Settings,
-                      max_angle: float = GOAL_POINT_DEG, progress: bool = True) -> dict:
+                      max_angle: float = GOAL_POINT_DEG, layout: str = "front",
+                      progress: bool = True) -> dict:
     """Point at a random object of each seeded scene; errors by ground truth."""
     from teachbot.agent.skills import point_at
     from teachbot.robot.sim.scenes import random_scene
@@ -106,7 +110,7 @@ def evaluate_pointing(first: int, n_scenes: int, *, settings: Settings,
     rows = []
     for seed in tqdm(range(first, first + n_scenes), desc="point", unit="scene",
                      file=sys.stderr, disable=not progress):
-        scene = random_scene(seed)
+        scene = random_scene(seed, layout=layout)
         rng = np.random.default_rng(seed + 104729)
         obj = scene.objects[int(rng.integers(len(scene.objects)))]
         with SimWorld(scene, **_sim_options(settings)) as world:
@@ -116,14 +120,15 @@ def evaluate_pointing(first: int, n_scenes: int, *, settings: Settings,
             "seed": seed, "object": obj.name, "believed": outcome.success,
             "cause": outcome.failure_cause, "error_deg": error, "bearing_error_deg": bearing,
             "robot_error_deg": outcome.pointing_error_deg,
-            "from_above": outcome.pointing_from_above, "sim_seconds": outcome.sim_seconds,
+            "from_above": outcome.pointing_from_above,
+            "search_turns": outcome.search_turns, "sim_seconds": outcome.sim_seconds,
             "wall_seconds": outcome.wall_seconds,
             "success": outcome.success and error <= max_angle,
         })
     errors = np.array([r["error_deg"] for r in rows])
     bearings = np.array([r["bearing_error_deg"] for r in rows])
     return {
-        "scenes": n_scenes, "first_seed": first, "max_angle_deg": max_angle,
+        "scenes": n_scenes, "first_seed": first, "layout": layout, "max_angle_deg": max_angle,
         "success_rate": float(np.mean([r["success"] for r in rows])),
         "false_beliefs": sum(r["believed"] != r["success"] for r in rows),
         "error_deg_mean": float(errors.mean()), "error_deg_median": float(np.median(errors)),
@@ -131,6 +136,7 @@ def evaluate_pointing(first: int, n_scenes: int, *, settings: Settings,
         "bearing_error_deg_mean": float(bearings.mean()),
         "bearing_error_deg_max": float(bearings.max()),
         "from_above": sum(r["from_above"] for r in rows),
+        "searched": sum(r["search_turns"] > 0 for r in rows),
         "mean_sim_seconds": float(np.mean([r["sim_seconds"] for r in rows])),
         "mean_wall_seconds": float(np.mean([r["wall_seconds"] for r in rows])),
         "runs": rows,
@@ -235,7 +241,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     result: dict = {}
     if args.skill in ("point", "both") and args.scenes:
         result["pointing"] = evaluate_pointing(args.first, args.scenes, settings=settings,
-                                               max_angle=args.max_angle)
+                                               max_angle=args.max_angle, layout=args.layout)
     if args.skill in ("track", "both") and args.tracks:
         result["tracking"] = evaluate_tracking(args.first, args.tracks, settings=settings,
                                                seconds=args.seconds, speed=args.speed)
@@ -245,12 +251,13 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         return 0
     if "pointing" in result:
         r = result["pointing"]
-        print(f"pointing over {r['scenes']} scenes (seeds {r['first_seed']}-"
+        print(f"pointing over {r['scenes']} {r['layout']} scenes (seeds {r['first_seed']}-"
               f"{r['first_seed'] + r['scenes'] - 1}): success {r['success_rate']:.0%} "
               f"(error <= {r['max_angle_deg']:g} deg by ground truth)")
         print(f"  error mean {r['error_deg_mean']:.2f} deg, median {r['error_deg_median']:.2f}, "
               f"max {r['error_deg_max']:.2f}; bearing mean {r['bearing_error_deg_mean']:.2f}, "
-              f"max {r['bearing_error_deg_max']:.2f}; pointed from above {r['from_above']}; "
+              f"max {r['bearing_error_deg_max']:.2f}; pointed from above {r['from_above']}, had "
+              f"to search {r['searched']}; "
               f"false beliefs {r['false_beliefs']}")
     if "tracking" in result:
         r = result["tracking"]
