@@ -159,6 +159,21 @@ def test_tracks_a_cube_pushed_sideways_keeping_it_centred_in_the_arm_camera():
         assert math.hypot(xs.mean() - k.cx, ys.mean() - k.cy) < 0.2 * w
 
 
+def test_tracking_follows_with_the_base_when_the_object_leaves_the_arms_reach():
+    from teachbot.interfaces.evaluations.skills import Pusher
+
+    cube = make_object("cube", "green", (0.34, 0.0), size=(0.04, 0.04, 0.04))
+    with SimWorld(Scene(objects=[cube]), scene_size=(160, 120), arm_size=(160, 120)) as world:
+        pusher = Pusher(world, "green_cube", (0.04, 0.0))  # away from the robot, 12 cm
+        world.listeners.append(pusher)
+        outcome = track(world, "green cube", seconds=3.0, params=TrackParams(rest_after=False),
+                        on_phase=lambda name, _: setattr(pusher, "on", name == "track"))
+        assert outcome.success and outcome.base_moves > 0 and outcome.lost_frames == 0, outcome
+        assert world.base_pose()[0] > 0.03  # the base drove after it
+        p = world.truth.object_position("green_cube")
+        assert p[0] > 0.44 and np.linalg.norm(world.grasp_site_position()[:2] - p[:2]) < 0.03
+
+
 def test_tracking_reports_a_lost_object_and_stows_the_arm():
     cube = make_object("cube", "blue", (0.33, 0.02), size=(0.04, 0.04, 0.04))
     with SimWorld(Scene(objects=[cube]), **SMALL) as world:

@@ -90,6 +90,7 @@ class TrackParams:
     max_lost_frames: int = 6  # consecutive frames without the object: lost
     min_region_pixels: int = 12
     rest_after: bool = True  # stow the arm afterwards (clears the head camera's view)
+    follow_with_base: bool = True  # reach out / in beyond the arm's range by driving
 
 
 @dataclass
@@ -129,6 +130,7 @@ class TrackOutcome:
     lost_frames: int = 0
     acquire_steps: int = 0
     moves: int = 0
+    base_moves: int = 0
     out_of_reach_moves: int = 0
     mean_offset_px: float | None = None
     max_offset_px: float | None = None
@@ -443,6 +445,14 @@ def track(
             return hover, True
         moved = nudge(hover, int(action), step=params.step, geometry=g)
         if not within_reach(moved, g, margin=0.005):
+            if params.follow_with_base and action in (Action.UP, Action.DOWN):
+                # the arm cannot reach further out (in): the base carries it there
+                sign = 1.0 if action is Action.UP else -1.0
+                robot.drive(sign * params.step / params.move_seconds, 0.0)
+                robot.wait(params.move_seconds)
+                robot.drive(0.0, 0.0)
+                outcome.base_moves += 1
+                return hover, False
             outcome.out_of_reach_moves += 1
             robot.wait(params.move_seconds)
             return hover, False

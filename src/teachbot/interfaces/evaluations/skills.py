@@ -184,6 +184,7 @@ def _track_once(seed: int, *, settings: Settings, seconds: float, speed: float,
         "seed": seed, "object": obj.name, "success": outcome.success,
         "cause": outcome.failure_cause, "frames": outcome.frames,
         "lost_frames": outcome.lost_frames, "moves": outcome.moves,
+        "out_of_reach_moves": outcome.out_of_reach_moves, "base_moves": outcome.base_moves,
         "mean_offset_px": outcome.mean_offset_px, "max_offset_px": outcome.max_offset_px,
         "true_final_offset_px": true_offset, "grasp_to_object_m": follow,
         "image_size": list(outcome.image_size or (k.width, k.height)),
@@ -217,6 +218,9 @@ def evaluate_tracking(first: int, n_runs: int, *, settings: Settings, seconds: f
             "max_offset_px": float(np.max(maxes)) if maxes else float("nan"),
             "lost_frames": int(sum(r["lost_frames"] for r in rows)),
             "frames": int(sum(r["frames"] for r in rows)),
+            "moves": int(sum(r["moves"] for r in rows)),
+            "out_of_reach_moves": int(sum(r["out_of_reach_moves"] for r in rows)),
+            "base_moves": int(sum(r["base_moves"] for r in rows)),
             "true_final_in_view": len(seen),
             "true_final_offset_px_mean": float(np.mean(seen)) if seen else float("nan"),
             "grasp_to_object_m_mean": float(np.mean([r["grasp_to_object_m"] for r in rows])),
@@ -268,7 +272,9 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
             m = r[mode]
             print(f"  {mode:10s} success {m['success_rate']:.0%}, offset mean "
                   f"{m['mean_offset_px']:.1f} px, max {m['max_offset_px']:.1f} px, lost "
-                  f"{m['lost_frames']}/{m['frames']} frames; at the end (truth) "
+                  f"{m['lost_frames']}/{m['frames']} frames, {m['moves']} arm moves, "
+                  f"{m['base_moves']} base moves, {m['out_of_reach_moves']} refused (out of "
+                  "reach); at the end (truth) "
                   f"{m['true_final_in_view']} in view, offset {m['true_final_offset_px_mean']:.1f}"
                   f" px, grasp-object {m['grasp_to_object_m_mean'] * 100:.1f} cm")
     print(f"  {result['wall_seconds']:.1f} s wall")
