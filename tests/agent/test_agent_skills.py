@@ -195,19 +195,25 @@ def test_chat_find_points_the_arm_and_track_follows(tmp_path, capsys, monkeypatc
     from teachbot.agent import controller as controller_module
     from teachbot.interfaces.cli import main
 
-    opened = []
-    real_open = controller_module.Controller.open.__func__
-
-    def keep(cls, *args, **kwargs):  # the real controller, kept for inspection
-        opened.append(real_open(cls, *args, **kwargs))
-        return opened[-1]
-
-    monkeypatch.setattr(controller_module.Controller, "open", classmethod(keep))
     # what the robot will see: the first object with a shape label in scene 0
     perception, world = controller_module.sim_perception(size=(320, 240))
     seen = [o for o in perception.visible_objects() if o.shape]
     world.close()
     colour, shape = seen[0].colour, seen[0].shape
+    name = next(o.name for o in world.scene.objects if o.colour == colour)
+
+    opened, pointing = [], []
+    real_open = controller_module.Controller.open.__func__
+
+    def keep(cls, *args, **kwargs):  # the real controller, kept and watched by ground truth
+        controller = real_open(cls, *args, **kwargs)
+        sim = controller.motion.world
+        sim.listeners.append(lambda w: pointing.append(
+            (w.time, max(_true_pointing_errors(w, name)))))
+        opened.append(controller)
+        return controller
+
+    monkeypatch.setattr(controller_module.Controller, "open", classmethod(keep))
     script = tmp_path / "talk.txt"
     script.write_text(f"find the {colour} {shape}\n", encoding="utf-8")
     assert main(["chat", "--scene", "sim", "--script", str(script), "--json",
@@ -215,13 +221,16 @@ def test_chat_find_points_the_arm_and_track_follows(tmp_path, capsys, monkeypatc
     turn = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert "pointing" in turn["reply"], turn
     motion = opened[-1].motion
-    assert motion.outcomes[-1]["skill"] == "point" and motion.outcomes[-1]["success"]
-    sim = motion.world
-    name = next(o.name for o in sim.scene.objects if o.colour == colour)
-    assert max(_true_pointing_errors(sim, name)) < 10
-    q = sim.joint_states().positions
-    assert q["yaw"] == pytest.approx(motion.outcomes[-1]["joints"]["yaw"], abs=0.01)
-    assert abs(q["yaw"]) < math.pi / 2  # turned from the stowed pose towards the object
+    outcome = motion.outcomes[-1]
+    assert outcome["skill"] == "point" and outcome["success"]
+    assert [p for p, _ in outcome["phases"]] == ["find", "point", "rest", "done"]
+    # ground truth: the real gripper axis was on the object for at least a second
+    on_target = [t for t, error in pointing if error < 10]
+    assert on_target and on_target[-1] - on_target[0] >= 1.0
+    assert abs(outcome["joints"]["yaw"]) < math.pi / 2  # turned from the stowed pose
+    # then the arm was lowered out of the head camera's view again
+    q = motion.world.joint_states().positions
+    assert q["yaw"] == pytest.approx(motion.world.rest_pose["yaw"], abs=0.02)
 
 
 def test_chat_track_follows_the_object_in_the_arm_camera():

@@ -321,15 +321,17 @@ class SimMotion:
         return bool(outcome.success)
 
     def point_at(self, obj: SeenObject) -> bool:
-        """Point the arm at ``obj`` (:func:`teachbot.agent.skills.point_at`); the arm
-        stays pointing."""
+        """Point the arm at ``obj`` (:func:`teachbot.agent.skills.point_at`), hold it
+        a second, then lower the arm out of the head camera's view (a raised arm
+        hides objects the next question may be about)."""
         from teachbot.agent.grip import GripTask
-        from teachbot.agent.skills import point_at
+        from teachbot.agent.skills import PointParams, point_at
 
         if obj.colour is None:
             return False
         kind = _KIND_FOR_SHAPE.get(obj.shape or "", "block")
-        outcome = point_at(self.world, GripTask(verb="grip", colour=obj.colour, kind=kind))
+        task = GripTask(verb="grip", colour=obj.colour, kind=kind)
+        outcome = point_at(self.world, task, params=PointParams(rest_after=True))
         self.outcomes.append(outcome.to_dict())
         return bool(outcome.success)
 

@@ -77,6 +77,8 @@ class PointParams:
     move_seconds: float = 1.4
     settle_seconds: float = 0.4
     success_angle: float = math.radians(10)
+    rest_after: bool = False  # lower the arm to its rest pose after holding the pointing
+    hold_seconds: float = 1.0  # how long the pointing is held before that
 
 
 @dataclass(frozen=True)
@@ -342,6 +344,10 @@ def point_at(
         outcome.success = error <= params.success_angle
         if not outcome.success:
             outcome.failure_cause = "off_target"
+        if params.rest_after and robot.rest_pose:
+            robot.wait(params.hold_seconds)
+            phase("rest")
+            _joints_to(robot, robot.rest_pose, 1.2)
         phase("done")
     except GripFailure as failure:
         outcome.failure_cause = failure.cause
