@@ -85,7 +85,7 @@ class PointParams:
 class TrackParams:
     """Tunable numbers of :func:`track` (metres, normalised image units, seconds)."""
 
-    threshold: float = 0.1  # dead band of the seed's state 5
+    threshold: float = 0.05  # dead band of the seed's state 5 (grip uses 0.1; tracking is finer)
     step: float = 0.008  # arm move of one Q action
     move_seconds: float = 0.1  # time given to one step's arm motion
     acquire_steps: int = 40  # centring steps allowed before the timed tracking

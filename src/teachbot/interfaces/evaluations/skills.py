@@ -56,6 +56,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="tracking time per run, simulated seconds (default 3)")
     p.add_argument("--speed", type=float, default=0.02,
                    help="speed the object is pushed at while tracked, m/s (default 0.02)")
+    p.add_argument("--threshold", type=float, default=0.05,
+                   help="tracking dead band of the seed's state 5, normalised offset (default "
+                   "0.05, the skill's; grip uses 0.1); the Q-policy is learnt for it")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -153,7 +156,7 @@ def hold_still_policy():
 
 
 def _track_once(seed: int, *, settings: Settings, seconds: float, speed: float,
-                policy) -> dict:
+                policy, threshold: float = 0.05) -> dict:
     from teachbot.agent.skills import TrackParams, track
     from teachbot.robot.sim.scenes import COLOUR_RGBA, PRIMITIVE_KINDS, Scene, make_object
     from teachbot.robot.sim.world import SimWorld
@@ -168,7 +171,7 @@ def _track_once(seed: int, *, settings: Settings, seconds: float, speed: float,
         pusher = Pusher(world, obj.name, (speed * math.cos(heading), speed * math.sin(heading)))
         world.listeners.append(pusher)
         outcome = track(world, f"{colour} {kind}", seconds=seconds, policy=policy,
-                        params=TrackParams(rest_after=False),
+                        params=TrackParams(rest_after=False, threshold=threshold),
                         on_phase=lambda name, _: setattr(pusher, "on", name == "track"))
         pusher.on = False
         mask = world.truth.segmentation("arm")[obj.name]
@@ -193,20 +196,22 @@ def _track_once(seed: int, *, settings: Settings, seconds: float, speed: float,
 
 
 def evaluate_tracking(first: int, n_runs: int, *, settings: Settings, seconds: float = 3.0,
-                      speed: float = 0.02, progress: bool = True) -> dict:
+                      speed: float = 0.02, threshold: float = 0.05, progress: bool = True
+                      ) -> dict:
     """Tracking with the learned Q-policy against the arm held still, same pushes."""
     from teachbot.agent.grip import default_centring_policy
 
     out: dict = {"runs_per_mode": n_runs, "first_seed": first, "seconds": seconds,
-                 "speed_m_s": speed}
-    modes = {"q_policy": default_centring_policy(), "hold_still": hold_still_policy()}
+                 "speed_m_s": speed, "threshold": threshold}
+    modes = {"q_policy": default_centring_policy(threshold=threshold),
+             "hold_still": hold_still_policy()}
     bar = tqdm(total=len(modes) * n_runs, desc="track", unit="run", file=sys.stderr,
                disable=not progress)
     for mode, policy in modes.items():
         rows = []
         for seed in range(first, first + n_runs):
             rows.append(_track_once(seed, settings=settings, seconds=seconds, speed=speed,
-                                    policy=policy))
+                                    policy=policy, threshold=threshold))
             bar.update()
         means = [r["mean_offset_px"] for r in rows if r["mean_offset_px"] is not None]
         maxes = [r["max_offset_px"] for r in rows if r["max_offset_px"] is not None]
@@ -241,6 +246,10 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     if not (args.seconds >= 0 and math.isfinite(args.seconds)) or not args.speed >= 0:
         print("teachbot evaluate skills: --seconds and --speed must be >= 0", file=sys.stderr)
         return 2
+    if not 0 < args.threshold < 1:
+        print(f"teachbot evaluate skills: --threshold must be in (0, 1), got {args.threshold}",
+              file=sys.stderr)
+        return 2
     t0 = time.perf_counter()
     result: dict = {}
     if args.skill in ("point", "both") and args.scenes:
@@ -248,7 +257,8 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
                                                max_angle=args.max_angle, layout=args.layout)
     if args.skill in ("track", "both") and args.tracks:
         result["tracking"] = evaluate_tracking(args.first, args.tracks, settings=settings,
-                                               seconds=args.seconds, speed=args.speed)
+                                               seconds=args.seconds, speed=args.speed,
+                                               threshold=args.threshold)
     result["wall_seconds"] = time.perf_counter() - t0
     if args.json:
         print(json.dumps(result))
@@ -267,7 +277,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         r = result["tracking"]
         w, h = r.get("image_size", ("?", "?"))
         print(f"tracking {r['runs_per_mode']} runs, {r['seconds']:g} s at {r['speed_m_s']:g} m/s, "
-              f"arm camera {w}x{h}:")
+              f"dead band {r['threshold']:g}, arm camera {w}x{h}:")
         for mode in ("q_policy", "hold_still"):
             m = r[mode]
             print(f"  {mode:10s} success {m['success_rate']:.0%}, offset mean "
