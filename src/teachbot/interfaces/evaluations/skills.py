@@ -49,6 +49,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--layout", choices=("front", "around"), default="front",
                    help="pointing scenes: objects in front (default) or anywhere around the "
                    "robot (it must search by turning)")
+    p.add_argument("--mono", action="store_true",
+                   help="head camera without depth: locate by seed 001 eq. 24-25 from RGB")
     p.add_argument("--max-angle", type=float, default=GOAL_POINT_DEG,
                    help="pointing success threshold, degrees (default 10)")
     p.add_argument("--tracks", type=int, default=10, help="tracking runs (default 10)")
@@ -104,8 +106,9 @@ def _sim_options(settings: Settings) -> dict:
 
 def evaluate_pointing(first: int, n_scenes: int, *, settings: Settings,
                       max_angle: float = GOAL_POINT_DEG, layout: str = "front",
-                      progress: bool = True) -> dict:
+                      mono: bool = False, progress: bool = True) -> dict:
     """Point at a random object of each seeded scene; errors by ground truth."""
+    from teachbot.agent.grip import GripParams
     from teachbot.agent.skills import point_at
     from teachbot.robot.sim.scenes import random_scene
     from teachbot.robot.sim.world import SimWorld
@@ -117,7 +120,8 @@ def evaluate_pointing(first: int, n_scenes: int, *, settings: Settings,
         rng = np.random.default_rng(seed + 104729)
         obj = scene.objects[int(rng.integers(len(scene.objects)))]
         with SimWorld(scene, **_sim_options(settings)) as world:
-            outcome = point_at(world, f"{obj.colour} {obj.kind}")
+            outcome = point_at(world, f"{obj.colour} {obj.kind}",
+                               grip_params=GripParams(head_depth=not mono))
             error, bearing = true_pointing_errors(world, obj.name)
         rows.append({
             "seed": seed, "object": obj.name, "believed": outcome.success,
@@ -131,7 +135,8 @@ def evaluate_pointing(first: int, n_scenes: int, *, settings: Settings,
     errors = np.array([r["error_deg"] for r in rows])
     bearings = np.array([r["bearing_error_deg"] for r in rows])
     return {
-        "scenes": n_scenes, "first_seed": first, "layout": layout, "max_angle_deg": max_angle,
+        "scenes": n_scenes, "first_seed": first, "layout": layout, "mono": mono,
+        "max_angle_deg": max_angle,
         "success_rate": float(np.mean([r["success"] for r in rows])),
         "false_beliefs": sum(r["believed"] != r["success"] for r in rows),
         "error_deg_mean": float(errors.mean()), "error_deg_median": float(np.median(errors)),
@@ -254,7 +259,8 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     result: dict = {}
     if args.skill in ("point", "both") and args.scenes:
         result["pointing"] = evaluate_pointing(args.first, args.scenes, settings=settings,
-                                               max_angle=args.max_angle, layout=args.layout)
+                                               max_angle=args.max_angle, layout=args.layout,
+                                               mono=args.mono)
     if args.skill in ("track", "both") and args.tracks:
         result["tracking"] = evaluate_tracking(args.first, args.tracks, settings=settings,
                                                seconds=args.seconds, speed=args.speed,
@@ -265,7 +271,8 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         return 0
     if "pointing" in result:
         r = result["pointing"]
-        print(f"pointing over {r['scenes']} {r['layout']} scenes (seeds {r['first_seed']}-"
+        head = "RGB-only head camera; " if r["mono"] else ""
+        print(f"pointing over {r['scenes']} {r['layout']} scenes ({head}seeds {r['first_seed']}-"
               f"{r['first_seed'] + r['scenes'] - 1}): success {r['success_rate']:.0%} "
               f"(error <= {r['max_angle_deg']:g} deg by ground truth)")
         print(f"  error mean {r['error_deg_mean']:.2f} deg, median {r['error_deg_median']:.2f}, "
