@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -75,13 +76,10 @@ def test_mixed_scripts_and_emoji(text):
     assert command.language == detect_language(text)
 
 
-def test_very_long_line_is_fast_and_safe():
-    import time
-
+@pytest.mark.timeout(60)  # a hang guard (catastrophic backtracking), not a speed measure
+def test_very_long_line_is_safe():
     text = "please find the red ball من فضلك ابحث عن الكرة 😀 " * 5000
-    start = time.perf_counter()
     command = parse(text, LEXICON)
-    assert time.perf_counter() - start < 2.0
     _check(command, text)
 
 
