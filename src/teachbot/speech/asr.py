@@ -94,6 +94,21 @@ def phrases_jsgf(phrases: Sequence[str], *, name: str = "phrases") -> str:
     return f"#JSGF V1.0;\ngrammar {name};\npublic <utterance> = {_alternatives(cleaned)};\n"
 
 
+def _usable_templates(words: Mapping[str, Sequence[str]], templates: Sequence[str]) -> list[str]:
+    """Templates whose required slots all have words; optional parts with empty slots removed."""
+
+    def drop_optional(match: re.Match) -> str:
+        missing = any(not words.get(s) for s in re.findall(r"<(\w+)>", match.group(0)))
+        return "" if missing else match.group(0)
+
+    usable = []
+    for template in templates:
+        trimmed = " ".join(re.sub(r"\[[^\[\]]*\]", drop_optional, template).split())
+        if all(words.get(slot) for slot in re.findall(r"<(\w+)>", trimmed)):
+            usable.append(trimmed)
+    return usable
+
+
 def _template_regex(template: str, slot_patterns: Mapping[str, str]) -> str:
     out = re.sub(r"<(\w+)>", lambda m: slot_patterns[m.group(1)], template)
     out = out.replace("[", "(?:").replace("]", ")?").replace("(", "(?:").replace("(?:?:", "(?:")
@@ -111,7 +126,7 @@ def grammar_regex(jsgf_slots: Mapping[str, Sequence[str]], templates: Sequence[s
         for slot, forms in jsgf_slots.items()
         if forms
     }
-    used = [t for t in templates if all(s in slots for s in re.findall(r"<(\w+)>", t))]
+    used = _usable_templates(jsgf_slots, templates)
     pattern = "|".join(f"(?:{_template_regex(t, slots)})" for t in used)
     # words separated by spaces in the template; optional parts leave doubled spaces
     return re.compile(pattern.replace(" ", " ?"))
@@ -129,16 +144,12 @@ def command_jsgf(
     ----------
     words : mapping of slot name to list of str
         E.g. ``{"verb": ["find", "pick up"], "colour": [...], "thing": [...]}``;
-        every ``<slot>`` used by a template needs a non-empty list, else the
-        template is left out.
+        every required ``<slot>`` of a template needs a non-empty list, else the
+        template is left out; optional ``[..]`` parts with an empty slot are removed.
     templates : sequence of str
         JSGF right-hand sides using ``<slot>`` references.
     """
-    rules, used = [], []
-    for template in templates:
-        slots = re.findall(r"<(\w+)>", template)
-        if all(words.get(slot) for slot in slots):
-            used.append(template)
+    rules, used = [], _usable_templates(words, templates)
     if not used:
         raise ValueError(f"no template can be filled from word lists {sorted(words)}")
     for slot in sorted({s for t in used for s in re.findall(r"<(\w+)>", t)}):

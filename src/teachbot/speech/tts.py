@@ -105,9 +105,8 @@ def _check_voice(voice: str) -> None:
                 f"mbrola and mbrola-{voice.removeprefix('mb-')} (contrib)"
             )
         return
-    if voice not in available_voices() and voice.lower() not in {
-        v.lower() for v in available_voices()
-    }:
+    base = voice.split("+", 1)[0]  # "en-us+m3": a voice plus a variant
+    if base.lower() not in {v.lower() for v in available_voices()}:
         raise SpeechUnavailable(
             f"espeak-ng has no voice {voice!r}; install espeak-ng-data "
             f"(see espeak-ng --voices for the installed ones)"

@@ -1,0 +1,121 @@
+"""``teachbot say`` (espeak-ng) and ``teachbot listen`` (PocketSphinx + the lexicon grammar)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import warnings
+from collections import defaultdict
+from pathlib import Path
+
+from teachbot.speech.asr import GrammarRecogniser
+from teachbot.speech.tts import SpeechUnavailable, read_wav, synthesise, write_wav
+
+# Lexicon kinds -> grammar slots of teachbot.speech.asr.COMMAND_TEMPLATES.
+_SLOTS = {
+    "verb": ("verb",),
+    "colour": ("colour",),
+    "thing": ("type", "shape"),
+    "place": ("place",),
+    "size": ("size",),
+    "answer": ("answer",),
+}
+
+
+def lexicon_words(lexicon: object | None = None, *, language: str = "en") -> dict[str, list[str]]:
+    """The lexicon's surface forms as plain word lists per grammar slot."""
+    from teachbot.language import Lexicon
+
+    lexicon = lexicon or Lexicon()
+    by_kind: dict[str, list[str]] = defaultdict(list)
+    for form, _concept, kind in lexicon.forms(language):
+        by_kind[kind].append(form)
+    return {slot: [f for k in kinds for f in by_kind[k]] for slot, kinds in _SLOTS.items()}
+
+
+def lexicon_recogniser(*, min_confidence: float | None = None) -> GrammarRecogniser:
+    """A recogniser for the command grammar over the seed lexicon's English forms."""
+    options = {} if min_confidence is None else {"min_confidence": min_confidence}
+    with warnings.catch_warnings():
+        # the lexicon holds a few forms the CMU dictionary lacks; dropping them is expected
+        warnings.simplefilter("ignore", UserWarning)
+        return GrammarRecogniser.from_words(lexicon_words(), **options)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    say = subparsers.add_parser(
+        "say",
+        help="speak a sentence with espeak-ng into a WAV file",
+        description="Synthesise TEXT with espeak-ng (en-us, or ar / MBROLA mb-ar1 "
+        "when installed) and write a 16-bit mono 22,050 Hz WAV file. Nothing is "
+        "played: the machine has no sound card.",
+    )
+    say.add_argument("text", help="what to say")
+    say.add_argument("--lang", choices=("en", "ar"), default="en", help="language (default en)")
+    say.add_argument("--voice", default=None, help="explicit espeak-ng voice, e.g. mb-ar2")
+    say.add_argument("--rate", type=int, default=None, help="words per minute (80..450)")
+    say.add_argument("--out", type=Path, default=Path("say.wav"), help="WAV file (default say.wav)")
+    say.set_defaults(func=handle_say)
+
+    listen = subparsers.add_parser(
+        "listen",
+        help="recognise an English command in a WAV file",
+        description="Decode FILE.wav with PocketSphinx and a grammar of command "
+        "templates filled with the lexicon's English words, then print the "
+        "text and what the parser makes of it. Out-of-grammar speech is "
+        "reported as rejected.",
+    )
+    listen.add_argument(
+        "wav", type=Path, help="16-bit PCM WAV file (any rate, resampled to 16 kHz)"
+    )
+    listen.add_argument(
+        "--min-confidence", type=float, default=None, help="posterior below which to reject"
+    )
+    listen.add_argument("--json", action="store_true", help="print one JSON object")
+    listen.set_defaults(func=handle_listen)
+
+
+def handle_say(args: argparse.Namespace, settings: object) -> int:
+    try:
+        audio = synthesise(args.text, language=args.lang, voice=args.voice, rate=args.rate)
+    except (ValueError, SpeechUnavailable) as exc:
+        print(f"teachbot say: {exc}", file=sys.stderr)
+        return 2
+    write_wav(audio, args.out)
+    print(f"wrote {args.out} ({audio.duration:.2f} s at {audio.sample_rate} Hz)")
+    return 0
+
+
+def handle_listen(args: argparse.Namespace, settings: object) -> int:
+    from teachbot.language import parse
+
+    try:
+        audio = read_wav(args.wav)
+        result = lexicon_recogniser(min_confidence=args.min_confidence).recognise(audio)
+    except (ValueError, SpeechUnavailable) as exc:
+        print(f"teachbot listen: {exc}", file=sys.stderr)
+        return 2
+    command = parse(result.text, language="en") if result.text and not result.rejected else None
+    if args.json:
+        out = {
+            "text": result.text,
+            "confidence": round(result.confidence, 4),
+            "rejected": result.rejected,
+            "intent": command.intent.value if command else None,
+            "object": _object_dict(command),
+        }
+        print(json.dumps(out, ensure_ascii=False))
+        return 0
+    state = "rejected (out of grammar)" if result.rejected else "accepted"
+    print(f"heard: {result.text or '(nothing)'}  [{state}, confidence {result.confidence:.3f}]")
+    if command is not None:
+        print(f"intent: {command.intent.value}  object: {_object_dict(command)}")
+    return 0
+
+
+def _object_dict(command: object | None) -> dict | None:
+    obj = getattr(command, "object", None)
+    if obj is None:
+        return None
+    return {k: v for k, v in vars(obj).items() if isinstance(v, str | int | float) and v}

@@ -1,0 +1,153 @@
+"""``teachbot evaluate speech``: espeak-ng en-us -> PocketSphinx grammar round trip.
+
+Each command is synthesised, decoded with the lexicon grammar and scored by
+word accuracy (1 - word edit distance / words said), sentence accuracy and
+meaning accuracy (the parser's intent and slots of what was heard equal those
+of what was said). Out-of-grammar sentences measure the rejection rate.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+
+COMMANDS = (
+    "find the red ball",
+    "bring the blue cube",
+    "where is the green box",
+    "pick up the yellow cup",
+    "show me the small orange apple",
+    "fetch the black bottle",
+    "grab the white mug",
+    "where is the purple book",
+    "look at the kitchen",
+    "give me the pink toy car",
+    "what colour is the ball",
+    "yes",
+    "no",
+    "bring the big blue box",
+    "this is a green apple",
+    "find the banana",
+    "take the cup from the shelf",
+    "where is the cyan cylinder",
+    "hold the red pen",
+    "find the yellow triangle",
+)
+OUT_OF_GRAMMAR = (
+    "the weather is nice today",
+    "i like to eat pizza",
+    "tell me a joke",
+    "how old are you",
+    "turn on the radio",
+    "my name is john",
+    "it is raining outside",
+    "open the window please",
+    "play some music",
+    "good morning everybody",
+)
+
+
+def word_errors(said: str, heard: str) -> int:
+    """Word-level Levenshtein distance."""
+    a, b = said.split(), heard.split()
+    row = list(range(len(b) + 1))
+    for i, wa in enumerate(a, 1):
+        prev, row[0] = row[0], i
+        for j, wb in enumerate(b, 1):
+            prev, row[j] = row[j], min(row[j] + 1, row[j - 1] + 1, prev + (wa != wb))
+    return row[-1]
+
+
+def _meaning(text: str) -> tuple:
+    from teachbot.language import parse
+    from teachbot.language.evaluate import command_slots
+
+    command = parse(text, language="en")
+    return (command.intent.value, tuple(sorted(command_slots(command).items())))
+
+
+def evaluate_speech(
+    commands=COMMANDS, out_of_grammar=OUT_OF_GRAMMAR, *, voice=None, rate=None, progress=True
+) -> dict:
+    """Round-trip figures; see the module docstring."""
+    from tqdm import tqdm
+
+    from teachbot.interfaces.commands.speech import lexicon_recogniser
+    from teachbot.speech.tts import synthesise
+
+    recogniser = lexicon_recogniser()
+    rows, errors, words, decode_s = [], 0, 0, []
+    items = [(s, True) for s in commands] + [(s, False) for s in out_of_grammar]
+    for said, in_grammar in tqdm(items, desc="speech", disable=not progress, file=sys.stderr):
+        audio = synthesise(said, voice=voice, rate=rate)
+        start = time.perf_counter()
+        result = recogniser.recognise(audio)
+        decode_s.append(time.perf_counter() - start)
+        row = {
+            "said": said,
+            "heard": result.text,
+            "confidence": round(result.confidence, 4),
+            "rejected": result.rejected,
+            "in_grammar": in_grammar,
+        }
+        if in_grammar:
+            row["word_errors"] = word_errors(said, result.text)
+            row["meaning_ok"] = bool(result.text) and _meaning(said) == _meaning(result.text)
+            errors += row["word_errors"]
+            words += len(said.split())
+        rows.append(row)
+    ins = [r for r in rows if r["in_grammar"]]
+    outs = [r for r in rows if not r["in_grammar"]]
+    accepted = [r for r in ins if not r["rejected"]]
+    return {
+        "commands": len(ins),
+        "out_of_grammar": len(outs),
+        "word_accuracy": 1 - errors / max(words, 1),
+        "sentence_accuracy": sum(r["word_errors"] == 0 for r in ins) / max(len(ins), 1),
+        "meaning_accuracy": sum(r["meaning_ok"] for r in ins) / max(len(ins), 1),
+        "in_grammar_rejected": sum(r["rejected"] for r in ins) / max(len(ins), 1),
+        "accepted_meaning_accuracy": sum(r["meaning_ok"] for r in accepted) / max(len(accepted), 1),
+        "out_of_grammar_rejected": sum(r["rejected"] for r in outs) / max(len(outs), 1),
+        "median_decode_s": sorted(decode_s)[len(decode_s) // 2],
+        "rows": rows,
+    }
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "speech",
+        help="espeak-ng -> PocketSphinx round trip: word accuracy and rejection rate",
+        description="Synthesise 20 English commands and 10 out-of-grammar sentences "
+        "with espeak-ng en-us, decode them with the lexicon command grammar and "
+        "print word / sentence / meaning accuracy and the rejection rates.",
+    )
+    parser.add_argument(
+        "--voice", default=None, help="espeak-ng voice (default en-us), e.g. en-us+klatt3"
+    )
+    parser.add_argument("--rate", type=int, default=None, help="espeak-ng words per minute")
+    parser.add_argument("--rows", action="store_true", help="also print every utterance")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.set_defaults(func=handle)
+
+
+def handle(args: argparse.Namespace, settings: object) -> int:
+    from teachbot.speech.tts import SpeechUnavailable
+
+    try:
+        result = evaluate_speech(voice=args.voice, rate=args.rate, progress=not args.json)
+    except SpeechUnavailable as exc:
+        print(f"teachbot evaluate speech: {exc}", file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps(result, ensure_ascii=False))
+        return 0
+    for key, value in result.items():
+        if key != "rows":
+            print(f"{key:28} {value:.3f}" if isinstance(value, float) else f"{key:28} {value}")
+    if args.rows:
+        for r in result["rows"]:
+            flag = "REJ" if r["rejected"] else "ok "
+            print(f"{flag} {r['confidence']:.3f}  {r['said']!r} -> {r['heard']!r}")
+    return 0

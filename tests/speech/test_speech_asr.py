@@ -1,0 +1,88 @@
+"""PocketSphinx grammar recogniser on real espeak-ng speech."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from teachbot.speech.asr import GrammarRecogniser, command_jsgf, grammar_regex
+from teachbot.speech.tts import Audio, SpeechUnavailable, synthesise
+
+WORDS = {
+    "verb": ["find", "bring", "pick up", "show me"],
+    "colour": ["red", "blue", "green", "yellow"],
+    "thing": ["ball", "cube", "box", "cup"],
+}
+ROUND_TRIP = ("find the red ball", "bring the blue cube", "where is the green box")
+
+
+@pytest.fixture(scope="module")
+def recogniser():
+    return GrammarRecogniser.from_words(WORDS)
+
+
+def test_round_trip_commands(recogniser):
+    from teachbot.interfaces.evaluations.speech import word_errors
+
+    results = {said: recogniser.recognise(synthesise(said)) for said in ROUND_TRIP}
+    # measured with espeak-ng en-us: the first two exact, "box" heard as "ball"
+    for said in ROUND_TRIP[:2]:
+        assert results[said].text == said and not results[said].rejected
+    errors = sum(word_errors(said, r.text) for said, r in results.items())
+    assert 1 - errors / sum(len(s.split()) for s in ROUND_TRIP) >= 0.9
+
+
+def test_phrase_list_grammar():
+    recogniser = GrammarRecogniser(["yes", "no", "stop"])
+    result = recogniser.recognise(synthesise("yes"))
+    assert result.text == "yes" and not result.rejected and 0 < result.confidence <= 1
+
+
+def test_out_of_grammar_speech_is_mostly_rejected(recogniser):
+    sentences = ("the weather is nice today", "it is raining outside", "good morning everybody")
+    rejected = [recogniser.recognise(synthesise(s)).rejected for s in sentences]
+    assert sum(rejected) >= 2
+
+
+def test_missing_dictionary_words_are_dropped_with_a_warning():
+    with pytest.warns(UserWarning, match="zorblax"):
+        recogniser = GrammarRecogniser.from_words({**WORDS, "thing": ["ball", "zorblax"]})
+    assert "zorblax" not in recogniser.jsgf and "ball" in recogniser.jsgf
+
+
+def test_arabic_is_unavailable():
+    with pytest.raises(SpeechUnavailable, match="Arabic"):
+        GrammarRecogniser(["نعم"], language="ar")
+
+
+def test_bad_input():
+    with pytest.raises(ValueError, match="JSGF"):
+        GrammarRecogniser("find the ball")
+    with pytest.raises(ValueError, match="language"):
+        GrammarRecogniser(["yes"], language="fr")
+    recogniser = GrammarRecogniser(["yes", "no"])
+    with pytest.raises(ValueError, match="Audio"):
+        recogniser.recognise(np.zeros(100, np.int16))
+    with pytest.raises(ValueError, match="non-empty"):
+        recogniser.recognise(Audio(np.zeros(0, np.int16), 16000))
+
+
+def test_grammar_regex_matches_only_complete_commands():
+    pattern = grammar_regex(WORDS, ("<verb> [the] <colour> <thing>",))
+    assert pattern.fullmatch("pick up the red ball") and pattern.fullmatch("find blue cube")
+    assert not pattern.fullmatch("find the red") and not pattern.fullmatch("grab the red ball")
+    jsgf = command_jsgf(WORDS)
+    assert jsgf.startswith("#JSGF") and "(pick up)" in jsgf
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.lists(st.integers(-32768, 32767), min_size=1, max_size=4000))
+def test_any_samples_never_crash(samples):
+    recogniser = _NOISE_RECOGNISER
+    result = recogniser.recognise(Audio(np.array(samples, np.int16), 16000))
+    assert isinstance(result.text, str) and 0 <= result.confidence <= 1
+
+
+_NOISE_RECOGNISER = GrammarRecogniser(["yes", "no"])
