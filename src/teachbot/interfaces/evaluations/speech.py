@@ -35,6 +35,19 @@ COMMANDS = (
     "hold the red pen",
     "find the yellow triangle",
 )
+# Written after the voice comparison on COMMANDS, scored once per voice.
+HELDOUT_COMMANDS = (
+    "find the green cup",
+    "bring the red apple",
+    "where is the white ball",
+    "grab the blue bottle",
+    "show me the big yellow box",
+    "fetch the orange book",
+    "where is the black car",
+    "pick up the small green cube",
+    "give me the purple pen",
+    "take the red mug from the table",
+)
 OUT_OF_GRAMMAR = (
     "the weather is nice today",
     "i like to eat pizza",
@@ -60,6 +73,31 @@ def word_errors(said: str, heard: str) -> int:
     return row[-1]
 
 
+SWEEP = (0.0, 0.01, 0.02, 0.05, 0.1, 0.2)
+
+
+def threshold_sweep(rows: list[dict], thresholds=SWEEP) -> list[dict]:
+    """Rejection rates and accepted meaning accuracy if ``min_confidence`` were each threshold.
+
+    ``rows`` were decoded at ``min_confidence=0`` (only incomplete paths rejected).
+    """
+    out = []
+    for t in thresholds:
+        ins = [r for r in rows if r["in_grammar"]]
+        outs = [r for r in rows if not r["in_grammar"]]
+        kept = [r for r in ins if not (r["rejected"] or r["confidence"] < t)]
+        out.append(
+            {
+                "min_confidence": t,
+                "in_grammar_rejected": 1 - len(kept) / max(len(ins), 1),
+                "out_of_grammar_rejected": sum(r["rejected"] or r["confidence"] < t for r in outs)
+                / max(len(outs), 1),
+                "accepted_meaning_accuracy": sum(r["meaning_ok"] for r in kept) / max(len(kept), 1),
+            }
+        )
+    return out
+
+
 def _meaning(text: str) -> tuple:
     from teachbot.language import parse
     from teachbot.language.evaluate import command_slots
@@ -77,7 +115,7 @@ def evaluate_speech(
     from teachbot.interfaces.commands.speech import lexicon_recogniser
     from teachbot.speech.tts import synthesise
 
-    recogniser = lexicon_recogniser()
+    recogniser = lexicon_recogniser(min_confidence=0.0)  # the sweep applies thresholds
     rows, errors, words, decode_s = [], 0, 0, []
     items = [(s, True) for s in commands] + [(s, False) for s in out_of_grammar]
     for said, in_grammar in tqdm(items, desc="speech", disable=not progress, file=sys.stderr):
@@ -111,6 +149,7 @@ def evaluate_speech(
         "accepted_meaning_accuracy": sum(r["meaning_ok"] for r in accepted) / max(len(accepted), 1),
         "out_of_grammar_rejected": sum(r["rejected"] for r in outs) / max(len(outs), 1),
         "median_decode_s": sorted(decode_s)[len(decode_s) // 2],
+        "threshold_sweep": threshold_sweep(rows),
         "rows": rows,
     }
 
@@ -119,12 +158,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         "speech",
         help="espeak-ng -> PocketSphinx round trip: word accuracy and rejection rate",
-        description="Synthesise 20 English commands and 10 out-of-grammar sentences "
-        "with espeak-ng en-us, decode them with the lexicon command grammar and "
-        "print word / sentence / meaning accuracy and the rejection rates.",
+        description="Synthesise 20 English commands (or 10 held-out ones) and 10 "
+        "out-of-grammar sentences with espeak-ng en-us, decode them with the "
+        "lexicon command grammar and print word / sentence / meaning accuracy "
+        "and the rejection rates.",
     )
     parser.add_argument(
         "--voice", default=None, help="espeak-ng voice (default en-us), e.g. en-us+klatt3"
+    )
+    parser.add_argument(
+        "--set",
+        choices=("dev", "heldout"),
+        default="dev",
+        help="dev: the 20 commands the voice was chosen on; heldout: 10 written after",
     )
     parser.add_argument("--rate", type=int, default=None, help="espeak-ng words per minute")
     parser.add_argument("--rows", action="store_true", help="also print every utterance")
@@ -136,7 +182,12 @@ def handle(args: argparse.Namespace, settings: object) -> int:
     from teachbot.speech.tts import SpeechUnavailable
 
     try:
-        result = evaluate_speech(voice=args.voice, rate=args.rate, progress=not args.json)
+        result = evaluate_speech(
+            HELDOUT_COMMANDS if args.set == "heldout" else COMMANDS,
+            voice=args.voice,
+            rate=args.rate,
+            progress=not args.json,
+        )
     except SpeechUnavailable as exc:
         print(f"teachbot evaluate speech: {exc}", file=sys.stderr)
         return 2
@@ -144,8 +195,14 @@ def handle(args: argparse.Namespace, settings: object) -> int:
         print(json.dumps(result, ensure_ascii=False))
         return 0
     for key, value in result.items():
-        if key != "rows":
+        if key not in ("rows", "threshold_sweep"):
             print(f"{key:28} {value:.3f}" if isinstance(value, float) else f"{key:28} {value}")
+    print("min_confidence  in-grammar rejected  out-of-grammar rejected  accepted meaning acc")
+    for row in result["threshold_sweep"]:
+        print(
+            f"{row['min_confidence']:14.2f}  {row['in_grammar_rejected']:19.2f}  "
+            f"{row['out_of_grammar_rejected']:23.2f}  {row['accepted_meaning_accuracy']:20.2f}"
+        )
     if args.rows:
         for r in result["rows"]:
             flag = "REJ" if r["rejected"] else "ok "
