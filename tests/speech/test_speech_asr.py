@@ -86,3 +86,9 @@ def test_any_samples_never_crash(samples):
 
 
 _NOISE_RECOGNISER = GrammarRecogniser(["yes", "no"])
+
+
+def test_language_weight_reaches_the_decoder():
+    recogniser = GrammarRecogniser(["yes", "no"], language_weight=10.0)
+    assert recogniser._decoder.config["lw"] == 10.0
+    assert recogniser.recognise(synthesise("no")).text == "no"

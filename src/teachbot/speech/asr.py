@@ -174,6 +174,10 @@ class GrammarRecogniser:
         Full-match pattern of complete grammar phrases; a partial path that
         PocketSphinx returns when no final state was reached is rejected.
         Built automatically for phrase lists and :meth:`from_words`.
+    language_weight : float, optional
+        PocketSphinx ``-lw`` (its default 6.5). Measured on espeak-ng en-us:
+        10 raised word accuracy 0.57 -> 0.63 (dev) and 0.54 -> 0.62 (held out),
+        20 collapses it to 0.30; see docs/EVALUATION.md ## Speech.
     """
 
     def __init__(
@@ -183,11 +187,15 @@ class GrammarRecogniser:
         language: str = "en",
         min_confidence: float = DEFAULT_MIN_CONFIDENCE,
         accepts: re.Pattern | None = None,
+        language_weight: float | None = None,
     ) -> None:
         hmm, dictionary = model_paths(language)
         from pocketsphinx import Decoder
 
-        self._decoder = Decoder(hmm=str(hmm), dict=str(dictionary), lm=None, loglevel="FATAL")
+        options = {} if language_weight is None else {"lw": float(language_weight)}
+        self._decoder = Decoder(
+            hmm=str(hmm), dict=str(dictionary), lm=None, loglevel="FATAL", **options
+        )
         if isinstance(grammar, str):
             if not grammar.lstrip().startswith("#JSGF"):
                 raise ValueError(
@@ -217,6 +225,7 @@ class GrammarRecogniser:
         templates: Sequence[str] = COMMAND_TEMPLATES,
         language: str = "en",
         min_confidence: float = DEFAULT_MIN_CONFIDENCE,
+        language_weight: float | None = None,
     ) -> GrammarRecogniser:
         """A recogniser for command templates over word lists (verbs, colours, things...).
 
@@ -232,6 +241,7 @@ class GrammarRecogniser:
             language=language,
             min_confidence=min_confidence,
             accepts=grammar_regex(kept, templates),
+            language_weight=language_weight,
         )
 
     def in_dictionary(self, word: str) -> bool:
