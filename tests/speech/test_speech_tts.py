@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from teachbot.speech.tts import (
     Audio,
@@ -76,3 +78,11 @@ def test_resample_keeps_a_tone():
     assert abs(np.argmax(spectrum) * 16000 / len(low.samples) - 440) < 2
     with pytest.raises(ValueError, match="rate"):
         resample(tone, 0)
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.text(min_size=1, max_size=30).filter(str.strip))
+def test_any_text_gives_audio(text):
+    audio = synthesise(text)
+    assert audio.sample_rate == 22050 and audio.samples.dtype == np.int16
+    assert len(audio.samples) > 0
