@@ -63,8 +63,11 @@ def test_unknown_colour_name_lists_known():
 def test_hue_bins_overlap_like_the_seed():
     m = hue_bin_memberships(np.array([15 / 360]), 12)
     assert m[0, 0] and m[0, 1] and m.sum() == 2  # both red and orange
-    shifted = hue_bin_memberships(np.array([0.0]), 6, shift_deg=30)
-    assert shifted[0].sum() == 0 or shifted[0].any()
+    # shifted by 30 deg, red (0) lands at 30: 30 deg from both 6-bin centres 0 and 60,
+    # outside their +-20 deg; orange (30 deg) lands on the 60 deg centre
+    shifted = hue_bin_memberships(np.array([0.0, 30 / 360]), 6, shift_deg=30)
+    assert shifted[0].sum() == 0
+    assert shifted[1].tolist() == [False, True, False, False, False, False]
     assert hue_bin_memberships(np.zeros((3, 4)), 9).shape == (3, 4, 9)
     with pytest.raises(ValueError):
         hue_bin_memberships(np.zeros(2), 0)

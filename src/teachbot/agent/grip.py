@@ -57,7 +57,7 @@ from teachbot.control.tracking_env import TrackingEnv
 from teachbot.robot.base import Frame, Robot
 from teachbot.types import Command, Intent, Region
 from teachbot.vision.colour import COLOUR_NAMES
-from teachbot.vision.geometry import distance_from_height
+from teachbot.vision.geometry import distance_from_height, metric_size, pixel_ray
 from teachbot.vision.segment import extract_regions
 from teachbot.vision.shape import label_shapes
 
@@ -236,6 +236,31 @@ class GripFailure(RuntimeError):
         self.cause = cause
 
 
+class SkillRun:
+    """What every skill does around its steps: the phase log, the two clocks, and
+    how a failed step ends it (:meth:`fail`: stop the robot, record the cause,
+    phase "failed"). ``outcome`` needs ``phases``, ``failure_cause``,
+    ``sim_seconds`` and ``wall_seconds``."""
+
+    def __init__(self, robot: Robot, outcome, on_phase: Callable | None = None) -> None:
+        self.robot, self.outcome, self.on_phase = robot, outcome, on_phase
+        self.wall0, self.sim0 = time.perf_counter(), robot.time
+
+    def phase(self, name: str) -> None:
+        self.outcome.phases.append((name, round(self.robot.time - self.sim0, 3)))
+        if self.on_phase is not None:
+            self.on_phase(name, self.robot)
+
+    def fail(self, cause: str) -> None:
+        self.outcome.failure_cause = cause
+        self.robot.stop()
+        self.phase("failed")
+
+    def record_times(self) -> None:
+        self.outcome.sim_seconds = round(self.robot.time - self.sim0, 3)
+        self.outcome.wall_seconds = round(time.perf_counter() - self.wall0, 3)
+
+
 # ---------------------------------------------------------------------------
 # The centring policy
 
@@ -316,7 +341,7 @@ def _sight_mono(frame: Frame, region: Region) -> _Sighting | None:
     u = float(region.centroid[0])
 
     def ray(v: float) -> tuple[float, np.ndarray]:
-        d = rot @ np.array([(u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0])
+        d = rot @ pixel_ray(u, v, k)
         return math.atan2(-d[2], math.hypot(d[0], d[1])), d
 
     alpha_bottom, d_bottom = ray(y + h - 0.5)
@@ -325,7 +350,7 @@ def _sight_mono(frame: Frame, region: Region) -> _Sighting | None:
         return None
     ground = distance_from_height(camera_height=camera_height, object_height=0.0,
                                   tilt_rad=alpha_bottom)
-    width = w * math.hypot(ground, camera_height) / k.fx
+    width = metric_size(w, math.hypot(ground, camera_height), k.fx)
     height = camera_height - (ground + width) * math.tan(alpha_top)
     height = float(np.clip(height, 0.01, camera_height - 0.05))
     horizontal = d_bottom[:2] / max(np.linalg.norm(d_bottom[:2]), 1e-9)
@@ -496,7 +521,7 @@ def _narrow_side(region: Region, d_top: float, frame: Frame) -> tuple[float, flo
     # direction by the same angle in the image (x right, y down)
     angle = math.atan2(float(short[1]), float(short[0]))
     angle = (angle + math.pi / 2) % math.pi - math.pi / 2
-    width = float(np.linalg.norm(short)) * d_top / frame.intrinsics.fx
+    width = metric_size(float(np.linalg.norm(short)), d_top, frame.intrinsics.fx)
     return angle, width
 
 
@@ -539,15 +564,11 @@ def find_approach_grip(
         raise ValueError(f"unknown place {task.place!r}; this robot knows: {known or 'none'}")
     policy = policy or default_centring_policy(threshold=params.centre_threshold)
     model = SeedStateModel(threshold=params.centre_threshold)
-    wall0, sim0 = time.perf_counter(), robot.time
     outcome = GripOutcome(task=task.text,
                           success=False, target=task.target, final_object_position=None,
                           sim_seconds=0.0, wall_seconds=0.0)
-
-    def phase(name: str) -> None:
-        outcome.phases.append((name, round(robot.time - sim0, 3)))
-        if on_phase is not None:
-            on_phase(name, robot)
+    run = SkillRun(robot, outcome, on_phase)
+    phase = run.phase
 
     g: ArmGeometry = robot.geometry
     try:
@@ -695,15 +716,10 @@ def find_approach_grip(
         phase("done")
         return outcome
     except GripFailure as failure:
-        outcome.failure_cause = failure.cause
-        robot.stop()
-        phase("failed")
+        run.fail(failure.cause)
         return outcome
     except ValueError as exc:  # an IK or vision step refused its input
-        outcome.failure_cause = f"error: {exc}"
-        robot.stop()
-        phase("failed")
+        run.fail(f"error: {exc}")
         return outcome
     finally:
-        outcome.sim_seconds = round(robot.time - sim0, 3)
-        outcome.wall_seconds = round(time.perf_counter() - wall0, 3)
+        run.record_times()

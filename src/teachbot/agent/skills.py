@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import math
 import re
-import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 
@@ -36,6 +35,7 @@ from teachbot.agent.grip import (
     GripFailure,
     GripParams,
     GripTask,
+    SkillRun,
     _arm_over,
     _drive_to,
     _in_range,
@@ -316,13 +316,9 @@ def point_at(
     params = params or PointParams()
     gp = grip_params or GripParams()
     g = robot.geometry
-    wall0, sim0 = time.perf_counter(), robot.time
     outcome = PointOutcome(target=task.target, success=False)
-
-    def phase(name: str) -> None:
-        outcome.phases.append((name, round(robot.time - sim0, 3)))
-        if on_phase is not None:
-            on_phase(name, robot)
+    run = SkillRun(robot, outcome, on_phase)
+    phase = run.phase
 
     try:
         phase("find")
@@ -350,16 +346,11 @@ def point_at(
             _joints_to(robot, robot.rest_pose, 1.2)
         phase("done")
     except GripFailure as failure:
-        outcome.failure_cause = failure.cause
-        robot.stop()
-        phase("failed")
+        run.fail(failure.cause)
     except ValueError as exc:  # an IK or vision step refused its input
-        outcome.failure_cause = f"error: {exc}"
-        robot.stop()
-        phase("failed")
+        run.fail(f"error: {exc}")
     finally:
-        outcome.sim_seconds = round(robot.time - sim0, 3)
-        outcome.wall_seconds = round(time.perf_counter() - wall0, 3)
+        run.record_times()
     return outcome
 
 
@@ -427,13 +418,9 @@ def track(
     policy = policy or default_centring_policy(threshold=params.threshold)
     model = SeedStateModel(threshold=params.threshold)
     g = robot.geometry
-    wall0, sim0 = time.perf_counter(), robot.time
     outcome = TrackOutcome(target=task.target, success=False)
-
-    def phase(name: str) -> None:
-        outcome.phases.append((name, round(robot.time - sim0, 3)))
-        if on_phase is not None:
-            on_phase(name, robot)
+    run = SkillRun(robot, outcome, on_phase)
+    phase = run.phase
 
     def look() -> tuple[float, float, float] | None:
         frame = robot.frame("arm", depth=False)
@@ -516,13 +503,9 @@ def track(
         outcome.success = True
         phase("done")
     except GripFailure as failure:
-        outcome.failure_cause = failure.cause
-        robot.stop()
-        phase("failed")
+        run.fail(failure.cause)
     except ValueError as exc:  # an IK or vision step refused its input
-        outcome.failure_cause = f"error: {exc}"
-        robot.stop()
-        phase("failed")
+        run.fail(f"error: {exc}")
     finally:
         offsets = outcome.offsets_px
         outcome.seconds = seconds
@@ -534,8 +517,7 @@ def track(
             outcome.mean_offset_norm = round(outcome.mean_offset_px / math.hypot(w / 2, h / 2), 4)
         if params.rest_after and robot.rest_pose:
             _joints_to(robot, robot.rest_pose, 1.2)
-        outcome.sim_seconds = round(robot.time - sim0, 3)
-        outcome.wall_seconds = round(time.perf_counter() - wall0, 3)
+        run.record_times()
     return outcome
 
 

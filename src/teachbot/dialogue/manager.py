@@ -1194,25 +1194,22 @@ class DialogueManager:
                 learning.category = category
         return self._next_learning(learning)
 
-    def _answer_learn_colour(self, command: Command) -> str | None:
+    def _answer_learn_slot(self, command: Command, slot: str) -> str | None:
+        """An answer to "what colour / shape is it?": fill that slot if it was said."""
         got = self._learning_answer(command)
         if got is None:
             return None
         learning, command = got
         if command.intent not in _ANSWERISH:
             return None
-        learning.colour = command.object.colour or learning.colour
+        setattr(learning, slot, getattr(command.object, slot) or getattr(learning, slot))
         return self._next_learning(learning)
 
+    def _answer_learn_colour(self, command: Command) -> str | None:
+        return self._answer_learn_slot(command, "colour")
+
     def _answer_learn_shape(self, command: Command) -> str | None:
-        got = self._learning_answer(command)
-        if got is None:
-            return None
-        learning, command = got
-        if command.intent not in _ANSWERISH:
-            return None
-        learning.shape = command.object.shape or learning.shape
-        return self._next_learning(learning)
+        return self._answer_learn_slot(command, "shape")
 
     def _answer_learn_use(self, command: Command) -> str | None:
         got = self._learning_answer(command)

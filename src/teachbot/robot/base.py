@@ -24,16 +24,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from teachbot.control.kinematics import ArmGeometry
+from teachbot.vision.geometry import Intrinsics, backproject
 
 
 @dataclass(frozen=True)
-class CameraIntrinsics:
-    """Pinhole intrinsics in pixels (square pixels, no distortion)."""
+class CameraIntrinsics(Intrinsics):
+    """Pinhole intrinsics in pixels (square pixels, no distortion) and the image size;
+    usable wherever :mod:`teachbot.vision.geometry` takes an ``Intrinsics``."""
 
-    fx: float
-    fy: float
-    cx: float
-    cy: float
     width: int
     height: int
 
@@ -69,9 +67,8 @@ class Frame:
 
     def point_in_world(self, u: float, v: float, depth: float) -> np.ndarray:
         """Back-project pixel ``(u, v)`` at z-depth ``depth`` into the world frame."""
-        k = self.intrinsics
-        cam = np.array([(u - k.cx) * depth / k.fx, (v - k.cy) * depth / k.fy, depth, 1.0])
-        return (self.pose @ cam)[:3]
+        cam = backproject(u, v, depth, self.intrinsics)
+        return self.pose[:3, :3] @ cam + self.pose[:3, 3]
 
 
 @dataclass(frozen=True)

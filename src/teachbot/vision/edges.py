@@ -11,6 +11,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
+from teachbot.vision.enhance import int_operator
 from teachbot.vision.image import as_grey
 
 CANNY_RATIO = 0.4  # seed 001 eq. (23): th1 = 0.4 * th2
@@ -18,7 +19,7 @@ CANNY_RATIO = 0.4  # seed 001 eq. (23): th1 = 0.4 * th2
 # Membership of each grey level, plain and after the INT operator (seed 000 eq. 1);
 # a table lookup fuzzifies a whole frame at once.
 _MU = (np.arange(256, dtype=np.float32) / 255.0).astype(np.float32)
-_MU_INT = np.where(_MU <= 0.5, 2.0 * _MU**2, 1.0 - 2.0 * (1.0 - _MU) ** 2).astype(np.float32)
+_MU_INT = int_operator(_MU).astype(np.float32)
 
 
 def sobel_magnitude(grey: np.ndarray) -> np.ndarray:

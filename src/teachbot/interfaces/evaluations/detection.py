@@ -63,9 +63,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+#: The extraction variants the fruit table compares: report key -> (title, options).
+FRUIT_VARIANTS: dict[str, tuple[str, dict]] = {
+    "fruit": ("colour-first extraction", {}),
+    "fruit_separate_touching": ("+ watershed split of touching objects",
+                                {"separate_touching": True}),
+    "fruit_one_mask": ("one chromatic mask, no mixed-colour split", {"split_below": 0.0}),
+}
+
+
 def evaluate_fruit(
-    folder: Path, *, max_side: int, min_area: float, limit: int = 0, separate_touching: bool = False
+    folder: Path, *, max_side: int, min_area: float, limit: int = 0,
+    options: dict | None = None,
 ) -> dict:
+    """Recall, precision and q on the fruit photos; ``options`` go to ``extract_regions``."""
+    options = options or {}
     images = read_boxed_images(folder)
     if limit:
         images = images[:limit]
@@ -77,9 +89,7 @@ def evaluate_fruit(
     for item in tqdm(images, desc="fruit", unit="img", file=sys.stderr, disable=None):
         img = read_image(item.path, max_side=max_side)
         scale = img.shape[1] / item.width
-        regions = extract_regions(
-            img, min_area_fraction=min_area, separate_touching=separate_touching
-        )
+        regions = extract_regions(img, min_area_fraction=min_area, **options)
         fruit = [r for r in regions if r.colour in {"red", "green", "yellow", "orange"}]
         truth = [(label, scale_box(box, scale)) for label, box in item.boxes]
         for label, gt in truth:
@@ -106,7 +116,7 @@ def evaluate_fruit(
         "regions": n_pred,
         "mean_q": float(np.mean(qs)) if qs else 0.0,
         "seconds_per_image": (time.perf_counter() - t0) / max(1, len(images)),
-        "separate_touching": separate_touching,
+        "options": options,
     }
 
 
@@ -169,26 +179,16 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     fruit_dir = data_path(root, "fruit-detection-voc")
     coil_dir = data_path(root, "coil-100")
     report = {
-        "fruit": evaluate_fruit(
-            fruit_dir, max_side=args.max_side, min_area=args.min_area, limit=args.limit
-        ),
-        "fruit_separate_touching": evaluate_fruit(
-            fruit_dir,
-            max_side=args.max_side,
-            min_area=args.min_area,
-            limit=args.limit,
-            separate_touching=True,
-        ),
+        **{key: evaluate_fruit(fruit_dir, max_side=args.max_side, min_area=args.min_area,
+                               limit=args.limit, options=options)
+           for key, (_title, options) in FRUIT_VARIANTS.items()},
         "coil": evaluate_coil(coil_dir, limit=args.limit),
         "seed_002_table_2_hsv": SEED_Q,
     }
     if args.json:
         print(json.dumps(report, indent=2))
         return 0
-    for key, title in (
-        ("fruit", "colour-first extraction"),
-        ("fruit_separate_touching", "+ watershed split of touching objects"),
-    ):
+    for key, (title, _options) in FRUIT_VARIANTS.items():
         f = report[key]
         print(f"fruit-detection-voc ({f['images']} images, {f['boxes']} boxes), {title}")
         print(f"  {'class':8s} {'boxes':>6s} {'found':>6s} {'recall':>7s}")

@@ -36,6 +36,7 @@ from teachbot.control.kinematics import ARM_JOINTS, ArmGeometry
 from teachbot.robot.base import CameraIntrinsics, Frame, JointStates, Robot
 from teachbot.robot.sim.gl import import_mujoco
 from teachbot.robot.sim.scenes import PLACES, Scene, scene_mjcf
+from teachbot.vision.geometry import Intrinsics
 
 #: Rest pose: arm turned back over the base, out of the head camera's view.
 STOW_POSE: dict[str, float] = {
@@ -218,11 +219,9 @@ class SimWorld(Robot):
     def intrinsics(self, camera: str) -> CameraIntrinsics:
         """Pinhole intrinsics of a camera at its configured resolution."""
         cam = self._camera(camera)
-        fovy = math.radians(float(self.model.cam_fovy[self._cam_id[camera]]))
-        f = 0.5 * cam.height / math.tan(fovy / 2)
-        return CameraIntrinsics(
-            f, f, (cam.width - 1) / 2, (cam.height - 1) / 2, cam.width, cam.height
-        )
+        k = Intrinsics.from_fovy(float(self.model.cam_fovy[self._cam_id[camera]]),
+                                 cam.width, cam.height)
+        return CameraIntrinsics(k.fx, k.fy, k.cx, k.cy, cam.width, cam.height)
 
     def _camera(self, camera: str) -> Camera:
         try:
