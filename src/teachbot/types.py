@@ -108,6 +108,7 @@ class Intent(StrEnum):
     NO = "no"
     ANSWER = "answer"  # a bare name or phrase given as an answer
     CANCEL = "cancel"
+    DRIVE = "drive"  # base motion by command: "turn left", "move forward 20 cm"
     UNKNOWN = "unknown"
 
 
@@ -130,6 +131,9 @@ class ObjectDescription:
     place: str | None = None
     function: str | None = None
     category: str | None = None
+    #: The user's own head noun, as said ("mug" where ``type`` is "cup";
+    #: "phone" for a word the robot has no concept for yet). Replies use it.
+    word: str | None = None
 
     def is_empty(self) -> bool:
         return all(
@@ -168,3 +172,64 @@ class Command:
     answer: str | None = None  # for ANSWER / names
     unknown_words: list[str] = field(default_factory=list)
     problem: SyntaxProblem | None = None
+    #: Base motion for :attr:`Intent.DRIVE`.
+    drive: BaseMotion | None = None
+    #: The next command of a sequence ("move to the kitchen and grab the fork"):
+    #: the robot does this one, then ``then``.
+    then: Command | None = None
+
+    def steps(self) -> list[Command]:
+        """This command and every one chained after it, in order."""
+        out: list[Command] = []
+        node: Command | None = self
+        while node is not None:
+            out.append(node)
+            node = node.then
+        return out
+
+
+@dataclass(frozen=True)
+class BaseMotion:
+    """A base motion asked for by command (seed 001 §IV.B).
+
+    ``direction`` is one of "forward", "back", "left", "right" (left and right
+    turn in place); ``amount`` is metres for forward / back and degrees for a
+    turn, or None for the skill's default step.
+    """
+
+    direction: str
+    amount: float | None = None
+
+
+@dataclass(frozen=True)
+class ActionResult:
+    """What an action of the robot did: the only source of a reply about it.
+
+    Attributes
+    ----------
+    name : str
+        The action ("point_at", "grip", "fetch", "put", "release", "track", "drive").
+    ok : bool
+        True only when the action happened and succeeded.
+    cause : str or None
+        Why it failed, as a short machine word ("unreachable", "not_holding",
+        "not_found", "no_arm", "dropped", ...); None when ok.
+    target : str or None
+        The id of the object (or the place) it was done to.
+    imagined : bool
+        True when nothing physical moved (a scripted / imagined scene): a
+        reply must say it imagines the action.
+    """
+
+    name: str
+    ok: bool
+    cause: str | None = None
+    target: str | None = None
+    imagined: bool = False
+
+    def __bool__(self) -> bool:  # lets ``if motion.grip(obj):`` keep meaning success
+        return self.ok
+
+    def to_dict(self) -> dict[str, object]:
+        return {"name": self.name, "target": self.target, "ok": self.ok, "cause": self.cause,
+                "imagined": self.imagined}
