@@ -64,6 +64,11 @@ class Region:
         Confidence of ``shape`` in [0, 1]; 0 when no classifier ran.
     children : list of int
         Indices (into the same region list) of regions fully inside this one.
+    kind : str or None
+        3-D object kind when an RGB-D step ran ("cube", "cylinder", "mug" ...);
+        ``shape`` stays the 2-D outline name.
+    kind_confidence : float
+        Confidence of ``kind`` in [0, 1]; 0 when no kind step ran.
     """
 
     bbox: BBox
@@ -77,6 +82,8 @@ class Region:
     shape: str | None = None
     shape_confidence: float = 0.0
     children: list[int] = field(default_factory=list)
+    kind: str | None = None
+    kind_confidence: float = 0.0
 
     def mask_in_frame(self, frame_shape: tuple[int, ...]) -> np.ndarray:
         """The region's boolean mask pasted into an all-False frame-sized array."""

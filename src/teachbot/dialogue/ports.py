@@ -36,6 +36,9 @@ class SeenObject:
     features : tuple
         Opaque appearance data for an :class:`AppearancePort` (e.g. the
         :class:`~teachbot.types.Region` index or a feature vector key).
+    kind : str or None
+        3-D kind when perception can tell ("cube", "mug"); ``shape`` stays the
+        2-D outline.
     """
 
     id: str
@@ -45,6 +48,7 @@ class SeenObject:
     area: float = 0.0
     size: str | None = None
     features: tuple = ()
+    kind: str | None = None
 
 
 @runtime_checkable
