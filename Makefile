@@ -8,7 +8,10 @@ DEB_PACKAGES := libosmesa6 libgl1 libegl1 espeak-ng
 export MUJOCO_GL ?= osmesa
 export PYOPENGL_PLATFORM ?= osmesa
 
-.PHONY: demo test bench lint system venv clean
+MBROLA_PACKAGES := mbrola mbrola-ar1 mbrola-ar2 mbrola-us1
+APT_SOURCE := /etc/apt/sources.list.d/teachbot-contrib.sources
+
+.PHONY: demo test bench lint system voices venv clean
 
 system: .stamp-system
 .stamp-system:
@@ -18,6 +21,22 @@ system: .stamp-system
 	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
 	  else echo "Missing Debian packages:$$missing (run as root or install them: apt-get install$$missing)"; fi; \
 	else echo "Debian packages present: $(DEB_PACKAGES)"; fi
+	@touch $@
+
+# MBROLA voices (seed 000 speaks Arabic with MBROLA) live in Debian's contrib and
+# non-free components: a sources file of our own enables them; the system's own
+# sources are never edited.
+voices: .stamp-voices
+.stamp-voices:
+	@missing=""; for p in $(MBROLA_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -z "$$missing" ]; then echo "MBROLA voices present: $(MBROLA_PACKAGES)"; \
+	elif [ "$$(id -u)" != "0" ]; then echo "Missing MBROLA voices:$$missing (run 'make voices' as root)"; \
+	elif ! command -v apt-get >/dev/null; then echo "No apt-get here: install$$missing by hand for the MBROLA voices"; \
+	else codename=$$(. /etc/os-release && echo $$VERSION_CODENAME); \
+	  echo "Enabling contrib/non-free in $(APT_SOURCE) ($$codename) and installing:$$missing"; \
+	  sed "s/@CODENAME@/$$codename/" packaging/debian/teachbot-contrib.sources.in > $(APT_SOURCE); \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null \
+	    || echo "Could not install$$missing: the robot speaks with espeak-ng's own voices"; fi
 	@touch $@
 
 $(BIN)/python:
@@ -30,17 +49,17 @@ $(VENV)/.stamp-dev: pyproject.toml | $(BIN)/python
 	$(BIN)/pip install -q -e '.[dev]'
 	@touch $@
 
-demo: system venv
+demo: system voices venv
 	$(BIN)/teachbot demo --out out/demo
 
 lint: venv
 	$(BIN)/ruff check src tests benchmarks
 
-test: system venv lint
+test: system voices venv lint
 	$(BIN)/pytest -q
 
 bench: system venv
 	@for f in benchmarks/bench_*.py; do echo "== $$f"; $(BIN)/python $$f || exit 1; done
 
 clean:
-	rm -rf $(VENV) .stamp-system out build *.egg-info
+	rm -rf $(VENV) .stamp-system .stamp-voices out build *.egg-info
