@@ -553,3 +553,41 @@ SEED_VOCABULARY: tuple[VocabularyEntry, ...] = (
 )
 """The whole starting vocabulary: colours, shapes, categories, object types,
 places, sizes, functions, command verbs, question words and answers."""
+
+
+# -- Arabic grammatical gender and plurals ------------------------------------------
+# Gender of Arabic noun forms, "f" or "m", as written (the lexicon normalises the
+# keys). Listed where the form does not tell (كوب m, أرض f), and for every seed
+# object and place noun so that replies agree without guessing. Forms not listed
+# take :func:`teachbot.language.arabic.guess_gender` (ة / ى / اء endings: f).
+AR_GENDER: dict[str, str] = {
+    # seed object types
+    "تفاحة": "f", "موزة": "f", "برتقالة": "f", "كرة": "f", "طابة": "f", "مكعب": "m",
+    "قالب": "m", "لبنة": "f", "سيارة": "f", "كوب": "m", "فنجان": "m", "كأس": "f",
+    "زجاجة": "f", "قارورة": "f", "صندوق": "m", "علبة": "f", "قلم": "m", "كتاب": "m",
+    # categories
+    "شيء": "m", "طعام": "m", "غذاء": "m", "فاكهة": "f", "ثمرة": "f", "لعبة": "f",
+    "دمية": "f", "وعاء": "m", "حاوية": "f", "مكان": "m", "موقع": "m", "موضع": "m",
+    "غرفة": "f", "حجرة": "f", "أثاث": "m", "جسم": "m", "غرض": "m",
+    # seed places
+    "مطبخ": "m", "غرفة المعيشة": "f", "غرفة الجلوس": "f", "صالة": "f", "صالون": "m",
+    "غرفة النوم": "f", "حجرة النوم": "f", "حمام": "m", "دورة المياه": "f", "طاولة": "f",
+    "منضدة": "f", "مكتب": "m", "رف": "m", "كرسي": "m", "أرض": "f", "أرضية": "f",
+    # shape nouns
+    "دائرة": "f", "مربع": "m", "مستطيل": "m", "مثلث": "m", "هرم": "m", "أسطوانة": "f",
+    # feminine without a feminine ending, masculine with one
+    "شمس": "f", "يد": "f", "عين": "f", "نار": "f", "دار": "f", "ماء": "m", "مستشفى": "m",
+    "مقهى": "m", "سماء": "f", "حذاء": "m", "غطاء": "m", "إناء": "m", "دواء": "m",
+}  # fmt: skip
+
+# Plural of Arabic noun forms (broken plurals cannot be guessed; sound feminine
+# plurals -ات are listed too so that a reply can count them: ثلاث كرات).
+AR_PLURAL: dict[str, str] = {
+    "تفاحة": "تفاحات", "موزة": "موزات", "برتقالة": "برتقالات", "كرة": "كرات",
+    "مكعب": "مكعبات", "قالب": "قوالب", "سيارة": "سيارات", "كوب": "أكواب",
+    "فنجان": "فناجين", "كأس": "كؤوس", "زجاجة": "زجاجات", "صندوق": "صناديق", "علبة": "علب",
+    "قلم": "أقلام", "كتاب": "كتب", "شيء": "أشياء", "لعبة": "ألعاب", "دمية": "دمى",
+    "وعاء": "أوعية", "مكان": "أماكن", "غرفة": "غرف", "طاولة": "طاولات", "رف": "رفوف",
+    "كرسي": "كراسي", "دائرة": "دوائر", "مربع": "مربعات", "مستطيل": "مستطيلات",
+    "مثلث": "مثلثات", "فاكهة": "فواكه", "ثمرة": "ثمار", "جسم": "أجسام", "غرض": "أغراض",
+}  # fmt: skip

@@ -6,10 +6,20 @@ Public interface::
     command = parse("please find the red ball")            # seed lexicon
     lexicon = Lexicon(learned=[("zorb", "en", "ball")])    # + learned words
     parse("bring the zorb", lexicon)
+    lexicon.gender("ball")                                  # "f" (كرة); guess_gender for new words
 """
 
+from teachbot.language.arabic import dual, guess_gender, sound_plural
 from teachbot.language.detect import detect_language
 from teachbot.language.lexicon import Lexicon, Sense
 from teachbot.language.parser import parse
 
-__all__ = ["Lexicon", "Sense", "detect_language", "parse"]
+__all__ = [
+    "Lexicon",
+    "Sense",
+    "detect_language",
+    "dual",
+    "guess_gender",
+    "parse",
+    "sound_plural",
+]

@@ -355,3 +355,80 @@ NAME_INTRODUCERS = (
 )
 QUESTION_PARTICLES = frozenset(normalise(w) for w in ("هل", "أ"))
 NEGATIONS = frozenset(normalise(w) for w in ("ليس", "ليست", "لم", "لن", "غير"))
+
+
+# -- gender and number ---------------------------------------------------------------
+GENDERS = ("f", "m")
+_FEMININE_ENDINGS = ("ة", "ى", "اء")
+
+
+def head_word(word: str) -> str:
+    """The first word of a phrase without diacritics and the article: the head of
+    an idafa (غرفة النوم -> غرفة) is what a reply agrees with."""
+    if not isinstance(word, str):
+        raise ValueError(f"expected an Arabic word as a str, got {type(word).__name__}")
+    parts = araby.strip_tatweel(araby.strip_tashkeel(word)).split()
+    head = parts[0] if parts else ""
+    for prefix in ("وال", "فال", "بال", "كال", "ال"):
+        if head.startswith(prefix) and len(head) - len(prefix) >= MIN_BASE:
+            return head[len(prefix) :]
+    return head
+
+
+def guess_gender(word: str) -> str:
+    """Grammatical gender of an Arabic noun guessed from its form.
+
+    Feminine ("f") when the head word ends in taa marbuta (ة, or ه once
+    normalised), alef maqsura (ى) or alef + hamza (اء); masculine ("m")
+    otherwise. The article and a following idafa noun are ignored (الكرة,
+    غرفة النوم -> f). For learned words; the lexicon records the gender of
+    the seed nouns, exceptions included (ماء m, أرض f).
+
+    Parameters
+    ----------
+    word : str
+        An Arabic word or phrase (diacritics allowed).
+
+    Returns
+    -------
+    str
+        "f" or "m".
+
+    Examples
+    --------
+    >>> guess_gender("كرة"), guess_gender("صندوق"), guess_gender("الحمراء")
+    ('f', 'm', 'f')
+    """
+    head = head_word(word)
+    if head.endswith(_FEMININE_ENDINGS) or (len(head) >= 3 and head.endswith("ه")):
+        return "f"
+    return "m"
+
+
+def dual(word: str) -> str:
+    """The dual (nominative) of an Arabic noun or phrase: كرة -> كرتان, كوب -> كوبان.
+
+    A final taa marbuta opens to ت before the ending. In an idafa the head
+    takes the construct dual without its nun (غرفة النوم -> غرفتا النوم).
+    """
+    parts = araby.strip_tatweel(araby.strip_tashkeel(word)).split()
+    if not parts:
+        raise ValueError("dual needs a non-empty Arabic word")
+    head, rest = parts[0], parts[1:]
+    stem = head[:-1] + "ت" if head.endswith(("ة", "ه")) else head
+    if stem.endswith("ى"):
+        stem = stem[:-1] + "ي"
+    # In an idafa the dual loses its nun: غرفتا النوم.
+    return " ".join([stem + ("ا" if rest else "ان"), *rest])
+
+
+def sound_plural(word: str) -> str | None:
+    """The sound feminine plural (-ات) of a noun ending in taa marbuta, else None.
+
+    كرة -> كرات, سيارة -> سيارات. Broken plurals (كوب -> أكواب) cannot be
+    derived: the lexicon lists them (:meth:`teachbot.language.Lexicon.plural`).
+    """
+    parts = araby.strip_tatweel(araby.strip_tashkeel(word)).split()
+    if not parts or not parts[0].endswith("ة"):
+        return None
+    return " ".join([parts[0][:-1] + "ات", *parts[1:]])

@@ -23,7 +23,13 @@ from collections import defaultdict
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
-from teachbot.knowledge.vocabulary import KINDS, SEED_VOCABULARY, VocabularyEntry
+from teachbot.knowledge.vocabulary import (
+    AR_GENDER,
+    AR_PLURAL,
+    KINDS,
+    SEED_VOCABULARY,
+    VocabularyEntry,
+)
 from teachbot.language import arabic, english
 
 LANGUAGES = ("en", "ar")
@@ -125,8 +131,12 @@ class Lexicon:
     _roots: dict[str, set[tuple[str, str]]] = field(init=False, repr=False)
     _learned_kinds: dict[str, str] = field(init=False, repr=False)
     _learned_list: list[tuple[str, str, str]] = field(init=False, repr=False)
+    _genders: dict[str, str] = field(init=False, repr=False)
+    _plurals: dict[str, str] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
+        self._genders = {arabic.normalise(k): v for k, v in AR_GENDER.items()}
+        self._plurals = {arabic.normalise(k): v for k, v in AR_PLURAL.items()}
         self._by_concept = {}
         self._words = {lang: defaultdict(list) for lang in LANGUAGES}
         self._phrases = {lang: defaultdict(list) for lang in LANGUAGES}
@@ -204,6 +214,128 @@ class Lexicon:
         self._learned_kinds.setdefault(concept, kind)
         self._learned_list.append((word, language, concept))
         self._index(word, language, Sense(concept, kind, "learned"), first=True)
+
+    def set_gender(self, word: str, gender: str) -> None:
+        """Record the gender of an Arabic word (e.g. learned by asking the user once).
+
+        Parameters
+        ----------
+        word : str
+            The Arabic noun as said (article and diacritics allowed).
+        gender : {"f", "m"}
+        """
+        if gender not in arabic.GENDERS:
+            raise ValueError(f"gender must be one of {arabic.GENDERS}, got {gender!r}")
+        key = self._gender_key(word)
+        if not key:
+            raise ValueError(f"set_gender needs an Arabic word, got {word!r}")
+        self._genders[key] = gender
+
+    # -- gender and number ------------------------------------------------------------
+    @staticmethod
+    def _gender_key(word: str) -> str:
+        return " ".join(
+            arabic.normalise(arabic.head_word(w)) if k == 0 else arabic.normalise(w)
+            for k, w in enumerate(word.split())
+        )
+
+    def _arabic_form(self, concept_or_word: str) -> str:
+        """The Arabic display form of a concept id, or the word itself."""
+        if not isinstance(concept_or_word, str) or not concept_or_word.strip():
+            raise ValueError(f"expected a concept id or a word, got {concept_or_word!r}")
+        if arabic.ARABIC_LETTER.search(concept_or_word):
+            return concept_or_word
+        if concept_or_word in self._by_concept or concept_or_word in self._learned_kinds:
+            return self.name(concept_or_word, "ar")
+        # An English word: its concept's Arabic name, if it has one.
+        senses = self.lookup(concept_or_word, "en")
+        noun = next((s for s in senses if s.kind in ("type", "place", "category")), None)
+        return self.name(noun.concept, "ar") if noun else concept_or_word
+
+    def gender(self, concept_or_word: str, language: str = "ar") -> str:
+        """Grammatical gender of a noun: "f" or "m".
+
+        Parameters
+        ----------
+        concept_or_word : str
+            A concept id ("ball", a learned id), an Arabic word as said
+            (الكرة, كرات, غرفة النوم) or an English word (its concept's Arabic
+            name is used).
+        language : {"ar", "en"}
+            English nouns have no grammatical gender: "m" (the unmarked form).
+
+        Returns
+        -------
+        str
+            The recorded gender of the form (seed data, :meth:`set_gender`),
+            else that of the concept the word names, else
+            :func:`teachbot.language.arabic.guess_gender` of its form.
+
+        Examples
+        --------
+        >>> lex = Lexicon()
+        >>> lex.gender("ball"), lex.gender("الكوب"), lex.gender("كرات")
+        ('f', 'm', 'f')
+        """
+        _check_language(language)
+        form = self._arabic_form(concept_or_word)
+        if language == "en" or not arabic.ARABIC_LETTER.search(form):
+            return "m"
+        key = self._gender_key(form)
+        if key in self._genders:
+            return self._genders[key]
+        # Another form of a known noun (كرات, بالكرة): the gender of its singular.
+        if " " not in key:
+            analysis = self.analyse(key, "ar")
+            if analysis.base in self._genders:
+                return self._genders[analysis.base]
+            noun = next(
+                (s for s in analysis.senses if s.kind in ("type", "place", "category")), None
+            )
+            if noun is not None:
+                singular = self._gender_key(self.name(noun.concept, "ar"))
+                if singular in self._genders:
+                    return self._genders[singular]
+        return arabic.guess_gender(form)
+
+    def plural(self, concept_or_word: str, language: str = "ar") -> str:
+        """Plural of a noun (Arabic: listed broken plural or sound -ات; English: +s).
+
+        Parameters
+        ----------
+        concept_or_word : str
+            Concept id or word, as for :meth:`gender`.
+        language : {"ar", "en"}
+
+        Returns
+        -------
+        str
+            The plural form; for an Arabic noun with no listed plural and no
+            taa marbuta, the singular itself (a reply then counts with the
+            singular: عدد ٣ من ...).
+        """
+        _check_language(language)
+        if language == "en":
+            word = (
+                self.name(concept_or_word, "en")
+                if concept_or_word in self._by_concept
+                else (concept_or_word)
+            )
+            if word.endswith(("s", "x", "ch", "sh")):
+                return word + "es"
+            if word.endswith("y") and word[-2:-1] not in tuple("aeiou"):
+                return word[:-1] + "ies"
+            return word + "s"
+        form = self._arabic_form(concept_or_word)
+        parts = form.split()
+        key = arabic.normalise(arabic.head_word(parts[0]))
+        if key in self._plurals:
+            return " ".join([self._plurals[key], *parts[1:]])
+        return arabic.sound_plural(form) or form
+
+    def dual(self, concept_or_word: str) -> str:
+        """Arabic dual of a noun: ``ball`` -> كرتان, كوب -> كوبان."""
+        return arabic.dual(self._arabic_form(concept_or_word))
 
     # -- queries --------------------------------------------------------------------
     @property
