@@ -37,7 +37,6 @@ def world():
 
 
 def test_forward_kinematics_matches_mujoco_bodies_to_a_millimetre(world):
-    mj = world._mj
     rng = np.random.default_rng(1)
     worst = 0.0
     for _ in range(25):
@@ -49,11 +48,8 @@ def test_forward_kinematics_matches_mujoco_bodies_to_a_millimetre(world):
             "roll": rng.uniform(-1.5, 1.5),
         }
         base = (rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-3, 3))
-        for name, value in zip(("base_x", "base_y", "base_yaw"), base, strict=True):
-            world.data.qpos[world._qadr[name]] = value
-        for name, value in q.items():
-            world.data.qpos[world._qadr[name]] = value
-        mj.mj_forward(world.model, world.data)
+        world.set_base_pose(*base)
+        world.set_arm_pose(q)
         world_from_base = np.linalg.inv(world.base_from_world())
         points = forward_kinematics(q, world.geometry)
         for point, body in BODY_OF_POINT.items():

@@ -144,21 +144,59 @@ def test_the_robots_own_body_is_never_white_or_black_to_the_colour_table():
 
     with SimWorld() as world:
         m = world.model
-        base_root = m.body_rootid[world._base_body]
+        base_root = m.body_rootid[m.body("base").id]
         robot_geoms = [g for g in range(m.ngeom) if m.body_rootid[m.geom_bodyid[g]] == base_root]
         bad = {COLOUR_NAMES.index("white"), COLOUR_NAMES.index("black")}
         for heading in (0.0, 1.5, 3.0, -2.0):
-            world.data.qpos[world._qadr["base_yaw"]] = heading
+            world.set_base_pose(0.0, 0.0, heading)
             world.set_joint_targets({"yaw": heading / 3, "shoulder": 0.8, "elbow": -1.5})
             world.wait(0.4)
             for camera in ("scene", "arm"):  # the robot's own cameras
                 frame = world.frame(camera, depth=False)
-                r = world._renderer(frame.intrinsics.width, frame.intrinsics.height)
-                r.enable_segmentation_rendering()
-                r.update_scene(world.data, camera=camera)
-                seg = r.render()
-                r.disable_segmentation_rendering()
-                robot = np.isin(seg[..., 0], robot_geoms) & (seg[..., 1] == 5)
+                robot = np.isin(world.truth.geom_ids(camera), robot_geoms)
                 labels = colour_labels(frame.rgb)[robot]
                 assert robot.sum() > 0 or camera == "arm"
                 assert np.isin(labels, list(bad)).mean() < 0.01, (camera, heading)
+
+
+def test_set_arm_pose_teleports_at_rest_and_the_servo_holds_it():
+    pose = {"yaw": 0.4, "shoulder": 1.0, "elbow": -1.2, "wrist": -0.5, "roll": 0.3}
+    with SimWorld(scene_size=(32, 24), arm_size=(32, 24)) as world:
+        world.set_arm_pose(pose)
+        states = world.joint_states()
+        assert all(states.positions[j] == pytest.approx(v, abs=1e-9) for j, v in pose.items())
+        assert all(abs(states.velocities[j]) < 1e-9 for j in pose)
+        assert world.joint_targets() == pytest.approx(pose)
+        world.wait(0.3)
+        q = world.joint_states().positions
+        assert all(q[j] == pytest.approx(v, abs=2e-3) for j, v in pose.items())
+        with pytest.raises(ValueError, match="outside its range"):
+            world.set_arm_pose({"shoulder": 3.5})
+        with pytest.raises(ValueError, match="unknown arm joint"):
+            world.set_arm_pose({"knee": 0.0})
+
+
+def test_step_advances_whole_physics_steps_and_rejects_bad_counts():
+    with SimWorld(scene_size=(32, 24), arm_size=(32, 24)) as world:
+        t0 = world.time
+        world.step(7)
+        assert world.time - t0 == pytest.approx(7 * world.timestep)
+        for bad in (-1, 1.5, True):
+            with pytest.raises(ValueError, match="physics steps"):
+                world.step(bad)
+
+
+def test_move_object_teleports_and_shifts_an_object_at_rest():
+    cube = make_object("cube", "red", (0.5, 0.0), size=(0.04, 0.04, 0.04))
+    with SimWorld(Scene(objects=[cube]), scene_size=(32, 24), arm_size=(32, 24)) as world:
+        world.wait(0.2)
+        z = world.truth.object_position("red_cube")[2]
+        world.truth.move_object("red_cube", (0.6, 0.1, z))
+        assert world.truth.object_position("red_cube") == pytest.approx([0.6, 0.1, z])
+        world.truth.move_object("red_cube", shift=(0.0, -0.05))
+        world.wait(0.2)
+        assert world.truth.object_position("red_cube")[:2] == pytest.approx([0.6, 0.05], abs=2e-3)
+        with pytest.raises(ValueError, match="exactly one"):
+            world.truth.move_object("red_cube")
+        with pytest.raises(ValueError, match="no object"):
+            world.truth.move_object("blue_ball", shift=(0, 0))

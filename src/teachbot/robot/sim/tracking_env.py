@@ -162,9 +162,7 @@ class SimTrackingEnv(gym.Env):
         self._point = np.array([xy[0] + r * math.cos(angle), xy[1] + r * math.sin(angle),
                                 obj.height + self.hover])
         q = inverse_kinematics(self._point, self.world.geometry, tool_pitch=TOP_DOWN)
-        for j, v in q.items():  # start there (no swing from the stow pose)
-            self.world.data.qpos[self.world._qadr[j]] = v
-        self.world.set_joint_targets(q)
+        self.world.set_arm_pose(q)  # start there (no swing from the stow pose)
         self.world.wait(0.2)
         self._steps = 0
         obs, _ = self._observe()

@@ -31,6 +31,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from teachbot.control.kinematics import ARM_JOINTS, ArmGeometry
 from teachbot.robot.base import CameraIntrinsics, Frame, JointStates, Robot
@@ -352,6 +353,70 @@ class SimWorld(Robot):
 
     # -- simulator extras --------------------------------------------------
 
+    def set_arm_pose(self, pose: Mapping[str, float]) -> None:
+        """Teleport arm joints to ``pose`` (radians) at rest, without physics.
+
+        The named joints take these positions with zero velocity, and their
+        targets become the pose (so the servo holds it); the others keep theirs.
+        For starting an episode or a check in a known pose without a swing.
+        """
+        values = self._arm_values(pose, what="arm pose")
+        for name, value in values.items():
+            low, high = self._geometry.limit(name)
+            if not low <= value <= high:
+                raise ValueError(
+                    f"arm pose {name}={value:.3f} rad is outside its range [{low}, {high}]"
+                )
+            self.data.qpos[self._qadr[name]] = value
+            self.data.qvel[self._dadr[name]] = 0.0
+        if self.mode == "plant":
+            for name in values:
+                self.data.ctrl[self._act[name]] = 0.0
+        else:
+            self.set_joint_targets(values)
+        self._mj.mj_forward(self.model, self.data)
+
+    def set_base_pose(self, x: float, y: float, yaw: float) -> None:
+        """Teleport the base to ``(x, y, yaw)`` (world frame, metres and radians) at rest."""
+        values = {"base_x": x, "base_y": y, "base_yaw": yaw}
+        for name, value in values.items():
+            value = float(value)
+            if not math.isfinite(value):
+                raise ValueError(f"base pose {name} must be finite, got {value}")
+            self.data.qpos[self._qadr[name]] = value
+            self.data.qvel[self._dadr[name]] = 0.0
+        self._mj.mj_forward(self.model, self.data)
+
+    def step(self, n: int = 1) -> None:
+        """Advance ``n`` physics steps of ``timestep`` seconds (no listeners are called).
+
+        :meth:`wait` is the usual way to let time pass; this is for loops that
+        need the physics rate itself (a servo step response, say).
+        """
+        if isinstance(n, bool) or not isinstance(n, int) or n < 0:
+            raise ValueError(f"step needs a whole number of physics steps >= 0, got {n!r}")
+        self._apply_wheels()
+        if n:
+            self._mj.mj_step(self.model, self.data, nstep=n)
+        if not np.all(np.isfinite(self.data.qpos)):
+            raise RuntimeError(f"simulation diverged at t={self.time:.3f} s")
+
+    @property
+    def timestep(self) -> float:
+        """Physics step, seconds."""
+        return float(self.model.opt.timestep)
+
+    def _arm_values(self, values: Mapping[str, float], *, what: str) -> dict[str, float]:
+        out = {}
+        for name, value in values.items():
+            if name not in ARM_JOINTS:
+                raise ValueError(f"unknown arm joint {name!r}; known: {', '.join(ARM_JOINTS)}")
+            value = float(value)
+            if not math.isfinite(value):
+                raise ValueError(f"{what} for {name} must be finite, got {value}")
+            out[name] = value
+        return out
+
     def body_position(self, name: str) -> np.ndarray:
         """World position of a body (ground truth: for tests and evaluation)."""
         i = self._mj.mj_name2id(self.model, self._mj.mjtObj.mjOBJ_BODY, name)
@@ -390,6 +455,11 @@ class GroundTruth:
         self._body = {
             o.name: mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, o.name) for o in world.scene.objects
         }
+        self._free = {}
+        for name in self._body:
+            j = mj.mj_name2id(m, mj.mjtObj.mjOBJ_JOINT, f"{name}_free")
+            if j >= 0:
+                self._free[name] = (int(m.jnt_qposadr[j]), int(m.jnt_dofadr[j]))
         self._geoms = {
             name: {g for g in range(m.ngeom) if m.geom_bodyid[g] == b}
             for name, b in self._body.items()
@@ -437,8 +507,36 @@ class GroundTruth:
             return False, "not_resting"
         return True, None
 
+    def move_object(self, name: str, position: ArrayLike | None = None, *,
+                    shift: ArrayLike | None = None) -> None:
+        """Teleport object ``name`` to ``position`` (x, y, z) or by ``shift`` (dx, dy[, dz]),
+        at rest (its velocity is zeroed). Its orientation is kept.
+
+        For evaluations that push or hide an object (ground truth, not a robot action).
+        """
+        if (position is None) == (shift is None):
+            raise ValueError("move_object needs exactly one of position or shift")
+        if name not in self._body:
+            raise ValueError(f"no object {name!r}; known: {', '.join(self._body)}")
+        qadr, dadr = self._free[name]
+        d = self._w.data
+        value = np.asarray(position if position is not None else shift, dtype=float).ravel()
+        if value.size not in (2, 3) or not np.all(np.isfinite(value)):
+            raise ValueError(f"position / shift must be 2 or 3 finite numbers, got {value!r}")
+        if position is not None:
+            d.qpos[qadr:qadr + value.size] = value
+        else:
+            d.qpos[qadr:qadr + value.size] += value
+        d.qvel[dadr:dadr + 6] = 0.0
+        self._w._mj.mj_forward(self._w.model, d)
+
     def segmentation(self, camera: str) -> dict[str, np.ndarray]:
         """Boolean visible-pixel mask of each object in a camera's current view."""
+        ids = self.geom_ids(camera)
+        return {name: np.isin(ids, list(geoms)) for name, geoms in self._geoms.items()}
+
+    def geom_ids(self, camera: str) -> np.ndarray:
+        """Per pixel, the id of the MuJoCo geom seen in a camera's current view (-1: none)."""
         w = self._w
         cam = w._camera(camera)
         r = w._renderer(cam.width, cam.height)
@@ -447,11 +545,7 @@ class GroundTruth:
         seg = r.render()
         r.disable_segmentation_rendering()
         geom_type = int(w._mj.mjtObj.mjOBJ_GEOM)
-        ids, types = seg[..., 0], seg[..., 1]
-        out = {}
-        for name, geoms in self._geoms.items():
-            out[name] = (types == geom_type) & np.isin(ids, list(geoms))
-        return out
+        return np.where(seg[..., 1] == geom_type, seg[..., 0], -1)
 
     def boxes(self, camera: str, *, min_pixels: int = 1) -> dict[str, tuple[int, int, int, int]]:
         """``(x, y, w, h)`` of every object visible with at least ``min_pixels``."""
