@@ -34,9 +34,9 @@ def test_open_loop_joint_step_matches_the_servo_plant_400_over_s2_plus_50s(joint
     assert np.max(np.abs(q - analytic)) < 0.01 * np.max(np.abs(analytic))
 
 
-def test_position_servo_step_matches_the_closed_loop_of_the_plant():
+def test_native_pd_servo_step_matches_the_closed_loop_of_the_plant():
     params = ServoParams()
-    with SimWorld(scene_size=(32, 24), arm_size=(32, 24)) as world:
+    with SimWorld(mode="pd", scene_size=(32, 24), arm_size=(32, 24)) as world:
         t, q = _step_trace(
             world, "elbow", 0.4, lambda q0: world.set_joint_targets({"elbow": q0 + 0.2})
         )

@@ -4,14 +4,20 @@ Physics
 -------
 * Arm joints (yaw, shoulder, elbow, wrist, roll) are servos matched to seed 001's
   plant ``G(s) = b / (s^2 + a s)`` with ``b = 400``, ``a = 50``: each joint has
-  armature (reflected rotor inertia) ``A``, viscous damping ``a A`` and an
-  actuator of gain ``b A``, so ``A q'' + a A q' = b A u`` is ``q/u = G(s)`` as long
-  as the links' own inertia is small beside ``A`` (it is 1-3 % here) and gravity
+  armature (reflected rotor inertia) ``A``, viscous damping ``a A`` and a motor
+  (torque) actuator of gear ``b A`` whose control is the plant input ``u`` (a
+  command voltage), so ``A q'' + a A q' = b A u`` is ``q/u = G(s)`` as long as
+  the links' own inertia is small beside ``A`` (it is 1-3 % here) and gravity
   is compensated (the links are ``gravcomp`` bodies, like a servo holding its
-  load). In ``"servo"`` mode (default) the actuator closes the position loop
-  natively with a PD law on the plant input, ``u = Kp (target - q) - Kd q'``
-  (derivative on measurement); in ``"plant"`` mode ``ctrl`` is the raw plant
-  input ``u`` (used to check the plant match, and by external PID loops).
+  load).
+* Modes of the arm: ``"pid"`` (default) runs the seed's servo loop,
+  :class:`~teachbot.control.servo_loop.JointServoLoop` (one
+  :mod:`teachbot.control.pid` controller per joint, positional or incremental
+  form, the tuner's gains), at every 1 ms physics step against the joint
+  targets; ``"pd"`` lets MuJoCo close the loop natively with a PD law on the
+  plant input, ``u = Kp (target - q) - Kd q'`` (the earlier default, kept as a
+  fallback; ``"servo"`` is its old name); ``"plant"`` leaves ``u`` to the
+  caller (:meth:`SimWorld.set_plant_inputs`), to check the plant match.
 * The gripper's two fingers are position servos with a force limit, so closing
   on an object squeezes it with at most that force.
 * The base is an ideal differential drive: the commanded wheel speeds give a
@@ -28,12 +34,13 @@ from __future__ import annotations
 import math
 import weakref
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from teachbot.control.kinematics import ARM_JOINTS, ArmGeometry
+from teachbot.control.servo_loop import JointServoLoop, ServoLoopConfig
 from teachbot.robot.base import CameraIntrinsics, Frame, JointStates, Robot
 from teachbot.robot.sim.gl import import_mujoco
 from teachbot.robot.sim.scenes import PLACES, Scene, scene_mjcf
@@ -47,6 +54,9 @@ STOW_POSE: dict[str, float] = {
     "wrist": -1.27,
     "roll": 0.0,
 }
+
+#: Arm drive modes (see the module notes).
+MODES = ("pid", "pd", "plant")
 
 #: OpenGL camera axes (x right, y up, z backwards) to OpenCV axes (y down, z forwards).
 _GL_TO_CV = np.diag([1.0, -1.0, -1.0])
@@ -63,9 +73,11 @@ class ServoParams:
     armature : float
         Reflected inertia that makes each joint's own dynamics dominate.
     kp, kd : float
-        Position-loop gains on the plant input (``u = kp e - kd q'``). The
-        defaults place both closed-loop poles at -40 rad/s (critically damped,
-        2 % settling about 0.15 s, no overshoot).
+        Gains of the native PD loop of ``mode="pd"`` on the plant input
+        (``u = kp e - kd q'``): both closed-loop poles at -40 rad/s (critically
+        damped, 2 % settling about 0.15 s, no overshoot).
+    loop : ServoLoopConfig
+        The PID servo loop of ``mode="pid"`` (gains, form, ``|u|`` limit).
     """
 
     plant_gain: float = 400.0
@@ -73,6 +85,7 @@ class ServoParams:
     armature: float = 0.5
     kp: float = 4.0
     kd: float = 0.075
+    loop: ServoLoopConfig = field(default_factory=ServoLoopConfig)
 
 
 @dataclass
@@ -94,8 +107,10 @@ class SimWorld(Robot):
     arm_size : (width, height)
         Resolution of the wrist ("arm") camera.
     servo : ServoParams
-    mode : {"servo", "plant"}
-        Arm actuators as position servos (default) or raw plant inputs.
+    mode : {"pid", "pd", "plant"}
+        Arm joints driven by the seed's PID servo loop at 1 kHz (default), by
+        MuJoCo's native PD servo (``"servo"`` is accepted as its old name), or
+        by raw plant inputs.
     control_dt : float
         Period at which wheel commands are turned into base velocities and
         listeners are called, seconds.
@@ -113,12 +128,14 @@ class SimWorld(Robot):
         scene_size: tuple[int, int] = (320, 240),
         arm_size: tuple[int, int] = (160, 120),
         servo: ServoParams | None = None,
-        mode: str = "servo",
+        mode: str = "pid",
         control_dt: float = 0.01,
         gl_backend: str | None = None,
     ) -> None:
-        if mode not in ("servo", "plant"):
-            raise ValueError(f"mode must be 'servo' or 'plant', got {mode!r}")
+        mode = "pd" if mode == "servo" else mode
+        if mode not in MODES:
+            raise ValueError(f"mode must be one of {', '.join(MODES)} ('servo' = 'pd'), "
+                             f"got {mode!r}")
         for label, (w, h) in (("scene_size", scene_size), ("arm_size", arm_size)):
             if not (16 <= w <= 640 and 16 <= h <= 480):
                 raise ValueError(f"{label} must be within 16x16..640x480, got {w}x{h}")
@@ -145,13 +162,21 @@ class SimWorld(Robot):
         self.listeners: list[Callable[[SimWorld], None]] = []
         self._ids()
         self._configure_servos()
+        self.servo_loop: JointServoLoop | None = None
+        if mode == "pid":
+            if abs(self.servo.loop.dt - self.model.opt.timestep) > 1e-12:
+                raise ValueError(f"the servo loop's dt ({self.servo.loop.dt} s) must equal the "
+                                 f"physics timestep ({self.model.opt.timestep} s)")
+            self.servo_loop = JointServoLoop(ARM_JOINTS, self.servo.loop)
+            self._arm_qadr = np.array([self._qadr[j] for j in ARM_JOINTS])
+            self._arm_act = np.array([self._act[j] for j in ARM_JOINTS])
         x0, y0, yaw0 = self.scene.robot_pose
         self.data.qpos[self._qadr["base_x"]] = x0
         self.data.qpos[self._qadr["base_y"]] = y0
         self.data.qpos[self._qadr["base_yaw"]] = yaw0
         for j, v in STOW_POSE.items():
             self.data.qpos[self._qadr[j]] = v
-        if mode == "servo":
+        if mode != "plant":
             self.set_joint_targets(STOW_POSE)
         self.set_gripper(self._geometry.max_opening)
         for f in ("finger_l", "finger_r"):
@@ -174,7 +199,7 @@ class SimWorld(Robot):
 
     def _configure_servos(self) -> None:
         """Write the plant-matched joint dynamics and actuator gains into the model."""
-        s, m = self.servo, self.model
+        s, m, mj = self.servo, self.model, self._mj
         for j in ARM_JOINTS:
             dof, act = self._dadr[j], self._act[j]
             m.dof_armature[dof] = s.armature
@@ -182,12 +207,20 @@ class SimWorld(Robot):
             k = s.plant_gain * s.armature  # torque per unit of plant input
             m.actuator_gainprm[act, :3] = 0.0
             m.actuator_biasprm[act, :3] = 0.0
-            if self.mode == "servo":
+            if self.mode == "pd":
+                # torque = k (kp (ctrl - q) - kd q'): ctrl is the target, not limited. Gear 1,
+                # since an affine bias acts on the actuator length gear * q.
+                m.actuator_gear[act, 0] = 1.0
+                m.actuator_biastype[act] = mj.mjtBias.mjBIAS_AFFINE
                 m.actuator_gainprm[act, 0] = k * s.kp
                 m.actuator_biasprm[act, 1] = -k * s.kp
                 m.actuator_biasprm[act, 2] = -k * s.kd
+                m.actuator_ctrllimited[act] = 0
             else:
-                m.actuator_gainprm[act, 0] = k
+                # The MJCF motor: torque = gear * u with gear = k, |u| <= the loop's limit.
+                m.actuator_gear[act, 0] = k
+                m.actuator_gainprm[act, 0] = 1.0
+                m.actuator_ctrlrange[act] = (-s.loop.u_limit, s.loop.u_limit)
 
     # -- Robot interface ---------------------------------------------------
 
@@ -271,12 +304,19 @@ class SimWorld(Robot):
             value = float(value)
             if not math.isfinite(value):
                 raise ValueError(f"joint target for {name} must be finite, got {value}")
-            if self.mode == "servo":
-                low, high = self._geometry.limit(name)
-                value = min(max(value, low), high)
-            self.data.ctrl[self._act[name]] = value
+            if self.mode == "plant":
+                raise ValueError("joint targets need a servo (mode 'pid' or 'pd'); "
+                                 "in mode 'plant' use set_plant_inputs")
+            low, high = self._geometry.limit(name)
+            value = min(max(value, low), high)
+            if self.servo_loop is not None:
+                self.servo_loop.setpoints[self.servo_loop.index(name)] = value
+            else:
+                self.data.ctrl[self._act[name]] = value
 
     def joint_targets(self) -> dict[str, float]:
+        if self.servo_loop is not None:
+            return dict(zip(ARM_JOINTS, map(float, self.servo_loop.setpoints), strict=True))
         return {n: float(self.data.ctrl[self._act[n]]) for n in ARM_JOINTS}
 
     def set_plant_inputs(self, inputs: Mapping[str, float]) -> None:
@@ -338,16 +378,28 @@ class SimWorld(Robot):
         ticks = round(seconds / self.control_dt)
         for _ in range(ticks):
             self._apply_wheels()
-            self._mj.mj_step(self.model, self.data, nstep=self._n_sub)
+            self._physics(self._n_sub)
             for listener in self.listeners:
                 listener(self)
         if not np.all(np.isfinite(self.data.qpos)):
             raise RuntimeError(f"simulation diverged at t={self.time:.3f} s")
 
+    def _physics(self, n: int) -> None:
+        """``n`` physics steps; in mode "pid" the servo loop samples before each one."""
+        mj, m, d = self._mj, self.model, self.data
+        loop = self.servo_loop
+        if loop is None:
+            mj.mj_step(m, d, nstep=n)
+            return
+        qadr, act = self._arm_qadr, self._arm_act
+        for _ in range(n):
+            d.ctrl[act] = loop.update(d.qpos[qadr])
+            mj.mj_step(m, d)
+
     def stop(self) -> None:
         self._wheels = (0.0, 0.0)
         self._apply_wheels()
-        if self.mode == "servo":
+        if self.mode != "plant":
             q = self.joint_states().positions
             self.set_joint_targets({j: q[j] for j in ARM_JOINTS})
 
@@ -374,6 +426,9 @@ class SimWorld(Robot):
                 self.data.ctrl[self._act[name]] = 0.0
         else:
             self.set_joint_targets(values)
+        if self.servo_loop is not None:
+            for name in values:  # a fresh loop: no past errors from before the jump
+                self.servo_loop.reset(name)
         self._mj.mj_forward(self.model, self.data)
 
     def set_base_pose(self, x: float, y: float, yaw: float) -> None:
@@ -397,7 +452,7 @@ class SimWorld(Robot):
             raise ValueError(f"step needs a whole number of physics steps >= 0, got {n!r}")
         self._apply_wheels()
         if n:
-            self._mj.mj_step(self.model, self.data, nstep=n)
+            self._physics(n)
         if not np.all(np.isfinite(self.data.qpos)):
             raise RuntimeError(f"simulation diverged at t={self.time:.3f} s")
 

@@ -15,14 +15,16 @@
 
   The arm joints carry a large armature (reflected rotor inertia) and viscous
   damping so each joint behaves like the servo plant 400/(s^2 + 50 s) of seed
-  001 eq. 26: armature A, damping 50 A, actuator gain 400 A. world.py sets the
-  actuator gains (open-loop plant or position servo) from ServoParams, so the
-  numbers written here are placeholders that load.
+  001 eq. 26: armature A, damping 50 A, and a motor (torque) actuator of gear
+  400 A whose control is the plant input u (a command voltage, |u| <= 10).
+  world.py writes these from ServoParams (and turns the motors into native PD
+  servos in its "pd" mode), so the numbers here are the defaults for A = 0.5.
+  The timestep is 1 ms: the PID servo loop samples once per physics step.
   {OBJECT_ASSETS} and {OBJECT_BODIES} are filled in by scenes.py.
 -->
 <mujoco model="teachbot">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.002" integrator="implicitfast" gravity="0 0 -9.81"/>
+  <option timestep="0.001" integrator="implicitfast" gravity="0 0 -9.81"/>
   <visual>
     <global offwidth="640" offheight="480"/>
     <headlight ambient="0.55 0.55 0.55" diffuse="0.4 0.4 0.4" specular="0 0 0"/>
@@ -116,11 +118,11 @@
     <velocity name="base_x" joint="base_x" kv="600"/>
     <velocity name="base_y" joint="base_y" kv="600"/>
     <velocity name="base_yaw" joint="base_yaw" kv="60"/>
-    <general name="yaw" joint="yaw" gaintype="fixed" biastype="affine" gainprm="1" biasprm="0 -1 0"/>
-    <general name="shoulder" joint="shoulder" gaintype="fixed" biastype="affine" gainprm="1" biasprm="0 -1 0"/>
-    <general name="elbow" joint="elbow" gaintype="fixed" biastype="affine" gainprm="1" biasprm="0 -1 0"/>
-    <general name="wrist" joint="wrist" gaintype="fixed" biastype="affine" gainprm="1" biasprm="0 -1 0"/>
-    <general name="roll" joint="roll" gaintype="fixed" biastype="affine" gainprm="1" biasprm="0 -1 0"/>
+    <motor name="yaw" joint="yaw" gear="200" ctrlrange="-10 10"/>
+    <motor name="shoulder" joint="shoulder" gear="200" ctrlrange="-10 10"/>
+    <motor name="elbow" joint="elbow" gear="200" ctrlrange="-10 10"/>
+    <motor name="wrist" joint="wrist" gear="200" ctrlrange="-10 10"/>
+    <motor name="roll" joint="roll" gear="200" ctrlrange="-10 10"/>
     <position name="finger_l" joint="finger_l" kp="300" kv="6" forcerange="-6 6" ctrlrange="0 0.045"/>
     <position name="finger_r" joint="finger_r" kp="300" kv="6" forcerange="-6 6" ctrlrange="0 0.045"/>
   </actuator>
