@@ -1,0 +1,302 @@
+"""``teachbot evaluate perception``: every object, its 3-D kind and its RoI, from
+the simulator's head camera (issue 10 §3).
+
+For each seeded scene (``random_scene(seed)``, objects in front of the robot)
+the head camera's RGB-D frame goes through
+:func:`teachbot.vision.rgbd.regions_from_rgbd`. Every object with at least
+``--min-pixels`` visible pixels in the simulator's segmentation is matched to
+the region that covers most of its pixels. Reported, by ground truth:
+
+* detection recall (an object is found when its region's mask has IoU >= 0.5
+  with its visible pixels), for black, white and chromatic objects apart;
+* kind accuracy per kind (a missed object counts as wrong), also over the
+  objects not cut by the image border;
+* colour accuracy of the found objects;
+* the RoI quality q of seed 002 eq. 2 (mean, min; a missed object gives 0);
+* regions matched to no object (false positives);
+* the same recall and q for the chromatic-only extraction
+  (:func:`teachbot.vision.segment.extract_regions`) as the baseline, and, with
+  ``--mono``, for the RGB-only background-difference path (against a frame of
+  the empty floor from the same pose).
+
+The kind rules' thresholds were set on seeds 0-39 (the "tuned" range);
+``--seeds`` and ``--held-out`` take ranges like ``0-49`` or ``100-199``, and
+both ranges are reported apart. Goals: >= 95 % per kind, q >= 0.97.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from collections import Counter, defaultdict
+
+import numpy as np
+from tqdm import tqdm
+
+from teachbot.config import Settings
+
+GOAL_KIND = 0.95
+GOAL_Q = 0.97
+SEED_BEST_Q = 0.960
+TUNED_SEEDS = "0-39"
+
+
+def parse_seeds(text: str) -> list[int]:
+    """``"0-49"``, ``"3"`` or ``"0-9,20-29"`` -> the seeds; ValueError says what is accepted."""
+    seeds: list[int] = []
+    for part in text.split(","):
+        part = part.strip()
+        try:
+            if "-" in part:
+                a, b = (int(x) for x in part.split("-", 1))
+                if b < a:
+                    raise ValueError
+                seeds.extend(range(a, b + 1))
+            else:
+                seeds.append(int(part))
+        except ValueError:
+            raise ValueError(
+                f"bad seed range {part!r}: use N, A-B (A <= B) or a comma list like 0-9,20-29"
+            ) from None
+    if any(s < 0 for s in seeds):
+        raise ValueError(f"seeds must be >= 0, got {text!r}")
+    return seeds
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "perception",
+        help="depth-based objects, 3-D kind accuracy per kind and RoI quality q in the simulator",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("--seeds", default="0-49", help="scene seeds, e.g. 0-49 (default)")
+    p.add_argument("--held-out", default="100-199", metavar="SEEDS",
+                   help="a second range reported apart (default 100-199; '' to skip)")
+    p.add_argument("--min-pixels", type=int, default=30,
+                   help="smallest visible object counted (default 30 pixels, as evaluate grasp)")
+    p.add_argument("--mono", action="store_true",
+                   help="also evaluate the RGB-only background-difference path")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def _box(mask: np.ndarray) -> tuple[int, int, int, int]:
+    ys, xs = np.nonzero(mask)
+    return int(xs.min()), int(ys.min()), int(xs.max() - xs.min() + 1), int(ys.max() - ys.min() + 1)
+
+
+def match_regions(truth: dict[str, np.ndarray], masks: list[np.ndarray]
+                  ) -> tuple[dict[str, int | None], int]:
+    """For each true object the index of the region covering most of its pixels
+    (None when no region touches it), and how many regions matched no object."""
+    out: dict[str, int | None] = {}
+    used: set[int] = set()
+    for name, m in truth.items():
+        overlaps = [int(np.count_nonzero(m & r)) for r in masks]
+        best = int(np.argmax(overlaps)) if overlaps else -1
+        out[name] = best if best >= 0 and overlaps[best] > 0 else None
+        if out[name] is not None:
+            used.add(best)
+    return out, len(masks) - len(used)
+
+
+def score_frame(scene, truth_masks: dict[str, np.ndarray], regions, *, min_pixels: int,
+                found_iou: float = 0.5) -> tuple[list[dict], int]:
+    """Per-object rows (kind, colour, found, q, border) for one frame's regions."""
+    from teachbot.vision.metrics import roi_quality
+    from teachbot.vision.rgbd import region_mask_iou
+
+    truth = {n: m for n, m in truth_masks.items() if m.sum() >= min_pixels}
+    shape = next(iter(truth_masks.values())).shape if truth_masks else (0, 0)
+    masks = [r.mask_in_frame(shape) for r in regions]
+    matched, false_pos = match_regions(truth, masks)
+    rows = []
+    for name, m in truth.items():
+        obj = scene.get(name)
+        i = matched[name]
+        box = _box(m)
+        border = box[0] == 0 or box[1] == 0 or box[0] + box[2] == shape[1] or \
+            box[1] + box[3] == shape[0]
+        if i is None:
+            rows.append({"object": name, "kind": obj.kind, "colour": obj.colour, "found": False,
+                         "iou": 0.0, "q": 0.0, "kind_found": None, "colour_found": None,
+                         "border": border, "pixels": int(m.sum())})
+            continue
+        r = regions[i]
+        iou = region_mask_iou(m, masks[i])
+        rows.append({"object": name, "kind": obj.kind, "colour": obj.colour,
+                     "found": iou >= found_iou, "iou": iou, "q": roi_quality(r.bbox, box),
+                     "kind_found": r.kind, "kind_confidence": r.kind_confidence,
+                     "colour_found": r.colour, "border": border, "pixels": int(m.sum())})
+    return rows, false_pos
+
+
+def summarise(rows: list[dict], false_pos: int, seeds: list[int], seconds: list[float]) -> dict:
+    """Recall, kind accuracy per kind, colour accuracy and q over rows."""
+    def recall(sel):
+        sel = list(sel)
+        return (sum(r["found"] for r in sel) / len(sel)) if sel else None
+
+    per_kind: dict[str, dict] = {}
+    confusion: dict[str, Counter] = defaultdict(Counter)
+    for r in rows:
+        ok = r["found"] and r["kind_found"] == r["kind"]
+        d = per_kind.setdefault(r["kind"], {"n": 0, "correct": 0, "n_inside": 0,
+                                            "correct_inside": 0})
+        d["n"] += 1
+        d["correct"] += ok
+        if not r["border"]:
+            d["n_inside"] += 1
+            d["correct_inside"] += ok
+        confusion[r["kind"]][r["kind_found"] if r["found"] else "missed"] += 1
+    for d in per_kind.values():
+        d["accuracy"] = d["correct"] / d["n"]
+        d["accuracy_inside"] = d["correct_inside"] / d["n_inside"] if d["n_inside"] else None
+    found = [r for r in rows if r["found"]]
+    qs = np.array([r["q"] for r in rows]) if rows else np.zeros(1)
+    return {
+        "seeds": f"{seeds[0]}-{seeds[-1]}" if seeds else "", "scenes": len(seeds),
+        "objects": len(rows),
+        "recall": recall(rows),
+        "recall_black": recall(r for r in rows if r["colour"] == "black"),
+        "recall_white": recall(r for r in rows if r["colour"] == "white"),
+        "recall_chromatic": recall(r for r in rows if r["colour"] not in ("black", "white")),
+        "kind_accuracy": sum(r["found"] and r["kind_found"] == r["kind"] for r in rows)
+        / max(1, len(rows)),
+        "per_kind": dict(sorted(per_kind.items())),
+        "min_kind_accuracy": min((d["accuracy"] for d in per_kind.values()), default=None),
+        "confusion": {k: dict(v) for k, v in sorted(confusion.items())},
+        "colour_accuracy": sum(r["colour_found"] == r["colour"] for r in found)
+        / max(1, len(found)),
+        "q_mean": float(qs.mean()), "q_min": float(qs.min()),
+        "q_mean_inside": float(np.mean([r["q"] for r in rows if not r["border"]]))
+        if any(not r["border"] for r in rows) else None,
+        "false_positives": false_pos,
+        "ms_per_frame": 1000 * float(np.mean(seconds)) if seconds else None,
+    }
+
+
+def evaluate_range(seeds: list[int], *, settings: Settings, min_pixels: int = 30,
+                   mono: bool = False, progress: bool = True, desc: str = "perception") -> dict:
+    """Run the RGB-D pipeline, the chromatic baseline (and the mono path) over ``seeds``."""
+    from teachbot.robot.sim.scenes import Scene, random_scene
+    from teachbot.robot.sim.world import SimWorld
+    from teachbot.vision.rgbd import regions_from_background, regions_from_rgbd
+    from teachbot.vision.segment import extract_regions
+
+    size = (settings.sim.width, settings.sim.height)
+    gl = settings.sim.gl_backend or None
+    rows, base_rows, mono_rows = [], [], []
+    fp = base_fp = mono_fp = 0
+    seconds, base_seconds = [], []
+    background = None
+    if mono:
+        with SimWorld(Scene(), scene_size=size, gl_backend=gl) as empty:
+            background = empty.frame("scene", depth=False).rgb
+    for seed in tqdm(seeds, desc=desc, unit="scene", file=sys.stderr, disable=not progress):
+        scene = random_scene(seed)
+        with SimWorld(scene, scene_size=size, gl_backend=gl) as world:
+            frame = world.frame("scene", depth=True)
+            truth = world.truth.segmentation("scene")
+        t0 = time.perf_counter()
+        regions = regions_from_rgbd(frame.rgb, frame.depth, frame.intrinsics, frame.pose)
+        seconds.append(time.perf_counter() - t0)
+        r, f = score_frame(scene, truth, regions, min_pixels=min_pixels)
+        rows += [dict(x, seed=seed) for x in r]
+        fp += f
+        t0 = time.perf_counter()
+        base = extract_regions(frame.rgb)
+        base_seconds.append(time.perf_counter() - t0)
+        r, f = score_frame(scene, truth, base, min_pixels=min_pixels)
+        base_rows += r
+        base_fp += f
+        if background is not None:
+            r, f = score_frame(scene, truth, regions_from_background(frame.rgb, background),
+                               min_pixels=min_pixels)
+            mono_rows += r
+            mono_fp += f
+    out = summarise(rows, fp, seeds, seconds)
+    base = summarise(base_rows, base_fp, seeds, base_seconds)
+    out["chromatic_baseline"] = {k: base[k] for k in (
+        "recall", "recall_black", "recall_white", "recall_chromatic", "q_mean", "false_positives",
+        "ms_per_frame")}
+    if mono:
+        m = summarise(mono_rows, mono_fp, seeds, [])
+        out["mono_background"] = {k: m[k] for k in (
+            "recall", "recall_black", "recall_white", "recall_chromatic", "q_mean",
+            "colour_accuracy", "false_positives")}
+    out["misses"] = [
+        {k: x[k] for k in ("seed", "object", "kind", "kind_found", "found", "iou", "border")}
+        for x in rows if not (x["found"] and x["kind_found"] == x["kind"])
+    ]
+    return out
+
+
+def _fmt(x: float | None) -> str:
+    return "  -  " if x is None else f"{x:.1%}"
+
+
+def print_report(name: str, r: dict) -> None:
+    print(f"{name}: seeds {r['seeds']} ({r['scenes']} scenes, {r['objects']} objects)")
+    b = r["chromatic_baseline"]
+    print(f"  found (IoU >= 0.5)  all {_fmt(r['recall'])}  black {_fmt(r['recall_black'])}  "
+          f"white {_fmt(r['recall_white'])}  chromatic {_fmt(r['recall_chromatic'])}   "
+          f"[chromatic extraction: all {_fmt(b['recall'])}, black {_fmt(b['recall_black'])}, "
+          f"white {_fmt(b['recall_white'])}]")
+    print(f"  RoI quality q  mean {r['q_mean']:.3f}  min {r['q_min']:.3f}  (objects not cut by "
+          f"the border: {r['q_mean_inside']:.3f})   [chromatic: {b['q_mean']:.3f}; seed 002 best "
+          f"{SEED_BEST_Q:.3f}; goal {GOAL_Q:.2f}]")
+    print(f"  kind accuracy {r['kind_accuracy']:.1%} overall, lowest per kind "
+          f"{_fmt(r['min_kind_accuracy'])} (goal {GOAL_KIND:.0%}); colour "
+          f"{r['colour_accuracy']:.1%}; false positives {r['false_positives']}; "
+          f"{r['ms_per_frame']:.1f} ms/frame "
+          f"[chromatic {b['ms_per_frame']:.1f}]")
+    print("    kind       n   correct  accuracy  inside-frame  confusions")
+    for kind, d in r["per_kind"].items():
+        conf = {k: v for k, v in r["confusion"][kind].items() if k != kind}
+        print(f"    {kind:9s} {d['n']:3d}  {d['correct']:4d}     {_fmt(d['accuracy']):>6s}   "
+              f"{_fmt(d['accuracy_inside']):>6s}       {conf or ''}")
+    if "mono_background" in r:
+        m = r["mono_background"]
+        print(f"  --mono background difference: found {_fmt(m['recall'])} (black "
+              f"{_fmt(m['recall_black'])}, white {_fmt(m['recall_white'])}), q {m['q_mean']:.3f}, "
+              f"colour {_fmt(m['colour_accuracy'])}, false positives {m['false_positives']}")
+
+
+def run(args: argparse.Namespace, settings: Settings) -> int:
+    try:
+        seeds = parse_seeds(args.seeds)
+        held = parse_seeds(args.held_out) if args.held_out.strip() else []
+    except ValueError as e:
+        print(f"teachbot evaluate perception: {e}", file=sys.stderr)
+        return 2
+    if args.min_pixels < 1:
+        print("teachbot evaluate perception: --min-pixels must be >= 1", file=sys.stderr)
+        return 2
+    t0 = time.perf_counter()
+    tuned = set(parse_seeds(TUNED_SEEDS))
+    result: dict = {"tuned_on": TUNED_SEEDS, "min_pixels": args.min_pixels}
+    result["main"] = evaluate_range(seeds, settings=settings, min_pixels=args.min_pixels,
+                                    mono=args.mono, progress=not args.json, desc="seeds")
+    result["main"]["overlaps_tuning"] = bool(tuned & set(seeds))
+    if held:
+        result["held_out"] = evaluate_range(held, settings=settings, min_pixels=args.min_pixels,
+                                            mono=args.mono, progress=not args.json,
+                                            desc="held-out")
+        result["held_out"]["overlaps_tuning"] = bool(tuned & set(held))
+    result["wall_seconds"] = time.perf_counter() - t0
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    print(f"thresholds tuned on seeds {TUNED_SEEDS}; objects with >= {args.min_pixels} visible "
+          "pixels in the head camera")
+    for key in ("main", "held_out"):
+        if key in result:
+            r = result[key]
+            label = "tuned range" if r["overlaps_tuning"] else "held out"
+            print_report(f"{key.replace('_', '-')} ({label})", r)
+    print(f"wall time {result['wall_seconds']:.1f} s")
+    return 0

@@ -1,0 +1,279 @@
+"""Every object on the table from one RGB-D frame: regions with colour and 3-D
+kind (issue 10 §3).
+
+:func:`regions_from_rgbd` is the entry point for a camera with depth (the
+simulator's head camera): depth separates the objects from the support
+(:mod:`teachbot.vision.depth`), each part's pixels vote its colour
+(:mod:`teachbot.vision.colour`, black, white and grey included), and its 3-D
+points give its kind (:mod:`teachbot.vision.kind`). A flat part larger than
+any object (a table) is treated as a second support: the objects standing on
+it are found the same way and the table itself is not reported.
+
+:func:`regions_from_background` is the RGB-only (``--mono``) path: the pixels
+that differ from a picture of the empty scene, traced into regions with their
+colour; it cannot tell kinds (``Region.kind`` stays None).
+
+``Region.shape`` keeps a 2-D name: by default the outline the kind shows from
+above (cube -> square, prism -> triangle, cylinder -> circle, box ->
+rectangle), or, with ``shape="classifier"``, the 2-D shape classifier's label
+of the image mask (:func:`teachbot.vision.shape.classify_mask`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from teachbot.types import Region
+from teachbot.vision.colour import rgb_to_hsv_u8
+from teachbot.vision.depth import (
+    DepthParams,
+    Plane,
+    background_mask,
+    check_depth,
+    fit_support_plane,
+    label_parts,
+    point_cloud,
+    standing_mask,
+)
+from teachbot.vision.geometry import Intrinsics
+from teachbot.vision.image import as_rgb
+from teachbot.vision.kind import (
+    TOP_OUTLINE,
+    KindFeatures,
+    KindParams,
+    classify_kind,
+    kind_features,
+    to_support_frame,
+)
+from teachbot.vision.segment import clean_mask, regions_from_mask
+
+SHAPE_MODES = ("outline", "classifier", "none")
+
+
+@dataclass(frozen=True)
+class RgbdParams:
+    """Parameters of :func:`regions_from_rgbd`.
+
+    Attributes
+    ----------
+    depth : DepthParams
+        Support plane and object separation.
+    kind : KindParams
+        Thresholds of the kind rules.
+    min_object_height : float
+        A part must reach this high above its support to be an object (floor
+        marks and pads are 1 mm high; the flattest object, a disc, 20 mm).
+    shape : {"outline", "classifier", "none"}
+        How ``Region.shape`` is set (see the module text).
+    """
+
+    depth: DepthParams = field(default_factory=DepthParams)
+    kind: KindParams = field(default_factory=KindParams)
+    min_object_height: float = 0.008
+    shape: str = "outline"
+
+    def __post_init__(self) -> None:
+        if self.shape not in SHAPE_MODES:
+            raise ValueError(f"shape must be one of {', '.join(SHAPE_MODES)}, got {self.shape!r}")
+        if not self.min_object_height > 0:
+            raise ValueError(f"min_object_height must be > 0, got {self.min_object_height}")
+
+
+@dataclass
+class RgbdObject:
+    """One object found in an RGB-D frame.
+
+    Attributes
+    ----------
+    region : Region
+        Pixels, box, colour, kind and 2-D shape.
+    position : (3,) ndarray
+        World point on the support under the middle of the object's visible
+        points (where a gripper would aim, at the support's height).
+    height : float
+        Top of the object above its support, metres.
+    support : Plane
+        The plane it stands on (the floor, or a table top).
+    features : KindFeatures
+        The measurements its kind was decided from.
+    """
+
+    region: Region
+    position: np.ndarray
+    height: float
+    support: Plane
+    features: KindFeatures
+
+
+@dataclass
+class RgbdResult:
+    """Everything :func:`analyse_rgbd` found: the objects (largest first), the
+    floor plane, the supports found on it (table tops) and the part labels."""
+
+    objects: list[RgbdObject]
+    plane: Plane
+    supports: list[Plane]
+    labels: np.ndarray
+
+    @property
+    def regions(self) -> list[Region]:
+        return [o.region for o in self.objects]
+
+
+def _check_inputs(rgb: np.ndarray, depth: np.ndarray, intrinsics: Intrinsics) -> np.ndarray:
+    image = as_rgb(rgb)
+    check_depth(depth, image.shape)
+    if not isinstance(intrinsics, Intrinsics):
+        raise ValueError(
+            f"intrinsics must be a vision.geometry.Intrinsics (fx, fy, cx, cy), got "
+            f"{type(intrinsics).__name__}"
+        )
+    return image
+
+
+def _region_of(mask: np.ndarray, rgb: np.ndarray, hsv: np.ndarray) -> Region | None:
+    found = regions_from_mask(mask.astype(np.uint8) * 255, rgb, hsv, min_area=1.0)
+    return max(found, key=lambda r: r.area) if found else None
+
+
+def _measure(points: np.ndarray, plane: Plane, pixel: float,
+             params: RgbdParams) -> tuple[KindFeatures, np.ndarray] | None:
+    local = to_support_frame(points, np.asarray(plane.normal), plane.offset)
+    if len(local) < 4:
+        return None
+    return kind_features(local, pixel=pixel, top_band=params.kind.top_band), local
+
+
+def _on_support(points: np.ndarray, plane: Plane) -> np.ndarray:
+    """The point of the support plane under the middle of ``points``."""
+    centre = points.mean(axis=0)
+    n = np.asarray(plane.normal)
+    return centre - (centre @ n - plane.offset) * n
+
+
+def _objects_on(part: np.ndarray, points: np.ndarray, depth: np.ndarray, plane: Plane,
+                k: Intrinsics, camera_xy: np.ndarray, params: RgbdParams, rgb: np.ndarray,
+                hsv: np.ndarray, supports: list[Plane], *, level: int = 0) -> list[RgbdObject]:
+    """Objects within the pixel mask ``part`` standing on ``plane``."""
+    mask, _ = standing_mask(points, plane, camera_xy, params.depth)
+    mask &= part
+    n, labels = label_parts(mask, depth, params.depth)
+    out: list[RgbdObject] = []
+    for label in range(1, n):
+        pix = labels == label
+        pts = points[pix]
+        pixel = float(np.median(depth[pix])) / k.fx
+        measured = _measure(pts, plane, pixel, params)
+        if measured is None:
+            continue
+        f, local = measured
+        if f.height < params.min_object_height:
+            continue
+        if f.top_area > params.depth.support_min_area and level == 0:
+            # a table: its top becomes the support of what stands on it
+            top = pts[local[:, 2] > f.height - params.kind.top_band]
+            n_up = np.asarray(plane.normal)
+            top_plane = Plane(plane.normal, float(np.median(top @ n_up)))
+            supports.append(top_plane)
+            out += _objects_on(pix, points, depth, top_plane, k, camera_xy, params, rgb, hsv,
+                               supports, level=1)
+            continue
+        region = _region_of(pix, rgb, hsv)
+        if region is None:
+            continue
+        kind, conf = classify_kind(f, params.kind)
+        region.kind, region.kind_confidence = kind, conf
+        if params.shape == "outline":
+            region.shape, region.shape_confidence = TOP_OUTLINE.get(kind, "unknown"), conf
+        out.append(RgbdObject(region, _on_support(pts, plane), f.height, plane, f))
+    return out
+
+
+def analyse_rgbd(rgb: np.ndarray, depth: np.ndarray, intrinsics: Intrinsics,
+                 cam_pose: np.ndarray, params: RgbdParams | None = None) -> RgbdResult:
+    """Find every object of an RGB-D frame, with colour, kind and 3-D position.
+
+    Parameters
+    ----------
+    rgb : uint8 (H, W, 3)
+        The colour image.
+    depth : float (H, W)
+        z-depth in metres along the optical axis, ``inf`` (or NaN, 0) where
+        nothing was seen.
+    intrinsics : Intrinsics
+        Pinhole intrinsics in pixels (a ``robot.base.CameraIntrinsics`` is one).
+    cam_pose : (4, 4) array
+        ``world_from_camera`` in OpenCV axes (x right, y down, z forward),
+        world z up.
+    params : RgbdParams, optional
+
+    Returns
+    -------
+    RgbdResult
+        Objects largest first.
+
+    Raises
+    ------
+    ValueError
+        For malformed inputs, or when no support plane is in view.
+    """
+    p = params or RgbdParams()
+    image = _check_inputs(rgb, depth, intrinsics)
+    d = check_depth(depth)
+    points = point_cloud(d, intrinsics, cam_pose)
+    plane = fit_support_plane(points, p.depth)
+    hsv = rgb_to_hsv_u8(image)
+    camera_xy = np.asarray(cam_pose, dtype=float)[:2, 3]
+    supports: list[Plane] = []
+    everything = np.ones(d.shape, dtype=bool)
+    objects = _objects_on(everything, points, d, plane, intrinsics, camera_xy, p, image, hsv,
+                          supports)
+    if p.shape == "classifier" and objects:
+        from teachbot.vision.shape import classify_mask
+
+        for o in objects:
+            o.region.shape, o.region.shape_confidence = classify_mask(o.region.roi.mask)
+    objects.sort(key=lambda o: -o.region.area)
+    labels = np.zeros(d.shape, dtype=np.int32)
+    for i, o in enumerate(objects, start=1):
+        labels |= o.region.mask_in_frame(d.shape).astype(np.int32) * i
+    return RgbdResult(objects, plane, supports, labels)
+
+
+def regions_from_rgbd(rgb: np.ndarray, depth: np.ndarray, intrinsics: Intrinsics,
+                      cam_pose: np.ndarray, params: RgbdParams | None = None) -> list[Region]:
+    """The regions of :func:`analyse_rgbd` (largest first), each with ``colour``,
+    ``kind``, ``kind_confidence`` and ``shape`` set."""
+    return analyse_rgbd(rgb, depth, intrinsics, cam_pose, params).regions
+
+
+def regions_from_background(rgb: np.ndarray, background: np.ndarray, *, threshold: float = 30.0,
+                            min_pixels: int = 12) -> list[Region]:
+    """RGB-only objects: the pixels that differ from ``background`` (the empty
+    scene from the same viewpoint, or :func:`teachbot.vision.depth.median_background`
+    of several frames), cleaned and traced, largest first; colour by pixel vote,
+    no kind."""
+    image = as_rgb(rgb)
+    mask = background_mask(image, as_rgb(background), threshold=threshold)
+    cleaned = clean_mask(mask.astype(np.uint8) * 255, ksize=3)
+    regions = regions_from_mask(cleaned, image, rgb_to_hsv_u8(image), min_area=float(min_pixels))
+    return sorted(regions, key=lambda r: -r.area)
+
+
+def region_mask_iou(a: np.ndarray, b: np.ndarray) -> float:
+    """Intersection over union of two boolean masks (0 when both are empty)."""
+    union = np.count_nonzero(a | b)
+    return float(np.count_nonzero(a & b)) / union if union else 0.0
+
+
+__all__ = [
+    "RgbdObject",
+    "RgbdParams",
+    "RgbdResult",
+    "analyse_rgbd",
+    "region_mask_iou",
+    "regions_from_background",
+    "regions_from_rgbd",
+]
