@@ -154,7 +154,7 @@ def test_upgrade_from_version_1_layout(tmp_path):
     con.commit()
     con.close()
     store = KnowledgeStore(f"sqlite:///{path}")
-    assert store.version() == 2
+    assert store.version() == SCHEMA_VERSION
     assert any("upgraded 1 -> 2" in line for line in store.upgrade_log)
     assert store.where_is(type="ball").chain == ("kitchen",)
     assert store.objects(type="robot")[0].colour == "blue"
@@ -178,7 +178,7 @@ def test_create_version_1_layout_helper_is_detected(tmp_path):
         create_version_1_layout(session)
     engine.dispose()
     store = KnowledgeStore(f"sqlite:///{path}")
-    assert store.upgrade_log and store.version() == 2
+    assert store.upgrade_log and store.version() == SCHEMA_VERSION
 
 
 def test_newer_layout_is_refused(tmp_path):
@@ -241,9 +241,18 @@ def test_import_rejects_bad_exports(store, payload):
     assert store.counts() == before
 
 
-def test_is_a_cycles_taught_by_users_terminate(store):
+def test_is_a_cycles_are_refused_and_old_ones_terminate(store):
     store.add_concept("gadget", parents=["widget"])
-    store.add_concept("widget", parents=["gadget"])
+    with pytest.raises(ValueError, match="cycle"):
+        store.add_concept("widget", parents=["gadget"])
+    assert not store.is_a("widget", "gadget")
+    # A cycle already in an old database (taught before the rule) still terminates.
+    with store.transaction() as session:
+        ids = dict(session.execute(text("SELECT name, id FROM concepts")).all())
+        session.execute(
+            text("INSERT INTO concept_parents (child_id, parent_id) VALUES (:c, :p)"),
+            {"c": ids["widget"], "p": ids["gadget"]},
+        )
     assert store.is_a("gadget", "widget") and store.is_a("widget", "gadget")
     assert store.ancestors("gadget").count("widget") == 1
     assert "gadget" in store.kinds_of("widget")

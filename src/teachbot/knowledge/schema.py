@@ -16,7 +16,10 @@ SQLAlchemy URL works (SQLite file by default, PostgreSQL the same):
   a reference to their learned appearance and where they were last seen or
   told to be.
 * ``learning_events``: an append-only log of what was learned, when and from whom.
-* ``schema_version``: the layout version, for upgrades (see :mod:`.store`).
+* ``policies``: learned tables (the Q-table of the tracking learner) by name,
+  as JSON text (added in layout 3).
+* ``schema_version``: the layout version, for upgrades (see
+  :mod:`teachbot.knowledge.store.migrations`).
 """
 
 from __future__ import annotations
@@ -36,9 +39,10 @@ from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship
 
 #: The layout version these models describe. Version 1 was the flat
 #: ``objects(name, colour, shape, place)`` / ``words(word, language, meaning)``
-#: layout of the first prototype; :func:`teachbot.knowledge.store.upgrade`
-#: moves such a database to this layout.
-SCHEMA_VERSION = 2
+#: layout of the first prototype; version 2 the semantic network; version 3
+#: added ``policies``. :mod:`teachbot.knowledge.store.migrations` moves an
+#: older database to this layout.
+SCHEMA_VERSION = 3
 
 #: What ``Concept.kind`` may be (the vocabulary kinds, plus "thing" for the root).
 CONCEPT_KINDS = (
@@ -60,6 +64,10 @@ ORIGINS = ("seed", "dialogue", "import", "upgrade", "perception")
 
 #: Longest name or word stored (the columns are String(200); PostgreSQL enforces it).
 MAX_NAME = 200
+
+#: Longest word or name a person teaches or an import may bring (the dialogue's
+#: limit too): longer text is refused, not clipped.
+MAX_WORD = 64
 
 
 def clip_name(name: str) -> str:
@@ -223,3 +231,16 @@ class LearningEvent(Base):
     speaker: Mapped[str | None] = mapped_column(String(200), nullable=True)
     kind: Mapped[str] = mapped_column(String(20))
     summary: Mapped[str] = mapped_column(Text)
+
+
+class Policy(Base):
+    """A learned table (e.g. the tracking Q-table) kept with the memory, by name."""
+
+    __tablename__ = "policies"
+
+    name: Mapped[str] = mapped_column(String(64), primary_key=True)
+    #: JSON: a list of rows of numbers.
+    table_json: Mapped[str] = mapped_column(Text)
+    #: JSON object: what the caller wants to keep beside it (rates, episodes ...).
+    meta_json: Mapped[str] = mapped_column(Text, default="{}")
+    updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True))
