@@ -92,3 +92,23 @@ def test_language_weight_reaches_the_decoder():
     recogniser = GrammarRecogniser(["yes", "no"], language_weight=10.0)
     assert recogniser._decoder.config["lw"] == 10.0
     assert recogniser.recognise(synthesise("no")).text == "no"
+
+
+def test_default_decoder_hears_espeak_commands_through_digital_silence():
+    """Dither on by default: espeak-ng's silent edges no longer break the decoder."""
+    import warnings
+
+    from teachbot.interfaces.commands.speech import lexicon_words
+    from teachbot.speech.asr import GrammarRecogniser
+    from teachbot.speech.tts import synthesise
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        recogniser = GrammarRecogniser.from_words(lexicon_words())
+    said = ["find the red ball", "bring the blue cube", "where is the green box",
+            "grab the white mug", "this is a green apple", "find the banana"]
+    heard = [recogniser.recognise(synthesise(s)).text for s in said]
+    words = sum(len(s.split()) for s in said)
+    wrong = sum(sum(a != b for a, b in zip(s.split(), h.split(), strict=False))
+                + abs(len(s.split()) - len(h.split())) for s, h in zip(said, heard, strict=True))
+    assert 1 - wrong / words >= 0.8, list(zip(said, heard, strict=True))

@@ -28,6 +28,11 @@ SAMPLE_RATE = 16000
 # default rejects only incomplete paths; raise it to trade recall for safety.
 DEFAULT_MIN_CONFIDENCE = 0.0
 _WORD = re.compile(r"^[a-z][a-z']*$")
+# PocketSphinx's noise estimate breaks on digital silence (synthetic speech, a
+# muted line): adding its own 1/2-bit dither raised espeak-ng en-us word accuracy
+# from 0.56 to 0.92 on the evaluation set (docs/EVALUATION.md ## Speech). A fixed
+# seed keeps decoding repeatable.
+DEFAULT_DECODER_OPTIONS: Mapping[str, object] = {"dither": True, "seed": 7}
 
 # Command templates: <slot> names a word list, [..] is optional, | alternatives.
 COMMAND_TEMPLATES = (
@@ -174,6 +179,9 @@ class GrammarRecogniser:
         Full-match pattern of complete grammar phrases; a partial path that
         PocketSphinx returns when no final state was reached is rejected.
         Built automatically for phrase lists and :meth:`from_words`.
+    decoder_options : mapping, optional
+        Extra PocketSphinx options; default :data:`DEFAULT_DECODER_OPTIONS`
+        (dither on, fixed seed). Pass ``{}`` for PocketSphinx's own defaults.
     language_weight : float, optional
         PocketSphinx ``-lw`` (its default 6.5). Measured on espeak-ng en-us:
         10 raised word accuracy 0.57 -> 0.63 (dev) and 0.54 -> 0.62 (held out),
@@ -188,11 +196,14 @@ class GrammarRecogniser:
         min_confidence: float = DEFAULT_MIN_CONFIDENCE,
         accepts: re.Pattern | None = None,
         language_weight: float | None = None,
+        decoder_options: Mapping[str, object] | None = None,
     ) -> None:
         hmm, dictionary = model_paths(language)
         from pocketsphinx import Decoder
 
-        options = {} if language_weight is None else {"lw": float(language_weight)}
+        options = dict(DEFAULT_DECODER_OPTIONS if decoder_options is None else decoder_options)
+        if language_weight is not None:
+            options["lw"] = float(language_weight)
         self._decoder = Decoder(
             hmm=str(hmm), dict=str(dictionary), lm=None, loglevel="FATAL", **options
         )
@@ -226,6 +237,7 @@ class GrammarRecogniser:
         language: str = "en",
         min_confidence: float = DEFAULT_MIN_CONFIDENCE,
         language_weight: float | None = None,
+        decoder_options: Mapping[str, object] | None = None,
     ) -> GrammarRecogniser:
         """A recogniser for command templates over word lists (verbs, colours, things...).
 
@@ -242,6 +254,7 @@ class GrammarRecogniser:
             min_confidence=min_confidence,
             accepts=grammar_regex(kept, templates),
             language_weight=language_weight,
+            decoder_options=decoder_options,
         )
 
     def in_dictionary(self, word: str) -> bool:
