@@ -77,3 +77,17 @@ def test_bad_servo_settings_are_refused_with_a_clear_error():
         ServoLoopConfig(form="velocity")
     with pytest.raises(ValueError, match="timestep"):
         SimWorld(servo=ServoParams(loop=ServoLoopConfig(dt=0.01)))
+
+
+def test_sim_settings_choose_the_drive_and_the_pid_form():
+    from dataclasses import replace
+
+    from teachbot.config import SimSettings
+    from teachbot.robot.sim.world import sim_options
+
+    options = sim_options(replace(SimSettings(), servo="pd", pid_form="incremental",
+                                  width=64, height=48))
+    assert options["mode"] == "pd" and options["scene_size"] == (64, 48)
+    assert options["servo"].loop.form == "incremental"
+    with SimWorld(**{**options, "mode": "pid", "arm_size": (32, 24)}) as w:
+        assert w.servo_loop is not None and w.servo_loop.config.form == "incremental"

@@ -35,10 +35,12 @@ import math
 import weakref
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from teachbot.config import SimSettings
 from teachbot.control.kinematics import ARM_JOINTS, ArmGeometry
 from teachbot.control.servo_loop import JointServoLoop, ServoLoopConfig
 from teachbot.robot.base import CameraIntrinsics, Frame, JointStates, Robot
@@ -492,6 +494,15 @@ class SimWorld(Robot):
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def sim_options(sim: SimSettings) -> dict[str, Any]:
+    """Keyword arguments of :class:`SimWorld` from the ``[sim]`` settings section:
+    head camera size, GL backend, arm drive mode and PID form."""
+    # getattr: the two drive fields are the newest of the section
+    mode, form = getattr(sim, "servo", "pid"), getattr(sim, "pid_form", "positional")
+    return {"scene_size": (sim.width, sim.height), "gl_backend": sim.gl_backend or None,
+            "mode": mode, "servo": ServoParams(loop=ServoLoopConfig(form=form))}
 
 
 def _close_renderers(renderers: dict) -> None:
