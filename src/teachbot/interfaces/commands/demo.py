@@ -1,105 +1,161 @@
-"""``teachbot demo``: the main job, end to end, headless.
+"""``teachbot demo``: the main job -- one story in the simulator, headless.
 
-Stages (each prints what it does and writes pictures to ``--out``):
+A scripted person meets the robot in a seeded MuJoCo scene (issue 10 §9):
 
-1. vision: a generated scene of coloured shapes; colour-first extraction,
-   shapes, an annotated picture;
-2. dialogue: the teaching, classification and find dialogues of the seeds in
-   English and in Arabic with a scripted scene, stored in an SQLite memory
-   in ``--out``; then a restart that still knows what was taught;
-3. simulation: the robot finds, approaches, grips and places an object in
-   MuJoCo (video and key pictures in ``--out/sim``).
+1. the robot describes the table;
+2. the person teaches two objects, one in English and one in Arabic;
+3. the robot turns, recognises them from the new view, answers "what is
+   this?" and "where is ...?" / "أين ...؟", and learns a place;
+4. it tracks one object while the person slides it;
+5. it brings one object to the user and puts the other in the tray;
+6. every reply is spoken to a WAV file (espeak-ng).
+
+Each step is judged by the simulator's ground truth; a failed step is shown
+as failed. Writes DIR/index.html (transcript with the camera frame of each
+turn, map of the table, Q-learning curve, PID step response, links to the
+video and audio) and prints where it is. ``--seeds 0-19`` runs the story
+on many scenes and reports the success rate and time per phase.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
-import time
 from pathlib import Path
 
-import cv2
-
 from teachbot.config import Settings
-from teachbot.vision.draw import annotate
-from teachbot.vision.segment import extract_regions
-from teachbot.vision.synthetic import synthetic_scene
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
-        "demo", help="run the main demo headless and write its pictures",
+        "demo", help="run the main demo story in the simulator and write DIR/index.html",
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", default="out/demo", metavar="DIR",
-                   help="where pictures and logs go (default out/demo)")
+                   help="where the report, frames, audio and video go (default out/demo)")
     p.add_argument("--seed", type=int, default=7, help="scene seed (default 7)")
+    p.add_argument("--seeds", metavar="RANGE",
+                   help="run the story on several scenes instead, e.g. 0-19 or 1,4,9 "
+                   "(one report per seed in DIR/seed_N; prints success rate and time per phase)")
+    p.add_argument("--quick", action="store_true",
+                   help="shorter story: fewer own views, shorter tracking, no video")
+    p.add_argument("--no-speech", action="store_true",
+                   help="do not speak the replies (the speech step then fails)")
+    p.add_argument("--json", action="store_true",
+                   help="print one JSON object last: success, each step's success, seconds "
+                   "per phase and the paths written")
     p.set_defaults(func=run)
 
 
-def _say(text: str) -> None:
-    print(text, flush=True)
+def parse_seeds(text: str) -> list[int]:
+    """``"0-19"`` or ``"1,4,9"`` (or a mix, ``"0-3,7"``) as a list of seeds."""
+    seeds: list[int] = []
+    try:
+        for part in text.split(","):
+            part = part.strip()
+            if "-" in part[1:]:
+                lo, hi = part.split("-", 1) if not part.startswith("-") else ("-", part)
+                a, b = int(lo), int(hi)
+                if b < a:
+                    raise ValueError
+                seeds.extend(range(a, b + 1))
+            else:
+                seeds.append(int(part))
+    except ValueError:
+        raise ValueError(f"--seeds must look like 0-19 or 1,4,9 (non-negative integers, "
+                         f"low-high with low <= high); got {text!r}") from None
+    if not seeds or any(s < 0 for s in seeds):
+        raise ValueError(f"--seeds must name non-negative seeds; got {text!r}")
+    return seeds
 
 
-def stage_vision(out: Path, seed: int) -> None:
-    from teachbot.vision.shape import label_shapes
+def _run_one(seed: int, out: Path, args: argparse.Namespace, settings: Settings,
+             progress) -> dict:
+    from teachbot.agent.story import StoryParams, run_story
+    from teachbot.interfaces.report import write_report
 
-    _say("== 1. vision: colour-first extraction on a generated 640x480 scene")
-    frame, truth = synthetic_scene(seed=seed, n_objects=5)
-    t0 = time.perf_counter()
-    regions = label_shapes(extract_regions(frame))
-    ms = 1000 * (time.perf_counter() - t0)
-    for i, r in enumerate(regions):
-        _say(f"   {i}: {r.colour:8s} {r.shape or '-':10s} box {r.bbox} area {r.area:.0f}")
-    _say(f"   {len(regions)} objects found ({len(truth)} drawn) in {ms:.1f} ms")
-    path = out / "vision_scene.png"
-    cv2.imwrite(str(path), cv2.cvtColor(annotate(frame, regions), cv2.COLOR_RGB2BGR))
-    _say(f"   annotated picture: {path}")
-
-
-EXAMPLES = Path(__file__).resolve().parents[4] / "examples" / "dialogues"
-RESTART_SCRIPT = "what is this red circle?\nما هذه الدائرة الحمراء؟\n"
-
-
-def _cli(argv: list[str]) -> int:
-    from teachbot.interfaces.cli import main
-
-    return main(argv)
+    params = StoryParams(seed=seed, quick=args.quick, speak=not args.no_speech,
+                         size=(settings.sim.width, settings.sim.height))
+    result = run_story(params, out, settings=settings, progress=progress)
+    index = write_report(result, out)
+    summary = result.summary()
+    summary["paths"] = {k: str(out / v) for k, v in summary["paths"].items()}
+    summary["paths"].update({"report": str(index), "map": str(out / "map.png"),
+                             "json": str(out / "story.json")})
+    for name in ("qlearning.png", "pid.png"):
+        if (out / name).is_file():
+            summary["paths"][name.removesuffix(".png")] = str(out / name)
+    summary["paths"]["audio"] = [str(out / t.audio) for t in result.turns if t.audio]
+    summary["paths"]["frames"] = [str(out / t.frame) for t in result.turns if t.frame]
+    return summary
 
 
-def stage_dialogue(out: Path) -> int:
-    db = out / "memory.db"
-    for suffix in ("", "-wal", "-shm"):
-        Path(f"{db}{suffix}").unlink(missing_ok=True)
-    url = f"sqlite:///{db}"
-    status = 0
-    for lang in ("en", "ar"):
-        script = EXAMPLES / f"teach_{lang}.txt"
-        if not script.is_file():
-            raise ValueError(f"example dialogue {script} is missing")
-        _say(f"== 2. dialogue ({lang}): {script.name}, scripted scene, memory {db}")
-        status |= _cli(["chat", "--scene", "demo", "--db", url, "--script", str(script)])
-    restart = out / "after_restart.txt"
-    restart.write_text(RESTART_SCRIPT, encoding="utf-8")
-    _say("== 2b. a new session on the same memory file: it still knows the ball")
-    status |= _cli(["chat", "--scene", "demo", "--db", url, "--script", str(restart)])
-    return status
+def _progress(quiet: bool):
+    def say(text: str) -> None:
+        print(text, file=sys.stderr if quiet else sys.stdout, flush=True)
 
-
-def stage_sim(out: Path, seed: int) -> int:
-    _say(f"== 3. simulation: find, approach, grip and place (MuJoCo, seed {seed})")
-    return _cli(["sim", "--seed", str(seed), "--out", str(out / "sim")])
+    return say
 
 
 def run(args: argparse.Namespace, settings: Settings) -> int:
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    started = time.perf_counter()
     try:
-        stage_vision(out, args.seed)
-        status = stage_dialogue(out)
-        status |= stage_sim(out, 1)
-    except (ValueError, RuntimeError) as exc:
+        seeds = parse_seeds(args.seeds) if args.seeds else None
+    except ValueError as exc:
+        print(f"teachbot demo: {exc}", file=sys.stderr)
+        return 2
+    say = _progress(args.json)
+    try:
+        if seeds is None:
+            summary = _run_one(args.seed, out, args, settings, say)
+            print(f"report: {summary['paths']['report']}", file=sys.stderr if args.json
+                  else sys.stdout, flush=True)
+            if args.json:
+                print(json.dumps(summary, ensure_ascii=False))
+            return 0 if summary["success"] else 1
+        runs = []
+        for seed in seeds:
+            say(f"== seed {seed}")
+            runs.append(_run_one(seed, out / f"seed_{seed}", args, settings, say))
+    except ValueError as exc:
         print(f"teachbot demo: {exc}", file=sys.stderr)
         return 1
-    _say(f"demo done in {time.perf_counter() - started:.0f} s; pictures, memory and video in {out}")
-    return status
+    table = evaluation_table(runs)
+    if args.json:
+        print(json.dumps(table | {"runs": runs}, ensure_ascii=False))
+    else:
+        print(format_table(table))
+    return 0
+
+
+def evaluation_table(runs: list[dict]) -> dict:
+    """Success rate of the story and of each step, and mean / max seconds per phase."""
+    from teachbot.agent.story import STEPS
+
+    n = len(runs)
+    steps = {s: sum(r["steps"].get(s, {}).get("ok", False) for r in runs) / n for s in STEPS}
+    seconds = {}
+    for s in (*STEPS, "total"):
+        values = [r["seconds"][s] for r in runs if s in r["seconds"]]
+        seconds[s] = {"mean": round(sum(values) / len(values), 2), "max": max(values)}
+    causes: dict[str, dict[str, int]] = {}
+    for r in runs:
+        for s, v in r["steps"].items():
+            if not v["ok"]:
+                causes.setdefault(s, {})
+                causes[s][v["cause"]] = causes[s].get(v["cause"], 0) + 1
+    return {"seeds": [r["seed"] for r in runs], "success_rate": sum(r["success"] for r in runs) / n,
+            "step_success": steps, "seconds": seconds, "failure_causes": causes}
+
+
+def format_table(table: dict) -> str:
+    lines = [f"demo over {len(table['seeds'])} seeds: success {table['success_rate']:.0%}",
+             f"{'step':10s} {'success':>8s} {'mean s':>7s} {'max s':>6s}"]
+    for s, rate in table["step_success"].items():
+        sec = table["seconds"][s]
+        lines.append(f"{s:10s} {rate:8.0%} {sec['mean']:7.1f} {sec['max']:6.1f}")
+    total = table["seconds"]["total"]
+    lines.append(f"{'total':10s} {'':8s} {total['mean']:7.1f} {total['max']:6.1f}")
+    for s, causes in table["failure_causes"].items():
+        lines.append(f"  {s} failures: " + "; ".join(f"{c} x{k}" for c, k in causes.items()))
+    return "\n".join(lines)
