@@ -149,17 +149,6 @@ def point_cloud(depth: np.ndarray, k: Intrinsics, pose: np.ndarray) -> np.ndarra
     return (cam @ p[:3, :3].T.astype(np.float32) + p[:3, 3].astype(np.float32)).astype(np.float32)
 
 
-def _plane_from(points: np.ndarray) -> tuple[np.ndarray, float] | None:
-    n = np.cross(points[1] - points[0], points[2] - points[0])
-    norm = float(np.linalg.norm(n))
-    if norm < 1e-9:
-        return None
-    n = n / norm
-    if n[2] < 0:
-        n = -n
-    return n, float(n @ points[0])
-
-
 def fit_support_plane(points: np.ndarray, params: DepthParams) -> Plane:
     """The support plane under the objects: RANSAC on points near the prior
     height (or the known plane), refined by least squares on its inliers.
@@ -183,23 +172,27 @@ def fit_support_plane(points: np.ndarray, params: DepthParams) -> Plane:
     if len(near) > params.ransac_samples:
         near = near[rng.choice(len(near), params.ransac_samples, replace=False)]
     cos_tilt = np.cos(np.radians(params.max_tilt_deg))
-    best, best_count = None, -1
-    for _ in range(params.ransac_iterations):
-        fit = _plane_from(near[rng.choice(len(near), 3, replace=False)])
-        if fit is None or fit[0][2] < cos_tilt:
-            continue
-        count = int(np.count_nonzero(np.abs(near @ fit[0] - fit[1]) < params.ransac_tolerance))
-        if count > best_count:
-            best, best_count = fit, count
-    if best is None:
+    # all RANSAC rounds at once: one triple of points per round
+    tri = near[rng.integers(0, len(near), size=(params.ransac_iterations, 3))]
+    normals = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    norms = np.linalg.norm(normals, axis=1)
+    ok = norms > 1e-9
+    normals = normals / np.where(ok, norms, 1.0)[:, None]
+    normals *= np.where(normals[:, 2] < 0, -1.0, 1.0)[:, None]
+    ok &= normals[:, 2] >= cos_tilt
+    if not ok.any():
         return Plane((0.0, 0.0, 1.0), params.plane_height)
-    inliers = near[np.abs(near @ best[0] - best[1]) < params.ransac_tolerance]
+    offsets = np.einsum("ij,ij->i", normals, tri[:, 0])
+    counts = (np.abs(near @ normals.T - offsets) < params.ransac_tolerance).sum(axis=0)
+    best = int(np.argmax(np.where(ok, counts, -1)))
+    best_n, best_d = normals[best], float(offsets[best])
+    inliers = near[np.abs(near @ best_n - best_d) < params.ransac_tolerance]
     centre = inliers.mean(axis=0)
     # least squares: the normal is the direction of least spread of the inliers
     _, _, vt = np.linalg.svd(inliers - centre, full_matrices=False)
     n = vt[2] if vt[2][2] > 0 else -vt[2]
     if n[2] < cos_tilt:
-        n, centre = best[0], inliers.mean(axis=0)
+        n = best_n
     return Plane((float(n[0]), float(n[1]), float(n[2])), float(n @ centre))
 
 

@@ -136,15 +136,17 @@ def fit_circle(xy: np.ndarray) -> tuple[np.ndarray, float, float]:
     return centre, radius, rms
 
 
-def _circle_through(p: np.ndarray) -> tuple[np.ndarray, float] | None:
-    (ax, ay), (bx, by), (cx, cy) = p
+def _circles_through(p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Circles through point triples ``(M, 3, 2)``: centres ``(M, 2)``, radii ``(M,)``
+    and which triples were not collinear."""
+    ax, ay, bx, by, cx, cy = (p[:, i, j] for i in range(3) for j in range(2))
     d = 2 * (ax * (by - cy) + bx * (cy - ay) + cx * (ay - by))
-    if abs(d) < 1e-12:
-        return None
+    ok = np.abs(d) > 1e-12
+    d = np.where(ok, d, 1.0)
     a2, b2, c2 = ax * ax + ay * ay, bx * bx + by * by, cx * cx + cy * cy
-    centre = np.array([(a2 * (by - cy) + b2 * (cy - ay) + c2 * (ay - by)) / d,
-                       (a2 * (cx - bx) + b2 * (ax - cx) + c2 * (bx - ax)) / d])
-    return centre, float(np.linalg.norm(p[0] - centre))
+    centres = np.column_stack([(a2 * (by - cy) + b2 * (cy - ay) + c2 * (ay - by)) / d,
+                               (a2 * (cx - bx) + b2 * (ax - cx) + c2 * (bx - ax)) / d])
+    return centres, np.hypot(ax - centres[:, 0], ay - centres[:, 1]), ok
 
 
 def robust_circle(xy: np.ndarray, *, tolerance: float = 0.001, iterations: int = 40,
@@ -157,19 +159,15 @@ def robust_circle(xy: np.ndarray, *, tolerance: float = 0.001, iterations: int =
     if len(xy) < 3:
         return np.zeros(2), 0.0, 1.0
     rng = np.random.default_rng(seed)
-    best, best_count = None, 0
-    for _ in range(iterations):
-        fit = _circle_through(xy[rng.choice(len(xy), 3, replace=False)])
-        if fit is None:
-            continue
-        count = int(np.count_nonzero(np.abs(np.linalg.norm(xy - fit[0], axis=1) - fit[1])
-                                     < tolerance))
-        if count > best_count:
-            best, best_count = fit, count
-    if best is None or best_count < max(3, len(xy) // 2):
+    triples = xy[rng.integers(0, len(xy), size=(iterations, 3))]
+    centres, radii, ok = _circles_through(triples)
+    dist = np.linalg.norm(xy[None, :, :] - centres[:, None, :], axis=2)
+    counts = np.where(ok, (np.abs(dist - radii[:, None]) < tolerance).sum(axis=1), 0)
+    best = int(np.argmax(counts))
+    if counts[best] < max(3, len(xy) // 2):
         centre, radius, _ = fit_circle(xy)
         return centre, radius, 1.0
-    inl = np.abs(np.linalg.norm(xy - best[0], axis=1) - best[1]) < tolerance
+    inl = np.abs(dist[best] - radii[best]) < tolerance
     centre, radius, rms = fit_circle(xy[inl])
     return centre, radius, rms
 
@@ -193,7 +191,13 @@ def cross_section(points: np.ndarray) -> tuple[float, float]:
 def _outline(xy: np.ndarray, pixel: float) -> tuple[float, float, float, float]:
     """``(length, width, fill, area)`` of points seen from above: the minimum-area
     rectangle of their convex hull (grown by one sample spacing ``pixel``, since
-    pixel centres stop half a pixel short of each edge) and the hull's share of it."""
+    pixel centres stop half a pixel short of each edge) and the hull's share of it.
+
+    The growth is isotropic on purpose: the top band takes in the upper
+    millimetres of the visible side faces, which reach the top's edge along the
+    line of sight; a growth by the longer footprint along the line of sight was
+    measured to over-size cubes into boxes (seeds 0-39: cube 8/19 instead of 19/19).
+    """
     if len(xy) < 3:
         return 0.0, 0.0, 0.0, 0.0
     pts = (xy / 1e-4).astype(np.float32)  # 0.1 mm units for OpenCV
@@ -274,7 +278,8 @@ def classify_kind(f: KindFeatures, params: KindParams | None = None) -> tuple[st
         conf = _margin(f.sphere_rms, k.round_rms, k.round_rms) * _margin(d, k.ball_diameter, 0.004)
         return ("ball" if d >= k.ball_diameter else "sphere"), conf
     aspect = f.length / f.width if f.width > 0 else 0.0
-    if aspect >= k.banana_aspect and f.section_rms < k.section_rms:
+    lying_round = abs(2 * f.section_radius - f.height) < k.round_height
+    if aspect >= k.banana_aspect and f.section_rms < k.section_rms and lying_round:
         return "banana", _margin(f.section_rms, k.section_rms, k.section_rms)
     if f.height >= k.can_height:
         return "can", _margin(f.height, k.can_height, 0.005)

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import cv2
 import numpy as np
 
 from teachbot.types import Region
@@ -140,10 +141,30 @@ def _region_of(mask: np.ndarray, rgb: np.ndarray, hsv: np.ndarray) -> Region | N
 
 def _measure(points: np.ndarray, plane: Plane, pixel: float,
              params: RgbdParams) -> tuple[KindFeatures, np.ndarray] | None:
-    local = to_support_frame(points, np.asarray(plane.normal), plane.offset)
-    if len(local) < 4:
+    if len(points) < 4:
         return None
+    n = np.asarray(plane.normal)
+    local = to_support_frame(points, n, plane.offset)
     return kind_features(local, pixel=pixel, top_band=params.kind.top_band), local
+
+
+def _flat_level(local: np.ndarray, params: RgbdParams) -> float | None:
+    """Height of a horizontal face larger than ``support_min_area`` within one
+    part (points in the support frame), or None: the most populated 2 mm
+    height band, if its points cover that area seen from above."""
+    z = local[:, 2]
+    bins = np.floor(z / 0.002).astype(np.int64)
+    values, counts = np.unique(bins, return_counts=True)
+    band = z[bins == values[int(np.argmax(counts))]]
+    level = float(np.median(band))
+    if level < params.min_object_height:
+        return None
+    xy = local[np.abs(z - level) < 0.002, :2]
+    if len(xy) < 3:
+        return None
+    hull = cv2.convexHull((xy / 1e-4).astype(np.float32))
+    area = float(cv2.contourArea(hull)) * 1e-8
+    return level if area > params.depth.support_min_area else None
 
 
 def _on_support(points: np.ndarray, plane: Plane) -> np.ndarray:
@@ -154,10 +175,10 @@ def _on_support(points: np.ndarray, plane: Plane) -> np.ndarray:
 
 
 def _objects_on(part: np.ndarray, points: np.ndarray, depth: np.ndarray, plane: Plane,
-                k: Intrinsics, camera_xy: np.ndarray, params: RgbdParams, rgb: np.ndarray,
+                k: Intrinsics, camera: np.ndarray, params: RgbdParams, rgb: np.ndarray,
                 hsv: np.ndarray, supports: list[Plane], *, level: int = 0) -> list[RgbdObject]:
     """Objects within the pixel mask ``part`` standing on ``plane``."""
-    mask, _ = standing_mask(points, plane, camera_xy, params.depth)
+    mask, _ = standing_mask(points, plane, camera[:2], params.depth)
     mask &= part
     n, labels = label_parts(mask, depth, params.depth)
     out: list[RgbdObject] = []
@@ -171,13 +192,12 @@ def _objects_on(part: np.ndarray, points: np.ndarray, depth: np.ndarray, plane: 
         f, local = measured
         if f.height < params.min_object_height:
             continue
-        if f.top_area > params.depth.support_min_area and level == 0:
+        shelf = _flat_level(local, params) if level == 0 else None
+        if shelf is not None:
             # a table: its top becomes the support of what stands on it
-            top = pts[local[:, 2] > f.height - params.kind.top_band]
-            n_up = np.asarray(plane.normal)
-            top_plane = Plane(plane.normal, float(np.median(top @ n_up)))
+            top_plane = Plane(plane.normal, plane.offset + shelf)
             supports.append(top_plane)
-            out += _objects_on(pix, points, depth, top_plane, k, camera_xy, params, rgb, hsv,
+            out += _objects_on(pix, points, depth, top_plane, k, camera, params, rgb, hsv,
                                supports, level=1)
             continue
         region = _region_of(pix, rgb, hsv)
@@ -225,10 +245,10 @@ def analyse_rgbd(rgb: np.ndarray, depth: np.ndarray, intrinsics: Intrinsics,
     points = point_cloud(d, intrinsics, cam_pose)
     plane = fit_support_plane(points, p.depth)
     hsv = rgb_to_hsv_u8(image)
-    camera_xy = np.asarray(cam_pose, dtype=float)[:2, 3]
+    camera = np.asarray(cam_pose, dtype=float)[:3, 3]
     supports: list[Plane] = []
     everything = np.ones(d.shape, dtype=bool)
-    objects = _objects_on(everything, points, d, plane, intrinsics, camera_xy, p, image, hsv,
+    objects = _objects_on(everything, points, d, plane, intrinsics, camera, p, image, hsv,
                           supports)
     if p.shape == "classifier" and objects:
         from teachbot.vision.shape import classify_mask
