@@ -171,3 +171,71 @@ def test_train_policy_is_repeatable_and_optimal():
     a, b = train_policy(seed=3), train_policy(seed=3)
     np.testing.assert_array_equal(a.q, b.q)
     assert greedy_is_optimal(a, SeedStateModel())
+
+
+class _StubBackend:
+    """A backend at the seam: a fixed true offset, a scripted view, a scripted reach."""
+
+    render_modes = ("ansi",)
+
+    def __init__(self, offset, *, seen=True, reachable=True):
+        self.offset, self.seen, self.reachable = offset, seen, reachable
+        self.actions = []
+
+    def reset(self, rng, options, *, threshold):
+        self.actions.clear()
+
+    def act(self, action):
+        self.actions.append(action)
+        return self.reachable
+
+    def observe(self, rng):
+        return make_observation(*self.offset, 0.5), self.seen
+
+    def true_offset(self):
+        return self.offset
+
+    def info(self):
+        return {"stub": True}
+
+    def render(self, mode):
+        return "stub\n"
+
+    def close(self):
+        pass
+
+
+@pytest.mark.parametrize("missed_catch_ends", [True, False])
+def test_the_rules_are_the_envs_whatever_the_backend(missed_catch_ends):
+    backend = _StubBackend((0.5, 0.0))
+    env = TrackingEnv(backend, missed_catch_ends=missed_catch_ends, max_steps=3)
+    env.reset(seed=0)
+    _, reward, terminated, _, info = env.step(int(Action.CATCH))
+    assert reward == 0.0 and info["stub"] and info["state"] == 1
+    assert terminated == missed_catch_ends
+    assert info["outcome"] == ("missed" if missed_catch_ends else "running")
+    # an ended catch moves nothing; a continued one is passed to the backend
+    assert backend.actions == ([] if missed_catch_ends else [Action.CATCH])
+    _, reward, terminated, _, info = env.step(int(Action.LEFT))
+    assert reward == 1.0 and info["outcome"] in ("running", "truncated")
+    backend.offset = (0.0, 0.05)
+    env.reset(seed=1)
+    _, reward, terminated, _, info = env.step(int(Action.CATCH))
+    assert reward == 1.0 and terminated and info["outcome"] == "caught"
+
+
+@pytest.mark.parametrize("seen, reachable", [(False, True), (True, False)])
+def test_an_object_out_of_view_or_out_of_reach_is_lost(seen, reachable):
+    env = TrackingEnv(_StubBackend((0.5, 0.0), seen=seen, reachable=reachable))
+    env.reset(seed=0)
+    _, _, terminated, truncated, info = env.step(int(Action.RIGHT))
+    assert terminated and not truncated and info["outcome"] == "lost"
+
+
+def test_backend_and_kinematic_options_do_not_mix():
+    with pytest.raises(ValueError, match="default backend"):
+        TrackingEnv(_StubBackend((0.5, 0.0)), drift=0.1)
+    with pytest.raises(ValueError, match="unknown tracking env option"):
+        TrackingEnv(speed=3)
+    with pytest.raises(ValueError, match="render_mode"):
+        TrackingEnv(_StubBackend((0.5, 0.0)), render_mode="rgb_array")

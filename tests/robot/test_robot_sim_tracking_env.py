@@ -72,3 +72,17 @@ def test_bad_actions_and_options_raise(env):
         env.step(9)
     with pytest.raises(ValueError, match="threshold"):
         SimTrackingEnv(threshold=2.0)
+
+
+def test_a_missed_catch_ends_the_episode_as_in_the_kinematic_env(env):
+    # the rule that had drifted between the two envs: now one env, two backends
+    from teachbot.control.qlearning import Action
+    from teachbot.control.tracking_env import TrackingEnv
+
+    assert isinstance(env, TrackingEnv) and env.missed_catch_ends
+    for seed in range(20):
+        _, info = env.reset(seed=seed)
+        if info["state"] != 5:
+            break
+    _, reward, terminated, _, info = env.step(int(Action.CATCH))
+    assert terminated and info["outcome"] == "missed" and reward == 0.0

@@ -1,8 +1,12 @@
 """A gymnasium environment for centring an object in the arm camera (seed 000 §2D).
 
-The abstract state model: the object's offset from the arm camera's image
-centre, which each arm action shifts by one step. A MuJoCo-backed env of the
-simulator uses the SAME spaces, so learners and teachers work with either.
+One environment, :class:`TrackingEnv`, holds the rules (spaces, observation,
+reward, termination) over a :class:`TrackingBackend` that moves the object
+relative to the camera and looks: :class:`KinematicBackend` here (the abstract
+state model: the object's offset from the arm camera's image centre, which
+each arm action shifts by one step), and the MuJoCo backend of
+:mod:`teachbot.robot.sim.tracking_env` (the simulated arm and its camera).
+Learners and teachers work with either, under the same rules.
 
 Spaces (the contract)
 ---------------------
@@ -16,9 +20,9 @@ action_space : ``Discrete(5, start=1)``
     (reduces ``ex``), 2 RIGHT (increases ``ex``), 3 UP (reduces ``ey``),
     4 DOWN (increases ``ey``), 5 CATCH.
 
-A robot-backed env builds its observations with
-``make_observation(*offset_from_pixels(cx, cy, width=w, height=h), distance_m)``
-and scores each step with :func:`score_action`, so both envs share the rules.
+A backend builds its observations with
+``make_observation(*offset_from_pixels(cx, cy, width=w, height=h), distance_m)``;
+the env scores each step with :func:`score_action`.
 
 Dynamics, rewards, ends
 -----------------------
@@ -36,8 +40,9 @@ Dynamics, rewards, ends
   self-loop worth ``gamma * V(s)``, close enough to the right move's value
   that with the seed's aliased states (one state for near and far offsets)
   Q-learning at ``alpha = 0.5`` often ends up preferring it.
-- A move that takes the object out of view (``|ex| > 1`` or ``|ey| > 1``)
-  ends it (``terminated``, outcome ``"lost"``).
+- An action after which the backend no longer sees the object (the
+  kinematic one: ``|ex| > 1`` or ``|ey| > 1``), or a move it cannot make (the
+  arm cannot reach there), ends it (``terminated``, outcome ``"lost"``).
 - ``max_steps`` steps end it (``truncated``, outcome ``"truncated"``).
 
 ``info`` always holds ``state`` (the seed state of the true offset) and
@@ -51,7 +56,9 @@ imports and registers it in one go.
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any, ClassVar, Protocol
 
 import gymnasium as gym
 import numpy as np
@@ -70,6 +77,8 @@ from teachbot.control.qlearning import (
 
 __all__ = [
     "ENV_ID",
+    "KinematicBackend",
+    "TrackingBackend",
     "TrackingEnv",
     "action_space",
     "make_observation",
@@ -148,78 +157,204 @@ def score_action(
     return reward, "running"
 
 
-class TrackingEnv(gym.Env):
-    """Centre an object in the arm camera by moving the arm, then catch it.
+class TrackingBackend(Protocol):
+    """What moves and what is seen: the part of a tracking env that differs.
+
+    The rules (reward, ends, spaces) are :class:`TrackingEnv`'s, the same for
+    every backend. :class:`KinematicBackend` is the abstract image-plane model;
+    :class:`teachbot.robot.sim.tracking_env.MuJoCoTrackingBackend` moves the
+    simulated arm and looks through its camera.
+    """
+
+    render_modes: tuple[str, ...]
+
+    def reset(self, rng: np.random.Generator, options: Mapping[str, Any], *,
+              threshold: float) -> None:
+        """Start an episode with the object off-centre (outside ``threshold``)."""
+
+    def act(self, action: Action) -> bool:
+        """Carry out one action (CATCH moves nothing); False if the move was impossible."""
+
+    def observe(self, rng: np.random.Generator) -> tuple[NDArray[np.float32], bool]:
+        """The observation vector of the contract and whether the object is in view."""
+
+    def true_offset(self) -> tuple[float, float]:
+        """The object's true (noise-free) ``(ex, ey)``: the teacher's judgement."""
+
+    def info(self) -> dict[str, Any]:
+        """Extra ``info`` entries (evaluation only)."""
+
+    def render(self, mode: str) -> Any: ...
+
+    def close(self) -> None: ...
+
+
+@dataclass
+class KinematicBackend:
+    """The abstract state model: each move shifts the offset in the image plane.
 
     Parameters
     ----------
+    step_size : float
+        Image shift of one move at ``reference_distance``.
+    reference_distance : float
+        Normalised distance at which a move shifts by exactly ``step_size``.
+    distance_range : (float, float)
+        Normalised distances an episode's object is drawn from.
+    start_range : float
+        Start offsets are drawn in ``[-start_range, start_range]^2``, outside the dead band.
+    drift : float
+        Standard deviation of the object's own motion per step (0: still object).
+    observation_noise : float
+        Standard deviation of noise on the observed offset.
+    """
+
+    step_size: float = 0.1
+    reference_distance: float = 0.5
+    distance_range: tuple[float, float] = (0.3, 1.0)
+    start_range: float = 0.9
+    drift: float = 0.0
+    observation_noise: float = 0.0
+    render_modes: tuple[str, ...] = ("ansi",)
+
+    def __post_init__(self) -> None:
+        lo, hi = self.distance_range
+        if not 0 < lo <= hi <= 1:
+            raise ValueError(
+                f"distance_range must satisfy 0 < lo <= hi <= 1, got {self.distance_range!r}"
+            )
+        if self.step_size <= 0 or self.reference_distance <= 0:
+            raise ValueError(
+                f"step_size and reference_distance must be positive, got "
+                f"{self.step_size!r}, {self.reference_distance!r}"
+            )
+        if not 0 < self.start_range <= 1:
+            raise ValueError(f"start_range must be in (0, 1], got {self.start_range!r}")
+        if self.drift < 0 or self.observation_noise < 0:
+            raise ValueError("drift and observation_noise must be >= 0")
+        self.distance_range = (float(lo), float(hi))
+        self._offset = np.zeros(2)
+        self._distance = 0.5
+        self._rng = np.random.default_rng(0)
+
+    def reset(self, rng: np.random.Generator, options: Mapping[str, Any], *,
+              threshold: float) -> None:
+        """Draw (or take from ``options``: ``offset`` (ex, ey), ``distance``) an episode."""
+        if not threshold < self.start_range:
+            raise ValueError(f"start_range must be in (threshold, 1], got {self.start_range!r}")
+        self._rng = rng
+        if "offset" in options:
+            offset = np.asarray(options["offset"], dtype=float)
+            if offset.shape != (2,) or not np.all(np.abs(offset) <= 1):
+                raise ValueError(f"options['offset'] must be (ex, ey) in [-1, 1], got {offset!r}")
+            self._offset = offset.copy()
+        else:
+            while True:
+                self._offset = rng.uniform(-self.start_range, self.start_range, 2)
+                if np.abs(self._offset).max() > threshold:
+                    break
+        distance = options.get("distance")
+        self._distance = (float(rng.uniform(*self.distance_range)) if distance is None
+                          else float(distance))
+        if not 0 < self._distance <= 1:
+            raise ValueError(f"distance must be in (0, 1], got {self._distance!r}")
+
+    def act(self, action: Action) -> bool:
+        if action is not Action.CATCH:
+            shift = self.step_size * self.reference_distance / self._distance
+            self._offset = self._offset + shift * np.array(_MOVES[action], dtype=float)
+        if self.drift > 0:
+            self._offset = self._offset + self._rng.normal(0.0, self.drift, 2)
+        return True
+
+    def observe(self, rng: np.random.Generator) -> tuple[NDArray[np.float32], bool]:
+        offset = self._offset
+        if self.observation_noise > 0:
+            offset = offset + rng.normal(0.0, self.observation_noise, 2)
+        seen = bool(np.abs(self._offset).max() <= 1.0)
+        return make_observation(offset[0], offset[1], self._distance), seen
+
+    def true_offset(self) -> tuple[float, float]:
+        return float(self._offset[0]), float(self._offset[1])
+
+    def info(self) -> dict[str, Any]:
+        return {}
+
+    def render(self, mode: str) -> str:
+        size = 11
+        grid = [["." for _ in range(size)] for _ in range(size)]
+        half = size // 2
+        grid[half][half] = "+"
+        col = round(float(np.clip(self._offset[0], -1, 1)) * half) + half
+        row = round(float(np.clip(self._offset[1], -1, 1)) * half) + half
+        grid[row][col] = "O"
+        return "\n".join("".join(r) for r in grid) + "\n"
+
+    def close(self) -> None:
+        pass
+
+
+_MOVES = {Action.LEFT: (-1, 0), Action.RIGHT: (1, 0), Action.UP: (0, -1), Action.DOWN: (0, 1)}
+
+
+class TrackingEnv(gym.Env):
+    """Centre an object in the arm camera by moving the arm, then catch it.
+
+    The rules of every tracking env (module notes); what moves and what is
+    seen is the ``backend``'s.
+
+    Parameters
+    ----------
+    backend : TrackingBackend, optional
+        Default: a :class:`KinematicBackend` built from ``kinematic`` options.
     threshold : float, keyword-only
         Dead-band half width (normalised image units) for state 5.
-    step_size : float, keyword-only
-        Image shift of one move at ``reference_distance``.
-    reference_distance : float, keyword-only
-        Normalised distance at which a move shifts by exactly ``step_size``.
-    distance_range : (float, float), keyword-only
-        Normalised distances an episode's object is drawn from.
-    start_range : float, keyword-only
-        Start offsets are drawn in ``[-start_range, start_range]^2``, outside the dead band.
-    drift : float, keyword-only
-        Standard deviation of the object's own motion per step (0: still object).
-    observation_noise : float, keyword-only
-        Standard deviation of noise on the observed offset.
     max_steps : int, keyword-only
     missed_catch_ends : bool, keyword-only
         Whether CATCH off-centre ends the episode (outcome ``"missed"``).
     reward_table : array_like (5, 5), optional, keyword-only
         ``R[state - 1, action - 1]``; the seed's table by default.
-    render_mode : {"ansi", None}, keyword-only
+    render_mode : str, optional, keyword-only
+        One of the backend's ``render_modes`` ("ansi" for the kinematic one).
+    **kinematic
+        :class:`KinematicBackend` parameters (``step_size``, ``reference_distance``,
+        ``distance_range``, ``start_range``, ``drift``, ``observation_noise``),
+        only without ``backend``.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["ansi"], "render_fps": 10}
 
     def __init__(
         self,
+        backend: TrackingBackend | None = None,
         *,
         threshold: float = 0.1,
-        step_size: float = 0.1,
-        reference_distance: float = 0.5,
-        distance_range: tuple[float, float] = (0.3, 1.0),
-        start_range: float = 0.9,
-        drift: float = 0.0,
-        observation_noise: float = 0.0,
         max_steps: int = 50,
         missed_catch_ends: bool = True,
         reward_table: Any = None,
         render_mode: str | None = None,
+        **kinematic: Any,
     ) -> None:
         super().__init__()
         if not 0 < threshold < 1:
             raise ValueError(f"threshold must be in (0, 1), got {threshold!r}")
-        lo, hi = distance_range
-        if not 0 < lo <= hi <= 1:
-            raise ValueError(
-                f"distance_range must satisfy 0 < lo <= hi <= 1, got {distance_range!r}"
-            )
-        if step_size <= 0 or reference_distance <= 0:
-            raise ValueError(
-                f"step_size and reference_distance must be positive, got "
-                f"{step_size!r}, {reference_distance!r}"
-            )
-        if not threshold < start_range <= 1:
-            raise ValueError(f"start_range must be in (threshold, 1], got {start_range!r}")
-        if drift < 0 or observation_noise < 0:
-            raise ValueError("drift and observation_noise must be >= 0")
         if max_steps < 1:
             raise ValueError(f"max_steps must be >= 1, got {max_steps!r}")
-        if render_mode not in (None, "ansi"):
-            raise ValueError(f"render_mode must be None or 'ansi', got {render_mode!r}")
+        if backend is not None and kinematic:
+            raise ValueError(f"kinematic options {sorted(kinematic)} need the default backend")
+        try:
+            self.backend: TrackingBackend = backend or KinematicBackend(**kinematic)
+        except TypeError as exc:
+            raise ValueError(f"unknown tracking env option: {exc}") from None
+        if isinstance(self.backend, KinematicBackend) and not threshold < self.backend.start_range:
+            raise ValueError(
+                f"start_range must be in (threshold, 1], got {self.backend.start_range!r}"
+            )
+        modes = tuple(self.backend.render_modes)
+        if render_mode not in (None, *modes):
+            raise ValueError(f"render_mode must be None or one of {modes}, got {render_mode!r}")
+        self.metadata = {**type(self).metadata, "render_modes": list(modes)}
         self.threshold = float(threshold)
-        self.step_size = float(step_size)
-        self.reference_distance = float(reference_distance)
-        self.distance_range = (float(lo), float(hi))
-        self.start_range = float(start_range)
-        self.drift = float(drift)
-        self.observation_noise = float(observation_noise)
         self.max_steps = int(max_steps)
         self.missed_catch_ends = bool(missed_catch_ends)
         table = SEED_REWARD if reward_table is None else np.asarray(reward_table, dtype=float)
@@ -229,96 +364,72 @@ class TrackingEnv(gym.Env):
         self.render_mode = render_mode
         self.observation_space = observation_space()
         self.action_space = action_space()
-        self._offset = np.zeros(2)
-        self._distance = 0.5
         self._steps = 0
+        self._started = False
 
     # --- gymnasium API ---
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[NDArray[np.float32], dict[str, Any]]:
-        """Start an episode; ``options`` may fix ``offset`` (ex, ey) and ``distance``."""
+        """Start an episode; the kinematic backend takes ``options`` ``offset`` and ``distance``."""
         super().reset(seed=seed)
-        options = options or {}
-        if "offset" in options:
-            offset = np.asarray(options["offset"], dtype=float)
-            if offset.shape != (2,) or not np.all(np.abs(offset) <= 1):
-                raise ValueError(f"options['offset'] must be (ex, ey) in [-1, 1], got {offset!r}")
-            self._offset = offset.copy()
-        else:
-            while True:
-                self._offset = self.np_random.uniform(-self.start_range, self.start_range, 2)
-                if np.abs(self._offset).max() > self.threshold:
-                    break
-        distance = options.get("distance")
-        self._distance = (
-            float(self.np_random.uniform(*self.distance_range))
-            if distance is None
-            else float(distance)
-        )
-        if not 0 < self._distance <= 1:
-            raise ValueError(f"distance must be in (0, 1], got {self._distance!r}")
+        self.backend.reset(self.np_random, options or {}, threshold=self.threshold)
         self._steps = 0
-        return self._observe(), self._info("running")
+        self._started = True
+        obs, _ = self.backend.observe(self.np_random)
+        return obs, self._info("running")
 
     def step(self, action: int) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        if not self._started:
+            raise RuntimeError("call reset() before step()")
         if not self.action_space.contains(action):
             raise ValueError(f"action must be one of 1..5 (Action values), got {action!r}")
         action = Action(int(action))
-        reward, outcome = score_action(*self._offset, action, threshold=self.threshold,
-                                       reward_table=self.reward_table,
+        reward, outcome = score_action(*self.backend.true_offset(), action,
+                                       threshold=self.threshold, reward_table=self.reward_table,
                                        missed_catch_ends=self.missed_catch_ends)
         self._steps += 1
         terminated = outcome != "running"
-        if action is not Action.CATCH:
-            shift = self.step_size * self.reference_distance / self._distance
-            dx, dy = {
-                Action.LEFT: (-1, 0),
-                Action.RIGHT: (1, 0),
-                Action.UP: (0, -1),
-                Action.DOWN: (0, 1),
-            }[action]
-            self._offset = self._offset + shift * np.array([dx, dy], dtype=float)
-        if self.drift > 0 and not terminated:
-            self._offset = self._offset + self.np_random.normal(0.0, self.drift, 2)
-        if not terminated and np.abs(self._offset).max() > 1.0:
+        reachable = True if terminated else self.backend.act(action)
+        obs, seen = self.backend.observe(self.np_random)
+        if not terminated and not (reachable and seen):
             terminated, outcome = True, "lost"
         truncated = not terminated and self._steps >= self.max_steps
         if truncated:
             outcome = "truncated"
-        return self._observe(), reward, terminated, truncated, self._info(outcome)
+        return obs, reward, terminated, truncated, self._info(outcome)
 
-    def render(self) -> str | None:
-        if self.render_mode != "ansi":
+    def render(self) -> Any:
+        if self.render_mode is None or not self._started:
             return None
-        size = 11
-        grid = [["." for _ in range(size)] for _ in range(size)]
-        half = size // 2
-        grid[half][half] = "+"
-        col = round(float(np.clip(self._offset[0], -1, 1)) * half) + half
-        row = round(float(np.clip(self._offset[1], -1, 1)) * half) + half
-        grid[row][col] = "O"
-        return "\n".join("".join(r) for r in grid) + f"\nstate {self.true_state()}\n"
+        out = self.backend.render(self.render_mode)
+        if isinstance(out, str):
+            out += f"state {self.true_state()}\n"
+        return out
+
+    def close(self) -> None:
+        self.backend.close()
+        self._started = False
 
     # --- helpers ---
 
+    def true_offset(self) -> tuple[float, float]:
+        """The object's true offset ``(ex, ey)`` (evaluation and teachers only)."""
+        return self.backend.true_offset()
+
     def true_state(self) -> int:
         """The seed state of the true (noise-free) offset."""
-        return offset_state(*self._offset, threshold=self.threshold)
-
-    def _observe(self) -> NDArray[np.float32]:
-        offset = self._offset
-        if self.observation_noise > 0:
-            offset = offset + self.np_random.normal(0.0, self.observation_noise, 2)
-        return make_observation(offset[0], offset[1], self._distance)
+        return offset_state(*self.backend.true_offset(), threshold=self.threshold)
 
     def _info(self, outcome: str) -> dict[str, Any]:
+        ex, ey = self.backend.true_offset()
         return {
-            "state": self.true_state(),
-            "offset": (float(self._offset[0]), float(self._offset[1])),
+            "state": offset_state(ex, ey, threshold=self.threshold),
+            "offset": (float(ex), float(ey)),
             "outcome": outcome,
             "steps": self._steps,
+            **self.backend.info(),
         }
 
 
