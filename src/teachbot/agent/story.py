@@ -71,8 +71,8 @@ class StoryParams:
         An object counts as visible in the head camera from this many pixels.
     track_seconds_needed : float
         Longest stretch the tracked object must stay in the arm camera.
-    push_speed : float
-        How fast the person slides the tracked object sideways, m/s.
+    push_speed, push_seconds : float
+        How fast (m/s) and for how long the person slides the tracked object sideways.
     turn_degrees : float
         How far the base turns before the recognition questions (and back after).
     views : int
@@ -90,6 +90,7 @@ class StoryParams:
     min_visible_pixels: int = 40
     track_seconds_needed: float = 2.0
     push_speed: float = 0.02
+    push_seconds: float = 4.0
     turn_degrees: float = 12.0
     views: int = 4
     video_fps: float = 6.0
@@ -376,11 +377,13 @@ class StoryContext:
         """Close a question the robot is still waiting on: the person answers a
         check with yes (or no when the robot was wrong), anything else is cancelled."""
         state = getattr(self.controller, "state", "idle")
+        arabic = bool(self.turns) and self.turns[-1].language == "ar"
         if state.endswith("confirm"):
-            self.say(step, "yes" if right else "no")
+            words = ("نعم", "لا") if arabic else ("yes", "no")
+            self.say(step, words[0] if right else words[1])
             state = getattr(self.controller, "state", "idle")
         if state != "idle":
-            self.say(step, "cancel")
+            self.say(step, "إلغاء" if arabic else "cancel")
 
     def _frame(self, index: int) -> str:
         import cv2
@@ -531,6 +534,14 @@ def _turn_base(ctx: StoryContext, degrees: float) -> None:
     world.wait(0.3)
 
 
+def _turn_side(ctx: StoryContext) -> float:
+    """+1 (left) or -1 (right): the person asks the robot to turn towards the
+    taught objects, so that both stay in view from the new heading."""
+    masks = truth_judge.visible_objects(ctx.world, min_pixels=1)
+    xs = [truth_judge.image_band(masks[c.name])[1] for c in ctx.cast.values() if c.name in masks]
+    return 1.0 if not xs or float(np.mean(xs)) < 0.5 else -1.0
+
+
 def _move(ctx: StoryContext, step: str, degrees: float) -> dict:
     """Ask the robot to turn; if the dialogue cannot drive yet, the runner turns the
     base (and says so in the step's detail). Judged by the true base pose."""
@@ -599,27 +610,30 @@ def definite_ar(phrase: str) -> str:
 
 
 def _place(ctx: StoryContext, who: Character) -> dict:
-    ctx.say("recognise", f"the {who.word_en} is in the kitchen")
+    """The person tells where the object belongs; judged by the robot's memory
+    (the place is stored for that object) and by the reply confirming it."""
+    turn, _ = ctx.say("recognise", f"the {who.word_en} is in the kitchen")
     ctx.settle("recognise")
     answer = ctx.controller.store.where_is(type=who.concept)
     chain = list(answer.chain) if answer is not None else []
-    turn, _ = ctx.say("recognise", f"where is the {who.word_en}?")
-    ctx.settle("recognise")
-    ok = "kitchen" in chain and "kitchen" in turn.reply
-    return {"ok": ok, "cause": None if ok else "place_not_learned", "memory": chain}
+    confirmed = "kitchen" in turn.reply and bool(turn.learned)
+    ok = "kitchen" in chain and confirmed
+    cause = None if ok else ("not_in_memory" if "kitchen" not in chain else "not_confirmed")
+    return {"ok": ok, "cause": cause, "memory": chain, "learned": list(turn.learned)}
 
 
 def step_recognise(ctx: StoryContext) -> StepResult:
     if len(ctx.cast) < 2:
         return StepResult("recognise", False, "nothing_taught")
-    detail: dict[str, Any] = {"move": _move(ctx, "recognise", ctx.params.turn_degrees)}
+    degrees = ctx.params.turn_degrees * _turn_side(ctx)
+    detail: dict[str, Any] = {"move": _move(ctx, "recognise", degrees)}
     moved = abs(detail["move"]["true_degrees"]) >= ctx.params.turn_degrees / 2
     for lang in ("en", "ar"):
         who = ctx.cast[lang]
         detail[f"what_{lang}"] = _what(ctx, who, lang)
         detail[f"where_{lang}"] = _where(ctx, who, lang)
     detail["place"] = _place(ctx, ctx.cast["en"])
-    detail["move_back"] = _move(ctx, "recognise", -ctx.params.turn_degrees)
+    detail["move_back"] = _move(ctx, "recognise", -degrees)
     parts = [k for k, v in detail.items() if isinstance(v, dict) and "ok" in v and not v["ok"]]
     if not moved:
         parts.insert(0, "move")
@@ -634,7 +648,8 @@ def step_track(ctx: StoryContext) -> StepResult:
     monitor = truth_judge.InViewMonitor(who.name)
     # The person slides it to the robot's left once the arm camera has it.
     slider = truth_judge.Slider(ctx.world, who.name, (0.0, ctx.params.push_speed),
-                                gate=lambda: monitor.first_seen() is not None)
+                                gate=lambda: monitor.first_seen() is not None,
+                                max_distance=ctx.params.push_speed * ctx.params.push_seconds)
     ctx.world.listeners += [monitor, slider]
     monitor.on = slider.on = ctx.recording = True
     try:
@@ -741,23 +756,66 @@ def qlearning_curve(*, episodes: int = 60, seed: int = 0) -> dict:
     return out
 
 
-def pid_step(*, dt: float = 0.001, duration: float = 0.3) -> dict:
-    """Unit step of the servo plant 400/(s^2+50s) under the tuned PID and the seed's gains."""
-    from teachbot.control.servo import servo_plant
-    from teachbot.control.tuning import simulate_step, tune_pid
+def _adapter_servo_gains(plant: Any, dt: float) -> tuple[tuple[float, float, float], str]:
+    """The project's tuned servo gains: the stored ones of the joint servo loop when
+    it exists, else a short run of the tuner."""
+    try:
+        from teachbot.control.servo_loop import TUNED_SERVO_GAINS
+
+        return tuple(TUNED_SERVO_GAINS), "control.servo_loop.TUNED_SERVO_GAINS"
+    except ImportError:
+        from teachbot.control.tuning import tune_pid
+
+        return tune_pid(plant, dt=dt, maxiter=15).gains, "control.tuning.tune_pid"
+
+
+def sim_joint_step(settings: Settings, *, joint: str = "yaw", step: float = 0.1,
+                   duration: float = 0.3) -> dict | None:
+    """Step response of one simulated arm joint under the servo loop the
+    simulator runs (physics rate), normalised to a unit step; None if the
+    simulator cannot start here."""
+    from teachbot.robot.sim.world import SimWorld
+
+    try:
+        world = SimWorld(gl_backend=settings.sim.gl_backend or None)
+    except Exception:  # MuJoCo / GL start-up errors come in many types
+        return None
+    with world:
+        q0 = world.joint_states().positions[joint]
+        world.set_joint_targets({joint: q0 - step})
+        dt = float(world.model.opt.timestep)
+        t, y = [0.0], [0.0]
+        for k in range(1, round(duration / dt) + 1):
+            world.step(1)
+            t.append(round(k * dt, 5))
+            y.append(round((q0 - world.joint_states().positions[joint]) / step, 4))
+        return {"t": t[::2], "y": y[::2], "mode": getattr(world, "mode", "?"), "joint": joint}
+
+
+def pid_step(settings: Settings | None = None, *, dt: float = 0.001, duration: float = 0.3
+             ) -> dict:
+    """Unit step of the servo plant 400/(s^2+50s) under the tuned PID and the seed's
+    gains (sampled loop), and of a simulated joint when the simulator runs."""
+    from teachbot.control.servo import servo_plant, step_metrics
+    from teachbot.control.tuning import simulate_step
 
     plant = servo_plant()
-    tuned = tune_pid(plant, dt=dt, maxiter=15)
-    t, y, _ = simulate_step(tuned.gains, plant, dt=dt, duration=duration,
-                            output_limits=tuned.output_limits)
+    gains, source = _adapter_servo_gains(plant, dt)
+    limits = (-10.0, 10.0)
+    t, y, _ = simulate_step(gains, plant, dt=dt, duration=duration, output_limits=limits)
     seed_gains = (5.8, 0.041, 4.98)
-    _ts, ys, _ = simulate_step(seed_gains, plant, dt=dt, duration=duration,
-                              output_limits=tuned.output_limits)
+    _, ys, _ = simulate_step(seed_gains, plant, dt=dt, duration=duration, output_limits=limits)
     keep = slice(None, None, 2)
-    return {"dt": dt, "tuned_gains": [round(g, 4) for g in tuned.gains],
-            "tuned_metrics": {k: round(float(v), 4) for k, v in tuned.metrics.as_dict().items()},
-            "t": t[keep].round(4).tolist(), "tuned": y[keep].round(4).tolist(),
-            "seed_gains": list(seed_gains), "seed": ys[keep].round(4).tolist()}
+    metrics = step_metrics(t, y, final_value=1.0).as_dict()
+    out = {"dt": dt, "tuned_gains": [round(g, 4) for g in gains], "gains_from": source,
+           "tuned_metrics": {k: round(float(v), 4) for k, v in metrics.items()},
+           "t": t[keep].round(4).tolist(), "tuned": y[keep].round(4).tolist(),
+           "seed_gains": list(seed_gains), "seed": ys[keep].round(4).tolist(), "extra": {}}
+    joint = sim_joint_step(settings or Settings())
+    if joint is not None:
+        label = f"MuJoCo {joint['joint']} joint (mode {joint['mode']})"
+        out["extra"][label] = {"t": joint["t"], "y": joint["y"]}
+    return out
 
 
 # ---------------------------------------------------------------------------
@@ -814,7 +872,7 @@ def run_story(params: StoryParams, out: str | Path, *, settings: Settings | None
     finally:
         ctx.close()
     t0 = time.perf_counter()
-    figures = {"qlearning": qlearning_curve(), "pid": pid_step()}
+    figures = {"qlearning": qlearning_curve(), "pid": pid_step(ctx.settings)}
     figures["seconds"] = round(time.perf_counter() - t0, 2)
     files = {"memory": "memory.db"}
     video = _write_video(ctx)

@@ -230,11 +230,11 @@ class InViewMonitor:
 
 class Slider:
     """The scripted person slides an object sideways (``velocity`` m/s, world
-    x/y) through its free joint while :attr:`on` and ``gate()`` (if given) holds,
-    e.g. once the robot has the object in its arm camera."""
+    x/y) while :attr:`on` and ``gate()`` (if given) holds, e.g. once the robot
+    has the object in its arm camera, for at most ``max_distance`` metres."""
 
     def __init__(self, world: Any, name: str, velocity: tuple[float, float],
-                 gate: Any = None) -> None:
+                 gate: Any = None, max_distance: float = math.inf) -> None:
         mj = world._mj  # the simulator's own handle: the person's hand, not the robot
         joint = mj.mj_name2id(world.model, mj.mjtObj.mjOBJ_JOINT, f"{name}_free")
         if joint < 0:
@@ -242,12 +242,18 @@ class Slider:
         self.qadr = int(world.model.jnt_qposadr[joint])
         self.dadr = int(world.model.jnt_dofadr[joint])
         self.velocity = np.asarray(velocity, dtype=float)
+        self.name = name
         self.gate = gate
+        self.max_distance = float(max_distance)
         self.on = False
         self.moved = 0.0
 
     def __call__(self, world: Any) -> None:
-        if self.on and (self.gate is None or self.gate()):
-            world.data.qpos[self.qadr:self.qadr + 2] += self.velocity * world.control_dt
-            world.data.qvel[self.dadr:self.dadr + 6] = 0.0
+        if self.on and self.moved < self.max_distance and (self.gate is None or self.gate()):
+            shift = self.velocity * world.control_dt
+            if hasattr(world.truth, "move_object"):
+                world.truth.move_object(self.name, shift=shift)
+            else:
+                world.data.qpos[self.qadr:self.qadr + 2] += shift
+                world.data.qvel[self.dadr:self.dadr + 6] = 0.0
             self.moved += float(np.linalg.norm(self.velocity)) * world.control_dt
