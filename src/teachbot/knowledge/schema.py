@@ -65,10 +65,6 @@ ORIGINS = ("seed", "dialogue", "import", "upgrade", "perception")
 #: Longest name or word stored (the columns are String(200); PostgreSQL enforces it).
 MAX_NAME = 200
 
-#: Longest word or name a person teaches or an import may bring (the dialogue's
-#: limit too): longer text is refused, not clipped.
-MAX_WORD = 64
-
 
 def clip_name(name: str) -> str:
     """A name as stored and looked up: at most :data:`MAX_NAME` characters."""

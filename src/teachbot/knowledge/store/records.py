@@ -29,6 +29,13 @@ def normalise_word(text_: str, language: str) -> str:
     return clip_name(" ".join(word.casefold().split()))
 
 
+def canonical_name(name: str) -> str:
+    """A concept name as stored: English names normalised like words, others NFC-trimmed."""
+    if name.isascii():
+        return normalise_word(name, "en")
+    return clip_name(unicodedata.normalize("NFC", name).strip())
+
+
 def now_utc() -> datetime:
     """The default clock: an aware UTC ``datetime``."""
     return datetime.now(UTC)

@@ -6,14 +6,13 @@ rows and logs what it learned.
 
 from __future__ import annotations
 
-import unicodedata
 from collections.abc import Mapping, Sequence
 
 from sqlalchemy import delete, select
 from sqlalchemy.orm import Session
 
 from teachbot.knowledge import ontology
-from teachbot.knowledge.schema import PLACE_LEVELS, ConceptProperty, IsA, ObjectRecord, clip_name
+from teachbot.knowledge.schema import PLACE_LEVELS, ConceptProperty, IsA, ObjectRecord
 from teachbot.knowledge.store import queries
 from teachbot.knowledge.store.errors import KnowledgeStoreError
 from teachbot.knowledge.store.graph import (
@@ -24,16 +23,9 @@ from teachbot.knowledge.store.graph import (
     find_concept,
     log_event,
 )
-from teachbot.knowledge.store.records import ROOT_CONCEPT, as_list, normalise_word
+from teachbot.knowledge.store.records import ROOT_CONCEPT, as_list, canonical_name, normalise_word
 
 LANGUAGES = ("en", "ar")
-
-
-def canonical_name(name: str) -> str:
-    """A concept name as stored: English names normalised like words, others NFC-trimmed."""
-    if name.isascii():
-        return normalise_word(name, "en")
-    return clip_name(unicodedata.normalize("NFC", name).strip())
 
 
 def _link_parent(
