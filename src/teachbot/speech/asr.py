@@ -142,6 +142,7 @@ def command_jsgf(
     *,
     templates: Sequence[str] = COMMAND_TEMPLATES,
     name: str = "commands",
+    weights: Mapping[str, float] | None = None,
 ) -> str:
     """A JSGF grammar of command templates filled with word lists.
 
@@ -153,6 +154,9 @@ def command_jsgf(
         template is left out; optional ``[..]`` parts with an empty slot are removed.
     templates : sequence of str
         JSGF right-hand sides using ``<slot>`` references.
+    weights : mapping of template to float, optional
+        JSGF alternative weights (default 1): an expected answer can be made
+        likelier than a whole command while a question is pending.
     """
     rules, used = [], _usable_templates(words, templates)
     if not used:
@@ -160,7 +164,15 @@ def command_jsgf(
     for slot in sorted({s for t in used for s in re.findall(r"<(\w+)>", t)}):
         forms = sorted({" ".join(w.lower().split()) for w in words[slot]})
         rules.append(f"<{slot}> = {_alternatives(forms)};")
-    body = " | ".join(f"({t})" for t in used)
+    if weights:
+        # each template's weight goes to its trimmed form (empty optional slots removed)
+        trimmed_weight = {}
+        for template in templates:
+            for form in _usable_templates(words, [template]):
+                trimmed_weight.setdefault(form, float(weights.get(template, 1.0)))
+        body = " | ".join(f"/{trimmed_weight.get(t, 1.0):g}/ ({t})" for t in used)
+    else:
+        body = " | ".join(f"({t})" for t in used)
     return f"#JSGF V1.0;\ngrammar {name};\npublic <command> = {body};\n" + "\n".join(rules) + "\n"
 
 
@@ -238,6 +250,7 @@ class GrammarRecogniser:
         min_confidence: float = DEFAULT_MIN_CONFIDENCE,
         language_weight: float | None = None,
         decoder_options: Mapping[str, object] | None = None,
+        weights: Mapping[str, float] | None = None,
     ) -> GrammarRecogniser:
         """A recogniser for command templates over word lists (verbs, colours, things...).
 
@@ -249,7 +262,7 @@ class GrammarRecogniser:
         )
         kept = {slot: probe.known_phrases(list(forms)) for slot, forms in words.items()}
         return cls(
-            command_jsgf(kept, templates=templates),
+            command_jsgf(kept, templates=templates, weights=weights),
             language=language,
             min_confidence=min_confidence,
             accepts=grammar_regex(kept, templates),

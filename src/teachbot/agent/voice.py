@@ -1,0 +1,182 @@
+"""The robot's ears and voice in the conversation (seed 002: PocketSphinx in, speech out).
+
+:class:`VoiceChannel` turns an utterance of audio into a text turn of the
+same conversation: it decodes with a JSGF grammar generated from the
+lexicon (learned words included) and from what the dialogue is waiting for
+(an answer to the pending question may be a bare name, "yes", a colour ...),
+and rebuilds that grammar whenever the words or the question change.
+Speech outside the grammar, or decoded with low confidence, is rejected: the
+robot says it did not catch that and acts on nothing.
+
+A new name cannot be recognised before it is in a grammar, so when the robot
+waits for a name and the speech is rejected it asks the person to type it;
+once typed and learned, the word is in every later grammar.
+
+Only English is decoded: no Arabic acoustic model ships with PocketSphinx.
+Arabic is spoken (espeak-ng / MBROLA) and typed.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections import defaultdict
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
+
+from teachbot.speech.asr import COMMAND_TEMPLATES, GrammarRecogniser, Recognition
+from teachbot.speech.tts import Audio
+
+# Grammar slots (the names speech.asr's templates use) -> the lexicon kinds filling them.
+LEXICON_SLOTS: Mapping[str, tuple[str, ...]] = {
+    "verb": ("verb",),
+    "colour": ("colour",),
+    "thing": ("type", "shape"),
+    "shape": ("shape",),
+    "place": ("place",),
+    "size": ("size",),
+    "answer": ("answer",),
+}
+
+#: Commands and questions beyond speech.asr's: the ones a person says most to
+#: this robot (issue 15 found "what is this", "describe the scene", "stop" and
+#: "track the red cube" rejected by the old grammar).
+CONVERSATION_TEMPLATES: tuple[str, ...] = (
+    *COMMAND_TEMPLATES,
+    "(what | which) (object | thing) is (this | that)",
+    "what is (this | that) [<colour>] [<thing>]",
+    "(describe the (scene | table) | describe what you see | what do you see)",
+    "(stop | cancel | never mind)",
+    "track the [<colour>] <thing>",
+    "put the [<colour>] <thing> (on | in) the <place>",
+    "(turn | go) (left | right)",
+    "(go | move) (forward | back | backward)",
+    "the [<colour>] <thing> is (in | on) the <place>",
+)
+
+#: One-word commands are easily swallowed by longer paths through noise.
+SHORT_COMMANDS = ("(stop | cancel | never mind)", "<answer>")
+SHORT_COMMAND_WEIGHT = 5.0
+ANSWER_WEIGHT = 20.0
+
+#: What may answer each kind of pending question, by a word in the state name
+#: (the dialogue's waiting states are named like ``teach_name``, ``learn_colour``).
+ANSWER_TEMPLATES: Mapping[str, tuple[str, ...]] = {
+    "confirm": ("(yes | no | right | wrong)", "no (it is | it's) a [<colour>] <thing>",
+                "no [<colour>] <thing>"),
+    "name": ("[<colour>] <thing>", "(it is | it's | this is) a [<colour>] <thing>"),
+    "type": ("[<colour>] <thing>", "(it is | it's) a [<colour>] <thing>"),
+    "meaning": ("[<colour>] <thing>", "(it is | it's) a [<colour>] <thing>"),
+    "category": ("[a | an] <thing>", "(it is | it's) a <thing>"),
+    "colour": ("<colour>", "(it is | it's) <colour>"),
+    "shape": ("<shape>", "(it is | it's) a <shape>"),
+    "place": ("[(in | on) the] <place>", "(it is | it's) (in | on) the <place>"),
+    "missing": ("[the] [<colour>] <thing>", "[(in | on) the] <place>"),
+}
+
+#: States whose answer is a name the grammar may not contain yet.
+NAME_STATES = ("name", "type", "meaning")
+
+
+def slot_words(forms: Iterable[tuple[str, str, str]]) -> dict[str, list[str]]:
+    """``(form, concept, kind)`` triples (``Lexicon.forms("en")``) to word lists per slot."""
+    by_kind: dict[str, list[str]] = defaultdict(list)
+    for form, _concept, kind in forms:
+        by_kind[kind].append(form)
+    return {slot: [f for k in kinds for f in by_kind[k]] for slot, kinds in LEXICON_SLOTS.items()}
+
+
+def templates_for(state: str) -> tuple[str, ...]:
+    """The grammar templates while the dialogue is in ``state``.
+
+    Every state accepts whole commands (a new command interrupts a question);
+    a waiting state adds the short answers its question expects.
+    """
+    extra: list[str] = []
+    for key, answers in ANSWER_TEMPLATES.items():
+        if key in state.split("_"):
+            extra += answers
+    return (*CONVERSATION_TEMPLATES, *extra)
+
+
+@dataclass(frozen=True)
+class Heard:
+    """One utterance as the voice channel understood it.
+
+    ``text`` is what goes into the conversation (None when rejected);
+    ``reply`` is what the robot says instead when rejected.
+    """
+
+    recognition: Recognition
+    text: str | None
+    reply: str | None
+    grammar_state: str
+
+
+class VoiceChannel:
+    """Decode utterances against a grammar that follows the conversation.
+
+    Parameters
+    ----------
+    forms : callable
+        Returns the English ``(form, concept, kind)`` triples now known
+        (``lambda: lexicon.forms("en")``): called every turn, so learned words
+        reach the grammar.
+    state : callable
+        Returns the dialogue's state name now (``lambda: controller.state``).
+    min_confidence : float
+        Lattice posterior below which a decode is rejected.
+    recogniser_factory : callable, optional
+        ``(words, templates) -> GrammarRecogniser``; injectable for tests.
+    """
+
+    def __init__(
+        self,
+        forms: Callable[[], Sequence[tuple[str, str, str]]],
+        state: Callable[[], str],
+        *,
+        min_confidence: float = 0.0,
+        recogniser_factory: Callable[..., GrammarRecogniser] | None = None,
+    ) -> None:
+        self._forms = forms
+        self._state = state
+        self.min_confidence = float(min_confidence)
+        self._factory = recogniser_factory or self._build
+        self._key: tuple | None = None
+        self._recogniser: GrammarRecogniser | None = None
+        self.rebuilds = 0
+
+    def _build(self, words: Mapping[str, Sequence[str]], templates: Sequence[str]
+               ) -> GrammarRecogniser:
+        # While a question is pending its short answers are likelier than a command.
+        weights = {t: ANSWER_WEIGHT for t in templates if t not in CONVERSATION_TEMPLATES}
+        weights.update({t: SHORT_COMMAND_WEIGHT for t in SHORT_COMMANDS})
+        with warnings.catch_warnings():  # forms missing from the CMU dictionary are dropped
+            warnings.simplefilter("ignore", UserWarning)
+            return GrammarRecogniser.from_words(words, templates=templates, weights=weights,
+                                                min_confidence=self.min_confidence)
+
+    def recogniser(self) -> GrammarRecogniser:
+        """The recogniser for the words and state now (rebuilt only when they changed)."""
+        forms = list(self._forms())
+        state = self._state() or "idle"
+        words = slot_words(forms)
+        templates = templates_for(state)
+        key = (tuple(sorted((s, tuple(sorted(set(w)))) for s, w in words.items())), templates)
+        if key != self._key or self._recogniser is None:
+            self._recogniser = self._factory(words, templates)
+            self._key = key
+            self.rebuilds += 1
+        return self._recogniser
+
+    def hear(self, audio: Audio) -> Heard:
+        """Decode one utterance; rejected speech gives a reply, not a turn."""
+        state = self._state() or "idle"
+        result = self.recogniser().recognise(audio)
+        if not result.rejected and result.text:
+            return Heard(result, result.text, None, state)
+        if any(key in state.split("_") for key in NAME_STATES):
+            reply = ("I did not catch that name. A new word is not in what I can hear yet: "
+                     "please type it, and from then on I will hear it.")
+        else:
+            reply = "Sorry, I did not catch that. Please say it again."
+        return Heard(result, None, reply, state)

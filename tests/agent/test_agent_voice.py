@@ -1,0 +1,65 @@
+"""The voice channel: real espeak-ng speech decoded by PocketSphinx with a grammar that
+follows the conversation (learned words, the pending question)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from teachbot.agent.voice import VoiceChannel, templates_for
+from teachbot.language import Lexicon
+from teachbot.speech.tts import Audio, synthesise
+
+
+def _spoken(text: str) -> Audio:
+    audio = synthesise(text)
+    noise = np.random.default_rng(0).normal(0, 30, audio.samples.shape)
+    return Audio(np.clip(audio.samples + noise, -32768, 32767).astype(np.int16),
+                 audio.sample_rate)
+
+
+def test_commands_the_old_grammar_rejected_are_heard():
+    from teachbot.language import parse
+
+    lexicon = Lexicon()
+    ears = VoiceChannel(lambda: lexicon.forms("en"), lambda: "idle")
+    for said in ("what is this", "describe the scene", "stop", "track the red cube"):
+        heard = ears.hear(_spoken(said))
+        assert heard.text is not None, (said, heard.recognition)
+        assert parse(heard.text, language="en").intent == parse(said, language="en").intent, (
+            said, heard.recognition)
+
+
+def test_a_pending_question_adds_its_short_answers():
+    assert "(yes | no | right | wrong)" in templates_for("classify_confirm")
+    assert "<colour>" in templates_for("learn_colour")
+    assert "<colour>" not in templates_for("idle")
+    state = ["learn_colour"]
+    lexicon = Lexicon()
+    ears = VoiceChannel(lambda: lexicon.forms("en"), lambda: state[0])
+    assert ears.hear(_spoken("red")).text == "red"
+    assert ears.hear(_spoken("it is blue")).text == "it is blue"
+
+
+def test_a_learned_word_enters_the_grammar_and_the_grammar_is_rebuilt_once():
+    lexicon = Lexicon()
+    ears = VoiceChannel(lambda: lexicon.forms("en"), lambda: "idle")
+    ears.recogniser()
+    ears.recogniser()
+    assert ears.rebuilds == 1
+    before = ears.hear(_spoken("find the red kettle"))
+    assert before.text != "find the red kettle"
+    lexicon.add("kettle", "en", "kettle", kind="type")
+    after = ears.hear(_spoken("find the red kettle"))
+    assert ears.rebuilds == 2
+    assert after.text in ("find the red kettle", "finds the red kettle")
+
+
+def test_rejected_speech_while_waiting_for_a_name_asks_to_type_it():
+    lexicon = Lexicon()
+    ears = VoiceChannel(lambda: lexicon.forms("en"), lambda: "teach_name",
+                        min_confidence=1.1)  # nothing can pass: every decode is rejected
+    heard = ears.hear(_spoken("kettle"))
+    assert heard.text is None
+    assert "type it" in heard.reply
+    ears_idle = VoiceChannel(lambda: lexicon.forms("en"), lambda: "idle", min_confidence=1.1)
+    assert "did not catch" in ears_idle.hear(_spoken("find the ball")).reply
