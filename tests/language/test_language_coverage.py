@@ -22,10 +22,11 @@ def _feminine(noun: str) -> bool:
 def test_every_type_with_every_colour(kind):
     for colour in COLOURS:
         english = parse(f"please find the {colour.en[0]} {kind.en[0]}", LEXICON)
-        noun = kind.ar[0]
+        noun = " ".join("ال" + w for w in kind.ar[0].split())  # الجسم الكروي
         # Arabic adjectives agree with the noun: masculine form first, feminine second.
-        adjective = colour.ar[1] if _feminine(noun) and len(colour.ar) > 1 else colour.ar[0]
-        arabic = parse(f"من فضلك ابحث عن ال{noun} ال{adjective}", LEXICON)
+        feminine = LEXICON.gender(kind.concept) == "f"
+        adjective = colour.ar[1] if feminine and len(colour.ar) > 1 else colour.ar[0]
+        arabic = parse(f"من فضلك ابحث عن {noun} ال{adjective}", LEXICON)
         for command in (english, arabic):
             assert command.intent == Intent.FIND, command.text
             assert (command.object.type, command.object.colour) == (kind.concept, colour.concept), (

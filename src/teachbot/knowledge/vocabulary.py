@@ -265,6 +265,23 @@ _TYPES = (
     ),
 )
 
+# Every kind the simulated scenes hold (issue 10), so a command can name it.
+_KINDS = (
+    _E("tray", "type", ("tray", "trays"), ("صينية", "صواني", "صينيه"), ("container",),
+       (("shape", "rectangle"), ("used_for", "storing"))),
+    _E("prism", "type", ("prism", "prisms", "wedge"), ("منشور", "موشور", "منشورات"), ("toy",),
+       (("shape", "triangle"),)),
+    _E("disc", "type", ("disc", "discs", "disk", "disks", "puck"), ("قرص", "أقراص"), ("toy",),
+       (("shape", "circle"),)),
+    _E("can", "type", ("can", "cans", "tin", "tins"),
+       ("تنكة", "علبة معدنية", "علبة صفيح", "علب معدنية", "تنكات"), ("container",),
+       (("shape", "rectangle"),)),
+    _E("cylinder", "type", ("cylinder", "cylinders"), ("أسطوانة", "اسطوانة", "أسطوانات"),
+       ("toy",), (("shape", "rectangle"),)),
+    _E("sphere", "type", ("sphere", "spheres"), ("كرة مصمتة", "جسم كروي"), ("toy",),
+       (("shape", "circle"),)),
+)  # fmt: skip
+
 _PLACES = (
     _E("kitchen", "place", ("kitchen",), ("مطبخ",), ("room",)),
     _E(
@@ -286,6 +303,15 @@ _PLACES = (
     _E("shelf", "place", ("shelf", "shelves"), ("رف", "رفوف"), ("furniture",)),
     _E("chair", "place", ("chair", "chairs"), ("كرسي", "كراسي"), ("furniture",)),
     _E("floor", "place", ("floor", "ground"), ("أرض", "أرضية"), ("furniture",)),
+    # Household rooms and furniture people send a robot to (issue 9 section 6).
+    _E("closet", "place", ("closet", "closets"), ("خزانة", "خزانة الملابس"), ("furniture",)),
+    _E("dining_room", "place", ("dining room",), ("غرفة الطعام", "غرفة السفرة"), ("room",)),
+    _E("hallway", "place", ("hallway", "hall", "corridor"), ("ممر", "رواق", "ردهة"), ("room",)),
+    _E("sofa", "place", ("sofa", "couch", "settee"), ("أريكة", "كنبة", "كنبه"), ("furniture",)),
+    _E("drawer", "place", ("drawer", "drawers"), ("درج", "جارور"), ("furniture",)),
+    _E("fridge", "place", ("fridge", "refrigerator"), ("ثلاجة", "براد"), ("furniture",)),
+    _E("bed", "place", ("bed",), ("سرير",), ("furniture",)),
+    _E("sink", "place", ("sink", "washbasin"), ("مغسلة", "حوض"), ("furniture",)),
 )
 
 _SIZES = (
@@ -464,8 +490,24 @@ _VERBS = (
     _E(
         "put",
         "verb",
-        ("put", "place", "set", "puts", "move", "lay"),
-        ("ضع", "ضعي", "ضعوا", "تضع", "حط", "انقل", "تنقل", "أعد", "أرجع", "ارجع"),
+        ("put", "place", "set", "puts", "move", "lay", "leave", "hang", "hang up"),
+        (
+            "ضع",
+            "ضعي",
+            "ضعوا",
+            "تضع",
+            "حط",
+            "حطي",
+            "انقل",
+            "تنقل",
+            "أعد",
+            "أرجع",
+            "ارجع",
+            "علق",
+            "علقي",
+            "تعلق",
+            "خزن",
+        ),
     ),
     _E(
         "stop",
@@ -544,6 +586,7 @@ SEED_VOCABULARY: tuple[VocabularyEntry, ...] = (
     + _SHAPES
     + _CATEGORIES
     + _TYPES
+    + _KINDS
     + _PLACES
     + _SIZES
     + _FUNCTIONS
@@ -576,6 +619,12 @@ AR_GENDER: dict[str, str] = {
     # shape nouns
     "دائرة": "f", "مربع": "m", "مستطيل": "m", "مثلث": "m", "هرم": "m", "أسطوانة": "f",
     # feminine without a feminine ending, masculine with one
+    # kinds of the simulated scenes and household places
+    "صينية": "f", "منشور": "m", "موشور": "m", "قرص": "m", "علبة معدنية": "f", "علبة صفيح": "f",
+    "تنكة": "f", "كرة مصمتة": "f", "جسم كروي": "m", "خزانة": "f", "خزانة الملابس": "f",
+    "غرفة الطعام": "f", "غرفة السفرة": "f", "ممر": "m", "رواق": "m", "ردهة": "f", "أريكة": "f",
+    "كنبة": "f", "درج": "m", "جارور": "m", "ثلاجة": "f", "براد": "m", "سرير": "m",
+    "مغسلة": "f", "حوض": "m",
     "شمس": "f", "يد": "f", "عين": "f", "نار": "f", "دار": "f", "ماء": "m", "مستشفى": "m",
     "مقهى": "m", "سماء": "f", "حذاء": "m", "غطاء": "m", "إناء": "m", "دواء": "m",
 }  # fmt: skip
@@ -590,4 +639,83 @@ AR_PLURAL: dict[str, str] = {
     "وعاء": "أوعية", "مكان": "أماكن", "غرفة": "غرف", "طاولة": "طاولات", "رف": "رفوف",
     "كرسي": "كراسي", "دائرة": "دوائر", "مربع": "مربعات", "مستطيل": "مستطيلات",
     "مثلث": "مثلثات", "فاكهة": "فواكه", "ثمرة": "ثمار", "جسم": "أجسام", "غرض": "أغراض",
+    "صينية": "صواني", "قرص": "أقراص", "أسطوانة": "أسطوانات", "منشور": "منشورات",
+    "خزانة": "خزائن", "ممر": "ممرات", "أريكة": "أرائك", "درج": "أدراج", "سرير": "أسرة",
 }  # fmt: skip
+
+# Household object nouns the robot knows as nouns but has no concept (nor any
+# picture) for yet: "bring me the phone" is a command about a phone, and the
+# dialogue offers to learn what one looks like (issue 9 section 6). One line
+# a noun: English forms | Arabic forms (singular first) | Arabic gender. English
+# nouns not listed are still told from other words by lemminflect's
+# dictionary (its data ships inside the wheel); Arabic ones by position.
+_HOUSEHOLD = """
+phone phones mobile cellphone smartphone telephone | هاتف جوال موبايل تلفون تليفون | m
+laptop laptops computer computers | حاسوب لابتوب كمبيوتر حاسب | m
+plate plates dish dishes saucer | صحن صحون طبق أطباق | m
+towel towels | منشفة مناشف فوطة بشكير | f
+remote remotes remote control | ريموت جهاز التحكم | m
+coat coats overcoat | معطف معاطف بالطو | m
+key keys | مفتاح مفاتيح | m
+glasses spectacles sunglasses | نظارة نظارات | f
+jumper jumpers pullover hoodie | كنزة كنزات | f
+fork forks | شوكة شوك | f
+spoon spoons teaspoon tablespoon | ملعقة ملاعق | f
+knife knives | سكين سكاكين | m
+shirt shirts t-shirt blouse | قميص قمصان | m
+bag bags handbag purse | حقيبة حقائب شنطة | f
+pillow pillows | وسادة وسائد | f
+blanket blankets duvet quilt | بطانية بطانيات لحاف | f
+lamp lamps light | مصباح مصابيح لمبة | m
+charger chargers cable | شاحن شواحن كابل | m
+wallet wallets | محفظة محافظ | f
+umbrella umbrellas | مظلة مظلات شمسية | f
+jacket jackets | سترة جاكيت جاكيت | f
+hat hats cap caps | قبعة قبعات طاقية | f
+newspaper newspapers paper | جريدة جرائد ورقة | f
+bowl bowls | زبدية سلطانية | f
+tablet tablets ipad | جهاز لوحي تابلت | m
+sock socks | جورب جوارب شراب | m
+scarf scarves | وشاح شال | m
+toothbrush toothbrushes | فرشاة فرشاة أسنان | f
+toothpaste | معجون أسنان معجون | m
+soap | صابون صابونة | m
+watch watches | ساعة ساعات | f
+clock clocks | منبه | m
+notebook notebooks | دفتر دفاتر | m
+television tv | تلفاز تلفزيون | m
+trousers pants jeans | بنطال بنطلون | m
+skirt skirts | تنورة | f
+boots boot | جزمة بوت | f
+tie ties | ربطة عنق | f
+bread | خبز | m
+milk | حليب | m
+water | ماء مياه | m
+juice | عصير | m
+coffee | قهوة | f
+tea | شاي | m
+egg eggs | بيضة بيض | f
+plant plants | نبتة نبات | f
+mirror mirrors | مرآة | f
+picture pictures photo photos | صورة صور | f
+letter letters envelope | رسالة | f
+card cards | بطاقة | f
+doll dolls teddy | دمية دبدوب | f
+puzzle puzzles | أحجية | f
+pencil pencils marker crayon | قلم رصاص | m
+""".strip()
+
+
+def household_nouns() -> tuple[tuple[tuple[str, ...], tuple[str, ...], str], ...]:
+    """The household nouns as ``(english forms, arabic forms, arabic gender)``."""
+    out = []
+    for line in _HOUSEHOLD.splitlines():
+        en, ar, gender = (part.strip() for part in line.split("|"))
+        out.append((tuple(en.split()), tuple(ar.split()), gender))
+    return tuple(out)
+
+
+HOUSEHOLD_NOUNS = household_nouns()
+"""Household object nouns with no concept yet: ``(en forms, ar forms, gender)``.
+Multi-word forms ("remote control", جهاز التحكم) are split into words, each
+read as a noun: the head noun is what a reply uses."""

@@ -88,6 +88,21 @@ def inflection_candidates(word: str) -> tuple[str, ...]:
     return tuple(dict.fromkeys(w for w in out if w and w != word))
 
 
+@lru_cache(maxsize=8192)
+def dictionary_noun(word: str) -> bool:
+    """Whether lemminflect's English dictionary lists ``word`` as a noun.
+
+    lemminflect's lemma tables (with parts of speech) ship inside its wheel,
+    so nothing is downloaded. Without the package installed the answer is
+    False (the household noun list and word position still work).
+    """
+    try:
+        from lemminflect import getAllLemmas
+    except ImportError:  # optional: the dialogue extra installs it
+        return False
+    return "NOUN" in getAllLemmas(word) or "PROPN" in getAllLemmas(word)
+
+
 # Function words. They are never reported as unknown.
 DETERMINERS = frozenset(
     "the a an some any my your our his her their its every each all another other".split()

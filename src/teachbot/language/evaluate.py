@@ -228,3 +228,196 @@ def evaluate_rows(
         "latency_ms": latency,
         "failures": failures,
     }
+
+
+# -- the household command corpus (issue 9 section 7) --------------------------------
+COMMAND_SPLITS = ("tune", "heldout")
+"""tune: looked at while improving the parser; heldout: other templates, other
+objects and other places, written at the same time, never tuned on."""
+
+
+@dataclass(frozen=True)
+class CommandRow:
+    """One row of ``commands_<lang>.tsv``: intent steps, head noun and place."""
+
+    utterance: str
+    intent: str
+    object: str
+    place: str
+    place_word: str
+    split: str
+
+
+def parse_command_rows(lines: Iterable[str], *, source: str = "<lines>") -> list[CommandRow]:
+    """Read a command corpus (TSV, header first, ``#`` comments skipped).
+
+    Raises
+    ------
+    ValueError
+        On a missing header column or a row with the wrong number of fields.
+    """
+    columns = ("utterance", "intent", "object", "place", "place_word", "split")
+    rows: list[CommandRow] = []
+    header: list[str] | None = None
+    for number, raw in enumerate(lines, start=1):
+        line = raw.rstrip("\r\n")
+        if not line.strip() or line.startswith("#"):
+            continue
+        values = line.split("\t")
+        if header is None:
+            missing = [c for c in columns if c not in values]
+            if missing:
+                raise ValueError(f"{source}:{number}: header lacks {missing}; got {values}")
+            header = values
+            continue
+        if len(values) != len(header):
+            raise ValueError(
+                f"{source}:{number}: expected {len(header)} tab-separated fields "
+                f"({', '.join(header)}), got {len(values)}"
+            )
+        record = dict(zip(header, values, strict=True))
+        rows.append(CommandRow(*(record[c] for c in columns)))
+    if header is None:
+        raise ValueError(f"{source}: no header line found")
+    return rows
+
+
+def _noun_key(word: str | None) -> str:
+    """A head noun compared without case, Arabic spelling variants or the article."""
+    if not word:
+        return ""
+    from teachbot.language import arabic
+
+    if arabic.ARABIC_LETTER.search(word):
+        first, *rest = word.split()
+        return " ".join([arabic.normalise(arabic.head_word(first)), *map(arabic.normalise, rest)])
+    return " ".join(word.casefold().split())
+
+
+def command_intent(command: Command) -> str:
+    """The intents of a command's steps joined by ">" ("drive>grip")."""
+    return ">".join(step.intent.value for step in command.steps())
+
+
+def command_head_noun(command: Command) -> str | None:
+    """The user's head noun of the object acted on: that of the last step that has one."""
+    words = [s.object.word for s in command.steps() if s.object.word]
+    return words[-1] if words else None
+
+
+def command_place(command: Command) -> str | None:
+    """The place a command names: where to go first (a sequence), else the target
+    place, else where the object is."""
+    steps = command.steps()
+    first = steps[0]
+    if len(steps) > 1 and first.target_place:
+        return first.target_place
+    for step in steps:
+        if step.target_place or step.object.place:
+            return step.target_place or step.object.place
+    return None
+
+
+def place_matches(got: str | None, row: CommandRow, lexicon: Lexicon, language: str) -> bool:
+    """Whether a parsed place is the row's place: the same id, or the user's own
+    place word (open vocabulary), or a concept named by that very word (خزانة is
+    both closet and cupboard: a translation ambiguity, not a parsing error)."""
+    if not row.place:
+        return got is None
+    if got is None:
+        return False
+    if got == row.place or _noun_key(got) == _noun_key(row.place_word):
+        return True
+    forms = lexicon.entry(got)
+    if forms is None:
+        return False
+    said = _noun_key(row.place_word)
+    return any(_noun_key(f) == said for f in (forms.en if language == "en" else forms.ar))
+
+
+@dataclass
+class CommandScore:
+    """Intent, head-noun and place accuracy of one split."""
+
+    n: int = 0
+    intent: int = 0
+    object: int = 0
+    place: int = 0
+    all_three: int = 0
+
+    def as_dict(self) -> dict[str, object]:
+        def ratio(a: int) -> float | None:
+            return round(a / self.n, 4) if self.n else None
+
+        return {
+            "n": self.n,
+            "intent_accuracy": ratio(self.intent),
+            "object_accuracy": ratio(self.object),
+            "place_accuracy": ratio(self.place),
+            "all_three": ratio(self.all_three),
+        }
+
+
+def evaluate_commands(
+    rows: list[CommandRow],
+    language: str,
+    *,
+    lexicon: Lexicon | None = None,
+    progress: Callable[[Iterable], Iterable] | None = None,
+) -> dict[str, object]:
+    """Parse and score every row of a command corpus.
+
+    Each row is scored on the intent steps (exact), the head noun (the user's
+    own word, :func:`command_head_noun`; an empty label must give none) and
+    the place (:func:`place_matches`; an empty label must give none).
+
+    Returns
+    -------
+    dict
+        ``{"all": ..., "tune": ..., "heldout": ..., "latency_ms": {...},
+        "failures": [dict, ...]}``.
+    """
+    lexicon = lexicon if lexicon is not None else Lexicon()
+    scores: dict[str, CommandScore] = {"all": CommandScore()}
+    scores.update({s: CommandScore() for s in COMMAND_SPLITS})
+    failures: list[dict[str, object]] = []
+    latencies: list[float] = []
+    for row in progress(rows) if progress else rows:
+        start = time.perf_counter()
+        command = parse(row.utterance, lexicon, language=language)
+        latencies.append((time.perf_counter() - start) * 1000.0)
+        intent = command_intent(command)
+        noun = command_head_noun(command)
+        place = command_place(command)
+        ok = (
+            intent == row.intent,
+            _noun_key(noun) == _noun_key(row.object),
+            place_matches(place, row, lexicon, language),
+        )
+        for key in ("all", row.split):
+            score = scores.setdefault(key, CommandScore())
+            score.n += 1
+            score.intent += ok[0]
+            score.object += ok[1]
+            score.place += ok[2]
+            score.all_three += all(ok)
+        if not all(ok):
+            failures.append(
+                {
+                    "utterance": row.utterance,
+                    "split": row.split,
+                    "expected": [row.intent, row.object, row.place],
+                    "got": [intent, noun, place],
+                }
+            )
+    ordered = sorted(latencies)
+    return {
+        **{k: v.as_dict() for k, v in scores.items()},
+        "latency_ms": {
+            "median": round(statistics.median(ordered), 4) if ordered else None,
+            "p95": round(ordered[min(len(ordered) - 1, int(0.95 * len(ordered)))], 4)
+            if ordered
+            else None,
+        },
+        "failures": failures,
+    }

@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 from teachbot.knowledge.vocabulary import (
     AR_GENDER,
     AR_PLURAL,
+    HOUSEHOLD_NOUNS,
     KINDS,
     SEED_VOCABULARY,
     VocabularyEntry,
@@ -133,10 +134,17 @@ class Lexicon:
     _learned_list: list[tuple[str, str, str]] = field(init=False, repr=False)
     _genders: dict[str, str] = field(init=False, repr=False)
     _plurals: dict[str, str] = field(init=False, repr=False)
+    _nouns: dict[str, set[str]] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self._genders = {arabic.normalise(k): v for k, v in AR_GENDER.items()}
         self._plurals = {arabic.normalise(k): v for k, v in AR_PLURAL.items()}
+        self._nouns = {lang: set() for lang in LANGUAGES}
+        for en_forms, ar_forms, gender in HOUSEHOLD_NOUNS:
+            self._nouns["en"].update(english.normalise(w) for w in en_forms)
+            for form in ar_forms:
+                self._nouns["ar"].add(arabic.normalise(form))
+                self._genders.setdefault(arabic.normalise(form), gender)
         self._by_concept = {}
         self._words = {lang: defaultdict(list) for lang in LANGUAGES}
         self._phrases = {lang: defaultdict(list) for lang in LANGUAGES}
@@ -337,6 +345,28 @@ class Lexicon:
         """Arabic dual of a noun: ``ball`` -> كرتان, كوب -> كوبان."""
         return arabic.dual(self._arabic_form(concept_or_word))
 
+    # -- nouns without a concept ----------------------------------------------------
+    def is_noun(self, word: str, language: str) -> bool:
+        """Whether a word with no concept is still known to be a noun.
+
+        English: the household noun list (:data:`HOUSEHOLD_NOUNS`), then
+        lemminflect's dictionary (it ships in its wheel: no download), which
+        knows most English nouns ("umbrella", "stapler"). Arabic: the
+        household list, with clitics removed (هاتفي, بالمنشفة); an Arabic
+        noun outside the list is told by its position in the parser.
+        """
+        _check_language(language)
+        if language == "ar":
+            table = self._nouns["ar"]
+            return any(
+                split.base in table for split in arabic.candidate_splits(arabic.normalise(word))
+            )
+        word = english.normalise(word)
+        table = self._nouns["en"]
+        if word in table or any(c in table for c in english.inflection_candidates(word)):
+            return True
+        return english.dictionary_noun(word)
+
     # -- queries --------------------------------------------------------------------
     @property
     def learned_words(self) -> list[tuple[str, str, str]]:
@@ -414,6 +444,8 @@ class Lexicon:
         table = self._words["en"]
         if word in table:
             return Analysis(tuple(table[word]), word)
+        if word in self._nouns["en"]:
+            return Analysis((), word)  # "glasses" are not two glasses (a cup)
         for candidate in english.inflection_candidates(word):
             if candidate in table:
                 senses = tuple(
@@ -433,6 +465,8 @@ class Lexicon:
                     for s in table[split.base]
                 )
                 return Analysis(senses, split.base, split.preposition, split.article, split.pronoun)
+        if any(split.base in self._nouns["ar"] for split in arabic.candidate_splits(word)):
+            return Analysis((), word)  # a known noun: never a stemmer's guess (وسادة is not سود)
         if len(word) >= 3:
             splits = arabic.candidate_splits(word)
             first = splits[0] if splits else arabic.Split(word)

@@ -47,6 +47,7 @@ from dataclasses import dataclass, field
 from teachbot.language import arabic, english
 from teachbot.language.detect import detect_language, token_language
 from teachbot.language.lexicon import Lexicon, Sense
+from teachbot.language.motion import MOVE_VERBS, base_motion
 from teachbot.types import Command, Intent, ObjectDescription, SyntaxProblem
 
 MAX_TOKENS = 300
@@ -190,6 +191,8 @@ class Token:
     pronoun: bool = False
     span: int = 1
     comma: bool = False
+    base: str = ""
+    noun: bool = False
 
     def sense(self, *kinds: str) -> Sense | None:
         """The first sense of one of ``kinds``, or None."""
@@ -310,6 +313,28 @@ def tokenize(text: str, lexicon: Lexicon, *, default_lang: str = "en") -> list[T
     for tok in tokens:
         last += tok.span
         tok.comma = last in commas
+        if tok.unknown:
+            tok.noun = lexicon.is_noun(tok.word, tok.lang)
+    for k in range(1, len(tokens)):
+        tok = tokens[k]
+        # "the watch", "my set": after a determiner a verb form is the noun.
+        if (
+            tokens[k - 1].role == DET
+            and tok.lang == "en"
+            and tok.senses
+            and all(s.kind == "verb" for s in tok.senses)
+            and lexicon.is_noun(tok.word, "en")
+        ):
+            tokens[k] = Token(
+                tok.surface, tok.word, "en", span=tok.span, comma=tok.comma, noun=True
+            )
+        elif tok.lang == "en" and tok.role == AUX and _opens_noun(tokens[k - 1]):
+            # "the can": a function-word form that names a thing after a determiner.
+            nouns = tuple(s for s in lexicon.lookup(tok.word, "en") if s.kind == "type")
+            if nouns:
+                tokens[k] = Token(
+                    tok.surface, tok.word, "en", nouns, span=tok.span, comma=tok.comma
+                )
     # "علي" is the name Ali, or "على" (on) typed with a dotted yeh: a
     # preposition only when a noun follows it.
     for k, tok in enumerate(tokens):
@@ -318,6 +343,13 @@ def tokenize(text: str, lexicon: Lexicon, *, default_lang: str = "en") -> list[T
             if nxt is None or not (nxt.article or _is_noun(nxt)):
                 tokens[k] = Token(tok.surface, tok.word, "ar")
     return tokens
+
+
+def _opens_noun(prev: Token) -> bool:
+    """Whether a noun may follow: a determiner or an adjective ("the red can")."""
+    if prev.role == DET:
+        return True
+    return prev.role is None and prev.sense(*_ADJECTIVE_KINDS) is not None
 
 
 def _tag_word(surface: str, word: str, lang: str, lexicon: Lexicon) -> Token:
@@ -346,6 +378,11 @@ def _tag_word(surface: str, word: str, lang: str, lexicon: Lexicon) -> Token:
         for split in arabic.candidate_splits(word)[1:]:
             if split.base in roles and not split.suffix:
                 return Token(surface, word, lang, role=roles[split.base])
+    if lang == "ar" and not analysis.senses:
+        # A preposition with an attached pronoun is "it": ابحث عنها (look for it).
+        for split in arabic.candidate_splits(word)[1:]:
+            if split.base in _AR_PRONOUN_HOSTS and split.pronoun and not split.preposition:
+                return Token(surface, word, lang, role=PRON, pronoun=True)
     return Token(
         surface,
         word,
@@ -355,7 +392,13 @@ def _tag_word(surface: str, word: str, lang: str, lexicon: Lexicon) -> Token:
         analysis.preposition,
         analysis.article,
         analysis.pronoun,
+        base=analysis.base,
     )
+
+
+_AR_PRONOUN_HOSTS = frozenset(
+    arabic.normalise(w) for w in ("عن", "الى", "في", "على", "ل", "من", "مع")
+)
 
 
 @dataclass
@@ -464,7 +507,10 @@ def _fill_slots(
     modifier_place: str | None = None  # "on the kitchen table": the kitchen
     subject_unknown: list[int] = []  # unknown words before the first noun ("a gizmo is ...")
     type_at: int | None = None  # index of the word that gave obj.type
+    consumed: set[int] = set()  # words read into an open-vocabulary place phrase
     for i, tok in enumerate(tokens):
+        if i in consumed:
+            continue
         if i in skip:
             if tok.pronoun:
                 slots.deictic = True  # أحضرها: bring it
@@ -485,6 +531,28 @@ def _fill_slots(
         if tok.unknown:
             slots.unknown.append(_unknown_form(tok))
             slots.unknown_surface.append(tok.surface)
+            place_pp = pp if pp in (LOC, GOAL, SRC) else None
+            if tok.lang == "ar" and tok.preposition in ("ب", "ل") and tok.article:
+                place_pp = LOC if tok.preposition == "ب" else GOAL
+            # A place fact names an unknown place only with a known noun ("the keys
+            # are in the garage"); "in the zorb" leaves the word to be asked about.
+            open_place = place_pp is not None and intent in _OPEN_PLACE_INTENTS
+            word, end = (
+                _place_phrase(tokens, i)
+                if open_place and (tok.noun or not chained)
+                else (None, i + 1)
+            )
+            if word is not None:
+                # Open vocabulary: an unknown noun after a preposition is the place.
+                for j in range(i + 1, end):
+                    consumed.add(j)
+                    if tokens[j].unknown:
+                        slots.unknown.append(_unknown_form(tokens[j]))
+                        slots.unknown_surface.append(tokens[j].surface)
+                _set_place(slots, intent, place_pp, word, chained, pp_places)
+                pp = None
+                after_pp_noun, after_pp_article = True, tok.article or tok.lang != "ar"
+                continue
             if pp is None and obj.type is None:
                 subject_unknown.append(i)
             if pp is not None and pp != FOR:
@@ -533,8 +601,26 @@ def _fill_slots(
             noun = tok.sense("place", "type", "category")
             if noun is None:
                 continue  # an adjective inside the phrase ("on the red table")
+            if noun.concept in _GENERIC and tok.lang == "ar" and intent in _OPEN_PLACE_INTENTS:
+                # غرفة الضيوف (the guests' room): a room named by an unknown noun.
+                nxt = tokens[i + 1] if i + 1 < len(tokens) else None
+                if nxt is not None and nxt.unknown and nxt.article:
+                    consumed.add(i + 1)
+                    slots.unknown.append(_unknown_form(nxt))
+                    slots.unknown_surface.append(nxt.surface)
+                    _set_place(
+                        slots,
+                        intent,
+                        local_pp,
+                        f"{_own_word(tok)} {nxt.surface}",
+                        chained,
+                        pp_places,
+                    )
+                    pp = None
+                    after_pp_noun = True
+                    continue
             as_target = (intent in (Intent.PUT, Intent.RELEASE) and local_pp != SRC) or (
-                intent in (Intent.BRING, Intent.TRACK) and local_pp == GOAL
+                intent in (Intent.BRING, Intent.TRACK, Intent.DRIVE) and local_pp == GOAL
             )
             if as_target:
                 slots.target_place = slots.target_place or noun.concept
@@ -610,6 +696,76 @@ def _fill_slots(
 
 # Intents whose places form a chain: "the ball is on the table in the kitchen".
 _PLACE_CHAIN_INTENTS = frozenset({Intent.TELL_PLACE, Intent.ANSWER})
+# Intents whose unknown noun after a preposition is a place (open vocabulary).
+_OPEN_PLACE_INTENTS = frozenset(
+    {
+        Intent.PUT, Intent.BRING, Intent.RELEASE, Intent.DRIVE, Intent.FIND, Intent.WHERE,
+        Intent.GRIP, Intent.TRACK, Intent.TELL_PLACE, Intent.ANSWER,
+    }
+)  # fmt: skip
+
+
+def _set_place(
+    slots: _Slots, intent: Intent, pp: str | None, place: str, chained: bool, pp_places: list[str]
+) -> None:
+    """Put a place into the slot its preposition and the intent give it."""
+    as_target = (intent in (Intent.PUT, Intent.RELEASE) and pp != SRC) or (
+        intent in (Intent.BRING, Intent.TRACK, Intent.DRIVE) and pp == GOAL
+    )
+    if as_target:
+        slots.target_place = slots.target_place or place
+    elif chained:
+        pp_places.append(place)
+    else:
+        slots.obj.place = slots.obj.place or place
+
+
+def _place_phrase(tokens: list[Token], i: int) -> tuple[str | None, int]:
+    """The open-vocabulary place starting at the unknown word ``i`` and the index
+    after it: English compounds ("laundry room", "guest room") run over the
+    following unknown words and a generic room word; an Arabic place is one word
+    (its adjectives and idafa nouns follow it and are not part of its name here).
+    None when a known place ends the compound ("the coffee table": the table)."""
+    end = i + 1
+    if tokens[i].lang == "en":
+        while end < len(tokens) and tokens[end].role is None and tokens[end].lang == "en":
+            nxt = tokens[end]
+            generic = nxt.sense("category", "place")
+            if nxt.unknown or (generic is not None and generic.concept in _GENERIC):
+                end += 1
+                continue
+            if generic is not None:
+                return None, i + 1  # "the coffee table": the known place is the head
+            break
+    return " ".join(_own_word(t) for t in tokens[i:end]), end
+
+
+def _own_word(tok: Token) -> str:
+    """The user's own form of a noun: English lower case; Arabic as written,
+    without the article, an attached preposition or a possessive ending
+    (هاتفي -> هاتف, نظارتي -> نظارة, بالمنشفة -> منشفة)."""
+    if tok.lang != "ar":
+        return tok.word
+    if tok.span > 1:
+        return tok.surface
+    if tok.unknown or not tok.base:
+        form = _unknown_form(tok)
+        if not tok.article and not tok.preposition and len(form) >= 4 and form.endswith("ي"):
+            form = form[:-1]  # a possessive "my": هاتفي
+            if form.endswith("ت"):
+                form = form[:-1] + "ة"
+        return form
+    for split in arabic.candidate_splits(tok.word):
+        if split.base != tok.base:
+            continue
+        start = len(tok.word) - len(split.base) - len(split.suffix)
+        if len(tok.surface) != len(tok.word):
+            return split.base
+        own = tok.surface[start : start + len(split.base)]
+        if split.suffix and own.endswith("ت") and split.base.endswith("ه"):
+            own = own[:-1] + "ة"  # كرتي -> كرة
+        return own
+    return tok.surface
 
 
 def _place_chain(
@@ -786,7 +942,7 @@ def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str 
                 (verdict.concept),
             )
     # 3. names: "my name is Ali" / اسمي علي. The name is not read for slots.
-    if head_tok.role == NAME_INTRO:
+    if head_tok.role == NAME_INTRO and _command_verb_at(tokens, head + 1) is None:
         rest = [i for i in content[1:] if tokens[i].role not in (DET, POLITE)]
         if rest:
             name = " ".join(tokens[i].surface for i in rest)
@@ -973,6 +1129,194 @@ def _arabic_predicate(tokens: list[Token], content: list[int]) -> bool:
     )
 
 
+# -- commands as people give them (issue 9 section 7) ----------------------------------
+_THEN = frozenset({"then", arabic.normalise("ثم"), arabic.normalise("وبعدين"), "after"})
+_AND = frozenset({"and", *_THEN})
+
+
+# "leave" (اترك): let go of it, or, with a place, put it there.
+_LEAVE = frozenset(arabic.normalise(w) for w in ("اترك", "أترك", "اتركي", "تترك", "اتركوا"))
+
+
+def _command_verb(tok: Token) -> Sense | None:
+    """The command verb a token is mainly (its first sense), else None."""
+    if tok.senses and tok.senses[0].kind == "verb" and tok.senses[0].concept in VERB_INTENTS:
+        return tok.senses[0]
+    return None
+
+
+def _command_verb_at(tokens: list[Token], start: int) -> int | None:
+    """Index of the first command verb at or after ``start``."""
+    return next((i for i in range(start, len(tokens)) if _command_verb(tokens[i])), None)
+
+
+def _is_move_verb(tok: Token) -> bool:
+    return tok.word in MOVE_VERBS or (
+        tok.lang == "ar" and bool(tok.base) and tok.base in MOVE_VERBS
+    )
+
+
+def _motion_clause(tokens: list[Token]) -> int | None:
+    """The verb index of "go / move / head to PLACE" (اذهب / توجه إلى المكان) with
+    no object before the place, else None."""
+    words = [i for i, t in enumerate(tokens) if t.role != POLITE]
+    for pos, i in enumerate(words[:3]):
+        if not _is_move_verb(tokens[i]):
+            continue
+        rest = [j for j in words[pos + 1 :] if tokens[j].role != AUX or tokens[j].role is None]
+        if not rest:
+            return None
+        nxt = tokens[rest[0]]
+        if nxt.role in (GOAL, LOC) and len(rest) > 1:
+            return i
+        if nxt.lang == "ar" and nxt.preposition in ("ل", "ب") and (nxt.article or _is_noun(nxt)):
+            return i  # اذهب للمطبخ
+        return None
+    return None
+
+
+def _goal_place_after(tokens: list[Token], start: int, roles: tuple[str, ...]) -> bool:
+    """Whether a preposition of ``roles`` followed by a noun comes after ``start``."""
+    for i in range(start, len(tokens) - 1):
+        if tokens[i].role in roles:
+            nxt = next((t for t in tokens[i + 1 :] if t.role != DET), None)
+            if nxt is not None and nxt.role is None and (nxt.unknown or _is_noun(nxt)):
+                return True
+        tok = tokens[i + 1]
+        if tok.lang == "ar" and tok.preposition == "ل" and GOAL in roles and tok.article:
+            return True
+    return False
+
+
+def _adjust_intent(tokens: list[Token], intent: Intent, skip: set[int]) -> tuple[Intent, set[int]]:
+    """Commands whose verb alone misleads: "go to the kitchen" is a drive, "take
+    the towel to the bathroom" a bring, "اترك المفاتيح في الممر" (leave the keys in
+    the hall) a put."""
+    move = _motion_clause(tokens)
+    if move is not None:
+        return Intent.DRIVE, {move}
+    verb_at = min(skip) if skip else 0
+    if intent == Intent.GRIP and _goal_place_after(tokens, verb_at, (GOAL,)):
+        return Intent.BRING, skip
+    if (
+        intent == Intent.RELEASE
+        and (tokens[verb_at].word in _LEAVE or tokens[verb_at].base in _LEAVE)
+        and _goal_place_after(tokens, verb_at, (LOC, GOAL))
+    ):
+        return Intent.PUT, skip
+    return intent, skip
+
+
+def _sequence_cut(tokens: list[Token]) -> int | None:
+    """Where the second command of a sequence starts: "move to the kitchen and grab
+    the fork", "اذهب إلى المطبخ وامسك الشوكة", "find the ball, then bring it".
+
+    A second command verb after "and" / "then" / ثم (or with و attached) starts
+    a new step when the first part is a motion to a place, or when the joint is
+    "then" / ثم and the first part has a command verb of its own.
+    """
+    for k in range(1, len(tokens)):
+        tok = tokens[k]
+        if _command_verb(tok) is None:
+            continue
+        prev = tokens[k - 1]
+        joined = prev.word in _AND or (
+            tok.lang == "ar"
+            and any(
+                sp.conjunction and sp.base == tok.base for sp in arabic.candidate_splits(tok.word)
+            )
+        )
+        if not joined:
+            continue
+        first = tokens[:k]
+        if _motion_clause(first) is not None:
+            return k
+        if prev.word in _THEN and any(_command_verb(t) for t in first):
+            return k
+    return None
+
+
+def _np_head(tokens: list[Token], lo: int, hi: int) -> int | None:
+    """The head noun of the first noun phrase outside a prepositional phrase in
+    ``tokens[lo:hi]``: in English the last noun of the phrase ("the tv remote" ->
+    remote), in Arabic the first (الجهاز اللوحي -> جهاز)."""
+    run: list[int] = []
+    in_pp = False
+    for i in range(lo, hi):
+        tok = tokens[i]
+        if tok.role in (LOC, GOAL, SRC, FOR):
+            if run:
+                break
+            in_pp = True
+            continue
+        if tok.role is not None:
+            if run:
+                break
+            if tok.role not in (DET, AUX, POLITE):
+                in_pp = False
+            continue
+        if tok.lang == "ar" and tok.preposition and not run:
+            in_pp = True  # بالمطبخ: the noun of a prepositional phrase
+            continue
+        if in_pp:
+            continue
+        if tok.word in _WANT:
+            continue  # أحتاج (I need) is not the object
+        noun = tok.sense("type", "category")
+        if tok.unknown or (noun is not None and noun.concept not in _GENERIC):
+            run.append(i)
+            if tok.lang == "ar":
+                break  # Arabic adjectives and idafa nouns follow the head
+            continue
+        if tok.sense(*_ADJECTIVE_KINDS) and not tok.sense("verb", "question", "answer"):
+            run.append(i)  # an adjective before the English head
+            continue
+        if run:
+            break
+    heads = [i for i in run if tokens[i].unknown or tokens[i].sense("type", "category")]
+    if not heads:
+        return None
+    nouns = [i for i in heads if not tokens[i].unknown or tokens[i].noun]
+    return (nouns or heads)[-1]
+
+
+def _remove_unknown(slots: _Slots, tok: Token) -> None:
+    form = _unknown_form(tok)
+    if form in slots.unknown:
+        slots.unknown.remove(form)
+    if tok.surface in slots.unknown_surface:
+        slots.unknown_surface.remove(tok.surface)
+
+
+def _head_noun_and_asides(
+    tokens: list[Token], intent: Intent, skip: set[int], slots: _Slots
+) -> None:
+    """Set ``object.word`` to the user's own head noun and drop the words that
+    need no meaning from ``unknown_words`` (see :func:`parse`)."""
+    if intent in (Intent.YES, Intent.NO, Intent.CANCEL, Intent.STOP):
+        return
+    verbs = sorted(skip)
+    after = verbs[-1] + 1 if verbs else 0
+    head = _np_head(tokens, after, len(tokens))
+    if head is None and verbs and verbs[0] > 0:
+        head = _np_head(tokens, 0, verbs[0])  # "I need my glasses, find them"
+    if head is not None and slots.obj.word is None:
+        slots.obj.word = _own_word(tokens[head])
+    if intent in NAMING_INTENTS:
+        return  # a new name to learn stays in unknown_words
+    # Known nouns with no concept yet ("phone") need no meaning.
+    for tok in tokens:
+        if tok.unknown and tok.noun:
+            _remove_unknown(slots, tok)
+    # "I'm cold, bring me my jumper", أشعر بالبرد، أحضر لي ...: an aside before the command.
+    if verbs:
+        comma = max((i for i in range(verbs[0]) if tokens[i].comma), default=None)
+        if comma is not None:
+            for i in range(comma + 1):
+                if tokens[i].unknown and i != head:
+                    _remove_unknown(slots, tokens[i])
+
+
 def parse(text: str, lexicon: Lexicon | None = None, *, language: str | None = None) -> Command:
     """Parse one utterance in English or Arabic into a :class:`~teachbot.types.Command`.
 
@@ -1018,6 +1362,30 @@ def parse(text: str, lexicon: Lexicon | None = None, *, language: str | None = N
     lang = language or detect_language(text)
     tokens = tokenize(text, lexicon, default_lang=lang)
     question = any(mark in text for mark in _QUESTION_MARKS)
+    motion = base_motion([t.word for t in tokens if t.role != POLITE])
+    if motion is not None:
+        return Command(text=text, language=lang, intent=Intent.DRIVE, drive=motion)
+    cut = _sequence_cut(tokens)
+    if cut is not None:
+        first = _parse_tokens(text, tokens[:cut], lang, question, lexicon)
+        second = _parse_tokens(
+            " ".join(t.surface for t in tokens[cut:]), tokens[cut:], lang, question, lexicon
+        )
+        if first.intent in _ACTS and second.intent in _ACTS:
+            first.then = second
+            return first
+        tokens = tokenize(text, lexicon, default_lang=lang)  # the halves were edited
+    return _parse_tokens(text, tokens, lang, question, lexicon)
+
+
+# Intents that can be a step of a sequence.
+_ACTS = frozenset({*VERB_INTENTS.values(), Intent.DRIVE}) - {Intent.CANCEL}
+
+
+def _parse_tokens(
+    text: str, tokens: list[Token], lang: str, question: bool, lexicon: Lexicon
+) -> Command:
+    """One clause's tokens -> Command (see :func:`parse`)."""
     _drop_discourse_markers(tokens)
     content = _content(tokens)
     negated = _negated_verb(tokens, content)
@@ -1025,7 +1393,10 @@ def parse(text: str, lexicon: Lexicon | None = None, *, language: str | None = N
         intent, skip, answer = Intent.UNKNOWN, set(negated), None
     else:
         intent, skip, answer = _decide(tokens, question)
+        intent, skip = _adjust_intent(tokens, intent, skip)
     slots = _fill_slots(tokens, intent, skip, lexicon=lexicon)
+    if intent != Intent.UNKNOWN or negated is not None:
+        _head_noun_and_asides(tokens, intent, skip, slots)
     command = Command(
         text=text,
         language=lang,
