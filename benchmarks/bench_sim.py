@@ -34,7 +34,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
     mj = import_mujoco()
-    from teachbot.agent.grip import default_centring_policy
+    from teachbot.agent.skills import default_centring_policy
     from teachbot.control.kinematics import TOP_DOWN, inverse_kinematics, nudge
     from teachbot.control.qlearning import SeedStateModel
     from teachbot.interfaces.commands.sim import run_episode

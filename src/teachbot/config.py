@@ -29,9 +29,78 @@ class KnowledgeSettings:
 
 @dataclass(frozen=True)
 class SimSettings:
+    """The simulator: renderer, head-camera size, the scene seed of ``chat --scene sim``."""
+
     gl_backend: str = "osmesa"
     width: int = 320
     height: int = 240
+    seed: int = 0
+    # arm drive: "pid" (seed 001's servo loop at 1 kHz), "pd" (MuJoCo's native PD), "plant"
+    servo: str = "pid"
+    # form of the PID servo loop: "positional" (seed 001 eq. 8) or "incremental" (eq. 10)
+    pid_form: str = "positional"
+
+
+@dataclass(frozen=True)
+class GripSettings:
+    """The find-approach-grip skill (metres, seconds, normalised image units);
+    names as in :class:`teachbot.agent.skills.grip.GripParams`."""
+
+    stand_off: float = 0.20
+    hover_clearance: float = 0.10
+    centre_threshold: float = 0.1
+    centre_step: float = 0.008
+    max_centre_steps: int = 40
+    open_margin: float = 0.03
+    lift: float = 0.12
+    max_search_turns: int = 9
+    drive_speed: float = 0.25
+    turn_speed: float = 1.2
+    verify_kind: bool = True
+
+
+@dataclass(frozen=True)
+class PointSettings:
+    """The pointing skill; names as in :class:`teachbot.agent.skills.point.PointParams`
+    (angles in degrees here)."""
+
+    clearance: float = 0.12
+    success_angle_deg: float = 10.0
+    hold_seconds: float = 1.0
+
+
+@dataclass(frozen=True)
+class TrackSettings:
+    """The tracking skill; names as in :class:`teachbot.agent.skills.track.TrackParams`."""
+
+    threshold: float = 0.05
+    step: float = 0.008
+    seconds: float = 3.0
+    max_lost_frames: int = 6
+
+
+@dataclass(frozen=True)
+class DriveSettings:
+    """Base motion by command: default step of "move forward" (m) and "turn left" (deg)."""
+
+    default_distance: float = 0.20
+    default_turn_deg: float = 90.0
+
+
+@dataclass(frozen=True)
+class LearningSettings:
+    """Learning: the recognition's "unknown" threshold (a calibrated confidence)."""
+
+    unknown_threshold: float = 0.5
+
+
+@dataclass(frozen=True)
+class QLearningSettings:
+    """Q-learning of the centring policy (seed 000 §2D): rates and seed."""
+
+    alpha: float = 0.1
+    gamma: float = 0.8
+    seed: int = 0
 
 
 @dataclass(frozen=True)
@@ -40,6 +109,12 @@ class Settings:
     vision: VisionSettings = field(default_factory=VisionSettings)
     knowledge: KnowledgeSettings = field(default_factory=KnowledgeSettings)
     sim: SimSettings = field(default_factory=SimSettings)
+    grip: GripSettings = field(default_factory=GripSettings)
+    point: PointSettings = field(default_factory=PointSettings)
+    track: TrackSettings = field(default_factory=TrackSettings)
+    drive: DriveSettings = field(default_factory=DriveSettings)
+    learning: LearningSettings = field(default_factory=LearningSettings)
+    qlearning: QLearningSettings = field(default_factory=QLearningSettings)
 
 
 def _coerce(value: str, like: Any) -> Any:
@@ -70,8 +145,9 @@ def load_settings(
     Parameters
     ----------
     path : path-like, optional
-        A TOML file with sections ``[vision]``, ``[knowledge]``, ``[sim]`` and
-        top-level keys such as ``data_dir``.
+        A TOML file with sections ``[vision]``, ``[knowledge]``, ``[sim]``,
+        ``[grip]``, ``[point]``, ``[track]``, ``[drive]``, ``[learning]``,
+        ``[qlearning]`` and top-level keys such as ``data_dir``.
     environ : mapping, optional
         Environment to read ``TEACHBOT_*`` overrides from (default: none, so
         tests are hermetic; the CLI passes ``os.environ``).

@@ -56,7 +56,7 @@ def test_controller_on_an_image_describes_finds_and_learns(image_path):
             turn = controller.respond("round")
         assert turn.state == "idle"
         turn = controller.respond("bring the red ball")
-        assert "could not" in turn.reply  # a still image has no arm
+        assert not turn.action["ok"] and "cannot" in turn.reply  # a still image has no arm
         assert controller.store.objects(type="ball")
 
 
@@ -65,7 +65,8 @@ def test_controller_demo_scene_and_errors(tmp_path):
         assert isinstance(controller.perception, ScriptedScene)
         turn = controller.respond("🙂")
         assert turn.language == "ar"
-        assert controller.respond("bring the red circle").reply.startswith("Here is")
+        turn = controller.respond("bring the red circle")
+        assert turn.action["ok"] and turn.action["imagined"]  # nothing physical moved
     with pytest.raises(ValueError, match="scene"):
         Controller.open("sqlite://", scene=str(tmp_path / "missing.png"))
 
@@ -100,7 +101,7 @@ def test_sim_scene_is_seen_and_fetched_through_the_skill():
         assert isinstance(controller.motion, SimMotion)
         turn = controller.respond("bring the blue object")
         outcome = controller.motion.outcomes[-1]
-        assert outcome["task"] == "bring the blue block to the user"
+        assert outcome["task"] == "bring the blue object"
         assert turn.reply.startswith("Here is") == outcome["success"]
 
 

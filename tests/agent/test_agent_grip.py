@@ -9,7 +9,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from teachbot.agent.grip import GripParams, GripTask, default_centring_policy, find_approach_grip
+from teachbot.agent.skills import (
+    GripParams,
+    GripTask,
+    Target,
+    default_centring_policy,
+    find_approach_grip,
+)
 from teachbot.control.qlearning import Action
 from teachbot.robot.sim.scenes import PLACES, Scene, make_object
 from teachbot.robot.sim.world import SimWorld
@@ -38,7 +44,7 @@ def test_grips_a_cube_it_must_drive_to_and_lifts_it():
 def test_puts_a_turned_box_on_the_table():
     box = make_object("box", "green", (0.5, 0.05), yaw=1.0, size=(0.035, 0.07, 0.04))
     with SimWorld(_scene(box)) as world:
-        task = GripTask.from_text("put the green box on the table")
+        task = Target.parse("put the green box on the table")
         outcome = find_approach_grip(world, task, places=PLACES)
         ok, cause = world.truth.judge("green_box", place="table")
         assert outcome.success and ok, (outcome, cause)
@@ -66,27 +72,24 @@ def test_default_policy_is_the_seed_tables_optimum():
     assert [policy.greedy(s) for s in range(1, 6)] == list(Action)
 
 
-def test_task_parser_reads_verbs_colours_kinds_and_places():
-    assert GripTask.from_text("Grip the red cube") == GripTask("grip", "red", "cube")
-    assert GripTask.from_text("bring me the blue ball").place == "user"
-    t = GripTask.from_text("put the orange disc in the tray")
-    assert (t.verb, t.colour, t.kind, t.place) == ("put", "orange", "disc", "tray")
+def test_task_text_and_the_old_name():
+    t = GripTask("put", "orange", "disc", "tray")
+    assert t is not None and isinstance(t, Target)
     assert t.text == "put the orange disc in the tray"
-    with pytest.raises(ValueError, match="not where"):
-        GripTask.from_text("put the red cube")
-    with pytest.raises(ValueError, match="no colour"):
-        GripTask.from_text("grip the cube")
+    assert Target("grip", None, "cube").text == "grip the cube"
+    with pytest.raises(ValueError, match=r"not where|known place"):
+        Target.parse("put the red cube")
 
 
 @settings(max_examples=50, deadline=None)
 @given(st.text(max_size=60))
 def test_task_parser_never_crashes_on_arbitrary_text(text):
     try:
-        task = GripTask.from_text(text)
+        task = Target.parse(text)
     except ValueError as exc:
-        assert "task" in str(exc)
+        assert "cannot run" in str(exc) or "not grip" in str(exc)
     else:
-        assert task.verb in ("grip", "bring", "put")
+        assert task.verb in ("grip", "bring", "put", "point", "track")
 
 
 def test_unknown_place_raises():
@@ -112,9 +115,9 @@ def test_two_tasks_in_a_row_in_one_world():
     cube = make_object("cube", "magenta", (0.55, -0.15), size=(0.04, 0.04, 0.04))
     ball = make_object("ball", "cyan", (0.7, 0.2))
     with SimWorld(_scene(cube, ball)) as world:
-        first = find_approach_grip(world, GripTask.from_text("put the magenta cube in the tray"),
+        first = find_approach_grip(world, Target("put", "magenta", "cube", "tray"),
                                    places=PLACES)
-        second = find_approach_grip(world, GripTask.from_text("bring the cyan ball"),
+        second = find_approach_grip(world, Target.parse("bring the cyan ball"),
                                     places=PLACES)
         assert first.success and second.success, (first, second)
         assert world.truth.judge("magenta_cube", place="tray")[0]
@@ -122,7 +125,7 @@ def test_two_tasks_in_a_row_in_one_world():
 
 
 def test_tasks_from_parsed_english_and_arabic_commands():
-    from teachbot.agent.grip import task_from_command
+    from teachbot.agent.skills import task_from_command
     from teachbot.language.parser import parse
 
     assert task_from_command(parse("grip the red cube")) == GripTask("grip", "red", "cube")
@@ -131,7 +134,6 @@ def test_tasks_from_parsed_english_and_arabic_commands():
     arabic = task_from_command(parse("أحضر الكرة الحمراء"))  # bring the red ball
     assert (arabic.verb, arabic.colour, arabic.kind, arabic.place) == ("bring", "red", "ball",
                                                                        "user")
-    with pytest.raises(ValueError, match="no colour"):
-        task_from_command(parse("grip the cube"))
+    assert task_from_command(parse("grip the cube")) == GripTask("grip", None, "cube")
     with pytest.raises(ValueError, match="not grip"):
         task_from_command(parse("where is the red cube?"))

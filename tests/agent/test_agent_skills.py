@@ -10,19 +10,18 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from teachbot.agent.grip import GripParams, GripTask
 from teachbot.agent.skills import (
+    GripParams,
+    Target,
     TrackParams,
     point_at,
     pointing_error,
     pointing_pose,
-    target_task,
     track,
 )
 from teachbot.control.kinematics import ArmGeometry
 from teachbot.robot.sim.scenes import Scene, make_object, random_scene
 from teachbot.robot.sim.world import SimWorld
-from teachbot.types import ObjectDescription
 
 SMALL = {"scene_size": (160, 120), "arm_size": (80, 60)}
 
@@ -53,7 +52,7 @@ def test_points_at_an_object_of_a_seeded_scene_within_10_degrees_of_the_truth(se
     obj = scene.objects[seed % len(scene.objects)]
     with SimWorld(scene, **SMALL) as world:
         before = world.truth.object_position(obj.name)
-        outcome = point_at(world, f"point at the {obj.colour} {obj.kind}")
+        outcome = point_at(world, Target("point", obj.colour, obj.kind))
         assert outcome.success, outcome
         error, bearing = _true_pointing_errors(world, obj.name)
         assert error < 10 and bearing < 10, (error, bearing, outcome)
@@ -68,7 +67,7 @@ def test_points_at_an_object_of_a_seeded_scene_within_10_degrees_of_the_truth(se
 def test_turns_to_search_and_points_at_an_object_beside_the_robot():
     disc = make_object("disc", "yellow", (0.1, 0.6), size=(0.06, 0.022))
     with SimWorld(Scene(objects=[disc]), **SMALL) as world:
-        outcome = point_at(world, GripTask("grip", "yellow", "disc"))
+        outcome = point_at(world, Target("point", "yellow", "disc"))
         assert outcome.success, outcome
         assert abs(world.base_pose()[2]) > math.radians(30)  # it had to turn to see it
         assert outcome.search_turns >= 1
@@ -78,7 +77,7 @@ def test_turns_to_search_and_points_at_an_object_beside_the_robot():
 def test_points_from_above_at_an_object_close_to_the_base():
     cube = make_object("cube", "red", (0.30, -0.05), size=(0.04, 0.04, 0.04))
     with SimWorld(Scene(objects=[cube]), **SMALL) as world:
-        outcome = point_at(world, ObjectDescription(colour="red", shape="square"))
+        outcome = point_at(world, Target.parse("point at the red cube"))
         assert outcome.success and outcome.pointing_from_above, outcome
         assert max(_true_pointing_errors(world, "red_cube")) < 10
         assert np.linalg.norm(world.truth.object_position("red_cube")[:2] - (0.30, -0.05)) < 0.005
@@ -87,9 +86,10 @@ def test_points_from_above_at_an_object_close_to_the_base():
 def test_pointing_at_an_absent_object_reports_not_found():
     cube = make_object("cube", "red", (0.6, 0.0))
     with SimWorld(Scene(objects=[cube]), **SMALL) as world:
-        outcome = point_at(world, "the green ball", grip_params=GripParams(max_search_turns=1))
+        outcome = point_at(world, Target("point", "green", "ball"),
+                           grip_params=GripParams(max_search_turns=1))
         assert not outcome.success and outcome.failure_cause == "not_found"
-        outcome = track(world, "the green ball", seconds=1.0,
+        outcome = track(world, Target("track", "green", "ball"), seconds=1.0,
                         grip_params=GripParams(max_search_turns=1))
         assert not outcome.success and outcome.failure_cause == "not_found"
 
@@ -104,28 +104,43 @@ def test_pointing_pose_aims_the_gripper_axis_at_any_floor_target(r, bearing, z):
     assert error < 1e-6 and horizontal < 1e-6
 
 
-def test_target_task_reads_text_descriptions_and_tasks():
-    assert target_task("point at the red cube") == GripTask("grip", "red", "cube")
-    assert target_task("the blue circle").kind == "disc"
-    assert target_task(ObjectDescription(type="ball", colour="green")).kind == "ball"
-    assert target_task(GripTask("put", "red", "cube", "table")).place == "table"
-    with pytest.raises(ValueError, match="no colour"):
-        target_task("point at the cube")
-    with pytest.raises(ValueError, match="no object word"):
-        target_task("point at the red")
-    with pytest.raises(ValueError, match="GripTask"):
-        target_task(42)
+def test_targets_come_from_parsed_commands_with_one_kind_table():
+    assert Target.parse("point at the red cube") == Target("point", "red", "cube")
+    assert Target.parse("track the red cube").verb == "track"
+    assert Target.parse("grab the white mug").kinds == ("mug",)
+    cube = Target.parse("grip the cube")  # no colour: any cube
+    assert cube.colour is None and cube.accepts("cube") and not cube.accepts("cylinder")
+    assert cube.accepts(None) is None  # a kind vision could not tell is not a no
+    with pytest.raises(ValueError, match="not grip"):
+        Target.parse("where is the red cube?")
+    with pytest.raises(ValueError, match="unknown object word"):
+        Target("grip", "red", "teapot")
+    with pytest.raises(ValueError, match="colour or an object"):
+        Target("grip", None, None)
+    with pytest.raises(ValueError, match="must be text"):
+        Target.parse(42)
+
+
+def test_seen_shapes_and_kinds_map_through_one_table():
+    from teachbot.agent.skills import SEEN_TO_KIND
+    from teachbot.agent.skills.target import seen_kind
+
+    assert seen_kind("cylinder", "rectangle") == "cylinder"  # the 3-D kind wins
+    assert SEEN_TO_KIND["circle"] == "round"  # a circle may be a disc, a ball, a can ...
+    round_ = Target("grip", "red", "round")
+    assert all(round_.accepts(k) for k in ("disc", "ball", "sphere", "can", "cylinder", "mug"))
+    assert not round_.accepts("cube")
 
 
 @settings(max_examples=50, deadline=None)
 @given(st.text(max_size=40))
-def test_target_task_never_crashes_on_arbitrary_text(text):
+def test_target_parse_never_crashes_on_arbitrary_text(text):
     try:
-        task = target_task(text)
+        task = Target.parse(text)
     except ValueError as exc:
-        assert "target" in str(exc)
+        assert str(exc)
     else:
-        assert task.colour and task.kind
+        assert task.colour or task.kind
 
 
 def test_tracks_a_cube_pushed_sideways_keeping_it_centred_in_the_arm_camera():
@@ -141,7 +156,7 @@ def test_tracks_a_cube_pushed_sideways_keeping_it_centred_in_the_arm_camera():
                 w.data.qvel[dadr:dadr + 6] = 0.0
 
         world.listeners.append(push)
-        outcome = track(world, "track the red cube", seconds=3.0,
+        outcome = track(world, Target.parse("track the red cube"), seconds=3.0,
                         params=TrackParams(rest_after=False),
                         on_phase=lambda name, _: pushing.update(on=name == "track"))
         assert outcome.success, outcome
@@ -166,7 +181,8 @@ def test_tracking_follows_with_the_base_when_the_object_leaves_the_arms_reach():
     with SimWorld(Scene(objects=[cube]), scene_size=(160, 120), arm_size=(160, 120)) as world:
         pusher = Pusher(world, "green_cube", (0.04, 0.0))  # away from the robot, 12 cm
         world.listeners.append(pusher)
-        outcome = track(world, "green cube", seconds=3.0, params=TrackParams(rest_after=False),
+        outcome = track(world, Target("track", "green", "cube"), seconds=3.0,
+                        params=TrackParams(rest_after=False),
                         on_phase=lambda name, _: setattr(pusher, "on", name == "track"))
         assert outcome.success and outcome.base_moves > 0 and outcome.lost_frames == 0, outcome
         assert world.base_pose()[0] > 0.03  # the base drove after it
@@ -184,7 +200,7 @@ def test_tracking_reports_a_lost_object_and_stows_the_arm():
                 w.data.qpos[qadr:qadr + 2] = (-3.0, 3.0)
                 w.data.qvel[dadr:dadr + 6] = 0.0
 
-        outcome = track(world, "blue cube", seconds=3.0, on_phase=on_phase)
+        outcome = track(world, Target("track", "blue", "cube"), seconds=3.0, on_phase=on_phase)
         assert not outcome.success and outcome.failure_cause == "lost_in_arm_camera"
         assert outcome.lost_frames > TrackParams().max_lost_frames
         assert world.joint_states().positions["yaw"] == pytest.approx(math.pi, abs=0.05)
@@ -276,5 +292,5 @@ def test_sim_command_points_and_tracks(tmp_path, capsys):
     assert any("track" in p.name for p in out.glob("phase_*.png"))
     assert main(["sim", "--seed", "0", "--task", "point at the red cube", "--json"]) == 1
     assert json.loads(capsys.readouterr().out)["failure_cause"] == "not_found"
-    assert main(["sim", "--task", "track the cube"]) == 2
-    assert "no colour" in capsys.readouterr().err
+    assert main(["sim", "--task", "track the"]) == 2
+    assert "cannot run" in capsys.readouterr().err

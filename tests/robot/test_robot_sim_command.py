@@ -29,7 +29,7 @@ def test_sim_writes_a_video_key_images_and_a_json_outcome(tmp_path, capsys):
 
 def test_sim_rejects_an_unreadable_task(capsys):
     assert main(["sim", "--task", "dance with the cube"]) == 2
-    assert "cannot read task" in capsys.readouterr().err
+    assert "not grip / bring / put" in capsys.readouterr().err
 
 
 def test_evaluate_grasp_reports_success_causes_and_roi_quality(capsys):
@@ -46,11 +46,11 @@ def test_sim_takes_an_arabic_task_through_the_language_parser(capsys):
     # أحضر الكرة الخضراء: "bring the green ball" (scene 4 has one)
     assert main(["sim", "--seed", "4", "--task", "أحضر الكرة الخضراء", "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
-    assert result["task"] == "bring the green ball to the user" and result["success"]
+    assert result["task"] == "bring the green ball" and result["success"]
 
 
 def test_sim_uses_a_saved_q_table(tmp_path, capsys):
-    from teachbot.agent.grip import default_centring_policy
+    from teachbot.agent.skills import default_centring_policy
 
     path = tmp_path / "q.json"
     default_centring_policy().save(path)

@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from teachbot.config import Settings
 from teachbot.dialogue.manager import DialogueManager, Turn
 from teachbot.dialogue.ports import (
     AppearancePort,
@@ -35,7 +36,7 @@ from teachbot.dialogue.ports import (
     SignatureAppearance,
 )
 from teachbot.knowledge.store import KnowledgeStore
-from teachbot.types import Region
+from teachbot.types import ActionResult, BaseMotion, Region
 
 #: Shape labels the dialogue knows (the vision classifier may also say "unknown").
 KNOWN_SHAPES = frozenset({"circle", "square", "rectangle", "triangle"})
@@ -252,7 +253,8 @@ def demo_scene() -> ScriptedScene:
 
 
 def sim_perception(
-    *, gl_backend: str | None = None, seed: int = 0, size: tuple[int, int] = (320, 240)
+    *, gl_backend: str | None = None, seed: int = 0, size: tuple[int, int] = (320, 240),
+    min_area_fraction: float = 0.0005,
 ) -> tuple[RegionPerception, Any]:
     """Perception of the MuJoCo simulation's head camera (a random everyday scene).
 
@@ -275,106 +277,183 @@ def sim_perception(
         raise ValueError(f"simulation scene could not start: {type(exc).__name__}: {exc}") from exc
     # One frame per simulated instant: a turn asks several times.
     perception = RegionPerception(
-        lambda: world.frame("scene", depth=False).rgb, frame_key=lambda: world.time
+        lambda: world.frame("scene", depth=False).rgb, frame_key=lambda: world.time,
+        min_area_fraction=min_area_fraction,
     )
     return perception, world
 
 
-#: Shape seen -> the grip skill's object word (its shape preference is soft;
-#: the skill finds the target by colour first).
-_KIND_FOR_SHAPE = {"circle": "ball", "square": "cube", "rectangle": "box", "triangle": "prism"}
-
-
 class SimMotion:
-    """A :class:`MotionPort` on the simulated robot through the find-approach-grip
-    skill (:func:`teachbot.agent.grip.find_approach_grip`).
+    """A :class:`MotionPort` on the simulated robot through the skills of
+    :mod:`teachbot.agent.skills`; every action returns an
+    :class:`~teachbot.types.ActionResult` with the skill's real cause.
 
-    fetch = "bring" (to the user), grip = "grip", put = carry the held object to
-    a placement point the simulator knows (table, tray, user), point_at and
-    track run :func:`teachbot.agent.skills.point_at` and
-    :func:`teachbot.agent.skills.track`. ``outcomes`` keeps each skill run's report.
+    fetch = "bring" (to the user), grip = "grip", put = carry the held (or the
+    given) object to a placement point the simulator knows (table, tray,
+    user), point_at and track run the pointing and tracking skills, drive the
+    base-motion skill. After each task the robot goes back to its home pose
+    (where it started, facing the table; the arm at rest), so the next
+    question finds the table in view. ``outcomes`` keeps each skill run's report.
     """
 
     def __init__(
-        self, world: Any, *, places: dict[str, tuple[float, float, float]] | None = None
+        self,
+        world: Any,
+        *,
+        places: dict[str, tuple[float, float, float]] | None = None,
+        params: Any = None,
+        home: tuple[float, float, float] | None = None,
     ) -> None:
+        from teachbot.agent.skills.config import SkillParams
         from teachbot.robot.sim.scenes import PLACES
 
         self.world = world
         self.places = dict(PLACES if places is None else places)
+        self.params = params if params is not None else SkillParams()
+        self.home = tuple(home) if home is not None else tuple(world.base_pose())
         self.holding: SeenObject | None = None
         self.outcomes: list[dict] = []
 
-    def _run(self, verb: str, obj: SeenObject, place: str | None = None) -> bool:
-        from teachbot.agent.grip import GripTask, find_approach_grip
+    def _target(self, verb: str, obj: SeenObject, place: str | None = None):
+        """The skill target for a seen object: its colour and, when perception
+        told one, its kind (a 2-D outline alone does not constrain the kind)."""
+        from teachbot.agent.skills.target import SEEN_TO_KIND, Target
 
-        if obj.colour is None:
-            return False
-        task = GripTask(
-            verb=verb,
-            colour=obj.colour,
-            kind=_KIND_FOR_SHAPE.get(obj.shape or "", "block"),
-            place=place,
-        )
-        outcome = find_approach_grip(self.world, task, places=self.places)
+        kind = SEEN_TO_KIND.get(obj.kind or "")
+        if obj.colour is None and kind is None:
+            return None
+        return Target(verb=verb, colour=obj.colour, kind=kind, place=place)
+
+    def _result(self, name: str, outcome: Any, target: str | None) -> ActionResult:
         self.outcomes.append(outcome.to_dict())
-        return bool(outcome.success)
+        ok = bool(outcome.success)
+        return ActionResult(name, ok, None if ok else (outcome.failure_cause or "failed"), target)
 
-    def point_at(self, obj: SeenObject) -> bool:
-        """Point the arm at ``obj`` (:func:`teachbot.agent.skills.point_at`), hold it
-        a second, then lower the arm out of the head camera's view (a raised arm
-        hides objects the next question may be about)."""
-        from teachbot.agent.grip import GripTask
-        from teachbot.agent.skills import PointParams, point_at
+    def _go_home(self, *, rest_arm: bool = True) -> None:
+        """Back to the home pose; a failed drive home is recorded, not raised."""
+        from teachbot.agent.skills.motion import drive_to_pose, go_home
+        from teachbot.agent.skills.run import SkillFailure
 
-        if obj.colour is None:
-            return False
-        kind = _KIND_FOR_SHAPE.get(obj.shape or "", "block")
-        task = GripTask(verb="grip", colour=obj.colour, kind=kind)
-        outcome = point_at(self.world, task, params=PointParams(rest_after=True))
-        self.outcomes.append(outcome.to_dict())
-        return bool(outcome.success)
+        try:
+            if rest_arm:
+                go_home(self.world, self.home, self.params.grip.base)
+            else:
+                drive_to_pose(self.world, self.home, self.params.grip.base)
+        except (SkillFailure, ValueError) as exc:
+            self.outcomes.append({"skill": "home", "success": False, "failure_cause": str(exc)})
 
-    def track(self, obj: SeenObject) -> bool:
-        """Follow ``obj`` with the arm camera for a few seconds
-        (:func:`teachbot.agent.skills.track`), then stow the arm."""
-        from teachbot.agent.grip import GripTask
-        from teachbot.agent.skills import DEFAULT_TRACK_SECONDS, track
+    def _grip_skill(self, name: str, verb: str, obj: SeenObject, place: str | None = None
+                    ) -> ActionResult:
+        from teachbot.agent.skills.grip import find_approach_grip
 
-        if obj.colour is None:
-            return False
-        kind = _KIND_FOR_SHAPE.get(obj.shape or "", "block")
-        task = GripTask(verb="grip", colour=obj.colour, kind=kind)
-        outcome = track(self.world, task, seconds=DEFAULT_TRACK_SECONDS)
-        self.outcomes.append(outcome.to_dict())
-        return bool(outcome.success)
+        target = self._target(verb, obj, place)
+        if target is None:
+            return ActionResult(name, False, "no_description", obj.id)
+        outcome = find_approach_grip(self.world, target, places=self.places,
+                                     policy=self.params.grip_policy(), params=self.params.grip)
+        result = self._result(name, outcome, obj.id if place is None else place)
+        self._go_home(rest_arm=not (verb == "grip" and result.ok))
+        return result
 
-    def fetch(self, obj: SeenObject) -> bool:
-        ok = self._run("bring", obj, "user")
+    def point_at(self, obj: SeenObject) -> ActionResult:
+        """Point the arm at ``obj``, hold it a second, then lower the arm out of
+        the head camera's view (a raised arm hides objects the next question
+        may be about) and go home."""
+        from dataclasses import replace
+
+        from teachbot.agent.skills.point import point_at
+
+        target = self._target("point", obj)
+        if target is None:
+            return ActionResult("point_at", False, "no_description", obj.id)
+        outcome = point_at(self.world, target, params=replace(self.params.point, rest_after=True),
+                           grip_params=self.params.grip)
+        result = self._result("point_at", outcome, obj.id)
+        self._go_home()
+        return result
+
+    def track(self, obj: SeenObject) -> ActionResult:
+        """Follow ``obj`` with the arm camera for a few seconds, then stow the
+        arm and go home."""
+        from teachbot.agent.skills.track import track
+
+        target = self._target("track", obj)
+        if target is None:
+            return ActionResult("track", False, "no_description", obj.id)
+        tp = self.params.track
+        outcome = track(self.world, target, seconds=tp.seconds, policy=self.params.track_policy(),
+                        params=tp, grip_params=self.params.grip)
+        result = self._result("track", outcome, obj.id)
+        self._go_home()
+        return result
+
+    def fetch(self, obj: SeenObject) -> ActionResult:
+        result = self._grip_skill("fetch", "bring", obj, "user")
         self.holding = None
-        return ok
+        return result
 
-    def grip(self, obj: SeenObject) -> bool:
-        ok = self._run("grip", obj)
-        self.holding = obj if ok else None
-        return ok
+    def grip(self, obj: SeenObject) -> ActionResult:
+        result = self._grip_skill("grip", "grip", obj)
+        self.holding = obj if result.ok else None
+        return result
 
-    def put(self, place: str, obj: SeenObject | None = None) -> bool:
+    def put(self, place: str, obj: SeenObject | None = None) -> ActionResult:
         target = obj or self.holding
-        if target is None or place not in self.places:
-            return False
-        ok = self._run("put", target, place)
+        if target is None:
+            return ActionResult("put", False, "not_holding", place)
+        if place not in self.places:
+            return ActionResult("put", False, "unknown_place", place)
+        result = self._grip_skill("put", "put", target, place)
         self.holding = None
-        return ok
+        return result
 
-    def release(self) -> bool:
+    def release(self) -> ActionResult:
+        if self.holding is None and self.world.gripper_opening() >= \
+                self.world.geometry.max_opening - 1e-3:
+            return ActionResult("release", False, "not_holding")
         self.world.set_gripper(self.world.geometry.max_opening)
         self.world.wait(0.5)
         self.holding = None
-        return True
+        return ActionResult("release", True)
+
+    def drive(self, motion: BaseMotion) -> ActionResult:
+        """Drive the base as asked ("turn left", "move forward 20 cm"); the new
+        pose becomes home (the person moved the robot on purpose)."""
+        from teachbot.agent.skills.drive import drive
+
+        try:
+            outcome = drive(self.world, motion, params=self.params.drive)
+        except ValueError:
+            return ActionResult("drive", False, "bad_motion", motion.direction)
+        result = self._result("drive", outcome, motion.direction)
+        self.home = tuple(self.world.base_pose())
+        return result
 
     def stop(self) -> None:
         self.world.stop()
+
+
+def sim_truth(world: Any, since: dict[str, Any] | None = None, *, moved_above: float = 0.02
+              ) -> dict:
+    """Ground truth of a simulated world now: each object's position, which is
+    held (in the gripper, lifted), and which moved more than ``moved_above``
+    metres since the positions ``since`` (name -> xyz)."""
+    truth = world.truth
+    positions = truth.object_positions()
+    grasp = world.grasp_site_position()
+    held = [name for name, p in positions.items()
+            if p[2] > world.scene.get(name).height / 2 + 0.02
+            and float(np.linalg.norm(p - grasp)) < 0.06]
+    moved = {}
+    for name, p in positions.items():
+        before = None if since is None else since.get(name)
+        if before is not None:
+            d = float(np.linalg.norm(np.asarray(p)[:2] - np.asarray(before)[:2]))
+            if d > moved_above:
+                moved[name] = round(d, 4)
+    return {"held": held[0] if held else None, "moved": moved,
+            "objects": {n: [round(float(v), 4) for v in p] for n, p in positions.items()},
+            "base_pose": [round(float(v), 4) for v in world.base_pose()]}
 
 
 def _ensemble_for(
@@ -460,9 +539,11 @@ class Controller:
         scene: str | None = None,
         language: str = "en",
         speaker: str | None = None,
-        min_area_fraction: float = 0.0005,
+        min_area_fraction: float | None = None,
         gl_backend: str | None = None,
         timeout_s: float = 60.0,
+        seed: int | None = None,
+        settings: Settings | None = None,
     ) -> Controller:
         """Open the memory at ``db_url`` and a scene.
 
@@ -471,12 +552,26 @@ class Controller:
         scene : str, optional
             ``None`` (nothing in view), ``"demo"`` (:func:`demo_scene`),
             ``"sim"`` (the simulation's head camera) or the path of an image.
+        seed : int, optional
+            The simulated scene's seed (default: ``settings.sim.seed``, 0).
+        settings : Settings, optional
+            Sim size and renderer, vision's smallest object and every skill's
+            parameters (defaults when None); ``min_area_fraction`` and
+            ``gl_backend``, when given, win over it.
 
         Raises
         ------
         ValueError
             For a scene that is not one of these or an image that cannot be read.
         """
+        from teachbot.agent.skills.config import SkillParams
+
+        settings = settings or Settings()
+        if min_area_fraction is None:
+            min_area_fraction = settings.vision.min_area_fraction
+        if gl_backend is None:
+            gl_backend = settings.sim.gl_backend or None
+        seed = settings.sim.seed if seed is None else int(seed)
         store = KnowledgeStore(db_url)
         closers: list[Callable[[], None]] = [store.close]
         motion: MotionPort | None = None
@@ -488,9 +583,16 @@ class Controller:
             demo = demo_scene()
             perception, motion, appearance = demo, demo, demo
         elif scene == "sim":
-            perception, world = sim_perception(gl_backend=gl_backend)
+            try:
+                perception, world = sim_perception(
+                    gl_backend=gl_backend, seed=seed,
+                    size=(settings.sim.width, settings.sim.height),
+                    min_area_fraction=min_area_fraction)
+            except ValueError:
+                store.close()
+                raise
             closers.append(world.close)
-            motion = SimMotion(world)
+            motion = SimMotion(world, params=SkillParams.from_settings(settings))
             appearance = _ensemble_for(perception, store, db_url)
         else:
             path = Path(scene)
@@ -512,7 +614,26 @@ class Controller:
             timeout_s=timeout_s,
         )
         controller._closers = closers
+        controller._truth_since = controller._positions()
         return controller
+
+    def _positions(self) -> dict[str, Any] | None:
+        world = getattr(self.motion, "world", None)
+        if world is None or not hasattr(world, "truth"):
+            return None
+        return world.truth.object_positions()
+
+    def truth(self) -> dict | None:
+        """Ground truth after the last turn, in the simulator only (None otherwise):
+        ``held`` (the object in the gripper or None), ``moved`` (objects moved more
+        than 2 cm since the previous call, metres), ``objects`` (where each is now,
+        world xyz) and the base pose. Never used by the robot itself."""
+        world = getattr(self.motion, "world", None)
+        if world is None or not hasattr(world, "truth"):
+            return None
+        out = sim_truth(world, getattr(self, "_truth_since", None))
+        self._truth_since = world.truth.object_positions()
+        return out
 
     def respond(self, text: str) -> Turn:
         """Answer one utterance (see :meth:`DialogueManager.respond`)."""

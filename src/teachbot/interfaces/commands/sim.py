@@ -15,7 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -72,23 +72,54 @@ class Episode:
     truth_cause: str | None
     object_name: str | None
     true_final_position: list[float] | None
+    displaced: dict[str, float] = field(default_factory=dict)
 
 
-def task_for_scene(scene, seed: int) -> str:
-    """A task sentence about a random object of ``scene`` (reproducible by seed)."""
+def task_for_scene(scene, seed: int):
+    """A task (:class:`~teachbot.agent.skills.target.Target`) on a random
+    object of ``scene``, reproducible by seed."""
+    from teachbot.agent.skills.target import Target
+
     rng = np.random.default_rng(seed + 7919)
     obj = scene.objects[int(rng.integers(len(scene.objects)))]
     verb, place = _TASK_FORMS[seed % len(_TASK_FORMS)]
-    if place is None:
-        return f"{verb} the {obj.colour} {obj.kind}"
-    if verb == "bring":
-        return f"bring the {obj.colour} {obj.kind}"
-    return f"{verb} the {obj.colour} {obj.kind} {'on' if place == 'table' else 'in'} the {place}"
+    return Target(verb=verb, colour=obj.colour, kind=obj.kind, place=place)
+
+
+def parse_task(text: str):
+    """The task of a sentence, through the language layer (English or Arabic).
+
+    Raises ValueError saying what was missing and what is accepted.
+    """
+    from teachbot.agent.skills.target import Target
+    from teachbot.robot.sim.scenes import PLACES
+
+    return Target.parse(text, places=tuple(PLACES))
+
+
+def matching_objects(scene, target) -> list:
+    """Scene objects (ground truth) the target names: its colour, if said,
+    and a kind it accepts."""
+    return [o for o in scene.objects if (target.colour is None or o.colour == target.colour)
+            and o.kind in target.kinds]
+
+
+def displaced_objects(before: dict, after: dict, *, but: str | None = None,
+                      above: float = 0.02) -> dict[str, float]:
+    """Objects (other than ``but``) whose floor position moved more than ``above`` metres."""
+    out = {}
+    for name, p in after.items():
+        if name == but or name not in before:
+            continue
+        d = float(np.linalg.norm(np.asarray(p)[:2] - np.asarray(before[name])[:2]))
+        if d > above:
+            out[name] = round(d, 4)
+    return out
 
 
 def run_episode(
     seed: int,
-    task_text: str | None = None,
+    task_text=None,
     *,
     settings: Settings | None = None,
     layout: str = "front",
@@ -98,50 +129,56 @@ def run_episode(
     policy=None,
     recorder=None,
     on_phase=None,
+    scene=None,
 ) -> Episode:
-    """Build scene ``seed``, run the skill on the task, judge it by ground truth.
+    """Build scene ``seed`` (or use ``scene``), run the grip skill on the task
+    (text, a Target, or None for a random one), judge it by ground truth:
+    the object must be one the task names (colour and kind).
 
-    Raises ValueError for a task that cannot be parsed or names no object of
-    the scene.
+    Raises ValueError for a task that cannot be parsed.
     """
-    from teachbot.agent.grip import KIND_WORDS, GripParams, GripTask, find_approach_grip
+    from dataclasses import replace
+
+    from teachbot.agent.skills.config import SkillParams
+    from teachbot.agent.skills.grip import find_approach_grip
+    from teachbot.agent.skills.target import Target
     from teachbot.robot.sim.scenes import PLACES, random_scene
     from teachbot.robot.sim.world import SimWorld
 
     settings = settings or Settings()
-    scene = random_scene(seed, layout=layout, n_objects=n_objects, min_spacing=spacing)
-    text = task_text or task_for_scene(scene, seed)
-    try:
-        task = GripTask.from_text(text, places=tuple(PLACES))
-    except ValueError as own_error:
-        # not in the simple English form: try the language layer's parser
-        # (English and Arabic), and report the simple parser's reason if that fails too
-        from teachbot.agent.grip import task_from_command
-        from teachbot.language.parser import parse
-
-        try:
-            task = task_from_command(parse(text), places=tuple(PLACES))
-        except ValueError:
-            raise own_error from None
-    kinds = KIND_WORDS[task.kind][0]
-    matches = [o for o in scene.objects if o.colour == task.colour and o.kind in kinds]
+    params = SkillParams.from_settings(settings)
+    if scene is None:
+        scene = random_scene(seed, layout=layout, n_objects=n_objects, min_spacing=spacing)
+    if task_text is None:
+        task = task_for_scene(scene, seed)
+    elif isinstance(task_text, Target):
+        task = task_text
+    else:
+        task = parse_task(task_text)
+    if task.verb not in ("grip", "bring", "put"):
+        task = task.but(verb="grip", place=None)
+    matches = matching_objects(scene, task)
     backend = settings.sim.gl_backend or None
     with SimWorld(scene, scene_size=(settings.sim.width, settings.sim.height),
                   gl_backend=backend) as world:
         if recorder is not None:
             world.listeners.append(recorder)
+        before = world.truth.object_positions()
         outcome = find_approach_grip(world, task, places=PLACES, on_phase=on_phase,
-                                     policy=policy, params=GripParams(head_depth=not mono))
+                                     policy=policy or params.grip_policy(),
+                                     params=replace(params.grip, head_depth=not mono))
         world.wait(0.5)  # let a released object settle before judging
+        after = world.truth.object_positions()
+        name = matches[0].name if matches else None
+        displaced = displaced_objects(before, after, but=name)
         if not matches:  # the robot searched for something the scene lacks
             return Episode(outcome.to_dict(), False, outcome.failure_cause or "no_such_object",
-                           None, None)
-        name = matches[0].name
+                           None, None, displaced)
         ok, cause = world.truth.judge(name, place=task.place)
         final = world.truth.object_position(name).round(4).tolist()
     if not ok and outcome.failure_cause:
         cause = outcome.failure_cause
-    return Episode(outcome.to_dict(), ok, cause, name, final)
+    return Episode(outcome.to_dict(), ok, cause, name, final, displaced)
 
 
 class _Recorder:
@@ -167,23 +204,19 @@ class _Recorder:
             self.frames.append(self.compose(world))
 
 
-#: Words that make a task a pointing or tracking one.
-_SKILL_WORDS = {"point": "point", "show": "point", "track": "track", "follow": "track"}
-
-
 def skill_of(text: str) -> str | None:
-    """``"point"`` or ``"track"`` if the task's first verb asks for that skill, else None."""
-    import re
-
-    for word in re.findall(r"[a-z]+", text.lower()):
-        if word in _SKILL_WORDS:
-            return _SKILL_WORDS[word]
-    return None
+    """``"point"`` or ``"track"`` if the task (through the language layer) asks
+    for that skill, else None (also for text that does not parse)."""
+    try:
+        verb = parse_task(text).verb
+    except ValueError:
+        return None
+    return verb if verb in ("point", "track") else None
 
 
 def run_skill_episode(
     seed: int,
-    task_text: str,
+    task_text,
     *,
     settings: Settings | None = None,
     layout: str = "front",
@@ -195,37 +228,48 @@ def run_skill_episode(
     policy=None,
     recorder=None,
     on_phase=None,
+    scene=None,
 ) -> dict:
     """Point at or track the object the task names in scene ``seed``; judge by ground truth.
 
-    Pointing succeeds when the real gripper axis is within 10 degrees of the
-    object's true centre; tracking when the robot kept the object and it is in
-    the arm camera's view at the end. Raises ValueError for an unreadable task.
+    Pointing succeeds when the scene has an object the task names (colour and
+    kind) and the real gripper axis is within 10 degrees of its true centre;
+    tracking when the robot kept such an object and it is in the arm camera's
+    view at the end. Raises ValueError for an unreadable task.
     """
-    from teachbot.agent.grip import KIND_WORDS, GripParams
-    from teachbot.agent.skills import TrackParams, point_at, target_task, track
+    from dataclasses import replace
+
+    from teachbot.agent.skills.config import SkillParams
+    from teachbot.agent.skills.point import point_at
+    from teachbot.agent.skills.target import Target
+    from teachbot.agent.skills.track import track
     from teachbot.interfaces.evaluations.skills import GOAL_POINT_DEG, Pusher, true_pointing_errors
     from teachbot.robot.sim.scenes import random_scene
     from teachbot.robot.sim.world import SimWorld
 
     settings = settings or Settings()
-    skill = skill_of(task_text)
-    if skill is None:
-        raise ValueError(f"task {task_text!r} is not a point or track task")
-    task = target_task(task_text)
-    scene = random_scene(seed, layout=layout, n_objects=n_objects, min_spacing=spacing)
-    kinds = KIND_WORDS[task.kind][0]
-    matches = [o for o in scene.objects if o.colour == task.colour and o.kind in kinds]
-    matches = matches or [o for o in scene.objects if o.colour == task.colour]
+    params = SkillParams.from_settings(settings)
+    task = task_text if isinstance(task_text, Target) else parse_task(task_text)
+    skill = task.verb
+    if skill not in ("point", "track"):
+        raise ValueError(f"task {task.text!r} is not a point or track task")
+    if scene is None:
+        scene = random_scene(seed, layout=layout, n_objects=n_objects, min_spacing=spacing)
+    matches = matching_objects(scene, task)
     name = matches[0].name if matches else None
-    grip_params = GripParams(head_depth=not mono)
+    # the object pushed while tracking: the one the task names, else the one of its colour
+    pushed = name or next((o.name for o in scene.objects if o.colour == task.colour), None)
+    grip_params = replace(params.grip, head_depth=not mono)
+    ok = False
     with SimWorld(scene, scene_size=(settings.sim.width, settings.sim.height),
                   gl_backend=settings.sim.gl_backend or None) as world:
         if recorder is not None:
             world.listeners.append(recorder)
+        before = world.truth.object_positions()
         truth: dict = {}
         if skill == "point":
-            outcome = point_at(world, task, grip_params=grip_params, on_phase=on_phase)
+            outcome = point_at(world, task, params=params.point, grip_params=grip_params,
+                               on_phase=on_phase)
             if name is not None:
                 error, bearing = true_pointing_errors(world, name)
                 truth = {"true_error_deg": round(error, 3), "true_bearing_error_deg":
@@ -233,8 +277,8 @@ def run_skill_episode(
                 ok = outcome.success and error <= GOAL_POINT_DEG
         else:
             pusher = None
-            if name is not None and push > 0:
-                pusher = Pusher(world, name, (0.0, push))
+            if pushed is not None and push > 0:
+                pusher = Pusher(world, pushed, (0.0, push))
                 world.listeners.append(pusher)
 
             def phases(phase: str, robot) -> None:
@@ -243,25 +287,29 @@ def run_skill_episode(
                 if on_phase is not None:
                     on_phase(phase, robot)
 
-            outcome = track(world, task, seconds=seconds, policy=policy, grip_params=grip_params,
-                            params=TrackParams(rest_after=False), on_phase=phases)
+            outcome = track(world, task, seconds=seconds,
+                            policy=policy or params.track_policy(), grip_params=grip_params,
+                            params=replace(params.track, rest_after=False), on_phase=phases)
             if pusher is not None:
                 pusher.on = False
             if name is not None:
                 in_view = bool(world.truth.segmentation("arm")[name].any())
                 truth = {"true_in_arm_view_at_end": in_view}
                 ok = outcome.success and in_view
-        if name is None:
-            ok = False
+        after = world.truth.object_positions()
         final = None if name is None else world.truth.object_position(name).round(4).tolist()
+    moved_but = name if skill == "point" else pushed
     o = outcome.to_dict()
     o.pop("offsets_px", None)
     cause = None if ok else (outcome.failure_cause or ("no_such_object" if name is None
                                                        else "off_target"))
-    return {"task": task_text, "skill": skill, "seed": seed, "layout": layout, "mono": mono,
+    return {"task": task.text, "skill": skill, "seed": seed, "layout": layout, "mono": mono,
             "success": ok, "target": task.target, "final_object_position": final,
             "sim_seconds": outcome.sim_seconds, "wall_seconds": outcome.wall_seconds,
-            "failure_cause": cause, "robot_believed_success": outcome.success, **truth,
+            "failure_cause": cause, "robot_believed_success": outcome.success,
+            "alternatives": outcome.alternatives, "candidates": outcome.candidates,
+            "seen_kind": outcome.seen_kind,
+            "displaced": displaced_objects(before, after, but=moved_but), **truth,
             "outcome": o, "phases": outcome.phases}
 
 
@@ -305,6 +353,12 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         if policy.q.shape != (5, 5):
             print(f"teachbot sim: policy {args.policy} has a {policy.q.shape} Q-table; the "
                   "skill uses the seed's 5 states x 5 actions", file=sys.stderr)
+            return 2
+    if args.task:
+        try:
+            parse_task(args.task)
+        except ValueError as exc:
+            print(f"teachbot sim: {exc}", file=sys.stderr)
             return 2
     if args.task and skill_of(args.task):
         if not (args.seconds >= 0 and args.push >= 0):
@@ -364,6 +418,10 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         "distance_depth": o["distance_depth"],
         "distance_eq24": o["distance_eq24"],
         "centring_steps": o["centring_steps"],
+        "seen_kind": o["seen_kind"],
+        "alternatives": o["alternatives"],
+        "candidates": o["candidates"],
+        "displaced": episode.displaced,
         "phases": o["phases"],
     }
     if out is not None:
@@ -373,6 +431,11 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     else:
         verdict = "success" if result["success"] else f"FAILED ({result['failure_cause']})"
         print(f"{result['task']}: {verdict}")
+        if result["alternatives"]:
+            print(f"  I see no {result['target']}; there is: {', '.join(result['alternatives'])}")
+        if result["candidates"]:
+            sides = ", ".join(f"the {c['colour']} one {c['side']}" for c in result["candidates"])
+            print(f"  several fit: {sides}")
         print(f"  final object position {result['final_object_position']} (robot's estimate "
               f"{result['estimated_final_position']})")
         print(f"  {result['sim_seconds']:.2f} s simulated, {result['wall_seconds']:.2f} s wall")

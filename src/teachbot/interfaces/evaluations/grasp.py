@@ -222,7 +222,7 @@ def evaluate_tracking(n_seeds: int, *, max_episodes: int = 80, budget: int = 20,
     """Seed 000 §2D inside the simulator: episodes until the greedy policy is
     optimal, guided (simulated teacher, ``budget`` suggestions) vs unguided,
     and the shipped (abstract-env trained) policy's catch rate in the simulator."""
-    from teachbot.agent.grip import default_centring_policy
+    from teachbot.agent.skills import default_centring_policy
     from teachbot.control.qlearning import (
         QLearner,
         SeedStateModel,

@@ -108,8 +108,7 @@ def evaluate_pointing(first: int, n_scenes: int, *, settings: Settings,
                       max_angle: float = GOAL_POINT_DEG, layout: str = "front",
                       mono: bool = False, progress: bool = True) -> dict:
     """Point at a random object of each seeded scene; errors by ground truth."""
-    from teachbot.agent.grip import GripParams
-    from teachbot.agent.skills import point_at
+    from teachbot.agent.skills import GripParams, Target, point_at
     from teachbot.robot.sim.scenes import random_scene
     from teachbot.robot.sim.world import SimWorld
 
@@ -120,7 +119,7 @@ def evaluate_pointing(first: int, n_scenes: int, *, settings: Settings,
         rng = np.random.default_rng(seed + 104729)
         obj = scene.objects[int(rng.integers(len(scene.objects)))]
         with SimWorld(scene, **_sim_options(settings)) as world:
-            outcome = point_at(world, f"{obj.colour} {obj.kind}",
+            outcome = point_at(world, Target("point", obj.colour, obj.kind),
                                grip_params=GripParams(head_depth=not mono))
             error, bearing = true_pointing_errors(world, obj.name)
         rows.append({
@@ -162,7 +161,7 @@ def hold_still_policy():
 
 def _track_once(seed: int, *, settings: Settings, seconds: float, speed: float,
                 policy, threshold: float = 0.05) -> dict:
-    from teachbot.agent.skills import TrackParams, track
+    from teachbot.agent.skills import Target, TrackParams, track
     from teachbot.robot.sim.scenes import COLOUR_RGBA, PRIMITIVE_KINDS, Scene, make_object
     from teachbot.robot.sim.world import SimWorld
 
@@ -175,7 +174,7 @@ def _track_once(seed: int, *, settings: Settings, seconds: float, speed: float,
     with SimWorld(Scene(objects=[obj]), **_sim_options(settings)) as world:
         pusher = Pusher(world, obj.name, (speed * math.cos(heading), speed * math.sin(heading)))
         world.listeners.append(pusher)
-        outcome = track(world, f"{colour} {kind}", seconds=seconds, policy=policy,
+        outcome = track(world, Target("track", colour, kind), seconds=seconds, policy=policy,
                         params=TrackParams(rest_after=False, threshold=threshold),
                         on_phase=lambda name, _: setattr(pusher, "on", name == "track"))
         pusher.on = False
@@ -204,7 +203,7 @@ def evaluate_tracking(first: int, n_runs: int, *, settings: Settings, seconds: f
                       speed: float = 0.02, threshold: float = 0.05, progress: bool = True
                       ) -> dict:
     """Tracking with the learned Q-policy against the arm held still, same pushes."""
-    from teachbot.agent.grip import default_centring_policy
+    from teachbot.agent.skills import default_centring_policy
 
     out: dict = {"runs_per_mode": n_runs, "first_seed": first, "seconds": seconds,
                  "speed_m_s": speed, "threshold": threshold}

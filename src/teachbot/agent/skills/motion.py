@@ -1,0 +1,222 @@
+"""Movement primitives every skill is made of: frames, joint-space and
+straight-line arm moves, base drives on odometry, and the home pose.
+
+Only the :class:`~teachbot.robot.base.Robot` interface is used.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from teachbot.agent.skills.run import SkillFailure
+from teachbot.control.kinematics import (
+    TOP_DOWN,
+    forward_kinematics,
+    inverse_kinematics,
+    within_reach,
+)
+from teachbot.robot.base import Robot
+
+
+@dataclass(frozen=True)
+class BaseParams:
+    """Numbers of the base moves (metres, radians, seconds)."""
+
+    drive_speed: float = 0.25
+    turn_speed: float = 1.2
+    drive_timeout: float = 25.0
+    position_tolerance: float = 0.01
+    yaw_tolerance: float = math.radians(1.5)
+
+
+def to_base(robot: Robot, p_world: np.ndarray) -> np.ndarray:
+    """A world point in the robot's base frame."""
+    return (robot.base_from_world() @ np.r_[np.asarray(p_world, dtype=float)[:3], 1.0])[:3]
+
+
+def to_world(robot: Robot, p_base: np.ndarray) -> np.ndarray:
+    """A base-frame point in the world frame."""
+    return (np.linalg.inv(robot.base_from_world()) @ np.r_[np.asarray(p_base, dtype=float)[:3],
+                                                            1.0])[:3]
+
+
+def joints_to(robot: Robot, target: Mapping[str, float], duration: float, tick: float = 0.02
+              ) -> None:
+    """Interpolate the servo set points in joint space (servos have speed limits)."""
+    start = robot.joint_targets()
+    n = max(1, round(duration / tick))
+    for i in range(1, n + 1):
+        s = 0.5 - 0.5 * math.cos(math.pi * i / n)
+        robot.set_joint_targets({j: start[j] + s * (target[j] - start[j]) for j in target})
+        robot.wait(tick)
+
+
+def line_to(robot: Robot, goal: np.ndarray, roll: float, duration: float, tick: float = 0.02
+            ) -> None:
+    """Move the grasp point on a straight line (base frame), top-down, by IK per tick."""
+    g = robot.geometry
+    start_q = robot.joint_targets()
+    start = forward_kinematics(start_q, g)["grasp"]
+    roll0 = start_q.get("roll", 0.0)
+    n = max(1, round(duration / tick))
+    for i in range(1, n + 1):
+        s = 0.5 - 0.5 * math.cos(math.pi * i / n)
+        q = inverse_kinematics(start + s * (goal - start), g, tool_pitch=TOP_DOWN,
+                               roll=roll0 + s * (roll - roll0))
+        robot.set_joint_targets(q)
+        robot.wait(tick)
+
+
+def is_top_down(q: Mapping[str, float]) -> bool:
+    """Whether joint angles ``q`` hold the tool pointing straight down."""
+    pitch = q["shoulder"] + q["elbow"] + q["wrist"]
+    return abs(math.remainder(pitch - TOP_DOWN, 2 * math.pi)) < 1e-3
+
+
+def arm_over(robot: Robot, point_base: np.ndarray, roll: float, duration: float) -> None:
+    """Bring the arm from any pose to a top-down pose at ``point_base``."""
+    q = inverse_kinematics(point_base, robot.geometry, tool_pitch=TOP_DOWN, roll=roll)
+    if is_top_down(robot.joint_targets()):
+        line_to(robot, point_base, roll, duration)
+    else:
+        joints_to(robot, q, duration)
+    robot.wait(0.15)
+
+
+def rest_arm(robot: Robot, duration: float = 1.2) -> None:
+    """The arm to its rest pose (out of the head camera's view), if the robot has one."""
+    if robot.rest_pose:
+        joints_to(robot, robot.rest_pose, duration)
+
+
+def in_grasp_range(robot: Robot, p_world: np.ndarray, *, stand_off: float, reach_margin: float,
+                   hover_clearance: float) -> bool:
+    """Whether a world point is where the arm grasps from without driving:
+    ahead (within 50 degrees), about ``stand_off`` from the yaw axis, reachable
+    with a hover point ``hover_clearance`` above it."""
+    p = to_base(robot, p_world)
+    g = robot.geometry
+    dx, dy = p[0] - g.mount[0], p[1] - g.mount[1]
+    radial = math.hypot(dx, dy)
+    bearing = math.atan2(dy, dx)
+    hover = np.array([p[0], p[1], p[2] + hover_clearance])
+    return (
+        abs(bearing) < math.radians(50)
+        and stand_off - 0.06 <= radial <= stand_off + 0.05
+        and within_reach(p, g, margin=reach_margin)
+        and within_reach(hover, g, margin=0.005)
+    )
+
+
+def drive_to(robot: Robot, goal_xy: np.ndarray, stand_off: float,
+             params: BaseParams | None = None) -> None:
+    """Turn to face ``goal_xy`` (world) and drive until it is ``stand_off`` ahead
+    of the arm's yaw axis, by proportional control on odometry.
+
+    Raises
+    ------
+    SkillFailure
+        ``"drive_timeout"`` if it did not get there in ``drive_timeout`` seconds.
+    """
+    params = params or BaseParams()
+    g = robot.geometry
+    t_end = robot.time + params.drive_timeout
+    tick = 0.05
+    while robot.time < t_end:
+        p = to_base(robot, np.array([goal_xy[0], goal_xy[1], 0.0]))
+        bearing = math.atan2(p[1], p[0])
+        along = math.hypot(p[0], p[1]) - g.mount[0] - stand_off
+        if abs(bearing) < 0.02 and abs(along) < 0.008:
+            robot.stop()
+            robot.wait(0.1)
+            return
+        turn = float(np.clip(3.0 * bearing, -params.turn_speed, params.turn_speed))
+        forward = 0.0
+        if abs(bearing) < 0.2:
+            forward = float(np.clip(2.0 * along, -params.drive_speed, params.drive_speed))
+        robot.drive(forward, turn)
+        robot.wait(tick)
+    robot.stop()
+    raise SkillFailure("drive_timeout", f"could not reach {np.round(goal_xy, 3).tolist()}")
+
+
+def turn_by(robot: Robot, angle: float, params: BaseParams | None = None) -> float:
+    """Turn the base in place by ``angle`` radians (left positive) on odometry;
+    returns the angle turned. Raises SkillFailure ``"drive_timeout"``."""
+    params = params or BaseParams()
+    yaw_goal = robot.base_pose()[2] + angle
+    t_end = robot.time + params.drive_timeout
+    while robot.time < t_end:
+        error = math.remainder(yaw_goal - robot.base_pose()[2], 2 * math.pi)
+        if abs(error) < params.yaw_tolerance:
+            robot.stop()
+            robot.wait(0.1)
+            return angle - math.remainder(yaw_goal - robot.base_pose()[2], 2 * math.pi)
+        rate = float(np.clip(3.0 * error, -params.turn_speed, params.turn_speed))
+        if abs(rate) < 0.15:
+            rate = math.copysign(0.15, rate)
+        robot.drive(0.0, rate)
+        robot.wait(0.02)
+    robot.stop()
+    raise SkillFailure("drive_timeout", f"turn by {math.degrees(angle):.0f} degrees")
+
+
+def drive_by(robot: Robot, distance: float, params: BaseParams | None = None) -> float:
+    """Drive straight ``distance`` metres (negative: backwards) on odometry,
+    holding the heading; returns the distance driven. Raises SkillFailure."""
+    params = params or BaseParams()
+    x0, y0, yaw0 = robot.base_pose()
+    heading = np.array([math.cos(yaw0), math.sin(yaw0)])
+    t_end = robot.time + params.drive_timeout
+    while robot.time < t_end:
+        x, y, yaw = robot.base_pose()
+        done = float(np.dot([x - x0, y - y0], heading))
+        error = distance - done
+        if abs(error) < params.position_tolerance / 2:
+            robot.stop()
+            robot.wait(0.1)
+            x, y, _ = robot.base_pose()
+            return float(np.dot([x - x0, y - y0], heading))
+        forward = float(np.clip(2.5 * error, -params.drive_speed, params.drive_speed))
+        if abs(forward) < 0.03:
+            forward = math.copysign(0.03, forward)
+        turn = float(np.clip(3.0 * math.remainder(yaw0 - yaw, 2 * math.pi), -0.5, 0.5))
+        robot.drive(forward, turn)
+        robot.wait(0.02)
+    robot.stop()
+    raise SkillFailure("drive_timeout", f"drive {distance:.2f} m")
+
+
+def drive_to_pose(robot: Robot, pose: tuple[float, float, float],
+                  params: BaseParams | None = None) -> None:
+    """Bring the base to ``pose`` = (x, y, yaw) in the world (odometry): face
+    the point, drive there, then turn to the heading. Raises SkillFailure."""
+    params = params or BaseParams()
+    x, y, _ = robot.base_pose()
+    dx, dy = pose[0] - x, pose[1] - y
+    distance = math.hypot(dx, dy)
+    if distance > params.position_tolerance:
+        heading = math.atan2(dy, dx)
+        turn_by(robot, math.remainder(heading - robot.base_pose()[2], 2 * math.pi), params)
+        drive_by(robot, distance, params)
+    turn_by(robot, math.remainder(pose[2] - robot.base_pose()[2], 2 * math.pi), params)
+
+
+def go_home(robot: Robot, home: tuple[float, float, float], params: BaseParams | None = None
+            ) -> None:
+    """The home pose: arm at rest, base back where it faces the table."""
+    rest_arm(robot)
+    x, y, yaw = robot.base_pose()
+    params = params or BaseParams()
+    if math.hypot(home[0] - x, home[1] - y) > params.position_tolerance or \
+            abs(math.remainder(home[2] - yaw, 2 * math.pi)) > params.yaw_tolerance:
+        drive_to_pose(robot, home, params)
+
+
+__all__ = ["BaseParams", "arm_over", "drive_by", "drive_to", "drive_to_pose", "go_home",
+           "in_grasp_range", "is_top_down", "joints_to", "line_to", "rest_arm", "to_base",
+           "to_world", "turn_by"]
