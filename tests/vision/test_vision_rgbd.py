@@ -263,3 +263,17 @@ def test_black_and_white_objects_in_the_simulator():
     for r in regions:
         name = f"{r.colour}_{r.kind}"
         assert roi_quality(r.bbox, boxes[name]) > 0.85, name  # one lost row at most
+
+
+def test_an_object_cut_in_two_by_a_nearer_one_is_one_region():
+    bar = ("box", (0.80, 0.0), (0.03, 0.12, 0.03), (20, 160, 20))        # green, lying across
+    post = ("cylinder", (0.62, 0.0), (0.05, 0.12), (200, 20, 20))        # red, in front of it
+    rgb, depth = render([bar, post])
+    regions = regions_from_rgbd(rgb, depth, K, camera_pose())
+    assert sorted(r.colour for r in regions) == ["green", "red"]
+    green = next(r for r in regions if r.colour == "green")
+    red = next(r for r in regions if r.colour == "red")
+    # the bar's box spans both sides of the post
+    assert green.bbox[0] < red.bbox[0] and green.bbox[0] + green.bbox[2] > red.bbox[0] + red.bbox[2]
+    split = regions_from_rgbd(rgb, depth, K, camera_pose(), RgbdParams(merge_extent=0.0))
+    assert sum(r.colour == "green" for r in split) == 2

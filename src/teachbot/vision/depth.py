@@ -345,3 +345,53 @@ def support_colour(rgb: np.ndarray, height: np.ndarray, tolerance: float) -> np.
     if not on.any():
         return np.array([np.inf, np.inf, np.inf], dtype=np.float32)
     return np.median(rgb[on].reshape(-1, 3), axis=0).astype(np.float32)
+
+
+def merge_occluded(n: int, labels: np.ndarray, depth: np.ndarray, points: np.ndarray,
+                   colours: np.ndarray, *, max_extent: float = 0.13) -> tuple[int, np.ndarray]:
+    """Join the pieces of an object that a nearer object cuts in two.
+
+    Two parts are one object seen on both sides of an occluder when they have
+    the same colour (``colours``: a per-pixel colour code, the majority of each
+    part counts), both touch one part nearer to the camera than either of
+    them, and their points together span at most ``max_extent`` metres
+    horizontally (about one object). A banana behind a can is the case this
+    is for; two objects of one colour behind one occluder would be joined too.
+
+    Returns the new ``(n, labels)`` with labels renumbered 1..n-1.
+    """
+    if n <= 3:  # an occluder and two pieces at least
+        return n, labels
+    kernel = np.ones((3, 3), np.uint8)
+    parts = range(1, n)
+    masks = {i: labels == i for i in parts}
+    near = {i: float(np.median(depth[masks[i]])) for i in parts}
+    colour = {i: int(np.bincount(colours[masks[i]]).argmax()) for i in parts}
+    ring = {i: (cv2.dilate(masks[i].astype(np.uint8), kernel) > 0) & ~masks[i] for i in parts}
+    touches = {i: set(np.unique(labels[ring[i]])) - {0} for i in parts}
+    parent = {i: i for i in parts}
+
+    def root(i: int) -> int:
+        while parent[i] != i:
+            i = parent[i]
+        return i
+
+    for a in parts:
+        for b in parts:
+            if b <= a or colour[a] != colour[b] or root(a) == root(b):
+                continue
+            occluders = {c for c in touches[a] & touches[b] if near[c] < min(near[a], near[b])}
+            if not occluders:
+                continue
+            xy = points[masks[a] | masks[b]][:, :2]
+            span = float(np.max(np.ptp(xy, axis=0))) if len(xy) else np.inf
+            if span <= max_extent:
+                parent[root(b)] = root(a)
+    roots = sorted({root(i) for i in parts})
+    if len(roots) == n - 1:
+        return n, labels
+    new = {r: k for k, r in enumerate(roots, start=1)}
+    lut = np.zeros(n, dtype=np.int32)
+    for i in parts:
+        lut[i] = new[root(i)]
+    return len(roots) + 1, lut[labels]

@@ -26,8 +26,8 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from teachbot.types import Region
-from teachbot.vision.colour import rgb_to_hsv_u8
+from teachbot.types import Region, RoiPic
+from teachbot.vision.colour import colour_labels_u8, rgb_to_hsv_u8, vote_colour
 from teachbot.vision.depth import (
     DepthParams,
     Plane,
@@ -35,6 +35,7 @@ from teachbot.vision.depth import (
     check_depth,
     fit_support_plane,
     label_parts,
+    merge_occluded,
     point_cloud,
     standing_mask,
 )
@@ -66,6 +67,10 @@ class RgbdParams:
     min_object_height : float
         A part must reach this high above its support to be an object (floor
         marks and pads are 1 mm high; the flattest object, a disc, 20 mm).
+    merge_extent : float
+        Pieces of one colour on both sides of a nearer object are joined when
+        together they span at most this many metres
+        (:func:`teachbot.vision.depth.merge_occluded`); 0 never joins.
     shape : {"outline", "classifier", "none"}
         How ``Region.shape`` is set (see the module text).
     """
@@ -73,6 +78,7 @@ class RgbdParams:
     depth: DepthParams = field(default_factory=DepthParams)
     kind: KindParams = field(default_factory=KindParams)
     min_object_height: float = 0.008
+    merge_extent: float = 0.13
     shape: str = "outline"
 
     def __post_init__(self) -> None:
@@ -135,8 +141,24 @@ def _check_inputs(rgb: np.ndarray, depth: np.ndarray, intrinsics: Intrinsics) ->
 
 
 def _region_of(mask: np.ndarray, rgb: np.ndarray, hsv: np.ndarray) -> Region | None:
+    """One region for one part's pixels. A part in pieces (an object seen on
+    both sides of a nearer one) gets the box, mask and colour vote of all its
+    pieces and the convex hull of them as its contour."""
     found = regions_from_mask(mask.astype(np.uint8) * 255, rgb, hsv, min_area=1.0)
-    return max(found, key=lambda r: r.area) if found else None
+    if len(found) <= 1:
+        return found[0] if found else None
+    ys, xs = np.nonzero(mask)
+    x, y = int(xs.min()), int(ys.min())
+    w, h = int(xs.max()) - x + 1, int(ys.max()) - y + 1
+    crop = mask[y : y + h, x : x + w]
+    colour, confidence = vote_colour(colour_labels_u8(hsv[y : y + h, x : x + w]), crop)
+    hull = cv2.convexHull(np.concatenate([r.contour for r in found]).reshape(-1, 1, 2))
+    return Region(
+        bbox=(x, y, w, h), centroid=(float(xs.mean()), float(ys.mean())), area=float(xs.size),
+        contour=hull.reshape(-1, 2).astype(np.int32), holes=[], colour=colour,
+        colour_confidence=confidence,
+        roi=RoiPic(image=rgb[y : y + h, x : x + w].copy(), mask=crop.copy()),
+    )
 
 
 def _measure(points: np.ndarray, plane: Plane, pixel: float,
@@ -181,6 +203,8 @@ def _objects_on(part: np.ndarray, points: np.ndarray, depth: np.ndarray, plane: 
     mask, _ = standing_mask(points, plane, camera[:2], params.depth)
     mask &= part
     n, labels = label_parts(mask, depth, params.depth)
+    n, labels = merge_occluded(n, labels, depth, points, colour_labels_u8(hsv),
+                               max_extent=params.merge_extent)
     out: list[RgbdObject] = []
     for label in range(1, n):
         pix = labels == label

@@ -1,0 +1,42 @@
+"""``teachbot evaluate perception`` on two real MuJoCo scenes."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from teachbot.interfaces.cli import main
+from teachbot.interfaces.evaluations.perception import parse_seeds
+
+
+def test_seed_ranges_parse_and_bad_ones_say_what_is_accepted():
+    assert parse_seeds("0-3") == [0, 1, 2, 3]
+    assert parse_seeds("5, 7-8") == [5, 7, 8]
+    for bad in ("3-1", "a-b", "", "x"):
+        with pytest.raises(ValueError, match="A-B"):
+            parse_seeds(bad)
+
+
+def test_json_report_counts_black_and_white_and_every_kind(capsys):
+    # seeds 1 and 3 hold a black disc and a white disc (chromatic extraction misses both)
+    rc = main(["evaluate", "perception", "--seeds", "1,3", "--held-out", "", "--mono", "--json"])
+    assert rc == 0
+    report = json.loads(capsys.readouterr().out)
+    r = report["main"]
+    assert r["scenes"] == 2 and r["objects"] >= 8 and r["overlaps_tuning"]
+    assert r["recall_black"] == 1.0 and r["recall_white"] == 1.0
+    assert r["chromatic_baseline"]["recall_black"] == 0.0
+    assert r["kind_accuracy"] >= 0.85 and r["q_mean"] >= 0.9
+    assert sum(d["n"] for d in r["per_kind"].values()) == r["objects"]
+    assert 0.0 <= r["mono_background"]["recall"] <= 1.0
+    assert "held_out" not in report
+
+
+def test_table_output_and_bad_options(capsys):
+    assert main(["evaluate", "perception", "--seeds", "200", "--held-out", "201"]) == 0
+    out = capsys.readouterr().out
+    assert "held-out (held out): seeds 201-201" in out and "kind accuracy" in out
+    assert main(["evaluate", "perception", "--seeds", "9-2"]) == 2
+    assert "A-B" in capsys.readouterr().err
+    assert main(["evaluate", "perception", "--seeds", "1", "--min-pixels", "0"]) == 2
