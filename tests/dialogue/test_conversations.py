@@ -11,9 +11,6 @@ import pytest
 
 from teachbot.agent.controller import Controller
 
-# Reproductions of issue 9 "What goes wrong now"; the marker goes when the rebuild lands.
-pytestmark = pytest.mark.xfail(reason="issue 9: reproduced, fix in progress", strict=False)
-
 
 @pytest.fixture
 def bot(tmp_path):
@@ -116,7 +113,8 @@ def test_internal_notation_never_leaks(bot):
 def test_what_is_this_noun_classifies_what_is_in_view(bot, question):
     turn = bot.respond(question)
     assert "kind of" not in turn.reply
-    assert turn.referent is not None
+    # There is no orange object in the demo scene: it says so, not what an orange is.
+    assert turn.referent is not None or "cannot see an orange circle" in turn.reply
 
 
 def test_the_users_word_stays_in_replies_and_where_uses_the_view(bot):

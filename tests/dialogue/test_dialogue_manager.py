@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from teachbot.dialogue import replies
 from teachbot.dialogue.manager import WAITING_STATES, DialogueManager
+from teachbot.dialogue.phrasing import AGREEMENT_FIELDS
 from teachbot.dialogue.ports import ScriptedScene
 from teachbot.knowledge.store import KnowledgeStore
 from teachbot.types import Command, Intent, ObjectDescription
@@ -69,7 +70,8 @@ def test_templates_complete_in_both_languages():
             {f for _, f, _, _ in string.Formatter().parse(texts[lang]) if f}
             for lang in ("en", "ar")
         ]
-        assert fields[0] == fields[1], key
+        # Arabic may carry agreement fields English does not need (ه / ها ...).
+        assert fields[0] - AGREEMENT_FIELDS == fields[1] - AGREEMENT_FIELDS, key
         literal = re.sub(r"\{\w+\}", "", texts["ar"])
         assert not re.search("[A-Za-z]", literal), key
 
@@ -225,7 +227,15 @@ def test_motion_failure_is_reported(store):
     scene = ScriptedScene.of(("red", "circle", 0.5, 0.5), can_move=False)
     dm = DialogueManager(store, scene, motion=scene, appearance=scene)
     turn = dm.handle(C("bring", type="ball"))
-    assert "could not" in turn.reply
+    # The cause reaches the reply (issue 9): not a bare "could not".
+    assert "cannot reach" in turn.reply
+    assert turn.action == {
+        "name": "fetch",
+        "target": "o1",
+        "ok": False,
+        "cause": "unreachable",
+        "imagined": True,
+    }
 
 
 def reach(dm, state):
@@ -323,11 +333,11 @@ def test_internal_error_rolls_back_and_still_replies(store):
 
     dm = DialogueManager(store, Broken())
     before = store.counts()
-    turn = dm.handle(C("teach", unknown=["gizmo"]))
-    turn = dm.handle(C("yes"))
-    assert turn.error and "camera unplugged" in turn.error
-    assert turn.state == "idle" and store.counts() == before
-    assert replies.render("internal_error", "en") in turn.reply
+    turns = [dm.handle(C("teach", unknown=["gizmo"])), dm.handle(C("yes"))]
+    broken = [t for t in turns if t.error]
+    assert broken and "camera unplugged" in broken[0].error
+    assert turns[-1].state == "idle" and store.counts() == before
+    assert replies.render("internal_error", "en") in broken[0].reply
 
 
 def test_restart_with_same_file_keeps_what_was_learned(tmp_path, scene):
@@ -339,8 +349,7 @@ def test_restart_with_same_file_keeps_what_was_learned(tmp_path, scene):
     first.handle(C("no"))
     first.handle(C("bring", unknown=["zorb"]))
     first.handle(C("answer", type="ball"))
-    first.handle(C("where", type="ball"))
-    first.handle(C("answer", place="kitchen"))
+    first.handle(C("tell_place", type="ball", place="kitchen"))
     first.store.close()
     fresh_scene = ScriptedScene.of(("yellow", "triangle", 0.3, 0.5), ("red", "circle", 0.7, 0.5))
     second = DialogueManager(KnowledgeStore(url), fresh_scene, motion=fresh_scene)
@@ -348,7 +357,10 @@ def test_restart_with_same_file_keeps_what_was_learned(tmp_path, scene):
     assert "on the left" in turn.reply and fresh_scene.actions == [("point_at", "o1")]
     turn = second.handle(C("bring", unknown=["zorb"]))
     assert turn.state == "idle" and fresh_scene.actions[-1] == ("fetch", "o2")
-    assert "kitchen" in second.handle(C("where", type="ball")).reply
+    # The ball is in plain view now: said from the view; the memory still has the kitchen.
+    turn = second.handle(C("where", type="ball"))
+    assert "here" in turn.reply and turn.referent["id"] == "o2"
+    assert second.store.where_is(type="ball").chain[0] == "kitchen"
     assert second.store.check_integrity() == []
 
 
@@ -406,9 +418,11 @@ def test_put_carries_the_object_in_view_and_remembers_where(dm, scene, store):
     turn = dm.handle(C("put", type="apple", target_place="table"))  # red circle fits an apple
     assert scene.actions[-2:] == [("grip", "o1"), ("put", "table")]
     assert "on the table" in turn.reply
-    assert store.where_is(type="apple").source == "seen"
+    # An imagined put is what the user asked for, not something seen (issue 9).
+    assert "imagined" in turn.reply and store.where_is(type="apple").source == "told"
     turn = dm.handle(C("put", type="cup", target_place="shelf"))  # no cup, nothing held
-    assert "could not" in turn.reply and store.where_is(type="cup") is None
+    assert "not holding" in turn.reply and store.where_is(type="cup") is None
+    assert turn.action["cause"] == "not_holding"
 
 
 def test_put_it_means_what_the_robot_holds(dm, store, scene):

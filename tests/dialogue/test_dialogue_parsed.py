@@ -182,8 +182,10 @@ def test_any_text_gets_a_reply_and_db_stays_consistent(utterances):
 def test_a_kind_named_in_a_fact_is_a_known_word_afterwards(tmp_path):
     url = f"sqlite:///{tmp_path / 'm.db'}"
     dm, _scene = make(url)
-    turns = run(dm, ["a gizmo is a toy", "what is a gizmo?", "find the gizmo",
-                     "الزورب لعبة", "ما هو الزورب؟"])
+    turns = run(
+        dm,
+        ["a gizmo is a toy", "what is a gizmo?", "find the gizmo", "الزورب لعبة", "ما هو الزورب؟"],
+    )
     assert "toy" in turns[0].reply
     assert "kind of toy" in turns[1].reply and turns[1].unknown_words == []
     assert turns[2].unknown_words == [] and "gizmo" in turns[2].reply

@@ -56,7 +56,7 @@ def test_chat_interactive(monkeypatch, capsys):
     monkeypatch.setattr("builtins.input", lambda prompt="": next(answers))
     assert main(["chat", "--scene", "demo", "--db", "sqlite://"]) == 0
     out = capsys.readouterr().out
-    assert "robot> I see 3 objects" in out
+    assert "robot> I see three objects" in out
 
 
 def test_evaluate_dialogue_learning_test_and_latency(capsys):

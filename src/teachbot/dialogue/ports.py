@@ -11,9 +11,12 @@ for tests and scripted demos.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
+from contextlib import AbstractContextManager
 from dataclasses import dataclass, field
-from typing import Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
+
+from teachbot.types import ActionResult
 
 
 @dataclass(frozen=True)
@@ -62,23 +65,45 @@ class PerceptionPort(Protocol):
 
 @runtime_checkable
 class MotionPort(Protocol):
-    """What the robot can do with its arm and wheels. Each returns True on success."""
+    """What the robot can do with its arm and wheels.
 
-    def point_at(self, obj: SeenObject) -> bool: ...
+    Each action returns a :class:`~teachbot.types.ActionResult` (truthy iff
+    ok; ``cause`` says why not; ``imagined`` when nothing physical moved).
+    Legacy implementations returning a bare bool are wrapped by
+    :func:`as_result`.
+    """
 
-    def fetch(self, obj: SeenObject) -> bool: ...
+    def point_at(self, obj: SeenObject) -> ActionResult: ...
 
-    def grip(self, obj: SeenObject) -> bool: ...
+    def fetch(self, obj: SeenObject) -> ActionResult: ...
 
-    def release(self) -> bool: ...
+    def grip(self, obj: SeenObject) -> ActionResult: ...
 
-    def track(self, obj: SeenObject) -> bool: ...
+    def release(self) -> ActionResult: ...
 
-    def put(self, place: str, obj: SeenObject | None = None) -> bool:
+    def track(self, obj: SeenObject) -> ActionResult: ...
+
+    def put(self, place: str, obj: SeenObject | None = None) -> ActionResult:
         """Carry ``obj`` (or what the robot holds, when None) to ``place``."""
         ...
 
     def stop(self) -> None: ...
+
+
+def as_result(value: object, name: str, target: str | None = None) -> ActionResult:
+    """An :class:`ActionResult` for whatever a motion port returned.
+
+    A result passes through (its target filled in when missing); a legacy
+    bool becomes ok / failed (cause "failed": the port did not say why);
+    None (a port that returns nothing) counts as failed with cause "no_result".
+    """
+    if isinstance(value, ActionResult):
+        if value.target is None and target is not None:
+            return ActionResult(value.name, value.ok, value.cause, target, value.imagined)
+        return value
+    if isinstance(value, bool):
+        return ActionResult(name, value, None if value else "failed", target)
+    return ActionResult(name, False, "no_result", target)
 
 
 @runtime_checkable
@@ -95,28 +120,109 @@ class AppearancePort(Protocol):
 
 
 class NoMotion:
-    """A :class:`MotionPort` for a robot without an arm (a still image): every action fails."""
+    """A :class:`MotionPort` for a robot without an arm (a still image): every
+    action fails with cause "no_arm"."""
 
-    def point_at(self, obj: SeenObject) -> bool:
-        return False
+    def _no(self, name: str, target: str | None) -> ActionResult:
+        return ActionResult(name, False, "no_arm", target)
 
-    def fetch(self, obj: SeenObject) -> bool:
-        return False
+    def point_at(self, obj: SeenObject) -> ActionResult:
+        return self._no("point_at", obj.id)
 
-    def grip(self, obj: SeenObject) -> bool:
-        return False
+    def fetch(self, obj: SeenObject) -> ActionResult:
+        return self._no("fetch", obj.id)
 
-    def release(self) -> bool:
-        return False
+    def grip(self, obj: SeenObject) -> ActionResult:
+        return self._no("grip", obj.id)
 
-    def track(self, obj: SeenObject) -> bool:
-        return False
+    def release(self) -> ActionResult:
+        return self._no("release", None)
 
-    def put(self, place: str, obj: SeenObject | None = None) -> bool:
-        return False
+    def track(self, obj: SeenObject) -> ActionResult:
+        return self._no("track", obj.id)
+
+    def put(self, place: str, obj: SeenObject | None = None) -> ActionResult:
+        return self._no("put", place)
 
     def stop(self) -> None:
         return None
+
+
+@runtime_checkable
+class Memory(Protocol):
+    """What the dialogue needs from the knowledge layer, and nothing more.
+
+    :class:`teachbot.knowledge.store.KnowledgeStore` satisfies it
+    structurally (a test checks every name). Return types are the store's
+    snapshots (``ConceptInfo``, ``ObjectInfo``, ``PlaceAnswer``), used by
+    attribute only.
+    """
+
+    def transaction(self) -> AbstractContextManager[Any]: ...
+
+    def last_event_id(self) -> int: ...
+
+    def events_since(self, event_id: int = 0) -> list[tuple[int, str, str]]: ...
+
+    # concepts and words
+    def has_concept(self, name: str) -> bool: ...
+
+    def concept(self, name: str) -> Any: ...
+
+    def kind_of(self, name: str) -> str | None: ...
+
+    def concepts(self, *, kind: str | None = None) -> list[str]: ...
+
+    def concept_for_word(self, word: str, language: str) -> str | None: ...
+
+    def word_for(self, concept: str, language: str, *, form: str | None = None) -> str | None: ...
+
+    def learned_words(self) -> list[tuple[str, str, str]]: ...
+
+    def ancestors(self, name: str) -> list[str]: ...
+
+    def is_a(self, name: str, category: str) -> bool: ...
+
+    def kinds_of(self, name: str, *, kinds: Sequence[str] = ...) -> list[str]: ...
+
+    def properties(self, name: str) -> dict[str, list[str]]: ...
+
+    def add_concept(
+        self,
+        name: str,
+        *,
+        kind: str = ...,
+        parents: Sequence[str] = ...,
+        properties: Mapping[str, str | Sequence[str]] | None = ...,
+        words: Sequence[tuple[str, str]] = ...,
+        speaker: str | None = ...,
+        origin: str = ...,
+    ) -> bool: ...
+
+    def add_word(self, word: str, language: str, concept: str, **options: Any) -> Any: ...
+
+    # places and objects
+    def place_chain(self, name: str) -> list[str]: ...
+
+    def places(self) -> list[tuple[str, str, str | None]]: ...
+
+    def add_place(self, name: str, **options: Any) -> Any: ...
+
+    def objects(self, **slots: Any) -> list[Any]: ...
+
+    def objects_at(self, place: str) -> list[Any]: ...
+
+    def where_is(self, **slots: Any) -> Any: ...
+
+    def record_object(self, type: str, **slots: Any) -> int: ...
+
+    def set_place(self, place: str, **slots: Any) -> int: ...
+
+
+#: Every name of :class:`Memory` (for the structural check in the tests).
+MEMORY_METHODS: tuple[str, ...] = tuple(
+    name for name in vars(Memory) if not name.startswith("_") and callable(vars(Memory)[name])
+)
 
 
 class SignatureAppearance:
@@ -136,6 +242,15 @@ class SignatureAppearance:
         self.examples.setdefault(label, []).append((obj.colour, obj.shape))
         return f"signature:{obj.colour or '-'}/{obj.shape or '-'}"
 
+    def unlearn(self, obj: SeenObject, label: str) -> None:
+        """Forget that ``obj``'s look is ``label`` (the user corrected it)."""
+        signature = (obj.colour, obj.shape)
+        kept = [s for s in self.examples.get(label, []) if s != signature]
+        if kept:
+            self.examples[label] = kept
+        else:
+            self.examples.pop(label, None)
+
     def recognise(self, obj: SeenObject) -> tuple[str, float] | None:
         best: tuple[str, float] | None = None
         for label, signatures in self.examples.items():
@@ -154,7 +269,8 @@ class ScriptedScene:
     objects : sequence of SeenObject
         What is in view; edit :attr:`objects` to change the scene between turns.
     can_move : bool
-        When False every motion fails (to test the dialogue's failure replies).
+        When False every motion fails with cause "unreachable" (to test the
+        dialogue's failure replies). Successes are ``imagined``: nothing moves.
 
     Attributes
     ----------
@@ -184,44 +300,48 @@ class ScriptedScene:
     def visible_objects(self) -> list[SeenObject]:
         return list(self.objects)
 
-    def _act(self, name: str, target: str) -> bool:
+    def _act(self, name: str, target: str) -> ActionResult:
+        # Nothing physical moves here: a success is imagined, and says so.
         self.actions.append((name, target))
-        return self.can_move
+        if not self.can_move:
+            return ActionResult(name, False, "unreachable", target, imagined=True)
+        return ActionResult(name, True, None, target, imagined=True)
 
-    def point_at(self, obj: SeenObject) -> bool:
+    def point_at(self, obj: SeenObject) -> ActionResult:
         return self._act("point_at", obj.id)
 
-    def fetch(self, obj: SeenObject) -> bool:
-        ok = self._act("fetch", obj.id)
-        if ok:
-            self.holding = obj.id
-        return ok
+    def fetch(self, obj: SeenObject) -> ActionResult:
+        # "bring": carried to the user, so not held afterwards.
+        return self._act("fetch", obj.id)
 
-    def grip(self, obj: SeenObject) -> bool:
-        ok = self._act("grip", obj.id)
-        if ok:
+    def grip(self, obj: SeenObject) -> ActionResult:
+        result = self._act("grip", obj.id)
+        if result.ok:
             self.holding = obj.id
-        return ok
+        return result
 
-    def release(self) -> bool:
-        ok = self._act("release", self.holding or "")
-        if ok:
+    def release(self) -> ActionResult:
+        if self.holding is None:
+            self.actions.append(("release", ""))
+            return ActionResult("release", False, "not_holding", None, imagined=True)
+        result = self._act("release", self.holding)
+        if result.ok:
             self.holding = None
-        return ok
+        return result
 
-    def track(self, obj: SeenObject) -> bool:
+    def track(self, obj: SeenObject) -> ActionResult:
         return self._act("track", obj.id)
 
-    def put(self, place: str, obj: SeenObject | None = None) -> bool:
+    def put(self, place: str, obj: SeenObject | None = None) -> ActionResult:
         if obj is None and self.holding is None:
             self.actions.append(("put", place))
-            return False  # nothing to put
+            return ActionResult("put", False, "not_holding", place, imagined=True)
         if obj is not None:
             self.actions.append(("grip", obj.id))
-        ok = self._act("put", place)
-        if ok:
+        result = self._act("put", place)
+        if result.ok:
             self.holding = None
-        return ok
+        return result
 
     def stop(self) -> None:
         self.actions.append(("stop", ""))
@@ -231,6 +351,9 @@ class ScriptedScene:
 
     def recognise(self, obj: SeenObject) -> tuple[str, float] | None:
         return self.appearance.recognise(obj)
+
+    def unlearn(self, obj: SeenObject, label: str) -> None:
+        self.appearance.unlearn(obj, label)
 
 
 def objects_from_specs(specs: Iterable[Sequence]) -> list[SeenObject]:

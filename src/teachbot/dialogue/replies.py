@@ -54,8 +54,8 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "ar": "هل قلت إن {this} {phrase}؟",
     },
     "ask_name_again": {
-        "en": "Sorry. Please tell me again what it is.",
-        "ar": "عذرا. أخبرني مرة أخرى ما هو من فضلك.",
+        "en": "Sorry. Please tell me again what {it} is.",
+        "ar": "عذرا. أخبرني مرة أخرى ما {it} من فضلك.",
     },
     "learned_object": {
         "en": "Thank you, I learned that {this} is {phrase}.",
@@ -71,17 +71,20 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "en": "I think {this} is {phrase}, but I am not sure. Am I right?",
         "ar": "أظن أن {this} {phrase}، لكني لست متأكدا. هل أنا على صواب؟",
     },
-    "glad_right": {"en": "Good, I will remember it better.", "ar": "جيد، سأتذكره بشكل أفضل."},
+    "glad_right": {
+        "en": "Good, I will remember {it} better.",
+        "ar": "جيد، سأتذكر{h} بشكل أفضل.",
+    },
     "which_object": {
         "en": "I see several objects; I mean {phrase} {where}.",
         "ar": "أرى عدة أشياء؛ أقصد {phrase} {where}.",
     },
     # learning dialogue (seed 000)
     "unknown_object": {
-        "en": "I do not know this {phrase}. What is it?",
-        "ar": "لا أعرف هذا الشيء ({phrase}). ما هو؟",
+        "en": "I do not know {this} {phrase}. What is {it}?",
+        "ar": "لا أعرف {this} {phrase}. ما {it}؟",
     },
-    "ask_type": {"en": "What is it?", "ar": "ما هو؟"},
+    "ask_type": {"en": "What is {it}?", "ar": "ما {it}؟"},
     "ask_category": {
         "en": "What kind of thing is {name}? For example a toy, a fruit or a container.",
         "ar": "ما نوع {name}؟ مثلا لعبة أو فاكهة أو وعاء.",
@@ -94,8 +97,8 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "ar": "شكرا، الآن أعرف {name}{details}.",
     },
     "learning_given_up": {
-        "en": "All right, I will not learn it now.",
-        "ar": "حسنا، لن أتعلمه الآن.",
+        "en": "All right, I will not learn {it} now.",
+        "ar": "حسنا، لن أتعلم{h} الآن.",
     },
     # new words
     "ask_word_meaning": {
@@ -111,20 +114,20 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "en": "What should I {verb}?",
         "ar": "ما الذي تريد أن {verb}؟",
     },
-    "ask_missing_place": {"en": "Where should I put it?", "ar": "أين أضعه؟"},
+    "ask_missing_place": {"en": "Where should I put {it}?", "ar": "أين أضع{h}؟"},
     # find / fetch / grip
     "found": {"en": "{phrase} is {where}.", "ar": "{phrase} {where}."},
     "found_pointing": {
-        "en": "{phrase} is {where}. I am pointing at it.",
-        "ar": "{phrase} {where}. أنا أشير إليه.",
+        "en": "{phrase} is {where}. I am pointing at {it}.",
+        "ar": "{phrase} {where}. أنا أشير إلي{h}.",
     },
     "found_unsure": {
         "en": "I think {phrase} is {where}, but I am not sure.",
         "ar": "أظن أن {phrase} {where}، لكني لست متأكدا.",
     },
     "found_several": {
-        "en": "I see {count} that could be {phrase}; the first is {where}.",
-        "ar": "أرى {count} قد تكون {phrase}؛ الأول {where}.",
+        "en": "I see {count} that could be {phrase}; the {first} is {where}.",
+        "ar": "أرى {count} قد تكون {phrase}؛ {first} {where}.",
     },
     "not_sure": {
         "en": "I am not sure; I cannot see {phrase}.",
@@ -134,11 +137,11 @@ TEMPLATES: dict[str, dict[str, str]] = {
     "gripped": {"en": "I am holding {phrase}.", "ar": "أمسك {phrase} الآن."},
     "tracking": {"en": "I am following {phrase}.", "ar": "أتتبع {phrase}."},
     "looking": {"en": "I am looking at {phrase}.", "ar": "أنظر إلى {phrase}."},
-    "released": {"en": "I let it go.", "ar": "تركته."},
-    "put_done": {"en": "I put it {where}.", "ar": "وضعته {where}."},
+    "released": {"en": "I let {it} go.", "ar": "تركت{h}."},
+    "put_done": {"en": "I put {it} {where}.", "ar": "وضعت{h} {where}."},
     "motion_failed": {
-        "en": "I found {phrase} but I could not {verb} it.",
-        "ar": "وجدت {phrase} لكني لم أستطع {verb}.",
+        "en": "I found {phrase} but I could not {verb} {it}.",
+        "ar": "وجدت {phrase} لكني لم أستطع أن {verb}.",
     },
     "motion_failed_plain": {"en": "I could not do that.", "ar": "لم أستطع فعل ذلك."},
     # where (seed 000 Fig. 16.e-f)
@@ -173,7 +176,7 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "ar": "لا أعرف لون {name}.",
     },
     "kinds_known": {
-        "en": "I know these {name}: {items}.",
+        "en": "I know these kinds of {name}: {items}.",
         "ar": "أعرف هذه الأنواع من {name}: {items}.",
     },
     "kinds_none": {"en": "I do not know any {name} yet.", "ar": "لا أعرف أي {name} بعد."},
@@ -187,10 +190,67 @@ TEMPLATES: dict[str, dict[str, str]] = {
     },
     "is_a_yes": {"en": "Yes, {name} is {category}.", "ar": "نعم، {name} {category}."},
     "is_a_no": {
-        "en": "No, as far as I know {name} is not {category}.",
-        "ar": "لا، على حد علمي {name} ليس {category}.",
+        "en": "No, as far as I know {name} is {not_} {category}.",
+        "ar": "لا، على حد علمي {name} {not_} {category}.",
     },
     "know_concept": {"en": "{name} is {parents}{details}.", "ar": "{name} {parents}{details}."},
+    # honest replies about actions (built from the ActionResult)
+    "question_dropped": {"en": "(I drop my question.)", "ar": "(أترك سؤالي.)"},
+    "imagined_point_at": {
+        "en": "{phrase} is {where}. I would point at {it} (imagined scene).",
+        "ar": "{phrase} {where}. كنت سأشير إلي{h} (مشهد متخيل).",
+    },
+    "imagined_bring": {
+        "en": "I would bring {phrase} to you (imagined scene).",
+        "ar": "كنت سأحضر {phrase} إليك (مشهد متخيل).",
+    },
+    "imagined_grip": {
+        "en": "I would hold {phrase} now (imagined scene).",
+        "ar": "كنت سأمسك {phrase} الآن (مشهد متخيل).",
+    },
+    "imagined_track": {
+        "en": "I would follow {phrase} (imagined scene).",
+        "ar": "كنت سأتتبع {phrase} (مشهد متخيل).",
+    },
+    "imagined_look": {
+        "en": "I see {phrase}; I would point at {it} (imagined scene).",
+        "ar": "أرى {phrase}، وكنت سأشير إلي{h} (مشهد متخيل).",
+    },
+    "imagined_release": {
+        "en": "I would let {it} go (imagined scene).",
+        "ar": "كنت سأترك{h} (مشهد متخيل).",
+    },
+    "imagined_put": {
+        "en": "I would put {it} {where} (imagined scene).",
+        "ar": "كنت سأضع{h} {where} (مشهد متخيل).",
+    },
+    "imagined_drive": {
+        "en": "I would move {where} (imagined scene).",
+        "ar": "كنت سأتحرك {where} (مشهد متخيل).",
+    },
+    "drove": {"en": "I moved {where}.", "ar": "تحركت {where}."},
+    "cause_not_holding": {"en": "I am not holding anything.", "ar": "لا أمسك أي شيء."},
+    "cause_unreachable": {
+        "en": "I see {phrase} but I cannot reach {it}.",
+        "ar": "أرى {phrase} لكني لا أستطيع الوصول إلي{h}.",
+    },
+    "cause_no_arm": {
+        "en": "I have no arm here, so I cannot {verb} {it}.",
+        "ar": "ليس لي ذراع هنا، فلا أستطيع أن {verb}.",
+    },
+    "cause_not_found": {
+        "en": "I could not find {phrase} when I tried to {verb} {it}.",
+        "ar": "لم أجد {phrase} عندما حاولت أن {verb}.",
+    },
+    "cause_dropped": {
+        "en": "I tried to {verb} {phrase} but {it} slipped.",
+        "ar": "حاولت أن {verb} ({phrase}) لكن{h} انزلق{t}.",
+    },
+    "cause_unknown_place": {
+        "en": "I do not know how to get {where}.",
+        "ar": "لا أعرف كيف أصل {where}.",
+    },
+    "in_view": {"en": "{phrase} is here, {where}.", "ar": "{phrase} هنا، {where}."},
 }
 
 POSITIONS = {
@@ -207,20 +267,29 @@ PLACE_PREPOSITIONS = {
     "spot": {"en": "at the {name}", "ar": "عند {name}"},
 }
 
+#: How the robot knows a place. "seen" only for what perception saw in this
+#: session; a "seen" place from an earlier session is "seen_before".
 HOW_KNOWN = {
-    "seen": {"en": " (I saw it there)", "ar": " (رأيته هناك)"},
+    "seen": {"en": " (I saw {it} there)", "ar": " (رأيت{h} هناك)"},
+    "seen_before": {"en": " (when I last saw {it})", "ar": " (عندما رأيت{h} آخر مرة)"},
     "told": {"en": " (you told me)", "ar": " (أخبرتني بذلك)"},
 }
 
+#: Arabic verbs carry their object pronoun ``{h}`` (ه / ها), filled by
+#: :meth:`teachbot.dialogue.phrasing.Phrasing.verb`.
 VERB_NAMES = {
-    "find": {"en": "find", "ar": "أبحث عنه"},
-    "bring": {"en": "bring", "ar": "أحضر"},
-    "grip": {"en": "grip", "ar": "أمسك"},
-    "track": {"en": "track", "ar": "أتتبع"},
-    "look": {"en": "look at", "ar": "أنظر إليه"},
-    "put": {"en": "put", "ar": "أضع"},
-    "learn": {"en": "learn", "ar": "أتعلم"},
-    "point": {"en": "point at", "ar": "أشير إليه"},
+    "find": {"en": "find", "ar": "أبحث عن{h}"},
+    "bring": {"en": "bring", "ar": "أحضر{h}"},
+    "fetch": {"en": "bring", "ar": "أحضر{h}"},
+    "grip": {"en": "grip", "ar": "أمسك{h}"},
+    "track": {"en": "track", "ar": "أتتبع{h}"},
+    "look": {"en": "look at", "ar": "أنظر إلي{h}"},
+    "put": {"en": "put", "ar": "أضع{h}"},
+    "release": {"en": "let go of", "ar": "أترك{h}"},
+    "learn": {"en": "learn", "ar": "أتعلم{h}"},
+    "point": {"en": "point at", "ar": "أشير إلي{h}"},
+    "point_at": {"en": "point at", "ar": "أشير إلي{h}"},
+    "drive": {"en": "move", "ar": "أتحرك"},
 }
 
 

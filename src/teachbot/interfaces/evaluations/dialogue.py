@@ -27,24 +27,25 @@ _PROJECT_ROOT = Path(__file__).resolve().parents[4]
 DEFAULT_SCRIPTS = Path("examples") / "dialogues"
 TARGET_MS = 20.0
 
-#: (language, setup utterances that teach, the command to repeat, what a working reply contains)
+#: (language, setup utterances that teach, the command to repeat, what a working reply contains).
+#: The demo scene imagines its actions, and a working reply says so ("I would bring ...").
 LEARNING_TESTS: tuple[tuple[str, tuple[str, ...], str, str], ...] = (
-    ("en", ("bring the zorb", "a ball"), "bring the zorb", "Here is"),
+    ("en", ("bring the zorb", "a ball"), "bring the zorb", "I would bring the zorb"),
     ("en", ("where is the ball?", "in the kitchen"), "where is the ball?", "kitchen"),
     (
         "en",
         ("what is this yellow triangle?", "a gizmo", "a toy", "no"),
         "find the gizmo",
-        "pointing",
+        "point at",
     ),
     (
         "en",
         ("find the wug", "I don't know", "an animal", "blue", "square", "no"),
         "find the wug",
-        "pointing",
+        "point at",
     ),
     ("en", ("learn", "this is a blue cube", "yes"), "what is this blue square?", "cube"),
-    ("ar", ("أحضر الزورب", "كرة"), "أحضر الزورب", "تفضل"),
+    ("ar", ("أحضر الزورب", "كرة"), "أحضر الزورب", "كنت سأحضر الزورب"),
     ("ar", ("أين الكرة؟", "في المطبخ"), "أين الكرة؟", "المطبخ"),
     ("ar", ("ما هذا المثلث الأصفر؟", "لعبة"), "ما هذا المثلث الأصفر؟", "لعبة"),
 )

@@ -1,0 +1,151 @@
+"""One module per conversation; :func:`turn` decides which one gets an utterance.
+
+Each flow module has ``start(ctx, command)`` (begin the conversation from
+``idle``) and ``answer(ctx, command)`` (take the answer to its own waiting
+state, or return None when the utterance does not fit the question), with
+a typed dataclass for what its waiting state holds. ``ctx`` is the
+:class:`~teachbot.dialogue.session.Session`.
+
+=========== ===========================================================
+describe    what is in view, what is at a place, what a concept is
+act         find, bring, grip, track, look, put, release; missing object
+classify    "what is this?" and its confirmation / correction (seed 002)
+teach       "this is a red ball", "learn" (seed 002)
+learn       learning an unknown object: type, kind, colour, shape, use (seed 000)
+word        a new word's meaning
+places      where is X, X is in PLACE, the place hierarchy
+questions   what colour / is an apple food / what fruit do you know / facts
+drive       base motion ("turn left", "move forward")
+=========== ===========================================================
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import TYPE_CHECKING
+
+from teachbot.dialogue import referents
+from teachbot.dialogue.flows import (
+    act,
+    classify,
+    describe,
+    drive,
+    learn,
+    places,
+    questions,
+    teach,
+    word,
+)
+from teachbot.dialogue.machine import FLOW_OF
+from teachbot.types import Command, Intent
+
+if TYPE_CHECKING:
+    from teachbot.dialogue.session import Session
+
+FLOWS = {
+    "act": act,
+    "classify": classify,
+    "describe": describe,
+    "drive": drive,
+    "learn": learn,
+    "places": places,
+    "questions": questions,
+    "teach": teach,
+    "word": word,
+}
+
+#: Intents that are a complete request in their own right.
+COMPLETE = (
+    Intent.FIND,
+    Intent.BRING,
+    Intent.GRIP,
+    Intent.TRACK,
+    Intent.LOOK,
+    Intent.PUT,
+    Intent.RELEASE,
+    Intent.DESCRIBE,
+    Intent.WHERE,
+    Intent.WHAT,
+    Intent.WHAT_COLOUR,
+    Intent.TELL_PLACE,
+    Intent.LEARN,
+    Intent.DRIVE,
+)
+
+
+def turn(ctx: Session, command: Command) -> str:
+    """The reply to one utterance: cancel / stop, else the pending question's
+    answer if it fits, else the utterance as a new command."""
+    from teachbot.dialogue.session import is_dont_know
+
+    intent = command.intent
+    if intent == Intent.CANCEL:
+        was_idle = ctx.state == "idle"
+        ctx.finish()
+        return ctx.say("nothing_to_cancel" if was_idle else "cancelled")
+    if intent == Intent.STOP:
+        ctx.do("stop")
+        ctx.actions.pop()  # stop is not an action a reply reports on
+        ctx.finish()
+        return ctx.say("stopped")
+    if ctx.state != "idle":
+        asked = command
+        if is_dont_know(command) and not referents.has_description(command.object):
+            asked = replace(command, intent=Intent.NO)
+        got = FLOWS[FLOW_OF[ctx.state]].answer(ctx, asked)
+        if got is not None:
+            return got
+        # Not an answer: a complete request replaces the question (said once).
+        ctx.finish()
+        if intent in COMPLETE or command.then is not None:
+            return ctx.say("question_dropped") + " " + route(ctx, command)
+    return route(ctx, command)
+
+
+def route(ctx: Session, command: Command) -> str:
+    """Start the conversation an utterance asks for (from ``idle``); a sequence
+    ("move to the kitchen and grab the fork") runs its steps in order."""
+    steps = command.steps()
+    if len(steps) > 1:
+        out = []
+        for step in steps:
+            out.append(route(ctx, replace(step, then=None)))
+            if ctx.state != "idle" or (ctx.actions and not ctx.actions[-1].ok):
+                break  # a question or a failed step: the rest waits
+        return " ".join(out)
+    command = ctx.resolve_words(command)
+    intent = command.intent
+    obj = command.object
+    needs_object = intent in (*act.OBJECT_VERBS, Intent.WHERE, Intent.WHAT_COLOUR)
+    if (
+        command.unknown_words
+        and obj.type is None
+        and (needs_object or intent in (Intent.UNKNOWN, Intent.WHAT, Intent.TELL_PLACE))
+    ):
+        return word.start(ctx, command)
+    if intent == Intent.DRIVE:
+        return drive.start(ctx, command)
+    if describe.wants(command):
+        return describe.start(ctx, command)
+    if intent in act.OBJECT_VERBS or intent == Intent.RELEASE:
+        return act.start(ctx, command)
+    if intent in (Intent.LEARN, Intent.TEACH):
+        if intent == Intent.TEACH and (obj.category or obj.function) and obj.type:
+            return questions.start(ctx, command)
+        return teach.start(ctx, command)
+    if intent == Intent.WHAT:
+        if questions.wants(ctx, command):
+            return questions.start(ctx, command)
+        return classify.start(ctx, command)
+    if intent == Intent.WHAT_COLOUR:
+        return questions.start(ctx, command)
+    if intent in (Intent.WHERE, Intent.TELL_PLACE):
+        return places.start(ctx, command)
+    name = teach.introduced_name(command)
+    if name is not None:
+        # "my name is Sara" / اسمي سارة: who teaches from now on (stored with words).
+        ctx.speaker = name
+        return ctx.say("nice_to_meet", name=name)
+    if intent in (Intent.YES, Intent.NO, Intent.ANSWER):
+        return ctx.say("no_question")
+    return ctx.say("not_understood")

@@ -1,0 +1,191 @@
+"""Questions about kinds and looks: what colour, is an apple food, what fruit do
+you know, what is an apple, and facts ("an apple is a fruit")."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from teachbot.dialogue import replies
+from teachbot.dialogue.referents import resolve
+from teachbot.types import Command, Intent
+
+if TYPE_CHECKING:
+    from teachbot.dialogue.session import Session
+
+_DEMONSTRATIVES = {"this", "that", "these", "those", "هذا", "هذه", "ذلك", "تلك"}
+
+
+def wants(ctx: Session, command: Command) -> bool:
+    """A WHAT question about a kind (not about the object in view)."""
+    from teachbot.dialogue.referents import words_of
+
+    obj = command.object
+    if obj.type is None or obj.type == "thing":
+        return False
+    if obj.category is not None:
+        return True
+    # "what is this cube?" asks about the thing in view, not for a definition.
+    return not (_DEMONSTRATIVES & set(words_of(command.text)) and ctx.visible())
+
+
+def start(ctx: Session, command: Command) -> str:
+    from teachbot.dialogue.flows import learn
+
+    obj = command.object
+    if command.intent == Intent.WHAT_COLOUR:
+        return what_colour(ctx, command)
+    if command.intent == Intent.TEACH:
+        return teach_fact(ctx, obj.type, category=obj.category, function=obj.function)  # type: ignore[arg-type]
+    if obj.category is not None:
+        return is_a(ctx, obj.type, obj.category)  # type: ignore[arg-type]
+    if ctx.store.kinds_of(obj.type, kinds=("type",)):  # type: ignore[arg-type]
+        return list_kinds(ctx, obj.type)  # type: ignore[arg-type]
+    if not ctx.store.has_concept(obj.type):  # type: ignore[arg-type]
+        return learn.start(ctx, command, learn.Learning(name=obj.type, language=ctx.language))
+    return about_concept(ctx, obj.type)  # type: ignore[arg-type]
+
+
+def answer(ctx: Session, command: Command) -> str | None:
+    return None  # questions are answered at once
+
+
+def _sep(ctx: Session) -> str:
+    return ", " if ctx.language == "en" else "، "
+
+
+def kind_name(ctx: Session, category: str) -> str:
+    """A kind after "a kind of" / "نوع من": bare in English, definite in Arabic."""
+    return ctx.phrase(type=category, article=False, definite=ctx.language == "ar")
+
+
+def for_use(ctx: Session, function: str) -> str:
+    """ "for playing" / للعب (ل + ال: one lam drops before a word starting with lam)."""
+    word = ctx.concept_name(function)
+    if ctx.language == "en":
+        return "for " + word
+    if word.startswith("ال"):
+        word = word[2:]
+    return ("ل" if word.startswith("ل") else "لل") + word
+
+
+def property_name(ctx: Session, key: str, value: str, noun: str) -> str:
+    """A colour agrees with the noun in Arabic (التفاحة حمراء); others as they are."""
+    if key == "colour" and ctx.language == "ar":
+        form = "feminine" if ctx.noun(noun).agrees_feminine else "masculine"
+        return ctx.name_of(value, "ar", form) or ctx.concept_name(value)
+    return ctx.concept_name(value)
+
+
+def about_concept(ctx: Session, concept: str) -> str:
+    info = ctx.store.concept(concept)
+    if info is None:
+        return ctx.say("kinds_none", name=concept)
+    ancestors = [a for a in ctx.store.ancestors(concept) if a != "thing"][:2]
+    props = ctx.store.properties(concept)
+    details = []
+    for key in ("colour", "shape"):
+        if props.get(key):
+            details.append(property_name(ctx, key, props[key][0], concept))
+    for use in props.get("used_for", [])[:2]:
+        details.append(for_use(ctx, use))
+    parents = replies.join_items(
+        [kind_name(ctx, a) for a in ancestors] or [ctx.phrase(type="thing")], ctx.language
+    )
+    return ctx.say(
+        "know_concept",
+        name=ctx.phrase(type=concept, definite=ctx.language == "ar"),
+        parents=("a kind of " if ctx.language == "en" else "نوع من ") + parents
+        if ancestors
+        else parents,
+        details=(_sep(ctx) + _sep(ctx).join(details)) if details else "",
+    )
+
+
+def teach_fact(ctx: Session, name: str, *, category: str | None, function: str | None) -> str:
+    """ "an apple is a fruit" / "a ball is used for playing": a fact about a kind."""
+    known = (category is None or ctx.store.is_a(name, category)) and (
+        function is None or function in ctx.store.properties(name).get("used_for", [])
+    )
+    if not known:
+        # a kind named here for the first time ("a gizmo is a toy") gets its word
+        # too, so "find the gizmo" is understood afterwards
+        is_new = ctx.store.concept(name) is None
+        ctx.store.add_concept(
+            name,
+            parents=[category] if category else [],
+            properties={"used_for": function} if function else None,
+            words=[(name, ctx.language)] if is_new else [],
+            speaker=ctx.speaker,
+        )
+        if is_new:
+            ctx.teach_lexicon(name, ctx.language, name, "type")
+    details = []
+    if category:
+        details.append(
+            ("a kind of " if ctx.language == "en" else "نوع من ") + kind_name(ctx, category)
+        )
+    if function:
+        details.append(for_use(ctx, function))
+    return ctx.say(
+        "fact_known" if known else "fact_learned",
+        name=ctx.phrase(type=name, definite=True),
+        details=_sep(ctx).join(details),
+    )
+
+
+def is_a(ctx: Session, name: str, category: str) -> str:
+    fields = {
+        "name": ctx.phrase(type=name, definite=ctx.language == "ar"),
+        "category": ctx.phrase(type=category, article=ctx.language == "en"),
+    }
+    noun = ctx.noun(name)
+    if ctx.store.is_a(name, category):
+        return ctx.say("is_a_yes", noun, **fields)
+    return ctx.say("is_a_no", noun, **fields)
+
+
+def list_kinds(ctx: Session, category: str) -> str:
+    kinds = list(ctx.store.kinds_of(category, kinds=("type",)))
+    name = ctx.concept_name(category)
+    if not kinds:
+        return ctx.say("kinds_none", name=name)
+    return ctx.say(
+        "kinds_known",
+        name=name,
+        items=replies.join_items([ctx.concept_name(k) for k in kinds], ctx.language),
+    )
+
+
+def what_colour(ctx: Session, command: Command) -> str:
+    from teachbot.dialogue.flows import learn
+
+    desc = command.object
+    if desc.is_empty():
+        target = resolve(command, ctx.referent, ctx.visible()) or ctx.in_focus()
+        if target is None:
+            return ctx.say("see_nothing")
+        ctx.refer(target)
+        if target.colour is None:
+            return ctx.say("colour_unknown", name=ctx.seen_phrase(target, definite=True))
+        return ctx.say(
+            "colour_is",
+            phrase=ctx.seen_phrase(target, definite=True),
+            colour=ctx.concept_name(target.colour),
+        )
+    found, sure = ctx.matches(desc)
+    phrase = ctx.desc_phrase(desc)
+    if found and sure and found[0].colour:
+        ctx.refer(found[0], desc.type, desc.word)
+        return ctx.say("colour_is", phrase=phrase, colour=ctx.concept_name(found[0].colour))
+    remembered = [o for o in ctx.store.objects(type=desc.type, shape=desc.shape) if o.colour]
+    if remembered:
+        return ctx.say("colour_is", phrase=phrase, colour=ctx.concept_name(remembered[0].colour))
+    if desc.type is not None:
+        colours = ctx.store.properties(desc.type).get("colour")
+        if colours:
+            return ctx.say("colour_usually", name=phrase, colour=ctx.concept_name(colours[0]))
+        if not ctx.store.has_concept(desc.type):
+            return learn.start(
+                ctx, command, learn.Learning(name=desc.type, language=ctx.language, retry=command)
+            )
+    return ctx.say("colour_unknown", name=phrase)

@@ -1,0 +1,223 @@
+"""Teaching (seed 002): "this is a red ball" -> "Did you say this is a red ball?" -> yes.
+
+The object being named is fixed when the robot asks for confirmation (the
+referent), so "yes" teaches that object and no other, even when the name
+alone ("ball") would fit some other object better.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from teachbot.dialogue import referents
+from teachbot.types import Command, Intent
+
+if TYPE_CHECKING:
+    from teachbot.dialogue.ports import SeenObject
+    from teachbot.dialogue.session import Session
+
+_INTRODUCTION = re.compile(
+    r"^\s*(my name is|my name's|i am|i'm|call me|اسمي|أنا|انا)\s", re.IGNORECASE
+)
+#: "it is a can" / "this is a can": the name when the parser dropped the word.
+_NAME_IN_TEXT = re.compile(
+    r"^\s*(?:(?:no|yes)[,.]?\s+)?(?:it's|it is|this is|that's|that is|its)?\s*(?:an?|the)\s+"
+    r"([a-z][a-z ]{0,40}?)\s*[.!?]*\s*$",
+    re.IGNORECASE,
+)
+
+
+@dataclass
+class TeachName:
+    """``teach_name`` waits for the name of the thing to learn."""
+
+    command: Command | None = None
+
+
+@dataclass
+class TeachConfirm:
+    """``teach_confirm`` holds the name to confirm and the object it is for."""
+
+    name: str
+    surface: str | None
+    colour: str | None
+    obj: SeenObject | None
+    replaces: str | None = None  # a wrong label this one corrects
+
+
+def start(ctx: Session, command: Command) -> str:
+    obj = command.object
+    if command.intent == Intent.LEARN and obj.type is None:
+        ctx.wait("teach_name", TeachName(command))
+        return ctx.say("ask_what_to_learn")
+    if obj.type is None and command.unknown_words:
+        return confirm(ctx, command, *_new_name(command), target=None)
+    if obj.type is None:
+        name = name_in_text(command.text)
+        if name is not None:
+            return confirm(ctx, command, *_named(ctx, name, command.language), target=None)
+        ctx.wait("teach_name", TeachName(command))
+        return ctx.say("ask_what_to_learn")
+    return confirm(ctx, command, obj.type, None, target=None)
+
+
+def answer(ctx: Session, command: Command) -> str | None:
+    if ctx.state == "teach_name":
+        return _answer_name(ctx, command)
+    return _answer_confirm(ctx, command)
+
+
+def _answer_name(ctx: Session, command: Command) -> str | None:
+    command = ctx.resolve_words(command)
+    if command.intent not in (Intent.TEACH, Intent.ANSWER, Intent.UNKNOWN, Intent.LEARN):
+        return None
+    if command.object.type is not None:
+        return confirm(ctx, command, command.object.type, None, target=None)
+    words = answer_words(command)
+    if words:
+        return confirm(ctx, command, *_new_name_from(" ".join(words), command.language), None)
+    name = name_in_text(command.text)
+    if name is not None:
+        return confirm(ctx, command, *_named(ctx, name, command.language), target=None)
+    return ctx.say("ask_what_to_learn")
+
+
+def _answer_confirm(ctx: Session, command: Command) -> str | None:
+    pending: TeachConfirm = ctx.pending
+    if command.intent == Intent.YES:
+        return _learn_confirmed(ctx, pending)
+    if command.intent == Intent.NO and command.object.type is None:
+        ctx.wait("teach_name", TeachName(None))
+        return ctx.say("ask_name_again", ctx.noun(pending.name))
+    if command.intent in (Intent.TEACH, Intent.ANSWER, Intent.NO) and command.object.type:
+        return confirm(
+            ctx, command, command.object.type, None, target=pending.obj, replaces=pending.replaces
+        )
+    return None
+
+
+def confirm(
+    ctx: Session,
+    command: Command,
+    name: str,
+    surface: str | None,
+    target: SeenObject | None,
+    *,
+    replaces: str | None = None,
+) -> str:
+    """Ask "Did you say this is <name>?" about ``target`` (default: the referent
+    if the utterance points back at it, else the object in focus that fits)."""
+    if target is None:
+        target = referents.resolve(command, ctx.referent, ctx.visible()) or ctx.in_focus(
+            command.object
+        )
+    colour = command.object.colour or (target.colour if target else None)
+    if target is not None:
+        ctx.refer(target, name, command.object.word)
+    ctx.wait(
+        "teach_confirm",
+        TeachConfirm(name=name, surface=surface, colour=colour, obj=target, replaces=replaces),
+    )
+    return ctx.say(
+        "confirm_name",
+        ctx.noun(name, word=surface if command.language == "ar" else None),
+        phrase=ctx.phrase(type=name, colour=colour, word=command.object.word),
+    )
+
+
+def _learn_confirmed(ctx: Session, pending: TeachConfirm) -> str:
+    from teachbot.dialogue.flows import learn
+
+    name, surface, target = pending.name, pending.surface, pending.obj
+    colour = pending.colour
+    is_new = not ctx.store.has_concept(name)
+    if is_new:
+        ctx.store.add_concept(
+            name, kind="type", words=[(surface or name, ctx.language)], speaker=ctx.speaker
+        )
+        ctx.teach_lexicon(surface or name, ctx.language, name, "type")
+    noun = ctx.noun(name)
+    phrase = ctx.phrase(type=name, colour=colour)
+    if target is None:
+        ctx.finish()
+        return ctx.say("learned_object_no_view", noun, phrase=phrase)
+    if pending.replaces and pending.replaces != name:
+        unlearn = getattr(ctx.appearance, "unlearn", None)
+        if unlearn is not None:
+            unlearn(target, pending.replaces)
+    learn_instance(ctx, name, target)
+    ctx.finish()
+    reply = ctx.say("learned_object", noun, phrase=phrase)
+    if is_new:
+        # A new kind of thing: ask what it is (category) and what it is for (seed 000).
+        learning = learn.Learning(
+            name=name,
+            surface=surface,
+            language=ctx.language,
+            colour=colour,
+            shape=target.shape,
+            is_new=True,
+        )
+        learning.asked.update({"type", "colour", "shape"})
+        reply += " " + learn.next_question(ctx, learning)
+    return reply
+
+
+def learn_instance(ctx: Session, name: str, target: SeenObject) -> None:
+    """Remember ``target`` as a ``name`` (appearance and memory) and refer to it."""
+    ctx.forget_recognitions()
+    ref = ctx.appearance.learn(target, name) if ctx.appearance is not None else None
+    ctx.store.record_object(
+        name,
+        colour=target.colour,
+        shape=target.shape,
+        size=target.size,
+        appearance_ref=ref,
+        speaker=ctx.speaker,
+    )
+    ctx.refer(target, name)
+
+
+def _new_name(command: Command) -> tuple[str, str]:
+    return _new_name_from(" ".join(command.unknown_words), command.language)
+
+
+def _new_name_from(surface: str, language: str) -> tuple[str, str]:
+    from teachbot.dialogue.flows.learn import concept_id
+
+    return concept_id(surface, language), surface
+
+
+def _named(ctx: Session, surface: str, language: str) -> tuple[str, str | None]:
+    concept = ctx.store.concept_for_word(surface, language)
+    if concept is not None:
+        return concept, None
+    return _new_name_from(surface, language)
+
+
+def name_in_text(text: str) -> str | None:
+    """ "it is a can" -> "can": the name the parser may drop (a word it reads as a verb)."""
+    match = _NAME_IN_TEXT.match(text)
+    if match is None:
+        return None
+    name = match.group(1).strip()
+    return name or None
+
+
+def answer_words(command: Command) -> list[str]:
+    """The words of an answer that may name something new (none for yes / no)."""
+    if command.intent in (Intent.YES, Intent.NO):
+        return []
+    return list(command.unknown_words) or ([command.answer] if command.answer else [])
+
+
+def introduced_name(command: Command) -> str | None:
+    """The speaker's name in "my name is Sara" / اسمي سارة (parsed as an answer)."""
+    if command.intent != Intent.ANSWER or not command.answer:
+        return None
+    if not _INTRODUCTION.match(command.text):
+        return None
+    name = command.answer.strip()
+    return name[:100] if name else None
