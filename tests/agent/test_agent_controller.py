@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import cv2
 import numpy as np
 import pytest
@@ -113,3 +115,46 @@ def test_a_damaged_appearance_file_does_not_stop_the_chat(image_path, tmp_path):
         controller.respond("this is a red ball")
         assert controller.respond("yes").learned
     assert (tmp_path / "bad.db.appearance.npz").read_bytes() == b"not an npz"  # kept as it was
+
+
+def test_sim_settings_reach_the_chat_scene_and_truth_reports_what_moved():
+    from teachbot.config import load_settings
+    from teachbot.robot.sim.scenes import random_scene
+
+    settings = load_settings(environ={"TEACHBOT_SIM_WIDTH": "160", "TEACHBOT_SIM_HEIGHT": "120",
+                                      "TEACHBOT_GRIP_LIFT": "0.15"})
+    with Controller.open("sqlite://", scene="sim", seed=3, settings=settings) as controller:
+        world = controller.motion.world
+        assert world.intrinsics("scene").width == 160  # TEACHBOT_SIM_WIDTH has effect
+        assert [o.name for o in world.scene.objects] == [o.name for o in random_scene(3).objects]
+        assert controller.motion.params.grip.lift == 0.15
+        truth = controller.truth()
+        assert truth["held"] is None and truth["moved"] == {}
+        assert set(truth["objects"]) == {o.name for o in world.scene.objects}
+    with Controller.open("sqlite://", scene="demo") as controller:
+        assert controller.truth() is None
+
+
+def test_sim_motion_results_carry_real_causes_and_the_robot_goes_home():
+    from teachbot.agent.controller import SimMotion
+    from teachbot.dialogue.ports import SeenObject
+    from teachbot.robot.sim.scenes import Scene, make_object
+    from teachbot.robot.sim.world import SimWorld
+    from teachbot.types import BaseMotion
+
+    can = make_object("can", "red", (0.5, 0.1))
+    with SimWorld(Scene(objects=[can]), scene_size=(160, 120)) as world:
+        motion = SimMotion(world)
+        result = motion.put("table")
+        assert not result and result.cause == "not_holding"
+        result = motion.grip(SeenObject("r0", "red", "circle", kind="cube"))
+        assert not result.ok and result.cause == "wrong_kind" and result.target == "r0"
+        assert motion.outcomes[-1]["alternatives"] == ["red can"]
+        x, y, yaw = world.base_pose()
+        assert abs(x) < 0.02 and abs(y) < 0.02  # back home, facing the table again
+        assert abs(math.remainder(yaw, 2 * math.pi)) < 0.03
+        turned = motion.drive(BaseMotion("left", 30.0))
+        assert turned.ok and turned.name == "drive"
+        assert math.remainder(world.base_pose()[2], 2 * math.pi) == pytest.approx(
+            math.radians(30), abs=math.radians(3))
+        assert motion.drive(BaseMotion("up", None)).cause == "bad_motion"
