@@ -40,3 +40,23 @@ def test_table_output_and_bad_options(capsys):
     assert main(["evaluate", "perception", "--seeds", "9-2"]) == 2
     assert "A-B" in capsys.readouterr().err
     assert main(["evaluate", "perception", "--seeds", "1", "--min-pixels", "0"]) == 2
+
+
+def test_table_and_around_views():
+    from teachbot.interfaces.evaluations.perception import view_scene
+
+    scene, extra = view_scene(5, "table")
+    assert extra is not None and extra in scene.objects and scene.robot_pose[2] > 1.5
+    assert len({o.colour for o in scene.objects}) == len(scene.objects)
+    scene, extra = view_scene(5, "around")
+    assert extra is None and scene.robot_pose != (0.0, 0.0, 0.0)
+    with pytest.raises(ValueError, match="front, around, table"):
+        view_scene(5, "ceiling")
+
+
+def test_an_object_on_the_table_is_seen(capsys):
+    assert main(["evaluate", "perception", "--seeds", "3", "--held-out", "", "--view", "table",
+                 "--json"]) == 0
+    r = json.loads(capsys.readouterr().out)["main"]
+    assert r["view"] == "table" and r["objects"] >= 1
+    assert r["recall"] == 1.0 and r["kind_accuracy"] == 1.0  # a black cylinder on the table

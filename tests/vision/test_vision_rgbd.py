@@ -277,3 +277,12 @@ def test_an_object_cut_in_two_by_a_nearer_one_is_one_region():
     assert green.bbox[0] < red.bbox[0] and green.bbox[0] + green.bbox[2] > red.bbox[0] + red.bbox[2]
     split = regions_from_rgbd(rgb, depth, K, camera_pose(), RgbdParams(merge_extent=0.0))
     assert sum(r.colour == "green" for r in split) == 2
+
+
+def test_shape_modes(frame):
+    rgb, depth, pose = frame
+    none = regions_from_rgbd(rgb, depth, K, pose, RgbdParams(shape="none"))
+    assert all(r.shape is None and r.kind is not None for r in none)
+    classified = regions_from_rgbd(rgb, depth, K, pose, RgbdParams(shape="classifier"))
+    labels = {"circle", "square", "rectangle", "triangle", "unknown"}
+    assert all(r.shape in labels and 0.0 <= r.shape_confidence <= 1.0 for r in classified)

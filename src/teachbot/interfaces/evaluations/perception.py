@@ -77,6 +77,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="a second range reported apart (default 100-199; '' to skip)")
     p.add_argument("--min-pixels", type=int, default=30,
                    help="smallest visible object counted (default 30 pixels, as evaluate grasp)")
+    p.add_argument("--view", choices=VIEWS, default="front",
+                   help="front: objects ahead (default); around: objects all round, the robot "
+                   "turned to one; table: one more object standing on the table, the robot "
+                   "facing it")
     p.add_argument("--mono", action="store_true",
                    help="also evaluate the RGB-only background-difference path")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -179,10 +183,61 @@ def summarise(rows: list[dict], false_pos: int, seeds: list[int], seconds: list[
     }
 
 
+VIEWS = ("front", "around", "table")
+
+
+def view_scene(seed: int, view: str):
+    """The scene of one seed for a view, and the object to put on the table (or None).
+
+    ``front``: ``random_scene(seed)``, the robot at its start pose. ``around``:
+    objects anywhere around the robot, which is turned towards one of them
+    (drawn from the seed). ``table``: the front scene plus one more object of an
+    unused colour to stand on the table top, the robot turned to face the table.
+    """
+    import math
+
+    from teachbot.robot.sim.scenes import COLOUR_RGBA, KINDS, PLACES, make_object, random_scene
+
+    if view not in VIEWS:
+        raise ValueError(f"view must be one of {', '.join(VIEWS)}, got {view!r}")
+    rng = np.random.default_rng(seed + 7919)
+    if view == "front":
+        return random_scene(seed), None
+    if view == "around":
+        scene = random_scene(seed, layout="around")
+        target = scene.objects[int(rng.integers(len(scene.objects)))]
+        yaw = math.atan2(target.position[1], target.position[0]) + rng.uniform(-0.3, 0.3)
+        scene.robot_pose = (0.0, 0.0, float(yaw))
+        return scene, None
+    scene = random_scene(seed)
+    used = {o.colour for o in scene.objects}
+    colour = str(rng.choice([c for c in COLOUR_RGBA if c not in used]))
+    kind = str(rng.choice(list(KINDS)))
+    tx, ty, _ = PLACES["table"]
+    extra = make_object(kind, colour, (tx, ty), yaw=float(rng.uniform(-math.pi, math.pi)), rng=rng)
+    scene.objects.append(extra)
+    scene.robot_pose = (0.0, 0.0, math.atan2(ty, tx))
+    return scene, extra
+
+
+def stand_on_table(world, obj) -> None:
+    """Lift ``obj`` onto the table top by its free joint and let it settle
+    (ground-truth handle of the evaluation, like the skills evaluation's pusher)."""
+    from teachbot.robot.sim.scenes import PLACES
+
+    mj = world._mj
+    joint = mj.mj_name2id(world.model, mj.mjtObj.mjOBJ_JOINT, f"{obj.name}_free")
+    adr = int(world.model.jnt_qposadr[joint])
+    world.data.qpos[adr + 2] = PLACES["table"][2] + obj.height / 2 + 0.002
+    mj.mj_forward(world.model, world.data)
+    world.wait(0.3)
+
+
 def evaluate_range(seeds: list[int], *, settings: Settings, min_pixels: int = 30,
-                   mono: bool = False, progress: bool = True, desc: str = "perception") -> dict:
+                   mono: bool = False, progress: bool = True, desc: str = "perception",
+                   view: str = "front") -> dict:
     """Run the RGB-D pipeline, the chromatic baseline (and the mono path) over ``seeds``."""
-    from teachbot.robot.sim.scenes import Scene, random_scene
+    from teachbot.robot.sim.scenes import Scene
     from teachbot.robot.sim.world import SimWorld
     from teachbot.vision.rgbd import regions_from_background, regions_from_rgbd
     from teachbot.vision.segment import extract_regions
@@ -192,15 +247,20 @@ def evaluate_range(seeds: list[int], *, settings: Settings, min_pixels: int = 30
     rows, base_rows, mono_rows = [], [], []
     fp = base_fp = mono_fp = 0
     seconds, base_seconds = [], []
-    background = None
-    if mono:
-        with SimWorld(Scene(), scene_size=size, gl_backend=gl) as empty:
-            background = empty.frame("scene", depth=False).rgb
+    backgrounds: dict[tuple, np.ndarray] = {}
     for seed in tqdm(seeds, desc=desc, unit="scene", file=sys.stderr, disable=not progress):
-        scene = random_scene(seed)
+        scene, on_table = view_scene(seed, view)
         with SimWorld(scene, scene_size=size, gl_backend=gl) as world:
+            if on_table is not None:
+                stand_on_table(world, on_table)
             frame = world.frame("scene", depth=True)
             truth = world.truth.segmentation("scene")
+        if mono and scene.robot_pose not in backgrounds:
+            # the empty floor (and table) from the same pose
+            with SimWorld(Scene(robot_pose=scene.robot_pose), scene_size=size,
+                          gl_backend=gl) as empty:
+                backgrounds[scene.robot_pose] = empty.frame("scene", depth=False).rgb
+        background = backgrounds.get(scene.robot_pose)
         t0 = time.perf_counter()
         regions = regions_from_rgbd(frame.rgb, frame.depth, frame.intrinsics, frame.pose)
         seconds.append(time.perf_counter() - t0)
@@ -219,6 +279,7 @@ def evaluate_range(seeds: list[int], *, settings: Settings, min_pixels: int = 30
             mono_rows += r
             mono_fp += f
     out = summarise(rows, fp, seeds, seconds)
+    out["view"] = view
     base = summarise(base_rows, base_fp, seeds, base_seconds)
     out["chromatic_baseline"] = {k: base[k] for k in (
         "recall", "recall_black", "recall_white", "recall_chromatic", "q_mean", "false_positives",
@@ -240,7 +301,8 @@ def _fmt(x: float | None) -> str:
 
 
 def print_report(name: str, r: dict) -> None:
-    print(f"{name}: seeds {r['seeds']} ({r['scenes']} scenes, {r['objects']} objects)")
+    print(f"{name}: seeds {r['seeds']} ({r['scenes']} {r['view']} scenes, {r['objects']} "
+          "objects)")
     b = r["chromatic_baseline"]
     print(f"  found (IoU >= 0.5)  all {_fmt(r['recall'])}  black {_fmt(r['recall_black'])}  "
           f"white {_fmt(r['recall_white'])}  chromatic {_fmt(r['recall_chromatic'])}   "
@@ -280,12 +342,13 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     tuned = set(parse_seeds(TUNED_SEEDS))
     result: dict = {"tuned_on": TUNED_SEEDS, "min_pixels": args.min_pixels}
     result["main"] = evaluate_range(seeds, settings=settings, min_pixels=args.min_pixels,
-                                    mono=args.mono, progress=not args.json, desc="seeds")
+                                    mono=args.mono, progress=not args.json, desc="seeds",
+                                    view=args.view)
     result["main"]["overlaps_tuning"] = bool(tuned & set(seeds))
     if held:
         result["held_out"] = evaluate_range(held, settings=settings, min_pixels=args.min_pixels,
                                             mono=args.mono, progress=not args.json,
-                                            desc="held-out")
+                                            desc="held-out", view=args.view)
         result["held_out"]["overlaps_tuning"] = bool(tuned & set(held))
     result["wall_seconds"] = time.perf_counter() - t0
     if args.json:
