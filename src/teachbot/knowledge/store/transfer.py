@@ -23,7 +23,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from sqlalchemy import delete, select, text
-from sqlalchemy.orm import Session, joinedload
+from sqlalchemy.orm import Session, joinedload, selectinload
 
 from teachbot.knowledge import ontology
 from teachbot.knowledge.schema import (
@@ -56,7 +56,14 @@ __all__ = ["READABLE_VERSIONS", "export_data", "import_data"]
 def export_data(session: Session) -> dict[str, Any]:
     """The whole memory as JSON-ready data (see :func:`import_data`)."""
     concepts = []
-    for concept in session.scalars(select(Concept).order_by(Concept.id)):
+    query = select(Concept).order_by(Concept.id)
+    # one query per relation, not one per concept (an export touches every row)
+    query = query.options(
+        selectinload(Concept.parents),
+        selectinload(Concept.properties),
+        selectinload(Concept.words),
+    )
+    for concept in session.scalars(query):
         concepts.append(
             {
                 "name": concept.name,
@@ -90,7 +97,7 @@ def export_data(session: Session) -> dict[str, Any]:
             "origin": p.origin,
             "parent": p.parent.name if p.parent else None,
         }
-        for p in session.scalars(select(Place).order_by(Place.id))
+        for p in session.scalars(select(Place).options(joinedload(Place.parent)).order_by(Place.id))
     ]
     objects = [
         {
