@@ -43,7 +43,8 @@ def test_json_is_one_object_with_every_step_and_success_only_if_all_succeeded(de
     assert summary["success"] == all(s["ok"] for s in summary["steps"].values())
     assert (done.returncode == 0) == summary["success"]
     assert all(summary["steps"][s]["cause"] for s in STEPS if not summary["steps"][s]["ok"])
-    assert set(summary["seconds"]) == {*STEPS, "total"}
+    assert set(summary["seconds"]) == {*STEPS, "figures", "total"}
+    assert sum(summary["seconds"][s] for s in STEPS) <= summary["seconds"]["total"]
     assert summary["seconds"]["total"] < 120
     assert "report:" in done.stderr and "[3/6] recognise" in done.stderr
 

@@ -154,7 +154,7 @@ class StoryResult:
             "success": self.success,
             "steps": {s.name: {"ok": s.ok, "cause": s.cause} for s in self.steps},
             "seconds": {s.name: round(s.seconds, 2) for s in self.steps}
-            | {"total": round(self.wall_seconds, 2)},
+            | {"figures": self.figures.get("seconds", 0.0), "total": round(self.wall_seconds, 2)},
             "paths": dict(self.files),
             "seed": self.seed,
             "adapters": dict(self.adapters),
@@ -811,10 +811,19 @@ def pid_step(settings: Settings | None = None, *, dt: float = 0.001, duration: f
            "tuned_metrics": {k: round(float(v), 4) for k, v in metrics.items()},
            "t": t[keep].round(4).tolist(), "tuned": y[keep].round(4).tolist(),
            "seed_gains": list(seed_gains), "seed": ys[keep].round(4).tolist(), "extra": {}}
-    joint = sim_joint_step(settings or Settings())
+    step = 0.1
+    joint = sim_joint_step(settings or Settings(), step=step)
     if joint is not None:
-        label = f"MuJoCo {joint['joint']} joint (mode {joint['mode']})"
+        label = f"MuJoCo {joint['joint']} joint, {step:g} rad step (mode {joint['mode']})"
         out["extra"][label] = {"t": joint["t"], "y": joint["y"]}
+        # The same step size on the model: |u| <= 10 saturates a unit step far more.
+        scaled = (limits[0] / step, limits[1] / step)
+        tm, ym, _ = simulate_step(gains, plant, dt=dt, duration=duration, output_limits=scaled)
+        out["extra"][f"model, tuned gains, {step:g} rad step"] = {
+            "t": tm[keep].round(4).tolist(), "y": ym[keep].round(4).tolist()}
+        n = min(len(joint["y"]), len(ym[keep]))
+        out["sim_vs_model_max_error"] = round(float(np.max(np.abs(
+            np.asarray(joint["y"][:n]) - ym[keep][:n]))), 4)
     return out
 
 
@@ -859,12 +868,16 @@ def run_story(params: StoryParams, out: str | Path, *, settings: Settings | None
     try:
         for i, name in enumerate(STEPS, 1):
             say(f"[{i}/{len(STEPS)}] {name}")
-            t0 = time.perf_counter()
+            t0, spoken0 = time.perf_counter(), ctx.speech_seconds
             try:
                 result = STEP_FUNCTIONS[name](ctx)
             except (RuntimeError, ValueError) as exc:  # a part broke: the step failed
                 result = StepResult(name, False, f"error: {type(exc).__name__}: {exc}")
-            result.seconds = round(time.perf_counter() - t0, 2)
+            # Speaking the replies is the speech step's time, not the step's own.
+            spoken = ctx.speech_seconds - spoken0
+            result.seconds = round(time.perf_counter() - t0 - spoken, 2)
+            if name == "speech":
+                result.seconds = round(ctx.speech_seconds, 2)
             steps.append(result)
             verdict = "ok" if result.ok else f"FAILED ({result.cause})"
             say(f"      {name}: {verdict} [{result.seconds:.1f} s]")

@@ -119,9 +119,10 @@ def judge_description(world: Any, seen: Iterable[Any], *, min_pixels: int = 40) 
     missed = sorted(visible - set(names))
     wrong_colour = [m.truth for m in matched if m.truth is not None and not m.colour_ok]
     wrong_kind = [m.truth for m in matched if m.kind_ok is False]
-    causes = [c for c, bad in (("missed_objects", missed), ("extra_objects", extra),
-                               ("counted_twice", twice), ("wrong_colour", wrong_colour),
-                               ("wrong_kind", wrong_kind)) if bad]
+    causes = [f"{c} {', '.join(map(str, bad))}" for c, bad in (
+        ("missed", missed), ("saw objects that are not there:", extra),
+        ("counted twice", twice), ("wrong colour of", wrong_colour),
+        ("wrong kind of", wrong_kind)) if bad]
     return {
         "ok": not causes,
         "cause": ", ".join(causes) or None,

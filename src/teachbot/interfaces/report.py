@@ -100,7 +100,7 @@ def plot_pid(pid: dict, path: Path) -> Path:
     ax.plot(pid["t"], pid["seed"], label=f"seed 001 Kp={sk[0]:g} Ki={sk[1]:g} Kd={sk[2]:g}",
             drawstyle="steps-post")
     for name, curve in pid.get("extra", {}).items():
-        ax.plot(curve["t"], curve["y"], label=name)
+        ax.plot(curve["t"], curve["y"], label=name, ls="--" if name.startswith("model") else "-")
     ax.axhspan(0.98, 1.02, color="green", alpha=0.12, lw=0)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("servo position (unit step)")
@@ -216,7 +216,9 @@ simulator's ground truth, not by what the robot believes.</p>
 {f'<img src="{figures["qlearning"]}" alt="Q-learning curve">' if "qlearning" in figures else ""}
 <h2>PID step response</h2>
 {f'<img src="{figures["pid"]}" alt="PID step response">' if "pid" in figures else ""}
-<p>Tuned gains {_e(pid.get('tuned_gains'))}; metrics {_e(pid.get('tuned_metrics'))}.</p>
+<p>Tuned gains {_e(pid.get('tuned_gains'))} (from {_e(pid.get('gains_from'))}); unit-step
+metrics {_e(pid.get('tuned_metrics'))}; simulated joint against the model for the same step:
+largest difference {_e(pid.get('sim_vs_model_max_error'))} (unit step).</p>
 </body></html>
 """
     path = out / "index.html"
