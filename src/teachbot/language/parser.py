@@ -28,6 +28,43 @@ type, place, ...). Then, first match wins:
 
 Anything else is ``Intent.UNKNOWN`` with a :class:`~teachbot.types.SyntaxProblem`.
 
+Before these rules, two whole-utterance forms (issue 9 section 7):
+
+* base motion: "turn left", "turn right 90 degrees", "move forward 20
+  centimetres", "go back", لف يسارا، تقدم، ارجع -> ``Intent.DRIVE`` with
+  ``Command.drive = BaseMotion(direction, amount)`` (metres / degrees;
+  :mod:`teachbot.language.motion`);
+* sequences: "move to the living room and grab the fork", اذهب إلى المطبخ وامسك
+  الشوكة, "find the ball, then bring it" -> the first command with the next one
+  in ``Command.then`` (``Command.steps()`` lists them). Going to a place is
+  ``Intent.DRIVE`` with ``target_place`` set and ``drive`` None (the skill
+  drives there); "go to the kitchen" alone is the same one-step command.
+
+Verbs read by what follows them: "take / grab X to PLACE" (خذ ... إلى) is
+bring with ``target_place``; "leave / put / hang X in PLACE" (اترك / ضع / علق)
+is put; "leave it" alone is release. An aside before a comma ("I'm cold,
+bring me my jumper", أشعر بالبرد، أحضر لي ...) does not count; the object may
+stand before the command ("I need my glasses, find them").
+
+Open vocabulary (issue 9 section 6). ``object.word`` is always the user's own
+head noun of the object (English: the last noun of the phrase, "my tv
+remote" -> "remote"; Arabic: the first, as written without the article,
+attached preposition or possessive, نظارتي -> نظارة), also when ``type`` is
+a concept ("my mug": word "mug", type "cup"). A word with no concept is:
+
+* a *known noun* when the household noun list of the vocabulary has it or,
+  in English, lemminflect's dictionary (shipped in its wheel) lists it as a
+  noun. In a command or question it is the object (``type`` None, ``word``
+  set) or, after a preposition, the place (``target_place`` / ``place`` is
+  the word itself: "put the keys in the garage" -> "garage"), and it is
+  *not* in ``unknown_words``: it needs no meaning, only a look;
+* otherwise an *unknown word*: it stays in ``unknown_words`` (and in
+  ``problem``) even when it is the head noun, so ``object.word`` equal to an
+  entry of ``unknown_words`` marks an unknown head noun ("find the zorb").
+
+In naming statements and answers ("this is a phone") every word without a
+concept stays in ``unknown_words``: it is a new name to learn.
+
 Place statements: a place word as the subject ("the table is in the kitchen")
 is ``object.type``; a second place holds the first ("on the table in the
 kitchen": ``object.place`` table, ``target_place`` kitchen). A new word said to
@@ -315,6 +352,13 @@ def tokenize(text: str, lexicon: Lexicon, *, default_lang: str = "en") -> list[T
         tok.comma = last in commas
         if tok.unknown:
             tok.noun = lexicon.is_noun(tok.word, tok.lang)
+            if tok.lang == "ar" and not tok.preposition:
+                # بالمرآب، للمرآب: an unknown noun in a prepositional phrase. Only the
+                # sure prefix forms: بطانية is not ب + طانية.
+                if tok.word.startswith(("بال", "وبال")):
+                    tok.preposition = "ب"
+                elif tok.word.startswith(("لل", "ولل")) and len(tok.word) > 4:
+                    tok.preposition = "ل"
     for k in range(1, len(tokens)):
         tok = tokens[k]
         # "the watch", "my set": after a determiner a verb form is the noun.
@@ -532,8 +576,12 @@ def _fill_slots(
             slots.unknown.append(_unknown_form(tok))
             slots.unknown_surface.append(tok.surface)
             place_pp = pp if pp in (LOC, GOAL, SRC) else None
-            if tok.lang == "ar" and tok.preposition in ("ب", "ل") and tok.article:
-                place_pp = LOC if tok.preposition == "ب" else GOAL
+            if tok.lang == "ar" and tok.preposition == "ل":
+                place_pp = GOAL
+            elif tok.lang == "ar" and tok.preposition == "ب" and tok.noun:
+                # ب is "in" or "with": بالكاميرا (with the camera), بالضبط (exactly)
+                # are no places; only a known noun is taken as one.
+                place_pp = LOC
             # A place fact names an unknown place only with a known noun ("the keys
             # are in the garage"); "in the zorb" leaves the word to be asked about.
             open_place = place_pp is not None and intent in _OPEN_PLACE_INTENTS
@@ -604,7 +652,7 @@ def _fill_slots(
             if noun.concept in _GENERIC and tok.lang == "ar" and intent in _OPEN_PLACE_INTENTS:
                 # غرفة الضيوف (the guests' room): a room named by an unknown noun.
                 nxt = tokens[i + 1] if i + 1 < len(tokens) else None
-                if nxt is not None and nxt.unknown and nxt.article:
+                if nxt is not None and nxt.unknown and nxt.word.startswith("ال"):
                     consumed.add(i + 1)
                     slots.unknown.append(_unknown_form(nxt))
                     slots.unknown_surface.append(nxt.surface)
@@ -1014,7 +1062,7 @@ def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str 
             return VERB_INTENTS[v.concept], {i}, None
     # "I want the blue bottle", أريد الزجاجة الزرقاء: a wish for an object is a fetch.
     if any(tokens[i].word in _WANT for i in range(min(3, len(tokens)))) and any(
-        tokens[i].sense("type") for i in content
+        tokens[i].sense("type") or tokens[i].noun for i in content
     ):
         want = next(i for i in range(min(3, len(tokens))) if tokens[i].word in _WANT)
         return Intent.BRING, {want}, None
@@ -1135,7 +1183,9 @@ _AND = frozenset({"and", *_THEN})
 
 
 # "leave" (اترك): let go of it, or, with a place, put it there.
-_LEAVE = frozenset(arabic.normalise(w) for w in ("اترك", "أترك", "اتركي", "تترك", "اتركوا"))
+_LEAVE = frozenset(
+    {"leave", *(arabic.normalise(w) for w in ("اترك", "أترك", "اتركي", "تترك", "اتركوا"))}
+)
 
 
 def _command_verb(tok: Token) -> Sense | None:
@@ -1198,12 +1248,12 @@ def _adjust_intent(tokens: list[Token], intent: Intent, skip: set[int]) -> tuple
     verb_at = min(skip) if skip else 0
     if intent == Intent.GRIP and _goal_place_after(tokens, verb_at, (GOAL,)):
         return Intent.BRING, skip
-    if (
-        intent == Intent.RELEASE
-        and (tokens[verb_at].word in _LEAVE or tokens[verb_at].base in _LEAVE)
-        and _goal_place_after(tokens, verb_at, (LOC, GOAL))
-    ):
+    leave = tokens[verb_at].word in _LEAVE or tokens[verb_at].base in _LEAVE if tokens else False
+    placed = _goal_place_after(tokens, verb_at, (LOC, GOAL))
+    if intent == Intent.RELEASE and leave and placed:
         return Intent.PUT, skip
+    if intent == Intent.PUT and leave and not placed:
+        return Intent.RELEASE, skip  # "leave it": let go
     return intent, skip
 
 
@@ -1256,8 +1306,10 @@ def _np_head(tokens: list[Token], lo: int, hi: int) -> int | None:
                 in_pp = False
             continue
         if tok.lang == "ar" and tok.preposition and not run:
-            in_pp = True  # بالمطبخ: the noun of a prepositional phrase
-            continue
+            if not (tok.preposition == "ب" and i == lo and lo > 0 and not tok.sense("place")):
+                in_pp = True  # بالمطبخ: the noun of a prepositional phrase
+                continue
+            # أمسك بالصندوق: ب after the verb marks its object
         if in_pp:
             continue
         if tok.word in _WANT:
@@ -1302,7 +1354,7 @@ def _head_noun_and_asides(
         head = _np_head(tokens, 0, verbs[0])  # "I need my glasses, find them"
     if head is not None and slots.obj.word is None:
         slots.obj.word = _own_word(tokens[head])
-    if intent in NAMING_INTENTS:
+    if intent in NAMING_INTENTS and intent != Intent.TELL_PLACE:
         return  # a new name to learn stays in unknown_words
     # Known nouns with no concept yet ("phone") need no meaning.
     for tok in tokens:
@@ -1444,9 +1496,10 @@ def _problem(intent: Intent, slots: _Slots, tokens: list[Token], lang: str) -> S
         if unknown:
             message += " Unknown words: " + ", ".join(unknown) + "."
         return SyntaxProblem(understood, missing, unknown, message)
-    if intent in NEEDS_OBJECT and slots.obj.is_empty() and not slots.deictic and not unknown:
+    no_object = slots.obj.is_empty() and slots.obj.word is None  # "the phone" is an object
+    if intent in NEEDS_OBJECT and no_object and not slots.deictic and not unknown:
         missing.append("object")
-    if intent == Intent.WHERE and slots.obj.is_empty() and not slots.deictic and not unknown:
+    if intent == Intent.WHERE and no_object and not slots.deictic and not unknown:
         missing.append("object")
     if (
         intent in NEEDS_TARGET

@@ -8,7 +8,15 @@ import sys
 from dataclasses import asdict
 from pathlib import Path
 
-from teachbot.language.evaluate import SLOTS, SPLITS, evaluate_rows, parse_rows
+from teachbot.language.evaluate import (
+    COMMAND_SPLITS,
+    SLOTS,
+    SPLITS,
+    evaluate_commands,
+    evaluate_rows,
+    parse_command_rows,
+    parse_rows,
+)
 
 LANGUAGES = ("en", "ar")
 _PROJECT_ROOT = Path(__file__).resolve().parents[4]
@@ -27,7 +35,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "the same time but not looked at, heldout .. heldout6 rows were each "
         "written after a freeze of the parser and scored once before any fix "
         "(docs/EVALUATION.md ## Language gives those first scores); followup rows "
-        "were written with the follow-up fixes the dialogue asked for.",
+        "were written with the follow-up fixes the dialogue asked for. "
+        "The household command corpus commands_<lang>.tsv (issue 9) is scored on "
+        "intent steps, the object's head noun as said, and the place, for its "
+        "tune part (looked at while tuning) and its held-out part (other "
+        "templates, objects and places; never tuned on).",
+    )
+    parser.add_argument(
+        "--set",
+        choices=("all", "utterances", "commands"),
+        default="all",
+        help="which sets to score: the labelled utterances, the household command "
+        "corpus, or both (default)",
     )
     parser.add_argument(
         "--data",
@@ -74,6 +93,20 @@ def handle(args: argparse.Namespace, settings: object) -> int:
         return 2
     results: dict[str, dict] = {}
     for lang in languages:
+        results[lang] = {}
+        if args.set in ("all", "commands"):
+            path = data / f"commands_{lang}.tsv"
+            if path.is_file():
+                with path.open(encoding="utf-8") as handle_:
+                    command_rows = parse_command_rows(handle_, source=str(path))
+                commands = evaluate_commands(command_rows, lang)
+                commands["data"] = str(path)
+                results[lang]["commands"] = commands
+            elif args.set == "commands":
+                print(f"no command corpus at {path} (use --data DIR)", file=sys.stderr)
+                return 2
+        if args.set == "commands":
+            continue
         path = data / f"utterances_{lang}.tsv"
         if not path.is_file():
             print(f"no evaluation set at {path} (use --data DIR)", file=sys.stderr)
@@ -89,13 +122,39 @@ def handle(args: argparse.Namespace, settings: object) -> int:
         )
         result["failures"] = [asdict(f) for f in result["failures"]]
         result["data"] = str(path)
-        results[lang] = result
+        results[lang].update(result)
     if args.json:
         print(json.dumps(results, ensure_ascii=False, indent=2))
         return 0
     for lang, result in results.items():
-        _print_table(lang, result, show_failures=args.failures)
+        if "data" in result:
+            _print_table(lang, result, show_failures=args.failures)
+        if "commands" in result:
+            _print_commands(lang, result["commands"], show_failures=args.failures)
     return 0
+
+
+def _print_commands(lang: str, result: dict, *, show_failures: bool) -> None:
+    print(f"## {lang} household commands  ({result['data']})")
+    names = ["all", *(k for k in COMMAND_SPLITS if result.get(k, {}).get("n"))]
+    head = f"{'metric':28} " + " ".join(f"{k:>8}" for k in names)
+    print(head)
+    print("-" * len(head))
+    parts = [result[k] for k in names]
+    print(f"{'commands':28} " + " ".join(f"{p['n']:>8}" for p in parts))
+    for key, label in (
+        ("intent_accuracy", "intent (all steps) %"),
+        ("object_accuracy", "object head noun %"),
+        ("place_accuracy", "place %"),
+        ("all_three", "all three right %"),
+    ):
+        print(f"{label:28} " + " ".join(f"{_pct(p[key]):>8}" for p in parts))
+    lat = result["latency_ms"]
+    print(f"parse latency ms: median {lat['median']:.3f}, p95 {lat['p95']:.3f}")
+    if show_failures:
+        for f in result["failures"]:
+            print(f"  [{f['split']}] {f['utterance']!r}: expected {f['expected']}, got {f['got']}")
+    print()
 
 
 def _pct(value: float | None) -> str:
