@@ -10,7 +10,10 @@ Two disjoint parts, written together before the parser was changed:
 * ``tune``: template set A over object list A and place list A; looked at
   while improving the parser;
 * ``heldout``: template set B (other phrasings) over object list B and place
-  list B (other objects and rooms); never looked at while tuning, scored only.
+  list B (other objects and rooms); never looked at while tuning, scored only;
+* ``heldout2``: template set C over object list C and place list C, written
+  after the parser's first round of open-vocabulary changes (when one fix had
+  been checked with a held-out phrase), scored once at the end.
 
 Run from the project root: ``python evaluation/language/make_commands.py``.
 The output is deterministic (fixed seed).
@@ -62,6 +65,34 @@ OBJECTS_B = [
     ("cushion", "مخدة", "f"),
 ]  # fmt: skip
 # Things one hangs or wears when cold: for "hang X" and "I'm cold, bring me X".
+OBJECTS_C = [
+    ("screwdriver", "مفك", "m"), ("flashlight", "مصباح يدوي", "m"), ("perfume", "عطر", "m"),
+    ("necklace", "قلادة", "f"), ("bracelet", "سوار", "m"), ("passport", "جواز سفر", "m"),
+    ("ticket", "تذكرة", "f"), ("calculator", "آلة حاسبة", "f"), ("ruler", "مسطرة", "f"),
+    ("eraser", "ممحاة", "f"), ("rug", "سجادة", "f"), ("curtain", "ستارة", "f"),
+    ("apron", "مريلة", "f"), ("grater", "مبشرة", "f"), ("whisk", "مخفقة", "f"),
+    ("mop", "ممسحة", "f"), ("hanger", "علاقة", "f"), ("lighter", "ولاعة", "f"),
+    ("thermos", "ترمس", "m"), ("dictionary", "قاموس", "m"), ("drill", "مثقاب", "m"),
+    ("sheet", "شرشف", "m"), ("hairdryer", "مجفف شعر", "m"), ("earrings", "أقراط", "pl"),
+    ("ladle", "مغرفة", "f"), ("colander", "مصفاة", "f"), ("matches", "كبريت", "m"),
+    ("prism", "منشور", "m"), ("disc", "قرص", "m"), ("tray", "صينية", "f"),
+]  # fmt: skip
+PLACES_C = [
+    ("attic", "attic", "العلية", "علية", "in", "في"),
+    ("pantry", "pantry", "المخزن", "مخزن", "in", "في"),
+    ("basement", "basement", "القبو", "قبو", "in", "في"),
+    ("roof", "roof", "السطح", "سطح", "on", "على"),
+    ("oven", "oven", "الفرن", "فرن", "in", "في"),
+    ("dishwasher", "dishwasher", "غسالة الصحون", "غسالة الصحون", "in", "في"),
+    ("washing_machine", "washing machine", "الغسالة", "غسالة", "in", "في"),
+    ("microwave", "microwave", "الميكروويف", "ميكروويف", "in", "في"),
+    ("dresser", "dresser", "التسريحة", "تسريحة", "on", "على"),
+    ("study", "study", "غرفة الدراسة", "غرفة الدراسة", "in", "في"),
+    ("nursery", "nursery", "غرفة الطفل", "غرفة الطفل", "in", "في"),
+    ("stairs", "stairs", "السلالم", "سلالم", "on", "على"),
+    ("coffee_table", "coffee table", "طاولة القهوة", "طاولة القهوة", "on", "على"),
+    ("bathtub", "bathtub", "حوض الاستحمام", "حوض الاستحمام", "in", "في"),
+]
 HANGABLE = {"towel", "coat", "jumper", "shirt", "jacket", "hat", "scarf", "dress", "sweater",
             "belt", "bag", "backpack"}  # fmt: skip
 WARM = {"jumper", "coat", "blanket", "jacket", "scarf", "sweater", "gloves", "slippers"}
@@ -202,6 +233,49 @@ AR_B = [
     ("استدر يسارا", "drive", 0, 0, None),
 ]
 
+EN_C = [
+    ("would you find the {o} for me", "find", 1, 0, None),
+    ("help me find my {o}", "find", 1, 0, None),
+    ("do you know where my {o} is?", "where", 1, 0, "sing"),
+    ("I lost my {o}, where is {it}?", "where", 1, 0, "sing"),
+    ("can I have the {o}", "bring", 1, 0, None),
+    ("get the {o} from the {p}", "bring", 1, 1, None),
+    ("please move the {o} to the {p}", "put", 1, 1, None),
+    ("stick the {o} {pp} the {p}", "put", 1, 1, None),
+    ("go and get my {o}", "bring", 1, 0, None),
+    ("pick the {o} up", "grip", 1, 0, None),
+    ("head to the {p} and fetch the {o}", "drive>bring", 1, 1, None),
+    ("walk over to the {p} and grab my {o}", "drive>grip", 1, 1, None),
+    ("I'd like my {o}, please", "bring", 1, 0, None),
+    ("what do you call this?", "what", 0, 0, None),
+    ("this one is my {o}", "teach", 1, 0, "sing"),
+    ("turn around", "drive", 0, 0, None),
+    ("move forward two metres", "drive", 0, 0, None),
+    ("back up a little", "drive", 0, 0, None),
+    ("rotate left 30 degrees", "drive", 0, 0, None),
+]
+AR_C = [
+    ("ممكن تجيب {od}", "bring", 1, 0, None),
+    ("أريد {oposs}", "bring", 1, 0, None),
+    ("أين وضعت {oposs}؟", "where", 1, 0, None),
+    ("دور على {oposs}", "find", 1, 0, None),
+    ("ابحثي عن {od}", "find", 1, 0, None),
+    ("أعيدي {od} إلى {p}", "put", 1, 1, None),
+    ("انقل {od} إلى {p}", "put", 1, 1, None),
+    ("أحضر {od} من {p} من فضلك", "bring", 1, 1, None),
+    ("اذهب إلى {p} ثم ابحث عن {od}", "drive>find", 1, 1, None),
+    ("تحرك إلى {p} والتقط {od}", "drive>grip", 1, 1, None),
+    ("ارفع {od}", "grip", 1, 0, None),
+    ("{dem} {oposs}", "teach", 1, 0, None),
+    ("ما هذا يا روبوت؟", "what", 0, 0, None),
+    ("در إلى اليمين", "drive", 0, 0, None),
+    ("تقدم مترين", "drive", 0, 0, None),
+    ("استدر للخلف", "drive", 0, 0, None),
+    ("تراجع قليلا", "drive", 0, 0, None),
+    ("لف يسارا ٤٥ درجة", "drive", 0, 0, None),
+]
+N_HELDOUT2 = 150
+
 HEADER = "utterance\tintent\tobject\tplace\tplace_word\tsplit"
 
 
@@ -281,17 +355,20 @@ def _rows(templates, objects, places, lang: str, n: int, split: str, rng: random
 
 
 def main() -> None:
-    for lang, (ta, tb) in {"en": (EN_A, EN_B), "ar": (AR_A, AR_B)}.items():
+    sets = {"en": (EN_A, EN_B, EN_C), "ar": (AR_A, AR_B, AR_C)}
+    for lang, (ta, tb, tc) in sets.items():
         rng = random.Random(SEED)
         rows = _rows(ta, OBJECTS_A, PLACES_A, lang, N_TUNE, "tune", rng)
         rows += _rows(tb, OBJECTS_B, PLACES_B, lang, N_HELDOUT, "heldout", rng)
+        # Written after the parser's first round of changes, scored once at the end.
+        rows += _rows(tc, OBJECTS_C, PLACES_C, lang, N_HELDOUT2, "heldout2", random.Random(SEED))
         path = OUT / f"commands_{lang}.tsv"
         lines = [
             f"# Household commands ({lang}), generated by make_commands.py (seed {SEED}).",
             "# object: head noun as said (Arabic without article / possessive ending);",
             "# place: place id; place_word: the place as said. intent: steps joined by '>'.",
-            "# split tune: looked at while tuning; heldout: other templates, objects and",
-            "# places, never tuned on.",
+            "# split tune: looked at while tuning; heldout / heldout2: other templates,",
+            "# objects and places, never tuned on (see make_commands.py).",
             HEADER,
             *rows,
         ]

@@ -231,9 +231,11 @@ def evaluate_rows(
 
 
 # -- the household command corpus (issue 9 section 7) --------------------------------
-COMMAND_SPLITS = ("tune", "heldout")
+COMMAND_SPLITS = ("tune", "heldout", "heldout2")
 """tune: looked at while improving the parser; heldout: other templates, other
-objects and other places, written at the same time, never tuned on."""
+objects and other places, written at the same time, never tuned on; heldout2:
+a third template, object and place set written after the first round of parser
+changes, scored once at the end (evaluation/language/make_commands.py)."""
 
 
 @dataclass(frozen=True)
