@@ -347,6 +347,40 @@ class QLearner:
             "epsilon": self.epsilon,
         }
 
+    def to_table(self) -> list[list[float]]:
+        """The Q table as plain lists, ``table[state - 1][action - 1]`` (for a memory store)."""
+        return [[float(v) for v in row] for row in self.q]
+
+    def options(self) -> dict[str, Any]:
+        """The learner's options as plain data (what :meth:`from_table` takes back)."""
+        return {k: v for k, v in self.to_dict().items() if k != "q"}
+
+    @classmethod
+    def from_table(cls, table: Any, options: dict[str, Any] | None = None, *,
+                   seed: int | np.random.Generator | None = None) -> QLearner:
+        """A learner holding ``table`` (rows of finite numbers), e.g. one a memory kept.
+
+        Raises ValueError for a table that is not a non-empty rectangle of finite
+        numbers, or for unknown options.
+        """
+        try:
+            q = np.array(table, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError("a Q table must be rows of numbers, got "
+                             f"{type(table).__name__}") from None
+        if q.ndim != 2 or q.size == 0 or not np.all(np.isfinite(q)):
+            raise ValueError(f"a Q table must be a non-empty 2-D array of finite numbers, "
+                             f"got shape {q.shape}")
+        known = {"alpha", "gamma", "selection", "temperature", "epsilon"}
+        options = dict(options or {})
+        unknown = set(options) - known
+        if unknown:
+            raise ValueError(f"unknown Q-learner option(s) {sorted(unknown)}; known: "
+                             f"{sorted(known)}")
+        learner = cls(q.shape[0], q.shape[1], seed=seed, **options)
+        learner.q = q
+        return learner
+
     def save(self, path: str | Path) -> None:
         """Write the Q table and options to ``.json`` or ``.npz`` (by suffix)."""
         path = Path(path)

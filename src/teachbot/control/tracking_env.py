@@ -181,6 +181,9 @@ class TrackingBackend(Protocol):
     def true_offset(self) -> tuple[float, float]:
         """The object's true (noise-free) ``(ex, ey)``: the teacher's judgement."""
 
+    def action_effects(self) -> dict[Action, tuple[float, float]]:
+        """The image shift direction of each move from here (ground truth, for teachers)."""
+
     def info(self) -> dict[str, Any]:
         """Extra ``info`` entries (evaluation only)."""
 
@@ -207,6 +210,11 @@ class KinematicBackend:
         Standard deviation of the object's own motion per step (0: still object).
     observation_noise : float
         Standard deviation of noise on the observed offset.
+    camera_roll : float
+        Degrees the camera is turned about its optical axis from the mounting
+        the action names assume: the image shift of each move turns with it, so
+        at 90 or 180 the seed's diagonal policy no longer centres (a person's
+        words still teach the right one, :mod:`teachbot.control.guidance`).
     """
 
     step_size: float = 0.1
@@ -215,6 +223,7 @@ class KinematicBackend:
     start_range: float = 0.9
     drift: float = 0.0
     observation_noise: float = 0.0
+    camera_roll: float = 0.0
     render_modes: tuple[str, ...] = ("ansi",)
 
     def __post_init__(self) -> None:
@@ -262,7 +271,7 @@ class KinematicBackend:
     def act(self, action: Action) -> bool:
         if action is not Action.CATCH:
             shift = self.step_size * self.reference_distance / self._distance
-            self._offset = self._offset + shift * np.array(_MOVES[action], dtype=float)
+            self._offset = self._offset + shift * self._effect(action)
         if self.drift > 0:
             self._offset = self._offset + self._rng.normal(0.0, self.drift, 2)
         return True
@@ -276,6 +285,15 @@ class KinematicBackend:
 
     def true_offset(self) -> tuple[float, float]:
         return float(self._offset[0]), float(self._offset[1])
+
+    def _effect(self, action: Action) -> NDArray[np.float64]:
+        c, s = np.cos(np.radians(self.camera_roll)), np.sin(np.radians(self.camera_roll))
+        dx, dy = _MOVES[action]
+        return np.array([c * dx - s * dy, s * dx + c * dy])
+
+    def action_effects(self) -> dict[Action, tuple[float, float]]:
+        """Image shift direction ``(dex, dey)`` of each move (ground truth)."""
+        return {a: tuple(float(v) for v in self._effect(a)) for a in _MOVES}
 
     def info(self) -> dict[str, Any]:
         return {}
@@ -417,6 +435,10 @@ class TrackingEnv(gym.Env):
     def true_offset(self) -> tuple[float, float]:
         """The object's true offset ``(ex, ey)`` (evaluation and teachers only)."""
         return self.backend.true_offset()
+
+    def action_effects(self) -> dict[Action, tuple[float, float]]:
+        """How each move shifts the object in the image now (evaluation and teachers only)."""
+        return self.backend.action_effects()
 
     def true_state(self) -> int:
         """The seed state of the true (noise-free) offset."""

@@ -89,6 +89,7 @@ class MuJoCoTrackingBackend:
         self.colour = "red"
         self.object_name = ""
         self._point = np.zeros(3)
+        self._effects = None
         self._last_obs = np.array([0.0, 0.0, 1.0], dtype=np.float32)
 
     def reset(self, rng: np.random.Generator, options: Mapping[str, Any], *,
@@ -106,6 +107,7 @@ class MuJoCoTrackingBackend:
         self.object_name = obj.name
         self.world = SimWorld(Scene(objects=[obj]), scene_size=(64, 48), arm_size=self.arm_size,
                               **self.world_options)
+        self._effects: dict[Action, tuple[float, float]] | None = None
         angle = rng.uniform(0, 2 * math.pi)
         r = rng.uniform(0.3, 1.0) * self.start_offset
         self._point = np.array([xy[0] + r * math.cos(angle), xy[1] + r * math.sin(angle),
@@ -155,6 +157,25 @@ class MuJoCoTrackingBackend:
         u = k.fx * cam[0] / cam[2] + k.cx
         v = k.fy * cam[1] / cam[2] + k.cy
         return (u - k.cx) / (k.width / 2), (v - k.cy) / (k.height / 2)
+
+    def action_effects(self) -> dict[Action, tuple[float, float]]:
+        """How each move shifts the object's true image offset from the episode's start pose.
+
+        Measured once per episode by teleporting the arm to each nudged pose
+        and back (no physics step): ground truth, for a scripted teacher.
+        """
+        if self._effects is None:
+            w = self.world
+            home = {j: w.joint_states().positions[j] for j in w.joint_names}
+            before = np.array(self.true_offset())
+            effects = {}
+            for action in (Action.LEFT, Action.RIGHT, Action.UP, Action.DOWN):
+                point = nudge(self._point, int(action), step=self.step_size, geometry=w.geometry)
+                w.set_arm_pose(inverse_kinematics(point, w.geometry, tool_pitch=TOP_DOWN))
+                effects[action] = tuple(float(v) for v in np.array(self.true_offset()) - before)
+            w.set_arm_pose(home)
+            self._effects = effects
+        return dict(self._effects)
 
     def info(self) -> dict[str, Any]:
         return {"object": self.object_name}

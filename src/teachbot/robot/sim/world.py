@@ -118,6 +118,10 @@ class SimWorld(Robot):
         listeners are called, seconds.
     gl_backend : str, optional
         MuJoCo offscreen backend ("osmesa", "egl"); see :mod:`teachbot.robot.sim.gl`.
+    arm_camera_roll : float
+        Degrees the arm camera is turned about its optical axis from its
+        mounting in the MJCF (0 by default): a differently mounted camera, for
+        checking that a learned policy is not a fixed rule.
     """
 
     cameras = ("scene", "arm", "overview")
@@ -133,6 +137,7 @@ class SimWorld(Robot):
         mode: str = "pid",
         control_dt: float = 0.01,
         gl_backend: str | None = None,
+        arm_camera_roll: float = 0.0,
     ) -> None:
         mode = "pd" if mode == "servo" else mode
         if mode not in MODES:
@@ -164,6 +169,7 @@ class SimWorld(Robot):
         self.listeners: list[Callable[[SimWorld], None]] = []
         self._ids()
         self._configure_servos()
+        self._roll_camera("arm", float(arm_camera_roll))
         self.servo_loop: JointServoLoop | None = None
         if mode == "pid":
             if abs(self.servo.loop.dt - self.model.opt.timestep) > 1e-12:
@@ -198,6 +204,18 @@ class SimWorld(Robot):
         self._cam_id = {n: mj.mj_name2id(m, mj.mjtObj.mjOBJ_CAMERA, n) for n in self._cams}
         self._base_body = mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, "base")
         self._grasp_site = mj.mj_name2id(m, mj.mjtObj.mjOBJ_SITE, "grasp")
+
+    def _roll_camera(self, camera: str, degrees: float) -> None:
+        if not math.isfinite(degrees):
+            raise ValueError(f"camera roll must be finite degrees, got {degrees}")
+        if degrees == 0.0:
+            return
+        half = math.radians(degrees) / 2
+        turn = np.array([math.cos(half), 0.0, 0.0, math.sin(half)])  # about the camera's z
+        i = self._cam_id[camera]
+        out = np.zeros(4)
+        self._mj.mju_mulQuat(out, self.model.cam_quat[i].copy(), turn)
+        self.model.cam_quat[i] = out
 
     def _configure_servos(self) -> None:
         """Write the plant-matched joint dynamics and actuator gains into the model."""
