@@ -286,3 +286,12 @@ def test_shape_modes(frame):
     classified = regions_from_rgbd(rgb, depth, K, pose, RgbdParams(shape="classifier"))
     labels = {"circle", "square", "rectangle", "triangle", "unknown"}
     assert all(r.shape in labels and 0.0 <= r.shape_confidence <= 1.0 for r in classified)
+
+
+def test_points_near_the_camera_can_be_ignored():
+    post = ("box", (0.36, 0.0), (0.02, 0.02, 0.40), (120, 120, 125))   # a grey post near the lens
+    cube = ("box", (0.75, 0.05), (0.045, 0.045, 0.045), (10, 10, 10))
+    rgb, depth = render([post, cube])
+    assert len(regions_from_rgbd(rgb, depth, K, camera_pose())) == 2
+    near = RgbdParams(depth=DepthParams(min_depth=0.6))  # the post is 0.55 m away at most
+    assert [r.kind for r in regions_from_rgbd(rgb, depth, K, camera_pose(), near)] == ["cube"]

@@ -69,6 +69,10 @@ class DepthParams:
         body (chassis, wheels) and are ignored.
     max_range : float
         Points farther than this (horizontally) from the camera are ignored.
+    min_depth : float
+        Points nearer than this to the camera centre (metres) are ignored: the gripper's
+        fingers in the wrist camera. For the wrist camera use
+        ``DepthParams(self_radius=0.0, min_depth=0.08)``.
     depth_jump : float
         Relative depth step between neighbouring pixels that separates two
         objects (0.04 = 4 % of the depth).
@@ -91,6 +95,7 @@ class DepthParams:
     max_tilt_deg: float = 10.0
     self_radius: float = 0.3
     max_range: float = 3.0
+    min_depth: float = 0.0
     depth_jump: float = 0.04
     min_pixels: int = 12
     support_min_area: float = 0.02
@@ -213,16 +218,19 @@ def depth_edges(depth: np.ndarray, jump: float) -> np.ndarray:
     return edge
 
 
-def standing_mask(points: np.ndarray, plane: Plane, camera_xy: np.ndarray,
+def standing_mask(points: np.ndarray, plane: Plane, camera: np.ndarray,
                   params: DepthParams) -> tuple[np.ndarray, np.ndarray]:
-    """Pixels whose points stand above the support (and outside the robot's
-    own body radius), and every pixel's height above the plane (NaN where
-    there is no depth)."""
+    """Pixels whose points stand above the support (outside the robot's own
+    body radius, beyond ``min_depth`` from the camera centre ``camera``), and
+    every pixel's height above the plane (NaN where there is no depth)."""
     height = plane.height(points)
-    horizontal = np.hypot(points[..., 0] - camera_xy[0], points[..., 1] - camera_xy[1])
+    horizontal = np.hypot(points[..., 0] - camera[0], points[..., 1] - camera[1])
     with np.errstate(invalid="ignore"):
         mask = (height > params.min_height) & (horizontal > params.self_radius)
         mask &= horizontal < params.max_range
+        if params.min_depth > 0:
+            mask &= np.linalg.norm(points - np.asarray(camera[:3], dtype=np.float32),
+                                   axis=-1) > params.min_depth
     return mask, height
 
 

@@ -200,7 +200,7 @@ def _objects_on(part: np.ndarray, points: np.ndarray, depth: np.ndarray, plane: 
                 k: Intrinsics, camera: np.ndarray, params: RgbdParams, rgb: np.ndarray,
                 hsv: np.ndarray, supports: list[Plane], *, level: int = 0) -> list[RgbdObject]:
     """Objects within the pixel mask ``part`` standing on ``plane``."""
-    mask, _ = standing_mask(points, plane, camera[:2], params.depth)
+    mask, _ = standing_mask(points, plane, camera, params.depth)
     mask &= part
     n, labels = label_parts(mask, depth, params.depth)
     n, labels = merge_occluded(n, labels, depth, points, colour_labels_u8(hsv),
