@@ -14,7 +14,10 @@ Measured on the project's evaluation sets (evaluation/language), one core:
 1. accuracy (intent, exact match of intent + slots) per language, ours vs baseline;
 2. parse latency per utterance: median over utterances of the median of
    repeated runs, ours vs baseline, with the ratio;
-3. building the seed lexicon (ours) vs building the baseline's dict.
+3. building the seed lexicon (ours) vs building the baseline's dict;
+4. parse latency on the household command corpus (commands_<lang>.tsv: open
+   vocabulary, sequences, base motion): median and p99 over commands of the
+   median of repeated runs.
 
 Run: ``.venv/bin/python benchmarks/bench_language.py [SETS_DIR]``.
 """
@@ -31,7 +34,7 @@ import pyarabic.araby as araby
 
 from teachbot.knowledge.vocabulary import SEED_VOCABULARY
 from teachbot.language import Lexicon, parse
-from teachbot.language.evaluate import SLOTS, parse_rows
+from teachbot.language.evaluate import SLOTS, parse_command_rows, parse_rows
 from teachbot.types import Command, Intent, ObjectDescription
 
 REPEATS = 7
@@ -132,6 +135,15 @@ def _build_ms(builder) -> float:
     return statistics.median(runs)
 
 
+def _row_ms(text: str, parser) -> float:
+    runs = []
+    for _ in range(REPEATS):
+        start = time.perf_counter()
+        parser(text)
+        runs.append((time.perf_counter() - start) * 1000)
+    return statistics.median(runs)
+
+
 def main(argv: list[str]) -> int:
     sets = Path(argv[1]) if len(argv) > 1 else Path(__file__).resolve().parents[1] / "evaluation"
     if (sets / "language").is_dir():
@@ -160,6 +172,17 @@ def main(argv: list[str]) -> int:
             f"{lang:4} {len(rows):>4} {100 * ours_intent:>10.1f}% {100 * base_intent:>10.1f}% "
             f"{100 * ours_exact:>9.1f}% {100 * base_exact:>9.1f}% {ours_ms:>8.4f} "
             f"{base_ms:>8.4f} {ours_ms / base_ms:>6.1f}"
+        )
+    for lang in ("en", "ar"):
+        path = sets / f"commands_{lang}.tsv"
+        if not path.is_file():
+            continue
+        commands = parse_command_rows(path.read_text(encoding="utf-8").splitlines())
+        per_row = sorted(_row_ms(row.utterance, ours) for row in commands)
+        p99 = per_row[min(len(per_row) - 1, int(0.99 * len(per_row)))]
+        print(
+            f"commands {lang}: n {len(per_row)}, parse median {statistics.median(per_row):.4f} ms, "
+            f"p99 {p99:.4f} ms, max {per_row[-1]:.4f} ms"
         )
     lex_ms = _build_ms(Lexicon)
     dict_ms = _build_ms(build_keywords)

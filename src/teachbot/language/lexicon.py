@@ -34,6 +34,8 @@ from teachbot.knowledge.vocabulary import (
 from teachbot.language import arabic, english
 
 LANGUAGES = ("en", "ar")
+# The index of the seed vocabulary, built once per process (see Lexicon._restore).
+_SEED_INDEX: dict[int, tuple] = {}
 # Kinds the Arabic stem / root fallback may guess; verbs and question words are
 # short and closed, a guessed root there does more harm than good.
 _STEMMABLE_KINDS = frozenset({"colour", "shape", "type", "place", "size"})
@@ -137,6 +139,25 @@ class Lexicon:
     _nouns: dict[str, set[str]] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
+        cached = _SEED_INDEX.get(id(self.entries)) if self.entries is SEED_VOCABULARY else None
+        if cached is None:
+            self._build_index()
+            if self.entries is SEED_VOCABULARY:
+                _SEED_INDEX[id(self.entries)] = self._snapshot()
+        else:
+            self._restore(cached)
+        self._learned_kinds = {}
+        self._learned_list = []
+        learned, self.learned = list(self.learned), ()
+        for item in learned:
+            if not (isinstance(item, tuple | list) and len(item) == 3):
+                raise ValueError(
+                    f"learned words must be (word, language, concept) triples, got {item!r}"
+                )
+            self.add(*item)
+
+    # -- building -----------------------------------------------------------------
+    def _build_index(self) -> None:
         self._genders = {arabic.normalise(k): v for k, v in AR_GENDER.items()}
         self._plurals = {arabic.normalise(k): v for k, v in AR_PLURAL.items()}
         self._nouns = {lang: set() for lang in LANGUAGES}
@@ -150,8 +171,6 @@ class Lexicon:
         self._phrases = {lang: defaultdict(list) for lang in LANGUAGES}
         self._stems = defaultdict(set)
         self._roots = defaultdict(set)
-        self._learned_kinds = {}
-        self._learned_list = []
         for entry in self.entries:
             if not isinstance(entry, VocabularyEntry):
                 raise ValueError(
@@ -165,15 +184,34 @@ class Lexicon:
             for language, forms in (("en", entry.en), ("ar", entry.ar)):
                 for form in forms:
                     self._index(form, language, Sense(entry.concept, entry.kind))
-        learned, self.learned = list(self.learned), ()
-        for item in learned:
-            if not (isinstance(item, tuple | list) and len(item) == 3):
-                raise ValueError(
-                    f"learned words must be (word, language, concept) triples, got {item!r}"
-                )
-            self.add(*item)
 
-    # -- building -----------------------------------------------------------------
+    def _snapshot(self) -> tuple:
+        return (
+            dict(self._genders), dict(self._plurals), {k: set(v) for k, v in self._nouns.items()},
+            dict(self._by_concept),
+            {lang: {w: list(b) for w, b in t.items()} for lang, t in self._words.items()},
+            {lang: {w: list(b) for w, b in t.items()} for lang, t in self._phrases.items()},
+            {k: set(v) for k, v in self._stems.items()},
+            {k: set(v) for k, v in self._roots.items()},
+        )  # fmt: skip
+
+    def _restore(self, cached: tuple) -> None:
+        """Copy the seed index (built once per process: the seed data is constant);
+        the copies are this lexicon's own, so learned words never leak between them."""
+        genders, plurals, nouns, by_concept, words, phrases, stems, roots = cached
+        self._genders, self._plurals = dict(genders), dict(plurals)
+        self._nouns = {k: set(v) for k, v in nouns.items()}
+        self._by_concept = dict(by_concept)
+        self._words = {
+            lang: defaultdict(list, {w: list(b) for w, b in t.items()}) for lang, t in words.items()
+        }
+        self._phrases = {
+            lang: defaultdict(list, {w: list(b) for w, b in t.items()})
+            for lang, t in phrases.items()
+        }
+        self._stems = defaultdict(set, {k: set(v) for k, v in stems.items()})
+        self._roots = defaultdict(set, {k: set(v) for k, v in roots.items()})
+
     def _index(self, form: str, language: str, sense: Sense, *, first: bool = False) -> None:
         words = normalise_phrase(form, language)
         if not words:
