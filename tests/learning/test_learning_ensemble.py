@@ -16,6 +16,7 @@ from teachbot.learning.ensemble import (
 )
 from teachbot.learning.metrics import seed_precision_recall
 from teachbot.learning.mlp import RpropMLP
+from teachbot.learning.novelty import NoveltyParams
 
 OBJECTS = ["obj1", "obj4", "obj13", "obj28", "obj47"]
 
@@ -169,3 +170,102 @@ def test_learns_from_the_regions_of_the_vision_pipeline():
     known = np.isin(labels[half:], ens.classes_)
     assert known.sum() >= 10
     assert (pred[known] == labels[half:][known]).mean() >= 0.9
+
+
+# -- the calibrated "unknown" and the prior ----------------------------------------------
+
+NOVEL = NoveltyParams(combine="max", weights=(("colour_texture", 1.0), ("tiny_pic", 1.0)),
+                      margins=(("colour_texture", 2.0), ("tiny_pic", 2.0)))
+
+
+def test_one_taught_label_is_a_memory_not_an_answer_for_everything(coil):
+    _rois, y, train, test, feats = coil
+    first = [i for i in train if y[i] == OBJECTS[0]]
+    ens = HybridEnsemble(novelty=NOVEL)
+    ens.fit_features(_subset(feats, first), y[first])
+    own = [i for i in test if y[i] == OBJECTS[0]]
+    others = [i for i in test if y[i] != OBJECTS[0]]
+    f_own, f_other = _subset(feats, own), _subset(feats, others)
+    own_labels, own_conf = ens.decide(ens.predict_proba_features(f_own),
+                                      novelty=ens.novelty_scores(f_own))
+    other_labels, _ = ens.decide(ens.predict_proba_features(f_other),
+                                 novelty=ens.novelty_scores(f_other))
+    assert np.mean(own_labels == OBJECTS[0]) >= 0.8
+    assert np.all((own_conf > 0) & (own_conf <= 1))
+    assert np.mean(other_labels == UNKNOWN) >= 0.9
+    # without the novelty model every view is the one label
+    plain = HybridEnsemble()
+    plain.fit_features(_subset(feats, first), y[first])
+    assert np.all(plain.decide(plain.predict_proba_features(f_other))[0] == OBJECTS[0])
+
+
+def test_untaught_objects_are_unknown_with_several_labels(coil):
+    _rois, y, train, test, feats = coil
+    taught = OBJECTS[:3]
+    idx = [i for i in train if y[i] in taught]
+    ens = HybridEnsemble(novelty=NOVEL)
+    ens.fit_features(_subset(feats, idx), y[idx])
+    known = [i for i in test if y[i] in taught]
+    novel = [i for i in test if y[i] not in taught]
+    k_labels, _ = ens.decide(ens.predict_proba_features(_subset(feats, known)),
+                             novelty=ens.novelty_scores(_subset(feats, known)))
+    n_labels, _ = ens.decide(ens.predict_proba_features(_subset(feats, novel)),
+                             novelty=ens.novelty_scores(_subset(feats, novel)))
+    assert np.mean(k_labels == y[known]) >= 0.8
+    assert np.mean(n_labels == UNKNOWN) >= 0.9
+
+
+def test_prior_is_a_soft_weight_not_an_override():
+    ens = HybridEnsemble(learners=[LearnerSpec("f", KNeighborsClassifier(1))],
+                         extractors={"f": lambda r: np.zeros(1)})
+    ens.fit_features({"f": np.array([[0.0], [1.0]])}, ["a", "b"])
+    ens.labels = np.array(["a", "b"], dtype=object)
+    close = np.array([[0.55, 0.45]])
+    clear = np.array([[0.95, 0.05]])
+    assert ens.decide(close)[0][0] == "a"
+    assert ens.decide(close, prior={"a": 0.5})[0][0] == "b"  # tips a close vote
+    assert ens.decide(clear, prior={"a": 0.5})[0][0] == "a"  # not a clear one
+    assert ens.decide(clear, prior={"a": 0.0, "b": 0.0})[0][0] == "a"  # zeros: vote as is
+    with pytest.raises(ValueError, match="never taught"):
+        ens.decide(close, prior={"c": 1.0})
+    with pytest.raises(ValueError, match=">= 0"):
+        ens.decide(close, prior=np.array([-1.0, 1.0]))
+
+
+def test_novelty_survives_the_state_and_can_be_switched_on_later(coil):
+    _rois, y, train, test, feats = coil
+    ens = HybridEnsemble(novelty=NOVEL)
+    ens.fit_features(_subset(feats, train), y[train])
+    arrays, meta = ens.to_state()
+    back = HybridEnsemble.from_state(arrays, meta)
+    f = _subset(feats, test)
+    np.testing.assert_allclose(back.novelty_scores(f), ens.novelty_scores(f))
+    plain = HybridEnsemble()
+    plain.fit_features(_subset(feats, train), y[train])
+    assert plain.novelty_scores(f) is None
+    plain.set_novelty(NOVEL)
+    np.testing.assert_allclose(plain.novelty_scores(f), ens.novelty_scores(f))
+    with pytest.raises(ValueError, match="no \\['silhouette'\\] features"):
+        plain.set_novelty(NoveltyParams(weights=(("silhouette", 1.0),)))
+
+
+def test_silhouette_learners_and_feature():
+    from teachbot.learning.silhouette import SILHOUETTE_SIZE, silhouette_features
+    from teachbot.types import RoiPic
+
+    specs = seed_learners(keypoint=0, silhouette=2, weights={"silhouette": 2.0})
+    assert [s.feature for s in specs].count("silhouette") == 2
+    assert all(s.weight == 2.0 for s in specs if s.feature == "silhouette")
+    small = np.zeros((20, 20), bool)
+    small[5:15, 5:15] = True
+    big = np.zeros((40, 40), bool)
+    big[5:35, 5:35] = True
+    img = np.zeros((20, 20, 3), np.uint8)
+    f_small = silhouette_features(RoiPic(img, small))
+    f_big = silhouette_features(RoiPic(np.zeros((40, 40, 3), np.uint8), big))
+    assert f_small.shape == (SILHOUETTE_SIZE,)
+    assert f_big[2] > f_small[2]  # the size is kept
+    np.testing.assert_allclose(f_big[3:5], f_small[3:5], atol=0.05)  # the shape is the same
+    assert np.all(silhouette_features(RoiPic(img, np.zeros((20, 20), bool))) == 0)
+    with pytest.raises(ValueError, match="RoiPic"):
+        silhouette_features(img)

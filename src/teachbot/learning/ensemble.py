@@ -29,6 +29,20 @@ The winning class is the one with the highest ``o_c``, and its ``o_c`` is
 the confidence; below ``threshold`` (0.45, seed 002 §5.2) the answer is
 :data:`UNKNOWN`.
 
+Calibrated "unknown" and a prior
+--------------------------------
+With ``novelty=NoveltyParams(...)`` the ensemble also keeps a
+:class:`~teachbot.learning.novelty.NoveltyModel` over the taught views: the
+vote picks the label, and the label stands only if the view is near enough
+to that label's own taught views (a distance calibrated on them by
+leave-one-out); otherwise the answer is :data:`UNKNOWN`. So one taught label
+is a valid memory (its own object is recognised, any other is unknown), and
+an object never taught is unknown rather than the closest label. A prior
+(``prior=``: a weight per label, e.g. from the colour the person taught)
+multiplies the vote before the decision: a soft weight, never an override.
+Without ``novelty`` (the default) everything is as in the seed, so the COIL
+figures are unchanged.
+
 Memory and incremental teaching
 -------------------------------
 The ensemble keeps every taught view's feature vectors (not the images), so
@@ -52,12 +66,18 @@ from sklearn.base import clone
 
 from teachbot.learning.metrics import UNKNOWN_THRESHOLD
 from teachbot.learning.mlp import RpropMLP
+from teachbot.learning.novelty import NoveltyModel, NoveltyParams
+from teachbot.learning.silhouette import silhouette_features
 from teachbot.types import RoiPic
 from teachbot.vision.features import EXTRACTORS
 
 UNKNOWN = "unknown"
 STATE_VERSION = 1
 VOTES = ("mean", "eq1")
+#: The project's feature extractors plus the learning layer's own silhouette.
+DEFAULT_EXTRACTORS: dict[str, Callable[[RoiPic], np.ndarray]] = {
+    **EXTRACTORS, "silhouette": silhouette_features,
+}
 OUTPUTS = ("normalised", "raw")
 
 #: Feature type -> learner type name used in reports.
@@ -67,6 +87,7 @@ LEARNER_TYPES = {
     "keypoint_sift": "keypoint hash (SIFT)",
     "keypoint_orb": "keypoint hash (ORB)",
     "zernike": "neuro-Zernike shape",
+    "silhouette": "silhouette size & shape",
 }
 
 
@@ -100,6 +121,7 @@ def seed_learners(
     keypoint: int = 2,
     keypoint_feature: str = "keypoint_orb",
     zernike: int = 0,
+    silhouette: int = 0,
     weights: Mapping[str, float] | None = None,
     random_state: int = 0,
     error_per: str = "sample",
@@ -111,6 +133,9 @@ def seed_learners(
     ----------
     zernike : int
         Extra neuro-Zernike shape learners (not in the seed; default none).
+    silhouette : int
+        Extra learners over :func:`~teachbot.learning.silhouette.silhouette_features`
+        (not in the seed; for crops of a known scale; default none).
     weights : mapping, optional
         ``g`` per feature type (default 1 for all).
     random_state : int
@@ -124,7 +149,7 @@ def seed_learners(
         Passed to every :class:`RpropMLP`.
     """
     weights = dict(weights or {})
-    used = {"colour_texture", "tiny_pic", keypoint_feature, "zernike"}
+    used = {"colour_texture", "tiny_pic", keypoint_feature, "zernike", "silhouette"}
     if set(weights) - used:
         raise ValueError(f"weights given for {sorted(set(weights) - used)}; the learners use "
                          f"{sorted(used)}")
@@ -134,6 +159,7 @@ def seed_learners(
         ("tiny_pic", tiny_pic),
         (keypoint_feature, keypoint),
         ("zernike", zernike),
+        ("silhouette", silhouette),
     ):
         for k in range(count):
             seed = random_state + len(specs)
@@ -175,7 +201,11 @@ class HybridEnsemble:
         other learners always give ``predict_proba``.
     extractors : mapping, optional
         Feature name -> function(RoiPic) -> 1-d array; the project's
-        :data:`~teachbot.vision.features.EXTRACTORS` by default.
+        :data:`~teachbot.vision.features.EXTRACTORS` and ``"silhouette"``
+        (:data:`DEFAULT_EXTRACTORS`) by default.
+    novelty : NoveltyParams, optional
+        Calibrated "unknown" (module docstring); None keeps the seed's rule
+        (confidence below ``threshold`` only).
     """
 
     def __init__(
@@ -186,6 +216,7 @@ class HybridEnsemble:
         vote: str = "mean",
         outputs: str = "normalised",
         extractors: Mapping[str, Callable[[RoiPic], np.ndarray]] | None = None,
+        novelty: NoveltyParams | None = None,
     ) -> None:
         if vote not in VOTES:
             raise ValueError(f"vote must be one of {VOTES}, got {vote!r}")
@@ -196,7 +227,7 @@ class HybridEnsemble:
         self.learners = list(seed_learners() if learners is None else learners)
         if not self.learners:
             raise ValueError("an ensemble needs at least one learner")
-        self.extractors = dict(EXTRACTORS if extractors is None else extractors)
+        self.extractors = dict(DEFAULT_EXTRACTORS if extractors is None else extractors)
         for i, spec in enumerate(self.learners):
             if spec.feature not in self.extractors:
                 raise ValueError(
@@ -209,14 +240,24 @@ class HybridEnsemble:
         self.threshold = threshold
         self.vote = vote
         self.outputs = outputs
+        self.novelty_params = novelty
+        if novelty is not None:
+            unknown = [n for n, _ in novelty.weights if n not in self.extractors]
+            if unknown:
+                raise ValueError(f"novelty weights name unknown features {unknown}; known: "
+                                 f"{sorted(self.extractors)}")
+        self.novelty: NoveltyModel | None = None
         self.memory: dict[str, np.ndarray] = {}
         self.labels = np.array([], dtype=object)
 
     # -- features ------------------------------------------------------------------------
     @property
     def feature_names(self) -> list[str]:
-        """Feature types the members use, in first-use order."""
-        return list(dict.fromkeys(s.feature for s in self.learners))
+        """Feature types the members (and the novelty model) use, in first-use order."""
+        names = [s.feature for s in self.learners]
+        if self.novelty_params is not None:
+            names += [n for n, _ in self.novelty_params.weights]
+        return list(dict.fromkeys(names))
 
     def extract(self, rois: Sequence[RoiPic]) -> dict[str, np.ndarray]:
         """Feature matrices ``{feature: (n, d)}`` of the views, each feature computed once."""
@@ -279,6 +320,8 @@ class HybridEnsemble:
 
     def _train(self) -> None:
         y = self.labels.astype(str)
+        if self.novelty_params is not None:
+            self.novelty = NoveltyModel(self.novelty_params).fit(self.memory, y)
         if np.unique(y).size < 2:
             # One object only: nothing to discriminate; every view is that object.
             for spec in self.learners:
@@ -298,6 +341,8 @@ class HybridEnsemble:
         classes = self.classes_.astype(str)
         out = []
         for spec in specs:
+            if spec.fitted is None:
+                raise ValueError(f"learner {spec.name} is not fitted; teach the ensemble first")
             if self.outputs == "raw" and isinstance(spec.fitted, RpropMLP):
                 p = spec.fitted.decision_function(features[spec.feature])
             else:
@@ -333,21 +378,109 @@ class HybridEnsemble:
         specs = [self.learners[i] for i in idx]
         return self.combine(self._learner_probas(features, specs), [s.weight for s in specs])
 
-    def decide(self, proba: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Labels (``"unknown"`` below the threshold) and confidences from ensemble outputs."""
+    def _prior_matrix(self, prior, n: int) -> np.ndarray | None:
+        if prior is None:
+            return None
+        classes = [str(c) for c in self.classes_]
+        if isinstance(prior, Mapping):
+            unknown = set(prior) - set(classes)
+            if unknown:
+                raise ValueError(f"prior names labels {sorted(unknown)} that were never taught; "
+                                 f"taught: {classes}")
+            row = np.array([float(prior.get(c, 1.0)) for c in classes])
+            m = np.tile(row, (n, 1))
+        else:
+            m = np.broadcast_to(np.asarray(prior, dtype=float), (n, len(classes))).copy()
+        if not np.all(np.isfinite(m)) or np.any(m < 0):
+            raise ValueError("prior weights must be finite and >= 0")
+        return m
+
+    def decide(
+        self,
+        proba: np.ndarray,
+        *,
+        prior: Mapping[str, float] | np.ndarray | None = None,
+        novelty: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Labels (or ``"unknown"``) and confidences from ensemble outputs.
+
+        Parameters
+        ----------
+        proba : (n, k)
+            Ensemble confidences over :attr:`classes_`.
+        prior : mapping label -> weight, or array (k,) / (n, k), optional
+            Multiplies the vote (then renormalised): a soft preference.
+            Labels not named weigh 1. A row of zeros leaves the vote as it is.
+        novelty : (n, k), optional
+            Novelty scores (:class:`NoveltyModel`); the chosen label stands
+            only with a score <= 1, and its confidence is scaled by
+            ``1 - score / 2`` (so a known view keeps at least half).
+        """
+        proba = np.asarray(proba, dtype=float)
+        weights = self._prior_matrix(prior, proba.shape[0])
+        if weights is not None:
+            weighted = proba * weights
+            sums = weighted.sum(axis=1, keepdims=True)
+            proba = np.where(sums > 0, weighted / np.maximum(sums, 1e-12), proba)
         best = np.argmax(proba, axis=1)
-        conf = proba[np.arange(proba.shape[0]), best]
+        rows = np.arange(proba.shape[0])
+        conf = proba[rows, best]
         labels = self.classes_.astype(object)[best]
-        labels[conf < self.threshold] = UNKNOWN
+        unknown = conf < self.threshold
+        if novelty is not None:
+            score = np.asarray(novelty, dtype=float)[rows, best]
+            unknown |= ~(score <= 1.0)
+            conf = conf * np.clip(1.0 - score / 2.0, 0.0, 1.0)
+        labels[unknown] = UNKNOWN
         return labels, conf
 
-    def predict(self, rois: Sequence[RoiPic]) -> tuple[np.ndarray, np.ndarray]:
-        """Labels (or ``"unknown"``) and confidences of the views."""
-        return self.decide(self.predict_proba_features(self.extract(rois)))
+    def set_novelty(self, params: NoveltyParams | None) -> None:
+        """Switch the calibrated "unknown" on (or off, with None) and calibrate it
+        on the taught views now; ValueError if a named feature was never stored."""
+        if params is not None:
+            unknown = [n for n, _ in params.weights if n not in self.extractors]
+            if unknown:
+                raise ValueError(f"novelty weights name unknown features {unknown}; known: "
+                                 f"{sorted(self.extractors)}")
+            missing = [n for n, _ in params.weights if self.memory and n not in self.memory]
+            if missing:
+                raise ValueError(f"the taught views have no {missing} features; stored: "
+                                 f"{sorted(self.memory)}")
+        self.novelty_params = params
+        self.novelty = None
+        if params is not None and self.labels.size:
+            self.novelty = NoveltyModel(params).fit(self.memory, self.labels.astype(str))
 
-    def classify(self, roi: RoiPic) -> tuple[str, float]:
+    def novelty_scores(self, features: Mapping[str, np.ndarray]) -> np.ndarray | None:
+        """Novelty scores ``(n, k)`` of feature matrices, None without a novelty model."""
+        return None if self.novelty is None else self.novelty.scores(features)
+
+    def predict(
+        self, rois: Sequence[RoiPic], *, prior: Mapping[str, float] | np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Labels (or ``"unknown"``) and confidences of the views."""
+        features = self.extract(rois)
+        return self.decide(self.predict_proba_features(features), prior=prior,
+                           novelty=self.novelty_scores(features))
+
+    def classify(
+        self, roi: RoiPic, *, prior: Mapping[str, float] | np.ndarray | None = None
+    ) -> tuple[str, float]:
         """One view's label (or ``"unknown"``) and confidence."""
-        labels, conf = self.predict([roi])
+        labels, conf = self.predict([roi], prior=prior)
+        return str(labels[0]), float(conf[0])
+
+    def classify_views(
+        self, rois: Sequence[RoiPic], *, prior: Mapping[str, float] | np.ndarray | None = None
+    ) -> tuple[str, float]:
+        """One answer for several views of the same object: the views' votes and
+        novelty scores are averaged, then decided once."""
+        features = self.extract(rois)
+        proba = self.predict_proba_features(features).mean(axis=0, keepdims=True)
+        scores = self.novelty_scores(features)
+        if scores is not None:
+            scores = scores.mean(axis=0, keepdims=True)
+        labels, conf = self.decide(proba, prior=prior, novelty=scores)
         return str(labels[0]), float(conf[0])
 
     def members_of_type(self, feature: str) -> list[int]:
@@ -387,6 +520,7 @@ class HybridEnsemble:
             "threshold": self.threshold,
             "vote": self.vote,
             "outputs": self.outputs,
+            "novelty": None if self.novelty_params is None else self.novelty_params.to_dict(),
             "learners": learners,
         }
         return arrays, json.loads(json.dumps(meta))
@@ -422,6 +556,7 @@ class HybridEnsemble:
             vote=meta["vote"],
             outputs=meta.get("outputs", "normalised"),
             extractors=extractors,
+            novelty=(NoveltyParams.from_dict(meta["novelty"]) if meta.get("novelty") else None),
         )
         ens.memory = {
             k.split("/", 1)[1]: np.asarray(v, dtype=np.float32)
@@ -443,6 +578,9 @@ class HybridEnsemble:
                 spec.fitted = est
             else:
                 spec.fitted = clone(spec.estimator).fit(ens.memory[spec.feature], y)
+        if ens.novelty_params is not None and y.size:
+            # recomputed from the stored views: deterministic, nothing else to save
+            ens.novelty = NoveltyModel(ens.novelty_params).fit(ens.memory, y)
         return ens
 
 
