@@ -21,14 +21,17 @@ for the dialogue; :func:`take_views` is the view-taking skill alone.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import cv2
 import numpy as np
 
 from teachbot.control.kinematics import inverse_kinematics
 from teachbot.dialogue.ports import SeenObject
+from teachbot.learning.ensemble import UNKNOWN, HybridEnsemble, seed_learners
+from teachbot.learning.novelty import NoveltyParams
 from teachbot.robot.base import Frame, Robot
 from teachbot.types import RoiPic
 
@@ -74,6 +77,10 @@ class ViewParams:
         A view with fewer object pixels is dropped.
     margin : int
         Pixels of background kept around the object in the crop.
+    metres_per_pixel : float or None
+        Every crop is resampled to this scale at the object's depth, so a
+        crop's size in pixels is the object's size (the ensemble's
+        ``silhouette`` feature uses it); None keeps the camera's pixels.
     """
 
     elevations_deg: tuple[float, ...] = (-88.0, -70.0, -55.0, -42.0)
@@ -93,6 +100,7 @@ class ViewParams:
     object_radius: float = 0.075
     min_pixels: int = 60
     margin: int = 2
+    metres_per_pixel: float | None = 0.0025
 
     def __post_init__(self) -> None:
         if self.n_views < 1 or self.n_recognise < 1:
@@ -215,13 +223,25 @@ def object_centre(frame: Frame, mask: np.ndarray) -> np.ndarray:
     return np.array([float(np.median(sel[:, 0])), float(np.median(sel[:, 1])), top / 2])
 
 
-def crop(frame: Frame, mask: np.ndarray, margin: int = 2) -> RoiPic:
-    """The RoiPic (RGB crop and mask) of the mask's bounding box plus ``margin``."""
+def crop(frame: Frame, mask: np.ndarray, margin: int = 2,
+         metres_per_pixel: float | None = None) -> RoiPic:
+    """The RoiPic (RGB crop and mask) of the mask's bounding box plus ``margin``,
+    resampled to ``metres_per_pixel`` at the object's median depth when given."""
     ys, xs = np.nonzero(mask)
     h, w = mask.shape
     y0, y1 = max(int(ys.min()) - margin, 0), min(int(ys.max()) + margin + 1, h)
     x0, x1 = max(int(xs.min()) - margin, 0), min(int(xs.max()) + margin + 1, w)
-    return RoiPic(image=frame.rgb[y0:y1, x0:x1].copy(), mask=mask[y0:y1, x0:x1].copy())
+    image, sub = frame.rgb[y0:y1, x0:x1].copy(), mask[y0:y1, x0:x1].copy()
+    if metres_per_pixel is not None and frame.depth is not None:
+        depth = float(np.median(frame.depth[mask]))
+        scale = depth / frame.intrinsics.fx / metres_per_pixel  # new pixels per old pixel
+        size = (max(round(sub.shape[1] * scale), 1), max(round(sub.shape[0] * scale), 1))
+        image = cv2.resize(image, size, interpolation=cv2.INTER_AREA if scale < 1
+                           else cv2.INTER_LINEAR)
+        sub = cv2.resize(sub.astype(np.uint8), size, interpolation=cv2.INTER_NEAREST) > 0
+        if not sub.any():
+            sub[sub.shape[0] // 2, sub.shape[1] // 2] = True
+    return RoiPic(image=image, mask=sub)
 
 
 def locate(robot: Robot, obj: SeenObject, *, params: ViewParams | None = None
@@ -374,7 +394,7 @@ def take_views(
                 continue
             if not out.rois:  # the first close look corrects the head camera's estimate
                 out.centre = object_centre(frame, mask)
-            out.rois.append(crop(frame, mask, params.margin))
+            out.rois.append(crop(frame, mask, params.margin, params.metres_per_pixel))
     finally:
         rest = robot.rest_pose
         if rest:
@@ -384,3 +404,199 @@ def take_views(
     if not out.ok:
         out.cause = "unreachable" if out.frames == 0 else "no_views"
     return out
+
+
+# ---------------------------------------------------------------------------
+# The appearance port
+
+#: The calibrated "unknown" of the camera ensemble, tuned on evaluation seeds
+#: 0-19 (``teachbot evaluate recognition --first 0``): every feature type must
+#: find the view near the label's own views (``combine="max"``); colour may be
+#: 1.5 times its leave-one-out radius away, the TinyPic six times (it varies
+#: most with the viewpoint), the silhouette (metric size and shape) 1.2 times.
+CAMERA_NOVELTY = NoveltyParams(
+    combine="max",
+    margin=1.0,
+    weights=(("colour_texture", 1.0), ("tiny_pic", 1.0), ("silhouette", 1.0)),
+    margins=(("colour_texture", 1.5), ("tiny_pic", 6.0), ("silhouette", 1.2)),
+)
+#: Vote weights g of the camera ensemble's learner types (seed 002 eq. 1): on the
+#: tuning seeds the silhouette learners told the same-colour pairs apart in 40/40
+#: cases, TinyPic 37/40, colour & texture 30/40 and the ORB keypoint hash 22/40
+#: (left out).
+CAMERA_WEIGHTS = {"colour_texture": 0.5, "tiny_pic": 1.0, "silhouette": 2.0}
+
+
+def camera_ensemble() -> HybridEnsemble:
+    """The hybrid ensemble for views from the robot's own camera: the seed's
+    colour & texture and TinyPic learners plus three silhouette learners, with
+    :data:`CAMERA_WEIGHTS` and the calibrated "unknown" :data:`CAMERA_NOVELTY`."""
+    learners = seed_learners(keypoint=0, silhouette=3, weights=CAMERA_WEIGHTS)
+    return HybridEnsemble(learners, novelty=CAMERA_NOVELTY)
+
+
+@dataclass(frozen=True)
+class RecognitionParams:
+    """Parameters of :class:`CameraAppearance`.
+
+    Attributes
+    ----------
+    views : ViewParams
+        How views are taken.
+    colour_prior : float
+        Prior weight of a label never taught with the object's colour (1: no
+        prior); the ensemble's vote is multiplied by it, so colour can tip a
+        close vote but never overrule a clear one or the "unknown".
+    """
+
+    views: ViewParams = field(default_factory=ViewParams)
+    colour_prior: float = 0.5
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.colour_prior <= 1.0:
+            raise ValueError(f"colour_prior must be in [0, 1], got {self.colour_prior}")
+
+
+class CameraAppearance:
+    """An :class:`~teachbot.dialogue.ports.AppearancePort` that learns from the
+    robot's own camera views and decides with a calibrated "unknown".
+
+    ``learn`` takes :attr:`RecognitionParams.views` views of the object with
+    the arm camera (:func:`take_views`) and trains the ensemble on them;
+    ``recognise`` takes a few new views and returns ``(label, confidence)``, or
+    None when the object is none of the taught ones (or nothing is taught).
+    Without a robot (a still image) the perception's RoiPic of the object is
+    the one view.
+
+    Parameters
+    ----------
+    perception : RegionPerception, optional
+        Its ``regions`` give the fallback view (``obj.features[0]`` indexes them).
+    colours_of : callable, optional
+        ``label -> colours`` remembered for the label (the knowledge store);
+        the colours the object had when taught here are added.
+    path : path, optional
+        The appearance file (:func:`teachbot.knowledge.appearance.appearance_path`);
+        None keeps the memory in this process.
+    robot : Robot, optional
+        The body whose cameras and arm take the views.
+    params : RecognitionParams, optional
+    ensemble_factory : callable
+        Builds the empty ensemble (:func:`camera_ensemble`).
+    """
+
+    #: Its None means "not one of the taught objects", decided by the ensemble.
+    decides_unknown = True
+
+    def __init__(
+        self,
+        perception: object | None = None,
+        *,
+        colours_of: Callable[[str], set[str | None]] | None = None,
+        path: str | Path | None = None,
+        robot: Robot | None = None,
+        params: RecognitionParams | None = None,
+        ensemble_factory: Callable[[], HybridEnsemble] = camera_ensemble,
+    ) -> None:
+        self.perception = perception
+        self.colours_of = colours_of
+        self.robot = robot
+        self.params = params or RecognitionParams()
+        self.load_error: str | None = None
+        self.memory = None
+        self.ensemble = ensemble_factory()
+        self._taught_colours: dict[str, set[str | None]] = {}
+        self._cache: dict[tuple, tuple[str, float] | None] = {}
+        self._lessons = 0
+        self.last_views: ViewSet | None = None
+        if path is not None:
+            from teachbot.knowledge.appearance import AppearanceMemory
+
+            try:
+                self.memory = AppearanceMemory(path, ensemble_factory=ensemble_factory)
+                self.ensemble = self.memory.ensemble
+            except ValueError as exc:  # a damaged file: keep it, learn in memory only
+                self.load_error = str(exc)
+        if self.ensemble.novelty_params is None:
+            # a file from before the calibrated "unknown": calibrate on what it stores
+            stored = set(self.ensemble.memory) or set(self.ensemble.feature_names)
+            weights = tuple(p for p in CAMERA_NOVELTY.weights if p[0] in stored)
+            if weights:
+                self.ensemble.set_novelty(NoveltyParams(
+                    combine=CAMERA_NOVELTY.combine, margin=CAMERA_NOVELTY.margin,
+                    weights=weights, margins=CAMERA_NOVELTY.margins))
+
+    @property
+    def labels(self) -> list[str]:
+        """The objects taught so far."""
+        return [str(c) for c in self.ensemble.classes_]
+
+    def _region_view(self, obj: SeenObject) -> list[RoiPic]:
+        regions = getattr(self.perception, "regions", None)
+        if not obj.features or not regions:
+            return []
+        index = obj.features[0]
+        if isinstance(index, int) and 0 <= index < len(regions):
+            return [regions[index].roi]
+        return []
+
+    def views_of(self, obj: SeenObject, *, recognise: bool = False) -> list[RoiPic]:
+        """Views of ``obj``: the arm camera's when there is a robot, else the perception's."""
+        if self.robot is not None:
+            centre = locate(self.robot, obj, params=self.params.views)
+            if centre is not None:
+                self.last_views = take_views(self.robot, centre, params=self.params.views,
+                                             recognise=recognise)
+                if self.last_views.rois:
+                    return self.last_views.rois
+        return self._region_view(obj)
+
+    def learn(self, obj: SeenObject, label: str) -> str | None:
+        """Take views of ``obj``, teach them as ``label`` and save; the reference
+        ``camera:<label>:<views of label>``, or None when no view could be taken."""
+        rois = self.views_of(obj)
+        if not rois:
+            return None
+        if self.memory is not None:
+            self.memory.learn(rois, label)
+        else:
+            self.ensemble.add_object(rois, label)
+        self._taught_colours.setdefault(label, set()).add(obj.colour)
+        self._lessons += 1
+        self._cache.clear()
+        return f"camera:{label}:{int((self.ensemble.labels == label).sum())}"
+
+    def _prior(self, obj: SeenObject) -> dict[str, float] | None:
+        if obj.colour is None or self.params.colour_prior >= 1.0:
+            return None
+        prior = {}
+        for label in self.labels:
+            colours = set(self._taught_colours.get(label, set()))
+            if self.colours_of is not None:
+                colours |= set(self.colours_of(label))
+            colours.discard(None)
+            prior[label] = 1.0 if not colours or obj.colour in colours else self.params.colour_prior
+        return prior
+
+    def _key(self, obj: SeenObject) -> tuple:
+        pose = () if self.robot is None else tuple(round(v, 2) for v in self.robot.base_pose())
+        return (obj.id, round(obj.position[0], 2), round(obj.position[1], 2), pose,
+                self._lessons)
+
+    def recognise(self, obj: SeenObject) -> tuple[str, float] | None:
+        """``(label, confidence)`` of ``obj``, or None: unknown, no view, or nothing taught.
+
+        Answers are remembered per object, robot pose and lesson count (the
+        dialogue asks several times in one turn; each look moves the arm)."""
+        if self.ensemble.labels.size == 0:
+            return None
+        key = self._key(obj)
+        if key not in self._cache:
+            rois = self.views_of(obj, recognise=True)
+            answer = None
+            if rois:
+                label, conf = self.ensemble.classify_views(rois, prior=self._prior(obj))
+                answer = None if label == UNKNOWN else (label, conf)
+            # the look moved the arm, not the base: the key before the look still holds
+            self._cache[key] = answer
+        return self._cache[key]

@@ -1,0 +1,224 @@
+"""``teachbot evaluate recognition``: the robot learns objects from its own camera.
+
+For each seed a scene is built with four objects on the floor in front of
+the robot (:func:`recognition_scene`): two to teach, ``A`` and ``B``, of the
+same colour and different kinds; ``U1``, never taught, of that colour too and
+a third kind; ``U2``, never taught, of another colour. The person "points" at
+an object (the evaluation gives the robot the object's centre pixel in the
+head camera, from ground truth: that is the dialogue's choice of object, not
+the robot's learning), and the robot does the rest itself
+(:mod:`teachbot.agent.recognition`): it finds the object with the head
+camera's depth, takes its own views with the arm camera and trains.
+
+Protocol per seed:
+
+1. *two labels*: teach ``A`` and ``B``; the robot then turns and backs off a
+   little (new viewpoint), and recognises all four objects from new views
+   (other elevations than the teaching ones). Right answers: ``A``, ``B``,
+   unknown, unknown.
+2. *one label*: a fresh memory taught ``A`` only; right answers ``A`` for
+   ``A`` and unknown for ``B``, ``U1`` and ``U2``.
+
+The novelty margin (:class:`teachbot.learning.novelty.NoveltyParams`) was
+chosen on seeds 0-19 (``--first 0 --seeds 20``); the held-out figures are
+seeds 1000 onwards. Ground truth judges the answers and checks that no
+object was displaced by more than 2 cm while the robot took its views.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+
+import numpy as np
+from tqdm import tqdm
+
+from teachbot.config import Settings
+
+#: Colours whose objects the evaluation builds (the simulator's colour table).
+COLOURS = ("red", "green", "blue", "yellow", "cyan", "magenta", "orange", "black", "white")
+#: Tuned on these seeds; held-out seeds start at HELD_OUT_FIRST.
+TUNE_SEEDS = range(0, 20)
+HELD_OUT_FIRST = 1000
+
+
+def recognition_scene(seed: int):
+    """The seeded four-object scene: ``A``, ``B``, ``U1`` of one colour and three
+    kinds, ``U2`` of another colour; names ``A_<colour>_<kind>`` etc.
+
+    Objects stand 0.42-0.58 m from the robot at bearings within 34 degrees of
+    straight ahead and at least 19 degrees apart, so all are in the head
+    camera's view and driving to one does not push another.
+    """
+    from teachbot.robot.sim.scenes import KINDS, Scene, make_object
+
+    rng = np.random.default_rng(seed)
+    colour, other = (str(c) for c in rng.choice(COLOURS, size=2, replace=False))
+    k_a, k_b, k_u1 = (str(k) for k in rng.choice(KINDS, size=3, replace=False))
+    k_u2 = str(rng.choice(KINDS))
+    # four bearings in [-0.6, 0.6] rad, at least 0.33 rad (19 degrees) apart
+    gap = 0.33
+    slack = np.sort(rng.uniform(0.0, 1.2 - 3 * gap, size=4))
+    bearings = -0.6 + slack + gap * np.arange(4)
+    bearings = rng.permutation(bearings)
+    objects = []
+    for role, kind, col, bearing in zip(("A", "B", "U1", "U2"), (k_a, k_b, k_u1, k_u2),
+                                        (colour, colour, colour, other), bearings, strict=True):
+        r = rng.uniform(0.42, 0.58)
+        objects.append(make_object(kind, col, (r * math.cos(bearing), r * math.sin(bearing)),
+                                   yaw=float(rng.uniform(-math.pi, math.pi)), rng=rng,
+                                   name=f"{role}_{col}_{kind}"))
+    return Scene(objects=objects, seed=seed)
+
+
+def pointed_object(world, name: str):
+    """The SeenObject the person means: the object's centre pixel in the head camera
+    (ground truth stands in for the dialogue's choice of object)."""
+    from teachbot.dialogue.ports import SeenObject
+
+    frame = world.frame("scene", depth=False)
+    k = frame.intrinsics
+    mask = world.truth.segmentation("scene")[name]
+    if mask.sum() == 0:
+        return None
+    ys, xs = np.nonzero(mask)
+    obj = world.scene.get(name)
+    return SeenObject(id=name, colour=obj.colour, shape=None,
+                      position=(float(xs.mean()) / k.width, float(ys.mean()) / k.height))
+
+
+def move_a_little(world, rng: np.random.Generator) -> None:
+    """Turn by up to 0.12 rad and back off 3-8 cm: the robot has moved."""
+    from teachbot.agent.recognition import _drive_by, _turn_by
+
+    _turn_by(world, float(rng.uniform(-0.12, 0.12)), 1.0)
+    _drive_by(world, -float(rng.uniform(0.03, 0.08)), 0.2)
+    world.wait(0.2)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "recognition",
+        help="learning objects from the robot's own camera: taught objects told apart, "
+             "untaught ones unknown (seeded MuJoCo scenes)",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("--first", type=int, default=HELD_OUT_FIRST,
+                   help=f"first seed (default {HELD_OUT_FIRST}, held out; seeds 0-19 were "
+                   "used for tuning)")
+    p.add_argument("--seeds", type=int, default=20, help="number of seeds (default 20)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def evaluate_seed(seed: int, *, gl_backend: str | None = None) -> dict:
+    """One seed's protocol (module docstring); answers per object and setting."""
+    from teachbot.agent.recognition import CameraAppearance, camera_ensemble
+    from teachbot.learning.ensemble import UNKNOWN
+    from teachbot.robot.sim.world import SimWorld
+
+    scene = recognition_scene(seed)
+    names = [o.name for o in scene.objects]
+    a, b = names[0], names[1]
+    row: dict = {"seed": seed, "objects": names, "two": {}, "one": {}, "views": {}}
+    with SimWorld(scene, gl_backend=gl_backend) as world:
+        start = {n: world.truth.object_position(n)[:2].copy() for n in names}
+        two = CameraAppearance(robot=world)
+        one = camera_ensemble()
+        for name in (a, b):
+            seen = pointed_object(world, name)
+            ref = None if seen is None else two.learn(seen, name)
+            row["views"][name] = 0 if ref is None else len(two.last_views.rois)
+            if name == a and ref is not None:
+                one.add_object(two.last_views.rois, a)
+        move_a_little(world, np.random.default_rng(seed + 7))
+        for name in names:
+            seen = pointed_object(world, name)
+            answer = None if seen is None else two.recognise(seen)
+            row["two"][name] = None if answer is None else answer[0]
+            rois = [] if seen is None or two.last_views is None else two.last_views.rois
+            if rois and one.labels.size:
+                label, _ = one.classify_views(rois)
+                row["one"][name] = None if label == UNKNOWN else label
+            else:
+                row["one"][name] = None
+        row["displaced_max_m"] = max(
+            float(np.linalg.norm(world.truth.object_position(n)[:2] - p))
+            for n, p in start.items())
+        row["sim_seconds"] = world.time
+    taught = {"two": {a, b}, "one": {a}}
+    for setting in ("two", "one"):
+        row[f"{setting}_right"] = {
+            n: (row[setting][n] == n) if n in taught[setting] else (row[setting][n] is None)
+            for n in names
+        }
+    return row
+
+
+def summarise(rows: list[dict]) -> dict:
+    """Shares of right answers: taught objects told apart, untaught ones unknown."""
+    def share(setting: str, roles: tuple[str, ...]) -> float:
+        hits = [r[f"{setting}_right"][n] for r in rows for n in r["objects"]
+                if n.split("_", 1)[0] in roles]
+        return float(np.mean(hits)) if hits else float("nan")
+
+    return {
+        "two_labels": {
+            "taught_told_apart": share("two", ("A", "B")),
+            "untaught_unknown": share("two", ("U1", "U2")),
+            "untaught_same_colour_unknown": share("two", ("U1",)),
+            "untaught_other_colour_unknown": share("two", ("U2",)),
+        },
+        "one_label": {
+            "taught_recognised": share("one", ("A",)),
+            "others_unknown": share("one", ("B", "U1", "U2")),
+        },
+        "displaced_over_2cm": int(sum(r["displaced_max_m"] > 0.02 for r in rows)),
+    }
+
+
+def run(args: argparse.Namespace, settings: Settings) -> int:
+    if args.seeds < 1:
+        print(f"teachbot evaluate recognition: --seeds must be >= 1, got {args.seeds}",
+              file=sys.stderr)
+        return 2
+    gl = getattr(getattr(settings, "sim", None), "gl_backend", None)
+    t0 = time.perf_counter()
+    rows = []
+    seeds = range(args.first, args.first + args.seeds)
+    for seed in tqdm(seeds, desc="recognition", unit="scene", disable=args.json,
+                     file=sys.stderr):
+        rows.append(evaluate_seed(seed, gl_backend=gl))
+    report = {
+        "seeds": [seeds.start, seeds.stop - 1],
+        "held_out": seeds.start >= HELD_OUT_FIRST or seeds.stop <= TUNE_SEEDS.start
+        or seeds.start >= TUNE_SEEDS.stop,
+        **summarise(rows),
+        "wall_seconds": time.perf_counter() - t0,
+        "rows": rows,
+    }
+    if args.json:
+        print(json.dumps(report))
+        return 0
+    two, one = report["two_labels"], report["one_label"]
+    tag = "held-out" if report["held_out"] else "tuning"
+    print(f"recognition from the robot's own camera, seeds {seeds.start}-{seeds.stop - 1} "
+          f"({tag}), {len(rows)} scenes")
+    print(f"  two taught (same colour, different kinds): told apart {two['taught_told_apart']:.1%}"
+          f"; untaught unknown {two['untaught_unknown']:.1%} (same colour "
+          f"{two['untaught_same_colour_unknown']:.1%}, other colour "
+          f"{two['untaught_other_colour_unknown']:.1%})")
+    print(f"  one taught: recognised {one['taught_recognised']:.1%}; others unknown "
+          f"{one['others_unknown']:.1%}")
+    print(f"  scenes with an object displaced > 2 cm: {report['displaced_over_2cm']}; "
+          f"{report['wall_seconds']:.0f} s")
+    for r in rows:
+        wrong = [f"{s}:{n}->{r[s][n] or 'unknown'}" for s in ("two", "one")
+                 for n in r["objects"] if not r[f"{s}_right"][n]]
+        if wrong:
+            print(f"  seed {r['seed']}: " + ", ".join(wrong))
+    return 0
