@@ -295,3 +295,14 @@ def test_points_near_the_camera_can_be_ignored():
     assert len(regions_from_rgbd(rgb, depth, K, camera_pose())) == 2
     near = RgbdParams(depth=DepthParams(min_depth=0.6))  # the post is 0.55 m away at most
     assert [r.kind for r in regions_from_rgbd(rgb, depth, K, camera_pose(), near)] == ["cube"]
+
+
+def test_a_white_object_with_a_shaded_side_is_white():
+    cyl = ("cylinder", (0.7, 0.0), (0.05, 0.07), (245, 245, 245))
+    rgb, depth = render([cyl])
+    ys, xs = np.nonzero(rgb[..., 0] == 245)
+    shade = ys > np.percentile(ys, 35)  # the lower two thirds in shade: mid grey
+    rgb[ys[shade], xs[shade]] = (150, 150, 150)
+    assert [r.colour for r in regions_from_rgbd(rgb, depth, K, camera_pose())] == ["white"]
+    plain = RgbdParams(white_share=0.0)
+    assert [r.colour for r in regions_from_rgbd(rgb, depth, K, camera_pose(), plain)] == ["grey"]

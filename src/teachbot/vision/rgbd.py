@@ -27,7 +27,7 @@ import cv2
 import numpy as np
 
 from teachbot.types import Region, RoiPic
-from teachbot.vision.colour import colour_labels_u8, rgb_to_hsv_u8, vote_colour
+from teachbot.vision.colour import COLOUR_NAMES, colour_labels_u8, rgb_to_hsv_u8, vote_colour
 from teachbot.vision.depth import (
     DepthParams,
     Plane,
@@ -71,6 +71,10 @@ class RgbdParams:
         Pieces of one colour on both sides of a nearer object are joined when
         together they span at most this many metres
         (:func:`teachbot.vision.depth.merge_occluded`); 0 never joins.
+    white_share : float
+        An achromatic part voted grey is white when at least this share of its
+        pixels is white (the shaded side of a white object is grey; seen by the
+        wrist camera, half of a white cylinder is); 0 keeps the plain vote.
     shape : {"outline", "classifier", "none"}
         How ``Region.shape`` is set (see the module text).
     """
@@ -79,6 +83,7 @@ class RgbdParams:
     kind: KindParams = field(default_factory=KindParams)
     min_object_height: float = 0.008
     merge_extent: float = 0.13
+    white_share: float = 0.3
     shape: str = "outline"
 
     def __post_init__(self) -> None:
@@ -170,6 +175,19 @@ def _measure(points: np.ndarray, plane: Plane, pixel: float,
     return kind_features(local, pixel=pixel, top_band=params.kind.top_band), local
 
 
+def _white_in_shade(region: Region, hsv: np.ndarray, share: float) -> None:
+    """A white object's shaded side votes grey; when at least ``share`` of an
+    achromatic region's pixels are white it is white (a grey surface under the
+    same light never reaches the white value bound)."""
+    if region.colour != "grey" or share <= 0:
+        return
+    x, y, w, h = region.bbox
+    labels = colour_labels_u8(hsv[y : y + h, x : x + w])[region.roi.mask]
+    white = float(np.count_nonzero(labels == COLOUR_NAMES.index("white"))) / max(1, labels.size)
+    if white >= share:
+        region.colour, region.colour_confidence = "white", white
+
+
 def _flat_level(local: np.ndarray, params: RgbdParams) -> float | None:
     """Height of a horizontal face larger than ``support_min_area`` within one
     part (points in the support frame), or None: the most populated 2 mm
@@ -227,6 +245,7 @@ def _objects_on(part: np.ndarray, points: np.ndarray, depth: np.ndarray, plane: 
         region = _region_of(pix, rgb, hsv)
         if region is None:
             continue
+        _white_in_shade(region, hsv, params.white_share)
         kind, conf = classify_kind(f, params.kind)
         region.kind, region.kind_confidence = kind, conf
         if params.shape == "outline":
