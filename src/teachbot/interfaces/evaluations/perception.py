@@ -296,6 +296,13 @@ def evaluate_range(seeds: list[int], *, settings: Settings, min_pixels: int = 30
     return out
 
 
+def _plain(value):
+    """numpy scalars as Python numbers for JSON."""
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
 def _fmt(x: float | None) -> str:
     return "  -  " if x is None else f"{x:.1%}"
 
@@ -352,7 +359,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         result["held_out"]["overlaps_tuning"] = bool(tuned & set(held))
     result["wall_seconds"] = time.perf_counter() - t0
     if args.json:
-        print(json.dumps(result))
+        print(json.dumps(result, default=_plain))
         return 0
     print(f"thresholds tuned on seeds {TUNED_SEEDS}; objects with >= {args.min_pixels} visible "
           "pixels in the head camera")
