@@ -14,8 +14,9 @@ from teachbot.learning.ensemble import HybridEnsemble, seed_learners
 
 @pytest.fixture(scope="module")
 def views(data_dir):
-    return load_labelled_dir(data_dir / "coil-100", labels=["obj4", "obj13", "obj28"],
-                             pose_step_deg=30)
+    return load_labelled_dir(
+        data_dir / "coil-100", labels=["obj4", "obj13", "obj28"], pose_step_deg=30
+    )
 
 
 def _ensemble(views):
@@ -99,3 +100,26 @@ def test_appearance_memory_learns_saves_and_reopens(views, tmp_path):
     test = list(views[1::2])
     hits = sum(again.recognise(v.roi)[0] == v.label for v in test)
     assert hits >= 0.8 * len(test)
+
+
+def test_the_calibrated_unknown_is_saved_and_one_label_is_a_memory(views, tmp_path):
+    from teachbot.knowledge.appearance import AppearanceMemory
+    from teachbot.learning.novelty import NoveltyParams
+
+    params = NoveltyParams(combine="max", weights=(("colour_texture", 1.0),),
+                           margins=(("colour_texture", 2.0),))
+
+    def factory():
+        return HybridEnsemble(seed_learners(colour_texture=2, tiny_pic=1, keypoint=0),
+                              novelty=params)
+
+    path = appearance_path(tmp_path / "kb.db")
+    memory = AppearanceMemory(path, ensemble_factory=factory)
+    memory.learn([v.roi for v in views[::2] if v.label == "obj4"], "obj4")
+    own = [v.roi for v in views[1::2] if v.label == "obj4"]
+    other = [v.roi for v in views[1::2] if v.label != "obj4"]
+    assert memory.recognise(own)[0] == "obj4"
+    assert sum(memory.recognise(r)[0] == "unknown" for r in other) >= 0.8 * len(other)
+    again = AppearanceMemory(path)  # the file says it has a novelty model
+    assert again.ensemble.novelty_params == params
+    assert [again.recognise(r) for r in other] == [memory.recognise(r) for r in other]

@@ -161,12 +161,17 @@ class AppearanceMemory:
         self.ensemble.add_object(views, label)
         save_appearance(self.ensemble, self.path)
 
-    def recognise(self, roi: RoiPic) -> tuple[str, float] | None:
-        """``(label, confidence)``, label ``"unknown"`` below 0.45; None if nothing taught.
+    def recognise(self, roi: RoiPic | Sequence[RoiPic]) -> tuple[str, float] | None:
+        """``(label, confidence)`` of one view or several views of one object;
+        None if nothing is taught.
 
-        With a single object taught there is nothing to tell it from: every
-        view is that object, with confidence 1.
+        The label is ``"unknown"`` below the ensemble's threshold (0.45) or,
+        when the ensemble has a calibrated "unknown" (``novelty``), when the
+        views are not near the chosen label's own taught views. Without one,
+        a single taught object has nothing to tell it from: every view is
+        that object, with confidence 1 (the seed's behaviour).
         """
         if self.ensemble.labels.size == 0:
             return None
-        return self.ensemble.classify(roi)
+        views = [roi] if isinstance(roi, RoiPic) else list(roi)
+        return self.ensemble.classify_views(views)
