@@ -74,7 +74,8 @@ def test_scores_count_right_and_wrong():
 
 
 def test_cli_json_on_the_real_sets(capsys):
-    assert main(["evaluate", "language", "--data", str(SETS), "--repeats", "1", "--json"]) == 0
+    args = ["evaluate", "language", "--data", str(SETS), "--repeats", "1", "--json"]
+    assert main([*args, "--set", "utterances"]) == 0
     result = json.loads(capsys.readouterr().out)
     for lang in ("en", "ar"):
         figures = result[lang]["all"]
@@ -88,3 +89,61 @@ def test_cli_json_on_the_real_sets(capsys):
 def test_cli_missing_data_is_a_clear_error(tmp_path, capsys):
     assert main(["evaluate", "language", "--data", str(tmp_path)]) == 2
     assert "no evaluation set" in capsys.readouterr().err
+
+
+# -- the household command corpus --------------------------------------------------
+@pytest.mark.parametrize("lang", ["en", "ar"])
+def test_command_corpus_is_large_labelled_and_split(lang):
+    from teachbot.language.evaluate import COMMAND_SPLITS, parse_command_rows
+
+    path = SETS / f"commands_{lang}.tsv"
+    rows = parse_command_rows(path.read_text(encoding="utf-8").splitlines(), source=str(path))
+    assert len(rows) >= 300
+    assert {r.split for r in rows} == set(COMMAND_SPLITS)
+    assert sum(r.split != "tune" for r in rows) >= 150  # held-out parts
+    for row in rows:
+        for step in row.intent.split(">"):
+            assert step in VALID_INTENTS, row
+        assert bool(row.place) == bool(row.place_word), row
+    # The held-out parts use other objects than the tuned part.
+    tune = {r.object for r in rows if r.split == "tune" and r.object}
+    held = {r.object for r in rows if r.split == "heldout" and r.object}
+    assert len(held - tune) >= 0.8 * len(held)
+
+
+def test_command_rows_bad_lines_and_scoring():
+    from teachbot.language.evaluate import evaluate_commands, parse_command_rows
+
+    with pytest.raises(ValueError, match="header lacks"):
+        parse_command_rows(["utterance\tintent"])
+    with pytest.raises(ValueError, match=r"<lines>:2: expected 6"):
+        parse_command_rows(["utterance\tintent\tobject\tplace\tplace_word\tsplit", "a\tb"])
+    lines = [
+        "utterance\tintent\tobject\tplace\tplace_word\tsplit",
+        "take the towel to the bathroom\tbring\ttowel\tbathroom\tbathroom\ttune",
+        "go to the garage and grab the phone\tdrive>grip\tphone\tgarage\tgarage\theldout",
+        "bring me the phone\tbring\tlaptop\t\t\theldout",  # wrong object label on purpose
+    ]
+    result = evaluate_commands(parse_command_rows(lines), "en")
+    assert result["tune"]["n"] == 1 and result["tune"]["all_three"] == 1.0
+    assert result["heldout"]["intent_accuracy"] == 1.0
+    assert result["heldout"]["object_accuracy"] == 0.5
+    assert result["heldout"]["place_accuracy"] == 1.0  # an open-vocabulary place word
+    assert [f["utterance"] for f in result["failures"]] == ["bring me the phone"]
+
+
+def test_cli_scores_the_command_corpus(capsys):
+    assert main(["evaluate", "language", "--data", str(SETS), "--set", "commands", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    for lang in ("en", "ar"):
+        figures = result[lang]["commands"]
+        assert figures["all"]["n"] >= 300 and figures["heldout"]["n"] > 0
+        # Floors, not the measured figures: they catch a broken parser.
+        assert figures["tune"]["intent_accuracy"] >= 0.9
+        assert figures["tune"]["object_accuracy"] >= 0.9
+        assert "utterances" not in result[lang] and "dev" not in result[lang]
+
+
+def test_cli_missing_command_corpus_is_a_clear_error(tmp_path, capsys):
+    assert main(["evaluate", "language", "--data", str(tmp_path), "--set", "commands"]) == 2
+    assert "no command corpus" in capsys.readouterr().err
