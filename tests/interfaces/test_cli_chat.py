@@ -86,3 +86,87 @@ def test_chat_export_and_import_memory(tmp_path, capsys):
     bad = tmp_path / "bad.json"
     bad.write_text("{}", encoding="utf-8")
     assert main(["chat", "--db", other, "--import", str(bad)]) == 2
+
+
+def _chat_subprocess(tmp_path, name, lines):
+    """``teachbot chat --scene demo --script FILE --json`` as a separate process."""
+    import os
+    import subprocess
+    import sys
+
+    script = tmp_path / f"{name}.txt"
+    script.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    db = tmp_path / f"{name}.db"
+    command = [sys.executable, "-m", "teachbot.interfaces.cli", "chat", "--scene", "demo"]
+    command += ["--db", f"sqlite:///{db}", "--script", str(script), "--json"]
+    done = subprocess.run(
+        command, capture_output=True, text=True, timeout=120, env={**os.environ}, check=False
+    )
+    assert done.returncode == 0, done.stderr
+    return [json.loads(line) for line in done.stdout.splitlines()], f"sqlite:///{db}"
+
+
+def _chat_in_process(tmp_path, capsys, lines):
+    script = tmp_path / "ar.txt"
+    script.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    db = f"sqlite:///{tmp_path}/ar.db"
+    assert main(["chat", "--scene", "demo", "--db", db, "--script", str(script), "--json"]) == 0
+    return [json.loads(line) for line in capsys.readouterr().out.splitlines()], db
+
+
+def test_chat_subprocess_english_conversation_leaves_the_right_memory(tmp_path):
+    from teachbot.knowledge.store import KnowledgeStore
+
+    turns, db = _chat_subprocess(
+        tmp_path,
+        "en",
+        [
+            "this is a red ball",
+            "yes",
+            "what is this red circle?",
+            "ball",
+            "yes",
+            "grab it",
+            "where is my mug?",
+            "the banana is in the kitchen",
+            "let it go",
+        ],
+    )
+    assert all({"referent", "action"} <= set(t) for t in turns)
+    assert turns[3]["referent"]["id"] == "o1" and "blue" not in turns[3]["reply"]
+    assert turns[5]["action"]["name"] == "grip" and turns[5]["action"]["target"] == "o1"
+    assert "imagined" in turns[5]["reply"]
+    assert turns[8]["action"]["ok"] and "imagined" in turns[8]["reply"]
+    with KnowledgeStore(db) as store:
+        labelled = {(o.colour, o.shape): o.type for o in store.objects()}
+        places = {o.type: o.place for o in store.objects() if o.place}
+    assert labelled[("red", "circle")] == "ball" and ("blue", "square") not in labelled
+    assert places == {"banana": "kitchen"}
+
+
+def test_chat_script_arabic_conversation_leaves_the_right_memory(tmp_path, capsys):
+    """The same through the CLI entry point in this process (a subprocess costs ~10 s)."""
+    from teachbot.knowledge.store import KnowledgeStore
+
+    turns, db = _chat_in_process(
+        tmp_path,
+        capsys,
+        [
+            "هذه كرة حمراء",
+            "نعم",
+            "ما هذه الدائرة الحمراء؟",
+            "كرة",
+            "نعم",
+            "أشر إلى الكرة",
+            "امسكها",
+            "أين المربع الأزرق؟",
+        ],
+    )
+    assert all(t["language"] == "ar" for t in turns)
+    assert turns[3]["referent"]["id"] == "o1" and "زرقاء" not in turns[3]["reply"]
+    assert "إليها" in turns[5]["reply"]
+    assert turns[6]["action"]["target"] == "o1" and "متخيل" in turns[6]["reply"]
+    assert turns[7]["referent"]["id"] == "o2" and turns[7]["state"] == "idle"
+    with KnowledgeStore(db) as store:
+        labelled = {(o.colour, o.shape): o.type for o in store.objects()}
+    assert labelled == {("red", "circle"): "ball"}
