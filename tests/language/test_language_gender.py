@@ -86,3 +86,14 @@ def test_gender_never_crashes(text):
     if text.strip():
         assert LEX.gender(text) in ("f", "m")
     assert guess_gender(text) in ("f", "m")
+
+
+def test_household_nouns_translate_and_agree():
+    assert LEX.noun_form("phone", "ar") == "هاتف"
+    assert LEX.noun_form("الهاتف", "en") == "phone"
+    assert LEX.noun_form("towels", "ar") == "منشفة"
+    assert LEX.noun_form("zorb", "ar") is None
+    assert LEX.gender("phone") == "m" and LEX.gender("towel") == "f"
+    assert LEX.gender("المنشفة") == "f" and LEX.dual("phone") == "هاتفان"
+    with pytest.raises(ValueError, match="needs a word"):
+        LEX.noun_form(" ", "ar")

@@ -137,6 +137,7 @@ class Lexicon:
     _genders: dict[str, str] = field(init=False, repr=False)
     _plurals: dict[str, str] = field(init=False, repr=False)
     _nouns: dict[str, set[str]] = field(init=False, repr=False)
+    _noun_lines: dict[tuple[str, str], int] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         cached = _SEED_INDEX.get(id(self.entries)) if self.entries is SEED_VOCABULARY else None
@@ -161,11 +162,15 @@ class Lexicon:
         self._genders = {arabic.normalise(k): v for k, v in AR_GENDER.items()}
         self._plurals = {arabic.normalise(k): v for k, v in AR_PLURAL.items()}
         self._nouns = {lang: set() for lang in LANGUAGES}
-        for en_forms, ar_forms, gender in HOUSEHOLD_NOUNS:
+        self._noun_lines = {}
+        for line, (en_forms, ar_forms, gender) in enumerate(HOUSEHOLD_NOUNS):
             self._nouns["en"].update(english.normalise(w) for w in en_forms)
+            for form in en_forms:
+                self._noun_lines.setdefault(("en", english.normalise(form)), line)
             for form in ar_forms:
                 self._nouns["ar"].add(arabic.normalise(form))
                 self._genders.setdefault(arabic.normalise(form), gender)
+                self._noun_lines.setdefault(("ar", arabic.normalise(form)), line)
         self._by_concept = {}
         self._words = {lang: defaultdict(list) for lang in LANGUAGES}
         self._phrases = {lang: defaultdict(list) for lang in LANGUAGES}
@@ -188,7 +193,7 @@ class Lexicon:
     def _snapshot(self) -> tuple:
         return (
             dict(self._genders), dict(self._plurals), {k: set(v) for k, v in self._nouns.items()},
-            dict(self._by_concept),
+            dict(self._noun_lines), dict(self._by_concept),
             {lang: {w: list(b) for w, b in t.items()} for lang, t in self._words.items()},
             {lang: {w: list(b) for w, b in t.items()} for lang, t in self._phrases.items()},
             {k: set(v) for k, v in self._stems.items()},
@@ -198,8 +203,9 @@ class Lexicon:
     def _restore(self, cached: tuple) -> None:
         """Copy the seed index (built once per process: the seed data is constant);
         the copies are this lexicon's own, so learned words never leak between them."""
-        genders, plurals, nouns, by_concept, words, phrases, stems, roots = cached
+        genders, plurals, nouns, noun_lines, by_concept, words, phrases, stems, roots = cached
         self._genders, self._plurals = dict(genders), dict(plurals)
+        self._noun_lines = noun_lines  # never changed after the build
         self._nouns = {k: set(v) for k, v in nouns.items()}
         self._by_concept = dict(by_concept)
         self._words = {
@@ -296,7 +302,9 @@ class Lexicon:
         # An English word: its concept's Arabic name, if it has one.
         senses = self.lookup(concept_or_word, "en")
         noun = next((s for s in senses if s.kind in ("type", "place", "category")), None)
-        return self.name(noun.concept, "ar") if noun else concept_or_word
+        if noun is not None:
+            return self.name(noun.concept, "ar")
+        return self.noun_form(concept_or_word, "ar") or concept_or_word  # "phone" -> هاتف
 
     def gender(self, concept_or_word: str, language: str = "ar") -> str:
         """Grammatical gender of a noun: "f" or "m".
@@ -404,6 +412,32 @@ class Lexicon:
         if word in table or any(c in table for c in english.inflection_candidates(word)):
             return True
         return english.dictionary_noun(word)
+
+    def noun_form(self, word: str, language: str) -> str | None:
+        """A household noun without a concept in another language: ``noun_form("phone",
+        "ar")`` -> "هاتف", ``noun_form("الهاتف", "en")`` -> "phone" (first listed form).
+
+        Returns None for a word not in the household list. A reply in Arabic
+        about "the phone" can so name it, and agree with its gender.
+        """
+        _check_language(language)
+        if not isinstance(word, str) or not word.strip():
+            raise ValueError(f"noun_form needs a word, got {word!r}")
+        line = None
+        if arabic.ARABIC_LETTER.search(word):
+            for split in arabic.candidate_splits(arabic.normalise(word)):
+                line = self._noun_lines.get(("ar", split.base))
+                if line is not None:
+                    break
+        else:
+            key = english.normalise(word)
+            line = self._noun_lines.get(("en", key))
+            for candidate in english.inflection_candidates(key):
+                line = line if line is not None else self._noun_lines.get(("en", candidate))
+        if line is None:
+            return None
+        en_forms, ar_forms, _gender = HOUSEHOLD_NOUNS[line]
+        return (en_forms if language == "en" else ar_forms)[0]
 
     # -- queries --------------------------------------------------------------------
     @property
