@@ -4,9 +4,12 @@ Ours (:mod:`teachbot.knowledge.ontology`) asks the database with one
 ``WITH RECURSIVE`` query; the baseline (our first version) reads all is-a
 arcs per call and walks them breadth-first in Python. Both run on the
 same seeded SQLite file, grown with ``--extra`` learned concepts so the
-network is bigger than the seed. Also times a whole dialogue turn.
+network is bigger than the seed. Also times a whole dialogue turn, and the
+memory's safety costs on ``--objects`` remembered objects: the integrity
+check at open, export, a replace import, a merge import of the memory's own
+export (idempotent: nothing added) and a salvage read.
 
-Run: ``.venv/bin/python benchmarks/bench_knowledge.py [--repeats N] [--extra N]``
+Run: ``.venv/bin/python benchmarks/bench_knowledge.py [--repeats N] [--extra N] [--objects N]``
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ from sqlalchemy import select
 from teachbot.knowledge import ontology
 from teachbot.knowledge.schema import Concept, IsA
 from teachbot.knowledge.store import KnowledgeStore
+from teachbot.knowledge.store.db import preflight_sqlite
 
 
 def walk_ancestors(session, name: str) -> list[str]:
@@ -71,10 +75,50 @@ def median_ms(fn, repeats: int) -> float:
     return statistics.median(times)
 
 
+def timed_ms(fn) -> tuple[tuple[float, float], object]:
+    """(wall ms, CPU ms of this process) and the result: on a shared machine the
+    CPU time is the steadier figure of single-threaded work."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    result = fn()
+    return ((time.perf_counter() - wall) * 1e3, (time.process_time() - cpu) * 1e3), result
+
+
+def transfer_rows(folder: str, n_objects: int) -> list[tuple[str, tuple[float, float], str]]:
+    """Times of the safety paths on a memory of ``n_objects`` objects."""
+    from pathlib import Path
+
+    path = Path(folder) / "transfer.db"
+    store = KnowledgeStore(f"sqlite:///{path}")
+    data = store.export_data()
+    data["objects"] = [
+        {"type": "ball", "colour": f"c{i}", "shape": "circle", "place": "kitchen"}
+        for i in range(n_objects)
+    ]
+    rows = []
+    ms, added = timed_ms(lambda: store.import_data(data, replace=True))
+    rows.append(("import, replace", ms, f"{added['objects']} objects"))
+    ms, payload = timed_ms(lambda: store.export_json(Path(folder) / "backup.json"))
+    rows.append(("export to a file (atomic)", ms, f"{len(payload) / 1e6:.1f} MB"))
+    own = store.export_data()
+    ms, added = timed_ms(lambda: store.import_data(own))
+    rows.append(("import own export, merge", ms, f"{added['objects']} objects added"))
+    store.close()
+    ms, _ = timed_ms(lambda: preflight_sqlite(path, str(path)))
+    rows.append(
+        ("integrity check at open (quick_check)", ms, f"{path.stat().st_size / 1e6:.1f} MB file")
+    )
+    ms, report = timed_ms(
+        lambda: KnowledgeStore.salvage_export(f"sqlite:///{path}", Path(folder) / "s.json")
+    )
+    rows.append(("salvage read (sound file)", ms, f"{report['read']['objects']} objects read"))
+    return rows
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=200)
     parser.add_argument("--extra", type=int, default=300, help="learned concepts to add")
+    parser.add_argument("--objects", type=int, default=20000, help="objects for the transfer rows")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as folder:
         url = f"sqlite:///{folder}/bench.db"
@@ -123,6 +167,7 @@ def main() -> None:
             )
         }
         store.close()
+        transfer = transfer_rows(folder, args.objects)
     print(
         f"network: {n_concepts} concepts; create+seed {create_ms:.0f} ms, reopen {reopen_ms:.1f} ms"
     )
@@ -135,6 +180,11 @@ def main() -> None:
     print("|---|---|")
     for utterance, ms in turn_ms.items():
         print(f"| {utterance} | {ms:.2f} |")
+    print()
+    print(f"| memory safety path ({args.objects} objects) | wall ms | CPU ms | size |")
+    print("|---|---|---|---|")
+    for name, (wall, cpu), note in transfer:
+        print(f"| {name} | {wall:.0f} | {cpu:.0f} | {note} |")
 
 
 if __name__ == "__main__":
