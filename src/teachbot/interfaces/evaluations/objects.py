@@ -32,6 +32,7 @@ from teachbot.learning.ensemble import (
     seed_learners,
 )
 from teachbot.learning.metrics import seed_precision_recall
+from teachbot.learning.novelty import NoveltyParams
 from teachbot.vision.image import read_image
 
 #: Seed 002 Table 3 (left: all ten objects, right: similar objects).
@@ -122,6 +123,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--weights", default="", metavar="F=G,...",
                    help="learner weights g per feature type, e.g. keypoint_orb=0.5 "
                         "(default 1 for all)")
+    p.add_argument("--novelty", type=float, default=0.0, metavar="MARGIN",
+                   help='add a row for the ensemble with the calibrated "unknown" '
+                   "(teachbot.learning.novelty, colour & texture and TinyPic distances, "
+                   "MARGIN times the leave-one-out radius; not in the seed; default off)")
     p.add_argument("--seed", type=int, default=0, help="random seed of the learners")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
@@ -151,6 +156,13 @@ def _parse_weights(text: str) -> dict[str, float]:
         if not sep:
             raise ValueError(f"--weights item {item!r} is not FEATURE=NUMBER")
     return weights
+
+
+def _novelty_params(margin: float) -> NoveltyParams:
+    if not margin > 0:
+        raise ValueError(f"--novelty must be a margin > 0, got {margin}")
+    return NoveltyParams(combine="max", margin=margin,
+                         weights=(("colour_texture", 1.0), ("tiny_pic", 1.0)))
 
 
 def raw_pixel_baseline(
@@ -223,6 +235,13 @@ def evaluate(directory: Path, args: argparse.Namespace) -> dict:
         for i, p, c in zip(test, pred, conf, strict=True)
         if p != y[i] or c < ens.threshold
     ]
+    novel_name = "ensemble + calibrated unknown"
+    if args.novelty:
+        ens.set_novelty(_novelty_params(args.novelty))
+        pred_n, conf_n = ens.decide(ens.predict_proba_features(test_feats),
+                                    novelty=ens.novelty_scores(test_feats))
+        rows[novel_name] = {**seed_precision_recall(y[test], pred_n, conf_n).to_dict(),
+                            "learners": len(ens.learners), "margin": args.novelty}
     open_set = None
     if unseen.size:
         # Views of objects never taught: the right answer is "unknown".
@@ -234,6 +253,10 @@ def evaluate(directory: Path, args: argparse.Namespace) -> dict:
         ]:
             u_pred, _ = ens.decide(ens.predict_proba_features(unseen_feats, members=members))
             open_set[name] = {"unknown_rate": float(np.mean(u_pred == UNKNOWN))}
+        if args.novelty:
+            u_pred, _ = ens.decide(ens.predict_proba_features(unseen_feats),
+                                   novelty=ens.novelty_scores(unseen_feats))
+            open_set[novel_name] = {"unknown_rate": float(np.mean(u_pred == UNKNOWN))}
     baseline = raw_pixel_baseline(directory, [v.file for v in views], y, train, test)
     per_block = args.train // args.blocks
     return {
