@@ -34,3 +34,14 @@ def test_evaluate_qlearning_text(capsys):
     assert "guided / unguided" in out
     assert "seed 000 trainer 1" in out and "greedy CATCH" in out
     assert "fine 5x5" in out
+
+
+def test_evaluate_qlearning_in_the_simulator_json(capsys):
+    code = main(["evaluate", "qlearning", "--sim", "--quiet", "--json", "--seeds", "1",
+                 "--rolls", "90", "--max-episodes", "2", "--test-scenes", "1"])
+    assert code == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["sim"] and result["diagonal_rule"]["90.0"]["catch_rate"] == 0.0
+    variants = {(r["variant"], r["seeds"]) for r in result["rows"]}
+    assert len(variants) == 5 and all(r["runs"] == 1 for r in result["rows"])
+    assert all(r["right_action"]["1"] == "DOWN" for r in result["rows"])

@@ -5,6 +5,8 @@ from __future__ import annotations
 import io
 import json
 
+import numpy as np
+
 from teachbot.control.qlearning import QLearner
 from teachbot.interfaces.cli import main
 
@@ -36,3 +38,25 @@ def test_train_tracking_rejects_a_mismatched_table(tmp_path, capsys):
     QLearner(5).save(path)
     assert main(["train-tracking", "--states", "fine", "--load", str(path)]) == 2
     assert "50" in capsys.readouterr().err
+
+
+def test_a_person_guides_in_the_simulator_with_words_and_the_memory_keeps_the_table(
+        tmp_path, monkeypatch, capsys):
+    # Arabic and English words on stdin: a direction, a judgement, a wrong word
+    # (asked again), then stop.
+    monkeypatch.setattr("sys.stdin", io.StringIO("يسار\nbanana\ngood\n\nتوقف\n"))
+    db = f"sqlite:///{tmp_path / 'memory.db'}"
+    code = main(["train-tracking", "--sim", "--teacher", "prompt", "--episodes", "2",
+                 "--test-episodes", "1", "--memory", "tracking", "--db", db, "--json"])
+    assert code == 0
+    captured = capsys.readouterr()
+    result = json.loads(captured.out)
+    assert result["words_heard"] == 3 and result["training_outcomes"] == {"stopped": 1}
+    assert "accepted words" in captured.err and "policy 'tracking'" in result["saved"]
+    from teachbot.knowledge.store import KnowledgeStore
+
+    with KnowledgeStore(db) as store:
+        table, meta = store.load_policy("tracking")
+    kept = QLearner.from_table(table, {k: meta[k] for k in ("alpha", "gamma")})
+    assert np.allclose(kept.q, result["q"], atol=1e-3) and meta["trained_in"] == "sim"
+    assert kept.q[2, 0] != 0.0  # the one judged move ("good" after LEFT) was learned

@@ -7,7 +7,10 @@ writes the step plot (default ``docs/images/pid_step.png``).
 
 ``qlearning``: episodes until the greedy policy is optimal, guided vs
 unguided, over many seeds (seed 000 §2D), the learned Q tables next to the
-seed's, and the seed's 5-state model against a finer one.
+seed's, and the seed's 5-state model against a finer one. ``qlearning --sim``:
+the same in the MuJoCo simulator with a scripted person's words (English or
+Arabic) as guidance and reward, per arm camera mounting, dev and held-out
+seeds, tested on scenes never trained on.
 """
 
 from __future__ import annotations
@@ -397,13 +400,119 @@ def _fmt(summary: dict[str, float], with_range: bool = False) -> str:
 
 
 def handle_qlearning(args: argparse.Namespace, settings: Settings) -> int:
-    result = run_qlearning(args)
+    if args.sim:
+        result = run_sim_qlearning(args)
+    else:
+        if args.seeds is None:
+            args.seeds = 20
+        result = run_qlearning(args)
     if args.json:
         json.dump(strict_json(result), sys.stdout, indent=1, allow_nan=False)
         print()
+    elif args.sim:
+        _print_sim_qlearning(result)
     else:
         _print_qlearning(result)
     return 0
+
+
+# --- qlearning --sim -----------------------------------------------------------------------------
+
+HELD_OUT_LEARNER_SEEDS = 100
+"""Learner (and training-scene) seeds from here on are held out: never run while building."""
+HELD_OUT_SCENES = 900_000
+"""Greedy test scenes: seeds never trained on."""
+
+
+def run_sim_qlearning(args: argparse.Namespace) -> dict[str, Any]:
+    """Seed 000 §2D in the simulator with a scripted person's words (issue 10 §7).
+
+    For each camera mounting and each variant (unguided: the person only says
+    good / bad; guided: also directions, within a budget), learners of the dev
+    seeds 0..S-1 and of the held-out seeds 100..100+S-1 train until their
+    greedy policy is optimal for that mounting; each learned policy then runs
+    greedily on ``--test-scenes`` scenes never trained on. The seed's diagonal
+    rule runs on the same scenes for comparison.
+    """
+    from teachbot.robot.sim.guided import (
+        GuidedSimConfig,
+        greedy_catch_rate,
+        make_env,
+        train_guided,
+    )
+
+    n = args.seeds or 5
+    blocks = {"dev": list(range(n)),
+              "held_out": list(range(HELD_OUT_LEARNER_SEEDS, HELD_OUT_LEARNER_SEEDS + n))}
+    variants = {"unguided (good/bad only)": {"budget": 0},
+                f"guided, {args.budget} direction words": {"budget": args.budget}}
+    tests = list(range(HELD_OUT_SCENES, HELD_OUT_SCENES + args.test_scenes))
+    total = len(args.rolls) * (len(variants) * 2 * n + 1) + n
+    bar = tqdm(total=total, desc="qlearning --sim", file=sys.stderr, disable=args.quiet)
+    rows: list[dict[str, Any]] = []
+    rules: dict[str, Any] = {}
+    for roll in args.rolls:
+        base = GuidedSimConfig(camera_roll=roll, threshold=args.threshold, alpha=args.alpha,
+                               max_episodes=args.max_episodes)
+        env = make_env(base)
+        rules[str(roll)] = greedy_catch_rate({k: Action(k) for k in range(1, 6)}, base, tests,
+                                             env=env)
+        bar.update()
+        todo = [(name, spec, block) for name, spec in variants.items() for block in blocks]
+        if roll == args.rolls[-1]:
+            todo.append((f"guided, {args.budget} direction words in Arabic",
+                         {"budget": args.budget, "language": "ar"}, "dev"))
+        for name, spec, block in todo:
+            config = GuidedSimConfig(**{**base.__dict__, **spec})
+            runs = []
+            for seed in blocks[block]:
+                run = train_guided(config, seed, env=env)
+                score = greedy_catch_rate(run.learner, config, tests, env=env)
+                runs.append((run, score))
+                bar.update()
+            first = runs[0][0]
+            rows.append({
+                "camera_roll": roll, "variant": name, "seeds": block,
+                "learner_seeds": blocks[block],
+                "episodes": _summary([r.episodes for r, _ in runs]),
+                "optimal": sum(r.optimal for r, _ in runs), "runs": len(runs),
+                "steps": _summary([r.steps for r, _ in runs]),
+                "guidance": _summary([r.guidance for r, _ in runs]),
+                "test_catch_rate": _summary([s["catch_rate"] for _, s in runs]),
+                "right_action": {k: v.name for k, v in first.right_action.items()},
+                "q_table_first_seed": np.round(first.learner.q, 2).tolist(),
+                "greedy_first_seed": [first.learner.greedy(k).name for k in range(1, 6)],
+                "words_first_seed": first.words[:12],
+            })
+        env.close()
+    bar.close()
+    return {"sim": True, "threshold": args.threshold, "alpha": args.alpha, "gamma": 0.8,
+            "budget": args.budget, "max_episodes": args.max_episodes,
+            "test_scenes": tests, "diagonal_rule": rules, "rows": rows}
+
+
+def _print_sim_qlearning(result: dict[str, Any]) -> None:
+    print(f"guided Q-learning in the simulator (seed 000 §2D): episodes until the greedy "
+          f"policy is optimal for the camera as mounted (cap {result['max_episodes']}), and the "
+          f"learned policy's catch rate on {len(result['test_scenes'])} scenes never trained on")
+    print(f"{'roll':>4} {'variant':44} {'seeds':9} {'episodes mean±sd (min-max)':>27} "
+          f"{'optimal':>7} {'steps':>6} {'words':>6} {'test catch':>10}")
+    for r in result["rows"]:
+        print(f"{r['camera_roll']:>4g} {r['variant']:44} {r['seeds']:9} "
+              f"{_fmt(r['episodes'], True):>27} {r['optimal']:>3}/{r['runs']:<3} "
+              f"{r['steps']['mean']:6.1f} {r['guidance']['mean']:6.1f} "
+              f"{r['test_catch_rate']['mean']:10.2f}")
+    print("\nthe seed's diagonal rule (state k -> action k) on the same test scenes:")
+    for roll, score in result["diagonal_rule"].items():
+        print(f"  camera roll {roll:>4} deg: catch rate {score['catch_rate']:.2f}")
+    print("\nlearned greedy policy (first seed) per mounting:")
+    seen = set()
+    for r in result["rows"]:
+        if r["camera_roll"] in seen:
+            continue
+        seen.add(r["camera_roll"])
+        print(f"  roll {r['camera_roll']:>4g}: right {list(r['right_action'].values())}, "
+              f"learned {r['greedy_first_seed']}")
 
 
 def strict_json(value: Any) -> Any:
@@ -462,7 +571,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "seeds; the learned Q tables beside the seed's; and the seed's five-state model "
         "against a finer one (offset bins and distance).",
     )
-    q.add_argument("--seeds", type=_positive_int, default=20, help="random seeds (default 20)")
+    q.add_argument("--seeds", type=_positive_int, default=None,
+                   help="random seeds (default 20; with --sim 5 dev + 5 held-out learners)")
+    q.add_argument("--sim", action="store_true",
+                   help="in the MuJoCo simulator, with a scripted person's words as guidance "
+                   "and reward, per camera mounting (slow: minutes)")
+    q.add_argument("--rolls", type=float, nargs="+", default=[0.0, 90.0], metavar="DEG",
+                   help="--sim: arm camera mountings, degrees about its axis (default 0 90)")
+    q.add_argument("--max-episodes", type=_positive_int, default=40,
+                   help="--sim: training episodes per learner before giving up (default 40)")
+    q.add_argument("--test-scenes", type=_positive_int, default=4,
+                   help="--sim: held-out scenes each learned policy is tested on (default 4)")
     q.add_argument("--budget", type=int, default=20,
                    help="teacher's suggestions per training run (default 20)")
     q.add_argument("--alpha", type=float, default=0.1, help="learning rate (default 0.1)")
