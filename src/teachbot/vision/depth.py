@@ -258,7 +258,8 @@ def label_parts(mask: np.ndarray, depth: np.ndarray, params: DepthParams) -> tup
                 nx = np.clip(xs + dx, 0, mask.shape[1] - 1)
                 lab = labels[ny, nx]
                 gap = np.abs(d[ny, nx] - d[ys, xs])
-                better = (lab > 0) & (gap < best_gap)
+                # only across a smooth step: a far pixel never joins the near part
+                better = (lab > 0) & (gap < best_gap) & (gap <= params.depth_jump * d[ys, xs])
                 best_lab[better], best_gap[better] = lab[better], gap[better]
             take = best_lab > 0
             labels[ys[take], xs[take]] = best_lab[take]

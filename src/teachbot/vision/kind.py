@@ -62,7 +62,7 @@ class KindFeatures:
     length: float
     width: float
     section_radius: float
-    section_rms: float
+    section_rms: float  # 1.0 (and radius 0) when not measured: objects under 1.5:1
 
     def to_dict(self) -> dict[str, float]:
         return asdict(self)
@@ -240,10 +240,14 @@ def kind_features(points: np.ndarray, *, pixel: float, top_band: float = 0.003) 
     side = p[(p[:, 2] > 0.15 * height) & (p[:, 2] < height - top_band)]
     if len(side) >= 6:
         c, radius, c_rms = robust_circle(side[:, :2])
-        reach = float(np.max(np.linalg.norm(p[:, :2] - c, axis=1)) - radius)
+        # the third farthest point: one stray pixel of a neighbour is no handle
+        radial = np.sort(np.linalg.norm(p[:, :2] - c, axis=1))
+        reach = float(radial[-min(3, len(radial))] - radius)
     else:
         radius, c_rms, reach = 0.0, 1.0, 0.0
-    sec_radius, sec_rms = cross_section(p)
+    # the lying-cylinder fit only matters for long objects (bananas)
+    elongated = width > 0 and length / width >= 1.5
+    sec_radius, sec_rms = cross_section(p) if elongated else (0.0, 1.0)
     return KindFeatures(
         n_points=n, height=height, top_share=len(top) / n, top_length=top_length,
         top_width=top_width, top_fill=top_fill, top_area=top_area, sphere_radius=s_radius,

@@ -221,8 +221,9 @@ def _objects_on(part: np.ndarray, points: np.ndarray, depth: np.ndarray, plane: 
     mask, _ = standing_mask(points, plane, camera, params.depth)
     mask &= part
     n, labels = label_parts(mask, depth, params.depth)
-    n, labels = merge_occluded(n, labels, depth, points, colour_labels_u8(hsv),
-                               max_extent=params.merge_extent)
+    if n > 3 and params.merge_extent > 0:  # an occluder and two pieces at least
+        n, labels = merge_occluded(n, labels, depth, points, colour_labels_u8(hsv),
+                                   max_extent=params.merge_extent)
     out: list[RgbdObject] = []
     for label in range(1, n):
         pix = labels == label
