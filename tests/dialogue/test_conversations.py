@@ -123,3 +123,37 @@ def test_the_users_word_stays_in_replies_and_where_uses_the_view(bot):
     turn = bot.respond("where is the blue square?")
     assert turn.state == "idle" and "middle" in turn.reply
     assert turn.referent["id"] == "o2"
+
+
+def test_follow_ups_about_it_apply_to_the_object_under_discussion(bot):
+    turns = talk(
+        bot,
+        "this is a red ball",
+        "yes",
+        "what is this red circle?",
+        "it is in the kitchen",
+        "what colour is it?",
+        "what is it used for?",
+        "point at it",
+    )
+    assert turns[3].state == "idle" and "red ball" in turns[3].reply
+    assert {o.type: o.place for o in bot.store.objects() if o.place} == {"ball": "kitchen"}
+    assert turns[4].reply == "The ball is red."
+    assert "playing" in turns[5].reply
+    assert turns[6].action["target"] == "o1" and "imagined" in turns[6].reply
+
+
+def test_arabic_pronoun_verbs_resolve_to_the_referent(bot):
+    turns = talk(bot, "ما هذا المربع الأزرق؟", "مكعب", "أشر إليه", "امسكه", "ضعه على الطاولة")
+    assert turns[1].referent["id"] == "o2" and "مكعب أزرق" in turns[1].reply
+    assert turns[2].action["target"] == "o2" and "إليه" in turns[2].reply
+    assert turns[3].action == {
+        "name": "grip",
+        "target": "o2",
+        "ok": True,
+        "cause": None,
+        "imagined": True,
+    }
+    assert "كنت سأضعه" in turns[4].reply
+    assert labels(bot, "blue", "square") == {"cube"}
+    assert labels(bot, "red", "circle") == set()

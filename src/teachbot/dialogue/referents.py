@@ -63,6 +63,15 @@ def mentions_pronoun(command: Command) -> bool:
     return any(t in _EN_PRONOUNS for t in tokens)
 
 
+#: What an Arabic parser may leave of an attached pronoun (إليه -> يه).
+_PRONOUN_FRAGMENTS = {"يه", "يها", "ه", "ها", "هما", "هم", "it", "them"}
+
+
+def only_pronoun_fragments(words: list[str]) -> bool:
+    """True when every unknown word is a leftover of a pronoun (إليه -> يه)."""
+    return bool(words) and all(w in _PRONOUN_FRAGMENTS for w in words)
+
+
 def has_description(desc: ObjectDescription) -> bool:
     return desc.type is not None or desc.colour is not None or desc.shape is not None
 

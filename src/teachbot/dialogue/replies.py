@@ -175,6 +175,16 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "en": "I do not know what colour {name} is.",
         "ar": "لا أعرف لون {name}.",
     },
+    "shape_is": {"en": "{phrase} is {shape}.", "ar": "شكل {phrase} {shape}."},
+    "shape_unknown": {
+        "en": "I cannot tell the shape of {name}.",
+        "ar": "لا أستطيع أن أعرف شكل {name}.",
+    },
+    "use_is": {"en": "{phrase} is {use}.", "ar": "{phrase} {use}."},
+    "use_unknown": {
+        "en": "I do not know what {name} is used for.",
+        "ar": "لا أعرف فائدة {name}.",
+    },
     "kinds_known": {
         "en": "I know these kinds of {name}: {items}.",
         "ar": "أعرف هذه الأنواع من {name}: {items}.",

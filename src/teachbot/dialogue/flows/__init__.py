@@ -114,6 +114,8 @@ def route(ctx: Session, command: Command) -> str:
                 break  # a question or a failed step: the rest waits
         return " ".join(out)
     command = ctx.resolve_words(command)
+    if referents.only_pronoun_fragments(command.unknown_words) and ctx.referent is not None:
+        command = replace(command, unknown_words=[])  # أشر إليه: the pronoun, not a new word
     intent = command.intent
     obj = command.object
     needs_object = intent in (*act.OBJECT_VERBS, Intent.WHERE, Intent.WHAT_COLOUR)
@@ -134,6 +136,9 @@ def route(ctx: Session, command: Command) -> str:
             return questions.start(ctx, command)
         return teach.start(ctx, command)
     if intent == Intent.WHAT:
+        about = questions.property_asked(command)
+        if about is not None and not referents.has_description(obj):
+            return questions.property_of_referent(ctx, command, about)
         if questions.wants(ctx, command):
             return questions.start(ctx, command)
         return classify.start(ctx, command)

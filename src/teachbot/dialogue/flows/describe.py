@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from teachbot.dialogue import replies
+from teachbot.dialogue.referents import mentions_pronoun
 from teachbot.types import Command, Intent
 
 if TYPE_CHECKING:
@@ -18,7 +19,8 @@ def wants(command: Command) -> bool:
         return True
     if command.intent == Intent.DESCRIBE:
         return True
-    return command.intent == Intent.LOOK and obj.is_empty()
+    # "look" alone describes; "look at it" / أشر إليه points at the referent.
+    return command.intent == Intent.LOOK and obj.is_empty() and not mentions_pronoun(command)
 
 
 def only_place(command: Command) -> bool:

@@ -28,6 +28,51 @@ def wants(ctx: Session, command: Command) -> bool:
     return not (_DEMONSTRATIVES & set(words_of(command.text)) and ctx.visible())
 
 
+#: Words that ask for one property of the thing under discussion.
+_PROPERTY_WORDS = {
+    "used_for": (
+        "used for",
+        "use of",
+        "for what",
+        "فائدة",
+        "فائدته",
+        "فائدتها",
+        "يستخدم",
+        "تستخدم",
+    ),
+    "shape": ("shape", "شكل", "شكله", "شكلها"),
+}
+
+
+def property_asked(command: Command) -> str | None:
+    """ "what is it used for?" -> "used_for"; "what shape is it?" -> "shape"."""
+    text = command.text.casefold()
+    for key, words in _PROPERTY_WORDS.items():
+        if any(w in text for w in words):
+            return key
+    return None
+
+
+def property_of_referent(ctx: Session, command: Command, key: str) -> str:
+    """The use or shape of the object under discussion (or the one in focus)."""
+    target = resolve(command, ctx.referent, ctx.visible()) or ctx.in_focus()
+    if target is None:
+        return ctx.say("see_nothing")
+    ctx.refer(target)
+    label = ctx.referent.type if ctx.referent is not None else None
+    label = label or (ctx.recognise(target) or (None, 0))[0]
+    phrase = ctx.phrase(type=label, shape=None if label else target.shape, definite=True)
+    noun = ctx.noun(label, target.shape)
+    if key == "shape":
+        if target.shape is None:
+            return ctx.say("shape_unknown", noun, name=phrase)
+        return ctx.say("shape_is", noun, phrase=phrase, shape=ctx.concept_name(target.shape))
+    uses = ctx.store.properties(label).get("used_for", []) if label else []
+    if not uses:
+        return ctx.say("use_unknown", noun, name=phrase)
+    return ctx.say("use_is", noun, phrase=phrase, use=for_use(ctx, uses[0]))
+
+
 def start(ctx: Session, command: Command) -> str:
     from teachbot.dialogue.flows import learn
 
@@ -165,13 +210,13 @@ def what_colour(ctx: Session, command: Command) -> str:
         if target is None:
             return ctx.say("see_nothing")
         ctx.refer(target)
+        label = ctx.referent.type if ctx.referent is not None else None
+        label = label or (ctx.recognise(target) or (None, 0))[0]
+        # "the banana is yellow", not "the yellow banana is yellow".
+        phrase = ctx.phrase(type=label, shape=None if label else target.shape, definite=True)
         if target.colour is None:
-            return ctx.say("colour_unknown", name=ctx.seen_phrase(target, definite=True))
-        return ctx.say(
-            "colour_is",
-            phrase=ctx.seen_phrase(target, definite=True),
-            colour=ctx.concept_name(target.colour),
-        )
+            return ctx.say("colour_unknown", name=phrase)
+        return ctx.say("colour_is", phrase=phrase, colour=ctx.concept_name(target.colour))
     found, sure = ctx.matches(desc)
     phrase = ctx.desc_phrase(desc)
     if found and sure and found[0].colour:
