@@ -114,11 +114,68 @@ def transfer_rows(folder: str, n_objects: int) -> list[tuple[str, tuple[float, f
     return rows
 
 
+def salvage_trials(folder: str, trials: int, seed: int = 14) -> list[tuple[int, int, int, int]]:
+    """Damage one random page (never the header) of a taught memory, ``trials`` times;
+    (page, rows in the sound file, rows salvaged, open refused 1/0) per trial."""
+    import json
+    import random
+    import shutil
+    import sqlite3
+    from pathlib import Path
+
+    from teachbot.knowledge.store import DamagedMemoryError
+
+    sound = Path(folder) / "sound.db"
+    store = KnowledgeStore(f"sqlite:///{sound}")
+    with store.transaction():
+        for i in range(300):
+            store.add_concept(f"gadget{i}", parents=["toy"], words=[(f"gadgetword{i}", "en")])
+            store.record_object(f"gadget{i}", colour="red", place="kitchen")
+    store.close()
+    con = sqlite3.connect(sound)
+    con.execute("PRAGMA wal_checkpoint(TRUNCATE)")
+    page_size, pages = (
+        con.execute(f"PRAGMA {p}").fetchone()[0] for p in ("page_size", "page_count")
+    )
+    con.close()
+
+    def rows(data: dict) -> int:
+        words = sum(len(c["words"]) for c in data["concepts"])
+        arcs = sum(len(c["parents"]) for c in data["concepts"])
+        return (
+            len(data["concepts"])
+            + words
+            + arcs
+            + sum(len(data[t]) for t in ("places", "objects", "events"))
+        )
+
+    total = rows(KnowledgeStore(f"sqlite:///{sound}").export_data())
+    rng = random.Random(seed)
+    results = []
+    for trial in range(trials):
+        page = rng.randint(2, pages)
+        copy = Path(folder) / f"damaged{trial}.db"
+        shutil.copy(sound, copy)
+        with copy.open("r+b") as handle:
+            handle.seek((page - 1) * page_size)
+            handle.write(bytes(rng.getrandbits(8) for _ in range(page_size)))
+        try:
+            KnowledgeStore(f"sqlite:///{copy}").close()
+            refused = 0
+        except DamagedMemoryError:
+            refused = 1
+        out = Path(folder) / f"salvaged{trial}.json"
+        KnowledgeStore.salvage_export(f"sqlite:///{copy}", out)
+        results.append((page, total, rows(json.loads(out.read_text(encoding="utf-8"))), refused))
+    return results
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=200)
     parser.add_argument("--extra", type=int, default=300, help="learned concepts to add")
     parser.add_argument("--objects", type=int, default=20000, help="objects for the transfer rows")
+    parser.add_argument("--salvage-trials", type=int, default=10, help="one damaged page each")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as folder:
         url = f"sqlite:///{folder}/bench.db"
@@ -168,6 +225,7 @@ def main() -> None:
         }
         store.close()
         transfer = transfer_rows(folder, args.objects)
+        trials = salvage_trials(folder, args.salvage_trials)
     print(
         f"network: {n_concepts} concepts; create+seed {create_ms:.0f} ms, reopen {reopen_ms:.1f} ms"
     )
@@ -185,6 +243,19 @@ def main() -> None:
     print("|---|---|---|---|")
     for name, (wall, cpu), note in transfer:
         print(f"| {name} | {wall:.0f} | {cpu:.0f} | {note} |")
+    print()
+    print("| damaged page | rows in the sound memory | rows salvaged | share | open refused |")
+    print("|---|---|---|---|---|")
+    for page, total, saved, refused in trials:
+        print(
+            f"| {page} | {total} | {saved} | {saved / total:.1%} | {'yes' if refused else 'no'} |"
+        )
+    kept = sum(t[2] for t in trials) / max(1, sum(t[1] for t in trials))
+    refused_n = sum(t[3] for t in trials)
+    print(
+        f"salvaged {kept:.1%} of rows over {len(trials)} trials; "
+        f"open refused {refused_n}/{len(trials)}"
+    )
 
 
 if __name__ == "__main__":
