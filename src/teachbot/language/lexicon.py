@@ -39,6 +39,8 @@ _SEED_INDEX: dict[int, tuple] = {}
 # Kinds the Arabic stem / root fallback may guess; verbs and question words are
 # short and closed, a guessed root there does more harm than good.
 _STEMMABLE_KINDS = frozenset({"colour", "shape", "type", "place", "size"})
+# Kinds of word that never take the article ال: a reading with it is wrong.
+_NO_ARTICLE_KINDS = frozenset({"verb", "question"})
 
 
 @dataclass(frozen=True)
@@ -531,6 +533,8 @@ class Lexicon:
         table = self._words["ar"]
         for split in arabic.candidate_splits(word):
             if split.base in table:
+                if split.article and all(s.kind in _NO_ARTICLE_KINDS for s in table[split.base]):
+                    continue  # التذكرة is a ticket, not ال + تذكر (remember) + ه
                 how = "exact" if split.base == word else "clitic"
                 senses = tuple(
                     s if s.how == "learned" else Sense(s.concept, s.kind, how)

@@ -126,6 +126,10 @@ def base_motion(words: list[str]) -> BaseMotion | None:
             continue
         else:
             return None
+    if turn and direction is None and "around" in words:
+        return BaseMotion("left", 180.0)  # "turn around": a half turn
+    if words[:2] == ["back", "up"]:
+        verb = True  # "back up (a little)"
     if direction is None or not verb:
         return None  # a bare "right" is a yes, a bare "left" a tracking hint
     if turn and direction in ("forward", "back"):

@@ -495,6 +495,8 @@ def _negated_verb(tokens: list[Token], content: list[int]) -> tuple[int, int] | 
     verb = nxt.sense("verb")
     if verb is None or verb.concept not in VERB_INTENTS:
         return None
+    if neg.lang == "en" and any(t.word in _SUBJECTS for t in tokens[: content[0]]):
+        return None  # "I can't find my keys": a statement, not "do not find"
     if neg.lang == "en" and (neg.role == NEG or neg.word == "never"):
         return content[0], content[1]
     if neg.lang == "ar" and neg.word in _AR_NEG_IMPERATIVE and nxt.word[:1] in ("ت", "ي"):
@@ -503,12 +505,27 @@ def _negated_verb(tokens: list[Token], content: list[int]) -> tuple[int, int] | 
 
 
 _AR_NEG_IMPERATIVE = frozenset({arabic.normalise("لا")})
+# Subject pronouns: the word after one is a verb ("I lost my keys", "you call this").
+_SUBJECTS = frozenset({"i", "you", "we", "they"})
 _ALI = arabic.normalise("علي")
 _REMEMBER = frozenset({"remember", "recall", arabic.normalise("تتذكر"), arabic.normalise("تذكر")})
 _DISCOURSE_VERBS = frozenset({"look", "learn"})
 _WANT = frozenset(
-    {"want", "need", *(arabic.normalise(w) for w in ("أريد", "أحتاج", "نريد", "نحتاج", "أود"))}
-)
+    {
+        "want", "need", "like", "have",  # "I'd like my ...", "can I have the ..."
+        *(arabic.normalise(w) for w in ("أريد", "أحتاج", "نريد", "نحتاج", "أود", "بدي")),
+    }
+)  # fmt: skip
+
+
+def _arabic_nounish(tok: Token) -> bool:
+    """An unknown Arabic word with a noun's marks: the article or a possessive
+    ending (السوار, سواري); verbs take neither."""
+    return (
+        tok.lang == "ar"
+        and tok.unknown
+        and (tok.word.startswith("ال") or (len(tok.word) >= 4 and tok.word.endswith("ي")))
+    )
 
 
 def _is_noun(tok: Token) -> bool:
@@ -775,6 +792,12 @@ def _place_phrase(tokens: list[Token], i: int) -> tuple[str | None, int]:
     (its adjectives and idafa nouns follow it and are not part of its name here).
     None when a known place ends the compound ("the coffee table": the table)."""
     end = i + 1
+    first = tokens[i]
+    if first.lang == "ar" and not first.word.startswith(("ال", "بال", "لل")) and end < len(tokens):
+        nxt = tokens[end]
+        if nxt.unknown and nxt.lang == "ar" and nxt.word.startswith("ال"):
+            # An indefinite noun then a definite one: an idafa, غسالة الصحون.
+            return f"{_own_word(first)} {nxt.surface}", end + 1
     if tokens[i].lang == "en":
         while end < len(tokens) and tokens[end].role is None and tokens[end].lang == "en":
             nxt = tokens[end]
@@ -800,7 +823,7 @@ def _own_word(tok: Token) -> str:
         form = _unknown_form(tok)
         if not tok.article and not tok.preposition and len(form) >= 4 and form.endswith("ي"):
             form = form[:-1]  # a possessive "my": هاتفي
-            if form.endswith("ت"):
+            if form.endswith("ت") and not form.endswith("ات"):
                 form = form[:-1] + "ة"
         return form
     for split in arabic.candidate_splits(tok.word):
@@ -1062,7 +1085,7 @@ def _decide(tokens: list[Token], question: bool) -> tuple[Intent, set[int], str 
             return VERB_INTENTS[v.concept], {i}, None
     # "I want the blue bottle", أريد الزجاجة الزرقاء: a wish for an object is a fetch.
     if any(tokens[i].word in _WANT for i in range(min(3, len(tokens)))) and any(
-        tokens[i].sense("type") or tokens[i].noun for i in content
+        tokens[i].sense("type") or tokens[i].noun or _arabic_nounish(tokens[i]) for i in content
     ):
         want = next(i for i in range(min(3, len(tokens))) if tokens[i].word in _WANT)
         return Intent.BRING, {want}, None
@@ -1300,11 +1323,15 @@ def _np_head(tokens: list[Token], lo: int, hi: int) -> int | None:
             in_pp = True
             continue
         if tok.role is not None:
-            if run:
+            if run and tok.role == DET and not any(_nounish(tokens[j]) for j in run):
+                run = []  # "I lost my keys": the phrase after "my" is the object
+            elif run:
                 break
             if tok.role not in (DET, AUX, POLITE):
                 in_pp = False
             continue
+        if tok.unknown and i > 0 and tokens[i - 1].word in _SUBJECTS and tok.lang == "en":
+            continue  # "what do you call this?": after "you" comes a verb
         if tok.lang == "ar" and tok.preposition and not run:
             if not (tok.preposition == "ب" and i == lo and lo > 0 and not tok.sense("place")):
                 in_pp = True  # بالمطبخ: the noun of a prepositional phrase
@@ -1330,6 +1357,11 @@ def _np_head(tokens: list[Token], lo: int, hi: int) -> int | None:
         return None
     nouns = [i for i in heads if not tokens[i].unknown or tokens[i].noun]
     return (nouns or heads)[-1]
+
+
+def _nounish(tok: Token) -> bool:
+    noun = tok.sense("type", "category")
+    return tok.noun or (noun is not None and noun.concept not in _GENERIC)
 
 
 def _remove_unknown(slots: _Slots, tok: Token) -> None:
