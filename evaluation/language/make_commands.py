@@ -13,7 +13,10 @@ Two disjoint parts, written together before the parser was changed:
   list B (other objects and rooms); never looked at while tuning, scored only;
 * ``heldout2``: template set C over object list C and place list C, written
   after the parser's first round of open-vocabulary changes (when one fix had
-  been checked with a held-out phrase), scored once at the end.
+  been checked with a held-out phrase), scored once, then looked at and fixed
+  for (as were heldout's failures);
+* ``heldout3``: template set D over object list D and place list D, written
+  after those fixes, scored once at the end and never fixed for.
 
 Run from the project root: ``python evaluation/language/make_commands.py``.
 The output is deterministic (fixed seed).
@@ -92,6 +95,29 @@ PLACES_C = [
     ("stairs", "stairs", "السلالم", "سلالم", "on", "على"),
     ("coffee_table", "coffee table", "طاولة القهوة", "طاولة القهوة", "on", "على"),
     ("bathtub", "bathtub", "حوض الاستحمام", "حوض الاستحمام", "in", "في"),
+]
+OBJECTS_D = [
+    ("adapter", "محول", "m"), ("speaker", "مكبر صوت", "m"), ("printer", "طابعة", "f"),
+    ("paperclip", "مشبك", "m"), ("glue", "غراء", "m"), ("sandals", "صندل", "m"),
+    ("sieve", "منخل", "m"), ("shampoo", "شامبو", "m"), ("lotion", "كريم", "m"),
+    ("tweezers", "ملقط", "m"), ("thermometer", "ميزان حرارة", "m"), ("bandage", "ضمادة", "f"),
+    ("cane", "عكاز", "m"), ("duck", "بطة", "f"), ("kite", "طائرة ورقية", "f"),
+    ("marble", "بلية", "f"), ("frame", "إطار", "m"), ("helmet", "خوذة", "f"),
+    ("blender", "خلاط", "m"), ("toaster", "محمصة", "f"), ("cylinder", "أسطوانة", "f"),
+    ("can", "تنكة", "f"), ("cube", "مكعب", "m"), ("banana", "موزة", "f"),
+]  # fmt: skip
+PLACES_D = [
+    ("workshop", "workshop", "الورشة", "ورشة", "in", "في"),
+    ("shed", "shed", "السقيفة", "سقيفة", "in", "في"),
+    ("terrace", "terrace", "التراس", "تراس", "on", "على"),
+    ("bench", "bench", "المقعد", "مقعد", "on", "على"),
+    ("windowsill", "windowsill", "حافة النافذة", "حافة النافذة", "on", "على"),
+    ("bin", "bin", "سلة المهملات", "سلة المهملات", "in", "في"),
+    ("lobby", "lobby", "الردهة", "ردهة", "in", "في"),
+    ("patio", "patio", "الفناء", "فناء", "on", "في"),
+    ("yard", "yard", "الساحة", "ساحة", "in", "في"),
+    ("stove", "stove", "الموقد", "موقد", "on", "على"),
+    ("freezer", "freezer", "الفريزر", "فريزر", "in", "في"),
 ]
 HANGABLE = {"towel", "coat", "jumper", "shirt", "jacket", "hat", "scarf", "dress", "sweater",
             "belt", "bag", "backpack"}  # fmt: skip
@@ -275,6 +301,53 @@ AR_C = [
     ("لف يسارا ٤٥ درجة", "drive", 0, 0, None),
 ]
 N_HELDOUT2 = 150
+EN_D = [
+    ("locate my {o}", "find", 1, 0, None),
+    ("try to find my {o}", "find", 1, 0, None),
+    ("where's the {o}?", "where", 1, 0, "sing"),
+    ("any idea where the {o} is?", "where", 1, 0, "sing"),
+    ("fetch me my {o}", "bring", 1, 0, None),
+    ("bring the {o} over here", "bring", 1, 0, None),
+    ("please carry my {o} into the {p}", "bring", 1, 1, None),
+    ("take my {o} over to the {p}", "bring", 1, 1, None),
+    ("put my {o} away in the {p}", "put", 1, 1, None),
+    ("set the {o} down on the {p}", "put", 1, 1, None),
+    ("leave the {o} next to the {p}", "put", 1, 1, None),
+    ("grab my {o} for me", "grip", 1, 0, None),
+    ("lift the {o}", "grip", 1, 0, None),
+    ("go into the {p} and get the {o}", "drive>bring", 1, 1, None),
+    ("drive to the {p}, then pick up the {o}", "drive>grip", 1, 1, None),
+    ("I really need my {o}, could you find {it}", "find", 1, 0, None),
+    ("what is this thing?", "what", 0, 0, None),
+    ("this is our {o}", "teach", 1, 0, "sing"),
+    ("turn left by 90 degrees", "drive", 0, 0, None),
+    ("move backward 30 centimetres", "drive", 0, 0, None),
+    ("go straight ahead", "drive", 0, 0, None),
+]
+AR_D = [
+    ("جد {od}", "find", 1, 0, None),
+    ("أين {od} من فضلك؟", "where", 1, 0, None),
+    ("هل تعرف أين {od}؟", "where", 1, 0, None),
+    ("أعطني {od} من فضلك", "bring", 1, 0, None),
+    ("ممكن تعطيني {od}", "bring", 1, 0, None),
+    ("انقلي {od} إلى {p}", "put", 1, 1, None),
+    ("ضع {oposs} بجانب {p}", "put", 1, 1, None),
+    ("حط {od} {pp} {p}", "put", 1, 1, None),
+    ("أحضري {od} إلى {p}", "bring", 1, 1, None),
+    ("خذ {od} معك إلى {p}", "bring", 1, 1, None),
+    ("التقطي {od}", "grip", 1, 0, None),
+    ("امسكي {oposs}", "grip", 1, 0, None),
+    ("روح إلى {p} وهات {od}", "drive>bring", 1, 1, None),
+    ("امش إلى {p} ثم التقط {od}", "drive>grip", 1, 1, None),
+    ("أحتاج {od} الآن، أحضر{it2}", "bring", 1, 0, None),
+    ("ما هذا الشيء يا روبوت؟", "what", 0, 0, None),
+    ("اسم هذا {o}", "teach", 1, 0, None),
+    ("استدر إلى اليسار", "drive", 0, 0, None),
+    ("تقدم إلى الأمام ٣٠ سم", "drive", 0, 0, None),
+    ("ارجع للخلف قليلا", "drive", 0, 0, None),
+    ("لف يمين", "drive", 0, 0, None),
+]
+N_HELDOUT3 = 150
 
 HEADER = "utterance\tintent\tobject\tplace\tplace_word\tsplit"
 
@@ -290,7 +363,14 @@ def _fits(cond: str | None, en: str, gender: str) -> bool:
     )
 
 
-IDAFA = {"حقيبة ظهر", "لوحة مفاتيح"}  # noun + noun: only the second takes the article
+IDAFA = {
+    "حقيبة ظهر",
+    "لوحة مفاتيح",
+    "جواز سفر",
+    "مجفف شعر",
+    "ميزان حرارة",
+    "مكبر صوت",
+}  # noun + noun: only the second takes the article
 
 
 def _ar_definite(word: str) -> str:
@@ -342,6 +422,7 @@ def _rows(templates, objects, places, lang: str, n: int, split: str, rng: random
                 o=ar, od=_ar_definite(ar), oposs=_ar_possessive(ar),
                 p=place[2] if place else "", pp=place[5] if place else "",
                 it="عنه" if gender == "m" else "عنها",
+                it2="ه" if gender == "m" else "ها",
                 dem="هذه" if gender in ("f", "pl") else "هذا",
             )  # fmt: skip
             word = ar.split()[0] if has_obj else ""
@@ -355,13 +436,15 @@ def _rows(templates, objects, places, lang: str, n: int, split: str, rng: random
 
 
 def main() -> None:
-    sets = {"en": (EN_A, EN_B, EN_C), "ar": (AR_A, AR_B, AR_C)}
-    for lang, (ta, tb, tc) in sets.items():
+    sets = {"en": (EN_A, EN_B, EN_C, EN_D), "ar": (AR_A, AR_B, AR_C, AR_D)}
+    for lang, (ta, tb, tc, td) in sets.items():
         rng = random.Random(SEED)
         rows = _rows(ta, OBJECTS_A, PLACES_A, lang, N_TUNE, "tune", rng)
         rows += _rows(tb, OBJECTS_B, PLACES_B, lang, N_HELDOUT, "heldout", rng)
         # Written after the parser's first round of changes, scored once at the end.
         rows += _rows(tc, OBJECTS_C, PLACES_C, lang, N_HELDOUT2, "heldout2", random.Random(SEED))
+        # Written after the fixes made once heldout and heldout2 had been scored.
+        rows += _rows(td, OBJECTS_D, PLACES_D, lang, N_HELDOUT3, "heldout3", random.Random(SEED))
         path = OUT / f"commands_{lang}.tsv"
         lines = [
             f"# Household commands ({lang}), generated by make_commands.py (seed {SEED}).",

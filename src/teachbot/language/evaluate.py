@@ -231,11 +231,13 @@ def evaluate_rows(
 
 
 # -- the household command corpus (issue 9 section 7) --------------------------------
-COMMAND_SPLITS = ("tune", "heldout", "heldout2")
+COMMAND_SPLITS = ("tune", "heldout", "heldout2", "heldout3")
 """tune: looked at while improving the parser; heldout: other templates, other
 objects and other places, written at the same time, never tuned on; heldout2:
 a third template, object and place set written after the first round of parser
-changes, scored once at the end (evaluation/language/make_commands.py)."""
+changes; heldout and heldout2 were scored once, then their failures were looked
+at and fixed for; heldout3: a fourth set written after those fixes, scored once
+and never fixed for (evaluation/language/make_commands.py)."""
 
 
 @dataclass(frozen=True)
