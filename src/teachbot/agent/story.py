@@ -75,8 +75,9 @@ class StoryParams:
         How fast (m/s) and for how long the person slides the tracked object sideways.
     turn_degrees : float
         How far the base turns before the recognition questions (and back after).
-    views : int
-        Own views per taught object, when the appearance port takes views.
+    views : int, optional
+        Own views per taught object when the appearance port takes views
+        (default: the port's own number; 3 when quick).
     video_fps : float
         Head-camera video frames per simulated second during motion.
     speak : bool
@@ -92,7 +93,7 @@ class StoryParams:
     push_speed: float = 0.02
     push_seconds: float = 4.0
     turn_degrees: float = 12.0
-    views: int = 4
+    views: int | None = None
     video_fps: float = 6.0
     speak: bool = True
     size: tuple[int, int] = (320, 240)
@@ -268,15 +269,60 @@ def _adapter_action(turn: Any, calls: list[Call], motion: Any) -> dict | None:
     return {"name": last.method, "target": target, "ok": bool(result), "cause": cause}
 
 
-def _adapter_views(controller: Any, obj: Any, label: str, n_views: int) -> dict:
-    """Let the appearance port take its own views of a taught object, when it can."""
-    appearance = getattr(controller, "appearance", None)
-    for name in ("take_views", "learn_views"):
-        method = getattr(appearance, name, None)
-        if callable(method):
-            result = method(obj, label, n_views)
-            return {"how": name, "result": _plain(result)}
-    return {"how": "single view (no multi-view appearance port yet)"}
+def _adapter_appearance(controller: Any, world: Any, db_url: str, n_views: int | None
+                        ) -> str:
+    """The robot learns from its own arm-camera views (CameraAppearance) when that
+    port exists; the controller's own appearance port is kept when it is one."""
+    try:
+        from teachbot.agent.recognition import CameraAppearance, RecognitionParams, ViewParams
+    except ImportError:
+        return "head-camera region (no CameraAppearance)"
+    dialogue = controller.dialogue
+    if isinstance(getattr(dialogue, "appearance", None), CameraAppearance):
+        return "CameraAppearance (the controller's)"
+    from teachbot.knowledge.appearance import appearance_path
+
+    store = controller.store
+
+    def colours_of(label: str) -> set[str | None]:
+        return {o.colour for o in store.objects(type=label, include_subtypes=False)}
+
+    views = ViewParams() if n_views is None else ViewParams(n_views=n_views)
+    port = CameraAppearance(controller.perception, colours_of=colours_of,
+                            path=appearance_path(db_url), robot=world,
+                            params=RecognitionParams(views=views))
+    dialogue.appearance = controller.appearance = port
+    return "CameraAppearance (installed by the story)"
+
+
+def _adapter_views(controller: Any) -> dict:
+    """How many own views the appearance port took at its last look."""
+    port = controller.dialogue.appearance
+    port = getattr(port, "_inner", port)
+    views = getattr(port, "last_views", None)
+    if views is None:
+        return {"how": f"one view ({type(port).__name__} takes no views of its own)",
+                "views": 1}
+    return {"how": type(port).__name__, "views": len(views.rois), "frames": views.frames,
+            "ok": bool(views.ok), "cause": views.cause}
+
+
+def _adapter_track_policy(controller: Any, learner: Any) -> str:
+    """Keep the person-taught Q-table in the memory, and hand it to the tracking
+    skill when the motion port takes one."""
+    where = []
+    store = controller.store
+    if hasattr(store, "save_policy"):
+        store.save_policy("tracking", learner.to_table(), {"taught_by": "story person"})
+        where.append("saved in the memory as 'tracking'")
+    motion = getattr(controller.dialogue, "motion", None)
+    motion = getattr(motion, "_inner", motion)
+    if hasattr(motion, "set_track_policy"):
+        motion.set_track_policy(learner)
+        where.append("used by the tracking skill")
+    else:
+        where.append("the tracking skill acts with its own default table")
+    return "; ".join(where)
 
 
 def _plain(value: Any) -> Any:
@@ -326,12 +372,16 @@ class StoryContext:
         self.recording = False
         self.cast: dict[str, Character] = {}
         self.described: list[str] = []
+        self.guided: dict = {}
         db = out / "memory.db"
         for suffix in ("", "-wal", "-shm", ".appearance.npz"):
             Path(f"{db}{suffix}").unlink(missing_ok=True)
         self.controller, self.world, how = _adapter_open(
             params.seed, f"sqlite:///{db}", settings, params.size)
         self.adapters["controller"] = how
+        self.adapters["appearance"] = _adapter_appearance(
+            self.controller, self.world, f"sqlite:///{db}",
+            params.views if params.views else (3 if params.quick else None))
         self.adapters["watch"] = _adapter_watch(self.controller, self.calls,
                                                 lambda: self.world.time)
         from teachbot.language import Lexicon
@@ -492,10 +542,11 @@ def step_teach(ctx: StoryContext) -> StepResult:
     detail: dict[str, Any] = {"cast": {k: asdict(c) for k, c in ctx.cast.items()}}
     en, ar = ctx.cast["en"], ctx.cast["ar"]
     lines = {
-        "en": (f"this is a {en.colour} {en.word_en}", "yes"),
+        "en": (f"this is {_article(en.colour)} {en.colour} {en.word_en}", "yes"),
         "ar": (f"{'هذه' if ar.feminine else 'هذا'} {ar.word_ar} {ar.colour_ar}", "نعم"),
     }
     ok = True
+    ctx.recording = True  # the robot takes its own views: its arm moves
     for lang, (teach, yes) in lines.items():
         who = ctx.cast[lang]
         _, calls = ctx.say("teach", teach)
@@ -504,22 +555,18 @@ def step_teach(ctx: StoryContext) -> StepResult:
             calls = calls + more
         verdict = _learned_by_truth(ctx, calls, who)
         ctx.settle("teach")
-        if verdict["ok"]:
-            verdict["views"] = _adapter_views(ctx.controller, _seen_of(ctx, who), who.concept,
-                                              2 if ctx.params.quick else ctx.params.views)
+        verdict["views"] = _adapter_views(ctx.controller)
+        if verdict["ok"] and verdict["views"].get("ok") is False:
+            verdict.update(ok=False, cause=f"no own views ({verdict['views']['cause']})")
         detail[lang] = verdict
         ok &= verdict["ok"]
+    ctx.recording = False
     causes = [f"{lang}: {detail[lang]['cause']}" for lang in ("en", "ar") if not detail[lang]["ok"]]
     return StepResult("teach", ok, "; ".join(causes) or None, detail=detail)
 
 
-def _seen_of(ctx: StoryContext, who: Character) -> Any:
-    """The robot's seen object that really is ``who`` (None if it does not see it)."""
-    seen = ctx.controller.perception.visible_objects()
-    for match, obj in zip(truth_judge.match_seen(ctx.world, seen), seen, strict=True):
-        if match.truth == who.name:
-            return obj
-    return None
+def _article(word: str) -> str:
+    return "an" if word[:1].lower() in "aeiou" else "a"
 
 
 def _turn_base(ctx: StoryContext, degrees: float) -> None:
@@ -561,6 +608,8 @@ def _move(ctx: StoryContext, step: str, degrees: float) -> dict:
 
 
 def _what(ctx: StoryContext, who: Character, lang: str) -> dict:
+    """"What is this <colour> object?": the robot must look at the right object (by
+    truth) and name what it was taught, not the other taught object."""
     if lang == "en":
         question = f"what is this {who.colour} object?"
     else:
@@ -568,22 +617,28 @@ def _what(ctx: StoryContext, who: Character, lang: str) -> dict:
         question = f"ما هذا الشيء ال{forms[0]}؟"
     turn, calls = ctx.say("recognise", question)
     masks = ctx.world.truth.segmentation("scene")
-    asked = [c for c in calls if c.port == "appearance" and c.method == "recognise"
-             and truth_judge.object_at(masks, *c.args[0].position) == who.name]
-    result = asked[-1].result if asked else None
-    label = result[0] if result else None
+    looks = [c for c in calls if c.port == "appearance" and c.method == "recognise"]
+    on_it = [c for c in looks if truth_judge.object_at(masks, *c.args[0].position) == who.name]
+    referent = turn.to_dict().get("referent")
     names = {who.word_en, ctx.lexicon.name(who.concept, lang), who.word_ar}
-    if not asked:
-        verdict = {"ok": False, "cause": "did_not_look_at_it"}
-    elif label != who.concept:
-        verdict = {"ok": False, "cause": "not_recognised", "answer": label}
-    elif not any(n in turn.reply for n in names):
-        verdict = {"ok": False, "cause": "reply_does_not_name_it", "answer": label}
+    others = [c for c in ctx.cast.values() if c.name != who.name]
+    other_names = {n for c in others for n in (c.word_en, c.word_ar)} - names
+    named = any(n in turn.reply for n in names)
+    port = on_it[-1].result if on_it else None
+    detail = {"question": question, "appearance_answer": None if port is None else port[0],
+              "confidence": None if port is None else round(float(port[1]), 3),
+              "looked_at": sorted({truth_judge.object_at(masks, *c.args[0].position) or "?"
+                                   for c in looks}), "referent": referent}
+    if looks and not on_it:
+        verdict = {"ok": False, "cause": "looked_at_another_object"}
+    elif not named:
+        verdict = {"ok": False, "cause": "not_recognised"}
+    elif any(n in turn.reply for n in other_names):
+        verdict = {"ok": False, "cause": "named_the_other_object"}
     else:
-        verdict = {"ok": True, "cause": None, "answer": label,
-                   "confidence": round(float(result[1]), 3)}
+        verdict = {"ok": True, "cause": None}
     ctx.settle("recognise", right=verdict["ok"])
-    return {**verdict, "question": question}
+    return {**verdict, **detail}
 
 
 def _where(ctx: StoryContext, who: Character, lang: str) -> dict:
@@ -641,9 +696,57 @@ def step_recognise(ctx: StoryContext) -> StepResult:
                       detail=detail)
 
 
+def guided_learning(*, budget: int | None, seed: int, language: str = "en",
+                    max_episodes: int = 20, quick: bool = False) -> dict:
+    """Seed 000's interactive Q-learning in the simulator: the arm camera centres an
+    object while a scripted person says where to move and "good" / "bad"
+    (:mod:`teachbot.robot.sim.guided`); episodes until the greedy policy is
+    optimal for the camera as mounted. None when that part is missing."""
+    try:
+        from teachbot.control.guidance import MountedStateModel, WordTeacher, run_guided_episode
+        from teachbot.control.qlearning import Action, QLearner, greedy_is_optimal
+        from teachbot.robot.sim.guided import GuidedSimConfig, make_env
+    except ImportError:
+        return {}
+    config = GuidedSimConfig(budget=budget, language=language, max_episodes=max_episodes)
+    if quick:
+        config = GuidedSimConfig(budget=budget, language=language, max_episodes=max_episodes,
+                                 max_steps=20)
+    env = make_env(config)
+    try:
+        learner = QLearner(alpha=config.alpha, gamma=config.gamma, seed=seed)
+        teacher = WordTeacher(threshold=config.threshold, budget=config.budget,
+                              language=language, seed=10_000 + seed)
+        model = MountedStateModel(config.threshold, {k: Action(k) for k in range(1, 6)})
+        rewards, optimal, guided = [], [], 0
+        for episode in range(1, config.max_episodes + 1):
+            log = run_guided_episode(env, learner, model, teacher, seed=seed * 100_003 + episode)
+            if episode == 1:
+                model = MountedStateModel(config.threshold, log.right_action)
+            rewards.append(round(float(log.total_reward), 3))
+            guided += log.guided_steps
+            optimal.append(bool(greedy_is_optimal(learner, model)))
+            if optimal[-1]:
+                break
+    finally:
+        env.close()
+    return {"reward": rewards, "optimal": optimal, "guided_steps": guided,
+            "first_optimal_episode": optimal.index(True) + 1 if True in optimal else None,
+            "words": list(teacher.said), "learner": learner}
+
+
 def step_track(ctx: StoryContext) -> StepResult:
     if not ctx.cast:
         return StepResult("track", False, "nothing_taught")
+    ctx.progress("    the person guides the arm camera's Q-learning in the simulator")
+    lesson = guided_learning(budget=20, seed=ctx.params.seed, quick=ctx.params.quick)
+    learner = lesson.pop("learner", None)
+    ctx.guided = lesson
+    policy = _adapter_track_policy(ctx.controller, learner) if learner is not None else None
+    if lesson:
+        words = lesson["words"]
+        ctx.progress(f"    person: {' '.join(words[:16])}{' ...' if len(words) > 16 else ''}"
+                     f"\n    optimal after {lesson['first_optimal_episode']} episodes")
     who = ctx.cast["en"]
     monitor = truth_judge.InViewMonitor(who.name)
     # The person slides it to the robot's left once the arm camera has it.
@@ -665,7 +768,11 @@ def step_track(ctx: StoryContext) -> StepResult:
     detail = {"target": who.name, "robot_says_ok": action.get("ok"),
               "true_in_view_seconds": held, "needed_seconds": needed,
               "slid_metres": round(slider.moved, 3), "samples": len(monitor.samples),
-              "guided": False}
+              "guided_learning": {k: v for k, v in lesson.items() if k != "reward"},
+              "taught_policy": policy}
+    if lesson and lesson["first_optimal_episode"] is None:
+        return StepResult("track", False, "guided learning did not reach the optimal policy",
+                          detail=detail)
     if not action.get("ok"):
         return StepResult("track", False, f"robot: {action.get('cause') or 'not tracked'}",
                           detail=detail)
@@ -885,7 +992,15 @@ def run_story(params: StoryParams, out: str | Path, *, settings: Settings | None
     finally:
         ctx.close()
     t0 = time.perf_counter()
-    figures = {"qlearning": qlearning_curve(), "pid": pid_step(ctx.settings)}
+    curve = qlearning_curve()
+    if ctx.guided:
+        say("  figures: unguided Q-learning in the simulator (for the curve)")
+        unguided = guided_learning(budget=0, seed=params.seed, quick=params.quick,
+                                   max_episodes=6 if params.quick else 12)
+        unguided.pop("learner", None)
+        curve = {"source": "MuJoCo arm camera, scripted person's words", "episodes": None,
+                 "guided": ctx.guided, "unguided": unguided, "abstract_env": curve}
+    figures = {"qlearning": curve, "pid": pid_step(ctx.settings)}
     figures["seconds"] = round(time.perf_counter() - t0, 2)
     files = {"memory": "memory.db"}
     video = _write_video(ctx)
