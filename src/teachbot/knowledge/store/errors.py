@@ -37,11 +37,11 @@ class ImportRefused(KnowledgeStoreError):
         Every refused item, as ``"where: what is wrong (what is accepted)"``.
     """
 
-    def __init__(self, problems: Sequence[str]) -> None:
+    def __init__(self, problems: Sequence[str], *, note: str = "") -> None:
         self.problems = tuple(problems)
         shown = "; ".join(self.problems[:10])
         more = f"; and {len(self.problems) - 10} more" if len(self.problems) > 10 else ""
         super().__init__(
             f"memory import refused, nothing was changed: {len(self.problems)} "
-            f"problem(s): {shown}{more}"
+            f"problem(s): {shown}{more}" + (f" ({note})" if note else "")
         )

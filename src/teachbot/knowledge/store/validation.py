@@ -432,7 +432,9 @@ def validate(data: Any, target: Target) -> ExportIn:
             if converted is not None:
                 getattr(export, section).append(converted)
     if problems:  # names and links are only checked on well-typed records
-        raise ImportRefused(problems)
+        raise ImportRefused(
+            problems, note="names, links and cycles are checked once every record is well-formed"
+        )
     _check_concepts(export, target, problems)
     _check_places(export, target, problems)
     _check_objects(export, target, problems)
