@@ -146,11 +146,47 @@ def run_pid(args: argparse.Namespace) -> dict[str, Any]:
             curves[f"tuned ({kind}), {dt*1e3:g} ms"] = (tt, yy)
             steps.update()
     steps.close()
+    sim_rows = _sim_step_rows(curves) if args.sim else []
     plot = None
     if args.plot != "none":
         plot = _plot_pid(curves, Path(args.plot))
     return {"plant": "400/(s^2+50s)", "seed_fig7": SEED_FIG7, "rows": rows,
-            "plot": None if plot is None else str(plot)}
+            "sim_rows": sim_rows, "plot": None if plot is None else str(plot)}
+
+
+def _sim_step_rows(curves: dict[str, tuple[np.ndarray, np.ndarray]]) -> list[dict[str, Any]]:
+    """Unit steps of each arm joint in MuJoCo under the PID servo loop (both forms),
+    beside the sampled-plant figure of the same gains (``simulate_step``)."""
+    from teachbot.control.servo_loop import ServoLoopConfig
+    from teachbot.robot.sim.world import ServoParams, SimWorld
+
+    pose = {"yaw": 0.0, "shoulder": 0.8, "elbow": -1.0, "wrist": -0.5, "roll": 0.0}
+    rows = []
+    for form in ("positional", "incremental"):
+        config = ServoLoopConfig(form=form)
+        _, y_ref, _ = simulate_step((config.kp, config.ki, config.kd), servo_plant(),
+                                    dt=config.dt, duration=1.0,
+                                    output_limits=(-config.u_limit, config.u_limit))
+        for joint in pose:
+            with SimWorld(scene_size=(32, 24), arm_size=(32, 24),
+                          servo=ServoParams(loop=config)) as w:
+                w.set_arm_pose(pose)
+                q0 = w.joint_states().positions[joint]
+                w.set_joint_targets({joint: q0 + 1.0})
+                t, q = [0.0], [0.0]
+                for _ in range(1000):
+                    w.step(1)
+                    t.append(len(t) * w.timestep)
+                    q.append(w.joint_states().positions[joint] - q0)
+            t_a, q_a = np.array(t), np.array(q)
+            row = {"joint": joint, "form": form, "kp": config.kp, "ki": config.ki,
+                   "kd": config.kd, **step_metrics(t_a, q_a).as_dict(),
+                   "max_gap_to_sampled_plant": float(np.abs(q_a - y_ref[: q_a.size]).max())
+                   if form == "positional" else None}
+            rows.append(row)
+            if joint == "elbow":
+                curves[f"tuned in MuJoCo ({form}), elbow"] = (t_a, q_a)
+    return rows
 
 
 def _plot_pid(curves: dict[str, tuple[np.ndarray, np.ndarray]], path: Path) -> Path:
@@ -206,6 +242,16 @@ def _print_pid(result: dict[str, Any]) -> None:
         print(f"{r['loop']:62} {r['kp']:8.3g} {r['ki']:9.4g} {r['kd']:8.3g} "
               f"{ms(r['rise_time']):>8} {r['overshoot']:7.2f} {ms(r['settling_time']):>9} "
               f"{peak_u:>8} {gap_s:>8} {load_err:>8} {recover:>10}")
+    if result.get("sim_rows"):
+        print("\nMuJoCo arm joints, unit step under the PID servo loop (1 kHz, tuner's "
+              "load-aware gains); gap = largest |q - y| to the sampled-plant loop above")
+        print(f"{'joint':9} {'form':12} {'rise ms':>8} {'OS %':>6} {'settle ms':>9} "
+              f"{'gap':>7}")
+        for r in result["sim_rows"]:
+            gap = "-" if r["max_gap_to_sampled_plant"] is None else \
+                f"{r['max_gap_to_sampled_plant']:.4f}"
+            print(f"{r['joint']:9} {r['form']:12} {r['rise_time'] * 1e3:8.1f} "
+                  f"{r['overshoot']:6.2f} {r['settling_time'] * 1e3:9.1f} {gap:>7}")
     if result["plot"]:
         print(f"plot: {result['plot']}")
 
@@ -558,6 +604,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                      help="differential-evolution generations of the tuner (default 40)")
     pid.add_argument("--plot", default=str(DEFAULT_PLOT), metavar="PNG",
                      help=f"where to write the plot (default {DEFAULT_PLOT}; 'none' skips)")
+    pid.add_argument("--sim", action="store_true",
+                     help="also step each arm joint in MuJoCo under the PID servo loop "
+                     "(both forms) and compare with the sampled-plant figure")
     pid.add_argument("--json", action="store_true", help="print the results as JSON")
     pid.add_argument("--quiet", action="store_true", help="no progress bar")
     pid.set_defaults(func=handle_pid)
