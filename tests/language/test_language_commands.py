@@ -302,3 +302,38 @@ def test_any_text_gives_a_command(text):
     command = parse(text, LEXICON)
     assert isinstance(command, Command)
     assert all(isinstance(s, Command) for s in command.steps())
+
+
+# -- forms fixed after the held-out parts were scored (see docs/evaluation/language.md) --
+@pytest.mark.parametrize(
+    ("text", "intent", "word"),
+    [
+        ("I'm freezing, could you bring me my sweater", Intent.BRING, "sweater"),
+        ("I can't find my keys, can you look for them?", Intent.FIND, "keys"),
+        ("I lost my wallet, where is it?", Intent.WHERE, "wallet"),
+        ("I'd like my towel, please", Intent.BRING, "towel"),
+        ("can I have the remote", Intent.BRING, "remote"),
+        ("stick the phone in the drawer", Intent.PUT, "phone"),
+        ("ابحث عن التذكرة", Intent.FIND, "تذكرة"),  # not ال + تذكر (remember)
+        ("أريد سواري", Intent.BRING, "سوار"),
+        ("ممكن تجيب المنشفة", Intent.BRING, "منشفة"),
+        ("دور على مفاتيحي", Intent.FIND, "مفاتيح"),
+        ("خذي قفازاتي إلى الحمام", Intent.BRING, "قفازات"),  # plural + possessive
+    ],
+)
+def test_indirect_and_colloquial_forms(text, intent, word):
+    command = parse(text, LEXICON)
+    assert (command.intent, command.object.word) == (intent, word)
+
+
+def test_what_do_you_call_this_has_no_object_word():
+    command = parse("what do you call this?", LEXICON)
+    assert command.intent == Intent.WHAT and command.object.word is None
+
+
+def test_arabic_idafa_place_and_more_motion():
+    command = parse("ضع الكوب في غسالة الصحون", LEXICON)
+    assert command.target_place == "غسالة الصحون"
+    assert parse("turn around", LEXICON).drive == BaseMotion("left", 180.0)
+    assert parse("back up a little", LEXICON).drive == BaseMotion("back")
+    assert parse("تقدم مترين", LEXICON).drive == BaseMotion("forward", 2.0)

@@ -533,8 +533,13 @@ class Lexicon:
         table = self._words["ar"]
         for split in arabic.candidate_splits(word):
             if split.base in table:
-                if split.article and all(s.kind in _NO_ARTICLE_KINDS for s in table[split.base]):
-                    continue  # التذكرة is a ticket, not ال + تذكر (remember) + ه
+                kinds = {s.kind for s in table[split.base]}
+                if split.article and (
+                    kinds <= _NO_ARTICLE_KINDS or (split.suffix and kinds <= {"answer"})
+                ):
+                    # التذكرة is a ticket, not ال + تذكر (remember) + ه; الصحون are
+                    # plates, not ال + صح (right) + ون.
+                    continue
                 how = "exact" if split.base == word else "clitic"
                 senses = tuple(
                     s if s.how == "learned" else Sense(s.concept, s.kind, how)

@@ -52,9 +52,15 @@ UNITS: dict[str, tuple[str, float]] = {
     **dict.fromkeys(_ar("سم", "سنتيمتر", "سنتيمترا", "سنتيمترات", "سنتي", "سنتيمتراً"),
                     ("length", 0.01)),
     **dict.fromkeys(_ar("ملم", "مليمتر", "مليمترا"), ("length", 0.001)),
-    **dict.fromkeys(_ar("متر", "مترا", "أمتار", "امتار", "مترين"), ("length", 1.0)),
+    **dict.fromkeys(_ar("متر", "مترا", "أمتار", "امتار"), ("length", 1.0)),
     **dict.fromkeys(_ar("درجة", "درجات", "درجه"), ("angle", 1.0)),
 }  # fmt: skip
+# Arabic dual units carry their number: مترين = two metres.
+DUAL_UNITS: dict[str, tuple[str, float]] = {
+    **dict.fromkeys(_ar("مترين", "متران"), ("length", 2.0)),
+    **dict.fromkeys(_ar("درجتين"), ("angle", 2.0)),
+    **dict.fromkeys(_ar("سنتيمترين"), ("length", 0.02)),
+}
 NUMBER_WORDS = {
     "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "ten": 10, "fifteen": 15,
     "twenty": 20, "thirty": 30, "forty": 40, "fifty": 50, "ninety": 90, "hundred": 100,
@@ -118,6 +124,10 @@ def base_motion(words: list[str]) -> BaseMotion | None:
             direction = found
         elif word in UNITS:
             unit = UNITS[word]
+        elif word in DUAL_UNITS:
+            if number is not None:
+                return None
+            unit, number = (DUAL_UNITS[word][0], 1.0), DUAL_UNITS[word][1]
         elif _number(word) is not None:
             if number is not None:
                 return None

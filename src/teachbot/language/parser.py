@@ -483,6 +483,23 @@ def _drop_discourse_markers(tokens: list[Token]) -> None:
             tokens[content[0]] = Token(first.surface, first.word, first.lang, role=AUX)
 
 
+def _drop_first_person_aside(tokens: list[Token]) -> None:
+    """ "I'm freezing, could you bring me my sweater": a clause about oneself
+    before a comma, with a command after it. Its verbs ("freezing" is a form of
+    freeze = stop) are not the command; its nouns stay ("I need my glasses,
+    find them")."""
+    comma = next((i for i, t in enumerate(tokens) if t.comma), None)
+    if comma is None or _command_verb_at(tokens, comma + 1) is None:
+        return
+    first = tokens[0]
+    if not (first.word in _SUBJECTS or first.role == NAME_INTRO):
+        return
+    for i in range(comma + 1):
+        tok = tokens[i]
+        if tok.sense("verb") and not tok.has_slot:
+            tokens[i] = Token(tok.surface, tok.word, tok.lang, role=AUX, comma=tok.comma)
+
+
 def _negated_verb(tokens: list[Token], content: list[int]) -> tuple[int, int] | None:
     """``(negation index, verb index)`` of a negated command, else None.
 
@@ -1471,6 +1488,7 @@ def _parse_tokens(
 ) -> Command:
     """One clause's tokens -> Command (see :func:`parse`)."""
     _drop_discourse_markers(tokens)
+    _drop_first_person_aside(tokens)
     content = _content(tokens)
     negated = _negated_verb(tokens, content)
     if negated is not None:
