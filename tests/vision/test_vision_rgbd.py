@@ -306,3 +306,25 @@ def test_a_white_object_with_a_shaded_side_is_white():
     assert [r.colour for r in regions_from_rgbd(rgb, depth, K, camera_pose())] == ["white"]
     plain = RgbdParams(white_share=0.0)
     assert [r.colour for r in regions_from_rgbd(rgb, depth, K, camera_pose(), plain)] == ["grey"]
+
+
+def test_the_arm_reaching_into_the_head_camera_is_not_an_object():
+    """Parts in the air (the robot's own arm) go to ``floating``; the objects stay."""
+    from teachbot.robot.sim.scenes import Scene, make_object
+    from teachbot.robot.sim.world import SimWorld
+
+    scene = Scene(objects=[make_object("cylinder", "white", (0.60, 0.15), size=(0.045, 0.06)),
+                           make_object("disc", "black", (0.7, -0.2), size=(0.06, 0.022))])
+    with SimWorld(scene, scene_size=(320, 240)) as world:
+        # the arm reaching forward over a point 0.33 m ahead, 0.15 m up (from the IK)
+        world.set_joint_targets({"yaw": 0.0, "shoulder": 0.955, "elbow": -1.14,
+                                 "wrist": -1.387, "roll": 0.0})
+        world.wait(1.5)
+        frame = world.frame("scene", depth=True)
+    result = analyse_rgbd(frame.rgb, frame.depth, frame.intrinsics, frame.pose)
+    assert sorted((r.colour, r.kind) for r in result.regions) == [
+        ("black", "disc"), ("white", "cylinder")]
+    assert result.floating and sum(int(m.sum()) for m in result.floating) > 300
+    keep_all = analyse_rgbd(frame.rgb, frame.depth, frame.intrinsics, frame.pose,
+                            RgbdParams(max_float=None))
+    assert len(keep_all.regions) > 2

@@ -71,6 +71,11 @@ class RgbdParams:
         Pieces of one colour on both sides of a nearer object are joined when
         together they span at most this many metres
         (:func:`teachbot.vision.depth.merge_occluded`); 0 never joins.
+    max_float : float or None
+        A part whose lowest visible point is higher than this above its support,
+        with nothing nearer hiding its bottom, is in the air (the robot's arm
+        reaching into the head camera's view, or an object it holds): it goes
+        to ``RgbdResult.floating``, not to the objects. None keeps every part.
     white_share : float
         An achromatic part voted grey is white when at least this share of its
         pixels is white (the shaded side of a white object is grey; seen by the
@@ -84,6 +89,7 @@ class RgbdParams:
     min_object_height: float = 0.008
     merge_extent: float = 0.13
     white_share: float = 0.3
+    max_float: float | None = 0.03
     shape: str = "outline"
 
     def __post_init__(self) -> None:
@@ -122,12 +128,15 @@ class RgbdObject:
 @dataclass
 class RgbdResult:
     """Everything :func:`analyse_rgbd` found: the objects (largest first), the
-    floor plane, the supports found on it (table tops) and the part labels."""
+    floor plane, the supports found on it (table tops), the objects' pixel
+    labels (1.. in the order of ``objects``), and the pixel masks of parts in
+    the air (``floating``: the robot's own arm, or what it holds)."""
 
     objects: list[RgbdObject]
     plane: Plane
     supports: list[Plane]
     labels: np.ndarray
+    floating: list[np.ndarray] = field(default_factory=list)
 
     @property
     def regions(self) -> list[Region]:
@@ -188,6 +197,44 @@ def _white_in_shade(region: Region, hsv: np.ndarray, share: float) -> None:
         region.colour, region.colour_confidence = "white", white
 
 
+def _hanging(parts: dict[int, tuple[np.ndarray, np.ndarray]], labels: np.ndarray,
+             depth: np.ndarray, max_float: float) -> set[int]:
+    """Labels of the parts in the air: lowest visible point more than
+    ``max_float`` above the support, and the bottom edge not hidden behind
+    a nearer part that stands (a can behind a disc shows no bottom either,
+    but the pixels under it are the nearer disc's). Parts hidden only by
+    hanging parts, or by the robot's own body, hang too (the arm's upper link
+    behind its gripper).
+
+    ``parts`` maps label -> (pixel mask, points in the support frame).
+    """
+    below: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+    for label, (pix, local) in parts.items():
+        if float(np.quantile(local[:, 2], 0.02)) <= max_float:
+            continue
+        cols = np.flatnonzero(pix.any(axis=0))
+        bottom = pix.shape[0] - 1 - np.argmax(pix[::-1, cols], axis=0)
+        inside = bottom + 1 < pix.shape[0]
+        if not inside.any():
+            continue  # cut by the image's lower edge: unknown, it stays
+        cols, bottom = cols[inside], bottom[inside]
+        nearer = depth[bottom + 1, cols] < depth[bottom, cols] - 0.01
+        below[label] = (nearer, labels[bottom + 1, cols])
+    hanging: set[int] = set()
+    changed = True
+    while changed:
+        changed = False
+        for label, (nearer, under) in below.items():
+            if label in hanging:
+                continue
+            # only a standing part hides a bottom; the robot's own body (no part) does not
+            hidden = nearer & (under > 0) & ~np.isin(under, list(hanging))
+            if float(np.mean(hidden)) < 0.3:
+                hanging.add(label)
+                changed = True
+    return hanging
+
+
 def _flat_level(local: np.ndarray, params: RgbdParams) -> float | None:
     """Height of a horizontal face larger than ``support_min_area`` within one
     part (points in the support frame), or None: the most populated 2 mm
@@ -216,7 +263,8 @@ def _on_support(points: np.ndarray, plane: Plane) -> np.ndarray:
 
 def _objects_on(part: np.ndarray, points: np.ndarray, depth: np.ndarray, plane: Plane,
                 k: Intrinsics, camera: np.ndarray, params: RgbdParams, rgb: np.ndarray,
-                hsv: np.ndarray, supports: list[Plane], *, level: int = 0) -> list[RgbdObject]:
+                hsv: np.ndarray, supports: list[Plane], floating: list[np.ndarray], *,
+                level: int = 0) -> list[RgbdObject]:
     """Objects within the pixel mask ``part`` standing on ``plane``."""
     mask, _ = standing_mask(points, plane, camera, params.depth)
     mask &= part
@@ -224,16 +272,22 @@ def _objects_on(part: np.ndarray, points: np.ndarray, depth: np.ndarray, plane: 
     if n > 3 and params.merge_extent > 0:  # an occluder and two pieces at least
         n, labels = merge_occluded(n, labels, depth, points, colour_labels_u8(hsv),
                                    max_extent=params.merge_extent)
-    out: list[RgbdObject] = []
+    measured: dict[int, tuple[np.ndarray, np.ndarray, KindFeatures, np.ndarray]] = {}
     for label in range(1, n):
         pix = labels == label
         pts = points[pix]
         pixel = float(np.median(depth[pix])) / k.fx
-        measured = _measure(pts, plane, pixel, params)
-        if measured is None:
-            continue
-        f, local = measured
-        if f.height < params.min_object_height:
+        m = _measure(pts, plane, pixel, params)
+        if m is not None and m[0].height >= params.min_object_height:
+            measured[label] = (pix, pts, m[0], m[1])
+    hanging: set[int] = set()
+    if params.max_float is not None:
+        hanging = _hanging({i: (v[0], v[3]) for i, v in measured.items()}, labels, depth,
+                           params.max_float)
+    out: list[RgbdObject] = []
+    for label, (pix, pts, f, local) in measured.items():
+        if label in hanging:
+            floating.append(pix)  # the robot's arm, or an object it holds
             continue
         shelf = _flat_level(local, params) if level == 0 else None
         if shelf is not None:
@@ -241,7 +295,7 @@ def _objects_on(part: np.ndarray, points: np.ndarray, depth: np.ndarray, plane: 
             top_plane = Plane(plane.normal, plane.offset + shelf)
             supports.append(top_plane)
             out += _objects_on(pix, points, depth, top_plane, k, camera, params, rgb, hsv,
-                               supports, level=1)
+                               supports, floating, level=1)
             continue
         region = _region_of(pix, rgb, hsv)
         if region is None:
@@ -292,8 +346,9 @@ def analyse_rgbd(rgb: np.ndarray, depth: np.ndarray, intrinsics: Intrinsics,
     camera = np.asarray(cam_pose, dtype=float)[:3, 3]
     supports: list[Plane] = []
     everything = np.ones(d.shape, dtype=bool)
+    floating: list[np.ndarray] = []
     objects = _objects_on(everything, points, d, plane, intrinsics, camera, p, image, hsv,
-                          supports)
+                          supports, floating)
     if p.shape == "classifier" and objects:
         from teachbot.vision.shape import classify_mask
 
@@ -303,7 +358,7 @@ def analyse_rgbd(rgb: np.ndarray, depth: np.ndarray, intrinsics: Intrinsics,
     labels = np.zeros(d.shape, dtype=np.int32)
     for i, o in enumerate(objects, start=1):
         labels |= o.region.mask_in_frame(d.shape).astype(np.int32) * i
-    return RgbdResult(objects, plane, supports, labels)
+    return RgbdResult(objects, plane, supports, labels, floating)
 
 
 def regions_from_rgbd(rgb: np.ndarray, depth: np.ndarray, intrinsics: Intrinsics,
