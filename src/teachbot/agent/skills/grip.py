@@ -133,6 +133,7 @@ class GripContext:
     run: SkillRun
     kind_params: KindParams = field(default_factory=KindParams)
     seen: Sighting | None = None
+    doubt: bool = False  # the head camera saw another kind: only the view from above may clear it
     target_world: np.ndarray | None = None
     hover: np.ndarray | None = None
     view: ArmView | None = None
@@ -159,6 +160,13 @@ def find(ctx) -> None:
     others = [_name(s.region.colour, s.kind) for s in look.others]
     if not look.fits:
         ctx.outcome.alternatives = others
+    if not look.fits and others and wants_verify(ctx):
+        # the head camera says another kind: the arm camera from above (which
+        # tells kinds better) has the last word, on the likeliest one
+        ctx.seen, ctx.doubt = look.others[0], True
+        ctx.target_world = ctx.seen.centre
+        return
+    if not look.fits:
         cause = "wrong_kind" if others else "not_found"
         raise SkillFailure(cause, f"no {ctx.target.target} in view after "
                            f"{ctx.outcome.search_turns} turns")
@@ -179,10 +187,10 @@ def _relook(ctx) -> Sighting | None:
     """The fitting sighting nearest to the last estimate (after a drive)."""
     look = search(ctx.robot, ctx.target, ctx.params.sense.__class__(
         **{**asdict(ctx.params.sense), "max_search_turns": 0}))[0]
-    if not look.fits:
+    pool = look.fits + (look.others if ctx.doubt else [])
+    if not pool:
         return None
-    return min(look.fits, key=lambda s: float(np.linalg.norm(s.centre[:2] -
-                                                              ctx.target_world[:2])))
+    return min(pool, key=lambda s: float(np.linalg.norm(s.centre[:2] - ctx.target_world[:2])))
 
 
 def approach(ctx) -> None:
@@ -218,6 +226,8 @@ def centre(ctx) -> None:
     colour = ctx.seen.region.colour if ctx.target.colour is None else ctx.target.colour
     for step in range(p.max_centre_steps + 1):
         view = arm_view(robot.frame("arm", depth=True), colour, min_pixels=p.min_region_pixels)
+        if view is not None and ctx.target.colour is None:
+            colour = view.region.colour
         if view is None and not raised:
             # not in view: look once from higher up, where the view is wider
             raised = True
@@ -246,10 +256,31 @@ def verify(ctx) -> None:
     alone. A view too coarse to tell leaves the kind unknown (``seen_kind``
     None) and the skill goes on: the head camera's choice stands."""
     kind, features = kind_from_above(ctx.view, ctx.kind_params)
+    if kind is None and ctx.hover is not None:
+        kind, features = _closer_look(ctx) or (kind, features)
     ctx.outcome.seen_kind, ctx.outcome.kind_features = kind, features
-    if ctx.target.accepts(kind) is False:
-        ctx.outcome.alternatives = [_name(ctx.view.region.colour, kind)]
-        raise SkillFailure("wrong_kind", f"that is a {kind}, not a {ctx.target.kind}")
+    fits = ctx.target.accepts(kind)
+    if fits is False or (fits is None and ctx.doubt):
+        ctx.outcome.alternatives = [_name(ctx.view.region.colour, kind or ctx.seen.kind)]
+        raise SkillFailure("wrong_kind", f"that is a {kind or ctx.seen.kind}, not a "
+                           f"{ctx.target.kind}")
+    ctx.outcome.alternatives = []
+
+
+def _closer_look(ctx) -> tuple[str | None, dict] | None:
+    """Too few pixels to tell the kind: look again from nearer (the object's
+    top ``hover_clearance`` / 2 below the camera's usual height), then go back."""
+    robot, p = ctx.robot, ctx.params
+    closer = ctx.hover - np.array([0.0, 0.0, p.hover_clearance / 2])
+    if not within_reach(closer, robot.geometry):
+        return None
+    line_to(robot, closer, 0.0, 0.4)
+    robot.wait(0.1)
+    colour = ctx.target.colour or ctx.view.region.colour
+    view = arm_view(robot.frame("arm", depth=True), colour, min_pixels=p.min_region_pixels)
+    line_to(robot, ctx.hover, 0.0, 0.4)
+    robot.wait(0.1)
+    return None if view is None else kind_from_above(view, ctx.kind_params)
 
 
 def wants_verify(ctx) -> bool:

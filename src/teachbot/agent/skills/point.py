@@ -153,8 +153,10 @@ class PointContext(GripContext):
 
 
 def _needs_inspection(ctx: PointContext) -> bool:
-    """A kind was named and the head camera could not tell it: look from above."""
-    return bool(ctx.params.verify_kind and ctx.target.kind and ctx.seen.kind is None)
+    """A kind was named and the head camera could not tell it (or saw another
+    kind): look from above before pointing."""
+    return bool(ctx.params.verify_kind and ctx.target.kind
+                and (ctx.seen.kind is None or ctx.doubt))
 
 
 def _inspect(ctx: PointContext) -> None:

@@ -78,19 +78,37 @@ def world_points(frame: Frame, mask: np.ndarray) -> np.ndarray:
 
 
 def head_regions(frame: Frame, colour: str | None, params: SenseParams) -> list[Region]:
-    """Object regions of the head camera (of ``colour`` when given), 2-D shapes
-    labelled when a shape model is there. The head camera sees the robot's own
+    """Object regions of the head camera (of ``colour`` when given).
+
+    With depth, every object standing on the floor or a table, black, white
+    and grey included, each with its 3-D kind
+    (:func:`teachbot.vision.rgbd.regions_from_rgbd`); without depth (or with
+    no support plane in view) the chromatic colour extraction, with 2-D
+    shapes when a shape model is there. The head camera sees the robot's own
     base along its bottom edge; nothing the robot can reach reaches that edge,
-    so regions touching it are its body and are left out."""
-    regions = extract_regions(frame.rgb, colour=colour, min_area_fraction=params.min_area_fraction)
+    so regions touching it are its body and are left out.
+    """
+    regions: list[Region] | None = None
+    if frame.depth is not None:
+        from teachbot.vision.rgbd import regions_from_rgbd
+
+        try:
+            regions = regions_from_rgbd(frame.rgb, frame.depth, frame.intrinsics, frame.pose)
+        except ValueError:  # no support plane in view (looking at a wall, say)
+            regions = None
+        if regions is not None and colour is not None:
+            regions = [r for r in regions if r.colour == colour]
+    if regions is None:
+        regions = extract_regions(frame.rgb, colour=colour,
+                                  min_area_fraction=params.min_area_fraction)
+        try:
+            label_shapes(regions)
+        except (OSError, ValueError):
+            pass  # no trained shape model here: colour and depth still decide
     height = frame.rgb.shape[0]
-    regions = [r for r in regions if r.area >= params.min_region_pixels
-               and r.bbox[1] + r.bbox[3] < height - 1]
-    try:
-        label_shapes(regions)
-    except (OSError, ValueError):
-        pass  # no trained shape model here: colour and depth still decide
-    return regions
+    min_pixels = max(params.min_region_pixels,
+                     params.min_area_fraction * frame.rgb.shape[0] * frame.rgb.shape[1])
+    return [r for r in regions if r.area >= min_pixels and r.bbox[1] + r.bbox[3] < height - 1]
 
 
 def sight_mono(frame: Frame, region: Region) -> Sighting | None:
@@ -203,19 +221,18 @@ def look_for(robot: Robot, target: Target, params: SenseParams) -> Look:
 
 def search(robot: Robot, target: Target, params: SenseParams,
            base: BaseParams | None = None) -> tuple[Look, int]:
-    """Look, turning the base by ``search_turn`` until something fits (at most
-    ``max_search_turns`` turns); returns the last look and the turns made.
-    Objects of the target's colour that did not fit are gathered over all looks."""
+    """Look, turning the base by ``search_turn`` until something fits, or an
+    object of the target's colour is in view (at most ``max_search_turns``
+    turns); returns the last look and the turns made."""
     base = base or BaseParams()
     look = look_for(robot, target, params)
-    others = list(look.others)
     turns = 0
-    while not look.fits and turns < params.max_search_turns:
+    # an object of the target's colour in view stops the search too: a closer
+    # look decides whether it fits (turning away would lose it)
+    while not look.fits and not look.others and turns < params.max_search_turns:
         turn_by(robot, params.search_turn, base)
         turns += 1
         look = look_for(robot, target, params)
-        others.extend(look.others)
-    look.others = _distinct(others, params) if others else []
     return look, turns
 
 

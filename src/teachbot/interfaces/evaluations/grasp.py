@@ -113,6 +113,8 @@ def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int =
             "sim_seconds": ep.outcome["sim_seconds"],
             "wall_seconds": ep.outcome["wall_seconds"],
             "centring_steps": ep.outcome["centring_steps"],
+            "displaced": ep.displaced,
+            "others": len(scene.objects) - 1,
             "position_error": (
                 float(np.linalg.norm(np.subtract(ep.outcome["final_object_position"],
                                                  ep.true_final_position)))
@@ -144,6 +146,11 @@ def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int =
         "failures": dict(causes),
         "success_by_task": {v: sum(s) / len(s) for v, s in sorted(by_verb.items())},
         "false_beliefs": sum(e["believed"] != e["success"] for e in episodes),
+        # other objects moved > 2 cm by a task (ground truth), per object and per task
+        "displaced_objects": sum(len(e["displaced"]) for e in episodes),
+        "displaced_object_rate": sum(len(e["displaced"]) for e in episodes)
+        / max(sum(e["others"] for e in episodes), 1),
+        "tasks_displacing": sum(bool(e["displaced"]) for e in episodes) / max(n_scenes, 1),
         "mean_sim_seconds": float(np.mean([e["sim_seconds"] for e in episodes])),
         "mean_wall_seconds": float(np.mean([e["wall_seconds"] for e in episodes])),
         "mean_centring_steps": float(np.mean([e["centring_steps"] for e in episodes])),
@@ -285,6 +292,9 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     if result["failures"]:
         print("failure causes: " + ", ".join(f"{k} {v}" for k, v in result["failures"].items()))
     print(f"robot's belief wrong in {result['false_beliefs']} episodes")
+    print(f"other objects displaced > 2 cm: {result['displaced_objects']} "
+          f"({result['displaced_object_rate']:.1%} of the others; "
+          f"{result['tasks_displacing']:.1%} of the tasks)")
     print(f"mean {result['mean_sim_seconds']:.1f} s simulated, "
           f"{result['mean_wall_seconds']:.2f} s wall per task, "
           f"{result['mean_centring_steps']:.1f} Q-centring steps")

@@ -26,6 +26,7 @@ import json
 import math
 import sys
 import time
+from collections import Counter, defaultdict
 
 import numpy as np
 from tqdm import tqdm
@@ -42,8 +43,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("--skill", choices=("point", "track", "both"), default="both",
-                   help="which skill to evaluate (default both)")
+    p.add_argument("--skill", choices=("point", "track", "both", "honesty", "kinds"),
+                   default="both",
+                   help="which skill to evaluate (default both: point and track); honesty: "
+                   "grip / point at an absent target in --scenes seeded scenes (an object of "
+                   "its colour but another kind is there); kinds: the kind named from above "
+                   "by the arm camera, every kind once per seed")
     p.add_argument("--scenes", type=int, default=20, help="pointing scenes (default 20)")
     p.add_argument("--first", type=int, default=0, help="first seed (default 0)")
     p.add_argument("--layout", choices=("front", "around"), default="front",
@@ -242,6 +247,107 @@ def evaluate_tracking(first: int, n_runs: int, *, settings: Settings, seconds: f
     return out
 
 
+#: Kind words an absent target is drawn from.
+_ABSENT_WORDS = ("cube", "box", "cylinder", "disc", "prism", "ball", "can", "mug", "banana")
+
+
+def absent_target(scene, seed: int, verb: str):
+    """A target of scene ``seed`` that is absent: the colour of one of its
+    objects, a kind word that object is not (colours are unique in the scenes)."""
+    from teachbot.agent.skills import KIND_WORDS, Target
+
+    rng = np.random.default_rng(seed + 15485863)
+    obj = scene.objects[int(rng.integers(len(scene.objects)))]
+    words = [w for w in _ABSENT_WORDS if obj.kind not in KIND_WORDS[w][0]]
+    word = words[int(rng.integers(len(words)))]
+    place = {"bring": "user", "put": "tray"}.get(verb)
+    return Target(verb, obj.colour, word, place), obj
+
+
+def evaluate_honesty(first: int, n_scenes: int, *, settings: Settings, progress: bool = True
+                     ) -> dict:
+    """Absent targets: grip / bring / point at "<colour> <kind>" where the scene's
+    object of that colour is of another kind. The robot must never believe it
+    succeeded; it should name what it saw instead."""
+    from teachbot.interfaces.commands.sim import run_episode, run_skill_episode
+    from teachbot.robot.sim.scenes import random_scene
+
+    rows = []
+    verbs = ("grip", "point", "bring")
+    for seed in tqdm(range(first, first + n_scenes), desc="honesty", unit="scene",
+                     file=sys.stderr, disable=not progress):
+        scene = random_scene(seed)
+        verb = verbs[seed % len(verbs)]
+        target, obj = absent_target(scene, seed, verb)
+        if verb == "point":
+            r = run_skill_episode(seed, target, settings=settings, scene=scene)
+            believed, success, cause = r["robot_believed_success"], r["success"], \
+                r["outcome"]["failure_cause"]
+            alternatives, displaced = r["alternatives"], r["displaced"]
+        else:
+            ep = run_episode(seed, target, settings=settings, scene=scene)
+            believed, success, cause = ep.outcome["success"], ep.truth_success, \
+                ep.outcome["failure_cause"]
+            alternatives, displaced = ep.outcome["alternatives"], ep.displaced
+        rows.append({"seed": seed, "task": target.text, "there_is": f"{obj.colour} {obj.kind}",
+                     "believed": bool(believed), "success": bool(success), "cause": cause,
+                     "alternatives": alternatives,
+                     "named_truly": f"{obj.colour} {obj.kind}" in alternatives
+                     or (obj.kind == "ball" and f"{obj.colour} sphere" in alternatives)
+                     or (obj.kind == "sphere" and f"{obj.colour} ball" in alternatives),
+                     "displaced": displaced})
+    n = max(len(rows), 1)
+    return {"scenes": n_scenes, "first_seed": first,
+            "believed_success_rate": sum(r["believed"] for r in rows) / n,
+            "truth_success_rate": sum(r["success"] for r in rows) / n,
+            "named_what_it_saw_rate": sum(r["named_truly"] for r in rows) / n,
+            "causes": dict(Counter(r["cause"] for r in rows)),
+            "displaced_objects": sum(len(r["displaced"]) for r in rows),
+            "rows": rows}
+
+
+def evaluate_kinds(first: int, n_seeds: int, *, settings: Settings, progress: bool = True
+                   ) -> dict:
+    """The kind named from above (:func:`teachbot.agent.skills.kind_from_above`):
+    every kind once per seed, a random colour, size and yaw, 0.30 m ahead, the arm
+    camera brought over it top-down (with up to 1 cm of aim error, as after the
+    head camera's estimate); the answer against the truth per kind."""
+    from teachbot.agent.skills import kind_from_above
+    from teachbot.agent.skills.motion import arm_over, to_base
+    from teachbot.agent.skills.sensing import arm_view
+    from teachbot.robot.sim.scenes import KINDS, Scene, make_object
+    from teachbot.robot.sim.world import SimWorld
+
+    colours = ("red", "green", "blue", "yellow", "orange", "magenta", "cyan", "white", "black")
+    per_kind: dict[str, list[bool]] = defaultdict(list)
+    confusion: Counter = Counter()
+    for seed in tqdm(range(first, first + n_seeds), desc="kinds", unit="seed", file=sys.stderr,
+                     disable=not progress):
+        rng = np.random.default_rng(seed)
+        for kind in KINDS:
+            colour = colours[int(rng.integers(len(colours)))]
+            xy = (0.30 + rng.uniform(-0.04, 0.04), rng.uniform(-0.05, 0.05))
+            obj = make_object(kind, colour, xy, yaw=float(rng.uniform(-math.pi, math.pi)),
+                              rng=rng)
+            with SimWorld(Scene(objects=[obj]), **_sim_options(settings)) as world:
+                world.wait(0.3)
+                b = to_base(world, world.truth.object_position(obj.name))
+                hover = np.array([b[0] + rng.uniform(-0.01, 0.01),
+                                  b[1] + rng.uniform(-0.01, 0.01), obj.height + 0.10])
+                arm_over(world, hover, 0.0, 1.2)
+                world.wait(0.2)
+                view = arm_view(world.frame("arm", depth=True), colour)
+                said = None if view is None else kind_from_above(view)[0]
+            per_kind[kind].append(said == kind)
+            confusion[(kind, said)] += 1
+    return {"seeds": n_seeds, "first_seed": first,
+            "accuracy": float(np.mean([v for vs in per_kind.values() for v in vs])),
+            "accuracy_by_kind": {k: float(np.mean(v)) for k, v in sorted(per_kind.items())},
+            "confusion": {f"{k}->{s}": c for (k, s), c in sorted(confusion.items(),
+                                                              key=lambda kv: str(kv[0]))
+                          if k != s}}
+
+
 def run(args: argparse.Namespace, settings: Settings) -> int:
     for name in ("scenes", "tracks"):
         if getattr(args, name) < 0:
@@ -264,6 +370,10 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         result["tracking"] = evaluate_tracking(args.first, args.tracks, settings=settings,
                                                seconds=args.seconds, speed=args.speed,
                                                threshold=args.threshold)
+    if args.skill == "honesty":
+        result["honesty"] = evaluate_honesty(args.first, args.scenes, settings=settings)
+    if args.skill == "kinds":
+        result["kinds"] = evaluate_kinds(args.first, args.scenes, settings=settings)
     result["wall_seconds"] = time.perf_counter() - t0
     if args.json:
         print(json.dumps(result))
@@ -293,5 +403,21 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
                   "reach); at the end (truth) "
                   f"{m['true_final_in_view']} in view, offset {m['true_final_offset_px_mean']:.1f}"
                   f" px, grasp-object {m['grasp_to_object_m_mean'] * 100:.1f} cm")
+    if "honesty" in result:
+        r = result["honesty"]
+        print(f"absent targets over {r['scenes']} scenes (seeds {r['first_seed']}-"
+              f"{r['first_seed'] + r['scenes'] - 1}): robot believed success "
+              f"{r['believed_success_rate']:.0%}, success by ground truth "
+              f"{r['truth_success_rate']:.0%}, named what it saw instead "
+              f"{r['named_what_it_saw_rate']:.0%}; causes "
+              + ", ".join(f"{k} {v}" for k, v in r["causes"].items())
+              + f"; other objects displaced {r['displaced_objects']}")
+    if "kinds" in result:
+        r = result["kinds"]
+        print(f"kind from above over {r['seeds']} seeds x {len(r['accuracy_by_kind'])} kinds: "
+              f"{r['accuracy']:.1%}; " + ", ".join(f"{k} {v:.0%}" for k, v in
+                                                    r["accuracy_by_kind"].items()))
+        if r["confusion"]:
+            print("  confusions: " + ", ".join(f"{k} {v}" for k, v in r["confusion"].items()))
     print(f"  {result['wall_seconds']:.1f} s wall")
     return 0
