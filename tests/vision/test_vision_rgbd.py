@@ -166,6 +166,8 @@ def test_bad_inputs_say_what_is_accepted(frame):
     rgb, depth, pose = frame
     with pytest.raises(ValueError, match="does not match"):
         regions_from_rgbd(rgb, depth[:-1], K, pose)
+    with pytest.raises(ValueError, match="no depth image"):
+        regions_from_rgbd(rgb, None, K, pose)
     with pytest.raises(ValueError, match="2-D"):
         regions_from_rgbd(rgb, depth[..., None], K, pose)
     with pytest.raises(ValueError, match="4x4"):

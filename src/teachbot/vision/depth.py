@@ -113,6 +113,11 @@ class DepthParams:
 
 def check_depth(depth: np.ndarray, shape: tuple[int, ...] | None = None) -> np.ndarray:
     """A depth image as float32 ``(H, W)``; ValueError says what was wrong."""
+    if depth is None:
+        raise ValueError(
+            "no depth image (None): take the frame with depth, or use "
+            "rgbd.regions_from_background / segment.extract_regions for RGB only"
+        )
     d = np.asarray(depth)
     if d.ndim != 2:
         raise ValueError(f"depth must be a 2-D (H, W) array of metres, got shape {d.shape}")
