@@ -108,6 +108,7 @@ class StepResult:
     cause: str | None = None
     seconds: float = 0.0
     detail: dict = field(default_factory=dict)
+    cpu_seconds: float = 0.0
 
 
 @dataclass
@@ -142,6 +143,7 @@ class StoryResult:
     speech_note: str | None = None
     adapters: dict[str, str] = field(default_factory=dict)
     wall_seconds: float = 0.0
+    cpu_seconds: float = 0.0
 
     @property
     def success(self) -> bool:
@@ -157,6 +159,9 @@ class StoryResult:
             "seconds": {s.name: round(s.seconds, 2) for s in self.steps}
             | {"figures": self.figures.get("seconds", 0.0), "total": round(self.wall_seconds, 2)},
             "paths": dict(self.files),
+            # This process's CPU time: the wall time above grows when others load the machine.
+            "cpu_seconds": {s.name: s.cpu_seconds for s in self.steps}
+            | {"total": round(self.cpu_seconds, 2)},
             "seed": self.seed,
             "adapters": dict(self.adapters),
             "speech_note": self.speech_note,
@@ -968,14 +973,14 @@ def run_story(params: StoryParams, out: str | Path, *, settings: Settings | None
     for old in (*out.glob("turn_*.png"), *out.glob("turn_*.wav")):
         old.unlink()
     say = progress or (lambda _text: None)
-    wall0 = time.perf_counter()
+    wall0, cpu0 = time.perf_counter(), time.process_time()
     ctx = StoryContext(params, out, settings or Settings(), say)
     steps: list[StepResult] = []
     maps: dict[str, dict] = {"before": truth_judge.map_snapshot(ctx.world)}
     try:
         for i, name in enumerate(STEPS, 1):
             say(f"[{i}/{len(STEPS)}] {name}")
-            t0, spoken0 = time.perf_counter(), ctx.speech_seconds
+            t0, cpu0, spoken0 = time.perf_counter(), time.process_time(), ctx.speech_seconds
             try:
                 result = STEP_FUNCTIONS[name](ctx)
             except (RuntimeError, ValueError) as exc:  # a part broke: the step failed
@@ -983,6 +988,7 @@ def run_story(params: StoryParams, out: str | Path, *, settings: Settings | None
             # Speaking the replies is the speech step's time, not the step's own.
             spoken = ctx.speech_seconds - spoken0
             result.seconds = round(time.perf_counter() - t0 - spoken, 2)
+            result.cpu_seconds = round(time.process_time() - cpu0, 2)
             if name == "speech":
                 result.seconds = round(ctx.speech_seconds, 2)
             steps.append(result)
@@ -1009,4 +1015,5 @@ def run_story(params: StoryParams, out: str | Path, *, settings: Settings | None
     result = StoryResult(params.seed, steps, ctx.turns, maps, figures, files,
                          speech_note=ctx.speech_note, adapters=ctx.adapters)
     result.wall_seconds = time.perf_counter() - wall0
+    result.cpu_seconds = time.process_time() - cpu0
     return result

@@ -124,7 +124,8 @@ def _step_rows(steps: list[dict]) -> str:
         verdict = "succeeded" if s["ok"] else "FAILED"
         cls = "ok" if s["ok"] else "bad"
         rows.append(f"<tr class='{cls}'><td>{_e(s['name'])}</td><td>{verdict}</td>"
-                    f"<td>{_e(s['cause'] or '')}</td><td>{s['seconds']:.1f} s</td>"
+                    f"<td>{_e(s['cause'] or '')}</td><td>{s['seconds']:.1f} s "
+                    f"({s.get('cpu_seconds', 0.0):.1f} s CPU)</td>"
                     f"<td><details><summary>ground truth</summary><pre>"
                     f"{_e(json.dumps(s['detail'], ensure_ascii=False, indent=1))}</pre>"
                     "</details></td></tr>")
@@ -197,7 +198,8 @@ tr.bad td {{ background: #fbeaea; }} pre {{ max-width: 600px; overflow: auto; fo
 </style></head><body>
 <h1>teachbot demo: one story in the simulator (scene seed {result.seed})</h1>
 {banner}
-<p>Total {summary['seconds']['total']:.1f} s wall time. Each step is judged by the
+<p>Total {summary['seconds']['total']:.1f} s wall time
+({summary['cpu_seconds']['total']:.1f} s CPU of this process). Each step is judged by the
 simulator's ground truth, not by what the robot believes.</p>
 <h2>Steps</h2>
 <table><tr><th>step</th><th>verdict</th><th>cause</th><th>time</th><th>detail</th></tr>

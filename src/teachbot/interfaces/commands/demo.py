@@ -134,10 +134,13 @@ def evaluation_table(runs: list[dict]) -> dict:
 
     n = len(runs)
     steps = {s: sum(r["steps"].get(s, {}).get("ok", False) for r in runs) / n for s in STEPS}
-    seconds = {}
+    seconds, cpu = {}, {}
     for s in (*STEPS, "total"):
         values = [r["seconds"][s] for r in runs if s in r["seconds"]]
         seconds[s] = {"mean": round(sum(values) / len(values), 2), "max": max(values)}
+        values = [r["cpu_seconds"][s] for r in runs if s in r.get("cpu_seconds", {})]
+        if values:
+            cpu[s] = {"mean": round(sum(values) / len(values), 2), "max": max(values)}
     causes: dict[str, dict[str, int]] = {}
     for r in runs:
         for s, v in r["steps"].items():
@@ -145,17 +148,20 @@ def evaluation_table(runs: list[dict]) -> dict:
                 causes.setdefault(s, {})
                 causes[s][v["cause"]] = causes[s].get(v["cause"], 0) + 1
     return {"seeds": [r["seed"] for r in runs], "success_rate": sum(r["success"] for r in runs) / n,
-            "step_success": steps, "seconds": seconds, "failure_causes": causes}
+            "step_success": steps, "seconds": seconds, "cpu_seconds": cpu,
+            "failure_causes": causes}
 
 
 def format_table(table: dict) -> str:
     lines = [f"demo over {len(table['seeds'])} seeds: success {table['success_rate']:.0%}",
-             f"{'step':10s} {'success':>8s} {'mean s':>7s} {'max s':>6s}"]
-    for s, rate in table["step_success"].items():
+             f"{'step':10s} {'success':>8s} {'mean s':>7s} {'max s':>6s} {'cpu s':>6s}"]
+    cpu = table.get("cpu_seconds", {})
+    for s in (*table["step_success"], "total"):
+        rate = table["step_success"].get(s)
         sec = table["seconds"][s]
-        lines.append(f"{s:10s} {rate:8.0%} {sec['mean']:7.1f} {sec['max']:6.1f}")
-    total = table["seconds"]["total"]
-    lines.append(f"{'total':10s} {'':8s} {total['mean']:7.1f} {total['max']:6.1f}")
+        c = f"{cpu[s]['mean']:6.1f}" if s in cpu else f"{'-':>6s}"
+        shown = f"{rate:8.0%}" if rate is not None else f"{'':8s}"
+        lines.append(f"{s:10s} {shown} {sec['mean']:7.1f} {sec['max']:6.1f} {c}")
     for s, causes in table["failure_causes"].items():
         lines.append(f"  {s} failures: " + "; ".join(f"{c} x{k}" for c, k in causes.items()))
     return "\n".join(lines)
