@@ -14,7 +14,11 @@ from ``../shared/data`` (or argv[1]):
    baseline: refitting the ensemble from scratch on all 11;
 4. classifying one RoI (features + 10 learners + vote; and from features);
    baselines: scikit-learn 1-NN on raw pixels of the whole image, one query,
-   and the vote of the ten scikit-learn MLPs from the same features.
+   and the vote of the ten scikit-learn MLPs from the same features;
+5. the calibrated "unknown" (:mod:`teachbot.learning.novelty`): calibrating
+   on 10 x 15 views and scoring one RoI's features against every label;
+   baseline: scikit-learn ``LocalOutlierFactor(novelty=True)`` per label on
+   the same features (fit, and one query against every label).
 
 Run: ``.venv/bin/python benchmarks/bench_objects.py [DATA_DIR]``.
 """
@@ -30,12 +34,14 @@ from pathlib import Path
 import cv2
 import numpy as np
 from sklearn.exceptions import ConvergenceWarning
-from sklearn.neighbors import KNeighborsClassifier
+from sklearn.neighbors import KNeighborsClassifier, LocalOutlierFactor
 from sklearn.neural_network import MLPClassifier
 from threadpoolctl import threadpool_limits
 
 from teachbot.learning.datasets import angle_block_split, load_labelled_dir
 from teachbot.learning.ensemble import HybridEnsemble, LearnerSpec, seed_learners
+from teachbot.learning.novelty import NoveltyModel, NoveltyParams
+from teachbot.learning.silhouette import silhouette_features
 from teachbot.vision.features import EXTRACTORS
 from teachbot.vision.image import read_image
 
@@ -84,7 +90,7 @@ def main() -> int:
         cv2.cvtColor(r.image, cv2.COLOR_RGB2GRAY), r.mask.astype(np.uint8) * 255)
     t_hist = median_time(lambda: [hsv_hist(r) for r in sample]) / len(sample)
     t_sift = median_time(lambda: [plain_sift(r) for r in sample]) / len(sample)
-    for name, fn in EXTRACTORS.items():
+    for name, fn in {**EXTRACTORS, "silhouette": silhouette_features}.items():
         t = median_time(lambda fn=fn: [fn(r) for r in sample]) / len(sample)
         if name.startswith("keypoint"):
             line(f"{name}", t, t_sift, "OpenCV SIFT detectAndCompute")
@@ -162,6 +168,25 @@ def main() -> int:
         print(f"{'':<44} target <= 2 ms: end to end "
               f"{'met' if t_one <= 2e-3 else 'NOT met'}, from features "
               f"{'met' if t_vote <= 2e-3 else 'NOT met'}")
+        print('\n## the calibrated "unknown", 10 objects x 15 views (median of 5)')
+        params = NoveltyParams(weights=(("colour_texture", 1.0), ("tiny_pic", 1.0)))
+        t_cal = median_time(lambda: NoveltyModel(params).fit(sub, y[first]))
+        x_lof = np.hstack([sub["colour_texture"], sub["tiny_pic"]])
+
+        def lof_fit():
+            return {c: LocalOutlierFactor(n_neighbors=5, novelty=True).fit(x_lof[y[first] == c])
+                    for c in np.unique(y[first])}
+
+        t_lof = median_time(lof_fit)
+        line("NoveltyModel.fit (leave-one-out radii)", t_cal, t_lof,
+             "LocalOutlierFactor fit per label")
+        model, lofs = NoveltyModel(params).fit(sub, y[first]), lof_fit()
+        t_score = median_time(lambda: [model.scores(f) for f in one_feats]) / len(one_feats)
+        q_lof = [np.hstack([f["colour_texture"], f["tiny_pic"]]) for f in one_feats]
+        t_lof_q = median_time(
+            lambda: [[m.decision_function(q) for m in lofs.values()] for q in q_lof]) / len(q_lof)
+        line("novelty scores of one RoI (all labels)", t_score, t_lof_q,
+             "LocalOutlierFactor per label, one query")
     wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     print(f"\nwhole run: wall {wall:.1f} s, CPU {cpu:.1f} s (wall/CPU {wall / cpu:.2f}: "
           "above 1 means the machine was shared)")
