@@ -169,3 +169,19 @@ def test_bad_parameters_are_refused():
         ViewParams(distances=(2.0,))
     with pytest.raises(ValueError, match="colour_prior"):
         RecognitionParams(colour_prior=2.0)
+
+
+def test_drop_in_for_the_controller(tmp_path):
+    from teachbot.agent.recognition import camera_appearance_for
+    from teachbot.knowledge.store import KnowledgeStore
+
+    store = KnowledgeStore(f"sqlite:///{tmp_path / 'kb.db'}")
+    try:
+        app = camera_appearance_for(object(), store, f"sqlite:///{tmp_path / 'kb.db'}")
+        assert app.memory is not None and str(app.memory.path).endswith("kb.db.appearance.npz")
+        assert app.colours_of("cup") == set()
+        memory_only = camera_appearance_for(object(), store, "sqlite://")
+        assert memory_only.memory is None and memory_only.recognise(
+            SeenObject(id="x", colour="red", shape=None)) is None
+    finally:
+        store.close()

@@ -600,3 +600,40 @@ class CameraAppearance:
             # the look moved the arm, not the base: the key before the look still holds
             self._cache[key] = answer
         return self._cache[key]
+
+
+def camera_appearance_for(
+    perception: object,
+    store: object,
+    db_url: str,
+    *,
+    robot: Robot | None = None,
+    params: RecognitionParams | None = None,
+) -> CameraAppearance:
+    """The successor of ``controller._ensemble_for``: a :class:`CameraAppearance`
+    saved beside a SQLite database (kept in memory for other databases), with
+    the colours each label was taught with from the knowledge store.
+
+    Parameters
+    ----------
+    perception : RegionPerception
+    store : KnowledgeStore
+        Its ``objects(type=label, include_subtypes=False)`` give the colours.
+    db_url : str
+    robot : Robot, optional
+        The simulated (or real) robot whose arm camera takes the views; None
+        for a still image (the perception's RoiPic is the one view).
+    """
+    from teachbot.knowledge.appearance import appearance_path
+
+    path: Path | None
+    try:
+        path = appearance_path(db_url)
+    except ValueError:  # in-memory or server database: keep the memory in this process
+        path = None
+
+    def colours_of(label: str) -> set[str | None]:
+        return {o.colour for o in store.objects(type=label, include_subtypes=False)}
+
+    return CameraAppearance(perception, colours_of=colours_of, path=path, robot=robot,
+                            params=params)
