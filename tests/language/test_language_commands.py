@@ -337,3 +337,34 @@ def test_arabic_idafa_place_and_more_motion():
     assert parse("turn around", LEXICON).drive == BaseMotion("left", 180.0)
     assert parse("back up a little", LEXICON).drive == BaseMotion("back")
     assert parse("تقدم مترين", LEXICON).drive == BaseMotion("forward", 2.0)
+
+
+# -- parser sides of the dialogue bugs of issue 9 ------------------------------------------
+def test_orange_circle_is_a_colour_and_a_shape_not_the_fruit():
+    command = parse("what is this orange circle?", LEXICON)
+    assert command.intent == Intent.WHAT
+    assert (command.object.type, command.object.colour) == (None, "orange")
+    assert command.object.word == "circle"  # the user's own words for the reply
+    assert parse("bring the orange", LEXICON).object.type == "orange_fruit"
+    assert parse("ابحث عن الدائرة الحمراء", LEXICON).object.word == "دائرة"
+
+
+@pytest.mark.parametrize(
+    ("text", "concept", "word"),
+    [
+        ("it's not an apple, it's a ball", "ball", "ball"),
+        ("that is not a cup but a bottle", "bottle", "bottle"),
+        ("it's not an apple, it's a tomato", None, "tomato"),
+        ("هذه ليست تفاحة، إنها كرة", "ball", "كرة"),
+        ("ليست تفاحة بل كرة", "ball", "كرة"),
+    ],
+)
+def test_correction_is_a_no_with_the_right_name(text, concept, word):
+    command = parse(text, LEXICON)
+    assert command.intent == Intent.NO and command.answer == "no"
+    assert (command.object.type, command.object.word) == (concept, word)
+
+
+def test_it_is_a_can_keeps_the_can():
+    command = parse("it is a can", LEXICON)
+    assert (command.intent, command.object.type) == (Intent.TEACH, "can")

@@ -563,7 +563,10 @@ def _choose_object_sense(tokens: list[Token], i: int) -> Sense | None:
     if noun and adjective:
         if tok.lang == "en":
             nxt = next((t for t in tokens[i + 1 :] if t.role not in (DET,)), None)
-            if nxt is not None and nxt.senses and _is_noun(nxt):
+            # "the orange circle", "the orange phone": a colour before a noun or shape.
+            if nxt is not None and (
+                nxt.noun or (nxt.senses and (_is_noun(nxt) or nxt.sense("shape")))
+            ):
                 return adjective
         return noun
     return noun or adjective or tok.sense("function")
@@ -1326,6 +1329,25 @@ def _sequence_cut(tokens: list[Token]) -> int | None:
     return None
 
 
+_BUT = frozenset({"but", "rather", *(arabic.normalise(w) for w in ("بل", "لكن", "لكنه", "لكنها"))})
+
+
+def _correction_cut(tokens: list[Token]) -> int | None:
+    """Where the right name starts in a correction: "it's not an apple, it's a
+    tomato", "that is not a cup but a bottle", هذه ليست تفاحة، إنها طماطم, ليست
+    تفاحة بل طماطم. None when the utterance is not one."""
+    neg = next((i for i, t in enumerate(tokens[:4]) if t.role == NEG), None)
+    if neg is None or not all(t.role in (DEM, PRON, COP, AUX) for t in tokens[:neg]):
+        return None
+    if tokens[0].lang == "en" and not any(t.role == COP for t in tokens[:neg]):
+        return None  # "not the ball, the cup" has no statement to correct
+    for k in range(neg + 1, len(tokens) - 1):
+        if tokens[k].comma or tokens[k + 1].word in _BUT:
+            start = k + 2 if tokens[k + 1].word in _BUT else k + 1
+            return start if start < len(tokens) else None
+    return None
+
+
 def _np_head(tokens: list[Token], lo: int, hi: int) -> int | None:
     """The head noun of the first noun phrase outside a prepositional phrase in
     ``tokens[lo:hi]``: in English the last noun of the phrase ("the tv remote" ->
@@ -1366,10 +1388,19 @@ def _np_head(tokens: list[Token], lo: int, hi: int) -> int | None:
             continue
         if tok.sense(*_ADJECTIVE_KINDS) and not tok.sense("verb", "question", "answer"):
             run.append(i)  # an adjective before the English head
+            if tok.lang == "ar" and tok.sense("shape") and len(run) == 1:
+                break  # الدائرة الحمراء: a shape word heading the phrase
             continue
         if run:
             break
     heads = [i for i in run if tokens[i].unknown or tokens[i].sense("type", "category")]
+    if tokens[lo if lo < len(tokens) else 0].lang == "en" and run:
+        # "the orange circle": a shape word after a colour is the head the user said.
+        last = tokens[run[-1]]
+        if last.sense("shape") and not last.sense("type") and not last.unknown:
+            heads = [run[-1]]
+    elif not heads:
+        heads = [i for i in run[:1] if tokens[i].sense("shape")]  # الدائرة الحمراء
     if not heads:
         return None
     nouns = [i for i in heads if not tokens[i].unknown or tokens[i].noun]
@@ -1466,6 +1497,14 @@ def parse(text: str, lexicon: Lexicon | None = None, *, language: str | None = N
     motion = base_motion([t.word for t in tokens if t.role != POLITE])
     if motion is not None:
         return Command(text=text, language=lang, intent=Intent.DRIVE, drive=motion)
+    correction = _correction_cut(tokens)
+    if correction is not None:
+        # "it's not an apple, it's a tomato": a no, with what it is instead.
+        command = _parse_tokens(text, tokens[correction:], lang, question, lexicon)
+        if command.intent in (Intent.TEACH, Intent.ANSWER):
+            command.intent, command.answer, command.problem = Intent.NO, "no", None
+            return command
+        tokens = tokenize(text, lexicon, default_lang=lang)
     cut = _sequence_cut(tokens)
     if cut is not None:
         first = _parse_tokens(text, tokens[:cut], lang, question, lexicon)
