@@ -454,3 +454,51 @@ def test_a_layout_2_export_still_imports():
     fresh = KnowledgeStore("sqlite://")
     fresh.import_data(data, replace=True)
     assert fresh.concept_for_word("glorp", "en") == "ball"
+
+
+def _objects_memory(path: Path, n: int) -> KnowledgeStore:
+    store = KnowledgeStore(f"sqlite:///{path}")
+    data = store.export_data()
+    data["objects"] = [{"type": "ball", "colour": f"c{i}", "place": "kitchen"} for i in range(n)]
+    store.import_data(data, replace=True)
+    return store
+
+
+def _damage_root(path: Path, table: str) -> None:
+    con = sqlite3.connect(path)
+    con.execute("PRAGMA wal_checkpoint(TRUNCATE)")
+    root = con.execute("SELECT rootpage FROM sqlite_master WHERE name = ?", (table,)).fetchone()[0]
+    size = con.execute("PRAGMA page_size").fetchone()[0]
+    con.close()
+    with path.open("r+b") as handle:
+        handle.seek((root - 1) * size)
+        handle.write(b"\xff" * size)
+
+
+def test_salvage_reads_leaf_pages_under_a_damaged_root(tmp_path):
+    path = tmp_path / "m.db"
+    store = _objects_memory(path, 400)
+    sound = sorted((o["colour"], o["place"]) for o in store.export_data()["objects"])
+    store.close()
+    _damage_root(path, "objects")  # an interior page: every query on objects fails
+    report = KnowledgeStore.salvage_export(f"sqlite:///{path}", tmp_path / "s.json")
+    salvaged = json.loads((tmp_path / "s.json").read_text(encoding="utf-8"))["objects"]
+    assert sorted((o["colour"], o["place"]) for o in salvaged) == sound
+    assert any("leaf pages" in line for line in report["unreadable"]["objects"])
+
+
+def test_salvage_does_not_bring_back_deleted_rows(tmp_path):
+    path = tmp_path / "m.db"
+    store = _objects_memory(path, 400)
+    store.record_object("ball", colour="kept", place="kitchen")
+    store.close()
+    con = sqlite3.connect(path)
+    con.execute("PRAGMA secure_delete = OFF")  # freed pages keep the old rows (many builds)
+    con.execute("DELETE FROM objects WHERE colour != 'kept'")
+    con.commit()
+    assert con.execute("PRAGMA freelist_count").fetchone()[0] > 0
+    con.close()
+    _damage_root(path, "objects")
+    KnowledgeStore.salvage_export(f"sqlite:///{path}", tmp_path / "s.json")
+    salvaged = json.loads((tmp_path / "s.json").read_text(encoding="utf-8"))["objects"]
+    assert not [o for o in salvaged if o["colour"] != "kept"]

@@ -27,6 +27,7 @@ module             what it holds
 ``validation``     the import schema and its rules
 ``policies``       learned tables (Q-tables) kept with the memory
 ``salvage``        reading what is left of a damaged SQLite file
+``pages``          its fallback: rows straight from SQLite's leaf pages
 ``facade``         :class:`KnowledgeStore`, the one public class
 =================  ==========================================================
 """

@@ -3,8 +3,11 @@
 The file is opened read-only with :mod:`sqlite3` (no SQLAlchemy, no
 migration, no seeding: nothing is written into it). Each table is read row by
 row; where a damaged page stops a scan, the rows after it are tried by rowid,
-so one bad page costs only the rows on it. Rows that point at a lost row (a
-word whose concept is unreadable) are dropped and counted. The result is a
+and if the damage is in an interior or root page (which hides every row
+below it from queries), the table's rows are read from its leaf pages
+directly (:mod:`.pages`). So one bad page costs only the rows on it. Rows
+that point at a lost row (a word whose concept is unreadable) are dropped and
+counted. The result is a
 normal export that :meth:`KnowledgeStore.import_json` takes into a new memory.
 """
 
@@ -19,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from teachbot.knowledge.schema import SCHEMA_VERSION
+from teachbot.knowledge.store import pages
 from teachbot.knowledge.store.errors import KnowledgeStoreError
 from teachbot.knowledge.store.records import EXPORT_FORMAT
 
@@ -50,8 +54,34 @@ def _time(value: Any) -> str | None:
     return moment.astimezone(UTC).isoformat()
 
 
-def _rows(con: sqlite3.Connection, table: str, columns: str, report: SalvageReport) -> list[tuple]:
-    """Every readable row of ``table`` (rowid first), scanning past damaged pages."""
+class _LeafScan:
+    """The page-level fallback (:mod:`.pages`), run at most once per file."""
+
+    def __init__(self, con: sqlite3.Connection, path: Path, tables: set[str]) -> None:
+        self.path = path
+        self.schemas = {
+            t: pages.table_columns(con, t) for t in sorted(tables) if not t.startswith("sqlite_")
+        }
+        self.found: dict[str, dict[int, dict[str, Any]]] | None = None
+
+    def rows(self, table: str) -> dict[int, dict[str, Any]]:
+        if self.found is None:
+            try:
+                self.found, _skipped = pages.scan_tables(self.path, self.schemas)
+            except (OSError, ValueError, IndexError):
+                self.found = {}
+        return self.found.get(table, {})
+
+
+def _rows(
+    con: sqlite3.Connection,
+    table: str,
+    columns: str,
+    report: SalvageReport,
+    leaves: _LeafScan | None = None,
+) -> list[tuple]:
+    """Every readable row of ``table`` (rowid first), scanning past damaged pages:
+    first by query, then rowid by rowid, then from the leaf pages themselves."""
     # table and columns are this module's own constants, never user text
     rows: list[tuple] = []
     errors: list[str] = []
@@ -78,6 +108,16 @@ def _rows(con: sqlite3.Connection, table: str, columns: str, report: SalvageRepo
                 continue
             misses = 0
             rows.append(row)
+        if leaves is not None:
+            have = {row[0] for row in rows}
+            names = [c.strip() for c in columns.split(",")]
+            extra = [
+                (rowid, *(values.get(n) for n in names))
+                for rowid, values in sorted(leaves.rows(table).items())
+                if rowid not in have
+            ]
+            rows.extend(extra)
+            errors.append(f"{len(extra)} more rows read from the table's leaf pages")
     report.read[table] = len(rows)
     if errors:
         report.unreadable[table] = errors
@@ -118,26 +158,31 @@ def read_damaged(path: Path) -> tuple[dict[str, Any], SalvageReport]:
             f"cannot salvage {str(path)!r}: not even the table list is readable ({exc})"
         ) from exc
     try:
-        data = _assemble(con, tables, report)
+        data = _assemble(con, tables, report, _LeafScan(con, path, tables))
     finally:
         con.close()
     return data, report
 
 
-def _read(con, tables, table, columns, report) -> list[tuple]:
+def _read(leaves, con, tables, table, columns, report) -> list[tuple]:
     if table not in tables:
         report.unreadable[table] = ["table missing"]
         return []
-    return _rows(con, table, columns, report)
+    return _rows(con, table, columns, report, leaves)
 
 
-def _assemble(con: sqlite3.Connection, tables: set[str], report: SalvageReport) -> dict[str, Any]:
+def _assemble(
+    con: sqlite3.Connection, tables: set[str], report: SalvageReport, leaves: _LeafScan
+) -> dict[str, Any]:
     concepts = _read(
-        con, tables, "concepts", "id, name, kind, origin, created_at, created_by", report
+        leaves, con, tables, "concepts", "id, name, kind, origin, created_at, created_by", report
     )
-    arcs = _read(con, tables, "concept_parents", "child_id, parent_id", report)
-    props = _read(con, tables, "concept_properties", "concept_id, key, value, origin", report)
+    arcs = _read(leaves, con, tables, "concept_parents", "child_id, parent_id", report)
+    props = _read(
+        leaves, con, tables, "concept_properties", "concept_id, key, value, origin", report
+    )
     words = _read(
+        leaves,
         con,
         tables,
         "words",
@@ -180,7 +225,7 @@ def _assemble(con: sqlite3.Connection, tables: set[str], report: SalvageReport) 
         )
     for entry in entries.values():
         entry["parents"].sort()
-    places_rows = _read(con, tables, "places", "id, name, level, parent_id, origin", report)
+    places_rows = _read(leaves, con, tables, "places", "id, name, level, parent_id, origin", report)
     place_names = {row[1]: row[2] for row in places_rows}
     places = [
         {
@@ -192,6 +237,7 @@ def _assemble(con: sqlite3.Connection, tables: set[str], report: SalvageReport) 
         for _rowid, _pid, name, level, parent, origin in places_rows
     ]
     objects_rows = _read(
+        leaves,
         con,
         tables,
         "objects",
@@ -240,11 +286,11 @@ def _assemble(con: sqlite3.Connection, tables: set[str], report: SalvageReport) 
     events = [
         {"at": _time(at), "speaker": speaker, "kind": kind, "summary": summary}
         for _rowid, at, speaker, kind, summary in _read(
-            con, tables, "learning_events", "at, speaker, kind, summary", report
+            leaves, con, tables, "learning_events", "at, speaker, kind, summary", report
         )
     ]
     policy_rows = (
-        _read(con, tables, "policies", "name, table_json, meta_json, updated_at", report)
+        _read(leaves, con, tables, "policies", "name, table_json, meta_json, updated_at", report)
         if "policies" in tables
         else []
     )
