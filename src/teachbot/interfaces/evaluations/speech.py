@@ -106,8 +106,56 @@ def _meaning(text: str) -> tuple:
     return (command.intent.value, tuple(sorted(command_slots(command).items())))
 
 
+#: Sentences outside the grammar (everyday talk near a robot), for rejection.
+OUT_OF_GRAMMAR_50 = (
+    "the weather is nice today", "i like to eat pizza", "tell me a joke", "how old are you",
+    "turn on the radio", "my name is john", "it is raining outside", "open the window please",
+    "play some music", "good morning everybody", "what time is it", "i am going to work now",
+    "call my mother", "set an alarm for seven", "how are you doing today", "the bus is late again",
+    "we need more milk", "did you sleep well", "this movie is boring", "let us go for a walk",
+    "my phone battery is low", "can you sing a song", "who won the game last night",
+    "i forgot my password", "it smells like coffee in here", "the dog wants to go out",
+    "please be quiet for a minute", "what is the capital of france", "i love this song",
+    "send an email to my boss", "the children are sleeping", "how much does it cost",
+    "remind me tomorrow morning", "the train leaves at noon", "my head hurts a little",
+    "where did you buy that jacket", "we are having pasta for dinner", "it was a long day",
+    "thank you very much for your help", "see you later alligator", "i think it will snow",
+    "the meeting starts in ten minutes", "turn up the volume", "my sister lives in london",
+    "i have to water the plants", "the shop closes at six", "happy birthday to you",
+    "let me think about it", "nobody knows the answer", "the coffee is too hot",
+)
+
+
+#: Voices and speeds of the large round trip (issue 15: >= 4 voices and speeds).
+ROUND_TRIP_VOICES = (("en-us", None), ("en-us", 140), ("en-us+klatt3", None), ("mb-us1", None))
+#: Seeds of the sampled command sets: tune on "dev", report "heldout" untouched.
+GRAMMAR_SEEDS = {"dev": 1, "heldout": 2}
+
+
+def conversation_recogniser():
+    """The recogniser the chat's voice channel uses in its idle state."""
+    from teachbot.agent.voice import VoiceChannel
+    from teachbot.language import Lexicon
+
+    lexicon = Lexicon()
+    return VoiceChannel(lambda: lexicon.forms("en"), lambda: "idle").recogniser()
+
+
+def grammar_commands(n: int = 200, split: str = "dev") -> list[str]:
+    """``n`` commands sampled from the conversation grammar (seeded by ``split``)."""
+    from teachbot.agent.voice import CONVERSATION_TEMPLATES, slot_words
+    from teachbot.language import Lexicon
+    from teachbot.speech.sampling import sample_commands
+
+    recogniser = conversation_recogniser()
+    words = {slot: recogniser.known_phrases(forms) if forms else []
+             for slot, forms in slot_words(Lexicon().forms("en")).items()}
+    return sample_commands(words, CONVERSATION_TEMPLATES, n, GRAMMAR_SEEDS[split])
+
+
 def evaluate_speech(
-    commands=COMMANDS, out_of_grammar=OUT_OF_GRAMMAR, *, voice=None, rate=None, progress=True
+    commands=COMMANDS, out_of_grammar=OUT_OF_GRAMMAR, *, voice=None, rate=None, progress=True,
+    recogniser=None,
 ) -> dict:
     """Round-trip figures; see the module docstring."""
     from tqdm import tqdm
@@ -115,7 +163,8 @@ def evaluate_speech(
     from teachbot.interfaces.commands.speech import lexicon_recogniser
     from teachbot.speech.tts import synthesise
 
-    recogniser = lexicon_recogniser(min_confidence=0.0)  # the sweep applies thresholds
+    if recogniser is None:  # the sweep applies thresholds
+        recogniser = lexicon_recogniser(min_confidence=0.0)
     rows, errors, words, decode_s = [], 0, 0, []
     items = [(s, True) for s in commands] + [(s, False) for s in out_of_grammar]
     for said, in_grammar in tqdm(items, desc="speech", disable=not progress, file=sys.stderr):
@@ -168,10 +217,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--set",
-        choices=("dev", "heldout"),
+        choices=("dev", "heldout", "grammar", "grammar-heldout"),
         default="dev",
-        help="dev: the 20 commands the voice was chosen on; heldout: 10 written after",
+        help="dev: the 20 commands the voice was chosen on; heldout: 10 written after; "
+        "grammar / grammar-heldout: --n commands sampled from the chat's conversation grammar "
+        "(two seeds) and 50 sentences outside it, in each of 4 voices and speeds",
     )
+    parser.add_argument("--n", type=int, default=200, help="with --set grammar: commands")
     parser.add_argument("--rate", type=int, default=None, help="espeak-ng words per minute")
     parser.add_argument("--rows", action="store_true", help="also print every utterance")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
@@ -181,6 +233,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def handle(args: argparse.Namespace, settings: object) -> int:
     from teachbot.speech.tts import SpeechUnavailable
 
+    if args.set.startswith("grammar"):
+        return _handle_grammar(args)
     try:
         result = evaluate_speech(
             HELDOUT_COMMANDS if args.set == "heldout" else COMMANDS,
@@ -208,3 +262,36 @@ def handle(args: argparse.Namespace, settings: object) -> int:
             flag = "REJ" if r["rejected"] else "ok "
             print(f"{flag} {r['confidence']:.3f}  {r['said']!r} -> {r['heard']!r}")
     return 0
+
+
+def _handle_grammar(args: argparse.Namespace) -> int:
+    from teachbot.speech.tts import SpeechUnavailable
+
+    if args.n < 1:
+        print("teachbot evaluate speech: --n must be >= 1", file=sys.stderr)
+        return 2
+    split = "heldout" if args.set == "grammar-heldout" else "dev"
+    commands = grammar_commands(args.n, split)
+    voices = [(args.voice, args.rate)] if args.voice else list(ROUND_TRIP_VOICES)
+    recogniser = conversation_recogniser()
+    table = []
+    for voice, rate in voices:
+        try:
+            result = evaluate_speech(commands, OUT_OF_GRAMMAR_50, voice=voice, rate=rate,
+                                     progress=not args.json, recogniser=recogniser)
+        except SpeechUnavailable as exc:
+            print(f"teachbot evaluate speech: {voice}: {exc}", file=sys.stderr)
+            continue
+        result.pop("rows")
+        table.append({"voice": voice, "rate": rate, **result})
+    if args.json:
+        print(json.dumps({"set": split, "commands": len(commands), "voices": table}))
+        return 0 if table else 2
+    print(f"{len(commands)} commands ({split} seed) and {len(OUT_OF_GRAMMAR_50)} "
+          "out-of-grammar sentences")
+    print("voice            rate  word acc  sentence  meaning  in-gram rej  out-gram rej")
+    for row in table:
+        print(f"{row['voice']:16} {row['rate'] or 175:4}  {row['word_accuracy']:8.3f}  "
+              f"{row['sentence_accuracy']:8.3f}  {row['meaning_accuracy']:7.3f}  "
+              f"{row['in_grammar_rejected']:11.3f}  {row['out_of_grammar_rejected']:12.3f}")
+    return 0 if table else 2
