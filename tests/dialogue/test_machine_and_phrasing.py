@@ -149,3 +149,17 @@ def test_arabic_noun_phrases_agree_and_keep_the_users_word():
     assert english.noun_phrase(type="cup", colour="red", word="mug", definite=True) == (
         "the red mug"
     )
+
+
+def test_drive_is_told_from_its_result(session):
+    from teachbot.types import BaseMotion, Command, Intent
+
+    turn = session.handle(
+        Command(text="turn left", language="en", intent=Intent.DRIVE, drive=BaseMotion("left", 90))
+    )
+    assert "imagined" in turn.reply and turn.action["name"] == "drive" and turn.action["ok"]
+    still = Session(KnowledgeStore("sqlite://"), ScriptedScene())
+    turn = still.handle(
+        Command(text="turn left", language="ar", intent=Intent.DRIVE, drive=BaseMotion("left"))
+    )
+    assert turn.action["cause"] == "no_base" and "عجلات" in turn.reply

@@ -39,6 +39,12 @@ def test_chat_script_json_lines(tmp_path, capsys):
     assert "kitchen" in capsys.readouterr().out
 
 
+def test_chat_machine_prints_the_state_diagram(capsys):
+    assert main(["chat", "--machine"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("stateDiagram-v2") and "classify_confirm --> teach_confirm" in out
+
+
 def test_chat_errors_exit_2(tmp_path, capsys):
     assert main(["chat", "--script", str(tmp_path / "nope.txt"), "--db", "sqlite://"]) == 2
     assert "no such file" in capsys.readouterr().err

@@ -16,7 +16,7 @@ from contextlib import AbstractContextManager
 from dataclasses import dataclass, field
 from typing import Any, Protocol, runtime_checkable
 
-from teachbot.types import ActionResult
+from teachbot.types import ActionResult, BaseMotion
 
 
 @dataclass(frozen=True)
@@ -89,6 +89,9 @@ class MotionPort(Protocol):
 
     def stop(self) -> None: ...
 
+    # Optional: ``drive(motion: BaseMotion) -> ActionResult`` for base motion by
+    # command; a port without it cannot drive (the reply says so).
+
 
 def as_result(value: object, name: str, target: str | None = None) -> ActionResult:
     """An :class:`ActionResult` for whatever a motion port returned.
@@ -143,6 +146,9 @@ class NoMotion:
 
     def put(self, place: str, obj: SeenObject | None = None) -> ActionResult:
         return self._no("put", place)
+
+    def drive(self, motion: BaseMotion) -> ActionResult:
+        return ActionResult("drive", False, "no_base", motion.direction)
 
     def stop(self) -> None:
         return None
@@ -342,6 +348,9 @@ class ScriptedScene:
         if result.ok:
             self.holding = None
         return result
+
+    def drive(self, motion: BaseMotion) -> ActionResult:
+        return self._act("drive", motion.direction)
 
     def stop(self) -> None:
         self.actions.append(("stop", ""))

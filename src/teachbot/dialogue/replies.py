@@ -256,6 +256,14 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "en": "I tried to {verb} {phrase} but {it} slipped.",
         "ar": "حاولت أن {verb} ({phrase}) لكن{h} انزلق{t}.",
     },
+    "cause_no_base": {
+        "en": "I have no wheels here, so I cannot move {where}.",
+        "ar": "ليس لي عجلات هنا، فلا أستطيع أن أتحرك {where}.",
+    },
+    "cause_bad_motion": {
+        "en": "I cannot move {where} that far in one go.",
+        "ar": "لا أستطيع أن أتحرك {where} بهذا القدر مرة واحدة.",
+    },
     "cause_unknown_place": {
         "en": "I do not know how to get {where}.",
         "ar": "لا أعرف كيف أصل {where}.",

@@ -54,7 +54,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--json",
         action="store_true",
         help="with --script: print one JSON object per turn "
-        "(utterance, language, intent, object, unknown_words, state, reply, learned)",
+        "(utterance, language, intent, object, unknown_words, state, reply, learned, "
+        "referent: the object under discussion {id, description, ...} or null, "
+        "action: the last action's result {name, target, ok, cause, imagined} or null)",
+    )
+    p.add_argument(
+        "--machine",
+        action="store_true",
+        help="print the dialogue's states and transitions as a Mermaid diagram and exit",
     )
     p.add_argument("--speaker", metavar="NAME", help="your name, stored with what you teach")
     memory = p.add_argument_group("memory (instead of chatting)")
@@ -100,6 +107,11 @@ def _script_lines(source: str) -> list[str]:
 def run(args: argparse.Namespace, settings: Settings) -> int:
     from teachbot.agent.controller import Controller
 
+    if args.machine:
+        from teachbot.dialogue.machine import describe
+
+        print(describe())
+        return 0
     if args.json and not args.script:
         print("teachbot chat: --json needs --script FILE", file=sys.stderr)
         return 2

@@ -7,6 +7,12 @@ speech) and times every ``respond`` call. Each script is run ``--repeats``
 times, each time with a fresh database, so learning turns (writes) are
 measured as often as questions (reads).
 
+It runs the conversation suite (issue 9): whole conversations in English
+and Arabic (``examples/dialogues/conversations/tuned.json``, the ones the
+dialogue was fixed against, and ``held_out.json``, never tuned on), each
+checked in the memory afterwards (which object got which label or place)
+and in its replies, and reports the share that goes right per language.
+
 It also runs the seed 000 learning test: a command the robot cannot carry
 out, the learning dialogue, then the same command again -- in the same
 session and after a restart on the same database file -- and counts how often
@@ -25,6 +31,9 @@ from pathlib import Path
 
 _PROJECT_ROOT = Path(__file__).resolve().parents[4]
 DEFAULT_SCRIPTS = Path("examples") / "dialogues"
+CONVERSATION_SETS = ("tuned", "held_out")
+#: Words a reply uses to claim an action happened (never after a failed one).
+CLAIMS = ("Here is", "I am holding", "I put", "I let", "I would", "I am pointing", "كنت سأ")
 TARGET_MS = 20.0
 
 #: (language, setup utterances that teach, the command to repeat, what a working reply contains).
@@ -195,6 +204,74 @@ def learning_test() -> dict[str, object]:
     }
 
 
+def _conversation_failures(convo: dict, turns: list, store: object) -> list[str]:
+    """Why one conversation went wrong (empty when it went right)."""
+    problems = []
+    for turn in turns:
+        if turn.error:
+            problems.append(f"internal error on {turn.utterance!r}")
+        action = turn.action
+        if action and not action["ok"] and any(c in turn.reply for c in CLAIMS):
+            problems.append(f"claims a failed action: {turn.reply!r}")
+        if action and action["ok"] and action["imagined"]:
+            if "imagined" not in turn.reply and "متخيل" not in turn.reply:
+                problems.append(f"imagined action told as real: {turn.reply!r}")
+    objects = store.objects()  # type: ignore[attr-defined]
+    for spec, expected in convo.get("labels", {}).items():
+        colour, shape = spec.split()
+        got = {o.type for o in objects if o.colour == colour and o.shape == shape}
+        if got != set(expected):
+            problems.append(f"{spec} labelled {sorted(got)}, expected {sorted(expected)}")
+    places = {o.type: o.place for o in objects if o.place}
+    for label, place in convo.get("places", {}).items():
+        if places.get(label) != place:
+            problems.append(f"{label} at {places.get(label)}, expected {place}")
+    for label in convo.get("no_place", []):
+        if label in places:
+            problems.append(f"{label} got a place ({places[label]}) nobody gave it")
+    for index, text in convo.get("contains", []):
+        if text not in turns[index].reply:
+            problems.append(f"turn {index} reply {turns[index].reply!r} lacks {text!r}")
+    for index, text in convo.get("absent", []):
+        if text in turns[index].reply:
+            problems.append(f"turn {index} reply {turns[index].reply!r} has {text!r}")
+    return problems
+
+
+def conversation_suite(folder: Path | None = None) -> dict[str, dict]:
+    """Share of conversations that go right, per set (tuned / held out) and language."""
+    from teachbot.agent.controller import Controller
+
+    folder = folder or _scripts_dir(None) / "conversations"
+    report: dict[str, dict] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in CONVERSATION_SETS:
+            path = folder / f"{name}.json"
+            if not path.is_file():
+                continue
+            convos = json.loads(path.read_text(encoding="utf-8"))["conversations"]
+            rows = []
+            for index, convo in enumerate(convos):
+                url = f"sqlite:///{tmp}/{name}{index}.db"
+                with Controller.open(url, scene="demo") as controller:
+                    turns = [controller.respond(line) for line in convo["lines"]]
+                    problems = _conversation_failures(convo, turns, controller.store)
+                rows.append(
+                    {"language": convo["language"], "lines": convo["lines"], "problems": problems}
+                )
+            per_language: dict[str, dict] = {}
+            for lang in sorted({r["language"] for r in rows}):
+                mine = [r for r in rows if r["language"] == lang]
+                right = sum(not r["problems"] for r in mine)
+                per_language[lang] = {
+                    "conversations": len(mine),
+                    "right": right,
+                    "share": round(right / len(mine), 3),
+                }
+            report[name] = {"per_language": per_language, "rows": rows}
+    return report
+
+
 def handle(args: argparse.Namespace, settings: object) -> int:
     from tqdm import tqdm
 
@@ -211,14 +288,34 @@ def handle(args: argparse.Namespace, settings: object) -> int:
         latency = measure_latency(scripts, repeats=args.repeats, progress=bar)
     warm = warm_session()
     learning = learning_test()
+    suite = conversation_suite(folder / "conversations")
     if args.json:
         print(
             json.dumps(
-                {"latency": latency, "warm_session": warm, "learning_test": learning},
+                {
+                    "latency": latency,
+                    "warm_session": warm,
+                    "learning_test": learning,
+                    "conversations": suite,
+                },
                 ensure_ascii=False,
             )
         )
         return 0
+    print("Conversation suite (issue 9: whole conversations, memory checked afterwards)")
+    print("| set | language | conversations | right | share |")
+    print("|---|---|---|---|---|")
+    for name, part in suite.items():
+        for lang, row in part["per_language"].items():
+            print(
+                f"| {name} | {lang} | {row['conversations']} | {row['right']} | "
+                f"{row['share']:.2f} |"
+            )
+    for name, part in suite.items():
+        for row in part["rows"]:
+            if row["problems"]:
+                print(f"  [{name} FAIL] {row['language']} {row['lines']}: {row['problems'][0]}")
+    print()
     print(
         f"Reply latency per turn ({len(scripts)} scripts x {args.repeats} runs, "
         f"target <= {TARGET_MS:g} ms)"
