@@ -103,7 +103,7 @@ def test_sim_scene_is_seen_and_fetched_through_the_skill():
         assert isinstance(controller.motion, SimMotion)
         turn = controller.respond("bring the blue object")
         outcome = controller.motion.outcomes[-1]
-        assert outcome["task"] == "bring the blue object"
+        assert outcome["task"] == "bring the blue mug"  # the kind the head camera saw
         assert turn.reply.startswith("Here is") == outcome["success"]
 
 

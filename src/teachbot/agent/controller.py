@@ -82,6 +82,7 @@ def seen_objects_from_regions(
                 area=share,
                 size="small" if share < small_below else "big" if share > big_above else None,
                 features=(index,),
+                kind=region.kind,
             )
         )
     return seen
@@ -151,6 +152,46 @@ class RegionPerception:
         if self.static or self.frame_key is not None:
             self._cache = objects
         return list(objects)
+
+
+class RgbdPerception(RegionPerception):
+    """A :class:`PerceptionPort` over a robot's head camera with depth: every
+    object standing on the floor or a table, black, white and grey included,
+    each with its 3-D kind (:func:`teachbot.vision.rgbd.regions_from_rgbd`).
+    Falls back to the colour extraction when no support plane is in view.
+    Regions touching the bottom edge (the robot's own base) are left out.
+
+    Parameters
+    ----------
+    robot : Robot
+        Anything with ``frame("scene", depth=True)`` and a ``time``.
+    min_area_fraction : float
+        Smallest object as a share of the frame.
+    """
+
+    def __init__(self, robot: Any, *, min_area_fraction: float = 0.0005) -> None:
+        super().__init__(lambda: robot.frame("scene", depth=False).rgb,
+                         min_area_fraction=min_area_fraction, frame_key=lambda: robot.time)
+        self.robot = robot
+
+    def visible_objects(self) -> list[SeenObject]:
+        if self._cache is not None and self.frame_key() == self._key:
+            return list(self._cache)
+        from teachbot.vision.rgbd import regions_from_rgbd
+        from teachbot.vision.segment import extract_regions
+
+        self._key = self.frame_key()
+        frame = self.robot.frame("scene", depth=True)
+        try:
+            regions = regions_from_rgbd(frame.rgb, frame.depth, frame.intrinsics, frame.pose)
+        except ValueError:  # no support plane in view
+            regions = extract_regions(frame.rgb, min_area_fraction=self.min_area_fraction)
+        h, w = frame.rgb.shape[:2]
+        regions = [r for r in regions if r.area >= self.min_area_fraction * h * w
+                   and r.bbox[1] + r.bbox[3] < h - 1]
+        self.regions = regions
+        self._cache = seen_objects_from_regions(regions, frame.rgb.shape)
+        return list(self._cache)
 
 
 class EnsembleAppearance:
@@ -256,7 +297,8 @@ def sim_perception(
     *, gl_backend: str | None = None, seed: int = 0, size: tuple[int, int] = (320, 240),
     min_area_fraction: float = 0.0005,
 ) -> tuple[RegionPerception, Any]:
-    """Perception of the MuJoCo simulation's head camera (a random everyday scene).
+    """Perception of the MuJoCo simulation's head camera with depth (a random
+    everyday scene of ``seed``), :class:`RgbdPerception`.
 
     Returns the perception port and the :class:`teachbot.robot.sim.world.SimWorld`
     (close it when done).
@@ -276,11 +318,7 @@ def sim_perception(
     except Exception as exc:  # MuJoCo / OpenGL set-up failures come in many types
         raise ValueError(f"simulation scene could not start: {type(exc).__name__}: {exc}") from exc
     # One frame per simulated instant: a turn asks several times.
-    perception = RegionPerception(
-        lambda: world.frame("scene", depth=False).rgb, frame_key=lambda: world.time,
-        min_area_fraction=min_area_fraction,
-    )
-    return perception, world
+    return RgbdPerception(world, min_area_fraction=min_area_fraction), world
 
 
 class SimMotion:
