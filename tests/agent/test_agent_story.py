@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from teachbot.agent import story_truth as tj
-from teachbot.agent.story import STEPS, StepResult, StoryResult, _Watched, definite_ar
+from teachbot.agent.story import STEPS, StepResult, StoryResult, definite_ar
+from teachbot.agent.story_ports import Watched
 
 
 def _masks():
@@ -65,7 +66,7 @@ def test_story_succeeds_only_when_every_step_succeeded():
 def test_watched_port_passes_calls_through_and_records_them():
     inner = SimpleNamespace(learn=lambda obj, label: f"learned {label}", holding=None)
     log = []
-    port = _Watched(inner, "appearance", log, lambda: 1.5)
+    port = Watched(inner, "appearance", log, lambda: 1.5)
     assert port.learn("o", "ball") == "learned ball"
     port.holding = "x"
     assert inner.holding == "x" and port.holding == "x"

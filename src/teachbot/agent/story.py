@@ -25,8 +25,6 @@ functions below (seeded sim controller, guided tracking, own views).
 
 from __future__ import annotations
 
-import inspect
-import json
 import math
 import time
 from collections.abc import Callable
@@ -37,6 +35,16 @@ from typing import Any
 import numpy as np
 
 from teachbot.agent import story_truth as truth_judge
+from teachbot.agent.story_figures import guided_learning, pid_step, qlearning_curve
+from teachbot.agent.story_ports import (
+    Call,
+    keep_track_policy,
+    open_sim_controller,
+    turn_action,
+    use_camera_appearance,
+    views_taken,
+    watch_ports,
+)
 from teachbot.config import Settings
 
 #: Step names in story order.
@@ -174,173 +182,6 @@ class StoryResult:
 
 
 # ---------------------------------------------------------------------------
-# Watching the ports: which object the dialogue really learned, recognised, moved
-
-
-@dataclass
-class Call:
-    port: str
-    method: str
-    args: tuple
-    result: Any
-    sim_time: float
-
-
-class _Watched:
-    """Passes every call to the wrapped port and records it (a seam, not a stand-in)."""
-
-    def __init__(self, inner: Any, port: str, log: list[Call], clock: Callable[[], float]):
-        object.__setattr__(self, "_inner", inner)
-        object.__setattr__(self, "_port", port)
-        object.__setattr__(self, "_log", log)
-        object.__setattr__(self, "_clock", clock)
-
-    def __getattr__(self, name: str) -> Any:
-        attr = getattr(self._inner, name)
-        if name.startswith("_") or not callable(attr):
-            return attr
-
-        def call(*args: Any, **kwargs: Any) -> Any:
-            result = attr(*args, **kwargs)
-            self._log.append(Call(self._port, name, args, result, self._clock()))
-            return result
-
-        return call
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        setattr(self._inner, name, value)
-
-
-# ---------------------------------------------------------------------------
-# Adapters to the parts' APIs (they change while the project grows)
-
-
-def _adapter_open(seed: int, db_url: str, settings: Settings, size: tuple[int, int]
-                  ) -> tuple[Any, Any, str]:
-    """A Controller on the seeded sim scene: ``(controller, world, how)``."""
-    from teachbot.agent.controller import Controller
-
-    gl = settings.sim.gl_backend or None
-    if "seed" in inspect.signature(Controller.open).parameters:
-        controller = Controller.open(db_url, scene="sim", seed=seed, gl_backend=gl)
-        world = getattr(controller, "world", None) or controller.motion.world
-        return controller, world, "Controller.open(scene='sim', seed)"
-    from teachbot.agent.controller import SimMotion, _ensemble_for, sim_perception
-    from teachbot.knowledge.store import KnowledgeStore
-
-    store = KnowledgeStore(db_url)
-    try:
-        perception, world = sim_perception(seed=seed, gl_backend=gl, size=size)
-    except ValueError:
-        store.close()
-        raise
-    controller = Controller(store, perception, motion=SimMotion(world),
-                            appearance=_ensemble_for(perception, store, db_url))
-    controller._closers = [store.close, world.close]
-    return controller, world, "Controller(sim_perception(seed))"
-
-
-def _adapter_watch(controller: Any, log: list[Call], clock: Callable[[], float]) -> str:
-    """Record the dialogue's calls on its appearance and motion ports."""
-    dialogue = getattr(controller, "dialogue", None)
-    done = []
-    for port in ("appearance", "motion"):
-        holder = dialogue if dialogue is not None and hasattr(dialogue, port) else None
-        if holder is None or getattr(holder, port) is None:
-            continue
-        setattr(holder, port, _Watched(getattr(holder, port), port, log, clock))
-        done.append(port)
-    return "+".join(done) or "none"
-
-
-def _adapter_action(turn: Any, calls: list[Call], motion: Any) -> dict | None:
-    """The turn's action ``{name, target, ok, cause}``: the dialogue's own when it
-    reports one, else the motion port's last call and outcome."""
-    data = turn.to_dict()
-    if isinstance(data.get("action"), dict):
-        return data["action"]
-    moves = [c for c in calls if c.port == "motion" and c.method not in ("stop",)]
-    if not moves:
-        return None
-    last = moves[-1]
-    result = last.result
-    if hasattr(result, "to_dict") and hasattr(result, "ok"):
-        return {**result.to_dict(), "name": getattr(result, "name", last.method)}
-    cause = None
-    outcomes = getattr(motion, "outcomes", None)
-    if outcomes:
-        cause = outcomes[-1].get("failure_cause")
-    target = getattr(last.args[0], "colour", None) if last.args else None
-    return {"name": last.method, "target": target, "ok": bool(result), "cause": cause}
-
-
-def _adapter_appearance(controller: Any, world: Any, db_url: str, n_views: int | None
-                        ) -> str:
-    """The robot learns from its own arm-camera views (CameraAppearance) when that
-    port exists; the controller's own appearance port is kept when it is one."""
-    try:
-        from teachbot.agent.recognition import CameraAppearance, RecognitionParams, ViewParams
-    except ImportError:
-        return "head-camera region (no CameraAppearance)"
-    dialogue = controller.dialogue
-    if isinstance(getattr(dialogue, "appearance", None), CameraAppearance):
-        return "CameraAppearance (the controller's)"
-    from teachbot.knowledge.appearance import appearance_path
-
-    store = controller.store
-
-    def colours_of(label: str) -> set[str | None]:
-        return {o.colour for o in store.objects(type=label, include_subtypes=False)}
-
-    views = ViewParams() if n_views is None else ViewParams(n_views=n_views)
-    port = CameraAppearance(controller.perception, colours_of=colours_of,
-                            path=appearance_path(db_url), robot=world,
-                            params=RecognitionParams(views=views))
-    dialogue.appearance = controller.appearance = port
-    return "CameraAppearance (installed by the story)"
-
-
-def _adapter_views(controller: Any) -> dict:
-    """How many own views the appearance port took at its last look."""
-    port = controller.dialogue.appearance
-    port = getattr(port, "_inner", port)
-    views = getattr(port, "last_views", None)
-    if views is None:
-        return {"how": f"one view ({type(port).__name__} takes no views of its own)",
-                "views": 1}
-    return {"how": type(port).__name__, "views": len(views.rois), "frames": views.frames,
-            "ok": bool(views.ok), "cause": views.cause}
-
-
-def _adapter_track_policy(controller: Any, learner: Any) -> str:
-    """Keep the person-taught Q-table in the memory, and hand it to the tracking
-    skill when the motion port takes one."""
-    where = []
-    store = controller.store
-    if hasattr(store, "save_policy"):
-        store.save_policy("tracking", learner.to_table(), {"taught_by": "story person"})
-        where.append("saved in the memory as 'tracking'")
-    motion = getattr(controller.dialogue, "motion", None)
-    motion = getattr(motion, "_inner", motion)
-    if hasattr(motion, "set_track_policy"):
-        motion.set_track_policy(learner)
-        where.append("used by the tracking skill")
-    else:
-        where.append("the tracking skill acts with its own default table")
-    return "; ".join(where)
-
-
-def _plain(value: Any) -> Any:
-    if hasattr(value, "to_dict"):
-        return value.to_dict()
-    try:
-        json.dumps(value)
-        return value
-    except TypeError:
-        return repr(value)
-
-
-# ---------------------------------------------------------------------------
 # The story context and its helpers
 
 
@@ -381,13 +222,13 @@ class StoryContext:
         db = out / "memory.db"
         for suffix in ("", "-wal", "-shm", ".appearance.npz"):
             Path(f"{db}{suffix}").unlink(missing_ok=True)
-        self.controller, self.world, how = _adapter_open(
+        self.controller, self.world, how = open_sim_controller(
             params.seed, f"sqlite:///{db}", settings, params.size)
         self.adapters["controller"] = how
-        self.adapters["appearance"] = _adapter_appearance(
+        self.adapters["appearance"] = use_camera_appearance(
             self.controller, self.world, f"sqlite:///{db}",
             params.views if params.views else (3 if params.quick else None))
-        self.adapters["watch"] = _adapter_watch(self.controller, self.calls,
+        self.adapters["watch"] = watch_ports(self.controller, self.calls,
                                                 lambda: self.world.time)
         from teachbot.language import Lexicon
 
@@ -418,7 +259,7 @@ class StoryContext:
         index = len(self.turns)
         log = TurnLog(index=index, step=step, utterance=utterance, language=turn.language,
                       reply=turn.reply, intent=turn.intent, state=turn.state,
-                      action=_adapter_action(turn, calls, getattr(self.controller, "motion",
+                      action=turn_action(turn, calls, getattr(self.controller, "motion",
                                                                    None)),
                       wall_seconds=round(time.perf_counter() - wall0, 3),
                       sim_time=round(self.world.time, 3), error=turn.error)
@@ -560,7 +401,7 @@ def step_teach(ctx: StoryContext) -> StepResult:
             calls = calls + more
         verdict = _learned_by_truth(ctx, calls, who)
         ctx.settle("teach")
-        verdict["views"] = _adapter_views(ctx.controller)
+        verdict["views"] = views_taken(ctx.controller)
         if verdict["ok"] and verdict["views"].get("ok") is False:
             verdict.update(ok=False, cause=f"no own views ({verdict['views']['cause']})")
         detail[lang] = verdict
@@ -701,45 +542,6 @@ def step_recognise(ctx: StoryContext) -> StepResult:
                       detail=detail)
 
 
-def guided_learning(*, budget: int | None, seed: int, language: str = "en",
-                    max_episodes: int = 20, quick: bool = False) -> dict:
-    """Seed 000's interactive Q-learning in the simulator: the arm camera centres an
-    object while a scripted person says where to move and "good" / "bad"
-    (:mod:`teachbot.robot.sim.guided`); episodes until the greedy policy is
-    optimal for the camera as mounted. None when that part is missing."""
-    try:
-        from teachbot.control.guidance import MountedStateModel, WordTeacher, run_guided_episode
-        from teachbot.control.qlearning import Action, QLearner, greedy_is_optimal
-        from teachbot.robot.sim.guided import GuidedSimConfig, make_env
-    except ImportError:
-        return {}
-    config = GuidedSimConfig(budget=budget, language=language, max_episodes=max_episodes)
-    if quick:
-        config = GuidedSimConfig(budget=budget, language=language, max_episodes=max_episodes,
-                                 max_steps=20)
-    env = make_env(config)
-    try:
-        learner = QLearner(alpha=config.alpha, gamma=config.gamma, seed=seed)
-        teacher = WordTeacher(threshold=config.threshold, budget=config.budget,
-                              language=language, seed=10_000 + seed)
-        model = MountedStateModel(config.threshold, {k: Action(k) for k in range(1, 6)})
-        rewards, optimal, guided = [], [], 0
-        for episode in range(1, config.max_episodes + 1):
-            log = run_guided_episode(env, learner, model, teacher, seed=seed * 100_003 + episode)
-            if episode == 1:
-                model = MountedStateModel(config.threshold, log.right_action)
-            rewards.append(round(float(log.total_reward), 3))
-            guided += log.guided_steps
-            optimal.append(bool(greedy_is_optimal(learner, model)))
-            if optimal[-1]:
-                break
-    finally:
-        env.close()
-    return {"reward": rewards, "optimal": optimal, "guided_steps": guided,
-            "first_optimal_episode": optimal.index(True) + 1 if True in optimal else None,
-            "words": list(teacher.said), "learner": learner}
-
-
 def step_track(ctx: StoryContext) -> StepResult:
     if not ctx.cast:
         return StepResult("track", False, "nothing_taught")
@@ -747,7 +549,7 @@ def step_track(ctx: StoryContext) -> StepResult:
     lesson = guided_learning(budget=20, seed=ctx.params.seed, quick=ctx.params.quick)
     learner = lesson.pop("learner", None)
     ctx.guided = lesson
-    policy = _adapter_track_policy(ctx.controller, learner) if learner is not None else None
+    policy = keep_track_policy(ctx.controller, learner) if learner is not None else None
     if lesson:
         words = lesson["words"]
         ctx.progress(f"    person: {' '.join(words[:16])}{' ...' if len(words) > 16 else ''}"
@@ -835,108 +637,6 @@ STEP_FUNCTIONS: dict[str, Callable[[StoryContext], StepResult]] = {
     "describe": step_describe, "teach": step_teach, "recognise": step_recognise,
     "track": step_track, "carry": step_carry, "speech": step_speech,
 }
-
-
-# ---------------------------------------------------------------------------
-# Figures: the Q-learning curve and the PID step response
-
-
-def qlearning_curve(*, episodes: int = 60, seed: int = 0) -> dict:
-    """Reward per episode of the seed's interactive Q-learning, with and without a
-    (simulated) teacher's guidance, on the tracking environment."""
-    from teachbot.control.qlearning import (
-        QLearner,
-        SeedStateModel,
-        SimulatedTeacher,
-        greedy_is_optimal,
-        run_episode,
-    )
-    from teachbot.control.tracking_env import TrackingEnv
-
-    out: dict[str, Any] = {"episodes": episodes, "source": "control.tracking_env (abstract)"}
-    for name, guided in (("guided", True), ("unguided", False)):
-        env, model = TrackingEnv(threshold=0.1), SeedStateModel(threshold=0.1)
-        learner = QLearner(seed=seed)
-        teacher = SimulatedTeacher(threshold=0.1, budget=200, seed=seed) if guided else None
-        rewards, optimal = [], []
-        for k in range(1, episodes + 1):
-            log = run_episode(env, learner, model, teacher=teacher, seed=seed * 100_003 + k)
-            rewards.append(round(log.total_reward, 3))
-            optimal.append(bool(greedy_is_optimal(learner, model)))
-        first = optimal.index(True) + 1 if True in optimal else None
-        out[name] = {"reward": rewards, "optimal": optimal, "first_optimal_episode": first}
-    return out
-
-
-def _adapter_servo_gains(plant: Any, dt: float) -> tuple[tuple[float, float, float], str]:
-    """The project's tuned servo gains: the stored ones of the joint servo loop when
-    it exists, else a short run of the tuner."""
-    try:
-        from teachbot.control.servo_loop import TUNED_SERVO_GAINS
-
-        return tuple(TUNED_SERVO_GAINS), "control.servo_loop.TUNED_SERVO_GAINS"
-    except ImportError:
-        from teachbot.control.tuning import tune_pid
-
-        return tune_pid(plant, dt=dt, maxiter=15).gains, "control.tuning.tune_pid"
-
-
-def sim_joint_step(settings: Settings, *, joint: str = "yaw", step: float = 0.1,
-                   duration: float = 0.3) -> dict | None:
-    """Step response of one simulated arm joint under the servo loop the
-    simulator runs (physics rate), normalised to a unit step; None if the
-    simulator cannot start here."""
-    from teachbot.robot.sim.world import SimWorld
-
-    try:
-        world = SimWorld(gl_backend=settings.sim.gl_backend or None)
-    except Exception:  # MuJoCo / GL start-up errors come in many types
-        return None
-    with world:
-        q0 = world.joint_states().positions[joint]
-        world.set_joint_targets({joint: q0 - step})
-        dt = float(world.model.opt.timestep)
-        t, y = [0.0], [0.0]
-        for k in range(1, round(duration / dt) + 1):
-            world.step(1)
-            t.append(round(k * dt, 5))
-            y.append(round((q0 - world.joint_states().positions[joint]) / step, 4))
-        return {"t": t[::2], "y": y[::2], "mode": getattr(world, "mode", "?"), "joint": joint}
-
-
-def pid_step(settings: Settings | None = None, *, dt: float = 0.001, duration: float = 0.3
-             ) -> dict:
-    """Unit step of the servo plant 400/(s^2+50s) under the tuned PID and the seed's
-    gains (sampled loop), and of a simulated joint when the simulator runs."""
-    from teachbot.control.servo import servo_plant, step_metrics
-    from teachbot.control.tuning import simulate_step
-
-    plant = servo_plant()
-    gains, source = _adapter_servo_gains(plant, dt)
-    limits = (-10.0, 10.0)
-    t, y, _ = simulate_step(gains, plant, dt=dt, duration=duration, output_limits=limits)
-    seed_gains = (5.8, 0.041, 4.98)
-    _, ys, _ = simulate_step(seed_gains, plant, dt=dt, duration=duration, output_limits=limits)
-    keep = slice(None, None, 2)
-    metrics = step_metrics(t, y, final_value=1.0).as_dict()
-    out = {"dt": dt, "tuned_gains": [round(g, 4) for g in gains], "gains_from": source,
-           "tuned_metrics": {k: round(float(v), 4) for k, v in metrics.items()},
-           "t": t[keep].round(4).tolist(), "tuned": y[keep].round(4).tolist(),
-           "seed_gains": list(seed_gains), "seed": ys[keep].round(4).tolist(), "extra": {}}
-    step = 0.1
-    joint = sim_joint_step(settings or Settings(), step=step)
-    if joint is not None:
-        label = f"MuJoCo {joint['joint']} joint, {step:g} rad step (mode {joint['mode']})"
-        out["extra"][label] = {"t": joint["t"], "y": joint["y"]}
-        # The same step size on the model: |u| <= 10 saturates a unit step far more.
-        scaled = (limits[0] / step, limits[1] / step)
-        tm, ym, _ = simulate_step(gains, plant, dt=dt, duration=duration, output_limits=scaled)
-        out["extra"][f"model, tuned gains, {step:g} rad step"] = {
-            "t": tm[keep].round(4).tolist(), "y": ym[keep].round(4).tolist()}
-        n = min(len(joint["y"]), len(ym[keep]))
-        out["sim_vs_model_max_error"] = round(float(np.max(np.abs(
-            np.asarray(joint["y"][:n]) - ym[keep][:n]))), 4)
-    return out
 
 
 # ---------------------------------------------------------------------------
