@@ -176,6 +176,7 @@ def main() -> None:
     parser.add_argument("--extra", type=int, default=300, help="learned concepts to add")
     parser.add_argument("--objects", type=int, default=20000, help="objects for the transfer rows")
     parser.add_argument("--salvage-trials", type=int, default=10, help="one damaged page each")
+    parser.add_argument("--salvage-seed", type=int, default=14, help="which pages are damaged")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as folder:
         url = f"sqlite:///{folder}/bench.db"
@@ -225,7 +226,7 @@ def main() -> None:
         }
         store.close()
         transfer = transfer_rows(folder, args.objects)
-        trials = salvage_trials(folder, args.salvage_trials)
+        trials = salvage_trials(folder, args.salvage_trials, args.salvage_seed)
     print(
         f"network: {n_concepts} concepts; create+seed {create_ms:.0f} ms, reopen {reopen_ms:.1f} ms"
     )
