@@ -34,8 +34,11 @@ from teachbot.knowledge.vocabulary import (
 from teachbot.language import arabic, english
 
 LANGUAGES = ("en", "ar")
-# The index of the seed vocabulary, built once per process (see Lexicon._restore).
-_SEED_INDEX: dict[int, tuple] = {}
+# Indexes of vocabularies already built in this process, by their entries (the
+# seed vocabulary, or entries read back from the knowledge store): building one
+# costs ~15 ms, copying it ~0.2 ms (see Lexicon._restore).
+_SEED_INDEX: dict[tuple, tuple] = {}
+_INDEX_CACHE_SIZE = 4
 # Kinds the Arabic stem / root fallback may guess; verbs and question words are
 # short and closed, a guessed root there does more harm than good.
 _STEMMABLE_KINDS = frozenset({"colour", "shape", "type", "place", "size"})
@@ -142,11 +145,17 @@ class Lexicon:
     _noun_lines: dict[tuple[str, str], int] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        cached = _SEED_INDEX.get(id(self.entries)) if self.entries is SEED_VOCABULARY else None
+        try:
+            key: tuple | None = tuple(self.entries)
+            cached = _SEED_INDEX.get(key)
+        except TypeError:  # unhashable entries: validated (and refused) by the build
+            key, cached = None, None
         if cached is None:
             self._build_index()
-            if self.entries is SEED_VOCABULARY:
-                _SEED_INDEX[id(self.entries)] = self._snapshot()
+            if key is not None:
+                if len(_SEED_INDEX) >= _INDEX_CACHE_SIZE:
+                    _SEED_INDEX.pop(next(iter(_SEED_INDEX)))
+                _SEED_INDEX[key] = self._snapshot()
         else:
             self._restore(cached)
         self._learned_kinds = {}
