@@ -368,3 +368,10 @@ def test_correction_is_a_no_with_the_right_name(text, concept, word):
 def test_it_is_a_can_keeps_the_can():
     command = parse("it is a can", LEXICON)
     assert (command.intent, command.object.type) == (Intent.TEACH, "can")
+
+
+def test_warm_up_loads_the_noun_dictionary():
+    from teachbot.language import english, warm_up
+
+    warm_up()
+    assert english.dictionary_noun("stapler") and not english.dictionary_noun("quickly")

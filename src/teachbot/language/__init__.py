@@ -7,10 +7,12 @@ Public interface::
     lexicon = Lexicon(learned=[("zorb", "en", "ball")])    # + learned words
     parse("bring the zorb", lexicon)
     lexicon.gender("ball")                                  # "f" (كرة); guess_gender for new words
+    warm_up()                       # load the English noun dictionary before the first turn
 """
 
 from teachbot.language.arabic import dual, guess_gender, sound_plural
 from teachbot.language.detect import detect_language
+from teachbot.language.english import warm_up
 from teachbot.language.lexicon import Lexicon, Sense
 from teachbot.language.parser import parse
 
@@ -22,4 +24,5 @@ __all__ = [
     "guess_gender",
     "parse",
     "sound_plural",
+    "warm_up",
 ]

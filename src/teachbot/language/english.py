@@ -103,6 +103,12 @@ def dictionary_noun(word: str) -> bool:
     return "NOUN" in getAllLemmas(word) or "PROPN" in getAllLemmas(word)
 
 
+def warm_up() -> None:
+    """Load lemminflect's tables now (about 0.5 s once per process), so the first
+    open-vocabulary word of a conversation does not pay for it."""
+    dictionary_noun("house")
+
+
 # Function words. They are never reported as unknown.
 DETERMINERS = frozenset(
     "the a an some any my your our his her their its every each all another other".split()
