@@ -40,6 +40,13 @@ Before these rules, two whole-utterance forms (issue 9 section 7):
   ``Intent.DRIVE`` with ``target_place`` set and ``drive`` None (the skill
   drives there); "go to the kitchen" alone is the same one-step command.
 
+* corrections: "it's not an apple, it's a tomato", "that is not a cup but a
+  bottle", ليست تفاحة بل كرة -> ``Intent.NO`` with the right name in ``object``
+  (as "no, it is a ball").
+
+A colour word before a noun or a shape is the colour ("the orange circle":
+colour orange, word "circle"; "the orange" alone is the fruit).
+
 Verbs read by what follows them: "take / grab X to PLACE" (خذ ... إلى) is
 bring with ``target_place``; "leave / put / hang X in PLACE" (اترك / ضع / علق)
 is put; "leave it" alone is release. An aside before a comma ("I'm cold,
