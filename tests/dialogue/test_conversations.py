@@ -157,3 +157,23 @@ def test_arabic_pronoun_verbs_resolve_to_the_referent(bot):
     assert "كنت سأضعه" in turns[4].reply
     assert labels(bot, "blue", "square") == {"cube"}
     assert labels(bot, "red", "circle") == set()
+
+
+def test_an_unknown_household_noun_is_learned_then_the_command_is_done(bot):
+    from teachbot.types import Command, Intent, ObjectDescription
+
+    # The parser's open vocabulary: "bring me the phone" -> bring, head noun "phone".
+    phone = Command(
+        text="bring me the phone",
+        language="en",
+        intent=Intent.BRING,
+        object=ObjectDescription(word="phone"),
+        unknown_words=["phone"],
+    )
+    turn = bot.dialogue.handle(phone)
+    assert "do not know what a phone looks like" in turn.reply
+    assert turn.state.startswith("learn_") and "meaning" not in turn.reply
+    turns = talk(bot, "a device", "blue", "square", "for calling")
+    assert turns[-1].state == "idle", [t.reply for t in turns]
+    assert bot.store.has_concept("phone") and "phone" in turns[-1].reply
+    assert turns[-1].action is not None and turns[-1].action["target"] == "o2"

@@ -268,6 +268,10 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "en": "I do not know how to get {where}.",
         "ar": "لا أعرف كيف أصل {where}.",
     },
+    "unknown_look": {
+        "en": "I do not know what {phrase} looks like yet, so let me learn {it}.",
+        "ar": "لا أعرف بعد شكل {phrase}، فدعني أتعلم{h}.",
+    },
     "in_view": {"en": "{phrase} is here, {where}.", "ar": "{phrase} هنا، {where}."},
 }
 

@@ -119,6 +119,8 @@ def route(ctx: Session, command: Command) -> str:
     intent = command.intent
     obj = command.object
     needs_object = intent in (*act.OBJECT_VERBS, Intent.WHERE, Intent.WHAT_COLOUR)
+    if needs_object and act.names_an_unknown_object(ctx, command):
+        return act.unknown_object(ctx, command)  # "bring me the phone": learn what a phone is
     if (
         command.unknown_words
         and obj.type is None

@@ -84,6 +84,45 @@ def answer(ctx: Session, command: Command) -> str | None:
     return start(ctx, merged)
 
 
+def names_an_unknown_object(ctx: Session, command: Command) -> bool:
+    """True when the object is a noun the robot has no concept for ("bring me the
+    phone": the parser's head noun in ``object.word``, or a type not in memory)."""
+    desc = command.object
+    if desc.type is not None:
+        return desc.word is not None and not ctx.store.has_concept(desc.type)
+    if not desc.word:
+        return False
+    return ctx.store.concept_for_word(desc.word, command.language) is None
+
+
+def unknown_object(ctx: Session, command: Command) -> str:
+    """Say the robot does not know what the thing looks like, and learn it (seed 000),
+    then carry out the command."""
+    from teachbot.dialogue.flows import learn
+
+    desc = command.object
+    surface = desc.word or desc.type or ""
+    name = desc.type or learn.concept_id(surface, command.language)
+    retry = replace(
+        command,
+        object=replace(desc, type=name),
+        unknown_words=[w for w in command.unknown_words if w != surface],
+    )
+    learning = learn.Learning(
+        name=name,
+        surface=surface,
+        language=ctx.language,
+        retry=retry,
+        colour=desc.colour,
+        shape=desc.shape,
+        is_new=True,
+    )
+    learning.asked.add("type")
+    noun = ctx.noun(name, word=surface if ctx.language == "ar" else None)
+    lead = ctx.say("unknown_look", noun, phrase=ctx.phrase(type=name, word=surface, definite=False))
+    return lead + " " + learn.next_question(ctx, learning)
+
+
 def ask_missing(ctx: Session, command: Command) -> str:
     ctx.wait("syntax_missing", Missing(retry=command, missing="object"))
     verb = str(command.intent.value)
