@@ -73,14 +73,17 @@ def plot_qlearning(curve: dict, path: Path) -> Path:
         if name not in curve:
             continue
         rewards = curve[name]["reward"]
-        line, = ax.plot(range(1, len(rewards) + 1), rewards, label=name)
         first = curve[name].get("first_optimal_episode")
+        note = f"optimal after {first} episodes" if first else \
+            f"not optimal within {len(rewards)} episodes"
+        line, = ax.plot(range(1, len(rewards) + 1), rewards, marker=".",
+                        label=f"{name} ({note})")
         if first:
             ax.axvline(first, color=line.get_color(), ls=":", lw=1)
     ax.set_xlabel("episode")
     ax.set_ylabel("total reward")
-    ax.set_title(f"interactive Q-learning, seed 000 ({curve.get('source', '')}); "
-                 "dotted: greedy policy first optimal", fontsize=9)
+    ax.set_title(f"interactive Q-learning, seed 000 §2D\n({curve.get('source', '')}; "
+                 "dotted: greedy policy first optimal)", fontsize=9)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
@@ -154,6 +157,19 @@ def _turn_rows(turns: list[dict]) -> str:
     return "\n".join(rows)
 
 
+def _guidance(data: dict) -> str:
+    """The person's guidance words while the robot learned to centre (track step)."""
+    track = next((s for s in data["steps"] if s["name"] == "track"), None)
+    lesson = (track or {}).get("detail", {}).get("guided_learning") or {}
+    words = lesson.get("words")
+    if not words:
+        return ""
+    shown = " ".join(words[:60]) + (" ..." if len(words) > 60 else "")
+    return (f"<p dir='auto'>What the person said while the robot learned ({len(words)} words, "
+            f"{lesson.get('guided_steps')} moves guided): <i>{_e(shown)}</i><br>"
+            f"Taught table: {_e(track['detail'].get('taught_policy'))}.</p>")
+
+
 def write_report(result: Any, out: str | Path) -> Path:
     """Write ``index.html`` (and its figures and ``story.json``) for a story result.
 
@@ -216,6 +232,7 @@ simulator's ground truth, not by what the robot believes.</p>
 <img src="{figures['map']}" alt="map of the table before and after">
 <h2>Q-learning</h2>
 {f'<img src="{figures["qlearning"]}" alt="Q-learning curve">' if "qlearning" in figures else ""}
+{_guidance(data)}
 <h2>PID step response</h2>
 {f'<img src="{figures["pid"]}" alt="PID step response">' if "pid" in figures else ""}
 <p>Tuned gains {_e(pid.get('tuned_gains'))} (from {_e(pid.get('gains_from'))}); unit-step
