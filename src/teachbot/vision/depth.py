@@ -151,12 +151,15 @@ def point_cloud(depth: np.ndarray, k: Intrinsics, pose: np.ndarray) -> np.ndarra
     d = check_depth(depth)
     p = check_pose(pose)
     h, w = d.shape
+    r = p[:3, :3].astype(np.float32)
     u = (np.arange(w, dtype=np.float32) - k.cx) / k.fx
     v = (np.arange(h, dtype=np.float32) - k.cy) / k.fy
-    valid = np.isfinite(d) & (d > 0)
-    z = np.where(valid, d, np.nan).astype(np.float32)
-    cam = np.stack(np.broadcast_arrays(u[None, :] * z, v[:, None] * z, z), axis=-1)
-    return (cam @ p[:3, :3].T.astype(np.float32) + p[:3, 3].astype(np.float32)).astype(np.float32)
+    # world ray of each pixel for unit z-depth: R @ (u, v, 1)
+    rays = u[None, :, None] * r[:, 0] + (v[:, None, None] * r[:, 1] + r[:, 2])
+    with np.errstate(invalid="ignore"):
+        z = np.where(d > 0, d, np.nan).astype(np.float32)
+    z[~np.isfinite(z)] = np.nan
+    return z[..., None] * rays + p[:3, 3].astype(np.float32)
 
 
 def fit_support_plane(points: np.ndarray, params: DepthParams) -> Plane:
@@ -170,7 +173,8 @@ def fit_support_plane(points: np.ndarray, params: DepthParams) -> Plane:
     """
     if params.plane == "known":
         return Plane((0.0, 0.0, 1.0), params.plane_height)
-    flat = points.reshape(-1, 3)
+    # every other pixel in both directions is plenty for a plane and 4x faster
+    flat = points[::2, ::2].reshape(-1, 3)
     flat = flat[np.isfinite(flat[:, 0])]
     near = flat[np.abs(flat[:, 2] - params.plane_height) < params.plane_search]
     if len(near) < 3:
@@ -180,7 +184,7 @@ def fit_support_plane(points: np.ndarray, params: DepthParams) -> Plane:
         )
     rng = np.random.default_rng(params.seed)
     if len(near) > params.ransac_samples:
-        near = near[rng.choice(len(near), params.ransac_samples, replace=False)]
+        near = near[rng.integers(0, len(near), params.ransac_samples)]
     cos_tilt = np.cos(np.radians(params.max_tilt_deg))
     # all RANSAC rounds at once: one triple of points per round
     tri = near[rng.integers(0, len(near), size=(params.ransac_iterations, 3))]

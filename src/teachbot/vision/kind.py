@@ -77,6 +77,19 @@ class KindParams:
     else at least 30; a ball is 60 mm across, a sphere at most 55; a mug 55 mm
     across with a handle, a cylinder at most 50; a cube's three sides are
     equal, a box's longest and shortest differ by at least 10 mm.
+
+    Attributes
+    ----------
+    top_band : points within this of the top are the top face.
+    min_points : fewer points give ``"unknown"``.
+    round_rms, round_height : a sphere fit this good (RMS), with the height
+        equal to the diameter within ``round_height``, is a round object.
+    section_rms, section_height, banana_aspect : a long object (length / width
+        at least ``banana_aspect``) whose cross-section is a circle (RMS) as
+        wide as it is high (within ``section_height``) is a banana.
+    ball_diameter, disc_height, can_height, mug_diameter, handle_reach,
+    triangle_fill, round_side_rms, max_round_radius, cube_spread :
+        the borders between kinds named above (see :func:`classify_kind`).
     """
 
     top_band: float = 0.003
@@ -84,6 +97,7 @@ class KindParams:
     round_rms: float = 0.0005
     round_height: float = 0.003
     section_rms: float = 0.001
+    section_height: float = 0.005
     banana_aspect: float = 2.0
     ball_diameter: float = 0.0575
     disc_height: float = 0.0275
@@ -282,7 +296,7 @@ def classify_kind(f: KindFeatures, params: KindParams | None = None) -> tuple[st
         conf = _margin(f.sphere_rms, k.round_rms, k.round_rms) * _margin(d, k.ball_diameter, 0.004)
         return ("ball" if d >= k.ball_diameter else "sphere"), conf
     aspect = f.length / f.width if f.width > 0 else 0.0
-    lying_round = abs(2 * f.section_radius - f.height) < k.round_height
+    lying_round = abs(2 * f.section_radius - f.height) < k.section_height
     if aspect >= k.banana_aspect and f.section_rms < k.section_rms and lying_round:
         return "banana", _margin(f.section_rms, k.section_rms, k.section_rms)
     if f.height >= k.can_height:

@@ -276,7 +276,7 @@ def _objects_on(part: np.ndarray, points: np.ndarray, depth: np.ndarray, plane: 
     for label in range(1, n):
         pix = labels == label
         pts = points[pix]
-        pixel = float(np.median(depth[pix])) / k.fx
+        pixel = float(np.mean(depth[pix])) / k.fx
         m = _measure(pts, plane, pixel, params)
         if m is not None and m[0].height >= params.min_object_height:
             measured[label] = (pix, pts, m[0], m[1])

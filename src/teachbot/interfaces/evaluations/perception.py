@@ -116,7 +116,9 @@ def score_frame(scene, truth_masks: dict[str, np.ndarray], regions, *, min_pixel
     truth = {n: m for n, m in truth_masks.items() if m.sum() >= min_pixels}
     shape = next(iter(truth_masks.values())).shape if truth_masks else (0, 0)
     masks = [r.mask_in_frame(shape) for r in regions]
-    matched, false_pos = match_regions(truth, masks)
+    matched, _ = match_regions(truth, masks)
+    # a false positive covers no object at all (a sliver under min_pixels is still one)
+    _, false_pos = match_regions(truth_masks, masks)
     rows = []
     for name, m in truth.items():
         obj = scene.get(name)
