@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 from teachbot.control.pid import IncrementalPID, PositionalPID
 from teachbot.control.servo_loop import (
+    TUNED_INCREMENTAL_GAINS,
     TUNED_SERVO_GAINS,
     JointServoLoop,
     ServoLoopConfig,
@@ -16,8 +17,11 @@ from teachbot.control.servo_loop import (
 )
 
 
-def test_the_stored_gains_are_what_the_tuner_finds():
-    assert retune() == pytest.approx(TUNED_SERVO_GAINS, rel=1e-6)
+@pytest.mark.parametrize("form, gains", [("positional", TUNED_SERVO_GAINS),
+                                         ("incremental", TUNED_INCREMENTAL_GAINS)])
+def test_the_stored_gains_are_what_the_tuner_finds(form, gains):
+    assert retune(form=form) == pytest.approx(gains, rel=1e-6)
+    assert ServoLoopConfig.tuned(form).make_pid().kp == gains[0]
 
 
 def test_each_joint_runs_its_own_pid_of_the_chosen_form():

@@ -26,7 +26,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from teachbot.control.pid import IncrementalPID, PositionalPID
 
-__all__ = ["TUNED_SERVO_GAINS", "TUNER_OPTIONS", "JointServoLoop", "ServoLoopConfig", "retune"]
+__all__ = [
+    "TUNED_INCREMENTAL_GAINS",
+    "TUNED_SERVO_GAINS",
+    "TUNER_OPTIONS",
+    "JointServoLoop",
+    "ServoLoopConfig",
+    "retune",
+]
 
 PIDForm = Literal["positional", "incremental"]
 
@@ -38,8 +45,14 @@ TUNER_OPTIONS: dict[str, object] = {
 
 TUNED_SERVO_GAINS: tuple[float, float, float] = (99.79603008163825, 786.2463888662403,
                                                   0.69241837521823)
-"""``(Kp, Ki [1/s], Kd [s])`` found by the tuner with :data:`TUNER_OPTIONS` on 400/(s^2+50s).
-Unit step: rise 20.2 ms, overshoot 1.80 %, 2 % settling 32.6 ms."""
+"""``(Kp, Ki [1/s], Kd [s])`` found by the tuner with :data:`TUNER_OPTIONS` on 400/(s^2+50s)
+for the positional form. Unit step: rise 20.2 ms, overshoot 1.80 %, 2 % settling 32.6 ms."""
+
+TUNED_INCREMENTAL_GAINS: tuple[float, float, float] = (30.6692279859036, 999.9999999999998,
+                                                        0.24462155250070533)
+"""The same tuning for the incremental form (eq. 10): under ``|u| <= 10`` it loses the
+clamped part of each P increment, so it needs other gains (the positional ones give a
+258 ms rise). Unit step: rise 29.5 ms, overshoot 1.25 %, 2 % settling 44.9 ms."""
 
 
 @dataclass(frozen=True)
@@ -49,7 +62,8 @@ class ServoLoopConfig:
     Attributes
     ----------
     kp, ki, kd : float
-        PID gains in continuous units (``ki`` 1/s, ``kd`` s); the tuner's by default.
+        PID gains in continuous units (``ki`` 1/s, ``kd`` s); the tuner's for the
+        positional form by default (:meth:`tuned` picks them per form).
     dt : float
         Sample time, seconds (1 kHz).
     u_limit : float
@@ -76,6 +90,12 @@ class ServoLoopConfig:
             raise ValueError(f"form must be 'positional' or 'incremental', got {self.form!r}")
         if not self.u_limit > 0:
             raise ValueError(f"u_limit must be positive, got {self.u_limit!r}")
+
+    @classmethod
+    def tuned(cls, form: PIDForm = "positional") -> ServoLoopConfig:
+        """The loop of ``form`` with the tuner's gains for that form."""
+        gains = TUNED_SERVO_GAINS if form == "positional" else TUNED_INCREMENTAL_GAINS
+        return cls(*gains, form=form)
 
     def make_pid(self) -> PositionalPID | IncrementalPID:
         """A fresh controller of this form and these gains."""
@@ -131,7 +151,8 @@ class JointServoLoop:
 def retune(**overrides: object) -> tuple[float, float, float]:
     """Run the tuner with :data:`TUNER_OPTIONS` (plus ``overrides``) on the seed's plant.
 
-    About 6 s; ``retune() == TUNED_SERVO_GAINS`` up to float round-off.
+    About 6 s; ``retune() == TUNED_SERVO_GAINS`` and
+    ``retune(form="incremental") == TUNED_INCREMENTAL_GAINS`` up to float round-off.
     """
     from teachbot.control.servo import servo_plant
     from teachbot.control.tuning import tune_pid

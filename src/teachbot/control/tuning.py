@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from scipy import optimize
 
 import control as ct
-from teachbot.control.pid import PositionalPID
+from teachbot.control.pid import IncrementalPID, PositionalPID
 from teachbot.control.servo import StepMetrics, discretise, simulate_loop, step_metrics
 
 __all__ = ["TuningResult", "load_recovery", "simulate_step", "tune_pid"]
@@ -78,13 +78,18 @@ def simulate_step(
     load_step: float = 0.0,
     load_time: float = 0.0,
     setpoint_weight: float = 1.0,
+    form: str = "positional",
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Unit step of the saturated sampled loop the tuner optimises: ``(t, y, u)``.
 
     ``load_step`` (in units of the controller output) is added to the plant
     input from ``load_time`` seconds on, like a load torque on the servo.
+    ``form`` is "positional" (eq. 8, conditional anti-windup) or "incremental"
+    (eq. 10).
     """
-    controller = PositionalPID(
+    if form not in ("positional", "incremental"):
+        raise ValueError(f"form must be 'positional' or 'incremental', got {form!r}")
+    controller = (PositionalPID if form == "positional" else IncrementalPID)(
         *gains,
         dt=dt,
         output_limits=output_limits,
@@ -109,6 +114,7 @@ def load_recovery(
     duration: float = 3.0,
     derivative_filter_tau: float = 0.0,
     setpoint_weight: float = 1.0,
+    form: str = "positional",
 ) -> tuple[float, float]:
     """How the step-settled loop copes with a load step at ``load_time``.
 
@@ -120,7 +126,7 @@ def load_recovery(
                             output_limits=output_limits,
                             derivative_filter_tau=derivative_filter_tau,
                             load_step=load_step, load_time=load_time,
-                            setpoint_weight=setpoint_weight)
+                            setpoint_weight=setpoint_weight, form=form)
     after = t >= load_time - 1e-12
     peak = float(np.abs(1.0 - y[after]).max())
     recovery = step_metrics(t[after] - load_time + dt, y[after]).settling_time
@@ -142,6 +148,7 @@ def tune_pid(
     tune_setpoint_weight: bool = False,
     maxiter: int = 60,
     seed: int = 0,
+    form: str = "positional",
 ) -> TuningResult:
     """Tune ``(kp, ki, kd)`` for the smallest ITAE that keeps overshoot and settling in bounds.
 
@@ -175,6 +182,8 @@ def tune_pid(
     maxiter : int, keyword-only
         Differential-evolution generations.
     seed : int, keyword-only
+    form : {"positional", "incremental"}, keyword-only
+        The controller form tuned (seed 001 eq. 8 or eq. 10).
     """
     lo, hi = output_limits
     if not lo < 0 < hi:
@@ -203,7 +212,7 @@ def tune_pid(
                                 output_limits=output_limits,
                                 derivative_filter_tau=derivative_filter_tau,
                                 load_step=load_step, load_time=horizon if loaded else np.inf,
-                                setpoint_weight=weight)
+                                setpoint_weight=weight, form=form)
         if not np.all(np.isfinite(y)) or np.abs(y).max() > 1e3:
             return 1e6
         error = np.abs(1.0 - y)
@@ -240,7 +249,7 @@ def tune_pid(
     t, y, _ = simulate_step((kp, ki, kd), plant_d, dt=dt, duration=verify_time,
                             output_limits=output_limits,
                             derivative_filter_tau=derivative_filter_tau,
-                            setpoint_weight=weight)
+                            setpoint_weight=weight, form=form)
     horizon_mask = t <= horizon
     itae = float(np.sum(t[horizon_mask] * np.abs(1 - y[horizon_mask])) * dt)
     peak = recovery = None
@@ -249,7 +258,7 @@ def tune_pid(
                                        output_limits=output_limits, load_time=horizon,
                                        duration=verify_time,
                                        derivative_filter_tau=derivative_filter_tau,
-                                       setpoint_weight=weight)
+                                       setpoint_weight=weight, form=form)
     return TuningResult(kp=kp, ki=ki, kd=kd, dt=dt, output_limits=(float(lo), float(hi)),
                         derivative_filter_tau=derivative_filter_tau,
                         metrics=step_metrics(t, y, final_value=1.0), itae=itae,

@@ -163,10 +163,15 @@ def _sim_step_rows(curves: dict[str, tuple[np.ndarray, np.ndarray]]) -> list[dic
     pose = {"yaw": 0.0, "shoulder": 0.8, "elbow": -1.0, "wrist": -0.5, "roll": 0.0}
     rows = []
     for form in ("positional", "incremental"):
-        config = ServoLoopConfig(form=form)
-        _, y_ref, _ = simulate_step((config.kp, config.ki, config.kd), servo_plant(),
-                                    dt=config.dt, duration=1.0,
-                                    output_limits=(-config.u_limit, config.u_limit))
+        config = ServoLoopConfig.tuned(form)
+        t_ref, y_ref, _ = simulate_step((config.kp, config.ki, config.kd), servo_plant(),
+                                        dt=config.dt, duration=1.0,
+                                        output_limits=(-config.u_limit, config.u_limit),
+                                        form=form)
+        reference = step_metrics(t_ref, y_ref)
+        rows.append({"joint": "sampled plant (evaluate pid figure)", "form": form,
+                     "kp": config.kp, "ki": config.ki, "kd": config.kd,
+                     **reference.as_dict(), "max_gap_to_sampled_plant": 0.0})
         for joint in pose:
             with SimWorld(scene_size=(32, 24), arm_size=(32, 24),
                           servo=ServoParams(loop=config)) as w:
@@ -181,8 +186,7 @@ def _sim_step_rows(curves: dict[str, tuple[np.ndarray, np.ndarray]]) -> list[dic
             t_a, q_a = np.array(t), np.array(q)
             row = {"joint": joint, "form": form, "kp": config.kp, "ki": config.ki,
                    "kd": config.kd, **step_metrics(t_a, q_a).as_dict(),
-                   "max_gap_to_sampled_plant": float(np.abs(q_a - y_ref[: q_a.size]).max())
-                   if form == "positional" else None}
+                   "max_gap_to_sampled_plant": float(np.abs(q_a - y_ref[: q_a.size]).max())}
             rows.append(row)
             if joint == "elbow":
                 curves[f"tuned in MuJoCo ({form}), elbow"] = (t_a, q_a)
@@ -243,15 +247,14 @@ def _print_pid(result: dict[str, Any]) -> None:
               f"{ms(r['rise_time']):>8} {r['overshoot']:7.2f} {ms(r['settling_time']):>9} "
               f"{peak_u:>8} {gap_s:>8} {load_err:>8} {recover:>10}")
     if result.get("sim_rows"):
-        print("\nMuJoCo arm joints, unit step under the PID servo loop (1 kHz, tuner's "
-              "load-aware gains); gap = largest |q - y| to the sampled-plant loop above")
-        print(f"{'joint':9} {'form':12} {'rise ms':>8} {'OS %':>6} {'settle ms':>9} "
-              f"{'gap':>7}")
+        print("\nMuJoCo arm joints, unit step under the PID servo loop (1 kHz, the tuner's "
+              "load-aware gains per form); gap = largest |q - y| to the sampled-plant loop")
+        print(f"{'joint':36} {'form':12} {'Kp':>6} {'Ki':>6} {'Kd':>6} {'rise ms':>8} "
+              f"{'OS %':>6} {'settle ms':>9} {'gap':>7}")
         for r in result["sim_rows"]:
-            gap = "-" if r["max_gap_to_sampled_plant"] is None else \
-                f"{r['max_gap_to_sampled_plant']:.4f}"
-            print(f"{r['joint']:9} {r['form']:12} {r['rise_time'] * 1e3:8.1f} "
-                  f"{r['overshoot']:6.2f} {r['settling_time'] * 1e3:9.1f} {gap:>7}")
+            print(f"{r['joint']:36} {r['form']:12} {r['kp']:6.1f} {r['ki']:6.0f} "
+                  f"{r['kd']:6.3f} {r['rise_time'] * 1e3:8.1f} {r['overshoot']:6.2f} "
+                  f"{r['settling_time'] * 1e3:9.1f} {r['max_gap_to_sampled_plant']:7.4f}")
     if result["plot"]:
         print(f"plot: {result['plot']}")
 

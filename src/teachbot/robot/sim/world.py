@@ -520,7 +520,7 @@ def sim_options(sim: SimSettings) -> dict[str, Any]:
     # getattr: the two drive fields are the newest of the section
     mode, form = getattr(sim, "servo", "pid"), getattr(sim, "pid_form", "positional")
     return {"scene_size": (sim.width, sim.height), "gl_backend": sim.gl_backend or None,
-            "mode": mode, "servo": ServoParams(loop=ServoLoopConfig(form=form))}
+            "mode": mode, "servo": ServoParams(loop=ServoLoopConfig.tuned(form))}
 
 
 def _close_renderers(renderers: dict) -> None:
