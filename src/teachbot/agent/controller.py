@@ -372,11 +372,12 @@ class SimMotion:
         from teachbot.agent.skills.motion import drive_to_pose, go_home
         from teachbot.agent.skills.run import SkillFailure
 
+        obstacles = self.outcomes[-1].get("obstacles", []) if self.outcomes else []
         try:
             if rest_arm:
-                go_home(self.world, self.home, self.params.grip.base)
+                go_home(self.world, self.home, self.params.grip.base, obstacles=obstacles)
             else:
-                drive_to_pose(self.world, self.home, self.params.grip.base)
+                drive_to_pose(self.world, self.home, self.params.grip.base, obstacles=obstacles)
         except (SkillFailure, ValueError) as exc:
             self.outcomes.append({"skill": "home", "success": False, "failure_cause": str(exc)})
 

@@ -32,8 +32,8 @@ from teachbot.agent.skills.motion import (
     arm_over,
     drive_to,
     in_grasp_range,
-    joints_to,
     line_to,
+    rest_arm,
     to_base,
     to_world,
 )
@@ -114,6 +114,7 @@ class GripOutcome:
     alternatives: list[str] = field(default_factory=list)
     candidates: list[dict] = field(default_factory=list)
     search_turns: int = 0
+    obstacles: list[list[float]] = field(default_factory=list)
     phases: list[tuple[str, float]] = field(default_factory=list)
 
     def to_dict(self) -> dict:
@@ -134,6 +135,7 @@ class GripContext:
     kind_params: KindParams = field(default_factory=KindParams)
     seen: Sighting | None = None
     doubt: bool = False  # the head camera saw another kind: only the view from above may clear it
+    obstacles: list = field(default_factory=list)  # other objects seen, world (x, y)
     target_world: np.ndarray | None = None
     hover: np.ndarray | None = None
     view: ArmView | None = None
@@ -165,6 +167,7 @@ def find(ctx) -> None:
         # tells kinds better) has the last word, on the likeliest one
         ctx.seen, ctx.doubt = look.others[0], True
         ctx.target_world = ctx.seen.centre
+        _note_obstacles(ctx, look)
         return
     if not look.fits:
         cause = "wrong_kind" if others else "not_found"
@@ -175,6 +178,15 @@ def find(ctx) -> None:
         raise SkillFailure("ambiguous", f"{len(look.fits)} objects fit {ctx.target.target}")
     ctx.seen = look.fits[0]
     ctx.target_world = ctx.seen.centre
+    _note_obstacles(ctx, look)
+
+
+def _note_obstacles(ctx, look: Look) -> None:
+    """The other objects seen, world (x, y): what the drives go round."""
+    centre = ctx.seen.centre[:2]
+    ctx.obstacles = [s.centre[:2].copy() for s in look.everything
+                     if float(np.linalg.norm(s.centre[:2] - centre)) > 0.05]
+    ctx.outcome.obstacles = [[round(float(v), 3) for v in o] for o in ctx.obstacles]
 
 
 def in_range(ctx) -> bool:
@@ -196,7 +208,7 @@ def _relook(ctx) -> Sighting | None:
 def approach(ctx) -> None:
     """Drive until the object is in the arm's grasp range, looking again on the way."""
     p = ctx.params
-    drive_to(ctx.robot, ctx.target_world[:2], p.stand_off, p.base)
+    drive_to(ctx.robot, ctx.target_world[:2], p.stand_off, p.base, obstacles=ctx.obstacles)
     if p.head_depth:
         # look again from close by; without depth the base hides the object's
         # foot at this range, so the far estimate (in the world frame, through
@@ -339,7 +351,8 @@ def lift(ctx) -> None:
 
 def carry(ctx) -> None:
     px, py, _ = ctx.places[ctx.target.place]
-    drive_to(ctx.robot, np.array([px, py]), ctx.params.stand_off, ctx.params.base)
+    drive_to(ctx.robot, np.array([px, py]), ctx.params.stand_off, ctx.params.base,
+             obstacles=ctx.obstacles)
     if ctx.robot.gripper_opening() < 0.008:
         raise SkillFailure("dropped", "the object fell while carrying")
 
@@ -358,8 +371,7 @@ def place(ctx) -> None:
     robot.wait(0.5)
     released = to_world(robot, forward_kinematics(robot.joint_states().positions, g)["grasp"])
     line_to(robot, np.array([release[0], release[1], ctx.carry_z]), roll, 0.6)
-    if robot.rest_pose:  # clear the head camera's view for the next task
-        joints_to(robot, robot.rest_pose, 1.2)
+    rest_arm(robot)  # clear the head camera's view for the next task
     released[2] = pz + ctx.height / 2
     ctx.outcome.final_object_position = released.round(4).tolist()
     ctx.outcome.success = True

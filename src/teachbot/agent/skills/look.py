@@ -25,6 +25,7 @@ class LookOutcome:
     seen_kind: str | None = None
     side: str | None = None
     search_turns: int = 0
+    obstacles: list[list[float]] = field(default_factory=list)
     alternatives: list[str] = field(default_factory=list)
     candidates: list[dict] = field(default_factory=list)
     sim_seconds: float = 0.0

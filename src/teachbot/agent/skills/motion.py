@@ -55,6 +55,28 @@ def joints_to(robot: Robot, target: Mapping[str, float], duration: float, tick: 
         robot.wait(tick)
 
 
+#: The arm folded upright (grasp point 0.43 m high, 0.13 m from the yaw axis):
+#: a large turn of the arm's yaw is made in this pose, above every object,
+#: so the swinging arm does not sweep objects beside the base.
+TUCKED: dict[str, float] = {"shoulder": 1.8, "elbow": -0.7, "wrist": -1.1}
+
+
+def transfer(robot: Robot, target: Mapping[str, float], duration: float,
+             *, swing_above: float = 0.35, yaw_rate: float = 2.5) -> None:
+    """Joint-space move to ``target``; when the yaw turns by more than
+    ``swing_above`` radians, by way of :data:`TUCKED` (raise, turn, lower)."""
+    start = robot.joint_targets()
+    turn = abs(target.get("yaw", start["yaw"]) - start["yaw"])
+    if turn <= swing_above:
+        joints_to(robot, target, duration)
+        return
+    up = {**start, **TUCKED}
+    joints_to(robot, up, 0.6)
+    joints_to(robot, {**up, "yaw": target["yaw"], "roll": target.get("roll", up["roll"])},
+              max(0.4, turn / yaw_rate))
+    joints_to(robot, target, duration)
+
+
 def line_to(robot: Robot, goal: np.ndarray, roll: float, duration: float, tick: float = 0.02
             ) -> None:
     """Move the grasp point on a straight line (base frame), top-down, by IK per tick."""
@@ -83,14 +105,14 @@ def arm_over(robot: Robot, point_base: np.ndarray, roll: float, duration: float)
     if is_top_down(robot.joint_targets()):
         line_to(robot, point_base, roll, duration)
     else:
-        joints_to(robot, q, duration)
+        transfer(robot, q, duration)
     robot.wait(0.15)
 
 
 def rest_arm(robot: Robot, duration: float = 1.2) -> None:
     """The arm to its rest pose (out of the head camera's view), if the robot has one."""
     if robot.rest_pose:
-        joints_to(robot, robot.rest_pose, duration)
+        transfer(robot, robot.rest_pose, duration)
 
 
 def in_grasp_range(robot: Robot, p_world: np.ndarray, *, stand_off: float, reach_margin: float,
@@ -112,10 +134,137 @@ def in_grasp_range(robot: Robot, p_world: np.ndarray, *, stand_off: float, reach
     )
 
 
+@dataclass(frozen=True)
+class Footprint:
+    """The base as the planner sees it: a box of half sizes ``half_length`` x
+    ``half_width`` about the base origin, kept ``margin`` clear of objects
+    taken as discs of ``object_radius`` (metres)."""
+
+    half_length: float = 0.15
+    half_width: float = 0.11
+    object_radius: float = 0.035
+    margin: float = 0.02
+    turn_radius: float = 0.30  # the rested arm reaches this far behind the base's centre
+
+    @property
+    def corridor(self) -> float:
+        """Least distance of an object's centre from a straight drive's line."""
+        return self.half_width + self.object_radius + self.margin
+
+    @property
+    def sweep(self) -> float:
+        """Least distance of an object's centre from where the base turns in place
+        (the base's corners and the arm resting behind it sweep a circle)."""
+        return max(math.hypot(self.half_length, self.half_width), self.turn_radius) + \
+            self.object_radius + self.margin
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    ab = b - a
+    t = float(np.clip(np.dot(p - a, ab) / max(float(np.dot(ab, ab)), 1e-12), 0.0, 1.0))
+    return float(np.linalg.norm(p - (a + t * ab)))
+
+
+def path_blocker(a: np.ndarray, b: np.ndarray, obstacles, footprint: Footprint
+                 ) -> np.ndarray | None:
+    """The first obstacle (world x, y) within the corridor of the drive a -> b, or None."""
+    a, b = np.asarray(a, dtype=float)[:2], np.asarray(b, dtype=float)[:2]
+    hits = [np.asarray(o, dtype=float)[:2] for o in obstacles
+            if _segment_distance(np.asarray(o, dtype=float)[:2], a, b) < footprint.corridor]
+    if not hits:
+        return None
+    return min(hits, key=lambda o: float(np.linalg.norm(o - a)))
+
+
+def via_point(a: np.ndarray, b: np.ndarray, obstacles, footprint: Footprint
+              ) -> np.ndarray | None:
+    """A point beside the first obstacle on a -> b from which both legs are
+    clear (the shorter detour of the two sides), or None if neither is."""
+    a, b = np.asarray(a, dtype=float)[:2], np.asarray(b, dtype=float)[:2]
+    o = path_blocker(a, b, obstacles, footprint)
+    if o is None:
+        return None
+    d = (b - a) / max(float(np.linalg.norm(b - a)), 1e-9)
+    n = np.array([-d[1], d[0]])
+    best = None
+    for step in (1.0, 1.5, 2.0):
+        for side in (1.0, -1.0):
+            v = o + side * n * footprint.sweep * step
+            if not turn_clear(v, obstacles, footprint):
+                continue
+            if path_blocker(a, v, obstacles, footprint) is None and \
+                    path_blocker(v, b, obstacles, footprint) is None:
+                length = float(np.linalg.norm(v - a) + np.linalg.norm(b - v))
+                if best is None or length < best[0]:
+                    best = (length, v)
+        if best is not None:
+            return best[1]
+    return None
+
+
+def turn_clear(xy: np.ndarray, obstacles, footprint: Footprint) -> bool:
+    """Whether the base may turn in place at ``xy`` without sweeping an object."""
+    return all(float(np.linalg.norm(np.asarray(o, dtype=float)[:2] - np.asarray(xy)[:2]))
+               >= footprint.sweep for o in obstacles)
+
+
+def drive_point(robot: Robot, xy: np.ndarray, params: BaseParams | None = None) -> None:
+    """Face the world point ``xy`` and drive straight to it (odometry)."""
+    x, y, yaw = robot.base_pose()
+    dx, dy = xy[0] - x, xy[1] - y
+    distance = math.hypot(dx, dy)
+    if distance < 0.01:
+        return
+    turn_by(robot, math.remainder(math.atan2(dy, dx) - yaw, 2 * math.pi), params)
+    drive_by(robot, distance, params)
+
+
+def approach_pose(robot: Robot, goal_xy: np.ndarray, stand_off: float, obstacles,
+                  footprint: Footprint) -> tuple[np.ndarray, np.ndarray] | None:
+    """Where to stand so that ``goal_xy`` is ``stand_off`` ahead of the arm's yaw
+    axis with no other object under the base: ``(base xy, heading unit)``,
+    trying headings from the straight line outwards; None if the straight
+    one is clear (nothing to plan)."""
+    g = robot.geometry
+    x, y, _ = robot.base_pose()
+    goal = np.asarray(goal_xy, dtype=float)[:2]
+    straight = math.atan2(goal[1] - y, goal[0] - x)
+    reach = g.mount[0] + stand_off
+    others = [np.asarray(o, dtype=float)[:2] for o in obstacles]
+
+    def clear(heading: float) -> tuple[np.ndarray, np.ndarray] | None:
+        u = np.array([math.cos(heading), math.sin(heading)])
+        base = goal - reach * u
+        if not turn_clear(base - 0.12 * u, others, footprint):  # it turns there
+            return None
+        for o in others:
+            rel = o - base
+            along, across = float(rel @ u), float(rel @ np.array([-u[1], u[0]]))
+            r = footprint.object_radius + footprint.margin
+            if abs(along) < footprint.half_length + r and abs(across) < footprint.half_width + r:
+                return None
+        return base, u
+
+    u0 = np.array([math.cos(straight), math.sin(straight)])
+    if clear(straight) is not None and path_blocker((x, y), goal - reach * u0, others,
+                                                    footprint) is None:
+        return None
+    for k in range(1, 7):
+        for sign in (1.0, -1.0):
+            found = clear(straight + sign * math.radians(20) * k)
+            if found is not None:
+                return found
+    return None
+
+
 def drive_to(robot: Robot, goal_xy: np.ndarray, stand_off: float,
-             params: BaseParams | None = None) -> None:
-    """Turn to face ``goal_xy`` (world) and drive until it is ``stand_off`` ahead
-    of the arm's yaw axis, by proportional control on odometry.
+             params: BaseParams | None = None, *, obstacles=(),
+             footprint: Footprint | None = None) -> None:
+    """Drive until ``goal_xy`` (world) is ``stand_off`` ahead of the arm's yaw
+    axis, by proportional control on odometry. With ``obstacles`` (world x, y
+    of the other objects seen) it first plans around them: a heading from
+    which no object is under the base, and a point beside an object in the
+    way.
 
     Raises
     ------
@@ -123,6 +272,17 @@ def drive_to(robot: Robot, goal_xy: np.ndarray, stand_off: float,
         ``"drive_timeout"`` if it did not get there in ``drive_timeout`` seconds.
     """
     params = params or BaseParams()
+    footprint = footprint or Footprint()
+    if len(obstacles):
+        planned = approach_pose(robot, goal_xy, stand_off, obstacles, footprint)
+        here = np.array(robot.base_pose()[:2])
+        if planned is not None:
+            base, u = planned
+            start = base - 0.12 * u  # come in straight along the chosen heading
+            via = via_point(here, start, obstacles, footprint)
+            if via is not None:
+                drive_point(robot, via, params)
+            drive_point(robot, start, params)
     g = robot.geometry
     t_end = robot.time + params.drive_timeout
     tick = 0.05
@@ -192,11 +352,18 @@ def drive_by(robot: Robot, distance: float, params: BaseParams | None = None) ->
 
 
 def drive_to_pose(robot: Robot, pose: tuple[float, float, float],
-                  params: BaseParams | None = None) -> None:
+                  params: BaseParams | None = None, *, obstacles=(),
+                  footprint: Footprint | None = None) -> None:
     """Bring the base to ``pose`` = (x, y, yaw) in the world (odometry): face
-    the point, drive there, then turn to the heading. Raises SkillFailure."""
+    the point, drive there (beside the first object in the way, if any of
+    ``obstacles`` is), then turn to the heading. Raises SkillFailure."""
     params = params or BaseParams()
     x, y, _ = robot.base_pose()
+    if len(obstacles):
+        via = via_point((x, y), pose[:2], obstacles, footprint or Footprint())
+        if via is not None:
+            drive_point(robot, via, params)
+            x, y, _ = robot.base_pose()
     dx, dy = pose[0] - x, pose[1] - y
     distance = math.hypot(dx, dy)
     if distance > params.position_tolerance:
@@ -206,17 +373,36 @@ def drive_to_pose(robot: Robot, pose: tuple[float, float, float],
     turn_by(robot, math.remainder(pose[2] - robot.base_pose()[2], 2 * math.pi), params)
 
 
-def go_home(robot: Robot, home: tuple[float, float, float], params: BaseParams | None = None
-            ) -> None:
-    """The home pose: arm at rest, base back where it faces the table."""
+def go_home(robot: Robot, home: tuple[float, float, float], params: BaseParams | None = None,
+            *, obstacles=()) -> None:
+    """The home pose: arm at rest, base back where it faces the table (around
+    ``obstacles``, world x, y)."""
     rest_arm(robot)
     x, y, yaw = robot.base_pose()
     params = params or BaseParams()
     if math.hypot(home[0] - x, home[1] - y) > params.position_tolerance or \
             abs(math.remainder(home[2] - yaw, 2 * math.pi)) > params.yaw_tolerance:
-        drive_to_pose(robot, home, params)
+        drive_to_pose(robot, home, params, obstacles=obstacles)
 
 
-__all__ = ["BaseParams", "arm_over", "drive_by", "drive_to", "drive_to_pose", "go_home",
-           "in_grasp_range", "is_top_down", "joints_to", "line_to", "rest_arm", "to_base",
-           "to_world", "turn_by"]
+__all__ = [
+    "BaseParams",
+    "Footprint",
+    "approach_pose",
+    "arm_over",
+    "drive_by",
+    "drive_point",
+    "drive_to",
+    "drive_to_pose",
+    "go_home",
+    "in_grasp_range",
+    "is_top_down",
+    "joints_to",
+    "line_to",
+    "path_blocker",
+    "rest_arm",
+    "to_base",
+    "to_world",
+    "turn_by",
+    "via_point",
+]

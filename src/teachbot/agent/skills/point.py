@@ -25,7 +25,7 @@ from teachbot.agent.skills.grip import (
     in_range,
     verify,
 )
-from teachbot.agent.skills.motion import joints_to, rest_arm, to_base
+from teachbot.agent.skills.motion import rest_arm, to_base, transfer
 from teachbot.agent.skills.policy import default_centring_policy
 from teachbot.agent.skills.run import SkillRun, run_phases
 from teachbot.agent.skills.sensing import KindParams
@@ -63,6 +63,7 @@ class PointOutcome:
     bearing_error_deg: float | None = None
     pointing_from_above: bool = False
     search_turns: int = 0
+    obstacles: list[list[float]] = field(default_factory=list)
     seen_kind: str | None = None
     kind_features: dict[str, float] = field(default_factory=dict)
     alternatives: list[str] = field(default_factory=list)
@@ -180,7 +181,7 @@ def _aim(ctx: PointContext) -> None:
     ctx.outcome.object_position = centre_world.round(4).tolist()
     p = to_base(robot, centre_world)
     q, ctx.outcome.pointing_from_above = pointing_pose(p, g, params)
-    joints_to(robot, q, params.move_seconds)
+    transfer(robot, q, params.move_seconds)
     robot.wait(params.settle_seconds)
     measured = robot.joint_states().positions
     ctx.outcome.joints = {j: round(float(measured[j]), 4) for j in robot.joint_names}

@@ -196,6 +196,8 @@ class Look:
 
     fits: list[Sighting] = field(default_factory=list)
     others: list[Sighting] = field(default_factory=list)
+    #: every object seen (any colour): what a drive must go round
+    everything: list[Sighting] = field(default_factory=list)
 
 
 def look_for(robot: Robot, target: Target, params: SenseParams) -> Look:
@@ -206,13 +208,16 @@ def look_for(robot: Robot, target: Target, params: SenseParams) -> Look:
     target may look like ranks first.
     """
     frame = robot.frame("scene", depth=params.head_depth)
-    sightings = []
-    for region in head_regions(frame, target.colour, params):
+    everything = []
+    # with depth one look finds every object (the others are obstacles to drive round)
+    for region in head_regions(frame, None if params.head_depth else target.colour, params):
         s = (sight_depth(frame, region, params.min_region_pixels) if params.head_depth
              else sight_mono(frame, region))
         if s is not None:
-            sightings.append(s)
-    look = Look()
+            everything.append(s)
+    sightings = [s for s in everything
+                 if target.colour is None or s.region.colour == target.colour]
+    look = Look(everything=everything)
     for s in _distinct(sightings, params):
         (look.others if target.accepts(s.kind) is False else look.fits).append(s)
     look.fits.sort(key=lambda s: (s.region.shape in target.outlines, s.region.area), reverse=True)

@@ -71,6 +71,7 @@ class TrackOutcome:
     alternatives: list[str] = field(default_factory=list)
     candidates: list[dict] = field(default_factory=list)
     search_turns: int = 0
+    obstacles: list[list[float]] = field(default_factory=list)
     sim_seconds: float = 0.0
     wall_seconds: float = 0.0
     phases: list[tuple[str, float]] = field(default_factory=list)
