@@ -158,3 +158,26 @@ def test_sim_motion_results_carry_real_causes_and_the_robot_goes_home():
         assert math.remainder(world.base_pose()[2], 2 * math.pi) == pytest.approx(
             math.radians(30), abs=math.radians(3))
         assert motion.drive(BaseMotion("up", None)).cause == "bad_motion"
+
+
+def test_teachbot_sim_width_reaches_chat_scene_sim(tmp_path, capsys, monkeypatch):
+    """``TEACHBOT_SIM_WIDTH`` once had no effect on ``chat --scene sim``."""
+    from teachbot.agent import controller as controller_module
+    from teachbot.interfaces.cli import main
+
+    widths = []
+    real_open = controller_module.Controller.open.__func__
+
+    def watch(cls, *args, **kwargs):
+        controller = real_open(cls, *args, **kwargs)
+        widths.append(controller.motion.world.intrinsics("scene").width)
+        return controller
+
+    monkeypatch.setattr(controller_module.Controller, "open", classmethod(watch))
+    monkeypatch.setenv("TEACHBOT_SIM_WIDTH", "160")
+    monkeypatch.setenv("TEACHBOT_SIM_HEIGHT", "120")
+    script = tmp_path / "talk.txt"
+    script.write_text("describe the scene\n", encoding="utf-8")
+    assert main(["chat", "--scene", "sim", "--script", str(script), "--db", "sqlite://"]) == 0
+    assert widths == [160]
+    capsys.readouterr()

@@ -127,6 +127,8 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
             min_area_fraction=settings.vision.min_area_fraction,
             gl_backend=settings.sim.gl_backend,
             timeout_s=args.timeout,
+            seed=getattr(args, "seed", None),
+            settings=settings,
         )
     except ValueError as exc:
         print(f"teachbot chat: {exc}", file=sys.stderr)
