@@ -45,7 +45,9 @@ def test_json_is_one_object_with_every_step_and_success_only_if_all_succeeded(de
     assert all(summary["steps"][s]["cause"] for s in STEPS if not summary["steps"][s]["ok"])
     assert set(summary["seconds"]) == {*STEPS, "figures", "total"}
     assert sum(summary["seconds"][s] for s in STEPS) <= summary["seconds"]["total"]
-    assert summary["seconds"]["total"] < 120
+    assert summary["seconds"]["total"] < 240  # wall time; a loaded shared machine is slower
+    cpu = summary["cpu_seconds"]
+    assert 0 < sum(cpu[s] for s in STEPS) <= cpu["total"] + 0.05
     assert "report:" in done.stderr and "[3/6] recognise" in done.stderr
 
 

@@ -680,7 +680,7 @@ def run_story(params: StoryParams, out: str | Path, *, settings: Settings | None
     try:
         for i, name in enumerate(STEPS, 1):
             say(f"[{i}/{len(STEPS)}] {name}")
-            t0, cpu0, spoken0 = time.perf_counter(), time.process_time(), ctx.speech_seconds
+            t0, step_cpu0, spoken0 = time.perf_counter(), time.process_time(), ctx.speech_seconds
             try:
                 result = STEP_FUNCTIONS[name](ctx)
             except (RuntimeError, ValueError) as exc:  # a part broke: the step failed
@@ -688,7 +688,7 @@ def run_story(params: StoryParams, out: str | Path, *, settings: Settings | None
             # Speaking the replies is the speech step's time, not the step's own.
             spoken = ctx.speech_seconds - spoken0
             result.seconds = round(time.perf_counter() - t0 - spoken, 2)
-            result.cpu_seconds = round(time.process_time() - cpu0, 2)
+            result.cpu_seconds = round(time.process_time() - step_cpu0, 2)
             if name == "speech":
                 result.seconds = round(ctx.speech_seconds, 2)
             steps.append(result)
