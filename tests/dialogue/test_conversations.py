@@ -172,7 +172,7 @@ def test_an_unknown_household_noun_is_learned_then_the_command_is_done(bot):
     )
     turn = bot.dialogue.handle(phone)
     assert "do not know what a phone looks like" in turn.reply
-    assert turn.state.startswith("learn_") and "meaning" not in turn.reply
+    assert turn.state == "word_meaning" and "meaning" not in turn.reply
     turns = talk(bot, "a device", "blue", "square", "for calling")
     assert turns[-1].state == "idle", [t.reply for t in turns]
     assert bot.store.has_concept("phone") and "phone" in turns[-1].reply

@@ -114,8 +114,10 @@ def route(ctx: Session, command: Command) -> str:
                 break  # a question or a failed step: the rest waits
         return " ".join(out)
     command = ctx.resolve_words(command)
-    if referents.only_pronoun_fragments(command.unknown_words) and ctx.referent is not None:
-        command = replace(command, unknown_words=[])  # أشر إليه: the pronoun, not a new word
+    fragments = list(command.unknown_words) + ([command.object.word] if command.object.word else [])
+    if referents.only_pronoun_fragments(fragments) and ctx.referent is not None:
+        # أشر إليه: the pronoun, not a new word
+        command = replace(command, unknown_words=[], object=replace(command.object, word=None))
     intent = command.intent
     obj = command.object
     needs_object = intent in (*act.OBJECT_VERBS, Intent.WHERE, Intent.WHAT_COLOUR)

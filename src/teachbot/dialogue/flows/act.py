@@ -96,31 +96,19 @@ def names_an_unknown_object(ctx: Session, command: Command) -> bool:
 
 
 def unknown_object(ctx: Session, command: Command) -> str:
-    """Say the robot does not know what the thing looks like, and learn it (seed 000),
-    then carry out the command."""
-    from teachbot.dialogue.flows import learn
+    """Say the robot does not know what the thing looks like and ask what it is:
+    a known name makes it a synonym, anything else starts the learning dialogue
+    (seed 000); then the command is carried out."""
+    from teachbot.dialogue.flows import word
 
     desc = command.object
     surface = desc.word or desc.type or ""
-    name = desc.type or learn.concept_id(surface, command.language)
-    retry = replace(
-        command,
-        object=replace(desc, type=name),
-        unknown_words=[w for w in command.unknown_words if w != surface],
+    retry = replace(command, unknown_words=[surface])
+    ctx.wait("word_meaning", word.WordMeaning(word=surface, language=command.language, retry=retry))
+    noun = ctx.noun(desc.type, word=surface if ctx.language == "ar" else None)
+    return ctx.say(
+        "unknown_look", noun, phrase=ctx.phrase(type=desc.type, word=surface, definite=False)
     )
-    learning = learn.Learning(
-        name=name,
-        surface=surface,
-        language=ctx.language,
-        retry=retry,
-        colour=desc.colour,
-        shape=desc.shape,
-        is_new=True,
-    )
-    learning.asked.add("type")
-    noun = ctx.noun(name, word=surface if ctx.language == "ar" else None)
-    lead = ctx.say("unknown_look", noun, phrase=ctx.phrase(type=name, word=surface, definite=False))
-    return lead + " " + learn.next_question(ctx, learning)
 
 
 def ask_missing(ctx: Session, command: Command) -> str:
