@@ -1,0 +1,108 @@
+"""``teachbot serve``: the robot's web page and remote API on one server (FastAPI + uvicorn)."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import secrets
+import sys
+
+from teachbot.config import Settings
+
+#: Environment variable with a fixed access token (else one is made at start).
+TOKEN_ENV = "TEACHBOT_WEB_TOKEN"
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "serve",
+        help="serve the robot's web page and remote API (http://127.0.0.1:8765)",
+        description="One server for the browser page (camera views, conversation, memory, "
+        "teacher's panel, base and arm buttons) and the remote API (JSON over HTTP, events "
+        "over a WebSocket; OpenAPI at /docs). Every route needs the access token printed at "
+        f"start ({TOKEN_ENV} to fix it).",
+    )
+    p.add_argument("--host", default="127.0.0.1",
+                   help="address to bind (default 127.0.0.1: this machine only)")
+    p.add_argument("--port", type=int, default=8765, help="port (default 8765; 0 picks one)")
+    p.add_argument("--scene", default="sim",
+                   help="'sim' (the MuJoCo simulator, default), 'demo' (an imagined scene), "
+                   "'none' or an image file")
+    p.add_argument("--db", metavar="URL",
+                   help="memory database URL (default: settings knowledge.db_url)")
+    p.add_argument("--lang", choices=("en", "ar"), default="en",
+                   help="reply language for utterances without letters (default en)")
+    p.add_argument("--seed", type=int, default=None, help="the simulated scene's seed")
+    p.add_argument("--watchdog", type=float, default=1.0, metavar="SECONDS",
+                   help="stop motion when its client is silent this long (default 1)")
+    p.add_argument("--no-speech", action="store_true", help="do not synthesise replies")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace, settings: Settings) -> int:
+    try:
+        import uvicorn
+
+        from teachbot.interfaces.web.app import create_app
+        from teachbot.interfaces.web.config import WebParams
+    except ImportError as exc:
+        print(f"teachbot serve: the web extra is not installed ({exc}); "
+              "pip install 'teachbot[web]'", file=sys.stderr)
+        return 2
+    from teachbot.agent.controller import Controller
+
+    if not 0 <= args.port <= 65535:
+        print(f"teachbot serve: --port must be 0..65535, got {args.port}", file=sys.stderr)
+        return 2
+    try:
+        params = WebParams(watchdog_s=args.watchdog, speak=not args.no_speech)
+    except ValueError as exc:
+        print(f"teachbot serve: {exc}", file=sys.stderr)
+        return 2
+    token = os.environ.get(TOKEN_ENV) or secrets.token_urlsafe(24)
+    if len(token) < 16:
+        print(f"teachbot serve: {TOKEN_ENV} must be at least 16 characters", file=sys.stderr)
+        return 2
+    db = args.db or settings.knowledge.db_url
+
+    def open_controller() -> Controller:
+        return Controller.open(db, scene=args.scene, language=args.lang, seed=args.seed,
+                               settings=settings)
+
+    app = create_app(open_controller, token=token, params=params)
+    if args.host not in ("127.0.0.1", "localhost", "::1"):
+        print(f"teachbot serve: WARNING: listening on {args.host}, not only this machine: "
+              "anyone who can reach it and has the token can move the robot. The traffic is "
+              "plain HTTP (put a TLS proxy in front for other networks).", file=sys.stderr)
+    config = uvicorn.Config(app, host=args.host, port=args.port, log_level="warning",
+                            ws_max_size=params.max_ws_message_bytes, lifespan="on")
+    server = uvicorn.Server(config)
+    shown = "127.0.0.1" if args.host in ("0.0.0.0", "::") else args.host
+
+    async def announce() -> None:
+        import asyncio
+
+        while not server.started:
+            await asyncio.sleep(0.05)
+        port = server.servers[0].sockets[0].getsockname()[1] if server.servers else args.port
+        print(f"teachbot serve: open http://{shown}:{port}/?token={token}", flush=True)
+        print(f"teachbot serve: API docs at http://{shown}:{port}/docs "
+              "(after opening the link above)", flush=True)
+
+    async def main() -> None:
+        import asyncio
+
+        waiter = asyncio.create_task(announce())
+        try:
+            await server.serve()
+        finally:
+            waiter.cancel()
+
+    import asyncio
+
+    try:
+        asyncio.run(main())
+    except ValueError as exc:  # the scene could not be opened
+        print(f"teachbot serve: {exc}", file=sys.stderr)
+        return 2
+    return 0
