@@ -52,6 +52,17 @@ def test_max_needs_every_feature_type_to_agree():
     assert per_feature.scores(query)[0, 0] <= 1.0  # b's margin is huge: only a counts
 
 
+def test_floors_keep_identical_views_from_rejecting_their_own_noise():
+    views = {"f": np.zeros((6, 2))}  # every taught view alike: radius 0
+    query = {"f": np.array([[0.01, 0.0]])}  # below the feature's noise
+    strict = NoveltyModel(NoveltyParams(margin=1.0)).fit(views, ["a"] * 6)
+    floored = NoveltyModel(NoveltyParams(margin=1.0, min_spread=(("f", 0.05),),
+                                         min_radius=0.5)).fit(views, ["a"] * 6)
+    assert strict.scores(query)[0, 0] > 1.0
+    assert floored.scores(query)[0, 0] <= 1.0
+    assert floored.scores({"f": np.array([[1.0, 0.0]])})[0, 0] > 1.0
+
+
 def test_single_view_label_has_a_default_radius():
     model = NoveltyModel(NoveltyParams(single_view_radius=0.5)).fit(
         {"f": np.array([[0.0, 0.0], [0.0, 0.0], [1.0, 1.0]])}, ["a", "a", "b"])
@@ -59,10 +70,12 @@ def test_single_view_label_has_a_default_radius():
 
 
 def test_params_round_trip_and_bad_values():
-    p = NoveltyParams(margin=2.0, combine="max", weights=(("f", 1.0),), margins=(("f", 3.0),))
+    p = NoveltyParams(margin=2.0, combine="max", weights=(("f", 1.0),), margins=(("f", 3.0),),
+                      min_spread=(("f", 0.1),), min_radius=0.5)
     assert NoveltyParams.from_dict(p.to_dict()) == p
     for bad in ({"margin": 0}, {"quantile": 0}, {"combine": "median"},
-                {"weights": (("f", -1.0),)}, {"margins": (("f", 0.0),)}):
+                {"weights": (("f", -1.0),)}, {"margins": (("f", 0.0),)},
+                {"min_spread": (("f", -1.0),)}, {"min_radius": -1.0}):
         with pytest.raises(ValueError):
             NoveltyParams(**bad)
     with pytest.raises(ValueError, match="unknown novelty parameters"):

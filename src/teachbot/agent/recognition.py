@@ -86,7 +86,7 @@ class ViewParams:
     elevations_deg: tuple[float, ...] = (-88.0, -70.0, -55.0, -42.0)
     distances: tuple[float, ...] = (0.17, 0.23)
     n_views: int = 8
-    n_recognise: int = 2
+    n_recognise: int = 3
     recognise_elevations_deg: tuple[float, ...] = (-78.0, -62.0, -48.0)
     recognise_distances: tuple[float, ...] = (0.20,)
     stand_off: float = 0.24
@@ -350,6 +350,10 @@ def view_pose(robot: Robot, centre_base: np.ndarray, elevation: float, distance:
     return inverse_kinematics(grasp, g, tool_pitch=elevation)
 
 
+def _touches_border(mask: np.ndarray) -> bool:
+    return bool(mask[0].any() or mask[-1].any() or mask[:, 0].any() or mask[:, -1].any())
+
+
 def _viewpoints(elevations: Sequence[float], distances: Sequence[float]
                 ) -> list[tuple[float, float]]:
     return [(math.radians(e), d) for d in distances for e in elevations]
@@ -390,8 +394,8 @@ def take_views(
             frame = robot.frame("arm", depth=True)
             out.frames += 1
             mask = object_mask(frame, near=out.centre, params=params)
-            if mask is None:
-                continue
+            if mask is None or _touches_border(mask):
+                continue  # nothing there, or the object is not whole in the view
             if not out.rois:  # the first close look corrects the head camera's estimate
                 out.centre = object_centre(frame, mask)
             out.rois.append(crop(frame, mask, params.margin, params.metres_per_pixel))
@@ -410,15 +414,20 @@ def take_views(
 # The appearance port
 
 #: The calibrated "unknown" of the camera ensemble, tuned on evaluation seeds
-#: 0-19 (``teachbot evaluate recognition --first 0``): every feature type must
-#: find the view near the label's own views (``combine="max"``); colour may be
-#: 1.5 times its leave-one-out radius away, the TinyPic six times (it varies
-#: most with the viewpoint), the silhouette (metric size and shape) 1.2 times.
+#: 0-39 (``teachbot evaluate recognition --first 0 --seeds 40``): every feature
+#: type must find the view near the label's own views (``combine="max"``);
+#: colour may be twice its leave-one-out radius away, the TinyPic six times (it
+#: varies most with the viewpoint), the silhouette (metric size and shape) 1.2
+#: times. Spreads and radii have floors (one pixel of silhouette size is about
+#: 0.03 in its log units), so an object whose taught views were all alike (a
+#: sphere) is not held to its own pixel quantisation.
 CAMERA_NOVELTY = NoveltyParams(
     combine="max",
     margin=1.0,
     weights=(("colour_texture", 1.0), ("tiny_pic", 1.0), ("silhouette", 1.0)),
-    margins=(("colour_texture", 1.5), ("tiny_pic", 6.0), ("silhouette", 1.2)),
+    margins=(("colour_texture", 2.0), ("tiny_pic", 6.0), ("silhouette", 1.2)),
+    min_spread=(("colour_texture", 0.01), ("tiny_pic", 0.02), ("silhouette", 0.03)),
+    min_radius=0.6,
 )
 #: Vote weights g of the camera ensemble's learner types (seed 002 eq. 1): on the
 #: tuning seeds the silhouette learners told the same-colour pairs apart in 40/40

@@ -52,6 +52,13 @@ class NoveltyParams:
         are left out. Empty: every feature type the ensemble stores, weight 1.
     floor : float
         Per-dimension spread floor, as a share of the mean spread.
+    min_spread : tuple of (feature, spread) pairs
+        Absolute per-dimension spread floors in feature units (the feature's
+        noise: e.g. one pixel in a silhouette's size), so an object whose
+        taught views were all alike is not held to its own quantisation.
+    min_radius : float
+        Smallest radius, standardised units per square root of dimension
+        (0: none), for the same reason.
     single_view_radius : float
         Radius (standardised units per square root of dimension) of a label
         taught with one view only, which has no leave-one-out distance.
@@ -63,6 +70,8 @@ class NoveltyParams:
     quantile: float = 1.0
     weights: tuple[tuple[str, float], ...] = ()
     floor: float = 0.1
+    min_spread: tuple[tuple[str, float], ...] = ()
+    min_radius: float = 0.0
     single_view_radius: float = 0.5
 
     def __post_init__(self) -> None:
@@ -78,6 +87,12 @@ class NoveltyParams:
             raise ValueError(f"quantile must be in (0, 1], got {self.quantile}")
         if not self.floor > 0 or not self.single_view_radius > 0:
             raise ValueError("floor and single_view_radius must be > 0")
+        if not self.min_radius >= 0:
+            raise ValueError(f"min_radius must be >= 0, got {self.min_radius}")
+        for name, v in self.min_spread:
+            if not isinstance(name, str) or not v >= 0:
+                raise ValueError(f"min_spread must be (feature name, spread >= 0) pairs, got "
+                                 f"{(name, v)!r}")
         for name, w in self.weights:
             if not isinstance(name, str) or not w >= 0:
                 raise ValueError(f"weights must be (feature name, weight >= 0) pairs, got "
@@ -88,17 +103,18 @@ class NoveltyParams:
         d = asdict(self)
         d["weights"] = [list(p) for p in self.weights]
         d["margins"] = [list(p) for p in self.margins]
+        d["min_spread"] = [list(p) for p in self.min_spread]
         return d
 
     @classmethod
     def from_dict(cls, data: Mapping) -> NoveltyParams:
         """Rebuild from :meth:`to_dict`; ValueError on unknown keys."""
         known = {"margin", "margins", "combine", "quantile", "weights", "floor",
-                 "single_view_radius"}
+                 "min_spread", "min_radius", "single_view_radius"}
         if set(data) - known:
             raise ValueError(f"unknown novelty parameters {sorted(set(data) - known)}")
         values = dict(data)
-        for key in ("weights", "margins"):
+        for key in ("weights", "margins", "min_spread"):
             values[key] = tuple((str(n), float(w)) for n, w in values.get(key, ()))
         return cls(**values)
 
@@ -157,7 +173,8 @@ class NoveltyModel:
                       for c in self.classes_]
             spread = np.sqrt(np.mean(within, axis=0))
             self._centre[f] = x.mean(axis=0)
-            self._scale[f] = np.maximum(spread, p.floor * float(spread.mean()) + 1e-9)
+            floor = max(p.floor * float(spread.mean()), dict(p.min_spread).get(f, 0.0))
+            self._scale[f] = np.maximum(spread, floor + 1e-9)
             z = (x - self._centre[f]) / self._scale[f]
             self._views[f] = {c: z[y == c] for c in self.classes_}
             radii = {}
@@ -166,7 +183,7 @@ class NoveltyModel:
                     radii[c] = float(np.quantile(_loo_distances(v), p.quantile))
                 else:
                     radii[c] = p.single_view_radius * float(np.sqrt(v.shape[1]))
-                radii[c] = max(radii[c], 1e-9)
+                radii[c] = max(radii[c], p.min_radius * float(np.sqrt(v.shape[1])), 1e-9)
             self._radius[f] = radii
         return self
 
