@@ -229,7 +229,7 @@ class StoryContext:
             self.controller, self.world, f"sqlite:///{db}",
             params.views if params.views else (3 if params.quick else None))
         self.adapters["watch"] = watch_ports(self.controller, self.calls,
-                                                lambda: self.world.time)
+                                             lambda: self.world.time)
         from teachbot.language import Lexicon
 
         self.lexicon = Lexicon()
@@ -259,8 +259,7 @@ class StoryContext:
         index = len(self.turns)
         log = TurnLog(index=index, step=step, utterance=utterance, language=turn.language,
                       reply=turn.reply, intent=turn.intent, state=turn.state,
-                      action=turn_action(turn, calls, getattr(self.controller, "motion",
-                                                                   None)),
+                      action=turn_action(turn, calls, getattr(self.controller, "motion", None)),
                       wall_seconds=round(time.perf_counter() - wall0, 3),
                       sim_time=round(self.world.time, 3), error=turn.error)
         log.frame = self._frame(index)
@@ -327,7 +326,8 @@ class StoryContext:
                 feminine = self.lexicon.gender(concept, "ar") == "f"
             except (AttributeError, ValueError):
                 feminine = word_ar.endswith("ة")
-            forms = self.lexicon.entry(obj.colour).ar
+            entry = self.lexicon.entry(obj.colour)
+            forms = entry.ar if entry is not None and entry.ar else (obj.colour,)
             colour_ar = forms[1] if feminine and len(forms) > 1 else forms[0]
             return Character(obj.name, obj.kind, obj.colour, concept, word, word_ar, feminine,
                              colour_ar, "ال" + colour_ar)
@@ -459,7 +459,8 @@ def _what(ctx: StoryContext, who: Character, lang: str) -> dict:
     if lang == "en":
         question = f"what is this {who.colour} object?"
     else:
-        forms = ctx.lexicon.entry(who.colour).ar
+        entry = ctx.lexicon.entry(who.colour)
+        forms = entry.ar if entry is not None and entry.ar else (who.colour,)
         question = f"ما هذا الشيء ال{forms[0]}؟"
     turn, calls = ctx.say("recognise", question)
     masks = ctx.world.truth.segmentation("scene")
@@ -683,7 +684,7 @@ def run_story(params: StoryParams, out: str | Path, *, settings: Settings | None
             t0, step_cpu0, spoken0 = time.perf_counter(), time.process_time(), ctx.speech_seconds
             try:
                 result = STEP_FUNCTIONS[name](ctx)
-            except (RuntimeError, ValueError) as exc:  # a part broke: the step failed
+            except Exception as exc:  # a part broke: the step failed, the story goes on
                 result = StepResult(name, False, f"error: {type(exc).__name__}: {exc}")
             # Speaking the replies is the speech step's time, not the step's own.
             spoken = ctx.speech_seconds - spoken0
