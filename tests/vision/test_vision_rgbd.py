@@ -330,3 +330,12 @@ def test_the_arm_reaching_into_the_head_camera_is_not_an_object():
     keep_all = analyse_rgbd(frame.rgb, frame.depth, frame.intrinsics, frame.pose,
                             RgbdParams(max_float=None))
     assert len(keep_all.regions) > 2
+
+
+def test_parts_larger_than_any_object_are_furniture():
+    board = ("box", (0.9, -0.15), (0.05, 0.25, 0.5), (140, 128, 117))  # its top out of view
+    cube = ("box", (0.6, 0.1), (0.045, 0.045, 0.045), (10, 10, 10))
+    rgb, depth = render([board, cube])
+    result = analyse_rgbd(rgb, depth, K, camera_pose())
+    assert [r.kind for r in result.regions] == ["cube"]
+    assert len(result.furniture) == 1 and result.furniture[0].sum() > 500

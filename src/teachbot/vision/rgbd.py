@@ -76,6 +76,11 @@ class RgbdParams:
         with nothing nearer hiding its bottom, is in the air (the robot's arm
         reaching into the head camera's view, or an object it holds): it goes
         to ``RgbdResult.floating``, not to the objects. None keeps every part.
+    max_footprint : float
+        A part whose footprint seen from above (length x width, m²) is larger
+        than this is furniture, not an object (the largest object, a 70 mm
+        disc, covers 0.005; a table seen in part at the image's edge, whose
+        top is not in view, 0.01 and more).
     white_share : float
         An achromatic part voted grey is white when at least this share of its
         pixels is white (the shaded side of a white object is grey; seen by the
@@ -90,6 +95,7 @@ class RgbdParams:
     merge_extent: float = 0.13
     white_share: float = 0.3
     max_float: float | None = 0.03
+    max_footprint: float = 0.007
     shape: str = "outline"
 
     def __post_init__(self) -> None:
@@ -130,13 +136,15 @@ class RgbdResult:
     """Everything :func:`analyse_rgbd` found: the objects (largest first), the
     floor plane, the supports found on it (table tops), the objects' pixel
     labels (1.. in the order of ``objects``), and the pixel masks of parts in
-    the air (``floating``: the robot's own arm, or what it holds)."""
+    the air (``floating``: the robot's own arm, or what it holds) and of parts
+    too large to be objects (``furniture``: a table seen only in part)."""
 
     objects: list[RgbdObject]
     plane: Plane
     supports: list[Plane]
     labels: np.ndarray
     floating: list[np.ndarray] = field(default_factory=list)
+    furniture: list[np.ndarray] = field(default_factory=list)
 
     @property
     def regions(self) -> list[Region]:
@@ -263,8 +271,8 @@ def _on_support(points: np.ndarray, plane: Plane) -> np.ndarray:
 
 def _objects_on(part: np.ndarray, points: np.ndarray, depth: np.ndarray, plane: Plane,
                 k: Intrinsics, camera: np.ndarray, params: RgbdParams, rgb: np.ndarray,
-                hsv: np.ndarray, supports: list[Plane], floating: list[np.ndarray], *,
-                level: int = 0) -> list[RgbdObject]:
+                hsv: np.ndarray, supports: list[Plane], floating: list[np.ndarray],
+                furniture: list[np.ndarray], *, level: int = 0) -> list[RgbdObject]:
     """Objects within the pixel mask ``part`` standing on ``plane``."""
     mask, _ = standing_mask(points, plane, camera, params.depth)
     mask &= part
@@ -295,7 +303,10 @@ def _objects_on(part: np.ndarray, points: np.ndarray, depth: np.ndarray, plane: 
             top_plane = Plane(plane.normal, plane.offset + shelf)
             supports.append(top_plane)
             out += _objects_on(pix, points, depth, top_plane, k, camera, params, rgb, hsv,
-                               supports, floating, level=1)
+                               supports, floating, furniture, level=1)
+            continue
+        if f.length * f.width > params.max_footprint:
+            furniture.append(pix)  # larger than anything a gripper takes: a table seen in part
             continue
         region = _region_of(pix, rgb, hsv)
         if region is None:
@@ -347,8 +358,9 @@ def analyse_rgbd(rgb: np.ndarray, depth: np.ndarray, intrinsics: Intrinsics,
     supports: list[Plane] = []
     everything = np.ones(d.shape, dtype=bool)
     floating: list[np.ndarray] = []
+    furniture: list[np.ndarray] = []
     objects = _objects_on(everything, points, d, plane, intrinsics, camera, p, image, hsv,
-                          supports, floating)
+                          supports, floating, furniture)
     if p.shape == "classifier" and objects:
         from teachbot.vision.shape import classify_mask
 
@@ -358,7 +370,7 @@ def analyse_rgbd(rgb: np.ndarray, depth: np.ndarray, intrinsics: Intrinsics,
     labels = np.zeros(d.shape, dtype=np.int32)
     for i, o in enumerate(objects, start=1):
         labels |= o.region.mask_in_frame(d.shape).astype(np.int32) * i
-    return RgbdResult(objects, plane, supports, labels, floating)
+    return RgbdResult(objects, plane, supports, labels, floating, furniture)
 
 
 def regions_from_rgbd(rgb: np.ndarray, depth: np.ndarray, intrinsics: Intrinsics,
