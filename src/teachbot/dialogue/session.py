@@ -31,6 +31,7 @@ from teachbot.dialogue.ports import (
     as_result,
 )
 from teachbot.dialogue.referents import Referent, words_of
+from teachbot.dialogue.seeing import View
 from teachbot.types import ActionResult, Command, Intent, ObjectDescription
 
 __all__ = ["MAX_UTTERANCE_CHARS", "WAITING_STATES", "Session", "Turn"]
@@ -178,7 +179,8 @@ class Session:
         #: (type, colour, shape) whose place the robot itself saw / made this session.
         self.seen_here: set[tuple[str | None, str | None, str | None]] = set()
         self._names: dict[tuple[str, str, str | None], str | None] = {}
-        self._recognised: dict[tuple[str, str | None, str | None], tuple[str, float] | None] = {}
+        #: What is in view, as the conversation sees it (matching, recognition).
+        self.view = View(store, perception, appearance)
         self.state = "idle"
         self.machine = build_machine(self, after_state_change="_state_changed")
         if self.lexicon is None and self.parse is not None:
@@ -237,7 +239,7 @@ class Session:
             parts.append(self.say("timeout"))
             self.finish()
         self.last_error = None
-        self._recognised = {}
+        self.view.forget()
         self.actions = []
         learned: list[str] = []
         try:
@@ -382,7 +384,7 @@ class Session:
 
     def teach_lexicon(self, word: str, language: str, concept: str, kind: str) -> None:
         self._names.clear()
-        self._recognised = {}
+        self.view.forget()
         if self.lexicon is not None and hasattr(self.lexicon, "add"):
             try:
                 self.lexicon.add(word, language, concept, kind=kind)
@@ -457,7 +459,7 @@ class Session:
     # ------------------------------------------------------------------ perception
 
     def visible(self) -> list[SeenObject]:
-        return list(self.perception.visible_objects())
+        return self.view.visible()
 
     def refer(self, obj: SeenObject, type: str | None = None, word: str | None = None) -> None:
         """Make ``obj`` the object under discussion."""
@@ -466,110 +468,11 @@ class Session:
         self.referent = Referent(obj=obj, type=type, word=word)
 
     def recognise(self, obj: SeenObject) -> tuple[str, float] | None:
-        """The label of an object in view (memoised within a turn until something is
-        learned): the appearance port first, then memory of objects with the same
-        colour and shape."""
-        key = (obj.id, obj.colour, obj.shape)
-        if key not in self._recognised:
-            self._recognised[key] = self._recognise_now(obj)
-        return self._recognised[key]
+        """The label of an object in view, or None (see :meth:`View.recognise`)."""
+        return self.view.recognise(obj)
 
     def forget_recognitions(self) -> None:
-        self._recognised = {}
-
-    def _recognise_now(self, obj: SeenObject) -> tuple[str, float] | None:
-        if self.appearance is not None:
-            result = self.appearance.recognise(obj)
-            if result is not None and result[1] >= 0.5:
-                return result
-        if obj.colour is None and obj.shape is None:
-            return None
-        remembered = [
-            o for o in self.store.objects(colour=obj.colour, shape=obj.shape) if o.type != "thing"
-        ]
-        if remembered:
-            labels = {o.type for o in remembered}
-            return remembered[0].type, 1.0 / len(labels)
-        return None
-
-    def matches(self, desc: ObjectDescription) -> tuple[list[SeenObject], bool]:
-        """Objects in view fitting ``desc``, best first, and whether the robot is sure."""
-        found, level = self.graded_matches(desc)
-        return found, level >= 2
-
-    def graded_matches(self, desc: ObjectDescription) -> tuple[list[SeenObject], int]:
-        """Objects in view fitting ``desc``, best first, with the evidence level:
-        3 recognised (learned appearance or remembered object), 2 colour and shape
-        both fit what is known of the type (or no type asked), 1 one of them fits,
-        0 nothing known about the type's look."""
-        scored: list[tuple[int, SeenObject]] = []
-        type_known = desc.type not in (None, "thing")
-        props = self.store.properties(desc.type) if type_known else {}  # type: ignore[arg-type]
-        for obj in self.visible():
-            if desc.colour and obj.colour != desc.colour:
-                continue
-            if desc.shape and obj.shape != desc.shape:
-                continue
-            if desc.size and obj.size and obj.size != desc.size:
-                continue
-            score = 2
-            if type_known:
-                label = self.recognise(obj)
-                if label is not None and self.store.is_a(label[0], desc.type):  # type: ignore[arg-type]
-                    score = 3
-                elif label is not None and label[1] >= 0.99:
-                    continue  # confidently something else
-                else:
-                    expected_colour = (props.get("colour") or [None])[0]
-                    expected_shape = (props.get("shape") or [None])[0]
-                    if (expected_colour and obj.colour and expected_colour != obj.colour) or (
-                        expected_shape and obj.shape and expected_shape != obj.shape
-                    ):
-                        continue
-                    score = sum(
-                        1
-                        for known, seen in (
-                            (desc.colour or expected_colour, obj.colour),
-                            (desc.shape or expected_shape, obj.shape),
-                        )
-                        if known is not None and known == seen
-                    )
-            scored.append((score, obj))
-        if not scored:
-            return [], 0
-        best = max(s for s, _ in scored)
-        chosen = [o for s, o in scored if s == best]
-        chosen.sort(key=lambda o: (o.position[0], o.position[1]))
-        return chosen, best
-
-    def in_focus(self, desc: ObjectDescription | None = None) -> SeenObject | None:
-        """The object "this" refers to: the one matching ``desc``, else the only
-        or the most central, largest object in view."""
-        objects = self.visible()
-        if desc is not None and (desc.colour or desc.shape):
-            # A slot perception could not tell (no shape model, say) does not
-            # rule an object out; one that contradicts the description does.
-            def fits(obj: SeenObject) -> int | None:
-                score = 0
-                for wanted, seen in ((desc.colour, obj.colour), (desc.shape, obj.shape)):
-                    if wanted is None:
-                        continue
-                    if seen is not None and seen != wanted:
-                        return None
-                    score += seen == wanted
-                return score
-
-            scored = [(fits(o), o) for o in objects]
-            candidates = [(score, o) for score, o in scored if score is not None]
-            if not candidates:
-                return None
-            best = max(score for score, _ in candidates)
-            objects = [o for score, o in candidates if score == best]
-        if not objects:
-            return None
-        return min(
-            objects, key=lambda o: abs(o.position[0] - 0.5) + abs(o.position[1] - 0.5) - o.area
-        )
+        self.view.forget()
 
     def where_in_view(self, obj: SeenObject) -> str:
         x = obj.position[0]

@@ -121,7 +121,7 @@ def act(ctx: Session, command: Command) -> str:
     from teachbot.dialogue.flows import learn
 
     desc = command.object
-    found, level = ctx.graded_matches(desc)
+    found, level = ctx.view.graded_matches(desc)
     phrase = ctx.desc_phrase(desc)
     if found and level == 1 and command.intent == Intent.FIND:
         # Seed 002 find dialogue: point, but say that it is not sure.
@@ -225,7 +225,7 @@ def put(ctx: Session, command: Command) -> str:
     ):
         desc = ctx.referent.description()
     elif target is None and referents.has_description(desc):
-        found, sure = ctx.matches(desc)
+        found, sure = ctx.view.matches(desc)
         if found and sure:
             target = found[0]
     if target is None and not referents.has_description(desc) and ctx.holding is not None:

@@ -38,7 +38,7 @@ def start(ctx: Session, command: Command) -> str:
     from teachbot.dialogue.flows import learn
 
     desc = _looks(ctx, command.object, command)
-    target = referents.resolve(command, ctx.referent, ctx.visible()) or ctx.in_focus(desc)
+    target = referents.resolve(command, ctx.referent, ctx.visible()) or ctx.view.in_focus(desc)
     if target is None and (desc.colour or desc.shape):
         return ctx.say("not_sure", phrase=ctx.desc_phrase(desc, definite=False))
     if target is None:

@@ -58,7 +58,7 @@ def place_words(ctx: Session, chain: list[str] | tuple[str, ...]) -> str:
 def where(ctx: Session, desc: ObjectDescription) -> str:
     phrase = ctx.desc_phrase(desc)
     noun = ctx.desc_noun(desc)
-    found, level = ctx.graded_matches(desc)
+    found, level = ctx.view.graded_matches(desc)
     # In plain view: recognised as that type, or fitting a description without a type.
     if found and (level >= 3 or (level >= 2 and desc.type is None)):
         ctx.refer(found[0], desc.type, desc.word)

@@ -55,7 +55,7 @@ def property_asked(command: Command) -> str | None:
 
 def property_of_referent(ctx: Session, command: Command, key: str) -> str:
     """The use or shape of the object under discussion (or the one in focus)."""
-    target = resolve(command, ctx.referent, ctx.visible()) or ctx.in_focus()
+    target = resolve(command, ctx.referent, ctx.visible()) or ctx.view.in_focus()
     if target is None:
         return ctx.say("see_nothing")
     ctx.refer(target)
@@ -206,7 +206,7 @@ def what_colour(ctx: Session, command: Command) -> str:
 
     desc = command.object
     if desc.is_empty():
-        target = resolve(command, ctx.referent, ctx.visible()) or ctx.in_focus()
+        target = resolve(command, ctx.referent, ctx.visible()) or ctx.view.in_focus()
         if target is None:
             return ctx.say("see_nothing")
         ctx.refer(target)
@@ -217,7 +217,7 @@ def what_colour(ctx: Session, command: Command) -> str:
         if target.colour is None:
             return ctx.say("colour_unknown", name=phrase)
         return ctx.say("colour_is", phrase=phrase, colour=ctx.concept_name(target.colour))
-    found, sure = ctx.matches(desc)
+    found, sure = ctx.view.matches(desc)
     phrase = ctx.desc_phrase(desc)
     if found and sure and found[0].colour:
         ctx.refer(found[0], desc.type, desc.word)

@@ -110,7 +110,7 @@ def confirm(
     """Ask "Did you say this is <name>?" about ``target`` (default: the referent
     if the utterance points back at it, else the object in focus that fits)."""
     if target is None:
-        target = referents.resolve(command, ctx.referent, ctx.visible()) or ctx.in_focus(
+        target = referents.resolve(command, ctx.referent, ctx.visible()) or ctx.view.in_focus(
             command.object
         )
     colour = command.object.colour or (target.colour if target else None)
