@@ -41,6 +41,7 @@ from teachbot.agent.story_ports import (
     keep_track_policy,
     open_sim_controller,
     turn_action,
+    turn_truth,
     use_camera_appearance,
     views_taken,
     watch_ports,
@@ -136,6 +137,7 @@ class TurnLog:
     wall_seconds: float = 0.0
     sim_time: float = 0.0
     error: str | None = None
+    truth: dict | None = None
 
 
 @dataclass
@@ -261,7 +263,8 @@ class StoryContext:
                       reply=turn.reply, intent=turn.intent, state=turn.state,
                       action=turn_action(turn, calls, getattr(self.controller, "motion", None)),
                       wall_seconds=round(time.perf_counter() - wall0, 3),
-                      sim_time=round(self.world.time, 3), error=turn.error)
+                      sim_time=round(self.world.time, 3), error=turn.error,
+                      truth=turn_truth(self.controller))
         log.frame = self._frame(index)
         log.audio = self._speak(index, turn.reply, turn.language)
         self.turns.append(log)

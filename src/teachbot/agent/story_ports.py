@@ -58,15 +58,17 @@ class Watched:
 
 
 def open_sim_controller(seed: int, db_url: str, settings: Settings, size: tuple[int, int]
-                  ) -> tuple[Any, Any, str]:
+                        ) -> tuple[Any, Any, str]:
     """A Controller on the seeded sim scene: ``(controller, world, how)``."""
     from teachbot.agent.controller import Controller
 
     gl = settings.sim.gl_backend or None
-    if "seed" in inspect.signature(Controller.open).parameters:
-        controller = Controller.open(db_url, scene="sim", seed=seed, gl_backend=gl)
+    accepted = inspect.signature(Controller.open).parameters
+    if "seed" in accepted:
+        extra = {"settings": settings} if "settings" in accepted else {}
+        controller = Controller.open(db_url, scene="sim", seed=seed, gl_backend=gl, **extra)
         world = getattr(controller, "world", None) or controller.motion.world
-        return controller, world, "Controller.open(scene='sim', seed)"
+        return controller, world, f"Controller.open(scene='sim', seed{', settings' * bool(extra)})"
     from teachbot.agent.controller import SimMotion, _ensemble_for, sim_perception
     from teachbot.knowledge.store import KnowledgeStore
 
@@ -170,3 +172,15 @@ def keep_track_policy(controller: Any, learner: Any) -> str:
     else:
         where.append("the tracking skill acts with its own default table")
     return "; ".join(where)
+
+
+def turn_truth(controller: Any) -> dict | None:
+    """The controller's ground truth after a turn (what was held or moved), when it
+    reports one; for the report only."""
+    truth = getattr(controller, "truth", None)
+    if not callable(truth):
+        return None
+    data = truth()
+    if not isinstance(data, dict):
+        return None
+    return {k: data[k] for k in ("held", "moved") if k in data}

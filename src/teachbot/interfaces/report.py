@@ -149,6 +149,10 @@ def _turn_rows(turns: list[dict]) -> str:
             if action.get("cause"):
                 act += f" ({_e(action['cause'])})"
         error = f"<br><span class='bad'>error: {_e(t['error'])}</span>" if t.get("error") else ""
+        truth = t.get("truth") or {}
+        if truth.get("held") or truth.get("moved"):
+            act += (f"<br><small>truth: held {_e(truth.get('held'))}, moved "
+                    f"{_e(truth.get('moved') or 'nothing')}</small>")
         rows.append(
             f"<tr><td>{t['index']}</td><td>{_e(t['step'])}</td>"
             f"<td dir='auto'><b>person:</b> {_e(t['utterance'])}<br>"
