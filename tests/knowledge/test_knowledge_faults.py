@@ -210,3 +210,54 @@ def test_any_mutated_import_is_taken_whole_or_refused_whole(data):
 
 class _Undo(Exception):
     pass
+
+
+# --------------------------------------------------------------------------- own export restores
+
+_WORDS = st.one_of(
+    st.text(alphabet="abcz ِ12٣-كرة", max_size=12),
+    st.sampled_from(["Ball", "toy", "kitchen", "fruit", "thing", "table"]),
+)
+_OPS = st.lists(
+    st.tuples(st.sampled_from(["concept", "word", "place", "object", "put"]), _WORDS, _WORDS),
+    min_size=1,
+    max_size=8,
+)
+_SOURCE = KnowledgeStore("sqlite://")
+_RESTORED = KnowledgeStore("sqlite://")
+
+
+def _apply(store: KnowledgeStore, op: str, a: str, b: str) -> None:
+    if op == "concept":
+        store.add_concept(a, parents=[b], properties={"colour": b}, words=[(a, "en")])
+    elif op == "word":
+        store.add_word(a, "ar" if any("\u0600" <= c <= "\u06ff" for c in a) else "en", "ball")
+    elif op == "place":
+        store.add_place(a, parent=b)
+    elif op == "object":
+        store.record_object(a, colour=b, place=b or None)
+    else:
+        store.set_place(a, type=b)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(_OPS)
+def test_whatever_was_taught_its_export_restores_exactly(ops):
+    try:
+        with _SOURCE.transaction() as session:
+            for op, a, b in ops:
+                savepoint = session.begin_nested()  # as its own transaction would
+                try:
+                    _apply(_SOURCE, op, a, b)
+                    savepoint.commit()
+                except KnowledgeStoreError:
+                    savepoint.rollback()
+            exported = _SOURCE.export_data()
+            with _RESTORED.transaction():
+                _RESTORED.import_data(exported, replace=True)
+                assert _RESTORED.export_data() == exported
+                _RESTORED.import_data(exported)  # and a merge of it adds nothing
+                assert _RESTORED.export_data() == exported
+                raise _Undo
+    except _Undo:
+        pass

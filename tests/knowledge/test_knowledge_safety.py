@@ -367,7 +367,7 @@ BAD_IMPORTS = {
         r"'wug' \(en\) is listed twice",
     ),
     "duplicate concept": (
-        _export(concepts=[{"name": "wug", "kind": "type"}, {"name": "WUG", "kind": "type"}]),
+        _export(concepts=[{"name": "wug", "kind": "type"}, {"name": "wug", "kind": "type"}]),
         r"listed twice",
     ),
     "is-a cycle": (

@@ -5,14 +5,15 @@ kinds, languages, levels and origins, no unknown fields), then the whole
 export is checked against the target memory: names are visible, not mere
 numbers and at most :data:`~teachbot.knowledge.schema.MAX_NAME` characters
 (what the store keeps: anything the robot can hold can be restored, nothing
-longer is clipped silently); no duplicates; every parent, place and object
+longer is clipped silently); no duplicates; names of concepts and places are
+taken exactly as written (an export holds the stored forms; words are
+normalised, as they are looked up); every parent, place and object
 type exists; no is-a or place cycle, also together with what the target
 already holds. Every problem found is reported, not only the first.
 """
 
 from __future__ import annotations
 
-import re
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -35,18 +36,13 @@ from teachbot.knowledge.store import policies
 from teachbot.knowledge.store.errors import ImportRefused, KnowledgeStoreError
 from teachbot.knowledge.store.records import (
     EXPORT_FORMAT,
-    canonical_name,
     normalise_word,
     parse_time,
 )
+from teachbot.knowledge.store.rules import MAX_SLOT, MAX_TAG, MAX_TEXT, name_problem, text_problem
 
 #: Export layouts this program reads (2 lacks ``policies``).
 READABLE_VERSIONS = (2, SCHEMA_VERSION)
-#: Longest free text (an event summary).
-MAX_TEXT = 4000
-#: Widths of the short columns (colour, shape, size; form, event kind).
-MAX_SLOT = 50
-MAX_TAG = 20
 
 Kind = Literal[CONCEPT_KINDS]  # type: ignore[valid-type]
 Origin = Literal[ORIGINS]  # type: ignore[valid-type]
@@ -170,25 +166,6 @@ class Target:
         return cls(set(names.values()), arcs, set(place_names.values()), parents)
 
 
-_NUMERIC = re.compile(r"[\W\d_]*\d[\W\d_]*")
-
-
-def _name_problem(value: str, what: str, *, limit: int = MAX_NAME) -> str | None:
-    if len(value) > limit:
-        return f"{what} is {len(value)} characters long (at most {limit} are accepted)"
-    if not value.strip():
-        return f"{what} is empty (a visible name is required)"
-    if _NUMERIC.fullmatch(value.strip()):
-        return f"{what} {value!r} is only a number (a name with letters is required)"
-    return None
-
-
-def _text_problem(value: str | None, what: str, limit: int) -> str | None:
-    if value is not None and len(value) > limit:
-        return f"{what} is {len(value)} characters long (at most {limit} are accepted)"
-    return None
-
-
 def _time_problem(value: str | None, what: str) -> str | None:
     try:
         parse_time(value, what)
@@ -259,10 +236,9 @@ def _check_concepts(export: ExportIn, target: Target, problems: list[str]) -> No
     seen: set[str] = set()
     for i, concept in enumerate(export.concepts):
         where = f"concepts[{i}]"
-        if problem := _name_problem(concept.name, f"{where}.name"):
+        if problem := name_problem(concept.name, f"{where}.name"):
             problems.append(problem)
             continue
-        concept.name = canonical_name(concept.name)
         if concept.name in seen:
             problems.append(f"{where}: concept {concept.name!r} is listed twice")
         seen.add(concept.name)
@@ -270,14 +246,13 @@ def _check_concepts(export: ExportIn, target: Target, problems: list[str]) -> No
     for i, concept in enumerate(export.concepts):
         where = f"concepts[{i}] ({concept.name!r})"
         for j, parent in enumerate(concept.parents):
-            if problem := _name_problem(parent, f"{where}.parents[{j}]"):
+            if problem := name_problem(parent, f"{where}.parents[{j}]"):
                 problems.append(problem)
-            elif canonical_name(parent) not in known:
+            elif parent not in known:
                 problems.append(f"{where}: parent {parent!r} is neither in the export nor known")
-        concept.parents = [canonical_name(p) for p in concept.parents]
         words: set[tuple[str, str]] = set()
         for j, word in enumerate(concept.words):
-            if problem := _name_problem(word.text, f"{where}.words[{j}].text"):
+            if problem := name_problem(word.text, f"{where}.words[{j}].text"):
                 problems.append(problem)
                 continue
             word.text = normalise_word(word.text, word.language)
@@ -288,7 +263,7 @@ def _check_concepts(export: ExportIn, target: Target, problems: list[str]) -> No
             words.add((word.text, word.language))
             for what, value in (("form", word.form), ("learned_from", word.learned_from)):
                 limit = MAX_TAG if what == "form" else MAX_NAME
-                if problem := _text_problem(value, f"{where}.words[{j}].{what}", limit):
+                if problem := text_problem(value, f"{where}.words[{j}].{what}", limit):
                     problems.append(problem)
             if problem := _time_problem(word.learned_at, f"{where}.words[{j}].learned_at"):
                 problems.append(problem)
@@ -300,14 +275,14 @@ def _check_concepts(export: ExportIn, target: Target, problems: list[str]) -> No
             ):
                 if not value.strip():
                     problems.append(f"{where}.properties[{j}].{what} is empty")
-                elif problem := _text_problem(value, f"{where}.properties[{j}].{what}", limit):
+                elif problem := text_problem(value, f"{where}.properties[{j}].{what}", limit):
                     problems.append(problem)
             if (prop.key, prop.value) in pairs:
                 problems.append(f"{where}.properties[{j}]: {prop.key}={prop.value} is listed twice")
             pairs.add((prop.key, prop.value))
         if problem := _time_problem(concept.created_at, f"{where}.created_at"):
             problems.append(problem)
-        if problem := _text_problem(concept.created_by, f"{where}.created_by", MAX_NAME):
+        if problem := text_problem(concept.created_by, f"{where}.created_by", MAX_NAME):
             problems.append(problem)
     arcs = {name: set(parents) for name, parents in target.arcs.items()}
     for concept in export.concepts:
@@ -321,10 +296,9 @@ def _check_concepts(export: ExportIn, target: Target, problems: list[str]) -> No
 def _check_places(export: ExportIn, target: Target, problems: list[str]) -> None:
     seen: set[str] = set()
     for i, place in enumerate(export.places):
-        if problem := _name_problem(place.name, f"places[{i}].name"):
+        if problem := name_problem(place.name, f"places[{i}].name"):
             problems.append(problem)
             continue
-        place.name = canonical_name(place.name)
         if place.name in seen:
             problems.append(f"places[{i}]: place {place.name!r} is listed twice")
         seen.add(place.name)
@@ -333,10 +307,9 @@ def _check_places(export: ExportIn, target: Target, problems: list[str]) -> None
     for i, place in enumerate(export.places):
         if place.parent is None:
             continue
-        if problem := _name_problem(place.parent, f"places[{i}].parent"):
+        if problem := name_problem(place.parent, f"places[{i}].parent"):
             problems.append(problem)
             continue
-        place.parent = canonical_name(place.parent)
         if place.parent not in known:
             problems.append(
                 f"places[{i}] ({place.name!r}): parent place {place.parent!r} is unknown"
@@ -354,30 +327,26 @@ def _check_objects(export: ExportIn, target: Target, problems: list[str]) -> Non
     places = target.places | {p.name for p in export.places}
     for i, obj in enumerate(export.objects):
         where = f"objects[{i}]"
-        if problem := _name_problem(obj.type, f"{where}.type"):
+        if problem := name_problem(obj.type, f"{where}.type"):
             problems.append(problem)
-        elif canonical_name(obj.type) not in concepts:
+        elif obj.type not in concepts:
             problems.append(f"{where}: object type {obj.type!r} is neither in the export nor known")
-        else:
-            obj.type = canonical_name(obj.type)
         for what in ("colour", "shape", "size"):
             value = getattr(obj, what)
             if value is not None and (
-                problem := _name_problem(value, f"{where}.{what}", limit=MAX_SLOT)
+                problem := name_problem(value, f"{where}.{what}", limit=MAX_SLOT)
             ):
                 problems.append(problem)
         if obj.place is not None:
-            if problem := _name_problem(obj.place, f"{where}.place"):
+            if problem := name_problem(obj.place, f"{where}.place"):
                 problems.append(problem)
-            elif canonical_name(obj.place) not in places:
+            elif obj.place not in places:
                 problems.append(f"{where}: place {obj.place!r} is not in the export's places")
-            else:
-                obj.place = canonical_name(obj.place)
         for what in ("first_seen_at", "last_seen_at", "place_at"):
             if problem := _time_problem(getattr(obj, what), f"{where}.{what}"):
                 problems.append(problem)
         for what in ("appearance_ref", "taught_by"):
-            if problem := _text_problem(getattr(obj, what), f"{where}.{what}", MAX_NAME):
+            if problem := text_problem(getattr(obj, what), f"{where}.{what}", MAX_NAME):
                 problems.append(problem)
 
 
@@ -390,7 +359,7 @@ def _check_events_and_policies(export: ExportIn, problems: list[str]) -> None:
             ("summary", event.summary, MAX_TEXT),
             ("speaker", event.speaker, MAX_NAME),
         ):
-            if problem := _text_problem(value, f"events[{i}].{what}", limit):
+            if problem := text_problem(value, f"events[{i}].{what}", limit):
                 problems.append(problem)
         if problem := _time_problem(event.at, f"events[{i}].at"):
             problems.append(problem)

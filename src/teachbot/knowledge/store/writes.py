@@ -12,7 +12,7 @@ from sqlalchemy import delete, select
 from sqlalchemy.orm import Session
 
 from teachbot.knowledge import ontology
-from teachbot.knowledge.schema import PLACE_LEVELS, ConceptProperty, IsA, ObjectRecord
+from teachbot.knowledge.schema import PLACE_LEVELS, ConceptProperty, IsA, ObjectRecord, clip_name
 from teachbot.knowledge.store import queries
 from teachbot.knowledge.store.errors import KnowledgeStoreError
 from teachbot.knowledge.store.graph import (
@@ -24,6 +24,14 @@ from teachbot.knowledge.store.graph import (
     log_event,
 )
 from teachbot.knowledge.store.records import ROOT_CONCEPT, as_list, canonical_name, normalise_word
+from teachbot.knowledge.store.rules import (
+    MAX_SLOT,
+    MAX_TAG,
+    require_kind,
+    require_name,
+    require_origin,
+    require_text,
+)
 
 LANGUAGES = ("en", "ar")
 
@@ -32,7 +40,12 @@ def _link_parent(
     session: Session, clock: Clock, concept, parent_name: str, origin: str, speaker: str | None
 ) -> None:
     parent = ensure_concept(
-        session, clock, parent_name, kind="category", origin=origin, speaker=speaker
+        session,
+        clock,
+        canonical_name(parent_name),
+        kind="category",
+        origin=origin,
+        speaker=speaker,
     )
     if parent.id == concept.id or session.get(IsA, (concept.id, parent.id)) is not None:
         return
@@ -88,6 +101,21 @@ def add_concept(
         raise KnowledgeStoreError(
             "concept name must contain a visible character, got an empty name"
         )
+    require_name(name, "concept name")
+    require_kind(kind)
+    require_origin(origin)
+    require_text(speaker, "speaker")
+    for parent_name in parents:
+        require_name(canonical_name(parent_name), "parent name")
+    for key, values in (properties or {}).items():
+        require_name(key, "property key", limit=MAX_SLOT)
+        for value in as_list(values):
+            require_text(None if value is None else str(value), f"value of {key}")
+    for word, language in words:
+        if language not in LANGUAGES:
+            raise KnowledgeStoreError(f"language must be 'en' or 'ar', got {language!r}")
+        if normalise_word(word, language):
+            require_name(normalise_word(word, language), "word")
     is_new = find_concept(session, name) is None
     concept = ensure_concept(session, clock, name, kind=kind, origin=origin, speaker=speaker)
     for parent_name in parents:
@@ -139,6 +167,10 @@ def add_word(
         raise KnowledgeStoreError(f"language must be 'en' or 'ar', got {language!r}")
     if not normalise_word(word, language):
         raise KnowledgeStoreError(f"word must contain a visible character, got {word!r}")
+    require_name(normalise_word(word, language), "word")
+    require_text(form, "word form", MAX_TAG)
+    require_origin(origin)
+    require_text(speaker, "speaker")
     target = find_concept(session, concept)
     if target is None:
         raise KnowledgeStoreError(f"unknown concept {concept!r}; add it with add_concept first")
@@ -171,6 +203,9 @@ def add_place(
     """See :meth:`KnowledgeStore.add_place`."""
     if level is not None and level not in PLACE_LEVELS:
         raise KnowledgeStoreError(f"place level must be one of {PLACE_LEVELS}, got {level!r}")
+    require_name(clip_name(name), "place name")
+    require_name(None if parent is None else clip_name(parent), "containing place")
+    require_text(speaker, "speaker")
     place = ensure_place(session, name)
     if level is not None:
         place.level = level
@@ -207,6 +242,13 @@ def record_object(
     """See :meth:`KnowledgeStore.record_object`."""
     if place_source not in ("seen", "told"):
         raise KnowledgeStoreError(f"place_source must be 'seen' or 'told', got {place_source!r}")
+    require_name(clip_name(type), "object type")
+    for what, value in (("colour", colour), ("shape", shape), ("size", size)):
+        require_name(value, what, limit=MAX_SLOT)
+    require_name(None if place is None else clip_name(place), "place name")
+    require_text(appearance_ref, "appearance_ref")
+    require_origin(origin)
+    require_text(speaker, "speaker")
     concept = ensure_concept(session, clock, type, kind="type", origin=origin, speaker=speaker)
     now = clock()
     record = session.scalar(
@@ -260,6 +302,9 @@ def set_place(
     """See :meth:`KnowledgeStore.set_place`."""
     if type is None and colour is None and shape is None:
         raise KnowledgeStoreError("set_place needs at least one of type, colour, shape; got none")
+    require_name(clip_name(place), "place name")
+    if source not in ("seen", "told"):
+        raise KnowledgeStoreError(f"place source must be 'seen' or 'told', got {source!r}")
     if container is not None:
         add_place(session, clock, place, parent=container, level=None, speaker=speaker)
     matches = queries.objects(session, type=type, colour=colour, shape=shape, include_subtypes=True)
