@@ -63,3 +63,29 @@ def test_rejected_speech_while_waiting_for_a_name_asks_to_type_it():
     assert "type it" in heard.reply
     ears_idle = VoiceChannel(lambda: lexicon.forms("en"), lambda: "idle", min_confidence=1.1)
     assert "did not catch" in ears_idle.hear(_spoken("find the ball")).reply
+
+
+def test_a_spoken_conversation_teaches_the_memory(tmp_path):
+    """Real espeak-ng speech -> PocketSphinx -> the dialogue -> SQLite -> spoken WAV replies."""
+    from teachbot.agent.controller import Controller
+    from teachbot.agent.voice import VoiceConversation
+    from teachbot.speech.queue import SpeechQueue, VoiceParams
+    from teachbot.speech.tts import read_wav
+
+    db = f"sqlite:///{tmp_path / 'memory.db'}"
+    voice = SpeechQueue(VoiceParams(play="never"), out_dir=tmp_path / "replies")
+    with Controller.open(db, scene="demo") as controller:
+        talk = VoiceConversation(controller, speaker=voice)
+        first = talk.respond_to(_spoken("describe the scene"))
+        assert first.turn is not None
+        assert first.heard.text == "describe the scene"
+        assert "red" in first.reply.lower()
+        teach = talk.respond_to(_spoken("this is a red ball"))
+        assert teach.turn is not None and controller.state.endswith("confirm")
+        talk.respond_to(_spoken("yes"))
+        assert controller.state == "idle"
+        learned = controller.store.objects()
+    voice.close()
+    assert [(o.type, o.colour) for o in learned] == [("ball", "red")]
+    wavs = sorted((tmp_path / "replies").glob("*.wav"))
+    assert len(wavs) == 3 and all(read_wav(w).duration > 0.5 for w in wavs)

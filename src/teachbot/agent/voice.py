@@ -180,3 +180,58 @@ class VoiceChannel:
         else:
             reply = "Sorry, I did not catch that. Please say it again."
         return Heard(result, None, reply, state)
+
+
+@dataclass
+class VoiceTurn:
+    """One spoken exchange: what was heard, the turn it made (None when rejected), the reply."""
+
+    heard: Heard
+    turn: object | None
+    reply: str
+
+
+class VoiceConversation:
+    """A conversation with a controller by voice: hear, respond, speak.
+
+    Parameters
+    ----------
+    controller
+        Anything with ``respond(text) -> Turn`` (``turn.reply``), ``state`` and
+        ``dialogue.lexicon`` (:class:`teachbot.agent.controller.Controller`).
+    speaker : SpeechQueue, optional
+        Where replies are spoken; None keeps them as text only.
+    language : str
+        The language replies to rejected speech are spoken in.
+    """
+
+    def __init__(self, controller: object, *, speaker: object | None = None,
+                 min_confidence: float = 0.0, language: str = "en") -> None:
+        self.controller = controller
+        self.speaker = speaker
+        self.language = language
+        lexicon = controller.dialogue.lexicon  # type: ignore[attr-defined]
+        self.ears = VoiceChannel(lambda: lexicon.forms("en"),
+                                 lambda: str(controller.state),  # type: ignore[attr-defined]
+                                 min_confidence=min_confidence)
+
+    def speak(self, text: str, language: str | None = None) -> None:
+        if self.speaker is not None and text:
+            self.speaker.say(text, language or self.language)  # type: ignore[attr-defined]
+
+    def respond_to(self, audio: Audio) -> VoiceTurn:
+        heard = self.ears.hear(audio)
+        if heard.text is None:
+            reply = heard.reply or ""
+            self.speak(reply)
+            return VoiceTurn(heard, None, reply)
+        turn = self.controller.respond(heard.text)  # type: ignore[attr-defined]
+        reply = str(getattr(turn, "reply", ""))
+        self.speak(reply, getattr(turn, "language", None))
+        return VoiceTurn(heard, turn, reply)
+
+    def respond_to_text(self, text: str) -> object:
+        """A typed turn in the same conversation (names the ears could not catch)."""
+        turn = self.controller.respond(text)  # type: ignore[attr-defined]
+        self.speak(str(getattr(turn, "reply", "")), getattr(turn, "language", None))
+        return turn
