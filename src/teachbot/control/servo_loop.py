@@ -143,8 +143,9 @@ class JointServoLoop:
         y = np.asarray(positions, dtype=float)
         if y.shape != self.setpoints.shape:
             raise ValueError(f"need {len(self.joints)} positions, got shape {y.shape}")
-        for i, pid in enumerate(self._pids):
-            self.output[i] = pid.update(self.setpoints[i], y[i])
+        # plain floats: numpy scalar indexing would cost more than the PID itself
+        self.output[:] = [pid.update(sp, v) for pid, sp, v
+                          in zip(self._pids, self.setpoints.tolist(), y.tolist(), strict=True)]
         return self.output
 
 
