@@ -177,3 +177,42 @@ def test_an_unknown_household_noun_is_learned_then_the_command_is_done(bot):
     assert turns[-1].state == "idle", [t.reply for t in turns]
     assert bot.store.has_concept("phone") and "phone" in turns[-1].reply
     assert turns[-1].action is not None and turns[-1].action["target"] == "o2"
+
+
+def test_a_sequence_runs_its_steps_in_order_and_stops_at_a_failure(bot):
+    from teachbot.types import Command, Intent, ObjectDescription
+
+    put = Command(
+        text="put it on the table", language="en", intent=Intent.PUT, target_place="table"
+    )
+    grab = Command(
+        text="grab the red circle",
+        language="en",
+        intent=Intent.GRIP,
+        object=ObjectDescription(colour="red", shape="circle"),
+        then=put,
+    )
+    turn = bot.dialogue.handle(grab)
+    assert bot.dialogue.motion.actions[-2:] == [("grip", "o1"), ("put", "table")]
+    assert turn.action["name"] == "put" and "hold" in turn.reply and "table" in turn.reply
+    assert bot.dialogue.motion.actions[-2:] == [("grip", "o1"), ("put", "table")]
+    # Nothing held now: the release fails, and the step after it is not done.
+    again = Command(
+        text="let it go",
+        language="en",
+        intent=Intent.RELEASE,
+        then=Command(
+            text="grab the blue square",
+            language="en",
+            intent=Intent.GRIP,
+            object=ObjectDescription(colour="blue", shape="square"),
+        ),
+    )
+    turn = bot.dialogue.handle(again)
+    assert turn.action["cause"] == "not_holding" and "not holding" in turn.reply
+    assert ("grip", "o2") not in bot.dialogue.motion.actions
+
+
+def test_arabic_counts_agree_in_the_scene_description(bot):
+    reply = bot.respond("صف المشهد").reply
+    assert "ثلاثة أشياء" in reply, reply

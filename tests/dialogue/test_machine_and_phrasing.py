@@ -118,8 +118,12 @@ def test_verbs_pronouns_and_counts_follow_the_noun():
     ball, cube = NOUNS["f"], NOUNS["m"]
     assert phrasing.verb("grip", ball) == "أمسكها" and phrasing.verb("grip", cube) == "أمسكه"
     assert phrasing.verb("point", ball) == "أشير إليها"
-    assert phrasing.count(1, ball) == "كرة واحدة" and phrasing.count(1, cube) == "مكعب واحدا"
+    assert phrasing.count(1, ball) == "كرة واحدة" and phrasing.count(1, cube) == "مكعب واحد"
+    assert phrasing.count(1, cube, accusative=True) == "مكعبا واحدا"
+    assert phrasing.count(1, Noun("شيء", "m"), accusative=True) == "شيئا واحدا"
     assert phrasing.count(2, ball) == "كرتان" and phrasing.count(2, cube) == "مكعبان"
+    assert phrasing.count(2, ball, accusative=True) == "كرتين"
+    assert phrasing.count(2, Noun("شيء", "m"), accusative=True) == "شيئين"
     assert phrasing.count(3, ball) == "ثلاث كرات" and phrasing.count(3, cube) == "ثلاثة مكعبات"
     assert phrasing.count(3, Noun("شيء", "m")) == "ثلاثة أشياء"
     assert phrasing.count(12, ball).startswith("12 كرة")

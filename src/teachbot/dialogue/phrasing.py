@@ -223,8 +223,19 @@ class Phrasing:
         table = replies.VERB_NAMES.get(name, replies.VERB_NAMES["find"])
         return table[self.language].format(**self.agreement(noun))
 
-    def count(self, n: int, noun: Noun | None = None, *, concept: str | None = None) -> str:
-        """ "three objects" / ثلاثة أشياء / كرتان: a number with its counted noun."""
+    def count(
+        self,
+        n: int,
+        noun: Noun | None = None,
+        *,
+        concept: str | None = None,
+        accusative: bool = False,
+    ) -> str:
+        """ "three objects" / ثلاثة أشياء / كرتان: a number with its counted noun.
+
+        ``accusative`` for the object of a verb (أرى شيئين، أرى شيئا واحدا);
+        the default is the nominative (كرتان، مكعب واحد).
+        """
         if n < 0:
             raise ValueError(f"a count must be >= 0, got {n}")
         if self.language == "en":
@@ -237,15 +248,30 @@ class Phrasing:
         if n == 0:
             return "لا " + noun.text
         if n == 1:
-            return f"{noun.text} {'واحدة' if noun.gender == 'f' else 'واحدا'}"
+            if noun.gender == "f":
+                return f"{noun.text} واحدة"
+            if accusative:
+                return f"{_accusative(noun.text)} واحدا"
+            return f"{noun.text} واحد"
         if n == 2:
             stem = noun.text[:-1] + "ت" if noun.text.endswith("ة") else noun.text
-            return stem + "ان"
+            if stem.endswith("يء"):
+                stem = stem[:-1] + "ئ"  # شيء -> شيئين: the hamza sits on a yaa seat
+            return stem + ("ين" if accusative else "ان")
         if n <= 10:
             ones = _ONES_FOR_FEMININE if noun.gender == "f" else _ONES_FOR_MASCULINE
             return f"{ones[n]} {self.plural(noun)}"
         tanwin = "ً" if noun.text.endswith("ة") else "ًا"
         return f"{n} {noun.text}{tanwin}"
+
+
+def _accusative(word: str) -> str:
+    """The indefinite accusative of a masculine noun: مكعبا، شيئا."""
+    if word.endswith("يء"):
+        return word[:-1] + "ئا"
+    if word.endswith(("ء", "ى", "ا")):
+        return word
+    return word + "ا"
 
 
 def _english_plural(word: str) -> str:

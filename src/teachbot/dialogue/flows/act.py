@@ -165,7 +165,9 @@ def act_on(
             found_text = ctx.say(
                 "found_several",
                 noun,
-                count=ctx.phrasing.count(several, noun, concept=desc.type or desc.shape),
+                count=ctx.phrasing.count(
+                    several, noun, concept=desc.type or desc.shape, accusative=True
+                ),
                 phrase=phrase,
                 where=where,
             )
@@ -233,7 +235,8 @@ def put(ctx: Session, command: Command) -> str:
         held, label = ctx.holding
         desc = ObjectDescription(type=label, colour=held.colour, shape=held.shape)
     noun = ctx.desc_noun(desc)
-    result = ctx.do("put", place, target, target=place)
+    held = ctx.holding is not None and target is not None and ctx.holding[0].id == target.id
+    result = ctx.do("put", place, None if held else target, target=place)
     if not result.ok:
         return ctx.action_reply(
             result, "put_done", phrase=ctx.desc_phrase(desc), noun=noun, verb="put", where=where

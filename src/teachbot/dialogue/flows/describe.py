@@ -56,6 +56,6 @@ def scene(ctx: Session) -> str:
         ctx.refer(objects[0])
     return ctx.say(
         "see_objects",
-        count=ctx.phrasing.count(len(objects)),
+        count=ctx.phrasing.count(len(objects), accusative=True),  # أرى شيئين
         items=replies.join_items(items, ctx.language),
     )
