@@ -12,7 +12,7 @@ from teachbot.config import Settings
 
 
 def guided_learning(*, budget: int | None, seed: int, language: str = "en",
-                    max_episodes: int = 20, quick: bool = False) -> dict:
+                    max_episodes: int | None = None, quick: bool = False) -> dict:
     """Seed 000's interactive Q-learning in the simulator: the arm camera centres an
     object while a scripted person says where to move and "good" / "bad"
     (:mod:`teachbot.robot.sim.guided`); episodes until the greedy policy is
@@ -23,10 +23,13 @@ def guided_learning(*, budget: int | None, seed: int, language: str = "en",
         from teachbot.robot.sim.guided import GuidedSimConfig, make_env
     except ImportError:
         return {}
-    config = GuidedSimConfig(budget=budget, language=language, max_episodes=max_episodes)
+    # The simulator's own guided-learning set-up (its episode cap unless given).
+    options: dict[str, Any] = {"budget": budget, "language": language}
+    if max_episodes is not None:
+        options["max_episodes"] = max_episodes
     if quick:
-        config = GuidedSimConfig(budget=budget, language=language, max_episodes=max_episodes,
-                                 max_steps=20)
+        options["max_steps"] = 20
+    config = GuidedSimConfig(**options)
     env = make_env(config)
     try:
         learner = QLearner(alpha=config.alpha, gamma=config.gamma, seed=seed)
