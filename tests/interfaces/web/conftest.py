@@ -43,11 +43,22 @@ def start_server(params=None, scene: str = "demo") -> tuple[object, threading.Th
     return server, thread, f"http://127.0.0.1:{port}"
 
 
-@pytest.fixture(scope="session")
-def served() -> Iterator[Served]:
+def _serve() -> Iterator[Served]:
     from teachbot.interfaces.web.config import WebParams
 
     server, thread, url = start_server(WebParams(watchdog_s=0.6, tick_s=0.05))
     yield Served(url, TOKEN, server)
     server.should_exit = True
     thread.join(timeout=20)
+
+
+@pytest.fixture(scope="session")
+def served() -> Iterator[Served]:
+    """The server of the API tests."""
+    yield from _serve()
+
+
+@pytest.fixture(scope="module")
+def served_alone() -> Iterator[Served]:
+    """A server of a module's own (the browser tests: the API tests move the base, teach)."""
+    yield from _serve()
