@@ -19,9 +19,11 @@ Protocol per seed:
 2. *one label*: a fresh memory taught ``A`` only; right answers ``A`` for
    ``A`` and unknown for ``B``, ``U1`` and ``U2``.
 
-The novelty margin (:class:`teachbot.learning.novelty.NoveltyParams`) was
-chosen on seeds 0-19 (``--first 0 --seeds 20``); the held-out figures are
-seeds 1000 onwards. Ground truth judges the answers and checks that no
+The camera ensemble's parameters
+(:data:`teachbot.agent.recognition.CAMERA_NOVELTY` and ``CAMERA_WEIGHTS``)
+were chosen on seeds 0-39 (``--first 0 --seeds 40``); seeds 1000-1029 were
+looked at during development (a first version's failures); the held-out
+figures are seeds 2000 onwards (the default). Ground truth judges the answers and checks that no
 object was displaced by more than 2 cm while the robot took its views.
 """
 
@@ -40,9 +42,10 @@ from teachbot.config import Settings
 
 #: Colours whose objects the evaluation builds (the simulator's colour table).
 COLOURS = ("red", "green", "blue", "yellow", "cyan", "magenta", "orange", "black", "white")
-#: Tuned on these seeds; held-out seeds start at HELD_OUT_FIRST.
-TUNE_SEEDS = range(0, 20)
-HELD_OUT_FIRST = 1000
+#: Tuned on these seeds; seen during development; held-out seeds start at HELD_OUT_FIRST.
+TUNE_SEEDS = range(0, 40)
+DEVELOPMENT_SEEDS = range(1000, 1030)
+HELD_OUT_FIRST = 2000
 
 
 def recognition_scene(seed: int):
@@ -108,8 +111,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--first", type=int, default=HELD_OUT_FIRST,
-                   help=f"first seed (default {HELD_OUT_FIRST}, held out; seeds 0-19 were "
-                   "used for tuning)")
+                   help=f"first seed (default {HELD_OUT_FIRST}, held out; seeds 0-39 were "
+                   "used for tuning, 1000-1029 during development)")
     p.add_argument("--seeds", type=int, default=20, help="number of seeds (default 20)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
@@ -193,10 +196,10 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     for seed in tqdm(seeds, desc="recognition", unit="scene", disable=args.json,
                      file=sys.stderr):
         rows.append(evaluate_seed(seed, gl_backend=gl))
+    seen = set(TUNE_SEEDS) | set(DEVELOPMENT_SEEDS)
     report = {
         "seeds": [seeds.start, seeds.stop - 1],
-        "held_out": seeds.start >= HELD_OUT_FIRST or seeds.stop <= TUNE_SEEDS.start
-        or seeds.start >= TUNE_SEEDS.stop,
+        "held_out": not seen & set(seeds),
         **summarise(rows),
         "wall_seconds": time.perf_counter() - t0,
         "rows": rows,
@@ -205,7 +208,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         print(json.dumps(report))
         return 0
     two, one = report["two_labels"], report["one_label"]
-    tag = "held-out" if report["held_out"] else "tuning"
+    tag = "held-out" if report["held_out"] else "includes tuning or development seeds"
     print(f"recognition from the robot's own camera, seeds {seeds.start}-{seeds.stop - 1} "
           f"({tag}), {len(rows)} scenes")
     print(f"  two taught (same colour, different kinds): told apart {two['taught_told_apart']:.1%}"
