@@ -195,6 +195,10 @@ class _StubBackend:
     def true_offset(self):
         return self.offset
 
+    def action_effects(self):
+        return {Action.LEFT: (-1.0, 0.0), Action.RIGHT: (1.0, 0.0), Action.UP: (0.0, -1.0),
+                Action.DOWN: (0.0, 1.0)}
+
     def info(self):
         return {"stub": True}
 
@@ -239,3 +243,13 @@ def test_backend_and_kinematic_options_do_not_mix():
         TrackingEnv(speed=3)
     with pytest.raises(ValueError, match="render_mode"):
         TrackingEnv(_StubBackend((0.5, 0.0)), render_mode="rgb_array")
+
+
+def test_rewards_name_each_move_by_its_effect_on_the_camera():
+    # a camera turned half round: RIGHT now does LEFT's job, so it earns LEFT's reward
+    env = TrackingEnv(camera_roll=180)
+    env.reset(seed=0, options={"offset": (0.5, 0.0), "distance": 0.5})
+    _, reward, *_ = env.step(int(Action.RIGHT))
+    assert reward == 1.0 and env.true_offset()[0] < 0.5
+    _, reward, *_ = env.step(int(Action.LEFT))
+    assert reward == -1.0

@@ -14,8 +14,11 @@ def test_the_default_arm_camera_needs_the_diagonal_and_a_turned_one_does_not():
     for roll, diagonal in ((0, True), (90, False)):
         env = make_env(GuidedSimConfig(camera_roll=roll, arm_size=(64, 48)))
         try:
-            env.reset(seed=5)
-            assert (optimal_actions(env.action_effects()) == DIAGONAL) == diagonal
+            _, info = env.reset(seed=5)
+            right = optimal_actions(env.action_effects())
+            assert (right == DIAGONAL) == diagonal
+            if info["state"] != 5:  # the env's own reward names moves by their effect too
+                assert env.step(int(right[info["state"]]))[1] == 1.0
         finally:
             env.close()
 

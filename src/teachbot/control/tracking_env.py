@@ -31,7 +31,10 @@ Dynamics, rewards, ends
   optional object drift (a random walk, ``drift`` per step).
 - Reward: the seed's table ``SEED_REWARD[state - 1, action - 1]`` (or
   ``reward_table``) of the state *before* the action
-  (:func:`~teachbot.control.qlearning.offset_state` at ``threshold``).
+  (:func:`~teachbot.control.qlearning.offset_state` at ``threshold``), each
+  move taken as the seed's action whose job it does on this camera (the
+  backend's ``action_effects``): the action itself for the default mounting,
+  a permutation for a camera turned by 90 or 180 degrees.
 - CATCH in state 5 ends the episode (``terminated``, ``info["outcome"] ==
   "caught"``). CATCH elsewhere closes the gripper on air: by default that
   ends the attempt too (outcome ``"missed"``, reward 0 from the table); with
@@ -384,6 +387,7 @@ class TrackingEnv(gym.Env):
         self.action_space = action_space()
         self._steps = 0
         self._started = False
+        self._named = {a: a for a in Action}
 
     # --- gymnasium API ---
 
@@ -393,6 +397,7 @@ class TrackingEnv(gym.Env):
         """Start an episode; the kinematic backend takes ``options`` ``offset`` and ``distance``."""
         super().reset(seed=seed)
         self.backend.reset(self.np_random, options or {}, threshold=self.threshold)
+        self._named = self._effect_names()
         self._steps = 0
         self._started = True
         obs, _ = self.backend.observe(self.np_random)
@@ -404,7 +409,7 @@ class TrackingEnv(gym.Env):
         if not self.action_space.contains(action):
             raise ValueError(f"action must be one of 1..5 (Action values), got {action!r}")
         action = Action(int(action))
-        reward, outcome = score_action(*self.backend.true_offset(), action,
+        reward, outcome = score_action(*self.backend.true_offset(), self._named[action],
                                        threshold=self.threshold, reward_table=self.reward_table,
                                        missed_catch_ends=self.missed_catch_ends)
         self._steps += 1
@@ -439,6 +444,18 @@ class TrackingEnv(gym.Env):
     def action_effects(self) -> dict[Action, tuple[float, float]]:
         """How each move shifts the object in the image now (evaluation and teachers only)."""
         return self.backend.action_effects()
+
+    def _effect_names(self) -> dict[Action, Action]:
+        """Each action's name by its effect on this camera: the seed's action whose job it
+        does (LEFT is whatever move lowers ``ex``). The identity for the default mounting;
+        also where the effects do not name four different moves (a camera turned 45°)."""
+        from teachbot.control.guidance import optimal_actions
+
+        right = optimal_actions(self.backend.action_effects())
+        named = {right[state]: Action(state) for state in range(1, 5)}
+        if len(named) != 4:
+            return {a: a for a in Action}
+        return {**named, Action.CATCH: Action.CATCH}
 
     def true_state(self) -> int:
         """The seed state of the true (noise-free) offset."""
