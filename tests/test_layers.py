@@ -10,12 +10,12 @@ import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "teachbot"
 LAYERS = [
-    "types", "config", "vision", "learning", "knowledge", "control", "robot", "speech",
+    "types", "config", "io_atomic", "vision", "learning", "knowledge", "control", "robot", "speech",
     "language", "dialogue", "agent", "interfaces",
 ]
 RANK = {name: i for i, name in enumerate(LAYERS)}
 # config is read at the edge but is a leaf: anyone may import the Settings type
-FREE = {"types", "config"}
+FREE = {"types", "config", "io_atomic"}
 # vision, learning and control are pure: they must not touch these
 PURE = {"vision", "learning", "control"}
 IMPURE_IMPORTS = {"sqlalchemy", "mujoco", "transitions", "pocketsphinx", "fastapi"}
