@@ -28,6 +28,8 @@ def test_arabic_words_teach_a_turned_camera_in_the_simulator_and_the_policy_catc
                              arm_size=(64, 48))
     run = train_guided(config, seed=1)
     assert run.optimal and run.guidance > 0
+    assert len(run.history) == run.episodes and run.history[-1]["optimal"]
+    assert sum(h["steps"] for h in run.history) == run.steps
     assert {"جيد", "سيء"} & set(run.words) and not {"good", "bad"} & set(run.words)
     greedy = {s: run.learner.greedy(s) for s in range(1, 6)}
     assert greedy == run.right_action != DIAGONAL

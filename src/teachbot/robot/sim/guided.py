@@ -81,6 +81,10 @@ class GuidedRun:
     learner: QLearner
     right_action: dict[int, Action]
     words: list[str]
+    history: list[dict[str, Any]] = field(default_factory=list)
+    """Per episode: ``episode``, ``steps``, ``reward`` (sum of the person's +1/-1),
+    ``guided`` (direction words followed), ``outcome``, ``optimal`` (greedy policy
+    optimal after it): the learning curve."""
 
 
 def make_env(config: GuidedSimConfig) -> SimTrackingEnv:
@@ -107,6 +111,7 @@ def train_guided(config: GuidedSimConfig, seed: int, *, env: SimTrackingEnv | No
         # the states do not depend on the mounting; the right actions do (first episode's)
         model = MountedStateModel(config.threshold, {k: Action(k) for k in range(1, 6)})
         steps = guidance = 0
+        history: list[dict[str, Any]] = []
         for episode in range(1, config.max_episodes + 1):
             log = run_guided_episode(env, learner, model, teacher,
                                      seed=seed * 100_003 + episode)
@@ -114,11 +119,15 @@ def train_guided(config: GuidedSimConfig, seed: int, *, env: SimTrackingEnv | No
                 model = MountedStateModel(config.threshold, log.right_action)
             steps += log.steps
             guidance += log.guided_steps
-            if greedy_is_optimal(learner, model):
+            optimal = greedy_is_optimal(learner, model)
+            history.append({"episode": episode, "steps": log.steps, "reward": log.total_reward,
+                            "guided": log.guided_steps, "outcome": log.outcome,
+                            "optimal": optimal})
+            if optimal:
                 return GuidedRun(episode, True, steps, guidance, learner,
-                                 dict(model.right_action), teacher.said)
+                                 dict(model.right_action), teacher.said, history)
         return GuidedRun(config.max_episodes, False, steps, guidance, learner,
-                         dict(model.right_action), teacher.said)
+                         dict(model.right_action), teacher.said, history)
     finally:
         if own:
             env.close()
