@@ -276,3 +276,15 @@ def test_no_api_message_crashes_the_server(served, path, body):
     assert "error" in response.json() or response.status_code == 200
     if path == "/api/base" and response.status_code == 200:
         assert c.post("/api/stop").status_code == 200
+
+
+def test_listen_decodes_spoken_english(served):
+    from teachbot.interfaces.web.app import speak_wav
+
+    wav = speak_wav("where is the triangle", "en")
+    assert wav is not None and wav[:4] == b"RIFF"
+    with client(served) as c:
+        heard = c.post("/api/listen", content=wav, headers={"content-type": "audio/wav"}).json()
+    assert heard["heard"] == "where is the triangle"
+    assert heard["turn"]["utterance"] == "where is the triangle"
+    assert heard["turn"]["reply"]

@@ -16,7 +16,8 @@ const T = {
     moving: "moving", still: "still", discussed: "Under discussion", play: "▶",
     placeholder: "Say something: what is this? this is a ball; bring the red ball",
     state: "state", action: "action", episode: "episode", steps: "steps",
-    judge: "judge the last action: good or bad",
+    judge: "judge the last action: good or bad", record: "● hold to talk",
+    not_heard: "(not understood)",
   },
   ar: {
     title: "تيتش بوت", phase: "المرحلة", held: "يحمل", last_action: "آخر حركة",
@@ -32,7 +33,8 @@ const T = {
     still: "ساكن", discussed: "موضوع الحديث", play: "▶",
     placeholder: "قل شيئا: ما هذا؟ هذه كرة؛ أحضر الكرة الحمراء",
     state: "الحالة", action: "الحركة", episode: "الجولة", steps: "الخطوات",
-    judge: "احكم على آخر حركة: جيد أو سيء",
+    judge: "احكم على آخر حركة: جيد أو سيء", record: "● اضغط وتكلم (بالإنجليزية)",
+    not_heard: "(لم أفهم)",
   },
 };
 // Arabic teacher words go to the server as Arabic (it understands both).
@@ -124,6 +126,60 @@ $("say-form").addEventListener("submit", async (event) => {
   } catch (e) { /* shown */ }
 });
 
+// Speech for /api/listen, where the browser allows a microphone: 16-bit PCM WAV, made here.
+function wavOf(chunks, rate) {
+  const n = chunks.reduce((k, c) => k + c.length, 0);
+  const view = new DataView(new ArrayBuffer(44 + 2 * n));
+  const text = (at, s) => [...s].forEach((ch, i) => view.setUint8(at + i, ch.charCodeAt(0)));
+  text(0, "RIFF"); view.setUint32(4, 36 + 2 * n, true); text(8, "WAVEfmt ");
+  view.setUint32(16, 16, true); view.setUint16(20, 1, true); view.setUint16(22, 1, true);
+  view.setUint32(24, rate, true); view.setUint32(28, 2 * rate, true);
+  view.setUint16(32, 2, true); view.setUint16(34, 16, true); text(36, "data");
+  view.setUint32(40, 2 * n, true);
+  let at = 44;
+  for (const c of chunks) for (const v of c) {
+    view.setInt16(at, Math.max(-1, Math.min(1, v)) * 32767, true); at += 2;
+  }
+  return new Blob([view], { type: "audio/wav" });
+}
+
+if (navigator.mediaDevices && window.AudioContext) {
+  const button = $("record");
+  button.hidden = false;
+  let rec = null;
+  const start = async () => {
+    try {
+      const stream = await navigator.mediaDevices.getUserMedia({ audio: true });
+      const ctx = new AudioContext();
+      const source = ctx.createMediaStreamSource(stream);
+      const node = ctx.createScriptProcessor(4096, 1, 1);
+      const chunks = [];
+      node.onaudioprocess = (e) => chunks.push(new Float32Array(e.inputBuffer.getChannelData(0)));
+      source.connect(node); node.connect(ctx.destination);
+      rec = { stream, ctx, node, chunks };
+    } catch (e) { showError(String(e)); }
+  };
+  const finish = async () => {
+    if (!rec) return;
+    const { stream, ctx, node, chunks } = rec;
+    rec = null;
+    node.disconnect(); stream.getTracks().forEach((tr) => tr.stop());
+    const body = wavOf(chunks, ctx.sampleRate);
+    await ctx.close();
+    try {
+      const data = await api("/api/listen", { method: "POST", body,
+                                              headers: { "Content-Type": "audio/wav" } });
+      addLine("you", data.heard || t("not_heard"));
+      addLine("robot", data.turn ? data.turn.reply : data.reply,
+              data.turn && data.turn.audio_url);
+      refreshAll();
+    } catch (e) { /* shown */ }
+  };
+  button.addEventListener("pointerdown", start);
+  button.addEventListener("pointerup", finish);
+  button.addEventListener("pointerleave", finish);
+}
+
 // ------------------------------------------------------------------ cameras
 
 async function drawCamera(name) {
@@ -136,7 +192,8 @@ async function drawCamera(name) {
     canvas.height = bitmap.height;
     const g = canvas.getContext("2d");
     g.drawImage(bitmap, 0, 0);
-    g.lineWidth = 2;
+    g.direction = "ltr";  // labels read left to right over the image in both layouts
+    g.textAlign = "left";
     g.font = "12px sans-serif";
     for (const obj of view.objects) {
       const [x, y, w, h] = obj.box;
