@@ -47,6 +47,7 @@ from teachbot.agent.skills.sensing import (
     Sighting,
     arm_view,
     kind_from_above,
+    look_for,
     narrow_side,
     search,
 )
@@ -197,8 +198,7 @@ def in_range(ctx) -> bool:
 
 def _relook(ctx) -> Sighting | None:
     """The fitting sighting nearest to the last estimate (after a drive)."""
-    look = search(ctx.robot, ctx.target, ctx.params.sense.__class__(
-        **{**asdict(ctx.params.sense), "max_search_turns": 0}))[0]
+    look = look_for(ctx.robot, ctx.target, ctx.params.sense)
     pool = look.fits + (look.others if ctx.doubt else [])
     if not pool:
         return None
@@ -352,7 +352,7 @@ def lift(ctx) -> None:
 def carry(ctx) -> None:
     px, py, _ = ctx.places[ctx.target.place]
     drive_to(ctx.robot, np.array([px, py]), ctx.params.stand_off, ctx.params.base,
-             obstacles=ctx.obstacles)
+             obstacles=ctx.obstacles, choose_heading=False)
     if ctx.robot.gripper_opening() < 0.008:
         raise SkillFailure("dropped", "the object fell while carrying")
 
@@ -367,6 +367,8 @@ def place(ctx) -> None:
         raise SkillFailure("place_unreachable", f"{np.round(release, 3).tolist()}")
     line_to(robot, release, roll, 0.8)
     robot.wait(0.2)
+    if robot.gripper_opening() < 0.008:
+        raise SkillFailure("dropped", "the object fell before it was put down")
     robot.set_gripper(g.max_opening)
     robot.wait(0.5)
     released = to_world(robot, forward_kinematics(robot.joint_states().positions, g)["grasp"])

@@ -70,8 +70,11 @@ def transfer(robot: Robot, target: Mapping[str, float], duration: float,
     if turn <= swing_above:
         joints_to(robot, target, duration)
         return
+    # the shoulder first: turning the whole arm up about it lifts every point in
+    # front of it, so the fingers do not brush what they just let go of
+    joints_to(robot, {**start, "shoulder": TUCKED["shoulder"]}, 0.5)
     up = {**start, **TUCKED}
-    joints_to(robot, up, 0.6)
+    joints_to(robot, up, 0.4)
     joints_to(robot, {**up, "yaw": target["yaw"], "roll": target.get("roll", up["roll"])},
               max(0.4, turn / yaw_rate))
     joints_to(robot, target, duration)
@@ -102,7 +105,11 @@ def is_top_down(q: Mapping[str, float]) -> bool:
 def arm_over(robot: Robot, point_base: np.ndarray, roll: float, duration: float) -> None:
     """Bring the arm from any pose to a top-down pose at ``point_base``."""
     q = inverse_kinematics(point_base, robot.geometry, tool_pitch=TOP_DOWN, roll=roll)
-    if is_top_down(robot.joint_targets()):
+    now = robot.joint_targets()
+    # a straight line only from a top-down pose on the same side: from the rest
+    # pose (top-down too, but behind) a line would pass over the yaw axis and
+    # whip the arm round
+    if is_top_down(now) and abs(math.remainder(q["yaw"] - now["yaw"], 2 * math.pi)) < 0.35:
         line_to(robot, point_base, roll, duration)
     else:
         transfer(robot, q, duration)
@@ -259,12 +266,14 @@ def approach_pose(robot: Robot, goal_xy: np.ndarray, stand_off: float, obstacles
 
 def drive_to(robot: Robot, goal_xy: np.ndarray, stand_off: float,
              params: BaseParams | None = None, *, obstacles=(),
-             footprint: Footprint | None = None) -> None:
+             footprint: Footprint | None = None, choose_heading: bool = True) -> None:
     """Drive until ``goal_xy`` (world) is ``stand_off`` ahead of the arm's yaw
     axis, by proportional control on odometry. With ``obstacles`` (world x, y
     of the other objects seen) it first plans around them: a heading from
     which no object is under the base, and a point beside an object in the
-    way.
+    way. ``choose_heading=False`` keeps the straight heading and only goes
+    beside an object in the way (a carry to a placement point, which is kept
+    clear: fewer turns with a load in the fingers).
 
     Raises
     ------
@@ -274,8 +283,15 @@ def drive_to(robot: Robot, goal_xy: np.ndarray, stand_off: float,
     params = params or BaseParams()
     footprint = footprint or Footprint()
     if len(obstacles):
-        planned = approach_pose(robot, goal_xy, stand_off, obstacles, footprint)
         here = np.array(robot.base_pose()[:2])
+        if choose_heading:
+            planned = approach_pose(robot, goal_xy, stand_off, obstacles, footprint)
+        else:
+            u = np.asarray(goal_xy, dtype=float)[:2] - here
+            u /= max(float(np.linalg.norm(u)), 1e-9)
+            base = np.asarray(goal_xy, dtype=float)[:2] - (robot.geometry.mount[0] + stand_off) * u
+            blocked = path_blocker(here, base, obstacles, footprint) is not None
+            planned = (base, u) if blocked else None
         if planned is not None:
             base, u = planned
             start = base - 0.12 * u  # come in straight along the chosen heading

@@ -309,9 +309,10 @@ def narrow_side(region: Region, d_top: float, frame: Frame) -> tuple[float, floa
 @dataclass(frozen=True)
 class KindParams:
     """Thresholds of :func:`kind_from_above` (metres, ratios); tuned on seeds
-    seeds 0-19 of ``teachbot evaluate skills --skill kinds`` (20-39 held out)."""
+    0-19 of ``teachbot evaluate skills --skill kinds`` (20-39 held out), the
+    curved-top spread lowered after a 4 cm sphere of grasp scene 18."""
 
-    curved_spread: float = 0.004  # depth spread over the inner top: a curved top
+    curved_spread: float = 0.002  # depth spread over the inner top: a curved top (flat: 0)
     elongated: float = 2.6  # long / short side of the outline: a banana
     square: float = 1.18  # long / short below this: square outline
     box_fill: float = 0.88  # area / min-area-rectangle at least: a box outline
