@@ -28,7 +28,11 @@ module             what it holds
 ``policies``       learned tables (Q-tables) kept with the memory
 ``salvage``        reading what is left of a damaged SQLite file
 ``pages``          its fallback: rows straight from SQLite's leaf pages
-``facade``         :class:`KnowledgeStore`, the one public class
+``core``           the sessions every API part stands on
+``api_read``       the questions of the API (a small class)
+``api_teach``      the updates of the API
+``api_keep``       export, import, salvage, learned tables
+``facade``         :class:`KnowledgeStore` = the three parts, opening, closing
 =================  ==========================================================
 """
 
