@@ -106,7 +106,7 @@ async def load(url: str, clients: int, seconds: float) -> dict:
             "http_errors": out["errors"], "cpu_s": round(time.process_time(), 1)}
 
 
-def screenshots(url: str, folder: Path) -> list[Path]:
+def screenshots(url: str, folder: Path, suffix: str = "") -> list[Path]:
     """The page after a short conversation, in English and in Arabic."""
     from playwright.sync_api import sync_playwright
 
@@ -130,7 +130,7 @@ def screenshots(url: str, folder: Path) -> list[Path]:
             for word in ("left", "good", "up", "bad"):
                 page.click(f"[data-teach={word}]")
             page.wait_for_timeout(1500)
-            path = folder / f"web_{lang}.png"
+            path = folder / f"web_{lang}{suffix}.png"
             page.screenshot(path=str(path), full_page=True)
             written.append(path)
         context.close()
@@ -155,7 +155,8 @@ def main() -> int:
     server, thread, url = start(args.scene, params)
     try:
         if args.screenshots:
-            for path in screenshots(url, Path(args.screenshots)):
+            suffix = "" if args.scene == "demo" else f"_{args.scene}"
+            for path in screenshots(url, Path(args.screenshots), suffix):
                 print(f"wrote {path}")
             return 0
         report = asyncio.run(load(url, args.clients, args.seconds))

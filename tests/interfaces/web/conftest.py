@@ -43,10 +43,10 @@ def start_server(params=None, scene: str = "demo") -> tuple[object, threading.Th
     return server, thread, f"http://127.0.0.1:{port}"
 
 
-def _serve() -> Iterator[Served]:
+def _serve(scene: str = "demo") -> Iterator[Served]:
     from teachbot.interfaces.web.config import WebParams
 
-    server, thread, url = start_server(WebParams(watchdog_s=0.6, tick_s=0.05))
+    server, thread, url = start_server(WebParams(watchdog_s=0.6, tick_s=0.05), scene=scene)
     yield Served(url, TOKEN, server)
     server.should_exit = True
     thread.join(timeout=20)
@@ -62,3 +62,9 @@ def served() -> Iterator[Served]:
 def served_alone() -> Iterator[Served]:
     """A server of a module's own (the browser tests: the API tests move the base, teach)."""
     yield from _serve()
+
+
+@pytest.fixture(scope="module")
+def sim_served() -> Iterator[Served]:
+    """A server over the MuJoCo simulator (the default scene of ``teachbot serve``)."""
+    yield from _serve("sim")

@@ -234,7 +234,7 @@ function renderState(s) {
       const span = document.createElement("span");
       span.textContent = name;
       const input = document.createElement("input");
-      input.type = "range"; input.min = "-1.5"; input.max = "1.5"; input.step = "0.05";
+      input.type = "range"; input.min = "-3.2"; input.max = "3.2"; input.step = "0.05";
       input.value = String(s.joints[name]);
       input.dataset.joint = name;
       input.addEventListener("change", () =>

@@ -1,0 +1,34 @@
+"""The default scene: the server over the MuJoCo simulator (real camera frames and motion)."""
+
+from __future__ import annotations
+
+import time
+
+import cv2
+import httpx
+import numpy as np
+
+
+def test_sim_camera_motion_and_stop(sim_served):
+    headers = {"Authorization": f"Bearer {sim_served.token}", "X-Teachbot-Client": "sim"}
+    with httpx.Client(base_url=sim_served.url, headers=headers, timeout=60) as c:
+        state = c.get("/api/state").json()
+        assert state["imagined"] is False and state["sim_time"] is not None
+        png = c.get("/api/camera/head.png").content
+        frame = cv2.imdecode(np.frombuffer(png, np.uint8), cv2.IMREAD_COLOR)
+        assert frame.std() > 10  # a rendered scene, not a blank
+        view = c.get("/api/view/head").json()
+        assert view["objects"] and all(o["kind"] for o in view["objects"])
+        assert c.post("/api/base", json={"angular": 0.8, "seconds": 10}).json()["moving"]
+        for _ in range(5):
+            time.sleep(0.1)
+            c.post("/api/heartbeat")
+        stopped = c.post("/api/stop").json()
+        assert not stopped["moving"]
+        assert stopped["base_pose"][2] > state["base_pose"][2] + 0.02
+        assert stopped["sim_time"] > state["sim_time"]
+        turned = c.get("/api/camera/head.png").content
+        assert turned != png  # the view turned with the base
+        time.sleep(0.4)
+        still = c.get("/api/state").json()
+        assert still["sim_time"] == stopped["sim_time"]  # nothing steps after stop
