@@ -288,3 +288,37 @@ def test_listen_decodes_spoken_english(served):
     assert heard["heard"] == "where is the triangle"
     assert heard["turn"]["utterance"] == "where is the triangle"
     assert heard["turn"]["reply"]
+
+
+def test_urgent_calls_jump_the_robot_queue():
+    import asyncio
+
+    from teachbot.interfaces.web.app import Busy, Worker
+
+    order: list[str] = []
+
+    def job(name: str, seconds: float = 0.0) -> str:
+        time.sleep(seconds)
+        order.append(name)
+        return name
+
+    async def scenario() -> list:
+        worker = Worker(max_pending=5)
+        try:
+            first = asyncio.ensure_future(worker.run(job, "running", 0.3))
+            await asyncio.sleep(0.05)
+            turns = [asyncio.ensure_future(worker.run(job, f"turn{i}")) for i in range(4)]
+            await asyncio.sleep(0)
+            with pytest.raises(Busy):
+                await worker.run(job, "one too many")
+            stop = await worker.run(job, "stop", urgent=True)
+            assert stop == "stop"
+            with pytest.raises(ZeroDivisionError):
+                await worker.run(lambda: 1 / 0)
+            return [await first, *[await t for t in turns]]
+        finally:
+            worker.close()
+
+    results = asyncio.run(scenario())
+    assert order[:2] == ["running", "stop"]  # the stop waited only for the call running
+    assert results == ["running", "turn0", "turn1", "turn2", "turn3"]

@@ -12,14 +12,16 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import itertools
 import json
 import secrets
+import threading
 import time
 from collections import OrderedDict
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from contextlib import asynccontextmanager
 from importlib import resources
+from queue import PriorityQueue
 from typing import Any, Literal
 
 import cv2
@@ -43,25 +45,58 @@ class Busy(Exception):
 
 
 class Worker:
-    """One thread for everything that touches the robot, with a bounded queue."""
+    """One thread for everything that touches the robot, with a bounded queue.
+
+    Urgent calls (stop, the watchdog, motion ticks) jump the queue: a stop
+    waits only for the call running now, never for the turns queued behind it.
+    """
 
     def __init__(self, max_pending: int) -> None:
-        self.pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="teachbot-robot")
         self.max_pending = max_pending
         self.pending = 0
+        self._queue: PriorityQueue = PriorityQueue()
+        self._order = itertools.count()
+        self._thread = threading.Thread(target=self._serve, name="teachbot-robot", daemon=True)
+        self._thread.start()
+
+    def _serve(self) -> None:
+        while True:
+            _, _, job = self._queue.get()
+            if job is None:
+                return
+            fn, args, loop, future = job
+            try:
+                result = fn(*args)
+            except BaseException as exc:  # handed to the awaiting request
+                loop.call_soon_threadsafe(_settle, future, None, exc)
+            else:
+                loop.call_soon_threadsafe(_settle, future, result, None)
 
     async def run(self, fn: Callable[..., Any], *args: Any, urgent: bool = False) -> Any:
-        # stop and the watchdog are never refused: they must get through a full queue
+        # urgent calls are never refused: they must get through a full queue
         if not urgent and self.pending >= self.max_pending:
             raise Busy(f"the robot has {self.pending} requests waiting; try again shortly")
+        loop = asyncio.get_running_loop()
+        future = loop.create_future()
         self.pending += 1
         try:
-            return await asyncio.get_running_loop().run_in_executor(self.pool, fn, *args)
+            self._queue.put((0 if urgent else 1, next(self._order), (fn, args, loop, future)))
+            return await future
         finally:
             self.pending -= 1
 
     def close(self) -> None:
-        self.pool.shutdown(wait=True)
+        self._queue.put((2, next(self._order), None))
+        self._thread.join(timeout=30)
+
+
+def _settle(future: asyncio.Future, result: Any, exc: BaseException | None) -> None:
+    if future.done():  # the request went away
+        return
+    if exc is not None:
+        future.set_exception(exc)
+    else:
+        future.set_result(result)
 
 
 class EventBus:
@@ -408,7 +443,9 @@ def create_app(
 
     @app.post("/api/stop", summary="Stop all motion now")
     async def stop() -> dict[str, Any]:
-        return await moved(await worker.run(access().stop, "stop", urgent=True))
+        robot = access()
+        robot.motion = None  # no further tick moves the base, even before the stop runs
+        return await moved(await worker.run(robot.stop, "stop", urgent=True))
 
     @app.post("/api/heartbeat", summary="Keep a motion alive (the watchdog hears the client)")
     async def heartbeat() -> dict[str, Any]:
@@ -507,6 +544,7 @@ def create_app(
                 turn = await turn_of(text, bool(message.get("speak", False)))
                 return {"type": "reply", "id": message.get("id"), "turn": turn}
             if kind == "stop":
+                access().motion = None
                 state_ = await worker.run(access().stop, "stop", urgent=True)
                 return {"type": "state", "state": state_}
             raise ValueError(f"unknown message type {kind!r}; known: ping, say, stop")
