@@ -34,6 +34,12 @@ UTTERANCES = [
     "what shape is the red one?", "point at the blue square", "ما لون المربع؟",
     "how many objects do you see?", "no", "is the ball red?",
 ]
+#: Written after the server was built and never run while it was changed (held out).
+HELDOUT = [
+    "what colour is the triangle?", "where is the blue square?", "what is that?", "a cup",
+    "show me the yellow one", "is the square blue?", "أين المثلث؟", "what do you see?",
+    "yes", "what shape is the yellow one?",
+]
 TOKEN = secrets.token_urlsafe(24)
 
 
@@ -57,14 +63,15 @@ def start(scene: str, params) -> tuple[object, threading.Thread, str]:
     return server, thread, f"http://127.0.0.1:{sock.getsockname()[1]}"
 
 
-async def one_client(url: str, index: int, deadline: float, out: dict) -> None:
+async def one_client(url: str, index: int, deadline: float, out: dict,
+                     utterances: list[str]) -> None:
     import httpx
 
     headers = {"Authorization": f"Bearer {TOKEN}", "X-Teachbot-Client": f"load-{index}"}
     async with httpx.AsyncClient(base_url=url, headers=headers, timeout=30) as client:
         n = 0
         while time.monotonic() < deadline:
-            text = UTTERANCES[(index + n) % len(UTTERANCES)]
+            text = utterances[(index + n) % len(utterances)]
             rid = f"{index}-{n}"
             n += 1
             started = time.perf_counter()
@@ -89,20 +96,65 @@ async def one_client(url: str, index: int, deadline: float, out: dict) -> None:
                 out["latency"].append(elapsed)
 
 
-async def load(url: str, clients: int, seconds: float) -> dict:
-    out: dict = {"latency": [], "lost": [], "crossed": [], "errors": {}}
+async def stop_probe(url: str, deadline: float, out: dict) -> None:
+    """While the turns queue up: start the base, stop it, time the stop (every 2 s)."""
+    import httpx
+
+    headers = {"Authorization": f"Bearer {TOKEN}", "X-Teachbot-Client": "stop-probe"}
+    async with httpx.AsyncClient(base_url=url, headers=headers, timeout=30) as client:
+        await asyncio.sleep(1.0)
+        while time.monotonic() < deadline - 2:
+            await client.post("/api/base", json={"angular": 0.3, "seconds": 5})
+            started = time.perf_counter()
+            response = await client.post("/api/stop")
+            out["stop"].append(time.perf_counter() - started)
+            if response.status_code != 200 or response.json()["moving"]:
+                out["stop_failed"] += 1
+            await asyncio.sleep(2.0)
+
+
+async def watchdog_probe(url: str, repeats: int, watchdog_s: float) -> list[float]:
+    """Start the base and go silent: seconds until the watchdog's stop event."""
+    import httpx
+    from websockets.asyncio.client import connect
+
+    headers = {"Authorization": f"Bearer {TOKEN}", "X-Teachbot-Client": "dog-probe"}
+    times = []
+    async with connect("ws" + url[4:] + "/api/events?events=moved",
+                       additional_headers={"Authorization": f"Bearer {TOKEN}"}) as ws, \
+            httpx.AsyncClient(base_url=url, headers=headers, timeout=30) as client:
+        await ws.recv()
+        for _ in range(repeats):
+            await client.post("/api/base", json={"linear": 0.05, "seconds": 10})
+            started = time.perf_counter()
+            while True:
+                event = json.loads(await asyncio.wait_for(ws.recv(), timeout=10))
+                if event["data"].get("cause") == "watchdog":
+                    times.append(time.perf_counter() - started)
+                    break
+    return times
+
+
+async def load(url: str, clients: int, seconds: float, utterances: list[str]) -> dict:
+    out: dict = {"latency": [], "lost": [], "crossed": [], "errors": {}, "stop": [],
+                 "stop_failed": 0}
     deadline = time.monotonic() + seconds
     started = time.monotonic()
     await asyncio.wait_for(
-        asyncio.gather(*(one_client(url, i, deadline, out) for i in range(clients))),
+        asyncio.gather(*(one_client(url, i, deadline, out, utterances) for i in range(clients)),
+                       stop_probe(url, deadline, out)),
         timeout=seconds + 60)
     wall = time.monotonic() - started
+    stops = sorted(out["stop"])
     lat = sorted(out["latency"])
     q = statistics.quantiles(lat, n=100) if len(lat) >= 2 else [float("nan")] * 99
     return {"clients": clients, "seconds": round(wall, 1), "turns": len(lat),
             "turns_per_s": round(len(lat) / wall, 1), "p50_ms": round(q[49] * 1000, 1),
             "p99_ms": round(q[98] * 1000, 1), "max_ms": round(max(lat) * 1000, 1) if lat else None,
             "lost": len(out["lost"]), "crossed": len(out["crossed"]),
+            "stop_max_ms": round(stops[-1] * 1000, 1) if stops else None,
+            "stop_p50_ms": round(stops[len(stops) // 2] * 1000, 1) if stops else None,
+            "stops": len(stops), "stops_failed": out["stop_failed"],
             "http_errors": out["errors"], "cpu_s": round(time.process_time(), 1)}
 
 
@@ -142,6 +194,10 @@ def main() -> int:
     parser.add_argument("--clients", type=int, default=50)
     parser.add_argument("--seconds", type=float, default=60.0)
     parser.add_argument("--scene", default="demo")
+    parser.add_argument("--set", choices=("tuned", "heldout"), default="tuned",
+                        help="the utterances used while building (tuned) or held out")
+    parser.add_argument("--watchdog", type=int, metavar="N",
+                        help="instead: time the watchdog N times (silent client)")
     parser.add_argument("--screenshots", metavar="DIR", help="only take the page screenshots")
     parser.add_argument("--json", metavar="FILE", help="also write the figures here")
     args = parser.parse_args()
@@ -159,7 +215,15 @@ def main() -> int:
             for path in screenshots(url, Path(args.screenshots), suffix):
                 print(f"wrote {path}")
             return 0
-        report = asyncio.run(load(url, args.clients, args.seconds))
+        if args.watchdog:
+            times = asyncio.run(watchdog_probe(url, args.watchdog, params.watchdog_s))
+            print(json.dumps({"watchdog_s": params.watchdog_s, "n": len(times),
+                              "stopped_after_s": [round(t, 3) for t in times],
+                              "max_s": round(max(times), 3)}))
+            return 0
+        utterances = UTTERANCES if args.set == "tuned" else HELDOUT
+        report = asyncio.run(load(url, args.clients, args.seconds, utterances))
+        report["set"] = args.set
     finally:
         server.should_exit = True
         thread.join(timeout=30)
