@@ -69,3 +69,34 @@ def test_shapes_train_writes_a_loadable_model(tmp_path, capsys):
     mask[15:45, 15:45] = True
     label, confidence = models["neuro_zernike"].predict([mask])[0]
     assert isinstance(label, str) and 0.0 <= confidence <= 1.0
+
+
+def test_shapes_train_only_refuses_to_overwrite_the_shipped_model(capsys):
+    from teachbot.vision.shape import DEFAULT_MODEL_PATH
+
+    before = DEFAULT_MODEL_PATH.read_bytes()
+    code = main(["shapes", "train", "--synthetic", "2", "--only", "raw_nn", "--quiet"])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "--merge" in err and "zernike_contour" in err
+    assert DEFAULT_MODEL_PATH.read_bytes() == before
+
+
+def test_shapes_train_merge_keeps_the_other_classifiers(tmp_path, capsys):
+    from teachbot.vision.shape import model_names
+
+    out = tmp_path / "model.npz"
+    assert main(["shapes", "train", "--synthetic", "4", "--only", "raw_nn", "neuro_contour",
+                 "--out", str(out), "--quiet"]) == 0
+    before = load_models(out)["neuro_contour"].params["w0"].copy()
+    assert main(["shapes", "train", "--synthetic", "4", "--seed", "3", "--only", "raw_nn",
+                 "--out", str(out), "--merge", "--quiet"]) == 0
+    assert "merged into" in capsys.readouterr().out
+    assert sorted(model_names(out)) == ["neuro_contour", "raw_nn"]
+    np.testing.assert_array_equal(load_models(out)["neuro_contour"].params["w0"], before)
+
+
+def test_shapes_train_rule_only_is_a_clear_error(tmp_path, capsys):
+    code = main(["shapes", "train", "--only", "contour", "--out", str(tmp_path / "m.npz")])
+    assert code == 2
+    assert "nothing to train" in capsys.readouterr().err

@@ -25,8 +25,11 @@ from tqdm import tqdm
 from teachbot.config import Settings
 from teachbot.vision.shape import (
     CLASSIFIER_NAMES,
+    DEFAULT_CLASSIFIER,
     DEFAULT_MODEL_PATH,
+    MLP_FEATURES,
     image_to_mask,
+    merge_models,
     save_models,
     train_classifiers,
 )
@@ -85,7 +88,33 @@ def training_set(
     return masks, labels
 
 
+def _partial_refusal(args: argparse.Namespace) -> str | None:
+    """Why a run must not start (a partial model over the shipped one), or None."""
+    if not args.only or args.merge:
+        return None
+    if Path(args.out).resolve() != DEFAULT_MODEL_PATH.resolve():
+        return None
+    kept = [n for n in CLASSIFIER_NAMES if n not in args.only]
+    return (
+        f"--only {' '.join(args.only)} with the default --out would replace the shipped "
+        f"model by a partial one (losing {', '.join(kept)}; detect needs "
+        f"{DEFAULT_CLASSIFIER}); give --out FILE for a separate model, or --merge to "
+        "replace only these classifiers in the shipped model"
+    )
+
+
 def handler(args: argparse.Namespace, settings: Settings) -> int:
+    refusal = _partial_refusal(args)
+    if refusal is None and args.merge and not Path(args.out).is_file():
+        refusal = f"--merge needs an existing model file; {args.out} does not exist"
+    if refusal is None and not any(n in MLP_FEATURES for n in (args.only or CLASSIFIER_NAMES)):
+        refusal = (
+            f"{', '.join(args.only)} are rule classifiers with nothing to train; "
+            f"trainable: {', '.join(MLP_FEATURES)}"
+        )
+    if refusal:
+        print(f"teachbot shapes train: {refusal}", file=sys.stderr)
+        return 2
     try:
         masks, labels = training_set(
             args.data, n_synthetic=args.synthetic, seed=args.seed, progress=not args.quiet
@@ -102,8 +131,16 @@ def handler(args: argparse.Namespace, settings: Settings) -> int:
 
     models = train_classifiers(masks, labels, names=names, seed=args.seed, progress=step)
     bar.close()
-    path = save_models(models.values(), args.out)
-    print(f"trained {len(models)} classifiers on {len(masks)} masks -> {path}")
+    try:
+        if args.merge:
+            path = merge_models(models.values(), args.out)
+        else:
+            path = save_models(models.values(), args.out)
+    except (OSError, ValueError) as exc:
+        print(f"teachbot shapes train: cannot write the model {args.out}: {exc}", file=sys.stderr)
+        return 2
+    how = "merged into" if args.merge else "->"
+    print(f"trained {len(models)} classifiers on {len(masks)} masks {how} {path}")
     return 0
 
 
@@ -147,6 +184,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         choices=CLASSIFIER_NAMES,
         default=None,
         help="train only these classifiers",
+    )
+    train.add_argument(
+        "--merge",
+        action="store_true",
+        help="replace only the trained classifiers in the existing --out file, keep the others",
     )
     train.add_argument("--quiet", action="store_true", help="no progress bars")
     train.set_defaults(func=handler)
