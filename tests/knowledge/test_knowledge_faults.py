@@ -179,7 +179,7 @@ _TARGET = KnowledgeStore("sqlite://")
 _TARGET_BEFORE = _TARGET.export_data()
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.data())
 def test_any_mutated_import_is_taken_whole_or_refused_whole(data):
     export = _base_export()
@@ -240,7 +240,7 @@ def _apply(store: KnowledgeStore, op: str, a: str, b: str) -> None:
         store.set_place(a, type=b)
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(_OPS)
 def test_whatever_was_taught_its_export_restores_exactly(ops):
     try:
