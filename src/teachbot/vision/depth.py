@@ -310,61 +310,6 @@ def median_background(frames: list[np.ndarray] | np.ndarray) -> np.ndarray:
     return np.median(stack, axis=0).astype(np.uint8)
 
 
-def grow_by_colour(labels: np.ndarray, rgb: np.ndarray, height: np.ndarray, *,
-                   support_colour: np.ndarray, threshold: float = 40.0,
-                   max_height: float = 0.01, iterations: int = 2) -> np.ndarray:
-    """Give each part the pixels beside it that lie on the support in depth but
-    do not look like the support: where an object meets the floor its lowest
-    pixel row is within a millimetre of the plane, so depth alone cannot
-    tell it from the floor; its colour can.
-
-    Parameters
-    ----------
-    labels : int array (H, W)
-        Parts (0 = none), changed copy returned.
-    rgb : uint8 (H, W, 3)
-    height : float array (H, W)
-        Height above the support plane (NaN without depth).
-    support_colour : (3,) array
-        The support's typical RGB (see :func:`support_colour`).
-    threshold : float
-        RGB distance from ``support_colour`` above which a pixel is not support.
-    max_height : float
-        Only pixels lower than this above the plane are considered.
-    """
-    out = labels.copy()
-    with np.errstate(invalid="ignore"):
-        low = np.abs(height) < max_height
-    unlike = np.linalg.norm(rgb.astype(np.float32) - support_colour, axis=2) > threshold
-    candidate = low & unlike
-    h, w = labels.shape
-    for _ in range(iterations):
-        free = candidate & (out == 0)
-        if not free.any():
-            break
-        grown = np.zeros_like(out)
-        for dy, dx in ((1, 0), (-1, 0), (0, 1), (0, -1)):
-            shifted = np.zeros_like(out)
-            ys = slice(max(dy, 0), h + min(dy, 0))
-            yd = slice(max(-dy, 0), h + min(-dy, 0))
-            xs = slice(max(dx, 0), w + min(dx, 0))
-            xd = slice(max(-dx, 0), w + min(-dx, 0))
-            shifted[ys, xs] = out[yd, xd]
-            grown = np.where((grown == 0) & (shifted > 0), shifted, grown)
-        take = free & (grown > 0)
-        out[take] = grown[take]
-    return out
-
-
-def support_colour(rgb: np.ndarray, height: np.ndarray, tolerance: float) -> np.ndarray:
-    """Median RGB of the pixels lying on the support plane (within ``tolerance``)."""
-    with np.errstate(invalid="ignore"):
-        on = np.abs(height) < tolerance
-    if not on.any():
-        return np.array([np.inf, np.inf, np.inf], dtype=np.float32)
-    return np.median(rgb[on].reshape(-1, 3), axis=0).astype(np.float32)
-
-
 def merge_occluded(n: int, labels: np.ndarray, depth: np.ndarray, points: np.ndarray,
                    colours: np.ndarray, *, max_extent: float = 0.13) -> tuple[int, np.ndarray]:
     """Join the pieces of an object that a nearer object cuts in two.
