@@ -322,3 +322,19 @@ def test_urgent_calls_jump_the_robot_queue():
     results = asyncio.run(scenario())
     assert order[:2] == ["running", "stop"]  # the stop waited only for the call running
     assert results == ["running", "turn0", "turn1", "turn2", "turn3"]
+
+
+def test_cors_stays_closed(served):
+    with client(served, Origin="http://evil.example") as c:
+        preflight = c.options("/api/say", headers={"Access-Control-Request-Method": "POST"})
+        assert "access-control-allow-origin" not in preflight.headers
+        assert "access-control-allow-origin" not in c.get("/api/state").headers
+
+
+def test_serve_refuses_bad_options_with_a_message(capsys):
+    assert main(["serve", "--scene", "no-such-image.png"]) == 2
+    assert "--scene must be" in capsys.readouterr().err
+    assert main(["serve", "--port", "70000"]) == 2
+    assert "--port" in capsys.readouterr().err
+    assert main(["serve", "--watchdog", "0"]) == 2
+    assert "watchdog_s" in capsys.readouterr().err

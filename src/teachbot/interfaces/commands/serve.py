@@ -64,6 +64,10 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         print(f"teachbot serve: {TOKEN_ENV} must be at least 16 characters", file=sys.stderr)
         return 2
     db = args.db or settings.knowledge.db_url
+    if args.scene not in ("sim", "demo", "none") and not os.path.isfile(args.scene):
+        print(f"teachbot serve: --scene must be 'sim', 'demo', 'none' or an image file; "
+              f"got {args.scene!r} (no such file)", file=sys.stderr)
+        return 2
 
     def open_controller() -> Controller:
         return Controller.open(db, scene=args.scene, language=args.lang, seed=args.seed,
@@ -74,7 +78,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         print(f"teachbot serve: WARNING: listening on {args.host}, not only this machine: "
               "anyone who can reach it and has the token can move the robot. The traffic is "
               "plain HTTP (put a TLS proxy in front for other networks).", file=sys.stderr)
-    config = uvicorn.Config(app, host=args.host, port=args.port, log_level="warning",
+    config = uvicorn.Config(app, host=args.host, port=args.port, log_level="error",
                             ws_max_size=params.max_ws_message_bytes, lifespan="on")
     server = uvicorn.Server(config)
     shown = "127.0.0.1" if args.host in ("0.0.0.0", "::") else args.host
@@ -102,7 +106,9 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
 
     try:
         asyncio.run(main())
-    except ValueError as exc:  # the scene could not be opened
-        print(f"teachbot serve: {exc}", file=sys.stderr)
+    except SystemExit:  # uvicorn exits when the app's start-up failed
+        pass
+    if app.startup_error is not None:
+        print(f"teachbot serve: could not start the robot: {app.startup_error}", file=sys.stderr)
         return 2
     return 0

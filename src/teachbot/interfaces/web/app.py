@@ -249,7 +249,12 @@ def create_app(
         def open_robot() -> RobotAccess:
             return RobotAccess(open_controller(), teacher_seed=teacher_seed)
 
-        box["robot"] = await worker.run(open_robot)
+        try:
+            box["robot"] = await worker.run(open_robot)
+        except Exception as exc:  # the scene or memory could not be opened: say why, stop
+            guarded.startup_error = exc
+            worker.close()
+            raise
         tasks.append(asyncio.create_task(motion_loop()))
         try:
             yield
@@ -556,7 +561,8 @@ def create_app(
 
     guarded = Guard(app, token=token, max_body=params.max_body_bytes,
                     buckets=TokenBuckets(params.rate_per_s, params.rate_burst), heard=mark)
-    guarded.fastapi = app  # type: ignore[attr-defined]
+    guarded.fastapi = app
+    guarded.startup_error = None
     return guarded
 
 

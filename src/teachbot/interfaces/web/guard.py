@@ -119,6 +119,8 @@ class Guard:
                  heard: Callable[[str], None]) -> None:
         self.app, self.token, self.max_body = app, token, int(max_body)
         self.buckets, self.heard = buckets, heard
+        self.fastapi: Any = None  # the wrapped FastAPI app
+        self.startup_error: Exception | None = None  # set when the robot could not start
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         kind = scope["type"]
