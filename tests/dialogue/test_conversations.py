@@ -216,3 +216,24 @@ def test_a_sequence_runs_its_steps_in_order_and_stops_at_a_failure(bot):
 def test_arabic_counts_agree_in_the_scene_description(bot):
     reply = bot.respond("صف المشهد").reply
     assert "ثلاثة أشياء" in reply, reply
+
+
+def test_what_fits_no_question_and_is_no_command_keeps_the_question_open(bot):
+    talk(bot, "this is a red ball", "yes")
+    turns = talk(bot, "what is this red circle?", "hmm", "yes")
+    assert turns[1].state == "classify_confirm" and "still waiting" in turns[1].reply
+    assert turns[2].state == "idle" and turns[2].reply.startswith("Good")
+
+
+def test_a_circular_kind_is_refused_with_a_reason(bot):
+    from teachbot.types import Command, Intent, ObjectDescription
+
+    turn = bot.dialogue.handle(
+        Command(
+            text="a thing is a toy",
+            language="en",
+            intent=Intent.TEACH,
+            object=ObjectDescription(type="thing", category="toy"),
+        )
+    )
+    assert turn.error is None and turn.reply.startswith("That cannot be")

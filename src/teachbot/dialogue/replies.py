@@ -194,6 +194,10 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "en": "Thank you, I will remember: {name} is {details}.",
         "ar": "شكرا، سأتذكر أن {name} {details}.",
     },
+    "fact_conflict": {
+        "en": "That cannot be: {category} is already a kind of {name}.",
+        "ar": "لا يمكن ذلك: {category} نوع من {name} أصلا.",
+    },
     "fact_known": {
         "en": "Yes, I know: {name} is {details}.",
         "ar": "نعم، أعرف أن {name} {details}.",
@@ -205,6 +209,11 @@ TEMPLATES: dict[str, dict[str, str]] = {
     },
     "know_concept": {"en": "{name} is {parents}{details}.", "ar": "{name} {parents}{details}."},
     # honest replies about actions (built from the ActionResult)
+    "still_waiting": {
+        "en": "Sorry, I did not understand that. I am still waiting for your answer "
+        "(say 'cancel' to drop my question).",
+        "ar": "عذرا، لم أفهم ذلك. ما زلت أنتظر إجابتك (قل «إلغاء» لترك سؤالي).",
+    },
     "question_dropped": {"en": "(I drop my question.)", "ar": "(أترك سؤالي.)"},
     "imagined_point_at": {
         "en": "{phrase} is {where}. I would point at {it} (imagined scene).",

@@ -95,10 +95,14 @@ def turn(ctx: Session, command: Command) -> str:
         got = FLOWS[FLOW_OF[ctx.state]].answer(ctx, asked)
         if got is not None:
             return got
-        # Not an answer: a complete request replaces the question (said once).
-        ctx.finish()
+        # Not an answer: a complete request replaces the question (said once);
+        # anything else leaves the question open.
         if intent in COMPLETE or command.then is not None:
+            ctx.finish()
             return ctx.say("question_dropped") + " " + route(ctx, command)
+        if teach.introduced_name(command) is None:
+            return ctx.say("still_waiting")
+        ctx.finish()
     return route(ctx, command)
 
 

@@ -148,6 +148,13 @@ def about_concept(ctx: Session, concept: str) -> str:
 
 def teach_fact(ctx: Session, name: str, *, category: str | None, function: str | None) -> str:
     """ "an apple is a fruit" / "a ball is used for playing": a fact about a kind."""
+    if category is not None and (category == name or ctx.store.is_a(category, name)):
+        # "a thing is a toy": the kinds would go round in a circle; refuse, say why.
+        return ctx.say(
+            "fact_conflict",
+            name=kind_name(ctx, name),
+            category=ctx.phrase(type=category, definite=True),
+        )
     known = (category is None or ctx.store.is_a(name, category)) and (
         function is None or function in ctx.store.properties(name).get("used_for", [])
     )
