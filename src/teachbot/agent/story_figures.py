@@ -15,12 +15,10 @@ def guided_learning(*, budget: int | None, seed: int, language: str = "en",
                     max_episodes: int | None = None, quick: bool = False) -> dict:
     """Seed 000's interactive Q-learning in the simulator: the arm camera centres an
     object while a scripted person says where to move and "good" / "bad"
-    (:mod:`teachbot.robot.sim.guided`); episodes until the greedy policy is
+    (:func:`teachbot.robot.sim.guided.train_guided`), until the greedy policy is
     optimal for the camera as mounted. An empty dict when that part is missing."""
     try:
-        from teachbot.control.guidance import MountedStateModel, WordTeacher, run_guided_episode
-        from teachbot.control.qlearning import Action, QLearner, greedy_is_optimal
-        from teachbot.robot.sim.guided import GuidedSimConfig, make_env
+        from teachbot.robot.sim.guided import GuidedSimConfig, train_guided
     except ImportError:
         return {}
     # The simulator's own guided-learning set-up (its episode cap unless given).
@@ -29,29 +27,13 @@ def guided_learning(*, budget: int | None, seed: int, language: str = "en",
         options["max_episodes"] = max_episodes
     if quick:
         options["max_steps"] = 20
-    config = GuidedSimConfig(**options)
-    env = make_env(config)
-    try:
-        learner = QLearner(alpha=config.alpha, gamma=config.gamma, seed=seed)
-        teacher = WordTeacher(threshold=config.threshold, budget=config.budget,
-                              language=language, seed=10_000 + seed)
-        model = MountedStateModel(config.threshold, {k: Action(k) for k in range(1, 6)})
-        rewards, optimal, guided = [], [], 0
-        for episode in range(1, config.max_episodes + 1):
-            log = run_guided_episode(env, learner, model, teacher, seed=seed * 100_003 + episode)
-            if episode == 1:
-                model = MountedStateModel(config.threshold, log.right_action)
-            rewards.append(round(float(log.total_reward), 3))
-            guided += log.guided_steps
-            optimal.append(bool(greedy_is_optimal(learner, model)))
-            if optimal[-1]:
-                break
-    finally:
-        env.close()
-    return {"reward": rewards, "optimal": optimal, "guided_steps": guided,
-            "first_optimal_episode": optimal.index(True) + 1 if True in optimal else None,
-            "words": list(teacher.said), "learner": learner}
-
+    run = train_guided(GuidedSimConfig(**options), seed)
+    history = list(getattr(run, "history", []))
+    optimal = [bool(h["optimal"]) for h in history]
+    return {"reward": [round(float(h["reward"]), 3) for h in history], "optimal": optimal,
+            "guided_steps": int(run.guidance), "steps": int(run.steps),
+            "first_optimal_episode": run.episodes if run.optimal else None,
+            "words": list(run.words), "learner": run.learner}
 
 
 def qlearning_curve(*, episodes: int = 60, seed: int = 0) -> dict:
