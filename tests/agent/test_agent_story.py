@@ -104,3 +104,15 @@ def test_description_judge_against_the_real_simulator():
         assert not verdict["ok"] and verdict["wrong_colour"] == [seen[0].id]
         snap = tj.map_snapshot(world)
         assert {o["name"] for o in snap["objects"]} == {o.name for o in world.scene.objects}
+
+
+def test_pid_figure_puts_the_simulated_joint_beside_the_model():
+    from teachbot.agent.story_figures import pid_step
+
+    pid = pid_step()
+    assert len(pid["t"]) == len(pid["tuned"]) == len(pid["seed"])
+    assert abs(pid["tuned"][-1] - 1.0) < 0.02  # the tuned loop settles on the step
+    assert pid["seed"][-1] < 0.5  # the seed's gains are far slower
+    joint = [k for k in pid["extra"] if k.startswith("MuJoCo")]
+    assert joint and abs(pid["extra"][joint[0]]["y"][-1] - 1.0) < 0.05
+    assert pid["sim_vs_model_max_error"] < 0.05
