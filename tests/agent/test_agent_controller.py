@@ -181,3 +181,21 @@ def test_teachbot_sim_width_reaches_chat_scene_sim(tmp_path, capsys, monkeypatch
     assert main(["chat", "--scene", "sim", "--script", str(script), "--db", "sqlite://"]) == 0
     assert widths == [160]
     capsys.readouterr()
+
+
+def test_what_the_robot_holds_is_carried_straight_to_the_place():
+    from teachbot.agent.controller import SimMotion
+    from teachbot.dialogue.ports import SeenObject
+    from teachbot.robot.sim.scenes import Scene, make_object
+    from teachbot.robot.sim.world import SimWorld
+
+    cube = make_object("cube", "green", (0.5, -0.05), size=(0.04, 0.04, 0.04))
+    with SimWorld(Scene(objects=[cube]), scene_size=(160, 120)) as world:
+        motion = SimMotion(world)
+        held = SeenObject("r0", "green", "square", kind="cube")
+        assert motion.grip(held).ok and world.truth.judge("green_cube")[0]
+        result = motion.put("tray")
+        assert result.ok and result.target == "tray", motion.outcomes[-1]
+        assert [p for p, _ in motion.outcomes[-1]["phases"]][:3] == ["hold", "carry", "place"]
+        assert world.truth.judge("green_cube", place="tray")[0]
+        assert motion.holding is None

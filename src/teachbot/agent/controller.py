@@ -437,13 +437,33 @@ class SimMotion:
         return result
 
     def put(self, place: str, obj: SeenObject | None = None) -> ActionResult:
+        """Put ``obj`` (or what the robot holds) on / in ``place``. What it holds
+        is carried straight there; another object is found and gripped first."""
         target = obj or self.holding
         if target is None:
             return ActionResult("put", False, "not_holding", place)
         if place not in self.places:
             return ActionResult("put", False, "unknown_place", place)
-        result = self._grip_skill("put", "put", target, place)
+        if self.holding is not None and (obj is None or obj.id == self.holding.id):
+            result = self._put_held(place)
+        else:
+            result = self._grip_skill("put", "put", target, place)
         self.holding = None
+        return result
+
+    def _put_held(self, place: str) -> ActionResult:
+        from teachbot.agent.skills.grip import put_held
+
+        grip = next((o for o in reversed(self.outcomes) if o.get("task", "").startswith("grip")),
+                    {})
+        target = self._target("put", self.holding, place)
+        if target is None:
+            return ActionResult("put", False, "no_description", place)
+        outcome = put_held(self.world, target, height=grip.get("estimated_height") or 0.05,
+                           places=self.places, params=self.params.grip,
+                           obstacles=grip.get("obstacles", []))
+        result = self._result("put", outcome, place)
+        self._go_home()
         return result
 
     def release(self) -> ActionResult:

@@ -454,5 +454,47 @@ def find_approach_grip(
     return run_phases(ctx, GRIP_PHASES, finally_=record)
 
 
+def _hold_measures(ctx) -> None:
+    """The carry's numbers for an object already held (from the grip's estimate)."""
+    robot = ctx.robot
+    if robot.gripper_opening() < 0.008:
+        raise SkillFailure("not_holding", "the fingers hold nothing")
+    h = ctx.height
+    z_grasp = max(h / 2, h - 0.035, 0.017)
+    q = robot.joint_states().positions
+    held = forward_kinematics(q, robot.geometry)["grasp"]
+    ctx.grasp = np.array([held[0], held[1], z_grasp])
+    ctx.roll = float(q.get("roll", 0.0))
+    ctx.carry_z = max(float(held[2]), ctx.places[ctx.target.place][2] + z_grasp + 0.08)
+    line_to(robot, np.array([held[0], held[1], ctx.carry_z]), ctx.roll, 0.5)
+
+
+def put_held(
+    robot: Robot,
+    task: Target,
+    *,
+    height: float,
+    places: Mapping[str, tuple[float, float, float]],
+    params: GripParams | None = None,
+    obstacles=(),
+    on_phase: Callable[[str, Robot], None] | None = None,
+) -> GripOutcome:
+    """Carry the object the fingers already hold (``height`` tall, as the grip
+    measured it) to ``task.place`` and put it down: the carry and place
+    phases of :func:`find_approach_grip` alone. Fails ``not_holding`` when the
+    fingers are empty and ``dropped`` when the object falls on the way."""
+    params = params or GripParams()
+    if task.place is None or task.place not in places:
+        raise ValueError(f"unknown place {task.place!r}; this robot knows: {', '.join(places)}")
+    outcome = GripOutcome(task=task.text, success=False, target=task.target,
+                          final_object_position=None, sim_seconds=0.0, wall_seconds=0.0,
+                          estimated_height=height)
+    ctx = GripContext(robot, task, params, places, default_centring_policy(), outcome,
+                      SkillRun(robot, outcome, on_phase), height=float(height),
+                      obstacles=[np.asarray(o, dtype=float)[:2] for o in obstacles])
+    return run_phases(ctx, (("hold", _hold_measures, None), ("carry", carry, None),
+                            ("place", place, None)))
+
+
 __all__ = ["GRIP_PHASES", "GripContext", "GripOutcome", "GripParams", "approach", "centre",
-           "find", "find_approach_grip", "grasp", "in_range", "lift", "verify"]
+           "find", "find_approach_grip", "grasp", "in_range", "lift", "put_held", "verify"]
