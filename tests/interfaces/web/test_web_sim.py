@@ -32,3 +32,14 @@ def test_sim_camera_motion_and_stop(sim_served):
         time.sleep(0.4)
         still = c.get("/api/state").json()
         assert still["sim_time"] == stopped["sim_time"]  # nothing steps after stop
+
+
+def test_sim_guidance_runs_on_the_simulated_arm_camera(sim_served):
+    headers = {"Authorization": f"Bearer {sim_served.token}"}
+    with httpx.Client(base_url=sim_served.url, headers=headers, timeout=60) as c:
+        before = c.get("/api/teach").json()
+        assert before["env"] == "simulator arm camera"
+        moved = c.post("/api/teach", json={"word": "left"}).json()
+        assert moved["offset"] != before["offset"]  # the simulated object moved in the view
+        judged = c.post("/api/teach", json={"word": "good"}).json()
+        assert judged["q"] != before["q"]

@@ -79,7 +79,8 @@ class RobotAccess:
         self.motion: Motion | None = None
         self.last_action: dict[str, Any] | None = None
         self.last_turn: dict[str, Any] | None = None
-        self.teacher = TeacherSession(seed=teacher_seed)
+        self.teacher_seed = teacher_seed
+        self._teacher: TeacherSession | None = None
         self.views = 0
 
     # ------------------------------------------------------------------ conversation
@@ -355,8 +356,23 @@ class RobotAccess:
         self._rewrite(edit)
         return self.memory()
 
+    @property
+    def teacher(self) -> TeacherSession:
+        """The teacher's session, made on first use: over the simulator's own
+        tracking env (MuJoCo arm camera) when the robot is simulated."""
+        if self._teacher is None:
+            env, name = None, "kinematic model"
+            if self.world is not None:
+                from teachbot.robot.sim.guided import GuidedSimConfig, make_env
+
+                env, name = make_env(GuidedSimConfig()), "simulator arm camera"
+            self._teacher = TeacherSession(seed=self.teacher_seed, env=env, env_name=name)
+        return self._teacher
+
     def snapshot_teacher(self) -> dict[str, Any]:
         return self.teacher.snapshot()
 
     def close(self) -> None:
+        if self._teacher is not None:
+            self._teacher.close()
         self.controller.close()

@@ -6,11 +6,13 @@ Q (step 10), and "good" / "bad" is the reward of the last action (step 14,
 +1 / -1). An action left unjudged when the next one comes gets reward 0, as
 silence does in :func:`teachbot.control.guidance.run_guided_episode`.
 
-The arm camera here is the kinematic tracking model of
-:class:`teachbot.control.tracking_env.TrackingEnv` (the same rules as the
-simulator's tracking env, without rendering), so a click answers in
-milliseconds. The agent layer should offer this session itself (see the H9
-report); until then it lives here and only uses public control-layer APIs.
+The env is any tracking env with the gymnasium API plus ``true_offset()``:
+over the simulator the server passes the MuJoCo tracking env of
+:mod:`teachbot.robot.sim.guided` (the arm camera rendered, the object found in
+it); without one it is the kinematic model of
+:class:`teachbot.control.tracking_env.TrackingEnv` (same rules, no
+rendering). The agent layer should offer this session itself (see
+docs/evaluation/web.md); until then it lives here over public APIs.
 """
 
 from __future__ import annotations
@@ -43,10 +45,16 @@ class TeacherSession:
         Seeds the env and the learner (reproducible sessions).
     threshold : float
         Dead band of the centre state (normalised image units).
+    env : tracking env, optional
+        Default: the kinematic :class:`TrackingEnv`.
+    env_name : str
+        Shown on the panel (what the arm camera is).
     """
 
-    def __init__(self, *, seed: int = 0, threshold: float = 0.1) -> None:
-        self.env = TrackingEnv(threshold=threshold, max_steps=40)
+    def __init__(self, *, seed: int = 0, threshold: float = 0.1, env: Any = None,
+                 env_name: str = "kinematic model") -> None:
+        self.env = env if env is not None else TrackingEnv(threshold=threshold, max_steps=40)
+        self.env_name = env_name
         self.learner = QLearner(seed=seed)
         self.threshold = threshold
         self.seed = seed
@@ -146,4 +154,8 @@ class TeacherSession:
             "updates": self.updates,
             "awaiting_judgement": self._pending is not None,
             "last": self.last,
+            "env": self.env_name,
         }
+
+    def close(self) -> None:
+        self.env.close()

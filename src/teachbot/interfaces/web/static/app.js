@@ -305,7 +305,7 @@ function renderTeacher(s) {
   table.dataset.updates = String(s.updates);
   table.dataset.q = JSON.stringify(s.q);
   const last = s.last ? ` · ${t("action")}: ${s.last.action}` : "";
-  $("teach-state").textContent = `${t("state")} ${s.state} · ${t("episode")} ${s.episode} · ` +
+  $("teach-state").textContent = `${s.env} · ${t("state")} ${s.state} · ${t("episode")} ${s.episode} · ` +
     `${t("steps")} ${s.steps}${last}` + (s.awaiting_judgement ? ` · ${t("judge")}` : "");
   const g = $("offset").getContext("2d");
   g.fillStyle = "#222"; g.fillRect(0, 0, 120, 120);
