@@ -43,12 +43,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("--skill", choices=("point", "track", "both", "honesty", "kinds"),
+    p.add_argument("--skill", choices=("point", "track", "both", "honesty", "kinds", "chat"),
                    default="both",
                    help="which skill to evaluate (default both: point and track); honesty: "
                    "grip / point at an absent target in --scenes seeded scenes (an object of "
                    "its colour but another kind is there); kinds: the kind named from above "
-                   "by the arm camera, every kind once per seed")
+                   "by the arm camera, every kind once per seed; chat: in the chat's simulated "
+                   "scene of --scenes seeds, find (point at) every object seen, then bring "
+                   "one, as the chat's motion port does it (home pose after each)")
     p.add_argument("--scenes", type=int, default=20, help="pointing scenes (default 20)")
     p.add_argument("--first", type=int, default=0, help="first seed (default 0)")
     p.add_argument("--layout", choices=("front", "around"), default="front",
@@ -348,6 +350,46 @@ def evaluate_kinds(first: int, n_seeds: int, *, settings: Settings, progress: bo
                           if k != s}}
 
 
+def evaluate_chat_scene(first: int, n_scenes: int, *, settings: Settings,
+                        progress: bool = True) -> dict:
+    """The chat's motion port in its simulated scene (``Controller.open(scene="sim",
+    seed=s)``): point at every object perception sees, then bring the first one;
+    by ground truth, which other objects each action moved more than 2 cm and
+    whether the robot ended at its home pose."""
+    from teachbot.agent.controller import Controller
+
+    rows = []
+    for seed in tqdm(range(first, first + n_scenes), desc="chat", unit="scene", file=sys.stderr,
+                     disable=not progress):
+        with Controller.open("sqlite://", scene="sim", seed=seed, settings=settings) as c:
+            world, motion = c.motion.world, c.motion
+            objects = c.perception.visible_objects()
+            c.truth()
+            names = {o.id: next((s.name for s in world.scene.objects if s.colour == o.colour),
+                                None) for o in objects}
+            for verb, obj in [("find", o) for o in objects] + [("bring", objects[0])]:
+                fresh = {o.colour: o for o in c.perception.visible_objects()}
+                obj = fresh.get(obj.colour, obj)
+                result = motion.point_at(obj) if verb == "find" else motion.fetch(obj)
+                truth = c.truth()
+                moved = {n: d for n, d in truth["moved"].items()
+                         if not (verb == "bring" and n == names.get(obj.id))}
+                x, y, yaw = truth["base_pose"]
+                rows.append({"seed": seed, "action": verb, "object": names.get(obj.id),
+                             "ok": result.ok, "cause": result.cause, "displaced": moved,
+                             "home": math.hypot(x, y) < 0.03
+                             and abs(math.remainder(yaw, 2 * math.pi)) < 0.05})
+    out: dict = {"scenes": n_scenes, "first_seed": first}
+    for verb in ("find", "bring"):
+        rs = [r for r in rows if r["action"] == verb]
+        out[verb] = {"actions": len(rs), "ok_rate": float(np.mean([r["ok"] for r in rs])),
+                     "displacing_rate": float(np.mean([bool(r["displaced"]) for r in rs])),
+                     "home_rate": float(np.mean([r["home"] for r in rs])),
+                     "causes": dict(Counter(r["cause"] for r in rs if not r["ok"]))}
+    out["rows"] = rows
+    return out
+
+
 def run(args: argparse.Namespace, settings: Settings) -> int:
     for name in ("scenes", "tracks"):
         if getattr(args, name) < 0:
@@ -374,6 +416,8 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         result["honesty"] = evaluate_honesty(args.first, args.scenes, settings=settings)
     if args.skill == "kinds":
         result["kinds"] = evaluate_kinds(args.first, args.scenes, settings=settings)
+    if args.skill == "chat":
+        result["chat"] = evaluate_chat_scene(args.first, args.scenes, settings=settings)
     result["wall_seconds"] = time.perf_counter() - t0
     if args.json:
         print(json.dumps(result))
@@ -412,6 +456,13 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
               f"{r['named_what_it_saw_rate']:.0%}; causes "
               + ", ".join(f"{k} {v}" for k, v in r["causes"].items())
               + f"; other objects displaced {r['displaced_objects']}")
+    if "chat" in result:
+        r = result["chat"]
+        for verb in ("find", "bring"):
+            m = r[verb]
+            print(f"chat scene, {verb}: {m['actions']} actions over {r['scenes']} scenes, ok "
+                  f"{m['ok_rate']:.0%}, another object moved > 2 cm in {m['displacing_rate']:.0%}"
+                  f", back home {m['home_rate']:.0%}")
     if "kinds" in result:
         r = result["kinds"]
         print(f"kind from above over {r['seeds']} seeds x {len(r['accuracy_by_kind'])} kinds: "
