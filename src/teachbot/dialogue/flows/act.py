@@ -219,12 +219,11 @@ def put(ctx: Session, command: Command) -> str:
         return ctx.say("ask_missing_place", ctx.desc_noun(command.object))
     where = places.place_words(ctx, [place])
     desc = replace(command.object, place=None)
-    target = referents.resolve(command, ctx.referent, ctx.visible())
-    if (
-        target is not None
-        and ctx.referent is not None
-        and not (ctx.holding and ctx.holding[0].id == target.id)
-    ):
+    # "put it ...": what the robot holds, if it holds something; else the referent.
+    target = None
+    if ctx.holding is None or referents.has_description(desc):
+        target = referents.resolve(command, ctx.referent, ctx.visible())
+    if target is not None and ctx.referent is not None:
         desc = ctx.referent.description()
     elif target is None and referents.has_description(desc):
         found, sure = ctx.view.matches(desc)
@@ -234,6 +233,7 @@ def put(ctx: Session, command: Command) -> str:
         # "put it on the table": what the robot holds.
         held, label = ctx.holding
         desc = ObjectDescription(type=label, colour=held.colour, shape=held.shape)
+        target = held
     noun = ctx.desc_noun(desc)
     held = ctx.holding is not None and target is not None and ctx.holding[0].id == target.id
     result = ctx.do("put", place, None if held else target, target=place)
