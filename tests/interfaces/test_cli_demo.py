@@ -75,7 +75,7 @@ def test_step_verdicts_agree_with_the_scene_ground_truth(demo_run):
         x, y, _ = carry[key]["final_position"]
         near = math.hypot(x - PLACES[place][0], y - PLACES[place][1]) <= 0.05
         if carry[key]["ok"]:
-            assert near, carry[key]
+            assert near and not carry[key]["displaced_others"], carry[key]
         else:
             assert carry[key]["cause"]
     track = steps["track"]["detail"]

@@ -604,10 +604,13 @@ def _carry(ctx: StoryContext, who: Character, utterance: str, place: str) -> dic
     ok, cause = ctx.world.truth.judge(who.name, place=place)
     after = truth_judge.positions(ctx.world)
     action = ctx.turns[-1].action or {}
+    # Carrying one object must leave the others where they were (issue 10 §6).
+    others = truth_judge.displaced(before, after, skip=[who.name])
+    if ok and others:
+        ok, cause = False, "displaced " + ", ".join(f"{n} {d:.2f} m" for n, d in others.items())
     return {"ok": bool(ok), "cause": cause, "robot_says_ok": action.get("ok"),
             "robot_cause": action.get("cause"), "target": who.name, "place": place,
-            "final_position": after[who.name],
-            "displaced_others": truth_judge.displaced(before, after, skip=[who.name])}
+            "final_position": after[who.name], "displaced_others": others}
 
 
 def step_carry(ctx: StoryContext) -> StepResult:
