@@ -116,3 +116,14 @@ def test_the_approach_drives_round_an_object_in_the_way():
         outcome = find_approach_grip(world, Target("grip", "red", "cube"), places=PLACES)
         assert outcome.success and world.truth.judge("red_cube")[0], outcome
         assert np.linalg.norm(world.truth.object_position("blue_can")[:2] - (0.55, 0.02)) < 0.02
+
+
+def test_evaluate_skills_honesty_reports_no_believed_success(capsys):
+    from teachbot.interfaces.cli import main
+
+    assert main(["evaluate", "skills", "--skill", "honesty", "--scenes", "1", "--first", "4",
+                 "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)["honesty"]
+    assert result["scenes"] == 1 and result["believed_success_rate"] == 0.0
+    row = result["rows"][0]  # seed 4: "point at the red cube" where a red can stands
+    assert row["named_truly"] and row["cause"] == "wrong_kind", row
