@@ -34,7 +34,8 @@ const T = {
     placeholder: "قل شيئا: ما هذا؟ هذه كرة؛ أحضر الكرة الحمراء",
     state: "الحالة", action: "الحركة", episode: "الجولة", steps: "الخطوات",
     judge: "احكم على آخر حركة: جيد أو سيء", record: "● اضغط وتكلم (بالإنجليزية)",
-    not_heard: "(لم أفهم)",
+    not_heard: "(لم أفهم)", "simulator arm camera": "كاميرا ذراع المحاكي",
+    "kinematic model": "نموذج حركي",
   },
 };
 // Arabic teacher words go to the server as Arabic (it understands both).
@@ -304,8 +305,8 @@ function renderTeacher(s) {
   });
   table.dataset.updates = String(s.updates);
   table.dataset.q = JSON.stringify(s.q);
-  const last = s.last ? ` · ${t("action")}: ${s.last.action}` : "";
-  $("teach-state").textContent = `${s.env} · ${t("state")} ${s.state} · ${t("episode")} ${s.episode} · ` +
+  const last = s.last ? ` · ${t("action")}: ${t("t_" + s.last.action)}` : "";
+  $("teach-state").textContent = `${t(s.env)} · ${t("state")} ${s.state} · ${t("episode")} ${s.episode} · ` +
     `${t("steps")} ${s.steps}${last}` + (s.awaiting_judgement ? ` · ${t("judge")}` : "");
   const g = $("offset").getContext("2d");
   g.fillStyle = "#222"; g.fillRect(0, 0, 120, 120);
