@@ -259,7 +259,18 @@ _json = st.recursive(st.none() | st.booleans() | st.floats(allow_nan=True) | st.
                      | st.dictionaries(st.text(max_size=8), inner, max_size=4), max_leaves=12)
 
 
-_FUZZ: dict = {}
+@pytest.fixture(scope="module")
+def fuzz_client(served):
+    with client(served) as c:
+        yield c
+
+
+@pytest.fixture(scope="module")
+def fuzz_ws(served):
+    with connect(ws_url(served, "?events=said"),
+                 additional_headers={"Authorization": f"Bearer {served.token}"}) as ws:
+        assert json.loads(ws.recv(timeout=5))["type"] == "hello"
+        yield ws
 
 
 @settings(max_examples=40, deadline=None,
@@ -268,8 +279,8 @@ _FUZZ: dict = {}
                              "/api/memory/objects/1/rename"]),
        body=st.dictionaries(st.sampled_from(["text", "linear", "angular", "seconds", "joints",
                                              "word", "name", "speak", "id"]), _json, max_size=4))
-def test_no_api_message_crashes_the_server(served, path, body):
-    c = _FUZZ.setdefault("client", client(served))
+def test_no_api_message_crashes_the_server(fuzz_client, path, body):
+    c = fuzz_client
     response = c.post(path, content=json.dumps(body, allow_nan=True),
                       headers={"content-type": "application/json"})
     assert response.status_code in (200, 400, 404, 422), response.text
@@ -338,3 +349,23 @@ def test_serve_refuses_bad_options_with_a_message(capsys):
     assert "--port" in capsys.readouterr().err
     assert main(["serve", "--watchdog", "0"]) == 2
     assert "watchdog_s" in capsys.readouterr().err
+
+
+@settings(max_examples=30, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(message=st.one_of(
+    st.text(max_size=200),
+    st.dictionaries(st.sampled_from(["type", "text", "id", "speak"]), _json, max_size=4)
+    .map(json.dumps),
+    st.builds(lambda t, x: json.dumps({"type": t, "text": x}),
+              st.sampled_from(["say", "ping", "stop", "move", ""]), _json)))
+def test_no_websocket_message_crashes_the_server(fuzz_ws, message):
+    ws = fuzz_ws
+    ws.send(message)
+    while True:  # skip events; the answer to this message is the next non-event
+        answer = json.loads(ws.recv(timeout=10))
+        if answer["type"] != "event":
+            break
+    assert answer["type"] in ("pong", "reply", "state", "error"), answer
+    if answer["type"] == "error":
+        assert answer["error"]
