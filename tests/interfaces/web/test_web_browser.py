@@ -102,3 +102,17 @@ def test_guidance_click_changes_the_q_table(page):
     after = json.loads(table.get_attribute("data-q"))
     assert after != before
     assert page.locator("#qtable td").count() == 25
+
+
+def test_the_page_subscribes_to_events_with_its_cookie(page):
+    first = page.evaluate("""() => new Promise((resolve, reject) => {
+        const ws = new WebSocket(`ws://${location.host}/api/events?events=said`);
+        ws.onmessage = (m) => { const d = JSON.parse(m.data);
+            if (d.type === 'hello') fetch('/api/say', {method: 'POST',
+                headers: {'Content-Type': 'application/json'},
+                body: JSON.stringify({text: 'where is the triangle?', speak: false})});
+            else { ws.close(); resolve(d); } };
+        ws.onerror = () => reject('refused');
+        setTimeout(() => reject('timeout'), 10000); })""")
+    assert first["type"] == "event" and first["event"] == "said"
+    assert first["data"]["reply"]
