@@ -66,12 +66,18 @@ def test_story_succeeds_only_when_every_step_succeeded():
 def test_watched_port_passes_calls_through_and_records_them():
     inner = SimpleNamespace(learn=lambda obj, label: f"learned {label}", holding=None)
     log = []
-    port = Watched(inner, "appearance", log, lambda: 1.5)
+    state = {"n": 0}
+
+    def snapshot():  # taken before the call runs
+        state["n"] += 1
+        return f"scene {state['n']}"
+
+    port = Watched(inner, "appearance", log, lambda: 1.5, snapshot)
     assert port.learn("o", "ball") == "learned ball"
     port.holding = "x"
     assert inner.holding == "x" and port.holding == "x"
-    assert [(c.port, c.method, c.args, c.result, c.sim_time) for c in log] == [
-        ("appearance", "learn", ("o", "ball"), "learned ball", 1.5)]
+    assert [(c.port, c.method, c.args, c.result, c.sim_time, c.before) for c in log] == [
+        ("appearance", "learn", ("o", "ball"), "learned ball", 1.5, "scene 1")]
 
 
 def test_definite_arabic_phrase():

@@ -83,7 +83,8 @@ class StoryParams:
     push_speed, push_seconds : float
         How fast (m/s) and for how long the person slides the tracked object sideways.
     turn_degrees : float
-        How far the base turns before the recognition questions (and back after).
+        Most the base turns before the recognition questions (and back after);
+        less when more would take a taught object out of view.
     views : int, optional
         Own views per taught object when the appearance port takes views
         (default: the port's own number; 3 when quick).
@@ -230,8 +231,10 @@ class StoryContext:
         self.adapters["appearance"] = use_camera_appearance(
             self.controller, self.world, f"sqlite:///{db}",
             params.views if params.views else (3 if params.quick else None))
-        self.adapters["watch"] = watch_ports(self.controller, self.calls,
-                                             lambda: self.world.time)
+        # The appearance port's calls are about what the head camera saw then.
+        self.adapters["watch"] = watch_ports(
+            self.controller, self.calls, lambda: self.world.time,
+            {"appearance": lambda: self.world.truth.segmentation("scene")})
         from teachbot.language import Lexicon
 
         self.lexicon = Lexicon()
@@ -341,13 +344,17 @@ class StoryContext:
 # The steps
 
 
+def _masks_of(ctx: StoryContext, call: Call) -> dict:
+    """The true segmentation the call was made about (taken just before it)."""
+    return call.before if call.before is not None else ctx.world.truth.segmentation("scene")
+
+
 def _learned_by_truth(ctx: StoryContext, calls: list[Call], who: Character) -> dict:
-    masks = ctx.world.truth.segmentation("scene")
     learned = [c for c in calls if c.port == "appearance" and c.method == "learn"]
     if not learned:
         return {"ok": False, "cause": "nothing_learned"}
     obj, label = learned[-1].args[0], learned[-1].args[1]
-    under = truth_judge.object_at(masks, *obj.position)
+    under = truth_judge.object_at(_masks_of(ctx, learned[-1]), *obj.position)
     if under != who.name:
         return {"ok": False, "cause": "learned_another_object", "learned_object": under,
                 "label": label}
@@ -430,12 +437,25 @@ def _turn_base(ctx: StoryContext, degrees: float) -> None:
     world.wait(0.3)
 
 
-def _turn_side(ctx: StoryContext) -> float:
-    """+1 (left) or -1 (right): the person asks the robot to turn towards the
-    taught objects, so that both stay in view from the new heading."""
+def _turn_plan(ctx: StoryContext, *, margin: float = 0.06) -> float:
+    """Degrees to ask the robot to turn (left positive): up to ``turn_degrees``,
+    to the side where both taught objects stay in the head camera's view (a
+    turn of ``d`` degrees shifts the image by about ``d / fov`` of its width)."""
     masks = truth_judge.visible_objects(ctx.world, min_pixels=1)
-    xs = [truth_judge.image_band(masks[c.name])[1] for c in ctx.cast.values() if c.name in masks]
-    return 1.0 if not xs or float(np.mean(xs)) < 0.5 else -1.0
+    spans = []
+    for c in ctx.cast.values():
+        if c.name in masks:
+            xs = np.nonzero(masks[c.name].any(axis=0))[0]
+            width = masks[c.name].shape[1]
+            spans.append((xs.min() / width, (xs.max() + 1) / width))
+    if not spans:
+        return ctx.params.turn_degrees
+    k = ctx.world.intrinsics("scene")
+    fov = math.degrees(2 * math.atan(k.width / 2 / k.fx))
+    room_left = (1 - margin - max(hi for _, hi in spans)) * fov  # turning left moves them right
+    room_right = (min(lo for lo, _ in spans) - margin) * fov
+    side, room = (1.0, room_left) if room_left >= room_right else (-1.0, room_right)
+    return side * max(3.0, min(ctx.params.turn_degrees, 0.8 * room))
 
 
 def _move(ctx: StoryContext, step: str, degrees: float) -> dict:
@@ -466,9 +486,10 @@ def _what(ctx: StoryContext, who: Character, lang: str) -> dict:
         forms = entry.ar if entry is not None and entry.ar else (who.colour,)
         question = f"ما هذا الشيء ال{forms[0]}؟"
     turn, calls = ctx.say("recognise", question)
-    masks = ctx.world.truth.segmentation("scene")
     looks = [c for c in calls if c.port == "appearance" and c.method == "recognise"]
-    on_it = [c for c in looks if truth_judge.object_at(masks, *c.args[0].position) == who.name]
+    seen_as = {id(c): truth_judge.object_at(_masks_of(ctx, c), *c.args[0].position)
+               for c in looks}
+    on_it = [c for c in looks if seen_as[id(c)] == who.name]
     referent = turn.to_dict().get("referent")
     names = {who.word_en, ctx.lexicon.name(who.concept, lang), who.word_ar}
     others = [c for c in ctx.cast.values() if c.name != who.name]
@@ -477,8 +498,8 @@ def _what(ctx: StoryContext, who: Character, lang: str) -> dict:
     port = on_it[-1].result if on_it else None
     detail = {"question": question, "appearance_answer": None if port is None else port[0],
               "confidence": None if port is None else round(float(port[1]), 3),
-              "looked_at": sorted({truth_judge.object_at(masks, *c.args[0].position) or "?"
-                                   for c in looks}), "referent": referent}
+              "looked_at": sorted({seen_as[id(c)] or "?" for c in looks}),
+              "referent": referent}
     if looks and not on_it:
         verdict = {"ok": False, "cause": "looked_at_another_object"}
     elif not named:
@@ -530,9 +551,9 @@ def _place(ctx: StoryContext, who: Character) -> dict:
 def step_recognise(ctx: StoryContext) -> StepResult:
     if len(ctx.cast) < 2:
         return StepResult("recognise", False, "nothing_taught")
-    degrees = ctx.params.turn_degrees * _turn_side(ctx)
+    degrees = round(_turn_plan(ctx))
     detail: dict[str, Any] = {"move": _move(ctx, "recognise", degrees)}
-    moved = abs(detail["move"]["true_degrees"]) >= ctx.params.turn_degrees / 2
+    moved = abs(detail["move"]["true_degrees"]) >= abs(degrees) / 2
     for lang in ("en", "ar"):
         who = ctx.cast[lang]
         detail[f"what_{lang}"] = _what(ctx, who, lang)

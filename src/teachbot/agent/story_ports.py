@@ -21,21 +21,32 @@ from teachbot.config import Settings
 
 @dataclass
 class Call:
+    """One recorded call: ``before`` is the snapshot taken just before it ran
+    (e.g. the true segmentation the call's arguments refer to)."""
+
     port: str
     method: str
     args: tuple
     result: Any
     sim_time: float
+    before: Any = None
 
 
 class Watched:
-    """Passes every call to the wrapped port and records it (a seam, not a stand-in)."""
+    """Passes every call to the wrapped port and records it (a seam, not a stand-in).
 
-    def __init__(self, inner: Any, port: str, log: list[Call], clock: Callable[[], float]):
+    ``snapshot()``, when given, is taken before each call and kept with it: the
+    robot may move during the call (own views), the referee judges the scene
+    the call was made about.
+    """
+
+    def __init__(self, inner: Any, port: str, log: list[Call], clock: Callable[[], float],
+                 snapshot: Callable[[], Any] | None = None):
         object.__setattr__(self, "_inner", inner)
         object.__setattr__(self, "_port", port)
         object.__setattr__(self, "_log", log)
         object.__setattr__(self, "_clock", clock)
+        object.__setattr__(self, "_snapshot", snapshot)
 
     def __getattr__(self, name: str) -> Any:
         attr = getattr(self._inner, name)
@@ -43,8 +54,9 @@ class Watched:
             return attr
 
         def call(*args: Any, **kwargs: Any) -> Any:
+            before = self._snapshot() if self._snapshot is not None else None
             result = attr(*args, **kwargs)
-            self._log.append(Call(self._port, name, args, result, self._clock()))
+            self._log.append(Call(self._port, name, args, result, self._clock(), before))
             return result
 
         return call
@@ -84,15 +96,18 @@ def open_sim_controller(seed: int, db_url: str, settings: Settings, size: tuple[
     return controller, world, "Controller(sim_perception(seed))"
 
 
-def watch_ports(controller: Any, log: list[Call], clock: Callable[[], float]) -> str:
-    """Record the dialogue's calls on its appearance and motion ports."""
+def watch_ports(controller: Any, log: list[Call], clock: Callable[[], float],
+                snapshots: dict[str, Callable[[], Any]] | None = None) -> str:
+    """Record the dialogue's calls on its appearance and motion ports
+    (with ``snapshots[port]()`` taken before each call of that port)."""
     dialogue = getattr(controller, "dialogue", None)
     done = []
     for port in ("appearance", "motion"):
         holder = dialogue if dialogue is not None and hasattr(dialogue, port) else None
         if holder is None or getattr(holder, port) is None:
             continue
-        setattr(holder, port, Watched(getattr(holder, port), port, log, clock))
+        snap = (snapshots or {}).get(port)
+        setattr(holder, port, Watched(getattr(holder, port), port, log, clock, snap))
         done.append(port)
     return "+".join(done) or "none"
 
