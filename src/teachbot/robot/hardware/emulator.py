@@ -177,7 +177,7 @@ class BaseEmulator(PtyDevice):
         cmd, args = words[0].upper(), words[1:]
         try:
             if cmd == "PING" and not args:
-                return "OK PONG teachbot_base 1"
+                return "OK PING teachbot_base 1"
             if cmd == "M" and len(args) == 2:
                 left, right = (max(-255, min(255, int(a))) for a in args)
                 self.pwm = (left, right)
