@@ -43,3 +43,26 @@ def test_sim_guidance_runs_on_the_simulated_arm_camera(sim_served):
         assert moved["offset"] != before["offset"]  # the simulated object moved in the view
         judged = c.post("/api/teach", json={"word": "good"}).json()
         assert judged["q"] != before["q"]
+
+
+def test_stop_ends_a_running_fetch(sim_served):
+    import threading
+
+    headers = {"Authorization": f"Bearer {sim_served.token}", "X-Teachbot-Client": "stopper"}
+    result: dict = {}
+    with httpx.Client(base_url=sim_served.url, headers=headers, timeout=60) as c:
+        colour = next(o["colour"] for o in c.get("/api/view/head").json()["objects"])
+
+        def fetch():
+            result["turn"] = c.post("/api/say", json={"text": f"bring the {colour} one",
+                                                      "speak": False}).json()["turn"]
+
+        thread = threading.Thread(target=fetch)
+        thread.start()
+        time.sleep(1.0)
+        stopped = c.post("/api/stop").json()
+        thread.join(timeout=30)
+    assert not stopped["moving"]
+    turn = result["turn"]
+    assert turn.get("stopped") is True, turn
+    assert turn["reply"] == "I stopped, as you asked."

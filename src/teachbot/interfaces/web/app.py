@@ -450,6 +450,7 @@ def create_app(
     async def stop() -> dict[str, Any]:
         robot = access()
         robot.motion = None  # no further tick moves the base, even before the stop runs
+        robot.halt.set()  # a dialogue skill running now ends at its next simulated tick
         return await moved(await worker.run(robot.stop, "stop", urgent=True))
 
     @app.post("/api/heartbeat", summary="Keep a motion alive (the watchdog hears the client)")
@@ -550,6 +551,7 @@ def create_app(
                 return {"type": "reply", "id": message.get("id"), "turn": turn}
             if kind == "stop":
                 access().motion = None
+                access().halt.set()
                 state_ = await worker.run(access().stop, "stop", urgent=True)
                 return {"type": "state", "state": state_}
             raise ValueError(f"unknown message type {kind!r}; known: ping, say, stop")

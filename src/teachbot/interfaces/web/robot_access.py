@@ -17,6 +17,7 @@ page shows is marked ``imagined``.
 from __future__ import annotations
 
 import math
+import threading
 import time
 from dataclasses import dataclass, field
 from typing import Any
@@ -36,8 +37,13 @@ _RGB = {"red": (220, 40, 40), "green": (40, 170, 60), "blue": (40, 70, 220),
         "yellow": (235, 210, 40), "orange": (240, 140, 30), "magenta": (200, 50, 200),
         "white": (245, 245, 245), "black": (20, 20, 20), "grey": (128, 128, 128),
         "cyan": (40, 200, 210), "brown": (120, 70, 30)}
+_STOPPED = {"en": "I stopped, as you asked.", "ar": "توقفت كما طلبت."}
 MAX_LINEAR = 0.5  # m/s
 MAX_ANGULAR = 1.5  # rad/s
+
+
+class StopRequested(Exception):
+    """Raised inside the simulator's clock when the person pressed stop during a skill."""
 
 
 @dataclass
@@ -82,12 +88,35 @@ class RobotAccess:
         self.teacher_seed = teacher_seed
         self._teacher: TeacherSession | None = None
         self.views = 0
+        # stop from any thread: the next simulated tick of a running dialogue skill raises
+        self.halt = threading.Event()
+        self._in_turn = False
+        if self.world is not None:
+            self.world.listeners.append(self._check_halt)
+
+    def _check_halt(self, _world: Any) -> None:
+        if self._in_turn and self.halt.is_set():
+            raise StopRequested("stopped by the person")
 
     # ------------------------------------------------------------------ conversation
 
     def say(self, text: str) -> dict[str, Any]:
-        """One dialogue turn; the turn as JSON data (``Turn.to_dict()``)."""
-        turn = self.controller.respond(text).to_dict()
+        """One dialogue turn; the turn as JSON data (``Turn.to_dict()``).
+
+        A stop pressed while the turn's skill runs ends the skill at its next
+        simulated tick (the dialogue replies that something went wrong and
+        the turn's ``error`` says it was stopped)."""
+        self.halt.clear()
+        self._in_turn = True
+        try:
+            turn = self.controller.respond(text).to_dict()
+        finally:
+            self._in_turn = False
+        if StopRequested.__name__ in (turn.get("error") or ""):
+            # the dialogue's own words ("nothing was changed") would not be true: the
+            # robot moved until the stop
+            turn["reply"] = _STOPPED.get(turn.get("language") or "en", _STOPPED["en"])
+            turn["stopped"] = True
         self.last_turn = turn
         if turn.get("action"):
             self.last_action = dict(turn["action"])
@@ -259,6 +288,7 @@ class RobotAccess:
             self.world.stop()
         else:
             self.controller.motion.stop()
+        self.halt.clear()
         self._record(ActionResult("stop", True, cause, None, imagined=self.imagined))
         return self.state()
 
