@@ -59,6 +59,7 @@ def main() -> None:
     learning: list[float] = []
     parses: list[float] = []
     cpu: list[float] = []  # process CPU time per turn: less skewed by other load
+    learning_cpu: list[float] = []
     lexicon = Lexicon()
     with tempfile.TemporaryDirectory() as folder:
         for run in range(args.repeats + 1):
@@ -81,6 +82,7 @@ def main() -> None:
                         cpu.append(spent)
                         if turn.learned:
                             learning.append(elapsed)
+                            learning_cpu.append(spent)
     print(f"Dialogue turn latency ({len(conversations)} conversations x {args.repeats} runs)")
     print("| what | turns | median ms | p99 ms |")
     print("|---|---|---|---|")
@@ -89,6 +91,7 @@ def main() -> None:
     print(_row("whole turn, CPU time", cpu))
     if learning:
         print(_row("learning turns", learning))
+        print(_row("learning turns, CPU time", learning_cpu))
     ratio = statistics.median(turns) / statistics.median(parses)
     print(f"median whole turn / median bare parse = {ratio:.1f}x")
     try:
