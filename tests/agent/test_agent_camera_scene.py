@@ -159,3 +159,78 @@ def test_no_first_frame_is_clear():
     cam = Camera(CameraSettings(device="rtsp://x/y"), opener=lambda d, s: None)
     with pytest.raises(CameraError, match="'rtsp://x/y' cannot be opened"):
         cam.start()
+
+
+class _MjpegServer:
+    """An MJPEG stream over HTTP (what an ESP32-CAM or a phone app serves), that
+    can be stopped and started again on the same port."""
+
+    def __init__(self) -> None:
+        self.port = 0
+        self._srv = None
+
+    def start(self) -> str:
+        import threading
+        from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+
+        stop = threading.Event()
+        img = np.full((120, 160, 3), 170, np.uint8)
+        cv2.circle(img, (80, 60), 25, (0, 0, 220), -1)
+        jpg = cv2.imencode(".jpg", img)[1].tobytes()
+
+        class Stream(BaseHTTPRequestHandler):
+            def log_message(self, *args):
+                pass
+
+            def do_GET(self):
+                self.send_response(200)
+                self.send_header("Content-Type", "multipart/x-mixed-replace; boundary=frame")
+                self.end_headers()
+                part = b"--frame\r\nContent-Type: image/jpeg\r\nContent-Length: %d\r\n\r\n"
+                try:
+                    while not stop.is_set():
+                        self.wfile.write(part % len(jpg) + jpg + b"\r\n")
+                        time.sleep(0.04)
+                except OSError:
+                    pass
+
+        self._stop = stop
+        self._srv = ThreadingHTTPServer(("127.0.0.1", self.port), Stream)
+        self.port = self._srv.server_address[1]
+        threading.Thread(target=self._srv.serve_forever, daemon=True).start()
+        return f"http://127.0.0.1:{self.port}/stream.mjpg"
+
+    def stop(self) -> None:
+        self._stop.set()
+        self._srv.shutdown()
+        self._srv.server_close()
+
+
+def test_real_stream_stops_mid_conversation_and_comes_back():
+    from types import SimpleNamespace
+
+    server = _MjpegServer()
+    url = server.start()
+    cfg = SimpleNamespace(camera=CameraSettings(reconnect_s=0.2, stale_s=0.5))
+    perception, motion, closers = open_camera_scene(f"camera:{url}", cfg)
+    try:
+        with Controller(KnowledgeStore("sqlite://"), perception, motion=motion) as controller:
+            assert "red" in controller.respond("describe what you see").reply.lower()
+            server.stop()
+            deadline = time.monotonic() + 5.0
+            while perception.visible_objects():
+                assert time.monotonic() < deadline, "a dead stream still shows objects"
+                time.sleep(0.1)
+            assert url in perception.problem
+            assert "red" not in controller.respond("describe what you see").reply.lower()
+            server.start()  # the stream comes back on the same address
+            deadline = time.monotonic() + 5.0
+            while not perception.visible_objects():
+                assert time.monotonic() < deadline, "the camera never reconnected"
+                time.sleep(0.1)
+            assert perception.camera.reconnects >= 1 and perception.problem is None
+            assert "red" in controller.respond("describe what you see").reply.lower()
+    finally:
+        for close in closers:
+            close()
+        server.stop()

@@ -157,5 +157,6 @@ def open_camera_scene(
         raise ValueError(str(exc)) from exc
     vision = getattr(settings, "vision", None)
     min_area = max(0.002, float(getattr(vision, "min_area_fraction", 0.002)))
-    perception = CameraPerception(camera, min_area_fraction=min_area, intrinsics=intrinsics)
+    perception = CameraPerception(camera, min_area_fraction=min_area, intrinsics=intrinsics,
+                                  stale_s=cam_settings.stale_s)
     return perception, NoMotion(), [camera.close]

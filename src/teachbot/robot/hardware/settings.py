@@ -30,6 +30,9 @@ class CameraSettings:
         Horizontal field of view assumed without a calibration.
     reconnect_s : float
         Pause between attempts to reopen a device that dropped.
+    stale_s : float
+        How long the last frame stands for the view after the camera stops
+        giving frames (then nothing is in view, and the scene says why).
     """
 
     device: str = "0"
@@ -39,6 +42,7 @@ class CameraSettings:
     calibration: str = ""
     fov_deg: float = 60.0
     reconnect_s: float = 1.0
+    stale_s: float = 2.0
 
 
 @dataclass(frozen=True)
