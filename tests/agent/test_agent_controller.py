@@ -74,11 +74,11 @@ def test_controller_demo_scene_and_errors(tmp_path):
 
 
 def test_image_scene_learns_appearance_and_keeps_it_after_restart(image_path, tmp_path):
-    from teachbot.agent.controller import EnsembleAppearance
+    from teachbot.agent.recognition import CameraAppearance
 
     url = f"sqlite:///{tmp_path}/img.db"
     with Controller.open(url, scene=str(image_path)) as controller:
-        assert isinstance(controller.appearance, EnsembleAppearance)
+        assert isinstance(controller.appearance, CameraAppearance)
         assert controller.respond("this is a red ball").state == "teach_confirm"
         assert controller.respond("yes").learned
         assert controller.respond("this is a blue box").state == "teach_confirm"

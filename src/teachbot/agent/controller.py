@@ -636,6 +636,8 @@ class Controller:
         motion: MotionPort | None = None
         appearance: AppearancePort | None = None
         perception: PerceptionPort
+        from teachbot.agent.recognition import camera_appearance_for
+
         if scene is None or scene == "none":
             perception = ScriptedScene()
         elif scene == "demo":
@@ -652,7 +654,8 @@ class Controller:
                 raise
             closers.append(world.close)
             motion = SimMotion(world, params=SkillParams.from_settings(settings))
-            appearance = _ensemble_for(perception, store, db_url)
+            # the robot takes its own views of what it is taught (seed 002)
+            appearance = camera_appearance_for(perception, store, db_url, robot=world)
         else:
             path = Path(scene)
             if not path.is_file():
@@ -662,7 +665,7 @@ class Controller:
                     "(no such file)"
                 )
             perception = RegionPerception.from_image(path, min_area_fraction=min_area_fraction)
-            appearance = _ensemble_for(perception, store, db_url)
+            appearance = camera_appearance_for(perception, store, db_url)
         controller = cls(
             store,
             perception,
