@@ -171,7 +171,7 @@ def test_an_unknown_household_noun_is_learned_then_the_command_is_done(bot):
         unknown_words=["phone"],
     )
     turn = bot.dialogue.handle(phone)
-    assert "do not know what a phone looks like" in turn.reply
+    assert "do not know what the phone looks like" in turn.reply
     assert turn.state == "word_meaning" and "meaning" not in turn.reply
     turns = talk(bot, "a device", "blue", "square", "for calling")
     assert turns[-1].state == "idle", [t.reply for t in turns]

@@ -27,7 +27,7 @@ Namer = Callable[[str, str, str | None], str | None]
 
 #: Template fields that carry agreement; Arabic templates may use them where
 #: English needs nothing (a test checks the two languages otherwise match).
-AGREEMENT_FIELDS = frozenset({"h", "t", "it", "this", "first", "not_", "verb"})
+AGREEMENT_FIELDS = frozenset({"h", "t", "it", "this", "first", "not_", "verb", "looks"})
 
 _ONES_FOR_FEMININE = ("", "", "", "ثلاث", "أربع", "خمس", "ست", "سبع", "ثماني", "تسع", "عشر")
 _ONES_FOR_MASCULINE = (
@@ -207,6 +207,7 @@ class Phrasing:
                 "this": "these" if noun and noun.plural else "this",
                 "first": "first",
                 "not_": "not",
+                "looks": "look" if noun and noun.plural else "looks",
             }
         feminine = noun is not None and noun.agrees_feminine
         return {

@@ -278,7 +278,7 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "ar": "لا أعرف كيف أصل {where}.",
     },
     "unknown_look": {
-        "en": "I do not know what {phrase} looks like yet. What is {it}?",
+        "en": "I do not know what {phrase} {looks} like yet. What is it?",
         "ar": "لا أعرف بعد شكل {phrase}. ما {it}؟",
     },
     "in_view": {"en": "{phrase} is here, {where}.", "ar": "{phrase} هنا، {where}."},

@@ -106,8 +106,12 @@ def unknown_object(ctx: Session, command: Command) -> str:
     retry = replace(command, unknown_words=[surface])
     ctx.wait("word_meaning", word.WordMeaning(word=surface, language=command.language, retry=retry))
     noun = ctx.noun(desc.type, word=surface if ctx.language == "ar" else None)
+    if ctx.language == "en":
+        # "my glasses": a plural-looking English noun takes "look", not "looks".
+        plural = surface.endswith("s") and not surface.endswith("ss")
+        noun = replace(noun, plural=plural)
     return ctx.say(
-        "unknown_look", noun, phrase=ctx.phrase(type=desc.type, word=surface, definite=False)
+        "unknown_look", noun, phrase=ctx.phrase(type=desc.type, word=surface, definite=True)
     )
 
 
