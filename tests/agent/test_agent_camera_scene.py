@@ -67,6 +67,7 @@ def test_video_objects_and_dialogue(video: Path):
         frame = perception.frame()
         assert frame.rgb.shape == (240, 320, 3) and frame.intrinsics.fx > 0
         assert perception.current_rgb() is not None
+        assert 0.6 < perception.light_level() < 0.75  # grey 170 table, bright discs
         store = KnowledgeStore("sqlite://")
         with Controller(store, perception, motion=motion) as controller:
             said = controller.respond("describe what you see").reply.lower()

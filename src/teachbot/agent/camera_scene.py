@@ -94,6 +94,12 @@ class CameraPerception(RegionPerception):
         except CameraError:
             return None
 
+    def light_level(self) -> float | None:
+        """Mean brightness of the newest frame in [0, 1] (None without a frame), for
+        :func:`teachbot.robot.hardware.base_link.lamp_decision` (seed 001 §IV.C)."""
+        rgb = self.current_rgb()
+        return None if rgb is None else float(rgb.max(axis=2).mean()) / 255.0
+
     def visible_objects(self) -> list[SeenObject]:
         age = self.camera.age()
         # a video file that played out stays on its last frame, like a still image

@@ -148,3 +148,30 @@ def test_pid_closes_loop_on_sagging_servos():
         closed = max(abs(e) for e in errors.values())
         assert open_loop > 0.03 and closed <= 0.005, (open_loop, closed)
         board.close()
+
+
+@settings(max_examples=80, deadline=None)
+@given(noise=st.binary(max_size=60), params=st.binary(max_size=20))
+def test_reader_finds_a_frame_after_any_noise(noise, params):
+    reply = lsc.frame(lsc.MULT_SERVO_POS_READ, params)
+    stream = iter(bytes(noise + reply))
+
+    def read(n):
+        return bytes(b for _, b in zip(range(n), stream, strict=False))
+
+    reader = lsc.FrameReader(read)
+    got = []
+    while (frame := reader.next(time.monotonic() + 0.002)) is not None and len(got) < 30:
+        got.append(frame)  # an exhausted stream gives None at the deadline
+    # whatever the noise made of the stream, reading never crashes and the real
+    # frame is found unless the noise itself ended in a header that swallowed it
+    assert all(isinstance(g, tuple) and len(g) == 2 for g in got)
+    if lsc.HEADER[:1] not in noise:
+        assert (lsc.MULT_SERVO_POS_READ, params) in got
+
+
+def test_arm_settings_from_toml_lists():
+    arm = ArmSettings(joints=["a", "b"], servo_ids=[1, 2], centre_pulse=[1500, 1500],
+                      pulse_per_rad=[600.0, -600.0], limits=[["a", -1, 1], ["b", -1, 1]])
+    assert arm.joints == ("a", "b") and arm.limits == (("a", -1, 1), ("b", -1, 1))
+    assert [j.pulse(1.0) for j in joint_maps(arm)] == [2100, 900]

@@ -107,6 +107,12 @@ class ArmSettings:
     shoulder_height: float = 0.07
     timeout_s: float = 0.3
 
+    def __post_init__(self) -> None:
+        # a TOML file gives lists; keep the settings hashable and immutable
+        for name in ("joints", "servo_ids", "centre_pulse", "pulse_per_rad"):
+            object.__setattr__(self, name, tuple(getattr(self, name)))
+        object.__setattr__(self, "limits", tuple(tuple(x) for x in self.limits))
+
 
 @dataclass(frozen=True)
 class BaseSettings:
