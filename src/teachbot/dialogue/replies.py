@@ -244,10 +244,10 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "ar": "كنت سأضع{h} {where} (مشهد متخيل).",
     },
     "imagined_drive": {
-        "en": "I would move {where} (imagined scene).",
-        "ar": "كنت سأتحرك {where} (مشهد متخيل).",
+        "en": "I would {where} (imagined scene).",
+        "ar": "كنت س{where} (مشهد متخيل).",
     },
-    "drove": {"en": "I moved {where}.", "ar": "تحركت {where}."},
+    "drove": {"en": "Done ({where}).", "ar": "تم ({where})."},
     "cause_not_holding": {"en": "I am not holding anything.", "ar": "لا أمسك أي شيء."},
     "cause_unreachable": {
         "en": "I see {phrase} but I cannot reach {it}.",
@@ -266,12 +266,12 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "ar": "حاولت أن {verb} ({phrase}) لكن{h} انزلق{t}.",
     },
     "cause_no_base": {
-        "en": "I have no wheels here, so I cannot move {where}.",
-        "ar": "ليس لي عجلات هنا، فلا أستطيع أن أتحرك {where}.",
+        "en": "I have no wheels here, so I cannot {where}.",
+        "ar": "ليس لي عجلات هنا، فلا أستطيع أن {where}.",
     },
     "cause_bad_motion": {
-        "en": "I cannot move {where} that far in one go.",
-        "ar": "لا أستطيع أن أتحرك {where} بهذا القدر مرة واحدة.",
+        "en": "I cannot {where} in one go.",
+        "ar": "لا أستطيع أن {where} مرة واحدة.",
     },
     "cause_unknown_place": {
         "en": "I do not know how to get {where}.",
