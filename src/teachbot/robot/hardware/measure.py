@@ -102,36 +102,37 @@ def watchdog_figures(trials: int = 5) -> dict:
             "stop_after_ms_max": round(max(stops)), "trials": trials}
 
 
-def stream_figures() -> dict:
-    from types import SimpleNamespace
-
-    from teachbot.agent.camera_scene import open_camera_scene
+def stream_figures(stale_s: float = 0.5) -> dict:
+    """The grabber over a real MJPEG stream: frame age, how long a dead stream
+    still counts as live (the camera scene empties the view once the newest frame
+    is older than ``stale_s``) and how long reconnection takes once it is back."""
+    from teachbot.robot.hardware.camera import Camera
     from teachbot.robot.hardware.settings import CameraSettings
 
     server = _server()
     url = server.start()
-    cfg = SimpleNamespace(camera=CameraSettings(reconnect_s=0.2, stale_s=0.5))
-    perception, _, closers = open_camera_scene(f"camera:{url}", cfg)
+    camera = Camera(CameraSettings(device=url, reconnect_s=0.2)).start()
+    first = camera.latest(timeout=5.0).seq
     ages = []
     for _ in range(20):
-        ages.append(perception.camera.age() * 1000)
+        ages.append(camera.age() * 1000)
         time.sleep(0.013)
     server.stop()
     t0 = time.monotonic()
-    while perception.visible_objects():
+    while camera.age() <= stale_s:
         time.sleep(0.02)
     dead = time.monotonic() - t0
     server.start()
     t0 = time.monotonic()
-    while not perception.visible_objects():
+    while camera.age() > stale_s:
         time.sleep(0.02)
     back = time.monotonic() - t0
-    for close in closers:
-        close()
+    camera.close()
     server.stop()
     return {"stream_fps": 25, "latest_frame_age_ms_mean": round(float(np.mean(ages)), 1),
-            "dead_stream_shows_objects_s": round(dead, 2), "stale_s": 0.5,
-            "reconnect_s_after_restart": round(back, 2), "reconnect_pause_s": 0.2}
+            "first_seq": first, "dead_stream_shows_objects_s": round(dead, 2),
+            "stale_s": stale_s, "reconnect_s_after_restart": round(back, 2),
+            "reconnect_pause_s": 0.2}
 
 
 def _server():
