@@ -122,3 +122,15 @@ def test_pid_figure_puts_the_simulated_joint_beside_the_model():
     joint = [k for k in pid["extra"] if k.startswith("MuJoCo")]
     assert joint and abs(pid["extra"][joint[0]]["y"][-1] - 1.0) < 0.05
     assert pid["sim_vs_model_max_error"] < 0.05
+
+
+def test_annotated_frame_is_enlarged_and_labels_what_the_robot_found():
+    from teachbot.agent.story import annotate_seen
+
+    rgb = np.full((40, 60, 3), 128, np.uint8)
+    seen = [SimpleNamespace(id="r0", colour="red", kind="cube", shape="square",
+                            position=(0.5, 0.5))]
+    out = annotate_seen(rgb, seen)
+    assert out.shape == (80, 120, 3)
+    assert (out[40, 60] == (0, 255, 0)).all()  # the object's centre is marked
+    assert np.array_equal(annotate_seen(rgb, []), np.full((80, 120, 3), 128, np.uint8))

@@ -203,6 +203,32 @@ class Character:
     colour_ar_def: str
 
 
+def annotate_seen(rgb: np.ndarray, seen: list[Any], regions: list[Any] | None = None,
+                  *, scale: int = 2) -> np.ndarray:
+    """The head-camera frame, enlarged, with what the robot found: each object's
+    outline (its region's contour when known) and its colour and 3-D kind (or
+    2-D shape)."""
+    import cv2
+
+    out = cv2.resize(rgb, None, fx=scale, fy=scale, interpolation=cv2.INTER_LINEAR)
+    height, width = out.shape[:2]
+    for i, obj in enumerate(seen):
+        region = regions[i] if regions is not None and i < len(regions) else None
+        contour = getattr(region, "contour", None)
+        if contour is not None:
+            cv2.drawContours(out, [np.asarray(contour).reshape(-1, 1, 2) * scale], -1,
+                             (255, 255, 255), 1)
+        x, y = int(obj.position[0] * width), int(obj.position[1] * height)
+        cv2.circle(out, (x, y), 3, (0, 255, 0), -1)
+        label = f"{obj.id}: {obj.colour or '?'} {getattr(obj, 'kind', None) or obj.shape or ''}"
+        (tw, th), base = cv2.getTextSize(label, cv2.FONT_HERSHEY_SIMPLEX, 0.45, 1)
+        tx, ty = min(x + 6, width - tw - 1), max(th + 2, y - 6)
+        cv2.rectangle(out, (tx - 1, ty - th - 2), (tx + tw + 1, ty + base), (0, 0, 0), -1)
+        cv2.putText(out, label, (tx, ty), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (255, 255, 255), 1,
+                    cv2.LINE_AA)
+    return out
+
+
 class StoryContext:
     """What the steps share: the controller, the world, the log of turns."""
 
@@ -289,13 +315,10 @@ class StoryContext:
     def _frame(self, index: int) -> str:
         import cv2
 
-        from teachbot.vision.draw import annotate
-
         perception = self.controller.perception
-        perception.visible_objects()
+        seen = perception.visible_objects()
         rgb = self.world.frame("scene", depth=False).rgb
-        regions = getattr(perception, "regions", None)
-        picture = annotate(rgb, regions) if regions is not None else rgb
+        picture = annotate_seen(rgb, seen, getattr(perception, "regions", None))
         name = f"turn_{index:02d}.png"
         cv2.imwrite(str(self.out / name), cv2.cvtColor(picture, cv2.COLOR_RGB2BGR))
         return name
