@@ -1,0 +1,75 @@
+"""A client of a running robot: ``teachbot chat --nodes`` and the web server use it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from teachbot.nodes.bus import Bus, NodeUnavailable
+from teachbot.nodes.config import NodesSettings
+
+
+@dataclass
+class RemoteTurn:
+    """A turn as the dialogue node sent it: the fields of ``Turn.to_dict()``."""
+
+    data: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def reply(self) -> str:
+        return str(self.data.get("reply", ""))
+
+    @property
+    def error(self) -> str | None:
+        return self.data.get("error")
+
+    def to_dict(self) -> dict[str, Any]:
+        return {k: v for k, v in self.data.items() if k != "silent"}
+
+    def __getattr__(self, name: str) -> Any:
+        try:
+            return self.__dict__["data"][name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+
+class RemoteController:
+    """The same ``respond(text)``, ``greeting()`` and ``state`` as the one-process
+    :class:`~teachbot.agent.controller.Controller`, answered by the dialogue node.
+
+    When the dialogue node itself does not answer, ``respond`` returns a turn
+    whose reply says so (the client never hangs past ``turn_timeout_s``).
+    """
+
+    def __init__(self, settings: NodesSettings, *, wait_s: float = 30.0) -> None:
+        self.settings = settings
+        self.bus = Bus(settings)
+        if self.bus.wait_for(["dialogue"], timeout=wait_s):
+            self.bus.close()
+            raise ValueError(f"no dialogue node of robot {settings.robot!r} answered within "
+                             f"{wait_s:g} s (is 'teachbot up' running?)")
+
+    def respond(self, text: str) -> RemoteTurn:
+        try:
+            data = self.bus.call("dialogue", "respond", text,
+                                 timeout=self.settings.turn_timeout_s)
+        except NodeUnavailable as exc:
+            return RemoteTurn({"utterance": text, "reply": "Sorry, my mind is not answering.",
+                               "state": "unknown", "error": str(exc), "language": "en"})
+        return RemoteTurn(dict(data))
+
+    def greeting(self) -> str:
+        return str(self.bus.call("dialogue", "greeting"))
+
+    @property
+    def state(self) -> str:
+        return str(self.bus.call("dialogue", "state"))
+
+    def close(self) -> None:
+        self.bus.close()
+
+    def __enter__(self) -> RemoteController:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

@@ -1,0 +1,94 @@
+"""The dialogue node: the Controller over remote parts, serving ``respond``.
+
+It builds the ordinary :class:`~teachbot.agent.controller.Controller` with
+:mod:`teachbot.nodes.proxies` for memory, perception, motion and appearance,
+so a turn is the same code as in one process. A part that does not answer
+within the timeout makes the turn roll back and the reply say which part
+("my camera is not answering"); the next turn tries again.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import threading
+from typing import Any
+
+from teachbot.config import Settings
+from teachbot.nodes.base import NodeOptions, wait_for_node
+from teachbot.nodes.bus import Bus
+from teachbot.nodes.messages import Say, TurnEvent, encode
+from teachbot.nodes.proxies import (
+    RemoteAppearance,
+    RemoteMemory,
+    RemoteMotion,
+    RemotePerception,
+    RemoteUnlearning,
+    Silence,
+)
+
+#: How each part is named in the reply when it does not answer.
+PART_NAMES = {
+    "en": {"camera": "camera", "perception": "vision", "learning": "appearance memory",
+           "knowledge": "memory", "motion": "arm", "speech": "voice", "dialogue": "mind"},
+    "ar": {"camera": "الكاميرا", "perception": "الرؤية", "learning": "ذاكرة المظهر",
+           "knowledge": "الذاكرة", "motion": "الذراع", "speech": "الصوت", "dialogue": "العقل"},
+}
+
+
+def not_answering(parts: list[str], language: str) -> str:
+    """The reply when ``parts`` did not answer: "my camera is not answering." """
+    names = PART_NAMES.get(language, PART_NAMES["en"])
+    if language == "ar":
+        return " ".join(f"{names.get(p, p)} لا تجيب الآن، حاول مرة أخرى." for p in parts)
+    said = " and ".join(f"my {names.get(p, p)}" for p in parts)
+    verb = "are" if len(parts) > 1 else "is"
+    return f"Sorry, {said} {verb} not answering; nothing was changed. Please try again."
+
+
+class DialogueNode:
+    """The Controller and the silence of the parts it asked this turn."""
+
+    def __init__(self, bus: Bus, options: NodeOptions) -> None:
+        from teachbot.agent.controller import Controller
+
+        self.bus = bus
+        self.silence = Silence()
+        settings = bus.settings
+        for node in ("knowledge", "learning"):  # the controller reads them as it starts
+            wait_for_node(bus, node, settings.turn_timeout_s)
+        caps = bus.call("learning", "capabilities")
+        appearance_cls = RemoteUnlearning if "unlearn" in caps else RemoteAppearance
+        self.memory = RemoteMemory(bus, self.silence)
+        self.controller = Controller(
+            self.memory,  # type: ignore[arg-type]
+            RemotePerception(bus, self.silence),
+            motion=RemoteMotion(bus, self.silence, timeout=settings.motion_timeout_s),
+            appearance=appearance_cls(bus, self.silence),
+            language=options.language, speaker=options.speaker, timeout_s=options.timeout_s)
+        self.events = bus.publisher("events", "turn")
+
+    def respond(self, text: str) -> dict[str, Any]:
+        self.silence.parts.clear()
+        turn = self.controller.respond(text)
+        if self.silence.parts:
+            turn = dataclasses.replace(
+                turn, reply=not_answering(list(self.silence.parts), turn.language))
+        data = turn.to_dict()
+        data["silent"] = list(self.silence.parts)
+        self.events.put(encode(TurnEvent(turn=data)))
+        self.bus.put(encode(Say(text=turn.reply, language=turn.language)), "speech", "say")
+        return data
+
+    def greeting(self) -> str:
+        return self.controller.greeting()
+
+    def state(self) -> str:
+        return self.controller.state
+
+
+def start(bus: Bus, options: NodeOptions, app: Settings, stop: threading.Event) -> DialogueNode:
+    return DialogueNode(bus, options)
+
+
+def handlers(node: DialogueNode) -> dict:
+    return {"respond": node.respond, "greeting": node.greeting, "state": node.state}

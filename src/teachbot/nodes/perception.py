@@ -1,0 +1,91 @@
+"""The perception node: the latest camera frame to the objects in view.
+
+Frames arrive on ``camera/frame`` into a ring of one (a slow perception
+skips frames, it never queues them). ``visible_objects`` answers from the
+newest frame; with no frame newer than ``stale_s`` it says the camera is
+not answering.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from typing import Any
+
+from teachbot.config import Settings
+from teachbot.nodes.base import NodeOptions
+from teachbot.nodes.bus import Bus, NodeUnavailable
+from teachbot.nodes.messages import Frame, decode, from_wire
+
+
+class LatestFrame:
+    """The newest frame of the stream, decoded on demand."""
+
+    def __init__(self, bus: Bus) -> None:
+        self.frame: Frame | None = None
+        self.received = 0
+        self.arrived = 0.0
+        self.lock = threading.Lock()
+        self.subscriber = bus.subscribe(self._on_frame, "camera", "frame")
+
+    def _on_frame(self, data: bytes) -> None:
+        frame = decode(data, Frame)
+        with self.lock:
+            self.frame, self.arrived = frame, time.monotonic()
+            self.received += 1
+
+    def fresh(self, stale_s: float) -> Frame:
+        """The newest frame; raises NodeUnavailable("camera") when there is none fresh."""
+        with self.lock:
+            frame, arrived = self.frame, self.arrived
+        if frame is None or time.monotonic() - arrived > stale_s:
+            raise NodeUnavailable("camera", "no fresh frame")
+        return frame
+
+
+def image_of(frame: Frame) -> Any:
+    import cv2
+    import numpy as np
+
+    image = cv2.imdecode(np.frombuffer(frame.png or b"", np.uint8), cv2.IMREAD_COLOR)
+    if image is None:
+        raise ValueError(f"frame {frame.seq} is not a readable PNG")
+    return image[:, :, ::-1].copy()
+
+
+class FramePerception:
+    """A PerceptionPort over the latest frame: scripted objects, or the vision pipeline."""
+
+    def __init__(self, latest: LatestFrame, stale_s: float, min_area_fraction: float) -> None:
+        from teachbot.agent.controller import RegionPerception
+
+        self.latest = latest
+        self.stale_s = stale_s
+        self.current: Frame | None = None
+        self.pixels = RegionPerception(lambda: image_of(self.current),
+                                       min_area_fraction=min_area_fraction,
+                                       frame_key=lambda: self.current.png)
+
+    @property
+    def regions(self) -> list:
+        return self.pixels.regions
+
+    def visible_objects(self) -> list:
+        self.current = self.latest.fresh(self.stale_s)
+        if self.current.png is None:
+            return list(from_wire(self.current.objects or []))
+        return self.pixels.visible_objects()
+
+    def close(self) -> None:
+        self.latest.subscriber.undeclare()
+
+
+def start(bus: Bus, options: NodeOptions, app: Settings,
+          stop: threading.Event) -> FramePerception:
+    return FramePerception(LatestFrame(bus), bus.settings.stale_s,
+                           app.vision.min_area_fraction)
+
+
+def handlers(perception: FramePerception) -> dict:
+    return {"visible_objects": perception.visible_objects,
+            "frames": lambda: perception.latest.received}
