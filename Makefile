@@ -11,7 +11,7 @@ export PYOPENGL_PLATFORM ?= osmesa
 MBROLA_PACKAGES := mbrola mbrola-ar1 mbrola-ar2 mbrola-us1
 APT_SOURCE := /etc/apt/sources.list.d/teachbot-contrib.sources
 
-.PHONY: demo test bench lint system voices venv clean
+.PHONY: demo test bench lint typecheck system voices venv clean
 
 system: .stamp-system
 .stamp-system:
@@ -54,6 +54,15 @@ demo: system voices venv
 
 lint: venv
 	$(BIN)/ruff check src tests benchmarks
+	$(MAKE) --no-print-directory typecheck
+
+# The strict set of mypy (pyproject.toml [tool.mypy]): the pure layers learning, control
+# and the typed vision modules.
+TYPED_STRICT := -p teachbot.learning -p teachbot.control \
+	-m teachbot.vision.depth -m teachbot.vision.kind -m teachbot.vision.rgbd \
+	-m teachbot.vision.geometry -m teachbot.vision.metrics -m teachbot.vision.image
+typecheck: venv
+	$(BIN)/mypy $(TYPED_STRICT)
 
 test: system voices venv lint
 	$(BIN)/pytest -q

@@ -77,7 +77,8 @@ _DIACRITICS = re.compile("[\u064b-\u0652\u0670\u0640]")  # harakat, dagger alef,
 def _normalise(token: str) -> str:
     token = unicodedata.normalize("NFC", token).lower()
     token = _DIACRITICS.sub("", token)
-    token = token.translate(str.maketrans({"أ": "ا", "إ": "ا", "آ": "ا", "ى": "ي", "ئ": "ء"}))
+    folds: dict[str, str | int | None] = {"أ": "ا", "إ": "ا", "آ": "ا", "ى": "ي", "ئ": "ء"}
+    token = token.translate(str.maketrans(folds))
     for prefix in ("لل", "ال"):  # "لليسار", "اليسار" -> "يسار"
         if token.startswith(prefix) and token[len(prefix):] in WORDS:
             return token[len(prefix):]
@@ -107,7 +108,7 @@ def interpret(text: str) -> Guidance:
     if not isinstance(text, str):
         raise ValueError(f"guidance must be text, got {type(text).__name__}")
     tokens = [_normalise(t) for t in re.split(r"[\s,.;:!?،؛؟]+", text) if t]
-    found: dict[str, set] = {"action": set(), "reward": set(), "stop": set()}
+    found: dict[str, set[Any]] = {"action": set(), "reward": set(), "stop": set()}
     for token in tokens:
         if token in WORDS:
             kind, value = WORDS[token]

@@ -40,6 +40,9 @@ ARM_JOINTS: tuple[str, ...] = ("yaw", "shoulder", "elbow", "wrist", "roll")
 #: Tool pitch of a top-down grasp: the gripper points straight down.
 TOP_DOWN = -math.pi / 2
 
+#: Arm joint angles: by name, or ``yaw, shoulder, elbow, wrist`` in order.
+JointAngles = dict[str, float] | np.ndarray | tuple[float, ...] | list[float]
+
 
 @dataclass(frozen=True)
 class ArmGeometry:
@@ -122,7 +125,7 @@ def seed_eq6_tan_alpha(delta: float, zeta: float) -> float:
     return math.sqrt((c2 * sd2 + c2) / (s2 - c2 * sd2))
 
 
-def _joint_vector(joints: dict[str, float] | np.ndarray | tuple | list) -> np.ndarray:
+def _joint_vector(joints: JointAngles) -> np.ndarray:
     if isinstance(joints, dict):
         missing = [j for j in ARM_JOINTS[:4] if j not in joints]
         if missing:
@@ -141,7 +144,7 @@ def _joint_vector(joints: dict[str, float] | np.ndarray | tuple | list) -> np.nd
 
 
 def forward_kinematics(
-    joints: dict[str, float] | np.ndarray | tuple | list,
+    joints: JointAngles,
     geometry: ArmGeometry | None = None,
 ) -> dict[str, np.ndarray]:
     """Position of every servo joint and of the grasp point (base frame).
@@ -174,7 +177,7 @@ def forward_kinematics(
     return points
 
 
-def grasp_point(joints, geometry: ArmGeometry | None = None) -> np.ndarray:
+def grasp_point(joints: JointAngles, geometry: ArmGeometry | None = None) -> np.ndarray:
     """Only the grasp point of :func:`forward_kinematics`."""
     return forward_kinematics(joints, geometry)["grasp"]
 

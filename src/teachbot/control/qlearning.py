@@ -149,7 +149,8 @@ def _finite(name: str, value: Any) -> float:
 class StateModel(Protocol):
     """Maps an observation ``(ex, ey, distance)`` to a state number 1..n_states."""
 
-    n_states: int
+    @property
+    def n_states(self) -> int: ...
 
     def __call__(self, observation: Iterable[float]) -> int: ...
 

@@ -14,7 +14,7 @@ time grid for that reason.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Protocol, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -260,16 +260,18 @@ def step_response_continuous(sys: ct.TransferFunction, t: ArrayLike) -> NDArray[
     w = np.linalg.solve(v, b[:, 0].astype(complex))
     cv = c[0].astype(complex) @ v
     factor = (np.exp(np.outer(t, lam)) - 1.0) / lam
-    return (factor @ (cv * w)).real + float(d[0, 0])
+    return cast("NDArray[np.float64]", (factor @ (cv * w)).real + float(d[0, 0]))
 
 
-def step_response_discrete(sys: ct.TransferFunction, n_steps: int) -> tuple[NDArray, NDArray]:
+def step_response_discrete(
+    sys: ct.TransferFunction, n_steps: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Unit step response of a discrete system over ``n_steps`` samples: ``(t, y)``."""
     if not sys.dt:
         raise ValueError("expected a discrete-time system")
     t = np.arange(n_steps) * float(sys.dt)
     response = ct.step_response(sys, t)
-    return t, np.asarray(response.outputs, dtype=float).reshape(-1)
+    return cast("NDArray[np.float64]", t), np.asarray(response.outputs, dtype=float).reshape(-1)
 
 
 class Controller(Protocol):
@@ -301,8 +303,9 @@ def simulate_loop(
     t, y, u : ndarray
         Sample times, plant outputs (measured before each update) and outputs.
     """
-    dt = getattr(controller, "dt", None)
-    _check_dt(dt)
+    dt_attr = getattr(controller, "dt", None)
+    _check_dt(dt_attr)
+    dt = cast(float, dt_attr)  # _check_dt raised unless it is a positive number
     if isinstance(n_steps, bool) or not isinstance(n_steps, int | np.integer) or n_steps < 1:
         raise ValueError(f"n_steps must be a positive integer, got {n_steps!r}")
     plant_d = plant if plant.dt else discretise(plant, dt=dt)
@@ -332,10 +335,12 @@ def simulate_loop(
         x = a @ x + b * (u + disturbance[k])
         y_out[k] = y
         u_out[k] = u
-    return np.arange(n_steps) * dt, y_out, u_out
+    return cast("NDArray[np.float64]", np.arange(n_steps) * dt), y_out, u_out
 
 
-def _ss_matrices(sys: ct.TransferFunction) -> tuple[NDArray, NDArray, NDArray, float]:
+def _ss_matrices(sys: ct.TransferFunction) -> tuple[
+    NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], float
+]:
     ss = ct.ss(sys)
     return (
         np.asarray(ss.A, dtype=float),
@@ -345,6 +350,6 @@ def _ss_matrices(sys: ct.TransferFunction) -> tuple[NDArray, NDArray, NDArray, f
     )
 
 
-def _check_dt(dt: float) -> None:
+def _check_dt(dt: object) -> None:
     if not (isinstance(dt, int | float) and np.isfinite(dt) and dt > 0):
         raise ValueError(f"dt must be a positive number of seconds, got {dt!r}")

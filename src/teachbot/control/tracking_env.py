@@ -61,7 +61,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, ClassVar, Protocol
+from typing import Any, Protocol, cast
 
 import gymnasium as gym
 import numpy as np
@@ -296,7 +296,8 @@ class KinematicBackend:
 
     def action_effects(self) -> dict[Action, tuple[float, float]]:
         """Image shift direction ``(dex, dey)`` of each move (ground truth)."""
-        return {a: tuple(float(v) for v in self._effect(a)) for a in _MOVES}
+        return {a: cast("tuple[float, float]", tuple(float(v) for v in self._effect(a)))
+                for a in _MOVES}
 
     def info(self) -> dict[str, Any]:
         return {}
@@ -343,7 +344,9 @@ class TrackingEnv(gym.Env):
         only without ``backend``.
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["ansi"], "render_fps": 10}
+    # An instance attribute in gymnasium's Env, this class's value the default (each
+    # __init__ narrows it to its backend's render modes), so no ClassVar.
+    metadata: dict[str, Any] = {"render_modes": ["ansi"], "render_fps": 10}  # noqa: RUF012
 
     def __init__(
         self,

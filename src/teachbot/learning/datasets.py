@@ -24,9 +24,10 @@ from __future__ import annotations
 
 import csv
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, cast
 
 import cv2
 import numpy as np
@@ -85,10 +86,10 @@ def mask_dark_background(rgb: np.ndarray, *, margin: int = 20, close_px: int = 3
     if n <= 1:
         return np.zeros(bright.shape, dtype=bool)
     largest = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
-    return labels == largest
+    return cast(np.ndarray, labels == largest)
 
 
-def roi_from_image(rgb: np.ndarray, **mask_options) -> RoiPic:
+def roi_from_image(rgb: np.ndarray, **mask_options: int) -> RoiPic:
     """The RoiPic of the one object in an image on a dark background (cropped to its box).
 
     Raises ValueError when no object stands out from the background.
@@ -131,7 +132,7 @@ def load_labelled_dir(
     *,
     labels: Sequence[str] | None = None,
     pose_step_deg: float | None = None,
-    progress=None,
+    progress: Callable[[Iterable[Any]], Iterable[Any]] | None = None,
 ) -> list[LabelledView]:
     """Read a ``labels.csv`` directory into views.
 

@@ -60,6 +60,7 @@ import importlib
 import json
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any, cast
 
 import numpy as np
 from sklearn.base import clone
@@ -111,7 +112,7 @@ class LearnerSpec:
     estimator: object
     weight: float = 1.0
     name: str = ""
-    fitted: object = field(default=None, repr=False)
+    fitted: Any = field(default=None, repr=False)  # a fitted scikit-learn classifier
 
 
 def seed_learners(
@@ -125,7 +126,7 @@ def seed_learners(
     weights: Mapping[str, float] | None = None,
     random_state: int = 0,
     error_per: str = "sample",
-    **mlp_options,
+    **mlp_options: Any,
 ) -> list[LearnerSpec]:
     """Seed 002's set-up: 5 colour & texture, 3 pixel-pattern, 2 keypoint RPROP MLPs.
 
@@ -299,23 +300,24 @@ class HybridEnsemble:
         self._add_features(self.extract(rois), [label] * len(rois))
 
     def _add_features(self, features: Mapping[str, np.ndarray], labels: Sequence[str]) -> None:
-        labels = np.asarray(labels, dtype=object)
+        label_array = np.asarray(labels, dtype=object)
         missing = set(self.feature_names) - set(features)
         if missing:
             raise ValueError(f"features missing for {sorted(missing)}")
         for name in self.feature_names:
-            if features[name].shape[0] != labels.size:
+            if features[name].shape[0] != label_array.size:
                 raise ValueError(
-                    f"feature {name!r} has {features[name].shape[0]} rows for {labels.size} labels"
+                    f"feature {name!r} has {features[name].shape[0]} rows for "
+                    f"{label_array.size} labels"
                 )
-        if UNKNOWN in set(labels.tolist()):
+        if UNKNOWN in set(label_array.tolist()):
             raise ValueError(f"{UNKNOWN!r} is reserved and cannot be a label")
         for name in self.feature_names:
             new = np.asarray(features[name], dtype=np.float32)
             self.memory[name] = (
                 new if name not in self.memory else np.vstack([self.memory[name], new])
             )
-        self.labels = np.concatenate([self.labels, labels])
+        self.labels = np.concatenate([self.labels, label_array])
         self._train()
 
     def _train(self) -> None:
@@ -358,7 +360,7 @@ class HybridEnsemble:
         g = np.asarray(weights, dtype=float)
         stack = np.stack(probas) * g[:, None, None]  # (L, n, k)
         if self.vote == "mean":
-            return stack.sum(axis=0) / max(g.sum(), 1e-12)
+            return cast(np.ndarray, stack.sum(axis=0) / max(g.sum(), 1e-12))
         total = stack.sum(axis=0)
         return np.where(total > 0, stack.max(axis=0) / np.maximum(total, 1e-12), 0.0)
 
@@ -378,7 +380,9 @@ class HybridEnsemble:
         specs = [self.learners[i] for i in idx]
         return self.combine(self._learner_probas(features, specs), [s.weight for s in specs])
 
-    def _prior_matrix(self, prior, n: int) -> np.ndarray | None:
+    def _prior_matrix(
+        self, prior: Mapping[str, float] | np.ndarray | None, n: int
+    ) -> np.ndarray | None:
         if prior is None:
             return None
         classes = [str(c) for c in self.classes_]
@@ -488,7 +492,7 @@ class HybridEnsemble:
         return [i for i, s in enumerate(self.learners) if s.feature == feature]
 
     # -- state ---------------------------------------------------------------------------
-    def to_state(self) -> tuple[dict[str, np.ndarray], dict]:
+    def to_state(self) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         """Plain arrays and JSON-able metadata that :meth:`from_state` rebuilds exactly.
 
         Arrays: ``memory/<feature>`` (taught views' features), ``labels``,
@@ -529,7 +533,7 @@ class HybridEnsemble:
     def from_state(
         cls,
         arrays: Mapping[str, np.ndarray],
-        meta: Mapping,
+        meta: Mapping[str, Any],
         *,
         extractors: Mapping[str, Callable[[RoiPic], np.ndarray]] | None = None,
     ) -> HybridEnsemble:
@@ -584,8 +588,8 @@ class HybridEnsemble:
         return ens
 
 
-def _jsonable_params(est) -> dict:
-    params = est.get_params(deep=False)
+def _jsonable_params(est: Any) -> dict[str, Any]:
+    params: dict[str, Any] = est.get_params(deep=False)
     try:
         json.dumps(params)
     except TypeError:
@@ -600,7 +604,7 @@ def _jsonable_params(est) -> dict:
 _TRUSTED_PACKAGES = ("sklearn.", "teachbot.")
 
 
-def _build_estimator(path: str, params: Mapping):
+def _build_estimator(path: str, params: Mapping[str, Any]) -> Any:
     if not path.startswith(_TRUSTED_PACKAGES):
         raise ValueError(f"estimator class {path!r} is not from {_TRUSTED_PACKAGES}")
     module, _, name = path.rpartition(".")

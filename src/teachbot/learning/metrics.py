@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
+from typing import Any
 
 import numpy as np
 
@@ -36,13 +37,13 @@ class PrecisionRecall:
     def n(self) -> int:
         return self.tp + self.fp + self.fn
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         return asdict(self)
 
 
 def seed_precision_recall(
-    y_true: Sequence,
-    y_pred: Sequence,
+    y_true: Sequence[Any],
+    y_pred: Sequence[Any],
     confidence: Sequence[float],
     *,
     threshold: float = UNKNOWN_THRESHOLD,

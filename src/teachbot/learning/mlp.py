@@ -25,7 +25,10 @@ new training (see the ensemble's ``add_object``).
 
 from __future__ import annotations
 
+from typing import cast
+
 import numpy as np
+from numpy.typing import ArrayLike
 from sklearn.base import BaseEstimator, ClassifierMixin
 from threadpoolctl import threadpool_limits
 
@@ -37,10 +40,10 @@ def _sigmoid(z: np.ndarray) -> np.ndarray:
     # Clipped at +-15 (outputs within 3e-7 of 0 and 1): products of derivatives of
     # saturated units otherwise underflow into float32 denormals, which made
     # training several times slower; exp never overflows either.
-    return 1.0 / (1.0 + np.exp(-np.clip(z, -15.0, 15.0)))
+    return cast(np.ndarray, 1.0 / (1.0 + np.exp(-np.clip(z, -15.0, 15.0))))
 
 
-class RpropMLP(ClassifierMixin, BaseEstimator):
+class RpropMLP(ClassifierMixin, BaseEstimator):  # type: ignore[misc]  # sklearn is untyped
     """Three-layer sigmoid MLP with full-batch iRPROP- training (seed 002 §5).
 
     Parameters
@@ -103,7 +106,7 @@ class RpropMLP(ClassifierMixin, BaseEstimator):
     def _draw(self, rng: np.random.Generator, shape: tuple[int, ...]) -> np.ndarray:
         return rng.uniform(-self.init_range, self.init_range, size=shape).astype(np.float32)
 
-    def _check_X(self, X) -> np.ndarray:
+    def _check_X(self, X: ArrayLike) -> np.ndarray:
         X = np.asarray(X, dtype=np.float32)
         if X.ndim != 2 or X.shape[0] == 0:
             raise ValueError(
@@ -137,7 +140,7 @@ class RpropMLP(ClassifierMixin, BaseEstimator):
         return hidden, _sigmoid(hidden @ w2[:-1] + w2[-1])
 
     # -- estimator API -------------------------------------------------------------------
-    def fit(self, X, y) -> RpropMLP:
+    def fit(self, X: ArrayLike, y: ArrayLike) -> RpropMLP:
         """Train on ``X`` (n, d) floats and labels ``y`` (n,)."""
         X = self._check_X(X)
         y = np.asarray(y)
@@ -156,7 +159,7 @@ class RpropMLP(ClassifierMixin, BaseEstimator):
         targets = np.zeros((X.shape[0], classes.size), dtype=np.float32)
         targets[np.arange(X.shape[0]), y_index] = 1.0
         error_scale = 1.0 if self.error_per == "output" else float(classes.size)
-        self.errors_ = []
+        self.errors_: list[float] = []
         self.n_epochs_ = 0
         # One BLAS thread: these matrices are small, and on a shared machine more
         # threads only wait for each other (measured 5x slower with 2 busy cores).
@@ -192,7 +195,7 @@ class RpropMLP(ClassifierMixin, BaseEstimator):
                 g_prev[...] = g
             self.n_epochs_ += 1
 
-    def decision_function(self, X) -> np.ndarray:
+    def decision_function(self, X: ArrayLike) -> np.ndarray:
         """Raw sigmoid outputs, shape ``(n, n_classes)``, each in (0, 1)."""
         if not hasattr(self, "weights_"):
             raise ValueError("this RpropMLP is not fitted yet; call fit first")
@@ -203,10 +206,10 @@ class RpropMLP(ClassifierMixin, BaseEstimator):
             )
         return self._forward(X)[1]
 
-    def predict_proba(self, X) -> np.ndarray:
+    def predict_proba(self, X: ArrayLike) -> np.ndarray:
         """Outputs divided by their row sum: confidences that add up to 1."""
         out = self.decision_function(X).astype(np.float64) + 1e-12
-        return out / out.sum(axis=1, keepdims=True)
+        return cast(np.ndarray, out / out.sum(axis=1, keepdims=True))
 
-    def predict(self, X) -> np.ndarray:
-        return self.classes_[np.argmax(self.decision_function(X), axis=1)]
+    def predict(self, X: ArrayLike) -> np.ndarray:
+        return cast(np.ndarray, self.classes_[np.argmax(self.decision_function(X), axis=1)])

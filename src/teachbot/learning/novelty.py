@@ -28,6 +28,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
+from typing import Any, cast
 
 import numpy as np
 
@@ -98,7 +99,7 @@ class NoveltyParams:
                 raise ValueError(f"weights must be (feature name, weight >= 0) pairs, got "
                                  f"{(name, w)!r}")
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, Any]:
         """JSON-able form (:meth:`from_dict` reverses it)."""
         d = asdict(self)
         d["weights"] = [list(p) for p in self.weights]
@@ -107,7 +108,7 @@ class NoveltyParams:
         return d
 
     @classmethod
-    def from_dict(cls, data: Mapping) -> NoveltyParams:
+    def from_dict(cls, data: Mapping[str, Any]) -> NoveltyParams:
         """Rebuild from :meth:`to_dict`; ValueError on unknown keys."""
         known = {"margin", "margins", "combine", "quantile", "weights", "floor",
                  "min_spread", "min_radius", "single_view_radius"}
@@ -124,14 +125,14 @@ def _nn_distances(queries: np.ndarray, views: np.ndarray) -> np.ndarray:
     d2 = (
         (queries**2).sum(1)[:, None] - 2.0 * queries @ views.T + (views**2).sum(1)[None, :]
     )
-    return np.sqrt(np.maximum(d2.min(axis=1), 0.0))
+    return cast(np.ndarray, np.sqrt(np.maximum(d2.min(axis=1), 0.0)))
 
 
 def _loo_distances(views: np.ndarray) -> np.ndarray:
     """Each view's distance to its nearest *other* view."""
     d2 = (views**2).sum(1)[:, None] - 2.0 * views @ views.T + (views**2).sum(1)[None, :]
     np.fill_diagonal(d2, np.inf)
-    return np.sqrt(np.maximum(d2.min(axis=1), 0.0))
+    return cast(np.ndarray, np.sqrt(np.maximum(d2.min(axis=1), 0.0)))
 
 
 class NoveltyModel:
@@ -155,7 +156,9 @@ class NoveltyModel:
                              f"store; it stores {sorted(available)}")
         return {n: w for n, w in self.params.weights if w > 0}
 
-    def fit(self, memory: Mapping[str, np.ndarray], labels: Sequence[str]) -> NoveltyModel:
+    def fit(
+        self, memory: Mapping[str, np.ndarray], labels: Sequence[str] | np.ndarray
+    ) -> NoveltyModel:
         """Calibrate on the taught views: ``{feature: (n, d)}`` and ``n`` labels."""
         y = np.asarray(labels).astype(str)
         if y.size == 0:
@@ -201,9 +204,9 @@ class NoveltyModel:
                 for c in self.classes_
             ], axis=1))
         if self.params.combine == "max":
-            return np.max(parts, axis=0)
+            return cast(np.ndarray, np.max(parts, axis=0))
         w = np.array(list(self._weights.values()))
-        return np.tensordot(w, np.stack(parts), axes=1) / w.sum()
+        return cast(np.ndarray, np.tensordot(w, np.stack(parts), axes=1) / w.sum())
 
     def radius(self, feature: str, label: str) -> float:
         """The calibrated leave-one-out radius of one label in one feature type."""

@@ -18,6 +18,7 @@ All functions are pure: arrays and dataclasses in, arrays out.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import cast
 
 import cv2
 import numpy as np
@@ -34,7 +35,7 @@ class Plane:
 
     def height(self, points: np.ndarray) -> np.ndarray:
         """Signed distance of ``(..., 3)`` points above the plane."""
-        return points @ np.asarray(self.normal) - self.offset
+        return cast(np.ndarray, points @ np.asarray(self.normal) - self.offset)
 
 
 @dataclass(frozen=True)
@@ -298,7 +299,7 @@ def background_mask(image: np.ndarray, background: np.ndarray, *, threshold: flo
     mask = (diff > threshold).astype(np.uint8)
     if ksize > 1:
         mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, np.ones((ksize, ksize), np.uint8))
-    return mask > 0
+    return cast(np.ndarray, mask > 0)
 
 
 def median_background(frames: list[np.ndarray] | np.ndarray) -> np.ndarray:
@@ -307,7 +308,7 @@ def median_background(frames: list[np.ndarray] | np.ndarray) -> np.ndarray:
     stack = np.asarray(frames)
     if stack.ndim != 4 or stack.shape[0] < 1 or stack.shape[3] != 3:
         raise ValueError(f"frames must be N RGB (H, W, 3) images, got shape {stack.shape}")
-    return np.median(stack, axis=0).astype(np.uint8)
+    return cast(np.ndarray, np.median(stack, axis=0).astype(np.uint8))
 
 
 def merge_occluded(n: int, labels: np.ndarray, depth: np.ndarray, points: np.ndarray,

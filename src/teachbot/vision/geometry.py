@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import cast
 
 import cv2
 import numpy as np
@@ -82,7 +83,7 @@ def backproject(u: float, v: float, depth: float, k: Intrinsics) -> np.ndarray:
 def pixel_ray(u: float, v: float, k: Intrinsics) -> np.ndarray:
     """Unit direction, camera frame, of the ray through pixel ``(u, v)``."""
     d = np.array([(u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0])
-    return d / np.linalg.norm(d)
+    return cast(np.ndarray, d / np.linalg.norm(d))
 
 
 def backproject_to_plane(
@@ -121,7 +122,7 @@ def backproject_to_plane(
     t = (plane_offset - float(n @ c)) / denom
     if t <= 0:
         raise ValueError("the plane is behind the camera along this pixel's ray")
-    return c + t * ray
+    return cast(np.ndarray, c + t * ray)
 
 
 def metric_size(pixels: float, depth: float, focal_px: float) -> float:

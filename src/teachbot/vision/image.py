@@ -16,9 +16,11 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import cast
 
 import cv2
 import numpy as np
+from numpy.typing import NDArray
 
 MIN_SIDE = 16
 MAX_SIDE = 4096
@@ -120,7 +122,7 @@ def read_image(path: str | os.PathLike[str], *, max_side: int | None = None) -> 
     if img is None:
         raise ValueError(f"{p}: not an image OpenCV can decode (PNG, JPEG, BMP, TIFF ... accepted)")
     if img.dtype == np.uint16:
-        img = (img >> 8).astype(np.uint8)
+        img = (cast("NDArray[np.uint16]", img) >> 8).astype(np.uint8)
     if img.dtype != np.uint8:
         raise ValueError(f"{p}: unsupported pixel type {img.dtype}")
     if max_side is not None and max(img.shape[:2]) > max_side:

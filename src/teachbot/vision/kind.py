@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
+from typing import cast
 
 import cv2
 import numpy as np
@@ -125,7 +126,7 @@ def to_support_frame(points: np.ndarray, normal: np.ndarray, offset: float) -> n
     rot = _plane_frame(np.asarray(normal, dtype=float))
     local = np.asarray(points, dtype=float) @ rot.T
     local[:, 2] -= offset
-    return local
+    return cast(np.ndarray, local)
 
 
 def fit_sphere(points: np.ndarray) -> tuple[np.ndarray, float, float]:

@@ -22,6 +22,7 @@ of the image mask (:func:`teachbot.vision.shape.classify_mask`).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import cast
 
 import cv2
 import numpy as np
@@ -266,7 +267,7 @@ def _on_support(points: np.ndarray, plane: Plane) -> np.ndarray:
     """The point of the support plane under the middle of ``points``."""
     centre = points.mean(axis=0)
     n = np.asarray(plane.normal)
-    return centre - (centre @ n - plane.offset) * n
+    return cast(np.ndarray, centre - (centre @ n - plane.offset) * n)
 
 
 def _objects_on(part: np.ndarray, points: np.ndarray, depth: np.ndarray, plane: Plane,
