@@ -46,3 +46,45 @@ def test_skill_sections_from_toml_and_env(tmp_path: Path):
     with pytest.raises(ValueError, match="bogus"):
         f.write_text("[track]\nbogus = 1\n")
         load_settings(f)
+
+
+def test_the_default_memory_is_in_the_users_data_folder(tmp_path):
+    from teachbot.config import default_db_path
+
+    xdg = load_settings(environ={"XDG_DATA_HOME": str(tmp_path), "HOME": "/nowhere"})
+    assert xdg.knowledge.db_url == f"sqlite:///{tmp_path}/teachbot/teachbot.db"
+    home = load_settings(environ={"HOME": str(tmp_path), "XDG_DATA_HOME": "relative/ignored"})
+    assert home.knowledge.db_url == f"sqlite:///{tmp_path}/.local/share/teachbot/teachbot.db"
+    assert default_db_path({"HOME": "/h"}).is_absolute()
+
+
+def test_settings_values_are_checked_for_type_and_range(tmp_path):
+    import pytest
+
+    path = tmp_path / "s.toml"
+    for text, needle in [
+        ('[vision]\nmin_area_fraction = "lots"\n', "a number is accepted"),
+        ("[vision]\nmedian_ksize = 4\n", "odd integer"),
+        ("[vision]\nmedian_ksize = true\n", "an integer is accepted"),
+        ("[sim]\nwidth = 10\n", "16..4096"),
+        ("[learning]\nunknown_threshold = nan\n", "not finite"),
+        ("vision = 3\n", "must be a table"),
+    ]:
+        path.write_text(text)
+        with pytest.raises(ValueError, match=needle):
+            load_settings(path)
+    path.write_text("[vision]\nmin_area_fraction = 0\nmedian_ksize = 5\n[nodes]\nanything = 1\n")
+    settings = load_settings(path)
+    assert settings.vision.median_ksize == 5
+    assert isinstance(settings.vision.min_area_fraction, float)
+
+
+def test_unknown_teachbot_variables_are_errors_like_unknown_toml_keys():
+    import pytest
+
+    with pytest.raises(ValueError, match="TEACHBOT_SIM_WIDTH"):
+        load_settings(environ={"TEACHBOT_SIM_WIDHT": "3"})
+    # variables other parts read are not settings and pass
+    ok = load_settings(environ={"TEACHBOT_WEB_TOKEN": "t", "TEACHBOT_NODES_RATE": "2",
+                                "TEACHBOT_SIM_WIDTH": "64"})
+    assert ok.sim.width == 64

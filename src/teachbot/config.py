@@ -7,6 +7,7 @@ deep inside reads the environment.
 
 from __future__ import annotations
 
+import math
 import os
 import tomllib
 from collections.abc import Mapping
@@ -22,9 +23,33 @@ class VisionSettings:
     morph_ksize: int = 5
 
 
+def default_db_path(environ: Mapping[str, str] | None = None) -> Path:
+    """The default memory file: ``$XDG_DATA_HOME/teachbot/teachbot.db``.
+
+    Falls back to ``~/.local/share/teachbot/teachbot.db`` (the XDG base
+    directory rule: a relative or empty ``XDG_DATA_HOME`` is ignored), so the
+    memory does not depend on the folder the robot was started from.
+    """
+    env = os.environ if environ is None else environ
+    xdg = env.get("XDG_DATA_HOME", "")
+    base = Path(xdg) if xdg and Path(xdg).is_absolute() else None
+    if base is None:
+        home = env.get("HOME") or str(Path.home())
+        base = Path(home) / ".local" / "share"
+    return base / "teachbot" / "teachbot.db"
+
+
+def default_db_url(environ: Mapping[str, str] | None = None) -> str:
+    """:func:`default_db_path` as an SQLAlchemy URL."""
+    return f"sqlite:///{default_db_path(environ)}"
+
+
 @dataclass(frozen=True)
 class KnowledgeSettings:
-    db_url: str = "sqlite:///var/teachbot.db"
+    """The memory: an SQLAlchemy URL (default: the user's data folder, see
+    :func:`default_db_path`)."""
+
+    db_url: str = field(default_factory=default_db_url)
 
 
 @dataclass(frozen=True)
@@ -117,22 +142,168 @@ class Settings:
     qlearning: QLearningSettings = field(default_factory=QLearningSettings)
 
 
-def _coerce(value: str, like: Any) -> Any:
+# Accepted values beyond the type (what is wrong is said with what is accepted).
+_CHOICES: dict[tuple[str, str], tuple[str, ...]] = {
+    ("sim", "gl_backend"): ("osmesa", "egl", "glfw", ""),
+    ("sim", "servo"): ("pid", "pd", "plant"),
+    ("sim", "pid_form"): ("positional", "incremental"),
+}
+_RANGES: dict[tuple[str, str], tuple[float, float, str]] = {
+    ("vision", "min_area_fraction"): (0.0, 1.0, "a fraction 0 <= x < 1"),
+    ("vision", "morph_ksize"): (1, 99, "an integer 1..99"),
+    ("sim", "width"): (16, 4096, "pixels 16..4096"),
+    ("sim", "height"): (16, 4096, "pixels 16..4096"),
+    ("learning", "unknown_threshold"): (0.0, 1.0, "a confidence 0..1"),
+    ("qlearning", "alpha"): (0.0, 1.0, "a rate 0 < x <= 1"),
+    ("qlearning", "gamma"): (0.0, 1.0, "a discount 0 <= x <= 1"),
+}
+# Other parts read these TEACHBOT_* variables and TOML sections themselves.
+OTHER_ENV = ("TEACHBOT_WEB_TOKEN", "TEACHBOT_DEBUG")
+OTHER_ENV_PREFIXES = ("TEACHBOT_NODES_",)
+OTHER_SECTIONS = ("nodes",)
+
+
+def _type_name(like: Any) -> str:
     if isinstance(like, bool):
-        return value.strip().lower() in {"1", "true", "yes", "on"}
+        return "true or false"
     if isinstance(like, int):
-        return int(value)
+        return "an integer"
     if isinstance(like, float):
-        return float(value)
+        return "a number"
+    return "a string"
+
+
+def _check_type(value: Any, like: Any, where: str) -> Any:
+    """``value`` as the type of the default ``like``, or a ValueError saying what is accepted."""
+    if isinstance(like, bool):
+        ok = isinstance(value, bool)
+    elif isinstance(like, int):
+        ok = isinstance(value, int) and not isinstance(value, bool)
+    elif isinstance(like, float):
+        ok = isinstance(value, int | float) and not isinstance(value, bool)
+        if ok:
+            value = float(value)
+            if not math.isfinite(value):
+                raise ValueError(f"{where} = {value!r} is not finite; a finite number is accepted")
+    else:
+        ok = isinstance(value, str)
+    if not ok:
+        raise ValueError(f"{where} = {value!r} has the wrong type; {_type_name(like)} is accepted")
     return value
 
 
-def _merge(section: Any, values: Mapping[str, Any], where: str) -> Any:
-    known = {f.name for f in fields(section)}
-    unknown = set(values) - known
+def _check_value(section: str, key: str, value: Any, where: str) -> None:
+    choices = _CHOICES.get((section, key))
+    if choices is not None and value not in choices:
+        shown = ", ".join(repr(c) for c in choices if c)
+        raise ValueError(f"{where} = {value!r} is not known; accepted: {shown}")
+    limits = _RANGES.get((section, key))
+    if limits is not None:
+        low, high, what = limits
+        strict_low = key in {"alpha"}
+        strict_high = key in {"min_area_fraction"}
+        bad = (value <= low if strict_low else value < low) or (
+            value >= high if strict_high else value > high
+        )
+        if bad:
+            raise ValueError(f"{where} = {value!r} is out of range; {what} is accepted")
+    if (section, key) == ("vision", "median_ksize") and not (
+        isinstance(value, int) and value >= 1 and value % 2 == 1 and value <= 99
+    ):
+        raise ValueError(
+            f"{where} = {value!r} is not accepted; an odd integer 1..99 (a median filter "
+            "needs a centre pixel) is accepted"
+        )
+
+
+def _coerce(value: str, like: Any, where: str) -> Any:
+    """A text value of an environment variable as the type of ``like``."""
+    text = value.strip()
+    if isinstance(like, bool):
+        if text.lower() in {"1", "true", "yes", "on"}:
+            return True
+        if text.lower() in {"0", "false", "no", "off", ""}:
+            return False
+        raise ValueError(f"{where}={value!r} is not a truth value; 1/0, true/false, yes/no, "
+                         "on/off are accepted")
+    try:
+        if isinstance(like, int):
+            return int(text)
+        if isinstance(like, float):
+            return float(text)
+    except ValueError:
+        raise ValueError(
+            f"{where}={value!r} is not {_type_name(like)}; {_type_name(like)} is accepted"
+        ) from None
+    return value
+
+
+def _merge(section: Any, values: Mapping[str, Any], where: str, name: str = "") -> Any:
+    defaults = {f.name: getattr(section, f.name) for f in fields(section)}
+    unknown = set(values) - set(defaults)
     if unknown:
-        raise ValueError(f"unknown setting(s) {sorted(unknown)} in {where}; known: {sorted(known)}")
-    return replace(section, **values)
+        raise ValueError(
+            f"unknown setting(s) {sorted(unknown)} in {where}; known: {sorted(defaults)}"
+        )
+    checked = {}
+    for key, value in values.items():
+        like = defaults[key]
+        if hasattr(like, "__dataclass_fields__"):
+            raise ValueError(
+                f"{key} in {where} must be a table [{key}], got {value!r}; "
+                f"its keys: {sorted(f.name for f in fields(like))}"
+            )
+        label = f"{name}.{key}" if name else key
+        value = _check_type(value, like, f"{where}: {label}")
+        _check_value(name, key, value, f"{where}: {label}")
+        checked[key] = value
+    return replace(section, **checked)
+
+
+def known_environment(settings: Settings | None = None) -> list[str]:
+    """Every ``TEACHBOT_*`` variable the settings read."""
+    settings = settings or Settings()
+    names = []
+    for f in fields(settings):
+        value = getattr(settings, f.name)
+        if hasattr(value, "__dataclass_fields__"):
+            names += [f"TEACHBOT_{f.name}_{g.name}".upper() for g in fields(value)]
+        else:
+            names.append(f"TEACHBOT_{f.name}".upper())
+    return sorted(names)
+
+
+def _apply_environment(settings: Settings, environ: Mapping[str, str]) -> Settings:
+    known = known_environment(settings)
+    for key, raw in sorted(environ.items()):
+        if not key.startswith("TEACHBOT_") or key in OTHER_ENV:
+            continue
+        if key.startswith(OTHER_ENV_PREFIXES):
+            continue
+        if key not in known:
+            raise ValueError(
+                f"unknown environment variable {key}; known: {', '.join(known)} "
+                f"(and {', '.join(OTHER_ENV)}, {', '.join(p + '*' for p in OTHER_ENV_PREFIXES)})"
+            )
+        name = key[len("TEACHBOT_") :].lower()
+        top = getattr(settings, name, None)
+        if name in {f.name for f in fields(settings)} and not hasattr(top, "__dataclass_fields__"):
+            value = _coerce(raw, top, key)
+            _check_value("", name, value, key)
+            settings = replace(settings, **{name: value})
+            continue
+        for f in fields(settings):
+            section = getattr(settings, f.name)
+            prefix = f.name + "_"
+            if hasattr(section, "__dataclass_fields__") and name.startswith(prefix):
+                option = name[len(prefix) :]
+                if hasattr(section, option):
+                    value = _check_type(_coerce(raw, getattr(section, option), key),
+                                        getattr(section, option), key)
+                    _check_value(f.name, option, value, key)
+                    settings = replace(settings, **{f.name: replace(section, **{option: value})})
+                    break
+    return settings
 
 
 def load_settings(
@@ -150,36 +321,46 @@ def load_settings(
         ``[qlearning]`` and top-level keys such as ``data_dir``.
     environ : mapping, optional
         Environment to read ``TEACHBOT_*`` overrides from (default: none, so
-        tests are hermetic; the CLI passes ``os.environ``).
+        tests are hermetic; the CLI passes ``os.environ``). Its
+        ``XDG_DATA_HOME`` / ``HOME`` also place the default memory.
+
+    Raises
+    ------
+    ValueError
+        An unreadable or invalid file, an unknown key or ``TEACHBOT_*``
+        variable, a value of the wrong type or out of range: the message says
+        what was wrong and what is accepted.
     """
+    env = environ or {}
     settings = Settings()
+    if environ is not None:
+        settings = replace(
+            settings, knowledge=replace(settings.knowledge, db_url=default_db_url(environ))
+        )
     if path is not None:
-        text = Path(path).read_text(encoding="utf-8")
+        try:
+            text = Path(path).read_text(encoding="utf-8")
+        except OSError as exc:
+            raise ValueError(f"cannot read settings file {path}: {exc.strerror or exc}") from exc
+        except UnicodeDecodeError:
+            raise ValueError(f"settings file {path} is not UTF-8 text") from None
         try:
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
             raise ValueError(f"settings file {path} is not valid TOML: {exc}") from exc
+        data = {k: v for k, v in data.items() if k not in OTHER_SECTIONS}
         top = {k: v for k, v in data.items() if not isinstance(v, dict)}
         settings = _merge(settings, top, str(path))
         for name, values in data.items():
             if isinstance(values, dict):
-                if not hasattr(settings, name):
-                    raise ValueError(f"unknown settings section [{name}] in {path}")
+                section = getattr(settings, name, None)
+                if not hasattr(section, "__dataclass_fields__"):
+                    sections = [f.name for f in fields(settings)
+                                if hasattr(getattr(settings, f.name), "__dataclass_fields__")]
+                    raise ValueError(
+                        f"unknown settings section [{name}] in {path}; known: {sorted(sections)}"
+                    )
                 settings = replace(
-                    settings, **{name: _merge(getattr(settings, name), values, f"{path} [{name}]")}
+                    settings, **{name: _merge(section, values, f"{path}", name)}
                 )
-    top_names = {f.name for f in fields(settings)}
-    for key, raw in (environ or {}).items():
-        if not key.startswith("TEACHBOT_"):
-            continue
-        name = key[len("TEACHBOT_") :].lower()
-        if name in top_names and not hasattr(getattr(settings, name), "__dataclass_fields__"):
-            settings = replace(settings, **{name: _coerce(raw, getattr(settings, name))})
-            continue
-        section_name, _, option = name.partition("_")
-        section = getattr(settings, section_name, None)
-        is_section = hasattr(section, "__dataclass_fields__")
-        if section is not None and is_section and hasattr(section, option):
-            value = _coerce(raw, getattr(section, option))
-            settings = replace(settings, **{section_name: replace(section, **{option: value})})
-    return settings
+    return _apply_environment(settings, env)

@@ -13,6 +13,7 @@ import argparse
 import importlib
 import os
 import pkgutil
+import re
 import sys
 from collections.abc import Sequence
 
@@ -52,8 +53,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         settings = load_settings(args.config, environ=os.environ)
     except (OSError, ValueError) as exc:
-        print(f"teachbot: {exc}", file=sys.stderr)
-        return 2
+        print(f"teachbot: {mask_secrets(str(exc))}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    name = f"teachbot {args.command}"
     try:
         return int(args.func(args, settings) or 0)
     except KeyboardInterrupt:
@@ -61,6 +63,31 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 0
+    except OSError as exc:
+        # a file or folder the command needed: say which and why, not a traceback
+        where = f" {exc.filename}" if exc.filename else ""
+        print(f"{name}: cannot use{where}: {exc.strerror or exc}", file=sys.stderr)
+        return EXIT_OS_ERROR
+    except ValueError as exc:
+        print(f"{name}: {mask_secrets(str(exc))}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except Exception as exc:  # the last line of defence against a traceback
+        if os.environ.get("TEACHBOT_DEBUG"):
+            raise
+        print(f"{name}: internal error ({type(exc).__name__}: {mask_secrets(str(exc))}); "
+              "set TEACHBOT_DEBUG=1 for the traceback and please report it", file=sys.stderr)
+        return EXIT_INTERNAL
+
+
+EXIT_BAD_INPUT = 2
+EXIT_OS_ERROR = 74  # EX_IOERR of sysexits.h
+EXIT_INTERNAL = 70  # EX_SOFTWARE of sysexits.h
+_PASSWORD = re.compile(r"(?P<head>[a-z][a-z0-9+.-]*://[^/:@\s]*:)[^@/\s]+@", re.IGNORECASE)
+
+
+def mask_secrets(text: str) -> str:
+    """``text`` with the password of any URL in it replaced by ``***``."""
+    return _PASSWORD.sub(lambda m: m.group("head") + "***@", text)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -26,6 +26,7 @@ MBROLA_VOICES = {"ar": ("mb-ar1", "mb-ar2")}
 MBROLA_DIRS = (Path("/usr/share/mbrola"), Path("/usr/share/mbrola/voices"))
 LANGUAGES = tuple(DEFAULT_VOICES)
 _TIMEOUT_S = 60
+MAX_SAMPLE_RATE = 384_000  # the highest rate of common audio hardware
 
 
 class SpeechUnavailable(RuntimeError):
@@ -126,7 +127,19 @@ def parse_wav_bytes(data: bytes) -> Audio:
         chunk_id, size = data[pos : pos + 4], struct.unpack("<I", data[pos + 4 : pos + 8])[0]
         body = pos + 8
         if chunk_id == b"fmt ":
+            if size < 16 or body + 16 > len(data):
+                raise ValueError(
+                    f"WAV fmt chunk is cut short ({len(data) - body} of 16 bytes; the file is "
+                    "truncated or not a PCM WAV)"
+                )
             _, channels, sample_rate, _, _, bits = struct.unpack("<HHIIHH", data[body : body + 16])
+            if channels < 1:
+                raise ValueError("WAV file says it has 0 channels; 1 (mono) or more is accepted")
+            if not 1 <= sample_rate <= MAX_SAMPLE_RATE:
+                raise ValueError(
+                    f"WAV sample rate {sample_rate} Hz is out of range; "
+                    f"1..{MAX_SAMPLE_RATE} Hz is accepted"
+                )
         elif chunk_id == b"data":
             if sample_rate is None:
                 raise ValueError("WAV data chunk before its fmt chunk")
@@ -138,7 +151,9 @@ def parse_wav_bytes(data: bytes) -> Audio:
             mono = samples.mean(axis=1).astype(np.int16) if channels > 1 else samples[:, 0]
             return Audio(np.ascontiguousarray(mono, dtype=np.int16), int(sample_rate))
         pos = body + size + (size & 1)
-    raise ValueError("WAV stream has no data chunk")
+    raise ValueError(
+        f"WAV stream has no data chunk ({len(data)} bytes: truncated, or not an audio WAV)"
+    )
 
 
 def synthesise(
@@ -208,6 +223,8 @@ def resample(audio: Audio, rate: int) -> Audio:
 def write_wav(audio: Audio, path: str | Path) -> Path:
     """Write a 16-bit mono WAV file; returns its path."""
     path = Path(path)
+    if not path.parent.is_dir():
+        raise ValueError(f"cannot write {path}: folder {path.parent} does not exist")
     with wave.open(str(path), "wb") as out:
         out.setnchannels(1)
         out.setsampwidth(2)
@@ -221,4 +238,8 @@ def read_wav(path: str | Path) -> Audio:
     path = Path(path)
     if not path.is_file():
         raise ValueError(f"no WAV file at {path}")
-    return parse_wav_bytes(path.read_bytes())
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise ValueError(f"cannot read {path}: {exc.strerror or exc}") from exc
+    return parse_wav_bytes(data)

@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import os
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -319,19 +321,49 @@ def _write_video(out: Path, recorder, keys, fps: float) -> None:
     out.mkdir(parents=True, exist_ok=True)
     if recorder.frames:
         h, w = recorder.frames[0].shape[:2]
-        writer = cv2.VideoWriter(str(out / "sim.mp4"), cv2.VideoWriter_fourcc(*"mp4v"), fps,
-                                 (w, h))
+        video = out / "sim.mp4"
+        writer = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w, h))
+        if not writer.isOpened():
+            raise OSError(f"the video writer could not open {video}")
         for f in recorder.frames:
             writer.write(cv2.cvtColor(f, cv2.COLOR_RGB2BGR))
         writer.release()
+        if not video.is_file() or video.stat().st_size == 0:
+            raise OSError(f"the video writer wrote nothing to {video}")
     for i, (name, img) in enumerate(keys):
-        cv2.imwrite(str(out / f"phase_{i}_{name}.png"), cv2.cvtColor(img, cv2.COLOR_RGB2BGR))
+        png = out / f"phase_{i}_{name}.png"
+        if not cv2.imwrite(str(png), cv2.cvtColor(img, cv2.COLOR_RGB2BGR)):
+            raise OSError(f"could not write {png}")
+
+
+MAX_FPS = 30.0  # frames are kept in memory until the run ends (0.5 MB each)
+
+
+def check_out_dir(out: Path) -> str | None:
+    """Why ``out`` cannot take the video and key images, or None when it can.
+
+    Checked before the run, so a long simulation is not wasted on a bad folder.
+    """
+    if out.exists() and not out.is_dir():
+        return f"--out {out} is a file; a folder (new or existing) is accepted"
+    parent = out
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        return f"--out {out}: {parent} is a file, so the folder cannot be created"
+    if not os.access(parent, os.W_OK | os.X_OK):
+        return f"--out {out}: folder {parent} is not writable"
+    return None
 
 
 def run(args: argparse.Namespace, settings: Settings) -> int:
     out = Path(args.out) if args.out else None
-    if args.fps <= 0:
-        print(f"teachbot sim: --fps must be positive, got {args.fps}", file=sys.stderr)
+    if not (math.isfinite(args.fps) and 0 < args.fps <= MAX_FPS):
+        print(f"teachbot sim: --fps {args.fps} is not accepted; a number 0 < fps <= "
+              f"{MAX_FPS:g} is", file=sys.stderr)
+        return 2
+    if out is not None and (problem := check_out_dir(out)):
+        print(f"teachbot sim: {problem}", file=sys.stderr)
         return 2
     recorder = _Recorder(args.fps) if out else None
     keys: list[tuple[str, np.ndarray]] = []

@@ -82,7 +82,14 @@ def handle_say(args: argparse.Namespace, settings: object) -> int:
     except (ValueError, SpeechUnavailable) as exc:
         print(f"teachbot say: {exc}", file=sys.stderr)
         return 2
-    write_wav(audio, args.out)
+    try:
+        write_wav(audio, args.out)
+    except ValueError as exc:
+        print(f"teachbot say: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"teachbot say: cannot write {args.out}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
     print(f"wrote {args.out} ({audio.duration:.2f} s at {audio.sample_rate} Hz)")
     return 0
 
