@@ -11,7 +11,7 @@ import subprocess
 import sys
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 from teachbot.nodes import NODE_NAMES
 from teachbot.nodes.base import NodeOptions
@@ -39,15 +39,17 @@ def node_command(name: str, options: NodeOptions, *, config: str | None = None,
 
 
 def settings_env(settings: NodesSettings) -> dict[str, str]:
-    """Environment that gives a child process the same endpoints and robot."""
+    """Environment that gives a child process the same nodes settings."""
     env = dict(os.environ)
-    env.update({
-        "TEACHBOT_NODES_ROBOT": settings.robot,
-        "TEACHBOT_NODES_HOST": settings.host,
-        "TEACHBOT_NODES_BASE_PORT": str(settings.base_port),
-        "TEACHBOT_NODES_CONNECT": ",".join(settings.connect),
-        "TEACHBOT_NODES_MULTICAST_SCOUTING": str(settings.multicast_scouting).lower(),
-    })
+    for f in fields(settings):
+        if f.name == "extra":
+            continue
+        value = getattr(settings, f.name)
+        if isinstance(value, tuple):
+            value = ",".join(value)
+        elif isinstance(value, bool):
+            value = str(value).lower()
+        env[f"TEACHBOT_NODES_{f.name.upper()}"] = str(value)
     return env
 
 

@@ -1,0 +1,131 @@
+"""The robot as real node processes on Zenoh (explicit loopback endpoints, scouting off):
+the same replies and memory as one process, and kill -9 of each node survived."""
+
+from __future__ import annotations
+
+import json
+import re
+import time
+from pathlib import Path
+
+import pytest
+
+from teachbot.agent.controller import Controller
+from teachbot.knowledge.store import KnowledgeStore
+from teachbot.nodes import NODE_NAMES
+from teachbot.nodes.base import NodeOptions
+from teachbot.nodes.bus import Bus
+from teachbot.nodes.client import RemoteController
+from teachbot.nodes.launch import Fleet
+
+pytestmark = pytest.mark.timeout(240)
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "dialogues"
+_TIME = re.compile(r"^\d{4}-\d\d-\d\dT")
+
+
+def _script(name: str) -> list[str]:
+    lines = (EXAMPLES / name).read_text(encoding="utf-8").splitlines()
+    return [s.strip() for s in lines if s.strip() and not s.startswith("#")]
+
+
+def _memory(db_url: str) -> object:
+    """The memory's export without its clock times (two runs differ only in those)."""
+    with KnowledgeStore(db_url) as store:
+        data = json.loads(store.export_json())
+
+    def strip(value):
+        if isinstance(value, dict):
+            return {k: strip(v) for k, v in value.items()
+                    if not (isinstance(v, str) and _TIME.match(v))
+                    and k not in ("exported_at", "created_at")}
+        if isinstance(value, list):
+            return [strip(v) for v in value]
+        return value
+
+    return strip(data)
+
+
+def _fleet(settings, db_url: str) -> tuple[Fleet, RemoteController]:
+    fleet = Fleet(settings, NodeOptions(db_url=db_url, scene="demo", mute=True))
+    fleet.start_all()
+    try:
+        return fleet, RemoteController(settings, wait_s=60)
+    except Exception:
+        fleet.stop()
+        raise
+
+
+def test_nodes_give_the_replies_and_memory_of_one_process(tmp_path, node_settings):
+    lines = _script("teach_en.txt") + _script("teach_ar.txt")
+    single_db = f"sqlite:///{tmp_path / 'single.db'}"
+    with Controller.open(single_db, scene="demo") as controller:
+        single = [controller.respond(line).to_dict() for line in lines]
+    nodes_db = f"sqlite:///{tmp_path / 'nodes.db'}"
+    fleet, client = _fleet(node_settings, nodes_db)
+    try:
+        remote = [client.respond(line).to_dict() for line in lines]
+    finally:
+        client.close()
+        codes = fleet.stop()
+    assert [t["reply"] for t in remote] == [t["reply"] for t in single]
+    assert remote == single  # intents, states, learned, referents, actions too
+    assert {t["language"] for t in remote} == {"en", "ar"}
+    assert _memory(nodes_db) == _memory(single_db)
+    assert set(codes) == set(NODE_NAMES) and all(c == 0 for c in codes.values()), codes
+
+
+# the turn that needs each node, and what a healthy reply looks like
+PROBES = {
+    "camera": ("what do you see?", "three objects"),
+    "perception": ("what do you see?", "three objects"),
+    "knowledge": ("what is an apple?", "apple"),
+    "learning": ("what is this red circle?", "ball"),
+    "motion": ("find the red ball", "I would point at it"),
+    "speech": ("what do you see?", "three objects"),
+}
+SILENT_NAME = {"camera": "camera", "perception": "vision", "knowledge": "memory",
+               "learning": "appearance memory", "motion": "arm"}
+
+
+def _wait_alive(bus: Bus, name: str) -> None:
+    assert not bus.wait_for([name], timeout=30), f"{name} did not come back"
+
+
+def test_kill_each_node_and_the_conversation_goes_on(tmp_path, node_settings):
+    db_url = f"sqlite:///{tmp_path / 'kill.db'}"
+    fleet, client = _fleet(node_settings, db_url)
+    bus = Bus(node_settings)
+    try:
+        for line in ("what is this red circle?", "it is a ball"):
+            client.respond(line)
+        assert client.respond("what is this red circle?").reply.count("ball")
+        assert "I would point at it" in client.respond("find the red ball").reply
+        for name in [n for n in NODE_NAMES if n != "dialogue"]:
+            fleet.kill(name)
+            time.sleep(node_settings.stale_s + 0.3)  # the last frame goes stale
+            line, healthy = PROBES[name]
+            turn = client.respond(line)
+            if name == "speech":  # speaking is fire and forget: the dialogue is unaffected
+                assert healthy in turn.reply
+            else:
+                assert f"my {SILENT_NAME[name]} is not answering" in turn.reply, (name, turn.data)
+                assert turn.data["silent"] and turn.data["learned"] == []
+            fleet.start(name)
+            _wait_alive(bus, name)
+            time.sleep(node_settings.stale_s)  # a fresh frame, the others reconnect
+            turn = client.respond(line)
+            assert healthy in turn.reply, (name, turn.data)
+            assert not turn.data["silent"]
+        # the dialogue itself: the client says so, then a restarted one remembers the ball
+        fleet.kill("dialogue")
+        assert "my mind is not answering" in client.respond("what is this red circle?").reply
+        fleet.start("dialogue")
+        _wait_alive(bus, "dialogue")
+        assert "ball" in client.respond("what is this red circle?").reply
+        assert all(fleet.procs[n].poll() is None for n in NODE_NAMES)
+    finally:
+        bus.close()
+        client.close()
+        fleet.stop()
+    with KnowledgeStore(db_url) as store:
+        assert [o.type for o in store.objects(type="ball")] == ["ball"]

@@ -1,0 +1,102 @@
+"""Messages and settings of the nodes: round trips, refusals, clear errors (no processes)."""
+
+from __future__ import annotations
+
+import msgspec
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from teachbot.dialogue.ports import SeenObject
+from teachbot.nodes.config import NodesSettings, load_nodes_settings
+from teachbot.nodes.messages import (
+    Answer,
+    Call,
+    Frame,
+    decode,
+    encode,
+    from_wire,
+    to_wire,
+)
+from teachbot.types import ActionResult, BaseMotion
+
+names = st.one_of(st.none(), st.text(max_size=12))
+unit = st.floats(0, 1, allow_nan=False)
+seen = st.builds(SeenObject, id=st.text(min_size=1, max_size=8), colour=names, shape=names,
+                 position=st.tuples(unit, unit), area=unit, size=names,
+                 features=st.tuples(st.integers(0, 99)), kind=names)
+
+
+@settings(max_examples=60, deadline=None)
+@given(obj=seen, result=st.builds(ActionResult, name=st.text(max_size=8), ok=st.booleans(),
+                                  cause=names, target=names, imagined=st.booleans()))
+def test_port_values_survive_the_wire(obj, result):
+    call = decode(encode(Call(method="put", args=to_wire(["table", obj, result]))), Call)
+    place, back, result_back = from_wire(call.args)
+    assert place == "table" and back == obj and result_back == result
+    assert isinstance(back.position, tuple) and isinstance(back.features, tuple)
+
+
+def test_store_snapshots_survive_the_wire():
+    from teachbot.knowledge.store.records import ObjectInfo, PlaceAnswer
+
+    info = ObjectInfo(3, "ball", "red", "circle", None, "signature:red/circle", "kitchen",
+                      "told", None)
+    answer = PlaceAnswer(info, ("kitchen", "house"), "told", None)
+    assert from_wire(msgspec.msgpack.decode(msgspec.msgpack.encode(to_wire(answer)))) == answer
+    motion = BaseMotion("left", 90.0)
+    assert from_wire(to_wire([motion])) == [motion]
+
+
+@settings(max_examples=60, deadline=None)
+@given(junk=st.binary(max_size=64))
+def test_garbage_bytes_give_a_clear_error(junk):
+    for kind in (Call, Answer, Frame):
+        try:
+            decode(junk, kind)
+        except ValueError as exc:
+            assert kind.__name__ in str(exc) or "version" in str(exc)
+
+
+def test_unknown_types_and_versions_are_refused():
+    with pytest.raises(ValueError, match="may not travel"):
+        from_wire({"__dc__": "Popen", "args": ["rm"]})
+    with pytest.raises(ValueError, match="schema version 99"):
+        decode(encode(Call(method="x", v=99)), Call)
+
+
+def test_settings_from_toml_env_and_checks(tmp_path):
+    path = tmp_path / "nodes.toml"
+    path.write_text('[nodes]\nrobot = "r2"\nbase_port = 9000\nconnect = ["tcp/10.0.0.2:7447"]\n')
+    s = load_nodes_settings(path, environ={"TEACHBOT_NODES_TIMEOUT_S": "0.5"})
+    assert (s.robot, s.base_port, s.connect, s.timeout_s) == ("r2", 9000, ("tcp/10.0.0.2:7447",),
+                                                               0.5)
+    assert s.endpoint_of("knowledge") == "tcp/127.0.0.1:9000"
+    assert NodesSettings().host == "127.0.0.1" and not NodesSettings().multicast_scouting
+    path.write_text("[nodes]\nport = 1\n")
+    with pytest.raises(ValueError, match="unknown setting"):
+        load_nodes_settings(path)
+    with pytest.raises(ValueError, match="tcp/HOST:PORT"):
+        NodesSettings(connect=("10.0.0.2",))
+    with pytest.raises(ValueError, match="go together"):
+        NodesSettings(user="robot")
+    with pytest.raises(ValueError, match="unknown node"):
+        NodesSettings().port_of("brain")
+
+
+def test_zenoh_config_sets_access_and_loopback():
+    from teachbot.nodes.bus import zenoh_config
+
+    config = zenoh_config(NodesSettings(user="robot", password="s3cret"),
+                          listen=["tcp/127.0.0.1:7447"], connect=[])
+    text = str(config)
+    assert "s3cret" in text and '"peer"' in text
+    with pytest.raises(ValueError, match="TLS needs an existing file"):
+        zenoh_config(NodesSettings(tls_root_ca="missing.pem"), listen=[], connect=[])
+
+
+def test_not_answering_names_the_part():
+    from teachbot.nodes.dialogue import not_answering
+
+    assert "my camera is not answering" in not_answering(["camera"], "en")
+    assert "الكاميرا" in not_answering(["camera"], "ar")
