@@ -129,3 +129,26 @@ def test_kill_each_node_and_the_conversation_goes_on(tmp_path, node_settings):
         fleet.stop()
     with KnowledgeStore(db_url) as store:
         assert [o.type for o in store.objects(type="ball")] == ["ball"]
+
+
+def test_user_password_keeps_strangers_out(node_settings):
+    import dataclasses
+    import threading
+
+    from teachbot.nodes.bus import NodeUnavailable
+
+    locked = dataclasses.replace(node_settings, user="robot", password="s3cret")
+    node = Bus(locked, "speech")
+    stop = threading.Event()
+    threading.Thread(target=node.serve, args=({"echo": lambda x: x}, stop), daemon=True).start()
+    friend = Bus(locked)
+    stranger = Bus(dataclasses.replace(locked, password="guess"))
+    try:
+        assert not friend.wait_for(["speech"], timeout=10)
+        assert friend.call("speech", "echo", 41) == 41
+        with pytest.raises(NodeUnavailable):
+            stranger.call("speech", "echo", 41, timeout=1.0)
+    finally:
+        stop.set()
+        for bus in (stranger, friend, node):
+            bus.close()

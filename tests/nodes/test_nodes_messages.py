@@ -40,9 +40,9 @@ def test_port_values_survive_the_wire(obj, result):
 def test_store_snapshots_survive_the_wire():
     from teachbot.knowledge.store.records import ObjectInfo, PlaceAnswer
 
-    info = ObjectInfo(3, "ball", "red", "circle", None, "signature:red/circle", "kitchen",
+    info = ObjectInfo(3, "ball", "red", "circle", None, "signature:red/circle", "boathouse",
                       "told", None)
-    answer = PlaceAnswer(info, ("kitchen", "house"), "told", None)
+    answer = PlaceAnswer(info, ("boathouse", "house"), "told", None)
     assert from_wire(msgspec.msgpack.decode(msgspec.msgpack.encode(to_wire(answer)))) == answer
     motion = BaseMotion("left", 90.0)
     assert from_wire(to_wire([motion])) == [motion]
@@ -100,3 +100,26 @@ def test_not_answering_names_the_part():
 
     assert "my camera is not answering" in not_answering(["camera"], "en")
     assert "الكاميرا" in not_answering(["camera"], "ar")
+
+
+def test_memory_transactions_commit_whole_or_not_at_all(tmp_path):
+    from teachbot.nodes.bus import TransactionLost
+    from teachbot.nodes.knowledge import SharedMemory
+
+    memory = SharedMemory(f"sqlite:///{tmp_path / 'm.db'}")
+    add = memory.method("add_place")
+    memory.begin(7)
+    add("boathouse", _txn=7)
+    memory.rollback(7)
+    assert not any(p[0] == "boathouse" for p in memory.store.places())
+    memory.begin(8)
+    add("greenhouse", _txn=8)
+    with pytest.raises(TransactionLost):  # a call from a turn this process never began
+        add("attic", _txn=5)
+    memory.commit(8)
+    with pytest.raises(TransactionLost):
+        memory.commit(8)
+    memory.close()
+    reopened = SharedMemory(f"sqlite:///{tmp_path / 'm.db'}")
+    assert [p[0] for p in reopened.store.places()].count("greenhouse") == 1
+    reopened.close()

@@ -67,8 +67,14 @@ def zenoh_config(settings: NodesSettings, *, listen: list[str], connect: list[st
     config.insert_json5("connect/endpoints", json.dumps(connect))
     config.insert_json5("scouting/multicast/enabled", json.dumps(settings.multicast_scouting))
     if settings.user:
+        # Each node checks its peers against a dictionary of user:password lines;
+        # without a file of our own, the robot's one credential is the dictionary.
+        dictionary = settings.password_file or _private_dictionary(settings)
+        if not Path(dictionary).is_file():
+            raise ValueError(f"nodes.password_file: no such file {dictionary!r}")
         config.insert_json5("transport/auth/usrpwd", json.dumps(
-            {"user": settings.user, "password": settings.password}))
+            {"user": settings.user, "password": settings.password,
+             "dictionary_file": str(dictionary)}))
     if settings.tls:
         for name in ("tls_root_ca", "tls_cert", "tls_key"):
             value = getattr(settings, name)
@@ -83,6 +89,18 @@ def zenoh_config(settings: NodesSettings, *, listen: list[str], connect: list[st
             "enable_mtls": True,
         }))
     return config
+
+
+def _private_dictionary(settings: NodesSettings) -> str:
+    """A file readable by this user only with the one ``user:password`` line."""
+    import atexit
+    import tempfile
+
+    handle, name = tempfile.mkstemp(prefix="teachbot-users-", suffix=".txt")
+    with os.fdopen(handle, "w", encoding="utf-8") as out:
+        out.write(f"{settings.user}:{settings.password}\n")
+    atexit.register(lambda: Path(name).unlink(missing_ok=True))
+    return name
 
 
 class Bus:

@@ -45,7 +45,11 @@ class NodesSettings:
     stale_s : float
         A camera frame older than this counts as "camera not answering".
     user, password : str
-        Zenoh user-password authentication (both empty: off).
+        Zenoh user-password authentication (both empty: off): a node then
+        accepts only peers with these credentials (or any in ``password_file``).
+    password_file : str
+        Zenoh's dictionary of ``user:password`` lines a node accepts (default:
+        just ``user:password``).
     tls_root_ca, tls_cert, tls_key : str
         TLS files; with them the endpoints use ``tls/`` instead of ``tcp/``.
     zenoh_config : str
@@ -65,6 +69,7 @@ class NodesSettings:
     stale_s: float = 2.0
     user: str = ""
     password: str = ""
+    password_file: str = ""
     tls_root_ca: str = ""
     tls_cert: str = ""
     tls_key: str = ""
