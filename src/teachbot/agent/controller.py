@@ -610,7 +610,9 @@ class Controller:
         ----------
         scene : str, optional
             ``None`` (nothing in view), ``"demo"`` (:func:`demo_scene`),
-            ``"sim"`` (the simulation's head camera) or the path of an image.
+            ``"sim"`` (the simulation's head camera), ``"camera"`` /
+            ``"camera:INDEX|PATH|URL"`` (a live camera, a video file or a stream,
+            no arm) or the path of an image.
         seed : int, optional
             The simulated scene's seed (default: ``settings.sim.seed``, 0).
         settings : Settings, optional
@@ -656,12 +658,23 @@ class Controller:
             motion = SimMotion(world, params=SkillParams.from_settings(settings))
             # the robot takes its own views of what it is taught (seed 002)
             appearance = camera_appearance_for(perception, store, db_url, robot=world)
+        elif scene == "camera" or scene.startswith("camera:"):
+            from teachbot.agent.camera_scene import open_camera_scene
+
+            try:
+                perception, motion, more = open_camera_scene(scene, settings)
+            except ValueError:
+                store.close()
+                raise
+            closers.extend(more)
+            appearance = camera_appearance_for(perception, store, db_url)
         else:
             path = Path(scene)
             if not path.is_file():
                 store.close()
                 raise ValueError(
-                    f"--scene must be an image file, 'demo', 'sim' or 'none'; got {scene!r} "
+                    f"--scene must be an image file, 'demo', 'sim', 'camera[:INDEX|:PATH|:URL]' or "
+                    f"'none'; got {scene!r} "
                     "(no such file)"
                 )
             perception = RegionPerception.from_image(path, min_area_fraction=min_area_fraction)

@@ -38,10 +38,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--scene",
-        metavar="IMAGE|sim|demo|none",
+        metavar="IMAGE|sim|camera[:DEV|:PATH|:URL]|demo|none",
         default="none",
         help="what the robot sees: an image file (objects found by the vision pipeline), "
-        "'sim' (the MuJoCo head camera), 'demo' (three scripted objects with a pretend arm) "
+        "'sim' (the MuJoCo head camera), 'camera' (a USB camera, a video file or a stream: "
+        "hold objects up to it; no arm), 'demo' (three scripted objects with a pretend arm) "
         "or 'none' (default)",
     )
     p.add_argument(
@@ -78,6 +79,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--db and exit (with --replace: replace the memory by it)",
     )
     memory.add_argument("--replace", action="store_true", help="with --import: replace, not merge")
+    p.add_argument("--seed", type=int, default=None, metavar="N",
+                   help="with --scene sim: which seeded scene (default: settings sim.seed, 0)")
+    voice = p.add_argument_group("voice")
+    voice.add_argument("--voice", action="store_true",
+                       help="speak every reply (espeak-ng; MBROLA for Arabic when installed) and, "
+                       "without --script or --listen, listen to the microphone (English only)")
+    voice.add_argument("--listen", nargs="+", metavar="WAV",
+                       help="take the utterances from these WAV files (cut by voice activity) "
+                       "instead of typing; English only: no Arabic speech model ships")
+    voice.add_argument("--speak-to", metavar="DIR",
+                       help="also write every spoken reply to DIR/reply-NNN.wav")
     p.add_argument(
         "--timeout",
         type=float,
@@ -112,8 +124,8 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
 
         print(describe())
         return 0
-    if args.json and not args.script:
-        print("teachbot chat: --json needs --script FILE", file=sys.stderr)
+    if args.json and not (args.script or args.listen):
+        print("teachbot chat: --json needs --script FILE or --listen WAV", file=sys.stderr)
         return 2
     if args.export or args.import_:
         return _memory(args, settings)
@@ -133,10 +145,94 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     except ValueError as exc:
         print(f"teachbot chat: {exc}", file=sys.stderr)
         return 2
-    with controller:
-        if lines is not None:
-            return _run_script(controller, lines, as_json=args.json)
-        return _run_interactive(controller)
+    speaker = None
+    if args.voice or args.speak_to:
+        try:
+            speaker = _speaker(args)
+        except ValueError as exc:
+            controller.close()
+            print(f"teachbot chat: {exc}", file=sys.stderr)
+            return 2
+    try:
+        with controller:
+            if args.listen or (args.voice and lines is None):
+                return _run_voice(controller, args, speaker)
+            if lines is not None:
+                return _run_script(controller, lines, as_json=args.json, speaker=speaker)
+            return _run_interactive(controller, speaker=speaker)
+    finally:
+        if speaker is not None:
+            speaker.close()
+            _report_speech(speaker, args)
+
+
+def _speaker(args: argparse.Namespace):
+    from teachbot.speech.queue import SpeechQueue, VoiceParams
+    from teachbot.speech.tts import SpeechUnavailable
+
+    try:
+        speaker = SpeechQueue(VoiceParams(play="auto"), out_dir=args.speak_to)
+    except (SpeechUnavailable, OSError) as exc:
+        raise ValueError(f"cannot speak: {exc}") from exc
+    if not speaker.can_play and not args.speak_to:
+        print("teachbot chat: no audio device here, replies are not played "
+              "(use --speak-to DIR to keep them as WAV files)", file=sys.stderr)
+    return speaker
+
+
+def _report_speech(speaker, args: argparse.Namespace) -> None:
+    failed = [r for r in speaker.spoken if r.error]
+    if failed:
+        print(f"teachbot chat: {len(failed)} repl(ies) not spoken: {failed[0].error}",
+              file=sys.stderr)
+    if args.speak_to:
+        written = sum(1 for r in speaker.spoken if r.wav is not None)
+        print(f"teachbot chat: {written} spoken repl(ies) in {args.speak_to}", file=sys.stderr)
+
+
+def _say(speaker, turn) -> None:
+    if speaker is not None and turn.reply:
+        speaker.say(turn.reply, turn.language)
+
+
+def _turn_json(controller, turn) -> str:
+    data = turn.to_dict()
+    truth = controller.truth() if hasattr(controller, "truth") else None
+    if truth is not None:
+        data["truth"] = truth
+    return json.dumps(data, ensure_ascii=False)
+
+
+def _run_voice(controller, args: argparse.Namespace, speaker) -> int:
+    from teachbot.agent.voice import VoiceConversation
+    from teachbot.speech.listen import Microphone, utterances_from_wavs
+    from teachbot.speech.tts import SpeechUnavailable
+
+    talk = VoiceConversation(controller, speaker=speaker, language=args.lang)
+    try:
+        if args.listen:
+            source = (audio for _path, audio in utterances_from_wavs(args.listen))
+        else:
+            microphone = Microphone()
+            print(f"listening on {microphone.device_name} (Ctrl-C to stop)", file=sys.stderr)
+            source = microphone.utterances()
+        for audio in source:
+            spoken = talk.respond_to(audio)
+            heard = spoken.heard.text or "(not caught)"
+            if args.json:
+                data = json.loads(_turn_json(controller, spoken.turn)) if spoken.turn else {
+                    "reply": spoken.reply, "state": controller.state}
+                data["heard"] = spoken.heard.text
+                data["confidence"] = round(spoken.heard.recognition.confidence, 4)
+                print(json.dumps(data, ensure_ascii=False), flush=True)
+            else:
+                print(f"(heard) {heard}\nrobot> {spoken.reply}", flush=True)
+    except (ValueError, SpeechUnavailable) as exc:
+        print(f"teachbot chat: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        return 0
+    return 0
 
 
 def _memory(args: argparse.Namespace, settings: Settings) -> int:
@@ -160,17 +256,24 @@ def _memory(args: argparse.Namespace, settings: Settings) -> int:
     return 0
 
 
-def _run_script(controller, lines: list[str], *, as_json: bool) -> int:
+def _run_script(controller, lines: list[str], *, as_json: bool, speaker=None) -> int:
     from tqdm import tqdm
 
+    failed = []
     for line in tqdm(lines, desc="turns", unit="turn", file=sys.stderr, disable=len(lines) < 50):
         turn = controller.respond(line)
+        _say(speaker, turn)
         if turn.error:
-            print(f"teachbot chat: internal error on {line!r}: {turn.error}", file=sys.stderr)
+            failed.append(line)
+            print(f"teachbot chat: turn failed on {line!r}: {turn.error}", file=sys.stderr)
         if as_json:
-            print(json.dumps(turn.to_dict(), ensure_ascii=False), flush=True)
+            print(_turn_json(controller, turn), flush=True)
         else:
             print(f"> {line}\n{turn.reply}", flush=True)
+    if failed:  # a script whose turn failed must not look like a success
+        print(f"teachbot chat: {len(failed)} of {len(lines)} turn(s) failed; nothing of those "
+              "turns was stored", file=sys.stderr)
+        return 1
     return 0
 
 
@@ -194,7 +297,7 @@ def _read_line(controller) -> str:
             print(f"\nrobot> {note}\nyou> ", end="", flush=True)
 
 
-def _run_interactive(controller) -> int:
+def _run_interactive(controller, *, speaker=None) -> int:
     print(controller.greeting(), flush=True)
     while True:
         try:
@@ -208,6 +311,7 @@ def _run_interactive(controller) -> int:
         if line in {"/quit", "/exit", "quit", "exit"}:
             return 0
         turn = controller.respond(line)
+        _say(speaker, turn)
         print(f"robot> {turn.reply}", flush=True)
         if turn.error:
             print(f"(internal error: {turn.error})", file=sys.stderr)
