@@ -263,6 +263,7 @@ def reach(dm, state):
         ],
         "word_meaning": [C("bring", unknown=["zorb"])],
         "syntax_missing": [C("grip")],
+        "offer_other": [C("bring", type="ball", colour="yellow")],
         "where_place": [C("where", type="cup")],
     }
     for command in paths[state]:

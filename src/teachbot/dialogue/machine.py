@@ -39,6 +39,7 @@ FLOW_OF: dict[str, str] = {
     "learn_use": "learn",
     "word_meaning": "word",
     "syntax_missing": "act",
+    "offer_other": "act",
     "where_place": "places",
 }
 
@@ -60,6 +61,7 @@ _ASKED_FROM: dict[str, list[str]] = {
     "learn_use": ["teach_confirm", "word_meaning", *_LEARN],
     "word_meaning": ["syntax_missing"],
     "syntax_missing": ["syntax_missing"],
+    "offer_other": ["syntax_missing"],
     "where_place": ["where_place"],
 }
 

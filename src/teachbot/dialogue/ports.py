@@ -289,19 +289,33 @@ class ScriptedScene:
     actions: list[tuple[str, str]] = field(default_factory=list)
     appearance: SignatureAppearance = field(default_factory=SignatureAppearance)
     holding: str | None = None
+    #: Like the robot's camera appearance: None from :meth:`recognise` means
+    #: "unknown", and the dialogue must not guess from colour and shape.
+    decides_unknown: bool = False
 
     @classmethod
     def of(
-        cls, *specs: tuple[str | None, str | None, float, float], can_move: bool = True
+        cls,
+        *specs: tuple[str | None, str | None, float, float]
+        | tuple[str | None, str | None, float, float, str | None],
+        can_move: bool = True,
+        decides_unknown: bool = False,
     ) -> ScriptedScene:
-        """Build a scene from ``(colour, shape, x, y)`` tuples (ids o1, o2, ...)."""
-        return cls(
-            objects=[
-                SeenObject(id=f"o{i}", colour=c, shape=s, position=(x, y), area=0.05)
-                for i, (c, s, x, y) in enumerate(specs, start=1)
-            ],
-            can_move=can_move,
-        )
+        """Build a scene from ``(colour, shape, x, y)`` or ``(colour, shape, x, y,
+        kind)`` tuples (ids o1, o2, ...)."""
+        objects = []
+        for i, spec in enumerate(specs, start=1):
+            if len(spec) not in (4, 5):
+                raise ValueError(
+                    f"a scene object is (colour, shape, x, y) or (colour, shape, x, y, kind); "
+                    f"got {spec!r}"
+                )
+            c, s, x, y = spec[:4]
+            kind = spec[4] if len(spec) == 5 else None  # type: ignore[misc]
+            objects.append(
+                SeenObject(id=f"o{i}", colour=c, shape=s, position=(x, y), area=0.05, kind=kind)
+            )
+        return cls(objects=objects, can_move=can_move, decides_unknown=decides_unknown)
 
     def visible_objects(self) -> list[SeenObject]:
         return list(self.objects)

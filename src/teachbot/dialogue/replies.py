@@ -84,6 +84,11 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "en": "I do not know {this} {phrase}. What is {it}?",
         "ar": "لا أعرف {this} {phrase}. ما {it}؟",
     },
+    "unknown_this_one": {
+        "en": "I don't know this one; it looks like {phrase}. What is {it}? "
+        "Tell me and I will learn {it}.",
+        "ar": "لا أعرف هذا الشيء؛ يبدو مثل {phrase}. ما هو؟ أخبرني وسأتعلمه.",
+    },
     "ask_type": {"en": "What is {it}?", "ar": "ما {it}؟"},
     "ask_category": {
         "en": "What kind of thing is {name}? For example a toy, a fruit or a container.",
@@ -132,6 +137,19 @@ TEMPLATES: dict[str, dict[str, str]] = {
     "not_sure": {
         "en": "I am not sure; I cannot see {phrase}.",
         "ar": "لست متأكدا؛ لا أرى {phrase}.",
+    },
+    "see_instead": {
+        "en": "I see no {phrase}; there is {other}. Shall I {verb} {it}?",
+        "ar": "لا أرى {phrase}؛ هناك {other}. هل {verb}؟",
+    },
+    "offer_declined": {"en": "All right, I will leave {it}.", "ar": "حسنا، سأترك{h}."},
+    "fact_noted": {
+        "en": "All right, I will remember that {phrase} is {value}.",
+        "ar": "حسنا، سأتذكر أن {phrase} {value}.",
+    },
+    "fact_noted_seen": {
+        "en": "All right, I will remember that {phrase} is {value}; to me {it} {looks} {seen}.",
+        "ar": "حسنا، سأتذكر أن {phrase} {value}؛ أرا{h} {seen}.",
     },
     "fetched": {"en": "Here is {phrase}.", "ar": "تفضل، {phrase}."},
     "gripped": {"en": "I am holding {phrase}.", "ar": "أمسك {phrase} الآن."},

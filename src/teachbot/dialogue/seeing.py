@@ -28,6 +28,32 @@ class View:
         self.perception = perception
         self.appearance = appearance
         self._recognised: dict[tuple[str, str | None, str | None], tuple[str, float] | None] = {}
+        self._kinds: dict[str, str | None] = {}
+
+    @property
+    def decides_unknown(self) -> bool:
+        """True when the appearance port's None is a calibrated "unknown" (the
+        robot's camera ensemble), not "nothing learned yet"."""
+        return bool(getattr(self.appearance, "decides_unknown", False))
+
+    def kind_concept(self, obj: SeenObject) -> str | None:
+        """The memory's concept for the 3-D kind perception gave ("mug" -> cup), or None."""
+        if not obj.kind:
+            return None
+        if obj.kind not in self._kinds:
+            concept = self.store.concept_for_word(obj.kind, "en")
+            if concept is None and self.store.has_concept(obj.kind):
+                concept = obj.kind
+            self._kinds[obj.kind] = concept
+        return self._kinds[obj.kind]
+
+    def kind_fits(self, obj: SeenObject, type: str) -> bool | None:
+        """Whether the seen kind is a ``type`` (True / False), None when perception
+        gave no kind the memory knows."""
+        concept = self.kind_concept(obj)
+        if concept is None:
+            return None
+        return concept == type or self.store.is_a(concept, type)
 
     def visible(self) -> list[SeenObject]:
         return list(self.perception.visible_objects())
@@ -48,6 +74,10 @@ class View:
     def _recognise_now(self, obj: SeenObject) -> tuple[str, float] | None:
         if self.appearance is not None:
             result = self.appearance.recognise(obj)
+            if self.decides_unknown:
+                # The ensemble decided (a calibrated unknown included): colour and
+                # shape memory must not overrule it with a guess.
+                return result
             if result is not None and result[1] >= 0.5:
                 return result
         if obj.colour is None and obj.shape is None:
@@ -73,6 +103,9 @@ class View:
         scored: list[tuple[int, SeenObject]] = []
         type_known = desc.type not in (None, "thing")
         props = self.store.properties(desc.type) if type_known else {}  # type: ignore[arg-type]
+        # Recognition may move the arm for views: only ask it when it could say
+        # the type asked for (something of that type was taught).
+        taught = type_known and bool(self.store.objects(type=desc.type))
         for obj in self.visible():
             if desc.colour and obj.colour != desc.colour:
                 continue
@@ -82,11 +115,17 @@ class View:
                 continue
             score = 2
             if type_known:
-                label = self.recognise(obj)
+                kind_fits = self.kind_fits(obj, desc.type)  # type: ignore[arg-type]
+                if kind_fits:
+                    scored.append((3, obj))  # perception sees that kind ("the black can")
+                    continue
+                label = self.recognise(obj) if taught or kind_fits is None else None
                 if label is not None and self.store.is_a(label[0], desc.type):  # type: ignore[arg-type]
                     score = 3
                 elif label is not None and label[1] >= 0.99:
                     continue  # confidently something else
+                elif kind_fits is False:
+                    continue  # another kind: never an orange cube as "the orange ball"
                 else:
                     expected_colour = (props.get("colour") or [None])[0]
                     expected_shape = (props.get("shape") or [None])[0]
@@ -109,6 +148,19 @@ class View:
         chosen = [o for s, o in scored if s == best]
         chosen.sort(key=lambda o: (o.position[0], o.position[1]))
         return chosen, best
+
+    def alternatives(self, desc: ObjectDescription) -> list[SeenObject]:
+        """What is in view instead of ``desc`` when nothing fits it: objects of the
+        asked colour (another kind), else of the asked kind (another colour)."""
+        objects = self.visible()
+        if desc.colour:
+            same_colour = [o for o in objects if o.colour == desc.colour]
+            if same_colour:
+                return sorted(same_colour, key=lambda o: o.position[0])
+        if desc.type not in (None, "thing"):
+            same_kind = [o for o in objects if self.kind_fits(o, desc.type)]  # type: ignore[arg-type]
+            return sorted(same_kind, key=lambda o: o.position[0])
+        return []
 
     def in_focus(self, desc: ObjectDescription | None = None) -> SeenObject | None:
         """The object "this" refers to: the one matching ``desc``, else the only

@@ -179,6 +179,8 @@ class Session:
         #: (type, colour, shape) whose place the robot itself saw / made this session.
         self.seen_here: set[tuple[str | None, str | None, str | None]] = set()
         self._names: dict[tuple[str, str, str | None], str | None] = {}
+        #: The user's own English noun per concept ("mug" for cup), kept for replies.
+        self.user_words: dict[str, str] = {}
         #: What is in view, as the conversation sees it (matching, recognition).
         self.view = View(store, perception, appearance)
         self.state = "idle"
@@ -431,6 +433,8 @@ class Session:
         definite: bool = False,
         article: bool = True,
     ) -> str:
+        if word is None and type is not None and self.language == "en":
+            word = self.user_words.get(type)
         return self.phrasing.noun_phrase(
             type=type, colour=colour, shape=shape, word=word, definite=definite, article=article
         )
@@ -446,15 +450,43 @@ class Session:
     def concept_name(self, concept: str) -> str:
         return self.name_of(concept, self.language) or concept.replace("_", " ")
 
-    def seen_phrase(self, obj: SeenObject, *, definite: bool = False) -> str:
+    def remember_word(self, concept: str, word: str | None) -> None:
+        """Keep the user's own noun for ``concept`` ("my mug") for later replies."""
+        if word and self.language == "en" and word != self.name_of(concept, "en"):
+            self.user_words[concept] = word
+
+    def seen_type(self, obj: SeenObject) -> str | None:
+        """What an object in view is: its learned label, else the 3-D kind perception gave."""
         label = self.recognise(obj)
+        return label[0] if label else self.view.kind_concept(obj)
+
+    def seen_word(self, obj: SeenObject, type: str | None) -> str | None:
+        """The English noun for ``obj`` as ``type``: the user's word, else the kind
+        perception gave when it names the type differently ("mug" for cup)."""
+        if type is None or self.language != "en":
+            return None
+        if type in self.user_words:
+            return self.user_words[type]
+        if (
+            obj.kind
+            and self.view.kind_concept(obj) == type
+            and obj.kind != self.name_of(type, "en")
+        ):
+            return obj.kind
+        return None
+
+    def seen_phrase(self, obj: SeenObject, *, definite: bool = False) -> str:
+        type = self.seen_type(obj)
         return self.phrase(
-            type=label[0] if label else None, colour=obj.colour, shape=obj.shape, definite=definite
+            type=type,
+            colour=obj.colour,
+            shape=obj.shape,
+            word=self.seen_word(obj, type),
+            definite=definite,
         )
 
     def seen_noun(self, obj: SeenObject) -> Noun:
-        label = self.recognise(obj)
-        return self.noun(label[0] if label else None, obj.shape)
+        return self.noun(self.seen_type(obj), obj.shape)
 
     # ------------------------------------------------------------------ perception
 

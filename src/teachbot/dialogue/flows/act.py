@@ -53,8 +53,20 @@ def start(ctx: Session, command: Command) -> str:
     return act(ctx, command)
 
 
+@dataclass
+class Offer:
+    """``offer_other`` holds the command nothing fitted and the object seen instead."""
+
+    command: Command
+    obj: SeenObject
+    type: str | None
+
+
 def answer(ctx: Session, command: Command) -> str | None:
-    """The answer to "what should I grip?" / "where should I put it?"."""
+    """The answer to "what should I grip?" / "where should I put it?" / "shall I
+    take the orange cube instead?"."""
+    if isinstance(ctx.pending, Offer):
+        return _answer_offer(ctx, command)
     pending: Missing = ctx.pending
     command = ctx.resolve_words(command)
     retry = pending.retry
@@ -145,6 +157,10 @@ def act(ctx: Session, command: Command) -> str:
             return learn.start(
                 ctx, command, learn.Learning(name=desc.type, retry=command, language=ctx.language)
             )
+        if not found and desc.type not in (None, "thing"):
+            instead = ctx.view.alternatives(desc)
+            if instead:
+                return offer(ctx, command, instead[0])
         return ctx.say("not_sure", phrase=ctx.desc_phrase(desc, definite=False))
     return act_on(ctx, command, found[0], desc, several=len(found))
 
@@ -265,3 +281,50 @@ def put(ctx: Session, command: Command) -> str:
     return ctx.action_reply(
         result, "put_done", phrase=ctx.desc_phrase(desc), noun=noun, verb="put", where=where
     )
+
+
+def offer(ctx: Session, command: Command, other: SeenObject) -> str:
+    """ "I see no orange ball; there is an orange cube. Shall I take it?" -- say
+    what is there instead and wait for yes / no (never act on it unasked)."""
+    desc = command.object
+    other_type = ctx.seen_type(other)
+    noun = ctx.noun(other_type, other.shape)
+    verb = (
+        _ACTIONS[command.intent][0]
+        if command.intent in _ACTIONS
+        else ("put" if command.intent == Intent.PUT else "point")
+    )
+    ctx.refer(other, other_type, ctx.seen_word(other, other_type))
+    ctx.wait("offer_other", Offer(command=command, obj=other, type=other_type))
+    return ctx.say(
+        "see_instead",
+        noun,
+        phrase=ctx.phrase(
+            type=desc.type, colour=desc.colour, shape=desc.shape, word=desc.word, article=False
+        ),
+        other=ctx.seen_phrase(other),
+        verb=ctx.phrasing.verb(verb, noun),
+    )
+
+
+def _answer_offer(ctx: Session, command: Command) -> str | None:
+    pending: Offer = ctx.pending
+    other = pending.obj
+    if command.intent == Intent.YES:
+        ctx.finish()
+        now = referents.visible(ctx.referent, ctx.visible()) or other
+        desc = ObjectDescription(
+            type=pending.type,
+            colour=now.colour,
+            shape=now.shape,
+            word=ctx.seen_word(now, pending.type),
+            place=pending.command.object.place,
+        )
+        retry = replace(pending.command, object=desc)
+        if retry.intent == Intent.PUT:
+            return put(ctx, retry)
+        return act_on(ctx, retry, now, desc)
+    if command.intent == Intent.NO:
+        ctx.finish()
+        return ctx.say("offer_declined", ctx.noun(pending.type, other.shape))
+    return None

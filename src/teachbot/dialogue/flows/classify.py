@@ -52,6 +52,19 @@ def start(ctx: Session, command: Command) -> str:
         )
         learning.asked.add("type")
         ctx.wait("learn_type", learning)
+        if ctx.view.decides_unknown:
+            # The camera's calibrated "unknown" reaches the reply, with what it looks like.
+            kind = ctx.view.kind_concept(target)
+            return ctx.say(
+                "unknown_this_one",
+                ctx.noun(kind, target.shape),
+                phrase=ctx.phrase(
+                    type=kind,
+                    colour=target.colour,
+                    shape=target.shape,
+                    word=ctx.seen_word(target, kind),
+                ),
+            )
         return ctx.say(
             "unknown_object",
             noun,
@@ -64,7 +77,12 @@ def start(ctx: Session, command: Command) -> str:
         )
     ctx.wait("classify_confirm", ClassifyConfirm(obj=target, label=label[0]))
     noun = ctx.noun(label[0])
-    phrase = ctx.phrase(type=label[0], colour=target.colour, shape=target.shape)
+    phrase = ctx.phrase(
+        type=label[0],
+        colour=target.colour,
+        shape=target.shape,
+        word=ctx.seen_word(target, label[0]),
+    )
     return ctx.say("this_is" if label[1] >= 0.6 else "this_is_unsure", noun, phrase=phrase)
 
 

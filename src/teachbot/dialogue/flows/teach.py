@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from teachbot.dialogue import referents
-from teachbot.types import Command, Intent
+from teachbot.types import Command, Intent, ObjectDescription
 
 if TYPE_CHECKING:
     from teachbot.dialogue.ports import SeenObject
@@ -45,10 +45,57 @@ class TeachConfirm:
     colour: str | None
     obj: SeenObject | None
     replaces: str | None = None  # a wrong label this one corrects
+    word: str | None = None  # the user's own noun ("my mug"), kept in replies
+
+
+#: "my mug is red" / "the ball is blue": a fact about a known object, not a name.
+_FACT = re.compile(
+    r"^\s*(?:my|the|our|your)\s+([a-z][a-z ]{0,40}?)\s+(?:is|are)\s+"
+    r"(?:an?\s+)?([a-z]+)\s*[.!]*\s*$",
+    re.IGNORECASE,
+)
+
+
+def is_fact(command: Command) -> bool:
+    """True for "my mug is red": the subject is a noun phrase (not "this" / "it")
+    and what follows "is" is the colour, not the name."""
+    if command.language != "en" or command.object.type is None or command.object.colour is None:
+        return False
+    # One word after "is" while the parser found both a type and a colour: that
+    # word is the colour ("my mug is a red cup" does not match: a name follows).
+    return _FACT.match(command.text) is not None
+
+
+def fact(ctx: Session, command: Command) -> str:
+    """Remember the colour the user gives for their object; say how it looks to
+    the robot when that differs (never re-name it)."""
+    desc = command.object
+    value = ctx.concept_name(desc.colour)  # type: ignore[arg-type]
+    bare = ObjectDescription(type=desc.type, word=desc.word)
+    target = referents.visible(ctx.referent, ctx.visible())
+    if target is None or ctx.seen_type(target) != desc.type:
+        found, _sure = ctx.view.matches(bare)
+        target = found[0] if found else None
+    ctx.remember_word(desc.type, desc.word)  # type: ignore[arg-type]
+    ctx.store.record_object(desc.type, colour=desc.colour, speaker=ctx.speaker, place_source="told")  # type: ignore[arg-type]
+    phrase = ctx.phrase(type=desc.type, word=desc.word, definite=True)
+    if target is not None:
+        ctx.refer(target, desc.type, desc.word)
+        if target.colour and target.colour != desc.colour:
+            return ctx.say(
+                "fact_noted_seen",
+                ctx.noun(desc.type, word=None),
+                phrase=phrase,
+                value=value,
+                seen=ctx.concept_name(target.colour),
+            )
+    return ctx.say("fact_noted", ctx.noun(desc.type), phrase=phrase, value=value)
 
 
 def start(ctx: Session, command: Command) -> str:
     obj = command.object
+    if is_fact(command):
+        return fact(ctx, command)
     if command.intent == Intent.LEARN and obj.type is None:
         ctx.wait("teach_name", TeachName(command))
         return ctx.say("ask_what_to_learn")
@@ -118,7 +165,14 @@ def confirm(
         ctx.refer(target, name, command.object.word)
     ctx.wait(
         "teach_confirm",
-        TeachConfirm(name=name, surface=surface, colour=colour, obj=target, replaces=replaces),
+        TeachConfirm(
+            name=name,
+            surface=surface,
+            colour=colour,
+            obj=target,
+            replaces=replaces,
+            word=command.object.word,
+        ),
     )
     return ctx.say(
         "confirm_name",
@@ -132,6 +186,7 @@ def _learn_confirmed(ctx: Session, pending: TeachConfirm) -> str:
 
     name, surface, target = pending.name, pending.surface, pending.obj
     colour = pending.colour
+    ctx.remember_word(name, pending.word)
     is_new = not ctx.store.has_concept(name)
     if is_new:
         ctx.store.add_concept(
