@@ -166,6 +166,10 @@ class View:
         """The object "this" refers to: the one matching ``desc``, else the only
         or the most central, largest object in view."""
         objects = self.visible()
+        if desc is not None and desc.type not in (None, "thing"):
+            # "this is my mug": the mug perception sees, when it sees one.
+            of_kind = [o for o in objects if self.kind_fits(o, desc.type)]  # type: ignore[arg-type]
+            objects = of_kind or objects
         if desc is not None and (desc.colour or desc.shape):
             # A slot perception could not tell (no shape model, say) does not
             # rule an object out; one that contradicts the description does.
