@@ -153,3 +153,16 @@ def test_sim_out_that_is_a_file_is_refused_before_the_run(tmp_path, capsys, monk
     assert_clear(code, err, "is a file", "a folder")
     assert out == "" and "[" not in err  # no phase was run
     assert target.read_text() == "keep"
+
+
+def test_the_default_memory_is_the_users_data_folder_and_is_named(tmp_path, capsys, monkeypatch):
+    monkeypatch.delenv("TEACHBOT_KNOWLEDGE_DB_URL", raising=False)
+    monkeypatch.chdir(tmp_path)  # not where the memory goes
+    code, _, err = run(["chat", "--script", "-"], capsys, monkeypatch, "this is a ball\n",
+                       env={"XDG_DATA_HOME": str(tmp_path / "xdg")})
+    memory = tmp_path / "xdg" / "teachbot" / "teachbot.db"
+    assert code == 0 and memory.is_file()
+    assert f"using the memory in {memory} (default" in err
+    assert not (tmp_path / "var").exists()
+    code, _, err = run(["chat", "--db", "sqlite://", "--script", "-"], capsys, monkeypatch, "hi\n")
+    assert "using a throw-away memory (lost at exit) (--db)" in err

@@ -56,6 +56,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"teachbot: {mask_secrets(str(exc))}", file=sys.stderr)
         return EXIT_BAD_INPUT
     name = f"teachbot {args.command}"
+    if args.command in ("chat", "serve") and not getattr(args, "machine", False):
+        print(f"teachbot: {memory_line(args.db, settings.knowledge.db_url)}", file=sys.stderr)
     try:
         return int(args.func(args, settings) or 0)
     except KeyboardInterrupt:
@@ -83,6 +85,19 @@ EXIT_BAD_INPUT = 2
 EXIT_OS_ERROR = 74  # EX_IOERR of sysexits.h
 EXIT_INTERNAL = 70  # EX_SOFTWARE of sysexits.h
 _PASSWORD = re.compile(r"(?P<head>[a-z][a-z0-9+.-]*://[^/:@\s]*:)[^@/\s]+@", re.IGNORECASE)
+
+
+def memory_line(given: str | None, default: str) -> str:
+    """Which memory a command uses, for the user (issue 14 item 9: never silently another)."""
+    url = given or default
+    if url.strip() in ("sqlite://", "sqlite:///:memory:"):
+        where = "a throw-away memory (lost at exit)"
+    elif url.startswith("sqlite:///"):
+        where = f"the memory in {url[len('sqlite:///'):]}"
+    else:
+        where = f"the memory at {mask_secrets(url)}"
+    source = "--db" if given else "default; --db URL or TEACHBOT_KNOWLEDGE_DB_URL for another"
+    return f"using {where} ({source})"
 
 
 def mask_secrets(text: str) -> str:
