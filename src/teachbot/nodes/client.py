@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -33,6 +34,22 @@ class RemoteTurn:
             raise AttributeError(name) from None
 
 
+def open_remote(environ: Mapping[str, str] | None = None, *, nodes_config: str | None = None,
+                wait_s: float = 30.0, **overrides: Any) -> RemoteController:
+    """A :class:`RemoteController` on the robot named by the nodes settings
+    (``--nodes-config`` file, ``TEACHBOT_NODES_*``, then ``overrides``).
+
+    Raises
+    ------
+    ValueError
+        For bad settings, or when no dialogue node answers within ``wait_s``.
+    """
+    from teachbot.nodes.config import load_nodes_settings
+
+    return RemoteController(load_nodes_settings(nodes_config, environ=environ, **overrides),
+                            wait_s=wait_s)
+
+
 class RemoteController:
     """The same ``respond(text)``, ``greeting()`` and ``state`` as the one-process
     :class:`~teachbot.agent.controller.Controller`, answered by the dialogue node.
@@ -60,6 +77,18 @@ class RemoteController:
 
     def greeting(self) -> str:
         return str(self.bus.call("dialogue", "greeting"))
+
+    @property
+    def dialogue(self) -> RemoteController:
+        """``controller.dialogue.tick()`` as in one process (chat's prompt calls it)."""
+        return self
+
+    def tick(self) -> str | None:
+        """A note when a question waited too long (None otherwise, or when unreachable)."""
+        try:
+            return self.bus.call("dialogue", "tick")
+        except NodeUnavailable:
+            return None
 
     @property
     def state(self) -> str:

@@ -91,4 +91,5 @@ def start(bus: Bus, options: NodeOptions, app: Settings, stop: threading.Event) 
 
 
 def handlers(node: DialogueNode) -> dict:
-    return {"respond": node.respond, "greeting": node.greeting, "state": node.state}
+    return {"respond": node.respond, "greeting": node.greeting, "state": node.state,
+            "tick": node.controller.dialogue.tick}
