@@ -19,5 +19,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     sub = parser.add_subparsers(dest="area", metavar="AREA")
     for info in sorted(pkgutil.iter_modules(evaluations.__path__), key=lambda m: m.name):
         if not info.name.startswith("_"):
-            importlib.import_module(f"{evaluations.__name__}.{info.name}").register(sub)
+            module = importlib.import_module(f"{evaluations.__name__}.{info.name}")
+            # helper modules of an area (no register) are not areas themselves
+            if callable(getattr(module, "register", None)):
+                module.register(sub)
     parser.set_defaults(func=lambda args, settings: parser.print_help() or 0)
