@@ -152,3 +152,26 @@ def test_user_password_keeps_strangers_out(node_settings):
         stop.set()
         for bus in (stranger, friend, node):
             bus.close()
+
+
+def test_teachbot_up_shows_health_serves_and_stops_cleanly(tmp_path, node_settings):
+    import subprocess
+    import sys
+
+    from teachbot.nodes.launch import settings_env
+
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "teachbot.interfaces.cli", "up", "--scene", "demo", "--mute",
+         "--db", f"sqlite:///{tmp_path / 'up.db'}", "--for", "12", "--health-every", "1"],
+        env=settings_env(node_settings), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+        text=True)
+    try:
+        with RemoteController(node_settings, wait_s=60) as client:
+            assert "three objects" in client.respond("what do you see?").reply
+        out, _ = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 0, out
+    assert any(all(f"{n}:up" in line for n in NODE_NAMES) for line in out.splitlines()), out
+    assert "teachbot up: stopped " + " ".join(f"{n}=0" for n in reversed(NODE_NAMES)) in out
