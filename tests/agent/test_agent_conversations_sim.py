@@ -27,3 +27,13 @@ def test_conversation_goes_right_by_memory_and_truth(name, tmp_path):
         # asked for what is not there: nothing at all may move
         assert outcome.displaced == {}
     assert all(d > DISPLACED_M for d in outcome.displaced.values())
+
+
+def test_seed_ranges_and_their_errors():
+    from teachbot.interfaces.evaluations.dialogue_sim import parse_seeds
+
+    assert parse_seeds("0-4") == [0, 1, 2, 3, 4]
+    assert parse_seeds("7, 0-2,2") == [0, 1, 2, 7]
+    for bad in ("", "x", "4-1", "-3", "1-"):
+        with pytest.raises(ValueError, match="--seeds must"):
+            parse_seeds(bad)

@@ -82,7 +82,59 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="runs of each script, fresh database each (default 5)",
     )
     parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument(
+        "--sim",
+        action="store_true",
+        help="instead: whole conversations in the simulator over --seeds, judged by memory "
+        "and ground truth (seed 0 tuned, the rest held out)",
+    )
+    parser.add_argument(
+        "--seeds", default="0-4", help="scene seeds for --sim: '0-4', '0,3,7' (default 0-4)"
+    )
     parser.set_defaults(func=handle)
+
+
+def handle_sim(args: argparse.Namespace) -> int:
+    """``evaluate dialogue --sim``: the simulator conversation suite."""
+    from tqdm import tqdm
+
+    from teachbot.interfaces.evaluations import dialogue_sim
+
+    try:
+        seeds = dialogue_sim.parse_seeds(args.seeds)
+    except ValueError as exc:
+        print(exc, file=sys.stderr)
+        return 2
+    names = list(dialogue_sim.CONVERSATIONS)
+    outcomes = []
+    with tqdm(total=len(seeds) * len(names), desc="conversations", file=sys.stderr) as bar:
+        for seed in seeds:
+            for name in names:
+                outcomes.append(dialogue_sim.run_conversation(name, seed))
+                bar.update(1)
+    report = dialogue_sim.summarise(outcomes)
+    if args.json:
+        print(json.dumps(report, ensure_ascii=False))
+        return 0
+    print("Conversations in the simulator (memory and ground truth checked afterwards)")
+    print(
+        "| set | language | conversations | right (all judges) | share | right without "
+        "the displacement judge | share |"
+    )
+    print("|---|---|---|---|---|---|---|")
+    for part, langs in report["sets"].items():
+        for lang, row in langs.items():
+            print(
+                f"| {part} | {lang} | {row['conversations']} | {row['right']} | "
+                f"{row['share']:.2f} | {row['right_dialogue']} | {row['share_dialogue']:.2f} |"
+            )
+    for fail in report["failures"]:
+        print(
+            f"  [seed {fail['seed']} {fail['name']}] {fail['failures']} displaced "
+            f"{fail['displaced']}"
+        )
+    print(f"{report['seconds']} s")
+    return 0
 
 
 def _scripts_dir(arg: Path | None) -> Path:
@@ -274,6 +326,9 @@ def conversation_suite(folder: Path | None = None) -> dict[str, dict]:
 
 def handle(args: argparse.Namespace, settings: object) -> int:
     from tqdm import tqdm
+
+    if getattr(args, "sim", False):
+        return handle_sim(args)
 
     if args.repeats < 1:
         print(f"--repeats must be >= 1, got {args.repeats}", file=sys.stderr)

@@ -210,3 +210,62 @@ def run_conversation(name: str, seed: int, directory: str | Path | None = None) 
 def suite(seeds: list[int], names: list[str] | None = None) -> list[Outcome]:
     """Every conversation over every seed."""
     return [run_conversation(n, s) for s in seeds for n in (names or list(CONVERSATIONS))]
+
+
+#: Seeds the sim conversations were developed on; every other seed is held out.
+TUNED_SEEDS: frozenset[int] = frozenset({0})
+
+
+def parse_seeds(text: str) -> list[int]:
+    """ "0-4" / "0,3,7" / "0-2,9" to a sorted list of seeds.
+
+    Raises
+    ------
+    ValueError
+        For anything else, saying what is accepted.
+    """
+    seeds: set[int] = set()
+    try:
+        for part in text.split(","):
+            part = part.strip()
+            if "-" in part:
+                lo, hi = (int(v) for v in part.split("-", 1))
+                if hi < lo:
+                    raise ValueError
+                seeds.update(range(lo, hi + 1))
+            else:
+                seeds.add(int(part))
+    except ValueError:
+        raise ValueError(
+            f"--seeds must be like '0-4', '0,3,7' or '0-2,9' (non-negative integers); got {text!r}"
+        ) from None
+    if not seeds or min(seeds) < 0:
+        raise ValueError(f"--seeds must name non-negative integers; got {text!r}")
+    return sorted(seeds)
+
+
+def summarise(outcomes: list[Outcome]) -> dict[str, Any]:
+    """Share of conversations that went right per set (tuned / held out) and language,
+    with and without the displacement judge, and the failures."""
+    table: dict[str, dict[str, dict[str, Any]]] = {}
+    for o in outcomes:
+        part = "tuned" if o.seed in TUNED_SEEDS else "held_out"
+        row = table.setdefault(part, {}).setdefault(
+            o.language, {"conversations": 0, "right": 0, "right_dialogue": 0}
+        )
+        row["conversations"] += 1
+        row["right"] += int(o.ok)
+        row["right_dialogue"] += int(not o.failures)
+    for part in table.values():
+        for row in part.values():
+            row["share"] = round(row["right"] / row["conversations"], 3)
+            row["share_dialogue"] = round(row["right_dialogue"] / row["conversations"], 3)
+    return {
+        "sets": table,
+        "seconds": round(sum(o.seconds for o in outcomes), 1),
+        "failures": [
+            {"seed": o.seed, "name": o.name, "failures": o.failures, "displaced": o.displaced}
+            for o in outcomes
+            if not o.ok
+        ],
+    }
