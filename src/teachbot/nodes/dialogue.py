@@ -57,13 +57,15 @@ class DialogueNode:
         for node in ("knowledge", "learning"):  # the controller reads them as it starts
             wait_for_node(bus, node, settings.turn_timeout_s)
         caps = bus.call("learning", "capabilities")
-        appearance_cls = RemoteUnlearning if "unlearn" in caps else RemoteAppearance
+        appearance_cls = RemoteUnlearning if "unlearn" in caps["methods"] else RemoteAppearance
+        appearance = appearance_cls(bus, self.silence)
+        appearance.decides_unknown = bool(caps.get("decides_unknown", False))
         self.memory = RemoteMemory(bus, self.silence)
         self.controller = Controller(
             self.memory,  # type: ignore[arg-type]
             RemotePerception(bus, self.silence),
             motion=RemoteMotion(bus, self.silence, timeout=settings.motion_timeout_s),
-            appearance=appearance_cls(bus, self.silence),
+            appearance=appearance,
             language=options.language, speaker=options.speaker, timeout_s=options.timeout_s)
         self.events = bus.publisher("events", "turn")
 

@@ -2,8 +2,9 @@
 
 For the scripted demo scene it is the colour-and-shape signature memory of
 one-process chat; on start it relearns every signature the knowledge node
-remembers, so a restart resumes from the memory. For an image it is seed
-002's hybrid ensemble, saved beside the database file, over the same frames
+remembers, so a restart resumes from the memory. For an image it is the
+camera appearance of one-process chat (:func:`teachbot.agent.recognition.camera_appearance_for`,
+seed 002's ensemble saved beside the database file), over the same frames
 and vision pipeline as the perception node (same frame, same regions).
 """
 
@@ -31,54 +32,65 @@ def relearn_signatures(appearance: Any, objects: list) -> int:
 
 
 def start(bus: Bus, options: NodeOptions, app: Settings, stop: threading.Event) -> Any:
+    from teachbot.agent.controller import demo_scene
     from teachbot.dialogue.ports import SignatureAppearance
 
     if options.scene in ("demo", "none", ""):
-        appearance = SignatureAppearance()
+        # the demo scene learns as in one process (the scene's own signature memory)
+        appearance = demo_scene() if options.scene == "demo" else SignatureAppearance()
         wait_for_node(bus, "knowledge", bus.settings.turn_timeout_s)
         count = relearn_signatures(appearance, bus.call("knowledge", "objects"))
         bus.detail = f"relearned {count} signature(s) from the memory"
         return appearance
-    from teachbot.agent.controller import EnsembleAppearance
+    from teachbot.agent.recognition import camera_appearance_for
     from teachbot.nodes.perception import FramePerception, LatestFrame
 
     perception = FramePerception(LatestFrame(bus), bus.settings.stale_s,
                                  app.vision.min_area_fraction)
-    path = None
-    try:
-        from teachbot.knowledge.appearance import appearance_path
 
-        path = appearance_path(options.db_url)
-    except (ImportError, ValueError):
-        path = None
+    class BusObjects:
+        """The one store method the camera appearance reads, from the knowledge node."""
 
-    def colours_of(label: str) -> set:
-        found = bus.call("knowledge", "objects", type=label, include_subtypes=False)
-        return {o.colour for o in found}
+        def objects(self, **slots: Any) -> list:
+            return bus.call("knowledge", "objects", **slots)
 
-    ensemble = EnsembleAppearance(perception.pixels, colours_of=colours_of, path=path)
+    return FrameAppearance(perception,
+                           camera_appearance_for(perception.pixels, BusObjects(), options.db_url))
 
-    class FrameEnsemble:
-        """Refresh the regions from the newest frame before each answer."""
 
-        def learn(self, obj: Any, label: str) -> Any:
-            perception.visible_objects()
-            return ensemble.learn(obj, label)
+class FrameAppearance:
+    """The camera appearance of one-process chat, its regions refreshed from the
+    newest frame before each answer (the perception node computes the same ones)."""
 
-        def recognise(self, obj: Any) -> Any:
-            perception.visible_objects()
-            return ensemble.recognise(obj)
+    def __init__(self, perception: Any, appearance: Any) -> None:
+        self.perception = perception
+        self.appearance = appearance
+        self.decides_unknown = bool(getattr(appearance, "decides_unknown", False))
+        if hasattr(appearance, "unlearn"):
+            self.unlearn = self._unlearn
 
-        def close(self) -> None:
-            perception.close()
+    def learn(self, obj: Any, label: str) -> Any:
+        self.perception.visible_objects()
+        return self.appearance.learn(obj, label)
 
-    return FrameEnsemble()
+    def recognise(self, obj: Any) -> Any:
+        self.perception.visible_objects()
+        return self.appearance.recognise(obj)
+
+    def _unlearn(self, obj: Any, label: str) -> Any:
+        self.perception.visible_objects()
+        return self.appearance.unlearn(obj, label)
+
+    def close(self) -> None:
+        self.perception.close()
 
 
 def handlers(appearance: Any) -> dict:
     table = {"learn": appearance.learn, "recognise": appearance.recognise,
-             "capabilities": lambda: sorted(
-                 n for n in ("learn", "recognise", "unlearn") if hasattr(appearance, n))}
+             "capabilities": lambda: {
+                 "methods": sorted(n for n in ("learn", "recognise", "unlearn")
+                                   if hasattr(appearance, n)),
+                 "decides_unknown": bool(getattr(appearance, "decides_unknown", False))}}
     if hasattr(appearance, "unlearn"):
         table["unlearn"] = appearance.unlearn
     return table

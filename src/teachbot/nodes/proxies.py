@@ -90,6 +90,8 @@ class RemoteAppearance(_Remote):
     """An :class:`~teachbot.dialogue.ports.AppearancePort` on the learning node."""
 
     node = "learning"
+    #: Whether the remote part's None is a calibrated "unknown" (set from its capabilities).
+    decides_unknown = False
 
     def learn(self, obj: SeenObject, label: str) -> str | None:
         return self._call("learn", obj, label)
