@@ -175,3 +175,28 @@ def test_teachbot_up_shows_health_serves_and_stops_cleanly(tmp_path, node_settin
     assert proc.returncode == 0, out
     assert any(all(f"{n}:up" in line for n in NODE_NAMES) for line in out.splitlines()), out
     assert "teachbot up: stopped " + " ".join(f"{n}=0" for n in reversed(NODE_NAMES)) in out
+
+
+def test_a_slow_node_cannot_stall_its_caller(node_settings):
+    import threading
+
+    from teachbot.nodes.bus import NodeUnavailable
+
+    node = Bus(node_settings, "motion")
+    stop = threading.Event()
+    threading.Thread(target=node.serve, args=({"slow": lambda: time.sleep(1.5) or "late",
+                                                "fast": lambda: "ok"}, stop),
+                     daemon=True).start()
+    caller = Bus(node_settings)
+    try:
+        assert not caller.wait_for(["motion"], timeout=10)
+        start = time.monotonic()
+        with pytest.raises(NodeUnavailable, match="motion"):
+            caller.call("motion", "slow", timeout=0.4)
+        assert time.monotonic() - start < 1.2  # the caller's timeout, not the node's pace
+        time.sleep(1.3)  # the node finishes the slow request, then serves the next
+        assert caller.call("motion", "fast") == "ok"
+    finally:
+        stop.set()
+        caller.close()
+        node.close()
