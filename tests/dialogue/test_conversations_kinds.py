@@ -126,3 +126,9 @@ def test_arabic_describe_and_offer(session, scene):
     assert turns[0].state == "offer_other", turns[0].reply
     assert "مكعب" in turns[0].reply
     assert scene.actions == []
+
+
+def test_shape_and_use_of_a_seen_kind(session):
+    turns = talk(session, "what is this orange thing?", "what shape is it?", "what is it used for?")
+    assert "cube" in turns[1].reply and "square" in turns[1].reply, turns[1].reply
+    assert "play" in turns[2].reply, turns[2].reply

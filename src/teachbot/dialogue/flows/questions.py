@@ -60,8 +60,13 @@ def property_of_referent(ctx: Session, command: Command, key: str) -> str:
         return ctx.say("see_nothing")
     ctx.refer(target)
     label = ctx.referent.type if ctx.referent is not None else None
-    label = label or (ctx.recognise(target) or (None, 0))[0]
-    phrase = ctx.phrase(type=label, shape=None if label else target.shape, definite=True)
+    label = label or ctx.seen_type(target)  # learned label, else the kind perception sees
+    phrase = ctx.phrase(
+        type=label,
+        shape=None if label else target.shape,
+        word=ctx.seen_word(target, label),
+        definite=True,
+    )
     noun = ctx.noun(label, target.shape)
     if key == "shape":
         if target.shape is None:
