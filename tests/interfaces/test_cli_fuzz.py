@@ -13,6 +13,7 @@ from __future__ import annotations
 import io
 import json
 import math
+import os
 import re
 import signal
 import struct
@@ -28,7 +29,11 @@ from teachbot.knowledge.store import KnowledgeStore
 
 STATED = {0, 1, 2, 74}
 LIMIT_S = 20
-FUZZ = settings(max_examples=40, deadline=None, derandomize=True,
+# Fixed examples in the suite; CLI_FUZZ_RANDOM=1 draws fresh ones (with pytest's
+# --hypothesis-seed) and CLI_FUZZ_SCALE=N runs N times as many: the held-out sweep.
+RANDOM = bool(os.environ.get("CLI_FUZZ_RANDOM"))
+SCALE = int(os.environ.get("CLI_FUZZ_SCALE", "1"))
+FUZZ = settings(max_examples=40 * SCALE, deadline=None, derandomize=not RANDOM,
                 suppress_health_check=[HealthCheck.function_scoped_fixture,
                                        HealthCheck.too_slow])
 
@@ -54,7 +59,7 @@ def bounded(seconds: int):
 def cli(argv: list[str], monkeypatch, env: dict[str, str] | None = None, stdin: str = ""):
     """Run ``teachbot argv`` in-process; (exit code, stdout, stderr)."""
     with monkeypatch.context() as m:
-        for key in [k for k in __import__("os").environ if k.startswith("TEACHBOT_")]:
+        for key in [k for k in os.environ if k.startswith("TEACHBOT_")]:
             m.delenv(key)
         for key, value in (env or {}).items():
             m.setenv(key, value)
@@ -202,7 +207,7 @@ chat_options = st.lists(
 )
 
 
-@settings(FUZZ, max_examples=20)
+@settings(FUZZ, max_examples=20 * SCALE)
 @given(extra=chat_options, lines=st.lists(texts, max_size=3),
        env=st.dictionaries(env_names, tokens.filter(lambda s: "\0" not in s), max_size=1))
 def test_chat_any_arguments_and_script(extra, lines, env, memory, tmp_path_factory, monkeypatch):
@@ -225,7 +230,7 @@ def test_chat_any_arguments_and_script(extra, lines, env, memory, tmp_path_facto
             (argv, out, err)
 
 
-@settings(FUZZ, max_examples=20)
+@settings(FUZZ, max_examples=20 * SCALE)
 @given(content=st.one_of(
     st.binary(max_size=300),
     st.builds(lambda d: json.dumps(d), st.dictionaries(texts, st.one_of(scalars, st.lists(scalars)),
@@ -247,7 +252,7 @@ def test_chat_import_of_any_file_is_taken_or_refused_whole(content, replace, mem
 
 
 def _riff(channels: int, rate: int, bits: int, payload: bytes, cut: int | None) -> bytes:
-    fmt = struct.pack("<HHIIHH", 1, channels, rate, rate * 2, 2, bits)
+    fmt = struct.pack("<HHIIHH", 1, channels, rate, (rate * 2) & 0xFFFFFFFF, 2, bits)
     body = b"WAVE" + b"fmt " + struct.pack("<I", 16) + fmt + b"data" + \
         struct.pack("<I", len(payload)) + payload
     data = b"RIFF" + struct.pack("<I", len(body)) + body
@@ -256,14 +261,13 @@ def _riff(channels: int, rate: int, bits: int, payload: bytes, cut: int | None) 
 
 wavs = st.one_of(
     st.binary(max_size=200),
-    st.builds(_riff, st.integers(0, 70000), st.integers(0, 2**32 - 1),
+    st.builds(_riff, st.integers(0, 65535), st.integers(0, 2**32 - 1),
               st.sampled_from([0, 8, 16, 24, 32]), st.binary(max_size=64),
               st.one_of(st.none(), st.integers(0, 60))),
 )
 
 
-@settings(max_examples=30, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(FUZZ, max_examples=30 * SCALE)
 @given(data=wavs, json_out=st.booleans())
 def test_listen_any_file(data, json_out, tmp_path_factory, monkeypatch):
     path = tmp_path_factory.mktemp("wav") / "x.wav"
