@@ -35,6 +35,9 @@ Classifiers (all :class:`ShapeClassifier`: ``fit(masks, labels)``,
                     the default behind :func:`classify_mask`, because the
                     high orders (120, 140) of a pixel grid vary with rotation
                     and size (aliasing), see docs/EVALUATION.md
+``drawn_contour``   outline drawings: gaps closed, filled, then polygon
+                    vertices at 8 tolerances, curvature corners, Fourier
+                    descriptors and shape fits -> MLP (:mod:`.drawing`)
 ==================  ===========================================================
 
 The MLPs are trained with scikit-learn and stored as plain arrays
@@ -407,12 +410,24 @@ def harris_features(mask: np.ndarray) -> np.ndarray:
 # --------------------------------------------------------------------------- decisions
 
 
-def _final_label(mask: np.ndarray, learned: str, confidence: float, unknown_below: float) -> str:
+def _final_label(
+    mask: np.ndarray,
+    learned: str,
+    confidence: float,
+    unknown_below: float,
+    aspect: Callable[[np.ndarray], float] = min_area_aspect,
+) -> str:
     if learned == "other" or confidence < unknown_below:
         return "unknown"
     if learned == "quadrilateral":
-        return "square" if min_area_aspect(mask) <= SQUARE_MAX_ASPECT else "rectangle"
+        return "square" if aspect(mask) <= SQUARE_MAX_ASPECT else "rectangle"
     return learned
+
+
+def _quad_aspect(mask: np.ndarray) -> float:
+    from teachbot.vision.drawing import quad_aspect
+
+    return quad_aspect(mask)
 
 
 def to_learned_label(label: str) -> str:
@@ -452,8 +467,18 @@ class ShapeClassifier:
         """``(label, confidence)`` per mask; labels from :data:`SHAPE_LABELS`."""
         out = []
         for mask, (learned, conf) in zip(masks, self.predict_learned(masks), strict=True):
-            out.append((_final_label(mask, learned, conf, self.unknown_below), conf))
+            label = _final_label(mask, learned, conf, self.unknown_below, self.aspect_of)
+            out.append((label, conf))
         return out
+
+    def aspect_of(self, mask: np.ndarray) -> float:
+        """Long / short side that splits square from rectangle (see :data:`SQUARE_MAX_ASPECT`).
+
+        Drawings (``drawn_contour``) measure the mean opposite sides of their
+        best 4-gon, the rule their labels were made by; others the
+        minimum-area rectangle.
+        """
+        return _quad_aspect(mask) if self.name == "drawn_contour" else min_area_aspect(mask)
 
 
 class MLPShapeClassifier(ShapeClassifier):
@@ -642,6 +667,12 @@ class HarrisShapeClassifier(ShapeClassifier):
         return [self.predict_one(m) for m in masks]
 
 
+def _drawing_features(mask: np.ndarray) -> np.ndarray:
+    from teachbot.vision.drawing import drawing_features
+
+    return drawing_features(mask)
+
+
 MLP_FEATURES: dict[str, Callable[[np.ndarray], np.ndarray]] = {
     "neuro_zernike": neuro_zernike_features,
     "zernike_mag": zernike_magnitude_features,
@@ -651,6 +682,7 @@ MLP_FEATURES: dict[str, Callable[[np.ndarray], np.ndarray]] = {
     "neuro_harris": harris_features,
     "raw_nn": raw_region_features,
     "neuro_wt": wavelet_features,
+    "drawn_contour": _drawing_features,
 }
 RULE_CLASSIFIERS: dict[str, type[ShapeClassifier]] = {
     "hough": HoughShapeClassifier,
@@ -669,6 +701,7 @@ CLASSIFIER_NAMES = (
     "zernike_mag",
     "neuro_zernike",
     "zernike_contour",
+    "drawn_contour",
 )
 #: The classifier behind :func:`classify_mask` and :func:`label_shapes`.
 DEFAULT_CLASSIFIER = "zernike_contour"

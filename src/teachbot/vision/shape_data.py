@@ -210,3 +210,120 @@ def is_held_out(file: str, *, block: int = 150, every: int = 4) -> bool:
     if digits:
         return (int(digits[-1]) // block) % every == every - 1
     return zlib.crc32(file.encode("utf-8")) % every == every - 1
+
+
+# --------------------------------------------------------------------------- drawn strokes
+
+
+@dataclass(frozen=True)
+class StrokeRanges:
+    """How synthetic hand drawings vary (sizes as fractions of the shape radius)."""
+
+    wobble: tuple[float, float] = (0.0, 0.06)  # amplitude of the slow deviation
+    gap: tuple[float, float] = (0.0, 0.08)  # share of the outline left undrawn
+    overshoot: tuple[float, float] = (0.0, 0.25)  # corner overshoot, per side
+    line_px: tuple[int, int] = (1, 3)  # stroke width on the 70 px canvas
+    rectangle_aspect: tuple[float, float] = (1.4, 4.0)
+    circle_aspect: tuple[float, float] = (1.0, 1.15)
+
+
+def _moon_or_heart(rng: np.random.Generator) -> np.ndarray:
+    t = np.linspace(0, 2 * np.pi, 120, endpoint=False)
+    if rng.random() < 0.5:  # heart
+        x = 16 * np.sin(t) ** 3
+        y = -(13 * np.cos(t) - 5 * np.cos(2 * t) - 2 * np.cos(3 * t) - np.cos(4 * t))
+        pts = np.stack([x, y], axis=1)
+    else:  # crescent: outer arc then inner arc back
+        outer = np.stack([np.cos(t[:60] * 1.0 + np.pi / 2), np.sin(t[:60] + np.pi / 2)], axis=1)
+        k = rng.uniform(0.4, 0.7)
+        inner = outer[::-1] * [k, 1.0] + [0.0, 0.0]
+        pts = np.vstack([outer, inner])
+    pts = pts - pts.mean(axis=0)
+    return pts / np.linalg.norm(pts, axis=1).max()
+
+
+def _drawn_outline(kind: str, rng: np.random.Generator, ranges: StrokeRanges) -> list[np.ndarray]:
+    """Closed outline (or, for polygons, its sides) of a shape of radius about 1."""
+    if kind == "circle":
+        t = np.linspace(0, 2 * np.pi, 120, endpoint=False)
+        a = rng.uniform(*ranges.circle_aspect)
+        return [np.stack([np.cos(t), np.sin(t) / a], axis=1)]
+    if kind == "rectangle":
+        a = rng.uniform(*ranges.rectangle_aspect)
+        w, h = 1.0, 1.0 / a
+        return [np.array([[-w, -h], [w, -h], [w, h], [-w, h]]) / np.hypot(w, h)]
+    if kind == "square":
+        a = rng.uniform(1.0, 1.08)
+        return [np.array([[-1, -1 / a], [1, -1 / a], [1, 1 / a], [-1, 1 / a]]) / np.sqrt(2)]
+    if kind == "triangle":
+        return [_unit_polygon("triangle", rng, ShapeRanges())]
+    if rng.random() < 0.35:
+        return [_moon_or_heart(rng)]
+    return [_unit_polygon("other", rng, ShapeRanges())]
+
+
+def _wobble(n: int, amplitude: float, rng: np.random.Generator) -> np.ndarray:
+    """Slow random deviation along a path of ``n`` points (sum of a few sines)."""
+    s = np.linspace(0, 1, n)
+    out = np.zeros((n, 2))
+    for k in (1, 2, 3, 5):
+        out += rng.normal(0, amplitude / k, size=(1, 2)) * np.sin(
+            2 * np.pi * k * s[:, None] + rng.uniform(0, 2 * np.pi, size=(1, 2))
+        )
+    return out
+
+
+def render_drawing(
+    kind: str, *, rng: np.random.Generator, size: int = 70, ranges: StrokeRanges | None = None
+) -> np.ndarray:
+    """A boolean stroke mask of a hand-drawn-looking outline of class ``kind``.
+
+    The outline is rotated, drawn as one stroke with a slow wobble, a gap
+    where the pen did not meet its start, corners that overshoot, and a
+    random line width.
+    """
+    if kind not in SYNTHETIC_CLASSES:
+        raise ValueError(f"unknown shape kind {kind!r}; accepted: {SYNTHETIC_CLASSES}")
+    ranges = ranges or StrokeRanges()
+    (pts,) = _drawn_outline(kind, rng, ranges)
+    angle = rng.uniform(0, 2 * np.pi) if kind != "square" else rng.uniform(-0.3, 0.3)
+    if kind in ("rectangle", "triangle"):
+        angle = rng.choice([0.0, np.pi / 2]) + rng.uniform(-0.35, 0.35)
+    rot = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+    pts = pts @ rot.T
+    overshoot = rng.uniform(*ranges.overshoot) if len(pts) <= 12 else 0.0
+    # Densify each side; an overshoot draws past the corner along the side.
+    path = []
+    for i in range(len(pts)):
+        p, q = pts[i], pts[(i + 1) % len(pts)]
+        lo, hi = (-overshoot * rng.random(), 1 + overshoot * rng.random()) if overshoot else (0, 1)
+        t = np.linspace(lo, hi, 30)[:, None]
+        path.append(p + t * (q - p))
+    line = np.vstack(path)
+    line = line + _wobble(len(line), rng.uniform(*ranges.wobble), rng)
+    gap = rng.uniform(*ranges.gap)
+    keep = round(len(line) * (1 - gap))
+    start = int(rng.integers(0, len(line)))
+    line = np.roll(line, -start, axis=0)[: max(keep, 2)]
+    radius = size * rng.uniform(0.36, 0.46)
+    line = line * radius + size / 2
+    canvas = np.zeros((size, size), np.uint8)
+    width = int(rng.integers(ranges.line_px[0], ranges.line_px[1] + 1))
+    poly = [np.round(line * 16).astype(np.int32)]
+    cv2.polylines(canvas, poly, False, 255, width, cv2.LINE_AA, shift=4)
+    return canvas > 100
+
+
+def synthetic_drawings(
+    n_per_class: int, *, seed: int = 0, size: int = 70, ranges: StrokeRanges | None = None
+) -> tuple[list[np.ndarray], list[str]]:
+    """``n_per_class`` synthetic stroke drawings of each class, reproducible from ``seed``."""
+    if n_per_class < 1:
+        raise ValueError(f"n_per_class must be >= 1; received {n_per_class}")
+    rng = np.random.default_rng(seed)
+    masks, labels = [], []
+    for _ in range(n_per_class):
+        for kind in SYNTHETIC_CLASSES:
+            masks.append(render_drawing(kind, rng=rng, size=size, ranges=ranges))
+            labels.append(kind)
+    return masks, labels

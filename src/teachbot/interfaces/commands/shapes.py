@@ -33,7 +33,12 @@ from teachbot.vision.shape import (
     save_models,
     train_classifiers,
 )
-from teachbot.vision.shape_data import TRAINING_RANGES, is_held_out, synthetic_shapes
+from teachbot.vision.shape_data import (
+    TRAINING_RANGES,
+    is_held_out,
+    synthetic_drawings,
+    synthetic_shapes,
+)
 
 
 def read_labelled_dir(
@@ -77,12 +82,26 @@ def read_labelled_dir(
 
 
 def training_set(
-    data: str | Path | None, *, n_synthetic: int, seed: int, progress: bool = True
+    data: str | Path | None,
+    *,
+    n_synthetic: int,
+    seed: int,
+    progress: bool = True,
+    n_drawings: int = 0,
+    part: str = "train",
 ) -> tuple[list[np.ndarray], list[str]]:
-    """The synthetic training masks plus the training part of ``data`` (if given)."""
+    """The synthetic training masks plus the ``part`` of ``data`` (if given).
+
+    ``n_drawings`` adds that many synthetic stroke drawings per class
+    (:func:`teachbot.vision.shape_data.synthetic_drawings`).
+    """
     masks, labels = synthetic_shapes(n_synthetic, seed=seed, size=96, ranges=TRAINING_RANGES)
+    if n_drawings > 0:
+        drawn, drawn_labels = synthetic_drawings(n_drawings, seed=seed)
+        masks += drawn
+        labels += drawn_labels
     if data is not None:
-        more, more_labels, _ = read_labelled_dir(data, part="train", progress=progress)
+        more, more_labels, _ = read_labelled_dir(data, part=part, progress=progress)
         masks += more
         labels += more_labels
     return masks, labels
@@ -117,7 +136,12 @@ def handler(args: argparse.Namespace, settings: Settings) -> int:
         return 2
     try:
         masks, labels = training_set(
-            args.data, n_synthetic=args.synthetic, seed=args.seed, progress=not args.quiet
+            args.data,
+            n_synthetic=args.synthetic,
+            seed=args.seed,
+            progress=not args.quiet,
+            n_drawings=args.drawings,
+            part=args.data_part,
         )
     except ValueError as exc:
         print(f"teachbot shapes train: {exc}", file=sys.stderr)
@@ -176,6 +200,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=400,
         metavar="N",
         help="synthetic masks per class (default 400)",
+    )
+    train.add_argument(
+        "--drawings",
+        type=int,
+        default=0,
+        metavar="N",
+        help="synthetic stroke drawings per class to add (default 0; the shipped "
+        "drawn_contour was trained with 100)",
+    )
+    train.add_argument(
+        "--data-part",
+        choices=("train", "all"),
+        default="train",
+        help="which part of --data to train on (default: the training blocks)",
     )
     train.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     train.add_argument(

@@ -27,6 +27,7 @@ from tqdm import tqdm
 from teachbot.config import Settings
 from teachbot.vision.shape import (
     CLASSIFIER_NAMES,
+    DEFAULT_CLASSIFIER,
     DEFAULT_MODEL_PATH,
     SHAPE_LABELS,
     ShapeClassifier,
@@ -61,6 +62,78 @@ def score(classifier: ShapeClassifier, masks: Sequence[np.ndarray], labels: Sequ
         start = time.perf_counter()
         predicted.append(classifier.predict([mask])[0][0])
         times.append(time.perf_counter() - start)
+    return _score_predictions(predicted, labels, times)
+
+
+def read_groups(directory: Path, files: Sequence[str], column: str) -> list[str]:
+    """The ``column`` value of each file in ``directory/labels.csv``."""
+    import csv
+
+    with (directory / "labels.csv").open(newline="", encoding="utf-8") as handle:
+        reader = csv.DictReader(handle)
+        if column not in (reader.fieldnames or ()):
+            raise ValueError(
+                f"labels.csv has no column {column!r} to group by; it has {reader.fieldnames}"
+            )
+        table = {r["file"]: r[column] for r in reader}
+    return [table[f] for f in files]
+
+
+def grouped_cv(
+    name: str,
+    masks: Sequence[np.ndarray],
+    labels: Sequence[str],
+    groups: Sequence[str],
+    *,
+    n_drawings: int,
+    n_synthetic: int = 0,
+    seed: int = 0,
+) -> dict:
+    """Leave-one-group-out accuracy of MLP classifier ``name`` (trained per fold).
+
+    Each fold trains on the other groups plus ``n_drawings`` synthetic stroke
+    drawings and ``n_synthetic`` synthetic silhouettes per class (the same
+    sets as ``teachbot shapes train --drawings N --synthetic M``), and answers
+    for the left-out group exactly as :meth:`ShapeClassifier.predict` does
+    (square/rectangle by aspect, ``unknown`` below the confidence threshold).
+    """
+    from teachbot.vision.shape import MLPShapeClassifier, _final_label, make_classifier
+    from teachbot.vision.shape_data import TRAINING_RANGES, synthetic_drawings, synthetic_shapes
+
+    base = make_classifier(name, seed=seed)
+    if not isinstance(base, MLPShapeClassifier):
+        raise ValueError(f"--cv-by needs trainable classifiers; {name!r} is a rule classifier")
+    x = base.feature_matrix(masks)
+    extra_x = np.zeros((0, x.shape[1]))
+    extra_labels: list[str] = []
+    extra: list[np.ndarray] = []
+    if n_synthetic > 0:
+        extra, extra_labels = synthetic_shapes(
+            n_synthetic, seed=seed, size=96, ranges=TRAINING_RANGES
+        )
+    if n_drawings > 0:
+        drawn, drawn_labels = synthetic_drawings(n_drawings, seed=seed)
+        extra, extra_labels = extra + drawn, extra_labels + drawn_labels
+    if extra:
+        extra_x = base.feature_matrix(extra)
+    groups_arr = np.asarray(groups)
+    labels_arr = np.asarray(labels)
+    predicted = [""] * len(masks)
+    for group in sorted(set(groups)):
+        test = groups_arr == group
+        clf = make_classifier(name, seed=seed)
+        clf.fit_features(
+            np.vstack([x[~test], extra_x]), [*labels_arr[~test], *extra_labels]
+        )
+        idx = np.flatnonzero(test)
+        for i, (learned, conf) in zip(idx, clf.predict_learned_features(x[test]), strict=True):
+            predicted[i] = _final_label(
+                masks[i], learned, conf, clf.unknown_below, clf.aspect_of
+            )
+    return _score_predictions(predicted, labels, [0.0])
+
+
+def _score_predictions(predicted: Sequence[str], labels: Sequence[str], times: list[float]) -> dict:
     truth = [true_label(t) for t in labels]
     present = [c for c in SHAPE_LABELS if c in truth]
     confusion = {t: {p: 0 for p in SHAPE_LABELS} for t in present}
@@ -99,6 +172,8 @@ def handler(args: argparse.Namespace, settings: Settings) -> int:
 
     data = Path(args.data) if args.data else Path(settings.data_dir) / "four-shapes"
     names = args.classifiers or list(CLASSIFIER_NAMES)
+    if args.cv_by:
+        return _cv_handler(args, data, names)
     try:
         if args.train:
             masks, labels = training_set(
@@ -133,6 +208,7 @@ def handler(args: argparse.Namespace, settings: Settings) -> int:
     if args.json:
         json.dump(
             {
+                "default": DEFAULT_CLASSIFIER,
                 "model": "trained now" if args.train else str(args.model),
                 "sets": report,
                 "seed_table3": SEED_TABLE3,
@@ -145,6 +221,52 @@ def handler(args: argparse.Namespace, settings: Settings) -> int:
         print(f"model: {'trained now (--train)' if args.train else args.model}")
         for set_name, results in report.items():
             _print_set(set_name, results)
+    return 0
+
+
+def _cv_handler(args: argparse.Namespace, data: Path, names: list[str]) -> int:
+    from teachbot.interfaces.commands.shapes import read_labelled_dir
+    from teachbot.vision.shape import MLP_FEATURES
+
+    names = [n for n in names if n in MLP_FEATURES]
+    try:
+        masks, labels, files = read_labelled_dir(data, part="all", progress=not args.quiet)
+        groups = read_groups(data, files, args.cv_by)
+        results = {
+            name: grouped_cv(
+                name,
+                masks,
+                labels,
+                groups,
+                n_drawings=args.cv_drawings,
+                n_synthetic=args.train_synthetic,
+            )
+            for name in tqdm(names, desc="grouped CV", file=sys.stderr, disable=args.quiet)
+        }
+    except ValueError as exc:
+        print(f"teachbot evaluate shapes: {exc}", file=sys.stderr)
+        return 2
+    set_name = f"{data.name} (leave one {args.cv_by} out)"
+    if args.json:
+        json.dump(
+            {
+                "default": DEFAULT_CLASSIFIER,
+                "model": "trained per fold",
+                "sets": {set_name: results},
+                "groups": len(set(groups)),
+                "synthetic_drawings_per_class": args.cv_drawings,
+                "synthetic_silhouettes_per_class": args.train_synthetic,
+            },
+            sys.stdout,
+            indent=1,
+        )
+        print()
+    else:
+        print(
+            f"trained per fold on the other {args.cv_by}s + {args.cv_drawings} synthetic "
+            f"drawings + {args.train_synthetic} synthetic silhouettes per class"
+        )
+        _print_set(set_name, results)
     return 0
 
 
@@ -181,7 +303,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         type=int,
         default=300,
         metavar="N",
-        help="with --train: synthetic training masks per class (default 400)",
+        help="with --train or --cv-by: synthetic training silhouettes per class (default 300)",
     )
     parser.add_argument(
         "--model",
@@ -202,6 +324,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         choices=CLASSIFIER_NAMES,
         default=None,
         help="evaluate only these",
+    )
+    parser.add_argument(
+        "--cv-by",
+        metavar="COLUMN",
+        default=None,
+        help="grouped cross-validation instead: leave each value of this labels.csv "
+        "column out in turn (e.g. drawer), training the MLP classifiers per fold",
+    )
+    parser.add_argument(
+        "--cv-drawings",
+        type=int,
+        default=100,
+        metavar="N",
+        help="with --cv-by: synthetic stroke drawings per class added to each fold (default 100)",
     )
     parser.add_argument("--json", action="store_true", help="print the results as JSON")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
