@@ -114,14 +114,19 @@ class Bus:
     """
 
     def __init__(self, settings: NodesSettings, node: str | None = None) -> None:
-        import zenoh
-
         self.settings = settings
         self.node = node
         listen = [settings.endpoint_of(node)] if node is not None else []
         connect = [settings.endpoint_of(n) for n in NODE_NAMES if n != node]
         connect += list(settings.connect)
-        self.session = zenoh.open(zenoh_config(settings, listen=listen, connect=connect))
+        config = zenoh_config(settings, listen=listen, connect=connect)  # ValueError first
+        import zenoh
+
+        try:
+            self.session = zenoh.open(config)
+        except zenoh.ZError as exc:  # e.g. the port is taken by another robot
+            raise ValueError(f"cannot open the Zenoh session on {listen or connect}: "
+                             f"{exc}") from exc
         self._token = None
         self._closed = False
         self.served = 0
