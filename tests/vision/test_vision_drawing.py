@@ -116,3 +116,17 @@ def test_evaluate_shapes_grouped_cv_by_drawer(tmp_path, capsys):
     assert sum(results["drawn_contour"]["counts"].values()) == len(masks)
     assert main(["evaluate", "shapes", "--data", str(folder), "--cv-by", "nosuch", "--quiet"]) == 2
     assert "no column 'nosuch'" in capsys.readouterr().err
+
+
+def test_the_shipped_model_reads_a_drawn_triangle_with_a_gap_and_a_star():
+    from teachbot.vision.shape import classify_drawing
+
+    canvas = np.zeros((70, 70), np.uint8)
+    cv2.polylines(canvas, [np.array([[10, 60], [60, 60], [35, 12]])], False, 1, 2)  # open
+    assert classify_drawing(canvas > 0)[0] == "triangle"
+    star = np.zeros((70, 70), np.uint8)
+    t = np.arange(10) * np.pi / 5
+    r = np.where(np.arange(10) % 2 == 0, 30, 12)
+    pts = np.stack([35 + r * np.cos(t), 35 + r * np.sin(t)], axis=1).astype(np.int32)
+    cv2.polylines(star, [pts], True, 1, 2)
+    assert classify_drawing(star > 0)[0] == "unknown"

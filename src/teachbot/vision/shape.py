@@ -814,6 +814,32 @@ def classify_mask(mask: np.ndarray) -> tuple[str, float]:
     return default_classifier().predict([_as_mask(mask)])[0]
 
 
+#: The classifier behind :func:`classify_drawing` (outline drawings by people).
+DRAWING_CLASSIFIER = "drawn_contour"
+_drawing_classifier: ShapeClassifier | None = None
+
+
+def classify_drawing(mask: np.ndarray) -> tuple[str, float]:
+    """Shape label and confidence of an outline drawing (shipped :data:`DRAWING_CLASSIFIER`).
+
+    ``mask`` is the ink of one drawing (True where drawn); open ends, wobble
+    and overshooting corners are tolerated (:mod:`teachbot.vision.drawing`).
+    Shapes that are none of the four give ``"unknown"``.
+    """
+    global _drawing_classifier
+    with _default_lock:
+        if _drawing_classifier is None:
+            models = load_models(DEFAULT_MODEL_PATH)
+            if DRAWING_CLASSIFIER not in models:
+                raise ValueError(
+                    f"the shape model {DEFAULT_MODEL_PATH} lacks {DRAWING_CLASSIFIER!r}; "
+                    "train it with 'teachbot shapes train --only drawn_contour --merge ...'"
+                )
+            _drawing_classifier = models[DRAWING_CLASSIFIER]
+        clf = _drawing_classifier
+    return clf.predict([_as_mask(mask)])[0]
+
+
 def label_shapes(regions: list[Region]) -> list[Region]:
     """Set ``shape`` and ``shape_confidence`` of each region from its ``roi.mask`` (in place).
 
