@@ -170,6 +170,8 @@ def _type_name(like: Any) -> str:
         return "an integer"
     if isinstance(like, float):
         return "a number"
+    if isinstance(like, tuple):
+        return "an array"
     return "a string"
 
 
@@ -185,8 +187,13 @@ def _check_type(value: Any, like: Any, where: str) -> Any:
             value = float(value)
             if not math.isfinite(value):
                 raise ValueError(f"{where} = {value!r} is not finite; a finite number is accepted")
-    else:
+    elif isinstance(like, str):
         ok = isinstance(value, str)
+    elif isinstance(like, tuple):  # a TOML array for a tuple field
+        ok = isinstance(value, list | tuple)
+        value = tuple(value) if ok else value
+    else:  # optional and other fields (sections composed later) check themselves
+        ok = True
     if not ok:
         raise ValueError(f"{where} = {value!r} has the wrong type; {_type_name(like)} is accepted")
     return value
