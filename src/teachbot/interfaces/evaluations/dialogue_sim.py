@@ -176,8 +176,10 @@ def arabic_teach_where(run: _Run) -> None:
     concept = c.dialogue.view.kind_concept(target) or target.kind
     taught = [o for o in c.store.objects(type=concept) if o.colour == target.colour]
     run.check(bool(taught), f"memory has no {target.colour} {concept}")
-    turn, _ = run.say(f"أين ال{word}؟")
-    run.check(word in turn.reply and "لا أرى" not in turn.reply, f"أين: {turn.reply}")
+    # the definite form takes the article on every word: الكرة المصمتة
+    definite = " ".join(w if w.startswith("ال") else "ال" + w for w in word.split())
+    turn, _ = run.say(f"أين {definite}؟")
+    run.check(definite in turn.reply and "لا أرى" not in turn.reply, f"أين: {turn.reply}")
 
 
 CONVERSATIONS: dict[str, tuple[str, Callable[[_Run], None]]] = {
