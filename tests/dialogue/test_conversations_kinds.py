@@ -132,3 +132,19 @@ def test_shape_and_use_of_a_seen_kind(session):
     turns = talk(session, "what is this orange thing?", "what shape is it?", "what is it used for?")
     assert "cube" in turns[1].reply and "square" in turns[1].reply, turns[1].reply
     assert "play" in turns[2].reply, turns[2].reply
+
+
+def test_of_two_mugs_my_mug_is_the_taught_one():
+    scene = ScriptedScene.of(
+        ("blue", "circle", 0.2, 0.5, "mug"),
+        ("magenta", "circle", 0.5, 0.5, "mug"),
+        decides_unknown=True,
+    )
+    store = KnowledgeStore("sqlite://")
+    session = Session(store, scene, motion=scene, appearance=scene)
+    talk(session, "this is my mug", "yes")  # the central, magenta one
+    assert [o.colour for o in store.objects(type="cup")] == ["magenta"]
+    turn = talk(session, "bring my mug")[0]
+    assert scene.actions == [("fetch", "o2")], turn.reply
+    assert "mug" in turn.reply and "cup" not in turn.reply
+    store.close()

@@ -97,7 +97,8 @@ class View:
 
     def graded_matches(self, desc: ObjectDescription) -> tuple[list[SeenObject], int]:
         """Objects in view fitting ``desc``, best first, with the evidence level:
-        3 recognised (learned appearance or remembered object), 2 colour and shape
+        4 perception sees the kind and recognition names the type, 3 recognised
+        (learned appearance or remembered object) or the kind seen, 2 colour and shape
         both fit what is known of the type (or no type asked), 1 one of them fits,
         0 nothing known about the type's look."""
         scored: list[tuple[int, SeenObject]] = []
@@ -117,7 +118,11 @@ class View:
             if type_known:
                 kind_fits = self.kind_fits(obj, desc.type)  # type: ignore[arg-type]
                 if kind_fits:
-                    scored.append((3, obj))  # perception sees that kind ("the black can")
+                    # Perception sees that kind ("the black can"); of two mugs, the
+                    # one recognised as the taught "my mug" comes first.
+                    label = self.recognise(obj) if taught else None
+                    mine = label is not None and self.store.is_a(label[0], desc.type)  # type: ignore[arg-type]
+                    scored.append((4 if mine else 3, obj))
                     continue
                 label = self.recognise(obj) if taught or kind_fits is None else None
                 if label is not None and self.store.is_a(label[0], desc.type):  # type: ignore[arg-type]
