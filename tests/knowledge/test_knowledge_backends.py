@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import random
+from pathlib import Path
 
 import pytest
 from test_knowledge_faults import IMPORT, TEACH, _kill_after, _spawn
@@ -129,3 +130,24 @@ def test_kill_9_during_an_import_is_all_or_nothing_on_postgresql(pg_url, tmp_pat
     assert store.check_integrity() == []
     assert store.counts()["objects"] in (before["objects"], before["objects"] + 4000)
     store.close()
+
+
+SCRIPTS = sorted((Path(__file__).resolve().parents[2] / "examples" / "dialogues").glob("*.txt"))
+
+
+def _replies(url: str, script: Path) -> list[tuple[str, str, list]]:
+    from teachbot.agent.controller import Controller
+
+    lines = [s.strip() for s in script.read_text(encoding="utf-8").splitlines()
+             if s.strip() and not s.strip().startswith("#")]
+    with Controller.open(url, scene="demo") as bot:
+        return [(line, (t := bot.respond(line)).reply, t.to_dict()["learned"]) for line in lines]
+
+
+@pytest.mark.parametrize("script", SCRIPTS, ids=[s.stem for s in SCRIPTS])
+def test_the_example_dialogues_go_the_same_on_postgresql(script, pg_url, tmp_path):
+    on_sqlite = _replies(f"sqlite:///{tmp_path}/m.db", script)
+    on_postgresql = _replies(pg_url, script)
+    assert len(on_sqlite) >= 5
+    assert any(learned for _, _, learned in on_sqlite)  # the script teaches something
+    assert on_postgresql == on_sqlite
