@@ -81,6 +81,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     memory.add_argument("--replace", action="store_true", help="with --import: replace, not merge")
     p.add_argument("--seed", type=int, default=None, metavar="N",
                    help="with --scene sim: which seeded scene (default: settings sim.seed, 0)")
+    p.add_argument("--nodes", action="store_true",
+                   help="talk to the robot started by 'teachbot up' (its parts as Zenoh nodes)")
+    p.add_argument("--nodes-config", metavar="TOML",
+                   help="with --nodes: a file with a [nodes] table (endpoints, robot name)")
     voice = p.add_argument_group("voice")
     voice.add_argument("--voice", action="store_true",
                        help="speak every reply (espeak-ng; MBROLA for Arabic when installed) and, "
@@ -131,17 +135,24 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         return _memory(args, settings)
     try:
         lines = _script_lines(args.script) if args.script else None
-        controller = Controller.open(
-            args.db or settings.knowledge.db_url,
-            scene=args.scene,
-            language=args.lang,
-            speaker=args.speaker,
-            min_area_fraction=settings.vision.min_area_fraction,
-            gl_backend=settings.sim.gl_backend,
-            timeout_s=args.timeout,
-            seed=getattr(args, "seed", None),
-            settings=settings,
-        )
+        if args.nodes:
+            import os
+
+            from teachbot.nodes.client import open_remote
+
+            controller = open_remote(os.environ, nodes_config=args.nodes_config)
+        else:
+            controller = Controller.open(
+                args.db or settings.knowledge.db_url,
+                scene=args.scene,
+                language=args.lang,
+                speaker=args.speaker,
+                min_area_fraction=settings.vision.min_area_fraction,
+                gl_backend=settings.sim.gl_backend,
+                timeout_s=args.timeout,
+                seed=getattr(args, "seed", None),
+                settings=settings,
+            )
     except ValueError as exc:
         print(f"teachbot chat: {exc}", file=sys.stderr)
         return 2
