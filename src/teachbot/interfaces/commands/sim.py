@@ -60,7 +60,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="speed the object is pushed to the robot's left while tracked "
                    "(default 0.02; 0 leaves it still)")
     p.add_argument("--out", metavar="DIR", help="write sim.mp4 and key PNGs here")
-    p.add_argument("--fps", type=float, default=10.0, help="video frames per simulated second")
+    p.add_argument("--fps", type=float, default=10.0,
+                   help="video frames per simulated second, 0 < FPS <= 30 (default 10)")
     p.add_argument("--json", action="store_true", help="print the outcome as one JSON object")
     p.set_defaults(func=run)
 
