@@ -95,7 +95,10 @@ def training_set(
     ``n_drawings`` adds that many synthetic stroke drawings per class
     (:func:`teachbot.vision.shape_data.synthetic_drawings`).
     """
-    masks, labels = synthetic_shapes(n_synthetic, seed=seed, size=96, ranges=TRAINING_RANGES)
+    masks: list[np.ndarray] = []
+    labels: list[str] = []
+    if n_synthetic > 0:
+        masks, labels = synthetic_shapes(n_synthetic, seed=seed, size=96, ranges=TRAINING_RANGES)
     if n_drawings > 0:
         drawn, drawn_labels = synthetic_drawings(n_drawings, seed=seed)
         masks += drawn
@@ -145,6 +148,12 @@ def handler(args: argparse.Namespace, settings: Settings) -> int:
         )
     except ValueError as exc:
         print(f"teachbot shapes train: {exc}", file=sys.stderr)
+        return 2
+    if not masks:
+        print(
+            "teachbot shapes train: nothing to train on: give --synthetic, --drawings or --data",
+            file=sys.stderr,
+        )
         return 2
     names = args.only or CLASSIFIER_NAMES
     bar = tqdm(total=len(names), desc="training", file=sys.stderr, disable=args.quiet)
@@ -199,7 +208,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         type=int,
         default=400,
         metavar="N",
-        help="synthetic masks per class (default 400)",
+        help="synthetic silhouettes per class (default 400; 0 for none)",
     )
     train.add_argument(
         "--drawings",
@@ -207,7 +216,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=0,
         metavar="N",
         help="synthetic stroke drawings per class to add (default 0; the shipped "
-        "drawn_contour was trained with 100)",
+        "drawn_contour: --synthetic 0 --drawings 100 on all of hand-drawn-shapes)",
     )
     train.add_argument(
         "--data-part",
