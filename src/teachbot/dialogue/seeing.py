@@ -118,11 +118,7 @@ class View:
             if type_known:
                 kind_fits = self.kind_fits(obj, desc.type)  # type: ignore[arg-type]
                 if kind_fits:
-                    # Perception sees that kind ("the black can"); of two mugs, the
-                    # one recognised as the taught "my mug" comes first.
-                    label = self.recognise(obj) if taught else None
-                    mine = label is not None and self.store.is_a(label[0], desc.type)  # type: ignore[arg-type]
-                    scored.append((4 if mine else 3, obj))
+                    scored.append((3, obj))  # perception sees that kind ("the black can")
                     continue
                 label = self.recognise(obj) if taught or kind_fits is None else None
                 if label is not None and self.store.is_a(label[0], desc.type):  # type: ignore[arg-type]
@@ -149,6 +145,14 @@ class View:
             scored.append((score, obj))
         if not scored:
             return [], 0
+        of_kind = [i for i, (score, o) in enumerate(scored) if score == 3 and o.kind]
+        if taught and len(of_kind) > 1:
+            # Of two mugs, the one recognised as the taught "my mug" comes first
+            # (asked only then: each recognition may move the arm for views).
+            for i in of_kind:
+                label = self.recognise(scored[i][1])
+                if label is not None and self.store.is_a(label[0], desc.type):  # type: ignore[arg-type]
+                    scored[i] = (4, scored[i][1])
         best = max(s for s, _ in scored)
         chosen = [o for s, o in scored if s == best]
         chosen.sort(key=lambda o: (o.position[0], o.position[1]))
