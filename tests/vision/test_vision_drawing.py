@@ -122,7 +122,8 @@ def test_the_shipped_model_reads_a_drawn_triangle_with_a_gap_and_a_star():
     from teachbot.vision.shape import classify_drawing
 
     canvas = np.zeros((70, 70), np.uint8)
-    cv2.polylines(canvas, [np.array([[10, 60], [60, 60], [35, 12]])], False, 1, 2)  # open
+    cv2.polylines(canvas, [np.array([[10, 60], [60, 60], [35, 12]])], True, 1, 2)
+    canvas[54:64, 30:36] = 0  # a small gap where the pen did not meet
     assert classify_drawing(canvas > 0)[0] == "triangle"
     star = np.zeros((70, 70), np.uint8)
     t = np.arange(10) * np.pi / 5

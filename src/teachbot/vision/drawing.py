@@ -111,10 +111,15 @@ def read_drawing(mask: np.ndarray, config: ClosingConfig | None = None) -> Close
     grow = max(round(config.gap * inner), 1)
     hull_used = True
     radius = grow
-    for r in sorted({1, 2, max(grow // 2, 1), grow}):
+    solid = cv2.erode(_fill_outer(cv2.dilate(canvas, _disc(grow))), _disc(grow))
+    # A silhouette (ink covers most of its own outline's inside) is closed
+    # already: radius 1, nothing to take back.
+    radii = [1] if canvas.sum() >= 0.6 * solid.sum() else sorted({1, 2, max(grow // 2, 1), grow})
+    for r in radii:
         thick = cv2.dilate(canvas, _disc(r))
         filled = _fill_outer(thick)
-        if int(filled.sum()) - int(thick.sum()) >= max(4, int(0.005 * inner * inner)):
+        interior = int(filled.sum()) - int(thick.sum())
+        if len(radii) == 1 or interior >= max(4, int(0.005 * inner * inner)):
             hull_used, radius = False, r
             break
     if hull_used:
@@ -138,6 +143,8 @@ def read_drawing(mask: np.ndarray, config: ClosingConfig | None = None) -> Close
     cv2.drawContours(edge, contours, -1, 1, thickness=1)
     dist = cv2.distanceTransform(1 - edge, cv2.DIST_L2, 3)
     ink = canvas > 0
+    if len(radii) == 1:  # a silhouette: its ink is its outline
+        ink = cv2.morphologyEx(canvas, cv2.MORPH_GRADIENT, _disc(1)) > 0
     stray = float((dist[ink] > max(grow, 3)).mean()) if ink.any() else 0.0
     _, _, stats, _ = cv2.connectedComponentsWithStats(cv2.dilate(canvas, _disc(1)))
     big = int((stats[1:, cv2.CC_STAT_AREA] >= 0.02 * max(int(ink.sum()), 1)).sum())
