@@ -79,6 +79,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--db and exit (with --replace: replace the memory by it)",
     )
     memory.add_argument("--replace", action="store_true", help="with --import: replace, not merge")
+    memory.add_argument(
+        "--salvage",
+        metavar="FILE",
+        help="read what is readable of a damaged SQLite memory --db (read-only) and write it "
+        "to FILE as an export, then exit; import it into a new memory with --import",
+    )
     p.add_argument("--seed", type=int, default=None, metavar="N",
                    help="with --scene sim: which seeded scene (default: settings sim.seed, 0)")
     p.add_argument("--nodes", action="store_true",
@@ -131,6 +137,8 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     if args.json and not (args.script or args.listen):
         print("teachbot chat: --json needs --script FILE or --listen WAV", file=sys.stderr)
         return 2
+    if args.salvage:
+        return _salvage(args, settings)
     if args.export or args.import_:
         return _memory(args, settings)
     try:
@@ -255,15 +263,30 @@ def _memory(args: argparse.Namespace, settings: Settings) -> int:
                 added = store.import_json(Path(args.import_), replace=args.replace)
                 print(json.dumps({"imported": added}))
             if args.export:
-                payload = store.export_json()
                 if args.export == "-":
-                    print(payload)
-                else:
-                    Path(args.export).write_text(payload, encoding="utf-8")
+                    print(store.export_json())
+                else:  # atomic: a failed write leaves an older backup at FILE whole
+                    store.export_json(Path(args.export))
                     print(f"wrote {args.export}", file=sys.stderr)
     except (OSError, ValueError) as exc:
         print(f"teachbot chat: {exc}", file=sys.stderr)
         return 2
+    return 0
+
+
+def _salvage(args: argparse.Namespace, settings: Settings) -> int:
+    from teachbot.knowledge.store import KnowledgeStore
+
+    try:
+        report = KnowledgeStore.salvage_export(args.db or settings.knowledge.db_url,
+                                               Path(args.salvage))
+    except (OSError, ValueError) as exc:
+        print(f"teachbot chat: {exc}", file=sys.stderr)
+        return 2
+    print(json.dumps(report, ensure_ascii=False))
+    lost = bool(report.get("unreadable")) or bool(report.get("dropped"))
+    print(f"wrote {args.salvage}" + (" (some rows could not be read: see the report)"
+                                     if lost else ""), file=sys.stderr)
     return 0
 
 
