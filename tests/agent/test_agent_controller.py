@@ -199,3 +199,27 @@ def test_what_the_robot_holds_is_carried_straight_to_the_place():
         assert [p for p, _ in motion.outcomes[-1]["phases"]][:3] == ["hold", "carry", "place"]
         assert world.truth.judge("green_cube", place="tray")[0]
         assert motion.holding is None
+
+
+def test_the_taught_tracking_table_in_the_memory_drives_tracking(tmp_path):
+    """A Q-table a person taught (train-tracking --memory, the demo) is what track uses."""
+    from teachbot.agent.controller import TRACKING_POLICY, SimMotion, stored_policy
+    from teachbot.knowledge.store import KnowledgeStore
+
+    class StillWorld:  # only what SimMotion's constructor asks of a world
+        def base_pose(self):
+            return (0.0, 0.0, 0.0)
+
+    with KnowledgeStore(f"sqlite:///{tmp_path}/m.db") as store:
+        motion = SimMotion(StillWorld(), taught_policy=lambda: stored_policy(store,
+                                                                             TRACKING_POLICY))
+        default = motion._track_policy()
+        taught = [[0.0] * 5 for _ in range(5)]
+        for state, action in enumerate([3, 2, 1, 4, 5]):  # a camera mounted otherwise
+            taught[state][action - 1] = 1.0
+        store.save_policy(TRACKING_POLICY, taught, {"alpha": 0.5, "taught_by": "test"})
+        used = motion._track_policy()
+        assert used.to_table() == taught and default.to_table() != taught
+        store.save_policy(TRACKING_POLICY, [[1.0, 2.0]], {})  # not the seed's 5 x 5
+        assert stored_policy(store, TRACKING_POLICY) is None
+        assert motion._track_policy().to_table() == default.to_table()

@@ -341,16 +341,24 @@ class SimMotion:
         places: dict[str, tuple[float, float, float]] | None = None,
         params: Any = None,
         home: tuple[float, float, float] | None = None,
+        taught_policy: Callable[[], Any] | None = None,
     ) -> None:
         from teachbot.agent.skills.config import SkillParams
         from teachbot.robot.sim.scenes import PLACES
 
         self.world = world
+        #: Returns the centring Q-table a person taught (seed 000 §2D), kept in
+        #: the memory, or None; asked at every track so a new lesson counts.
+        self.taught_policy = taught_policy
         self.places = dict(PLACES if places is None else places)
         self.params = params if params is not None else SkillParams()
         self.home = tuple(home) if home is not None else tuple(world.base_pose())
         self.holding: SeenObject | None = None
         self.outcomes: list[dict] = []
+
+    def _track_policy(self) -> Any:
+        taught = self.taught_policy() if self.taught_policy is not None else None
+        return taught if taught is not None else self.params.track_policy()
 
     def _target(self, verb: str, obj: SeenObject, place: str | None = None):
         """The skill target for a seen object: its colour and, when perception
@@ -420,7 +428,7 @@ class SimMotion:
         if target is None:
             return ActionResult("track", False, "no_description", obj.id)
         tp = self.params.track
-        outcome = track(self.world, target, seconds=tp.seconds, policy=self.params.track_policy(),
+        outcome = track(self.world, target, seconds=tp.seconds, policy=self._track_policy(),
                         params=tp, grip_params=self.params.grip)
         result = self._result("track", outcome, obj.id)
         self._go_home()
@@ -490,6 +498,28 @@ class SimMotion:
 
     def stop(self) -> None:
         self.world.stop()
+
+
+#: The memory's name of the centring Q-table a person teaches (train-tracking, the demo).
+TRACKING_POLICY = "tracking"
+
+
+def stored_policy(store: Any, name: str) -> Any:
+    """The Q-learner kept in the memory under ``name``, or None when none (or it is unusable)."""
+    from teachbot.control.qlearning import QLearner
+
+    kept = store.load_policy(name) if hasattr(store, "load_policy") else None
+    if kept is None:
+        return None
+    table, meta = kept
+    if len(table) != 5 or any(len(row) != 5 for row in table):
+        return None  # not the seed's 5 states x 5 actions: keep the default rule
+    allowed = ("alpha", "gamma", "selection", "temperature", "epsilon")
+    options = {k: v for k, v in (meta or {}).items() if k in allowed}
+    try:
+        return QLearner.from_table(table, options)
+    except ValueError:  # a table of another shape: keep the default rule
+        return None
 
 
 def sim_truth(world: Any, since: dict[str, Any] | None = None, *, moved_above: float = 0.02
@@ -655,7 +685,8 @@ class Controller:
                 store.close()
                 raise
             closers.append(world.close)
-            motion = SimMotion(world, params=SkillParams.from_settings(settings))
+            motion = SimMotion(world, params=SkillParams.from_settings(settings),
+                               taught_policy=lambda: stored_policy(store, TRACKING_POLICY))
             # the robot takes its own views of what it is taught (seed 002)
             appearance = camera_appearance_for(perception, store, db_url, robot=world)
         elif scene == "camera" or scene.startswith("camera:"):
