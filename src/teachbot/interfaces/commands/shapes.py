@@ -216,7 +216,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=0,
         metavar="N",
         help="synthetic stroke drawings per class to add (default 0; the shipped "
-        "drawn_contour: --synthetic 0 --drawings 100 on all of hand-drawn-shapes)",
+        "drawn_contour: --synthetic 0 --drawings 200 on all of hand-drawn-shapes)",
     )
     train.add_argument(
         "--data-part",

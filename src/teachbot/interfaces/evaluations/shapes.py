@@ -335,9 +335,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--cv-drawings",
         type=int,
-        default=100,
+        default=200,
         metavar="N",
-        help="with --cv-by: synthetic stroke drawings per class added to each fold (default 100)",
+        help="with --cv-by: synthetic stroke drawings per class added to each fold "
+        "(default 200, as the shipped drawn_contour)",
     )
     parser.add_argument("--json", action="store_true", help="print the results as JSON")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
