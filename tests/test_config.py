@@ -88,3 +88,20 @@ def test_unknown_teachbot_variables_are_errors_like_unknown_toml_keys():
     ok = load_settings(environ={"TEACHBOT_WEB_TOKEN": "t", "TEACHBOT_NODES_RATE": "2",
                                 "TEACHBOT_SIM_WIDTH": "64"})
     assert ok.sim.width == 64
+
+
+def test_hardware_sections_come_from_toml_and_environment(tmp_path):
+    """[camera], [arm], [base]: the drivers' settings are sections of the one settings object."""
+    from teachbot.config import load_settings
+
+    path = tmp_path / "robot.toml"
+    path.write_text('[camera]\ndevice = "clip.mp4"\nwidth = 320\n'
+                    '[arm]\nport = "/dev/ttyUSB1"\nservo_ids = [7, 8, 9, 10, 11]\n',
+                    encoding="utf-8")
+    settings = load_settings(path, environ={"TEACHBOT_BASE_PORT": "/dev/ttyACM1"})
+    assert settings.camera.device == "clip.mp4" and settings.camera.width == 320
+    assert settings.arm.port == "/dev/ttyUSB1" and settings.arm.servo_ids == (7, 8, 9, 10, 11)
+    assert settings.base.port == "/dev/ttyACM1"
+    path.write_text('[arm]\nmax_speed = "fast"\n', encoding="utf-8")
+    with pytest.raises(ValueError, match="max_speed"):
+        load_settings(path, environ={})

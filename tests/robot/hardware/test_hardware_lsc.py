@@ -161,7 +161,8 @@ def test_reader_finds_a_frame_after_any_noise(noise, params):
 
     reader = lsc.FrameReader(read)
     got = []
-    while (frame := reader.next(time.monotonic() + 0.002)) is not None and len(got) < 30:
+    # a generous deadline: on a loaded machine 2 ms could pass before the bytes are read
+    while (frame := reader.next(time.monotonic() + 0.05)) is not None and len(got) < 30:
         got.append(frame)  # an exhausted stream gives None at the deadline
     # whatever the noise made of the stream, reading never crashes and the real
     # frame is found unless the noise itself ended in a header that swallowed it
