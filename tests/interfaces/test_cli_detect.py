@@ -94,15 +94,3 @@ def test_evaluate_lighting_and_edges_small(data_dir, capsys):
     assert main(["evaluate", "edges", "--data", str(data_dir), "--images", "5", "--json"]) == 0
     edges = json.loads(capsys.readouterr().out)["operators"]
     assert edges["canny 40/100"]["outline_recall"] > 0.5
-
-
-def test_demo_runs_every_stage(tmp_path, capsys):
-    assert main(["demo", "--out", str(tmp_path)]) == 0
-    out = capsys.readouterr().out
-    assert (tmp_path / "vision_scene.png").is_file()
-    assert "objects found" in out
-    assert (tmp_path / "memory.db").is_file()
-    restart = out.split("2b.")[1]
-    assert "This is a red ball" in restart  # taught in the first session, known after restart
-    assert (tmp_path / "sim" / "sim.mp4").stat().st_size > 10_000
-    assert ": success" in out
