@@ -4,7 +4,7 @@ SHELL := /bin/bash
 PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
-DEB_PACKAGES := libosmesa6 libgl1 libegl1 espeak-ng chromium postgresql
+DEB_PACKAGES := libosmesa6 libgl1 libegl1 espeak-ng libportaudio2 chromium postgresql
 export MUJOCO_GL ?= osmesa
 export PYOPENGL_PLATFORM ?= osmesa
 
