@@ -148,3 +148,25 @@ def test_of_two_mugs_my_mug_is_the_taught_one():
     assert scene.actions == [("fetch", "o2")], turn.reply
     assert "mug" in turn.reply and "cup" not in turn.reply
     store.close()
+
+
+class MovingScene(ScriptedScene):
+    """A scene whose arm really moves (as SimMotion's results say): successes not imagined."""
+
+    def _act(self, name, target):
+        result = super()._act(name, target)
+        return type(result)(result.name, result.ok, result.cause, result.target, imagined=False)
+
+
+def test_a_real_put_in_the_tray_says_in_the_tray_in_both_languages():
+    scene = MovingScene.of(("black", "rectangle", 0.8, 0.5, "can"))
+    store = KnowledgeStore("sqlite://")
+    try:
+        session = Session(store, scene, motion=scene, appearance=scene)
+        replies = [t.reply for t in talk(session, "bring the black can", "put it in the tray")]
+        assert replies[1].startswith("I put") and "in the tray" in replies[1], replies
+        assert [a[0] for a in scene.actions][-1] == "put"
+        arabic = talk(session, "أحضر التنكة السوداء", "ضعها في الصينية")
+        assert "في" in arabic[1].reply and "عند" not in arabic[1].reply, arabic[1].reply
+    finally:
+        store.close()

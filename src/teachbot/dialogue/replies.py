@@ -314,7 +314,12 @@ PLACE_PREPOSITIONS = {
     "room": {"en": "in the {name}", "ar": "في {name}"},
     "furniture": {"en": "on the {name}", "ar": "على {name}"},
     "spot": {"en": "at the {name}", "ar": "عند {name}"},
+    "container": {"en": "in the {name}", "ar": "في {name}"},
 }
+
+#: Places one puts things *in* ("in the tray", not "at the tray").
+CONTAINERS = frozenset({"tray", "box", "basket", "bin", "drawer", "bag", "bowl", "cupboard",
+                        "fridge", "sink", "closet", "wardrobe"})
 
 #: How the robot knows a place. "seen" only for what perception saw in this
 #: session; a "seen" place from an earlier session is "seen_before".

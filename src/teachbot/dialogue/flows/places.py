@@ -48,6 +48,8 @@ def place_words(ctx: Session, chain: list[str] | tuple[str, ...]) -> str:
     parts = []
     for place in chain:
         level = levels.get(place, "spot")
+        if level == "spot" and place in replies.CONTAINERS:  # things go *in* a tray
+            level = "container"
         name = ctx.concept_name(place)
         if ctx.language == "ar" and " " not in name and not name.startswith("ال"):
             name = "ال" + name
