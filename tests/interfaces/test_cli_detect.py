@@ -3,6 +3,7 @@ import subprocess
 import sys
 
 import cv2
+import numpy as np
 import pytest
 
 from teachbot.interfaces.cli import main
@@ -42,7 +43,7 @@ def test_detect_table_annotated_output_and_colour_filter(scene_file, tmp_path, c
     assert main(["detect", str(path), "--colour", colour, "--out", str(out_dir)]) == 0
     text = capsys.readouterr().out
     assert colour in text and "colour" in text.splitlines()[0]
-    written = cv2.imread(str(out_dir / "scene_detect.png"))
+    written = cv2.imread(str(out_dir / "scene_png_detect.png"))
     assert written is not None and written.shape[:2] == (240, 320)
 
 
@@ -94,3 +95,32 @@ def test_evaluate_lighting_and_edges_small(data_dir, capsys):
     assert main(["evaluate", "edges", "--data", str(data_dir), "--images", "5", "--json"]) == 0
     edges = json.loads(capsys.readouterr().out)["operators"]
     assert edges["canny 40/100"]["outline_recall"] > 0.5
+
+
+def test_outputs_of_same_named_inputs_do_not_overwrite_each_other(tmp_path, capsys):
+    """x/pic.png, y/pic.png and y/pic.jpg give three annotated images; '#' in a folder name too."""
+    from teachbot.vision.synthetic import synthetic_scene
+
+    frame, _ = synthetic_scene(seed=1, n_objects=2)
+    bgr = cv2.cvtColor(frame, cv2.COLOR_RGB2BGR)
+    src = tmp_path / "in #1"
+    for rel in ("x/pic.png", "y/pic.png", "y/pic.jpg"):
+        (src / rel).parent.mkdir(parents=True, exist_ok=True)
+        cv2.imwrite(str(src / rel), bgr)
+    out = tmp_path / "out"
+    assert main(["detect", str(src), "--out", str(out), "--json"]) == 0
+    written = sorted(p.relative_to(out).as_posix() for p in out.rglob("*.png"))
+    assert written == ["x/pic_png_detect.png", "y/pic_jpg_detect.png", "y/pic_png_detect.png"]
+    assert "3 annotated image(s)" in capsys.readouterr().err
+
+
+def test_an_out_folder_that_cannot_be_written_is_refused_before_any_work(tmp_path, capsys):
+    image = tmp_path / "a.png"
+    cv2.imwrite(str(image), np.zeros((64, 64, 3), np.uint8))
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    assert main(["detect", str(image), "--out", str(blocker / "sub")]) == 2
+    err = capsys.readouterr().err
+    assert "cannot create this folder" in err and "Traceback" not in err
+    assert main(["detect", str(image), "--out", str(blocker)]) == 2
+    assert "not a folder" in capsys.readouterr().err
