@@ -124,3 +124,18 @@ def test_an_out_folder_that_cannot_be_written_is_refused_before_any_work(tmp_pat
     assert "cannot create this folder" in err and "Traceback" not in err
     assert main(["detect", str(image), "--out", str(blocker)]) == 2
     assert "not a folder" in capsys.readouterr().err
+
+
+def test_a_24_megapixel_photo_is_detected_with_boxes_in_its_own_pixels(tmp_path, capsys):
+    """A normal camera photo (6000 x 4000) is shrunk for detection, not refused."""
+    small = np.zeros((400, 600, 3), np.uint8)
+    cv2.rectangle(small, (100, 120), (220, 260), (0, 0, 255), -1)  # red (BGR), x 100-220
+    photo = tmp_path / "photo.jpg"
+    cv2.imwrite(str(photo), cv2.resize(small, (6000, 4000), interpolation=cv2.INTER_NEAREST))
+    assert main(["detect", str(photo), "--json", "--no-shapes"]) == 0
+    records = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    red = [r for r in records if r["colour"] == "red"]
+    assert len(red) == 1
+    x, y, w, h = red[0]["bbox"]
+    assert abs(x - 1000) <= 10 and abs(y - 1200) <= 10  # the photo's pixels, not the shrunk ones
+    assert abs(w - 1210) <= 20 and abs(h - 1410) <= 20

@@ -112,6 +112,15 @@ def read_image(path: str | os.PathLike[str], *, max_side: int | None = None) -> 
         If the file is missing, empty or not an image OpenCV can decode, or
         its size is out of range.
     """
+    return read_image_scaled(path, max_side=max_side)[0]
+
+
+def read_image_scaled(
+    path: str | os.PathLike[str], *, max_side: int | None = None
+) -> tuple[np.ndarray, float]:
+    """:func:`read_image`, also returning the factor from the returned image's
+    pixels to the file's pixels (1.0 when it was not shrunk), so that boxes
+    found on a shrunk photo can be reported in the photo's own pixels."""
     p = Path(path)
     if not p.is_file():
         raise ValueError(f"{p}: no such image file")
@@ -120,16 +129,22 @@ def read_image(path: str | os.PathLike[str], *, max_side: int | None = None) -> 
         raise ValueError(f"{p}: the file is empty; expected a PNG or JPEG image")
     img = cv2.imdecode(data, cv2.IMREAD_UNCHANGED)
     if img is None:
-        raise ValueError(f"{p}: not an image OpenCV can decode (PNG, JPEG, BMP, TIFF ... accepted)")
+        raise ValueError(f"{p}: not an image OpenCV can decode (PNG, JPEG, BMP, TIFF ... accepted, "
+                         "up to about a gigapixel)")
     if img.dtype == np.uint16:
         img = (cast("NDArray[np.uint16]", img) >> 8).astype(np.uint8)
     if img.dtype != np.uint8:
         raise ValueError(f"{p}: unsupported pixel type {img.dtype}")
+    factor = 1.0
     if max_side is not None and max(img.shape[:2]) > max_side:
         scale = max_side / max(img.shape[:2])
         size = (max(1, round(img.shape[1] * scale)), max(1, round(img.shape[0] * scale)))
+        factor = img.shape[1] / size[0]
         img = cv2.resize(img, size, interpolation=cv2.INTER_AREA)
     try:
-        return as_rgb(img, order="bgr")
+        return as_rgb(img, order="bgr"), factor
     except ValueError as exc:
-        raise ValueError(f"{p}: {exc}") from exc
+        h, w = img.shape[:2]
+        raise ValueError(f"{p}: {w}x{h} pixels is not a size that can be read "
+                         f"({MIN_SIDE} to {MAX_SIDE} pixels a side after shrinking); {exc}"
+                         ) from exc

@@ -18,9 +18,12 @@ from teachbot.types import Region
 from teachbot.vision.colour import COLOUR_NAMES
 from teachbot.vision.draw import annotate
 from teachbot.vision.enhance import median_denoise
-from teachbot.vision.image import read_image
+from teachbot.vision.image import read_image_scaled
 from teachbot.vision.segment import extract_regions
 
+#: Photos with a longer side beyond this are shrunk for detection (a 24-megapixel
+#: photo is 6000 px wide); boxes are reported in the photo's own pixels.
+DETECT_MAX_SIDE = 2048
 IMAGE_SUFFIXES = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm", ".pgm"}
 VIDEO_SUFFIXES = {".mp4", ".avi", ".mkv", ".mov", ".m4v", ".mjpg", ".mjpeg"}
 
@@ -111,48 +114,51 @@ def _video_length(path: Path) -> int:
 
 def iter_frames(paths: list[Path]) -> Iterator[tuple[str, np.ndarray | None, str | None]]:
     """Yield ``(name, rgb, error)`` for every frame of every input."""
-    for name, rgb, error, _path, _frame in iter_numbered_frames(paths):
+    for name, rgb, error, _path, _frame, _scale in iter_numbered_frames(paths):
         yield name, rgb, error
 
 
 def iter_numbered_frames(
     paths: list[Path],
-) -> Iterator[tuple[str, np.ndarray | None, str | None, Path, int | None]]:
-    """Yield ``(name, rgb, error, path, frame)``; ``frame`` is None for a still image."""
+) -> Iterator[tuple[str, np.ndarray | None, str | None, Path, int | None, float]]:
+    """Yield ``(name, rgb, error, path, frame, scale)``: ``frame`` is None for a still
+    image, ``scale`` maps the frame's pixels to the file's (a shrunk photo)."""
     for path in paths:
         if path.suffix.lower() in VIDEO_SUFFIXES:
             if not path.is_file():
-                yield str(path), None, f"{path}: no such video file", path, None
+                yield str(path), None, f"{path}: no such video file", path, None, 1.0
                 continue
             cap = cv2.VideoCapture(str(path))
             if not cap.isOpened():
                 yield (str(path), None, f"{path}: cannot open video (mp4v, MJPG ... accepted)",
-                       path, None)
+                       path, None, 1.0)
                 continue
             i = 0
             while True:
                 ok, bgr = cap.read()
                 if not ok:
                     break
-                yield f"{path}#{i}", cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB), None, path, i
+                yield f"{path}#{i}", cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB), None, path, i, 1.0
                 i += 1
             cap.release()
             if i == 0:
-                yield str(path), None, f"{path}: the video has no readable frames", path, None
+                yield str(path), None, f"{path}: the video has no readable frames", path, None, 1.0
             continue
         try:
-            yield str(path), read_image(path), None, path, None
+            rgb, factor = read_image_scaled(path, max_side=DETECT_MAX_SIDE)
+            yield str(path), rgb, None, path, None, factor
         except ValueError as exc:
-            yield str(path), None, str(exc), path, None
+            yield str(path), None, str(exc), path, None, 1.0
 
 
-def region_record(name: str, index: int, r: Region) -> dict:
+def region_record(name: str, index: int, r: Region, scale: float = 1.0) -> dict:
+    """One region as JSON; ``scale`` maps the detection frame's pixels to the file's."""
     return {
         "file": name,
         "index": index,
-        "bbox": list(r.bbox),
-        "centroid": [round(r.centroid[0], 2), round(r.centroid[1], 2)],
-        "area": r.area,
+        "bbox": [round(v * scale) for v in r.bbox],
+        "centroid": [round(r.centroid[0] * scale, 2), round(r.centroid[1] * scale, 2)],
+        "area": round(r.area * scale * scale, 1) if scale != 1.0 else r.area,
         "colour": r.colour,
         "colour_confidence": round(r.colour_confidence, 4),
         "holes": len(r.holes),
@@ -190,7 +196,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
             f"{'cx':>7s} {'cy':>7s} {'area':>8s} {'colour':8s} {'conf':>5s} shape"
         )
     bar = tqdm(total=total or None, unit="frame", file=sys.stderr, disable=None, desc="detect")
-    for name, rgb, error, path, frame_index in iter_numbered_frames(paths):
+    for name, rgb, error, path, frame_index, scale in iter_numbered_frames(paths):
         bar.update(1)
         if error is not None:
             failures += 1
@@ -204,15 +210,15 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         if not args.no_shapes:
             _label_shapes(regions)
         for i, r in enumerate(regions):
-            rec = region_record(name, i, r)
+            rec = region_record(name, i, r, scale)
             if args.json:
                 print(json.dumps(rec), flush=False)
             else:
-                x, y, w, h = r.bbox
+                x, y, w, h = rec["bbox"]
                 shape = f"{r.shape} {r.shape_confidence:.2f}" if r.shape else "-"
                 print(
                     f"{name[-40:]:40s} {i:2d} {x:5d} {y:5d} {w:5d} {h:5d} "
-                    f"{r.centroid[0]:7.1f} {r.centroid[1]:7.1f} {r.area:8.0f} "
+                    f"{rec['centroid'][0]:7.1f} {rec['centroid'][1]:7.1f} {rec['area']:8.0f} "
                     f"{r.colour:8s} {r.colour_confidence:5.2f} {shape}"
                 )
         if not regions and not args.json:
