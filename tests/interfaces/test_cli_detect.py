@@ -5,6 +5,8 @@ import sys
 import cv2
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from teachbot.interfaces.cli import main
 from teachbot.vision.synthetic import synthetic_scene
@@ -139,3 +141,22 @@ def test_a_24_megapixel_photo_is_detected_with_boxes_in_its_own_pixels(tmp_path,
     x, y, w, h = red[0]["bbox"]
     assert abs(x - 1000) <= 10 and abs(y - 1200) <= 10  # the photo's pixels, not the shrunk ones
     assert abs(w - 1210) <= 20 and abs(h - 1410) <= 20
+
+
+@settings(max_examples=40, deadline=None)
+@given(data=st.binary(max_size=2000), suffix=st.sampled_from([".png", ".jpg", ".mp4", ".txt"]))
+def test_any_file_gives_a_stated_exit_and_a_message_never_a_traceback(tmp_path_factory, data,
+                                                                       suffix):
+    import contextlib
+    import io
+
+    folder = tmp_path_factory.mktemp("fuzz")
+    path = folder / f"input{suffix}"
+    path.write_bytes(data)
+    err, out = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
+        code = main(["detect", str(path), "--json", "--no-shapes"])
+    assert code in (0, 1, 2)
+    assert "Traceback" not in err.getvalue()
+    if code != 0:
+        assert "teachbot detect:" in err.getvalue()
