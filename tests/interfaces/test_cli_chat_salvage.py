@@ -30,3 +30,31 @@ def test_a_damaged_memory_is_salvaged_through_the_cli(tmp_path, capsys):
     assert main(["chat", "--db", fresh, "--import", str(out)]) == 0
     with KnowledgeStore(fresh) as store:
         assert len(store.objects()) == len(saved["objects"])
+
+
+def test_a_locked_memory_fails_the_turn_plainly_and_loses_nothing(tmp_path):
+    """Another program holds the database's write lock for the whole script: the chat says
+    the memory is locked and exits non-zero; what was in the memory before is still there."""
+    import sqlite3
+    import subprocess
+    import sys
+
+    db = tmp_path / "memory.db"
+    url = f"sqlite:///{db}"
+    with KnowledgeStore(url) as store:
+        store.record_object(type="cup", colour="green")
+    script = tmp_path / "s.txt"
+    script.write_text("this is a red ball\nyes\n", encoding="utf-8")
+    holder = sqlite3.connect(db, timeout=1)
+    holder.execute("BEGIN EXCLUSIVE")
+    try:
+        done = subprocess.run([sys.executable, "-m", "teachbot.interfaces.cli", "chat",
+                               "--scene", "demo", "--db", url, "--script", str(script)],
+                              capture_output=True, text=True, timeout=120)
+    finally:
+        holder.rollback()
+        holder.close()
+    assert done.returncode != 0
+    assert "Traceback" not in done.stderr and "locked" in done.stderr
+    with KnowledgeStore(url) as store:
+        assert [(o.type, o.colour) for o in store.objects()] == [("cup", "green")]
