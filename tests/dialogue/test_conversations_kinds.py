@@ -170,3 +170,12 @@ def test_a_real_put_in_the_tray_says_in_the_tray_in_both_languages():
         assert "في" in arabic[1].reply and "عند" not in arabic[1].reply, arabic[1].reply
     finally:
         store.close()
+
+
+def test_where_without_an_object_then_a_bare_noun_answers_the_question(session):
+    """'where is?' waits for its object; 'ball this' is that object: the where-question goes
+    on (no ball is in view or in memory, so the robot asks where it is), never an error."""
+    first, second = talk(session, "where is", "ball this")
+    assert first.state == "syntax_missing"
+    assert second.error is None, second.error
+    assert second.state == "where_place" and "ball" in second.reply

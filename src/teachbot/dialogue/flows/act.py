@@ -93,7 +93,9 @@ def answer(ctx: Session, command: Command) -> str | None:
         return None
     ctx.finish()
     merged = replace(retry, object=replace(obj, place=obj.place or retry.object.place))
-    return start(ctx, merged)
+    from teachbot.dialogue import flows  # the waiting command may be a question ("where is")
+
+    return flows.route(ctx, merged)
 
 
 def names_an_unknown_object(ctx: Session, command: Command) -> bool:
