@@ -194,96 +194,6 @@ class RgbdPerception(RegionPerception):
         return list(self._cache)
 
 
-class EnsembleAppearance:
-    """An :class:`AppearancePort` over seed 002's hybrid ensemble, for region perception.
-
-    Learning adds the object's RoiPic (the region the perception port found)
-    to :class:`teachbot.learning.ensemble.HybridEnsemble` and retrains; the
-    ensemble is saved beside the database (:mod:`teachbot.knowledge.appearance`)
-    so it survives restarts. Recognition asks the ensemble; because an ensemble
-    that knows one object answers that object for everything, its answer is
-    kept only when the object's colour is one this label was seen with
-    (``colours_of``, from the knowledge store).
-
-    Parameters
-    ----------
-    perception : RegionPerception
-        The port whose last regions the objects' ``features`` index.
-    colours_of : callable
-        ``label -> set of colours`` remembered for that label.
-    path : path, optional
-        Appearance file to load from and save to; None keeps it in memory.
-    """
-
-    def __init__(
-        self,
-        perception: RegionPerception,
-        *,
-        colours_of: Callable[[str], set[str | None]],
-        path: Path | None = None,
-    ) -> None:
-        from teachbot.learning.ensemble import HybridEnsemble
-
-        self.perception = perception
-        self.colours_of = colours_of
-        self.path = path
-        self.fallback = SignatureAppearance()
-        self.load_error: str | None = None
-        # (regions list identity, object id) -> answer; a turn asks about the same
-        # objects several times, a new frame or a lesson clears it.
-        self._cache: dict[tuple[int, str], tuple[str, float] | None] = {}
-        # The file is owned by knowledge.appearance.AppearanceMemory (load or new,
-        # every lesson saved atomically); without a file the ensemble lives in memory.
-        self.memory: Any = None
-        self.ensemble = HybridEnsemble()
-        if path is not None:
-            from teachbot.knowledge.appearance import AppearanceMemory
-
-            try:
-                self.memory = AppearanceMemory(path)
-                self.ensemble = self.memory.ensemble
-            except ValueError as exc:  # a damaged file: keep it, learn in memory only
-                self.load_error = str(exc)
-
-    def _roi(self, obj: SeenObject):
-        if not obj.features:
-            return None
-        index = obj.features[0]
-        regions = self.perception.regions
-        return regions[index].roi if isinstance(index, int) and 0 <= index < len(regions) else None
-
-    def learn(self, obj: SeenObject, label: str) -> str | None:
-        self.fallback.learn(obj, label)
-        self._cache.clear()
-        roi = self._roi(obj)
-        if roi is None:
-            return None
-        if self.memory is not None:
-            self.memory.learn(roi, label)
-        else:
-            self.ensemble.add_object([roi], label)
-        return f"ensemble:{label}:{int((self.ensemble.labels == label).sum())}"
-
-    def recognise(self, obj: SeenObject) -> tuple[str, float] | None:
-        key = (id(self.perception.regions), obj.id)
-        if key not in self._cache:
-            self._cache = {k: v for k, v in self._cache.items() if k[0] == key[0]}
-            self._cache[key] = self._recognise(obj)
-        return self._cache[key]
-
-    def _recognise(self, obj: SeenObject) -> tuple[str, float] | None:
-        roi = self._roi(obj)
-        if roi is None or self.ensemble.labels.size == 0:
-            return self.fallback.recognise(obj)
-        label, confidence = self.ensemble.classify(roi)
-        if label == "unknown":
-            return None
-        colours = self.colours_of(label)
-        if colours and obj.colour not in colours:
-            return None
-        return label, confidence
-
-
 def demo_scene() -> ScriptedScene:
     """Three objects on a table, for trying the dialogue without a camera."""
     return ScriptedScene.of(
@@ -543,27 +453,6 @@ def sim_truth(world: Any, since: dict[str, Any] | None = None, *, moved_above: f
     return {"held": held[0] if held else None, "moved": moved,
             "objects": {n: [round(float(v), 4) for v in p] for n, p in positions.items()},
             "base_pose": [round(float(v), 4) for v in world.base_pose()]}
-
-
-def _ensemble_for(
-    perception: RegionPerception, store: KnowledgeStore, db_url: str
-) -> AppearancePort:
-    """The learned-appearance port for region perception, saved beside a SQLite file."""
-    path: Path | None
-    try:
-        from teachbot.knowledge.appearance import appearance_path
-
-        path = appearance_path(db_url)
-    except (ImportError, ValueError):  # memory or server database: keep it in memory
-        path = None
-
-    def colours_of(label: str) -> set[str | None]:
-        return {o.colour for o in store.objects(type=label, include_subtypes=False)}
-
-    try:
-        return EnsembleAppearance(perception, colours_of=colours_of, path=path)
-    except ImportError:  # learning layer missing: colour + shape memory only
-        return SignatureAppearance()
 
 
 class Controller:

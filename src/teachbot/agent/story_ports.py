@@ -11,7 +11,6 @@ Q-table, each falling back to what the current parts offer.
 
 from __future__ import annotations
 
-import inspect
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -74,26 +73,9 @@ def open_sim_controller(seed: int, db_url: str, settings: Settings, size: tuple[
     """A Controller on the seeded sim scene: ``(controller, world, how)``."""
     from teachbot.agent.controller import Controller
 
-    gl = settings.sim.gl_backend or None
-    accepted = inspect.signature(Controller.open).parameters
-    if "seed" in accepted:
-        extra = {"settings": settings} if "settings" in accepted else {}
-        controller = Controller.open(db_url, scene="sim", seed=seed, gl_backend=gl, **extra)
-        world = getattr(controller, "world", None) or controller.motion.world
-        return controller, world, f"Controller.open(scene='sim', seed{', settings' * bool(extra)})"
-    from teachbot.agent.controller import SimMotion, _ensemble_for, sim_perception
-    from teachbot.knowledge.store import KnowledgeStore
-
-    store = KnowledgeStore(db_url)
-    try:
-        perception, world = sim_perception(seed=seed, gl_backend=gl, size=size)
-    except ValueError:
-        store.close()
-        raise
-    controller = Controller(store, perception, motion=SimMotion(world),
-                            appearance=_ensemble_for(perception, store, db_url))
-    controller._closers = [store.close, world.close]
-    return controller, world, "Controller(sim_perception(seed))"
+    controller = Controller.open(db_url, scene="sim", seed=seed,
+                                 gl_backend=settings.sim.gl_backend or None, settings=settings)
+    return controller, controller.motion.world, "Controller.open(scene='sim', seed, settings)"
 
 
 def watch_ports(controller: Any, log: list[Call], clock: Callable[[], float],

@@ -124,22 +124,8 @@ def answer(ctx: Session, command: Command) -> str | None:
         else:
             ctx.finish()
             return ctx.say("learning_given_up", ctx.desc_noun(desc))
-    ctx.store.set_place(
-        place,
-        type=desc.type,
-        colour=desc.colour,
-        shape=desc.shape,
-        container=container,
-        source="told",
-        speaker=ctx.speaker,
-    )
     ctx.finish()
-    return ctx.say(
-        "place_learned",
-        ctx.desc_noun(desc),
-        phrase=ctx.desc_phrase(desc),
-        where=place_words(ctx, ctx.store.place_chain(place)),
-    )
+    return _remember_told_place(ctx, desc, place, container)
 
 
 def _safe_container(ctx: Session, place: str | None, container: str | None) -> str | None:
@@ -183,15 +169,14 @@ def tell_place(ctx: Session, command: Command) -> str:
     container = _safe_container(
         ctx, place, command.target_place if desc.place and command.target_place else None
     )
-    ctx.store.set_place(
-        place,
-        type=desc.type,
-        colour=desc.colour,
-        shape=desc.shape,
-        container=container,
-        source="told",
-        speaker=ctx.speaker,
-    )
+    return _remember_told_place(ctx, desc, place, container)
+
+
+def _remember_told_place(ctx: Session, desc: ObjectDescription, place: str,
+                         container: str | None) -> str:
+    """Store what the person told ("told", never "seen") and say it back from the memory."""
+    ctx.store.set_place(place, type=desc.type, colour=desc.colour, shape=desc.shape,
+                        container=container, source="told", speaker=ctx.speaker)
     return ctx.say(
         "place_learned",
         ctx.desc_noun(desc),

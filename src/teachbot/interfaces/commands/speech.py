@@ -6,32 +6,18 @@ import argparse
 import json
 import sys
 import warnings
-from collections import defaultdict
 from pathlib import Path
 
 from teachbot.speech.asr import GrammarRecogniser
 from teachbot.speech.tts import SpeechUnavailable, read_wav, synthesise, write_wav
 
-# Lexicon kinds -> grammar slots of teachbot.speech.asr.COMMAND_TEMPLATES.
-_SLOTS = {
-    "verb": ("verb",),
-    "colour": ("colour",),
-    "thing": ("type", "shape"),
-    "place": ("place",),
-    "size": ("size",),
-    "answer": ("answer",),
-}
-
 
 def lexicon_words(lexicon: object | None = None, *, language: str = "en") -> dict[str, list[str]]:
     """The lexicon's surface forms as plain word lists per grammar slot."""
+    from teachbot.agent.voice import slot_words
     from teachbot.language import Lexicon
 
-    lexicon = lexicon or Lexicon()
-    by_kind: dict[str, list[str]] = defaultdict(list)
-    for form, _concept, kind in lexicon.forms(language):
-        by_kind[kind].append(form)
-    return {slot: [f for k in kinds for f in by_kind[k]] for slot, kinds in _SLOTS.items()}
+    return slot_words((lexicon or Lexicon()).forms(language))  # type: ignore[attr-defined]
 
 
 def lexicon_recogniser(*, min_confidence: float | None = None) -> GrammarRecogniser:

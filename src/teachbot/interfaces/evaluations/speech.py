@@ -141,13 +141,14 @@ def conversation_recogniser():
     return VoiceChannel(lambda: lexicon.forms("en"), lambda: "idle").recogniser()
 
 
-def grammar_commands(n: int = 200, split: str = "dev") -> list[str]:
-    """``n`` commands sampled from the conversation grammar (seeded by ``split``)."""
+def grammar_commands(n: int = 200, split: str = "dev", recogniser=None) -> list[str]:
+    """``n`` commands sampled from the conversation grammar (seeded by ``split``),
+    with only words the recogniser's dictionary knows."""
     from teachbot.agent.voice import CONVERSATION_TEMPLATES, slot_words
     from teachbot.language import Lexicon
     from teachbot.speech.sampling import sample_commands
 
-    recogniser = conversation_recogniser()
+    recogniser = recogniser or conversation_recogniser()
     words = {slot: recogniser.known_phrases(forms) if forms else []
              for slot, forms in slot_words(Lexicon().forms("en")).items()}
     return sample_commands(words, CONVERSATION_TEMPLATES, n, GRAMMAR_SEEDS[split])
@@ -271,9 +272,9 @@ def _handle_grammar(args: argparse.Namespace) -> int:
         print("teachbot evaluate speech: --n must be >= 1", file=sys.stderr)
         return 2
     split = "heldout" if args.set == "grammar-heldout" else "dev"
-    commands = grammar_commands(args.n, split)
-    voices = [(args.voice, args.rate)] if args.voice else list(ROUND_TRIP_VOICES)
     recogniser = conversation_recogniser()
+    commands = grammar_commands(args.n, split, recogniser)
+    voices = [(args.voice, args.rate)] if args.voice else list(ROUND_TRIP_VOICES)
     table = []
     for voice, rate in voices:
         try:
