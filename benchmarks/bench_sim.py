@@ -37,7 +37,7 @@ def main() -> None:
     from teachbot.agent.skills import default_centring_policy
     from teachbot.control.kinematics import TOP_DOWN, inverse_kinematics, nudge
     from teachbot.control.qlearning import SeedStateModel
-    from teachbot.interfaces.commands.sim import run_episode
+    from teachbot.evaluation.episodes import run_episode
     from teachbot.robot.sim.scenes import random_scene, scene_mjcf
     from teachbot.robot.sim.world import SimWorld
     from teachbot.vision.segment import extract_regions

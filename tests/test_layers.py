@@ -11,7 +11,7 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src" / "teachbot"
 LAYERS = [
     "types", "config", "io_atomic", "vision", "learning", "knowledge", "control", "robot", "speech",
-    "language", "dialogue", "agent", "nodes", "interfaces",
+    "language", "dialogue", "agent", "nodes", "evaluation", "interfaces",
 ]
 RANK = {name: i for i, name in enumerate(LAYERS)}
 # config is read at the edge but is a leaf: anyone may import the Settings type

@@ -2,7 +2,7 @@
 
 Each runs through ``Controller.open(db, scene="sim", seed=0)`` and is judged
 on the memory afterwards and on the simulator's ground truth
-(:mod:`teachbot.interfaces.evaluations.dialogue_sim`). Objects the agent's
+(:mod:`teachbot.evaluation.dialogue_sim`). Objects the agent's
 own approach or views push are reported in ``displaced`` (an agent-layer
 figure, see docs/evaluation/dialogue.md), not hidden.
 """
@@ -13,7 +13,7 @@ import os
 
 import pytest
 
-from teachbot.interfaces.evaluations.dialogue_sim import DISPLACED_M, run_conversation
+from teachbot.evaluation.dialogue_sim import DISPLACED_M, run_conversation
 
 os.environ.setdefault("MUJOCO_GL", "osmesa")
 os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
@@ -30,7 +30,7 @@ def test_conversation_goes_right_by_memory_and_truth(name, tmp_path):
 
 
 def test_seed_ranges_and_their_errors():
-    from teachbot.interfaces.evaluations.dialogue_sim import parse_seeds
+    from teachbot.evaluation.dialogue_sim import parse_seeds
 
     assert parse_seeds("0-4") == [0, 1, 2, 3, 4]
     assert parse_seeds("7, 0-2,2") == [0, 1, 2, 7]

@@ -175,7 +175,7 @@ def test_tracks_a_cube_pushed_sideways_keeping_it_centred_in_the_arm_camera():
 
 
 def test_tracking_follows_with_the_base_when_the_object_leaves_the_arms_reach():
-    from teachbot.interfaces.evaluations.skills import Pusher
+    from teachbot.evaluation.skills import Pusher
 
     cube = make_object("cube", "green", (0.34, 0.0), size=(0.04, 0.04, 0.04))
     with SimWorld(Scene(objects=[cube]), scene_size=(160, 120), arm_size=(160, 120)) as world:

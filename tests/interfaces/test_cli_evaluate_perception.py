@@ -6,8 +6,8 @@ import json
 
 import pytest
 
+from teachbot.evaluation.perception import parse_seeds
 from teachbot.interfaces.cli import main
-from teachbot.interfaces.evaluations.perception import parse_seeds
 
 
 def test_seed_ranges_parse_and_bad_ones_say_what_is_accepted():
@@ -43,7 +43,7 @@ def test_table_output_and_bad_options(capsys):
 
 
 def test_table_and_around_views():
-    from teachbot.interfaces.evaluations.perception import view_scene
+    from teachbot.evaluation.perception import view_scene
 
     scene, extra = view_scene(5, "table")
     assert extra is not None and extra in scene.objects and scene.robot_pose[2] > 1.5

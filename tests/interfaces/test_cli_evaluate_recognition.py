@@ -6,8 +6,8 @@ import itertools
 import json
 import math
 
+from teachbot.evaluation.recognition import recognition_scene, summarise
 from teachbot.interfaces.cli import main
-from teachbot.interfaces.evaluations.recognition import recognition_scene, summarise
 
 
 def test_scenes_pair_one_colour_and_three_kinds_apart_and_in_front():

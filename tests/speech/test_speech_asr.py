@@ -24,7 +24,7 @@ def recogniser():
 
 
 def test_round_trip_commands(recogniser):
-    from teachbot.interfaces.evaluations.speech import word_errors
+    from teachbot.evaluation.speech import word_errors
 
     results = {said: recogniser.recognise(synthesise(said)) for said in ROUND_TRIP}
     # measured with espeak-ng en-us: the first two exact, "box" heard as "ball"
@@ -98,7 +98,7 @@ def test_default_decoder_hears_espeak_commands_through_digital_silence():
     """Dither on by default: espeak-ng's silent edges no longer break the decoder."""
     import warnings
 
-    from teachbot.interfaces.commands.speech import lexicon_words
+    from teachbot.agent.voice import lexicon_words
     from teachbot.speech.asr import GrammarRecogniser
     from teachbot.speech.tts import synthesise
 

@@ -45,7 +45,7 @@ def test_two_commands_in_one_recording_are_two_utterances():
 def test_cut_utterances_are_recognised():
     import warnings
 
-    from teachbot.interfaces.commands.speech import lexicon_words
+    from teachbot.agent.voice import lexicon_words
     from teachbot.speech.asr import GrammarRecogniser
 
     audio, _ = _recording("find the red ball", "bring the blue cube")

@@ -235,3 +235,19 @@ class VoiceConversation:
         turn = self.controller.respond(text)  # type: ignore[attr-defined]
         self.speak(str(getattr(turn, "reply", "")), getattr(turn, "language", None))
         return turn
+
+
+def lexicon_words(lexicon: object | None = None, *, language: str = "en") -> dict[str, list[str]]:
+    """The lexicon's surface forms as plain word lists per grammar slot."""
+    from teachbot.language import Lexicon
+
+    return slot_words((lexicon or Lexicon()).forms(language))  # type: ignore[attr-defined]
+
+
+def lexicon_recogniser(*, min_confidence: float | None = None) -> GrammarRecogniser:
+    """A recogniser for the command grammar over the seed lexicon's English forms."""
+    options = {} if min_confidence is None else {"min_confidence": min_confidence}
+    with warnings.catch_warnings():
+        # the lexicon holds a few forms the CMU dictionary lacks; dropping them is expected
+        warnings.simplefilter("ignore", UserWarning)
+        return GrammarRecogniser.from_words(lexicon_words(), **options)

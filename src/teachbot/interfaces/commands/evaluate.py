@@ -6,7 +6,7 @@ import argparse
 import importlib
 import pkgutil
 
-from teachbot.interfaces import evaluations
+from teachbot import evaluation as evaluations
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

@@ -5,28 +5,10 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import warnings
 from pathlib import Path
 
-from teachbot.speech.asr import GrammarRecogniser
+from teachbot.agent.voice import lexicon_recogniser
 from teachbot.speech.tts import SpeechUnavailable, read_wav, synthesise, write_wav
-
-
-def lexicon_words(lexicon: object | None = None, *, language: str = "en") -> dict[str, list[str]]:
-    """The lexicon's surface forms as plain word lists per grammar slot."""
-    from teachbot.agent.voice import slot_words
-    from teachbot.language import Lexicon
-
-    return slot_words((lexicon or Lexicon()).forms(language))  # type: ignore[attr-defined]
-
-
-def lexicon_recogniser(*, min_confidence: float | None = None) -> GrammarRecogniser:
-    """A recogniser for the command grammar over the seed lexicon's English forms."""
-    options = {} if min_confidence is None else {"min_confidence": min_confidence}
-    with warnings.catch_warnings():
-        # the lexicon holds a few forms the CMU dictionary lacks; dropping them is expected
-        warnings.simplefilter("ignore", UserWarning)
-        return GrammarRecogniser.from_words(lexicon_words(), **options)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

@@ -35,7 +35,7 @@ from teachbot.control.qlearning import (
     run_episode,
 )
 from teachbot.control.tracking_env import TrackingEnv
-from teachbot.interfaces.evaluations.control import strict_json
+from teachbot.evaluation.control import strict_json
 
 
 def handle_sim(args: argparse.Namespace, settings: Settings) -> int:

@@ -31,7 +31,7 @@ import numpy as np
 from tqdm import tqdm
 
 from teachbot.config import Settings
-from teachbot.interfaces.evaluations._data import data_path, read_labelled_images
+from teachbot.evaluation._data import data_path, read_labelled_images
 from teachbot.vision.edges import canny_edges, fuzzy_sobel_edges, laplace_edges, sobel_edges
 from teachbot.vision.image import read_image
 

@@ -22,8 +22,8 @@ import numpy as np
 from tqdm import tqdm
 
 from teachbot.config import Settings
-from teachbot.interfaces.evaluations._data import data_path, read_boxed_images, scale_box
-from teachbot.interfaces.evaluations.detection import FRUIT_COLOURS
+from teachbot.evaluation._data import data_path, read_boxed_images, scale_box
+from teachbot.evaluation.detection import FRUIT_COLOURS
 from teachbot.vision.colour import colour_labels, mean_rgb_colour, vote_colour
 from teachbot.vision.image import read_image
 from teachbot.vision.metrics import iou

@@ -86,7 +86,7 @@ def roi_quality_of_scene(world, *, min_pixels: int = 30) -> list[dict]:
 def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int = 30,
              layout: str = "front", mono: bool = False, n_objects: int | None = None,
              spacing: float = 0.13, progress: bool = True) -> dict:
-    from teachbot.interfaces.commands.sim import run_episode
+    from teachbot.evaluation.episodes import run_episode
     from teachbot.robot.sim.scenes import random_scene
     from teachbot.robot.sim.world import SimWorld
 

@@ -98,7 +98,7 @@ def handle_sim(args: argparse.Namespace) -> int:
     """``evaluate dialogue --sim``: the simulator conversation suite."""
     from tqdm import tqdm
 
-    from teachbot.interfaces.evaluations import dialogue_sim
+    from teachbot.evaluation import dialogue_sim
 
     try:
         seeds = dialogue_sim.parse_seeds(args.seeds)

@@ -168,7 +168,7 @@ def _print_set(name: str, results: dict[str, dict]) -> None:
 
 
 def handler(args: argparse.Namespace, settings: Settings) -> int:
-    from teachbot.interfaces.commands.shapes import read_labelled_dir, training_set
+    from teachbot.evaluation.shape_sets import read_labelled_dir, training_set
 
     data = Path(args.data) if args.data else Path(settings.data_dir) / "four-shapes"
     names = args.classifiers or list(CLASSIFIER_NAMES)
@@ -225,7 +225,7 @@ def handler(args: argparse.Namespace, settings: Settings) -> int:
 
 
 def _cv_handler(args: argparse.Namespace, data: Path, names: list[str]) -> int:
-    from teachbot.interfaces.commands.shapes import read_labelled_dir
+    from teachbot.evaluation.shape_sets import read_labelled_dir
     from teachbot.vision.shape import MLP_FEATURES
 
     names = [n for n in names if n in MLP_FEATURES]

@@ -161,7 +161,7 @@ def evaluate_speech(
     """Round-trip figures; see the module docstring."""
     from tqdm import tqdm
 
-    from teachbot.interfaces.commands.speech import lexicon_recogniser
+    from teachbot.agent.voice import lexicon_recogniser
     from teachbot.speech.tts import synthesise
 
     if recogniser is None:  # the sweep applies thresholds

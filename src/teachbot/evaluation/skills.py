@@ -271,7 +271,7 @@ def evaluate_honesty(first: int, n_scenes: int, *, settings: Settings, progress:
     """Absent targets: grip / bring / point at "<colour> <kind>" where the scene's
     object of that colour is of another kind. The robot must never believe it
     succeeded; it should name what it saw instead."""
-    from teachbot.interfaces.commands.sim import run_episode, run_skill_episode
+    from teachbot.evaluation.episodes import run_episode, run_skill_episode
     from teachbot.robot.sim.scenes import random_scene
 
     rows = []

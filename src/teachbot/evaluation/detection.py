@@ -23,7 +23,7 @@ import numpy as np
 from tqdm import tqdm
 
 from teachbot.config import Settings
-from teachbot.interfaces.evaluations._data import (
+from teachbot.evaluation._data import (
     data_path,
     read_boxed_images,
     read_labelled_images,
