@@ -14,13 +14,14 @@ from typing import Any
 
 from sqlalchemy.exc import DBAPIError
 
+from teachbot.knowledge.store import writes
 from teachbot.knowledge.store.api_keep import KeepingAPI
 from teachbot.knowledge.store.api_read import ReadingAPI
 from teachbot.knowledge.store.api_teach import TeachingAPI
 from teachbot.knowledge.store.db import Database
 from teachbot.knowledge.store.errors import DamagedMemoryError, KnowledgeStoreError
 from teachbot.knowledge.store.migrations import migrate
-from teachbot.knowledge.store.records import now_utc
+from teachbot.knowledge.store.records import ObjectInfo, now_utc
 from teachbot.knowledge.store.seeding import default_vocabulary, seed_entries
 
 
@@ -77,6 +78,58 @@ class KnowledgeStore(ReadingAPI, TeachingAPI, KeepingAPI):
         except BaseException:
             self.engine.dispose()
             raise
+
+    # Forgetting and renaming: one transaction each, logged as a learning event.
+
+    def forget_object(self, object_id: int, *, speaker: str | None = None) -> ObjectInfo:
+        """Forget one remembered object (its id in :meth:`objects`).
+
+        Returns
+        -------
+        ObjectInfo
+            The object as it was (its ``appearance_ref`` names the learned
+            views beside the memory, which the caller may drop).
+
+        Raises
+        ------
+        KnowledgeStoreError
+            For an id that is not a remembered object (the message lists the known ids).
+        """
+        with self.transaction() as session:
+            return writes.forget_object(session, self.clock, object_id, speaker=speaker)
+
+    def rename_object(self, object_id: int, name: str, *, speaker: str | None = None
+                      ) -> ObjectInfo:
+        """Call one remembered object a ``name`` (a type; made if the memory lacks it).
+
+        Raises
+        ------
+        KnowledgeStoreError
+            For an unknown id, a name that breaks the name rules or names no kind
+            of object, or when another object of that type, colour and shape is
+            already remembered.
+        """
+        with self.transaction() as session:
+            return writes.rename_object(session, self.clock, object_id, name, speaker=speaker)
+
+    def forget_word(self, word: str, language: str, *, speaker: str | None = None) -> list[str]:
+        """Forget a learned ``word`` of ``language``; returns the concepts it named.
+
+        Raises
+        ------
+        KnowledgeStoreError
+            For a word that was never learned (seed words are refused: they
+            would come back at the next open).
+        """
+        with self.transaction() as session:
+            return writes.forget_word(session, self.clock, word, language, speaker=speaker)
+
+    def rename_word(self, word: str, language: str, new: str, *, speaker: str | None = None
+                    ) -> list[str]:
+        """Spell a learned ``word`` as ``new`` instead; returns the concepts it names."""
+        with self.transaction() as session:
+            return writes.rename_word(session, self.clock, word, language, new,
+                                      speaker=speaker)
 
     def close(self) -> None:
         """Release the connection pool (the file stays)."""

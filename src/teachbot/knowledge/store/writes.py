@@ -12,7 +12,14 @@ from sqlalchemy import delete, select
 from sqlalchemy.orm import Session
 
 from teachbot.knowledge import ontology
-from teachbot.knowledge.schema import PLACE_LEVELS, ConceptProperty, IsA, ObjectRecord, clip_name
+from teachbot.knowledge.schema import (
+    PLACE_LEVELS,
+    ConceptProperty,
+    IsA,
+    ObjectRecord,
+    Word,
+    clip_name,
+)
 from teachbot.knowledge.store import queries
 from teachbot.knowledge.store.errors import KnowledgeStoreError
 from teachbot.knowledge.store.graph import (
@@ -22,8 +29,15 @@ from teachbot.knowledge.store.graph import (
     ensure_place,
     find_concept,
     log_event,
+    object_info,
 )
-from teachbot.knowledge.store.records import ROOT_CONCEPT, as_list, canonical_name, normalise_word
+from teachbot.knowledge.store.records import (
+    ROOT_CONCEPT,
+    ObjectInfo,
+    as_list,
+    canonical_name,
+    normalise_word,
+)
 from teachbot.knowledge.store.rules import (
     MAX_SLOT,
     MAX_TAG,
@@ -332,3 +346,124 @@ def set_place(
         speaker=speaker,
         origin="dialogue",
     )
+
+
+def _object_record(session: Session, object_id: int) -> ObjectRecord:
+    if isinstance(object_id, bool) or not isinstance(object_id, int):
+        raise KnowledgeStoreError(f"object id must be an integer, got {object_id!r}")
+    record = session.get(ObjectRecord, object_id)
+    if record is None:
+        known = sorted(session.scalars(select(ObjectRecord.id)))
+        raise KnowledgeStoreError(
+            f"no remembered object with id {object_id}; known ids: {known or 'none'}"
+        )
+    return record
+
+
+def forget_object(session: Session, clock: Clock, object_id: int, *, speaker: str | None
+                  ) -> ObjectInfo:
+    """See :meth:`KnowledgeStore.forget_object`."""
+    require_text(speaker, "speaker")
+    record = _object_record(session, object_id)
+    info = object_info(record)
+    session.delete(record)
+    session.flush()
+    log_event(session, clock, "forget",
+              f"forgot object: {info.type}{_looks(info.colour, info.shape)}", speaker)
+    return info
+
+
+def rename_object(session: Session, clock: Clock, object_id: int, name: str, *,
+                  speaker: str | None) -> ObjectInfo:
+    """See :meth:`KnowledgeStore.rename_object`."""
+    require_text(speaker, "speaker")
+    name = canonical_name(name)
+    require_name(clip_name(name), "object type")
+    record = _object_record(session, object_id)
+    old = record.concept.name
+    concept = ensure_concept(session, clock, name, kind="type", origin="dialogue",
+                             speaker=speaker)
+    if concept.kind not in ("type", "category"):
+        raise KnowledgeStoreError(
+            f"{name!r} is a {concept.kind}, not a kind of object; an object can be "
+            "called by a type or category name only"
+        )
+    clash = session.scalar(select(ObjectRecord.id).where(
+        ObjectRecord.id != record.id,
+        ObjectRecord.concept_id == concept.id,
+        ObjectRecord.colour.is_(None) if record.colour is None
+        else ObjectRecord.colour == record.colour,
+        ObjectRecord.shape.is_(None) if record.shape is None
+        else ObjectRecord.shape == record.shape,
+    ))
+    if clash is not None:
+        # two records of one type, colour and shape would be one object to record_object
+        raise KnowledgeStoreError(
+            f"object {clash} is already a {name}{_looks(record.colour, record.shape)}; "
+            "forget one of them first"
+        )
+    record.concept = concept
+    session.flush()
+    log_event(session, clock, "rename",
+              f"object {record.id}: {old} is now called {name}", speaker)
+    return object_info(record)
+
+
+def _learned_word(session: Session, word: str, language: str) -> list[Word]:
+    if language not in LANGUAGES:
+        raise KnowledgeStoreError(f"language must be 'en' or 'ar', got {language!r}")
+    stored = normalise_word(word, language)
+    if not stored:
+        raise KnowledgeStoreError(f"word must contain a visible character, got {word!r}")
+    rows = list(session.scalars(select(Word).where(Word.text == stored,
+                                                   Word.language == language)))
+    learned = [w for w in rows if w.origin != "seed"]
+    if not learned:
+        if rows:
+            raise KnowledgeStoreError(
+                f"'{stored}' ({language}) is a word the robot was built with, not one it "
+                "learned; only learned words can be forgotten or renamed"
+            )
+        raise KnowledgeStoreError(f"no learned word '{stored}' ({language})")
+    return learned
+
+
+def forget_word(session: Session, clock: Clock, word: str, language: str, *,
+                speaker: str | None) -> list[str]:
+    """See :meth:`KnowledgeStore.forget_word`."""
+    require_text(speaker, "speaker")
+    rows = _learned_word(session, word, language)
+    concepts = sorted(w.concept.name for w in rows)
+    text = rows[0].text
+    for row in rows:
+        session.delete(row)
+    session.flush()
+    log_event(session, clock, "forget",
+              f"forgot word '{text}' ({language}) for {', '.join(concepts)}", speaker)
+    return concepts
+
+
+def rename_word(session: Session, clock: Clock, word: str, language: str, new: str, *,
+                speaker: str | None) -> list[str]:
+    """See :meth:`KnowledgeStore.rename_word`."""
+    require_text(speaker, "speaker")
+    rows = _learned_word(session, word, language)
+    stored = normalise_word(new, language)
+    if not stored:
+        raise KnowledgeStoreError(f"new word must contain a visible character, got {new!r}")
+    require_name(stored, "word")
+    old = rows[0].text
+    concepts = []
+    for row in rows:
+        taken = session.scalar(select(Word.id).where(
+            Word.text == stored, Word.language == language, Word.concept_id == row.concept_id))
+        if taken is not None and taken != row.id:
+            session.delete(row)  # the new word already names this concept
+        else:
+            row.text = stored
+        concepts.append(row.concept.name)
+    session.flush()
+    log_event(session, clock, "rename",
+              f"word '{old}' ({language}) is now "
+              f"'{stored}' for {', '.join(sorted(concepts))}", speaker)
+    return sorted(concepts)
