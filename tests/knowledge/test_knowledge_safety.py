@@ -502,3 +502,55 @@ def test_salvage_does_not_bring_back_deleted_rows(tmp_path):
     KnowledgeStore.salvage_export(f"sqlite:///{path}", tmp_path / "s.json")
     salvaged = json.loads((tmp_path / "s.json").read_text(encoding="utf-8"))["objects"]
     assert not [o for o in salvaged if o["colour"] != "kept"]
+
+
+@pytest.mark.parametrize("where", [0.3, 0.6])
+def test_whatever_salvage_saves_imports_into_a_new_memory(tmp_path, where):
+    # a garbled page can decode as rows with null names or unknown kinds; the
+    # salvage drops those, so its export always imports (found flaky in the CLI test)
+    path = tmp_path / "m.db"
+    with KnowledgeStore(f"sqlite:///{path}") as store:
+        for i in range(300):
+            store.record_object(type="ball", colour="red" if i % 2 else "blue")
+            if i % 30 == 0:
+                store.add_word(f"glorp{i // 30}", "en", "ball")
+    size = path.stat().st_size
+    with path.open("r+b") as handle:
+        for step in range(3):  # three spots of damage around the chosen place
+            handle.seek(int(size * where) // 4096 * 4096 + 100 + step * 1500)
+            handle.write(bytes((i * 37 + step) % 256 for i in range(200)))
+    out = tmp_path / "saved.json"
+    report = KnowledgeStore.salvage_export(f"sqlite:///{path}", out)
+    saved = json.loads(out.read_text(encoding="utf-8"))
+    with KnowledgeStore(f"sqlite:///{tmp_path / 'new.db'}") as fresh:
+        fresh.import_json(out)
+        assert len(fresh.export_data()["objects"]) == len(saved["objects"])
+    assert set(report) >= {"read", "dropped"}
+
+
+def test_salvage_drops_rows_a_garbled_page_decoded_wrongly():
+    from teachbot.knowledge.store import salvage
+
+    def concept(name, kind="type", parents=(), words=()):
+        return {"name": name, "kind": kind, "origin": "seed", "created_at": None,
+                "created_by": None, "parents": list(parents), "properties": [],
+                "words": list(words)}
+
+    word = {"text": "glorp", "language": "en", "form": "synonym", "is_synonym": True,
+            "origin": "dialogue", "learned_at": None, "learned_from": None}
+    data = {"concepts": [concept("ball", words=[word, {**word, "text": None}]),
+                         concept(None), concept("gizmo", kind="klingon"),
+                         concept("toy", parents=["gizmo", "ball"])],
+            "places": [{"name": "shelf", "level": "spot", "origin": "seed", "parent": "lost"}],
+            "objects": [{"id": 1, "type": "ball", "colour": "red", "place": "shelf",
+                         "place_source": "told", "place_at": None},
+                        {"id": 2, "type": "gizmo", "colour": "red", "place": None,
+                         "place_source": None, "place_at": None}],
+            "events": [], "policies": []}
+    report = salvage.SalvageReport()
+    kept = salvage._well_formed(data, report)
+    assert [c["name"] for c in kept["concepts"]] == ["ball", "toy"]
+    assert [w["text"] for w in kept["concepts"][0]["words"]] == ["glorp"]
+    assert kept["concepts"][1]["parents"] == ["ball"]
+    assert [o["id"] for o in kept["objects"]] == [1] and kept["places"][0]["parent"] is None
+    assert report.dropped == {"words": 1, "concepts": 2, "objects": 1}

@@ -21,10 +21,13 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+import msgspec
+
 from teachbot.knowledge.schema import SCHEMA_VERSION
 from teachbot.knowledge.store import pages
 from teachbot.knowledge.store.errors import KnowledgeStoreError
 from teachbot.knowledge.store.records import EXPORT_FORMAT
+from teachbot.knowledge.store.validation import SECTIONS, PropertyIn, WordIn
 
 #: How far past the last readable rowid a scan looks for more rows.
 ROWID_PROBE = 5000
@@ -161,7 +164,48 @@ def read_damaged(path: Path) -> tuple[dict[str, Any], SalvageReport]:
         data = _assemble(con, tables, report, _LeafScan(con, path, tables))
     finally:
         con.close()
-    return data, report
+    return _well_formed(data, report), report
+
+
+def _fits(record: Any, cls: type[msgspec.Struct]) -> bool:
+    try:
+        msgspec.convert(record, cls)
+    except (msgspec.ValidationError, TypeError):
+        return False
+    return True
+
+
+def _well_formed(data: dict[str, Any], report: SalvageReport) -> dict[str, Any]:
+    """``data`` without the records a damaged page garbled (a null name, a kind
+    the store does not know), so the export imports: rows decoded from a bad
+    leaf page can be readable yet wrong. Links to a dropped record go too."""
+    for concept in data["concepts"]:
+        for key, cls, table in (("words", WordIn, "words"),
+                                ("properties", PropertyIn, "concept_properties")):
+            good = [r for r in concept[key] if _fits(r, cls)]
+            for _ in range(len(concept[key]) - len(good)):
+                _drop(report, table)
+            concept[key] = good
+    for section, cls in SECTIONS.items():
+        good = [r for r in data[section] if _fits(r, cls)]
+        for _ in range(len(data[section]) - len(good)):
+            _drop(report, section)
+        data[section] = good
+    names = {c["name"] for c in data["concepts"]}
+    for concept in data["concepts"]:
+        concept["parents"] = [p for p in concept["parents"] if p in names]
+    kept = [o for o in data["objects"] if o["type"] in names]
+    for _ in range(len(data["objects"]) - len(kept)):
+        _drop(report, "objects")
+    data["objects"] = kept
+    places = {p["name"] for p in data["places"]}
+    for place in data["places"]:
+        if place["parent"] not in places:
+            place["parent"] = None
+    for obj in data["objects"]:
+        if obj["place"] not in places:
+            obj["place"] = obj["place_source"] = obj["place_at"] = None
+    return data
 
 
 def _read(leaves, con, tables, table, columns, report) -> list[tuple]:
