@@ -68,6 +68,7 @@ from sklearn.base import clone
 from teachbot.learning.metrics import UNKNOWN_THRESHOLD
 from teachbot.learning.mlp import RpropMLP
 from teachbot.learning.novelty import NoveltyModel, NoveltyParams
+from teachbot.learning.shape3d import shape3d_features
 from teachbot.learning.silhouette import silhouette_features
 from teachbot.types import RoiPic
 from teachbot.vision.features import EXTRACTORS
@@ -75,9 +76,10 @@ from teachbot.vision.features import EXTRACTORS
 UNKNOWN = "unknown"
 STATE_VERSION = 1
 VOTES = ("mean", "eq1")
-#: The project's feature extractors plus the learning layer's own silhouette.
+#: The project's feature extractors plus the learning layer's own silhouette and
+#: 3-D shape (from a :class:`~teachbot.learning.shape3d.DepthRoi`'s points).
 DEFAULT_EXTRACTORS: dict[str, Callable[[RoiPic], np.ndarray]] = {
-    **EXTRACTORS, "silhouette": silhouette_features,
+    **EXTRACTORS, "silhouette": silhouette_features, "shape3d": shape3d_features,
 }
 OUTPUTS = ("normalised", "raw")
 
@@ -89,6 +91,7 @@ LEARNER_TYPES = {
     "keypoint_orb": "keypoint hash (ORB)",
     "zernike": "neuro-Zernike shape",
     "silhouette": "silhouette size & shape",
+    "shape3d": "3-D shape from depth",
 }
 
 
@@ -123,6 +126,7 @@ def seed_learners(
     keypoint_feature: str = "keypoint_orb",
     zernike: int = 0,
     silhouette: int = 0,
+    shape3d: int = 0,
     weights: Mapping[str, float] | None = None,
     random_state: int = 0,
     error_per: str = "sample",
@@ -137,6 +141,9 @@ def seed_learners(
     silhouette : int
         Extra learners over :func:`~teachbot.learning.silhouette.silhouette_features`
         (not in the seed; for crops of a known scale; default none).
+    shape3d : int
+        Extra learners over :func:`~teachbot.learning.shape3d.shape3d_features`
+        (not in the seed; for views with depth points; default none).
     weights : mapping, optional
         ``g`` per feature type (default 1 for all).
     random_state : int
@@ -150,7 +157,7 @@ def seed_learners(
         Passed to every :class:`RpropMLP`.
     """
     weights = dict(weights or {})
-    used = {"colour_texture", "tiny_pic", keypoint_feature, "zernike", "silhouette"}
+    used = {"colour_texture", "tiny_pic", keypoint_feature, "zernike", "silhouette", "shape3d"}
     if set(weights) - used:
         raise ValueError(f"weights given for {sorted(set(weights) - used)}; the learners use "
                          f"{sorted(used)}")
@@ -161,6 +168,7 @@ def seed_learners(
         (keypoint_feature, keypoint),
         ("zernike", zernike),
         ("silhouette", silhouette),
+        ("shape3d", shape3d),
     ):
         for k in range(count):
             seed = random_state + len(specs)
