@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from teachbot.agent.cancel import CANCELLED, Cancelled, CancelToken, active, watching
 from teachbot.config import Settings
 from teachbot.dialogue.manager import DialogueManager, Turn
 from teachbot.dialogue.ports import (
@@ -265,6 +266,11 @@ class SimMotion:
         self.home = tuple(home) if home is not None else tuple(world.base_pose())
         self.holding: SeenObject | None = None
         self.outcomes: list[dict] = []
+        # a stop from another thread ends a running skill at its next control tick (a
+        # robot without a clock hook is stopped between the skill's phases only)
+        listeners = getattr(world, "listeners", None)
+        if isinstance(listeners, list):
+            listeners.append(_check_active_token)
 
     def _track_policy(self) -> Any:
         taught = self.taught_policy() if self.taught_policy is not None else None
@@ -286,10 +292,14 @@ class SimMotion:
         return ActionResult(name, ok, None if ok else (outcome.failure_cause or "failed"), target)
 
     def _go_home(self, *, rest_arm: bool = True) -> None:
-        """Back to the home pose; a failed drive home is recorded, not raised."""
+        """Back to the home pose; a failed drive home is recorded, not raised.
+        After a stop the robot stays where it stopped."""
         from teachbot.agent.skills.motion import drive_to_pose, go_home
         from teachbot.agent.skills.run import SkillFailure
 
+        token = active()
+        if token is not None and token.is_set():
+            return
         obstacles = self.outcomes[-1].get("obstacles", []) if self.outcomes else []
         try:
             if rest_arm:
@@ -298,6 +308,9 @@ class SimMotion:
                 drive_to_pose(self.world, self.home, self.params.grip.base, obstacles=obstacles)
         except (SkillFailure, ValueError) as exc:
             self.outcomes.append({"skill": "home", "success": False, "failure_cause": str(exc)})
+        except Cancelled:
+            self.world.stop()
+            self.outcomes.append({"skill": "home", "success": False, "failure_cause": CANCELLED})
 
     def _grip_skill(self, name: str, verb: str, obj: SeenObject, place: str | None = None
                     ) -> ActionResult:
@@ -410,6 +423,14 @@ class SimMotion:
         self.world.stop()
 
 
+def _check_active_token(_world: Any) -> None:
+    """World listener: raise :class:`Cancelled` when the skill running on this
+    thread (inside :meth:`Controller.respond`) was asked to stop."""
+    token = active()
+    if token is not None:
+        token.check()
+
+
 #: The memory's name of the centring Q-table a person teaches (train-tracking, the demo).
 TRACKING_POLICY = "tracking"
 
@@ -492,6 +513,9 @@ class Controller:
         self.motion = motion if motion is not None else NoMotion()
         self.appearance = appearance if appearance is not None else SignatureAppearance()
         self._closers: list[Callable[[], None]] = []
+        #: Cancelled by :meth:`cancel` (any thread): the running skill stops.
+        self.cancel_token = CancelToken()
+        self.last_turn: Turn | None = None
         options: dict[str, Any] = {"timeout_s": timeout_s}
         if clock is not None:
             options["clock"] = clock
@@ -631,8 +655,25 @@ class Controller:
         return out
 
     def respond(self, text: str) -> Turn:
-        """Answer one utterance (see :meth:`DialogueManager.respond`)."""
-        return self.dialogue.respond(text)
+        """Answer one utterance (see :meth:`DialogueManager.respond`).
+
+        A :meth:`cancel` while the turn's skill runs stops the robot at the
+        next control tick; the action's cause is then ``"cancelled"``."""
+        self.cancel_token.clear()
+        with watching(self.cancel_token):
+            turn = self.dialogue.respond(text)
+        self.last_turn = turn
+        return turn
+
+    def cancel(self, reason: str = "stop") -> None:
+        """Stop the skill running now (if any), from any thread; returns at once."""
+        self.cancel_token.cancel(reason)
+
+    def stop(self, reason: str = "stop") -> ActionResult:
+        """On the robot's thread, between turns: stop the wheels and hold the arm."""
+        self.motion.stop()
+        return ActionResult("stop", True, reason, None,
+                            imagined=getattr(self.motion, "world", None) is None)
 
     def greeting(self) -> str:
         return self.dialogue.greeting()

@@ -266,6 +266,10 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "ar": "كنت س{where} (مشهد متخيل).",
     },
     "drove": {"en": "Done ({where}).", "ar": "تم ({where})."},
+    "cause_cancelled": {
+        "en": "I stopped, as you asked, before I could {verb} {it}.",
+        "ar": "توقفت كما طلبت قبل أن {verb}.",
+    },
     "cause_not_holding": {"en": "I am not holding anything.", "ar": "لا أمسك أي شيء."},
     "cause_unreachable": {
         "en": "I see {phrase} but I cannot reach {it}.",

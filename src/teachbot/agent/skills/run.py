@@ -4,10 +4,12 @@ functions over a skill context."""
 
 from __future__ import annotations
 
+import contextlib
 import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
+from teachbot.agent.cancel import CANCELLED, Cancelled, check_cancelled
 from teachbot.robot.base import Robot
 
 
@@ -57,12 +59,16 @@ def run_phases(ctx: Any, phases: Sequence[Phase], *, finally_: Callable[[Any], N
     """Run ``phases`` in order over ``ctx`` (which has ``run`` and ``outcome``).
 
     A :class:`SkillFailure` ends the run with its cause; a ValueError of an IK
-    or vision step ends it with ``"error: ..."``. ``finally_`` runs last in
-    every case (stowing the arm, summarising). Returns ``ctx.outcome``.
+    or vision step ends it with ``"error: ..."``. A cancelled token
+    (:mod:`teachbot.agent.cancel`, checked before each phase, or raised from the
+    robot's clock) ends it with ``"cancelled"``; then ``finally_`` may not move
+    the robot (its first tick raises again and is swallowed). ``finally_`` runs
+    last in every case (stowing the arm, summarising). Returns ``ctx.outcome``.
     """
     run: SkillRun = ctx.run
     try:
         for name, do, when in phases:
+            check_cancelled()
             if when is not None and not when(ctx):
                 continue
             run.phase(name)
@@ -71,11 +77,14 @@ def run_phases(ctx: Any, phases: Sequence[Phase], *, finally_: Callable[[Any], N
             run.phase("done")
     except SkillFailure as failure:
         run.fail(failure.cause)
+    except Cancelled:
+        run.fail(CANCELLED)
     except ValueError as exc:
         run.fail(f"error: {exc}")
     finally:
         if finally_ is not None:
-            finally_(ctx)
+            with contextlib.suppress(Cancelled):
+                finally_(ctx)
         run.record_times()
     return ctx.outcome
 
