@@ -6,26 +6,23 @@ import argparse
 import json
 import os
 import sys
-from collections.abc import Iterator
 from pathlib import Path
-
-import cv2
-import numpy as np
-from tqdm import tqdm
+from typing import TYPE_CHECKING
 
 from teachbot.config import Settings
-from teachbot.types import Region
-from teachbot.vision.colour import COLOUR_NAMES
-from teachbot.vision.draw import annotate
-from teachbot.vision.enhance import median_denoise
-from teachbot.vision.image import read_image_scaled
-from teachbot.vision.segment import extract_regions
+from teachbot.interfaces.lazy import LazyChoices
 
-#: Photos with a longer side beyond this are shrunk for detection (a 24-megapixel
-#: photo is 6000 px wide); boxes are reported in the photo's own pixels.
-DETECT_MAX_SIDE = 2048
-IMAGE_SUFFIXES = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm", ".pgm"}
-VIDEO_SUFFIXES = {".mp4", ".avi", ".mkv", ".mov", ".m4v", ".mjpg", ".mjpeg"}
+if TYPE_CHECKING:
+    from teachbot.agent.detection import DetectParams, Frame
+
+# Light at import (the parser of every command is built for ``teachbot --help``):
+# the vision work lives in teachbot.agent.detection, imported when detect runs.
+
+
+def _colour_choices() -> tuple[str, ...]:
+    from teachbot.agent.detection import COLOUR_NAMES
+
+    return (*COLOUR_NAMES, "any")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -42,9 +39,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--colour",
         "--color",
-        choices=[*COLOUR_NAMES, "any"],
+        choices=LazyChoices(_colour_choices),
         metavar="NAME",
-        help=f"only objects of this colour ({', '.join(COLOUR_NAMES)}); "
+        help="only objects of this colour (%(choices)s); "
         "default: all chromatic objects; 'any': all that is not black",
     )
     p.add_argument("--out", metavar="DIR", help="write annotated images (boxes, contours, labels) "
@@ -53,25 +50,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--denoise", action="store_true", help="median-filter frames first")
     p.add_argument("--no-shapes", action="store_true", help="skip shape recognition")
     p.set_defaults(func=run)
-
-
-def _expand(inputs: list[str]) -> list[Path]:
-    return [path for path, _rel in _expand_with_names(inputs)]
-
-
-def _expand_with_names(inputs: list[str]) -> list[tuple[Path, Path]]:
-    """Each input file with the relative path its outputs are named after: a file
-    found in a folder keeps its place under that folder, so ``x/pic.png`` and
-    ``y/pic.png`` do not write over each other."""
-    out: list[tuple[Path, Path]] = []
-    for raw in inputs:
-        p = Path(raw)
-        if p.is_dir():
-            found = sorted(q for q in p.rglob("*") if q.suffix.lower() in IMAGE_SUFFIXES)
-            out.extend((q, q.relative_to(p)) for q in found)
-        else:
-            out.append((p, Path(p.name)))
-    return out
 
 
 def output_name(relative: Path, frame: int | None, used: set[Path]) -> Path:
@@ -105,76 +83,16 @@ def _check_out_dir(out_dir: Path) -> str | None:
     return None
 
 
-def _video_length(path: Path) -> int:
-    cap = cv2.VideoCapture(str(path))
-    n = int(cap.get(cv2.CAP_PROP_FRAME_COUNT)) if cap.isOpened() else 0
-    cap.release()
-    return max(n, 0)
-
-
-def iter_frames(paths: list[Path]) -> Iterator[tuple[str, np.ndarray | None, str | None]]:
-    """Yield ``(name, rgb, error)`` for every frame of every input."""
-    for name, rgb, error, _path, _frame, _scale in iter_numbered_frames(paths):
-        yield name, rgb, error
-
-
-def iter_numbered_frames(
-    paths: list[Path],
-) -> Iterator[tuple[str, np.ndarray | None, str | None, Path, int | None, float]]:
-    """Yield ``(name, rgb, error, path, frame, scale)``: ``frame`` is None for a still
-    image, ``scale`` maps the frame's pixels to the file's (a shrunk photo)."""
-    for path in paths:
-        if path.suffix.lower() in VIDEO_SUFFIXES:
-            if not path.is_file():
-                yield str(path), None, f"{path}: no such video file", path, None, 1.0
-                continue
-            cap = cv2.VideoCapture(str(path))
-            if not cap.isOpened():
-                yield (str(path), None, f"{path}: cannot open video (mp4v, MJPG ... accepted)",
-                       path, None, 1.0)
-                continue
-            i = 0
-            while True:
-                ok, bgr = cap.read()
-                if not ok:
-                    break
-                yield f"{path}#{i}", cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB), None, path, i, 1.0
-                i += 1
-            cap.release()
-            if i == 0:
-                yield str(path), None, f"{path}: the video has no readable frames", path, None, 1.0
-            continue
-        try:
-            rgb, factor = read_image_scaled(path, max_side=DETECT_MAX_SIDE)
-            yield str(path), rgb, None, path, None, factor
-        except ValueError as exc:
-            yield str(path), None, str(exc), path, None, 1.0
-
-
-def region_record(name: str, index: int, r: Region, scale: float = 1.0) -> dict:
-    """One region as JSON; ``scale`` maps the detection frame's pixels to the file's."""
-    return {
-        "file": name,
-        "index": index,
-        "bbox": [round(v * scale) for v in r.bbox],
-        "centroid": [round(r.centroid[0] * scale, 2), round(r.centroid[1] * scale, 2)],
-        "area": round(r.area * scale * scale, 1) if scale != 1.0 else r.area,
-        "colour": r.colour,
-        "colour_confidence": round(r.colour_confidence, 4),
-        "holes": len(r.holes),
-        "shape": r.shape,
-        "shape_confidence": round(r.shape_confidence, 4),
-    }
-
-
-def _label_shapes(regions: list[Region]) -> None:
-    from teachbot.vision.shape import label_shapes
-
-    label_shapes(regions)
-
-
 def run(args: argparse.Namespace, settings: Settings) -> int:
-    named = _expand_with_names(args.inputs)
+    from teachbot.agent.detection import (
+        VIDEO_SUFFIXES,
+        DetectParams,
+        expand_inputs,
+        iter_numbered_frames,
+        video_length,
+    )
+
+    named = expand_inputs(args.inputs)
     paths = [path for path, _rel in named]
     relative_of = dict(named)
     if not paths:
@@ -186,7 +104,12 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         if problem:
             print(f"teachbot detect: {problem}", file=sys.stderr)
             return 2
-    total = sum(_video_length(p) if p.suffix.lower() in VIDEO_SUFFIXES else 1 for p in paths)
+    from tqdm import tqdm
+
+    params = DetectParams(colour=args.colour, denoise=args.denoise, shapes=not args.no_shapes,
+                          median_ksize=settings.vision.median_ksize,
+                          min_area_fraction=settings.vision.min_area_fraction)
+    total = sum(video_length(p) if p.suffix.lower() in VIDEO_SUFFIXES else 1 for p in paths)
     used: set[Path] = set()
     failures = 0
     written = 0
@@ -196,45 +119,17 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
             f"{'cx':>7s} {'cy':>7s} {'area':>8s} {'colour':8s} {'conf':>5s} shape"
         )
     bar = tqdm(total=total or None, unit="frame", file=sys.stderr, disable=None, desc="detect")
-    for name, rgb, error, path, frame_index, scale in iter_numbered_frames(paths):
+    for item in iter_numbered_frames(paths):
         bar.update(1)
-        if error is not None:
+        if item.error is not None:
             failures += 1
-            tqdm.write(f"teachbot detect: {error}", file=sys.stderr)
+            tqdm.write(f"teachbot detect: {item.error}", file=sys.stderr)
             continue
-        assert rgb is not None
-        frame = median_denoise(rgb, ksize=settings.vision.median_ksize) if args.denoise else rgb
-        regions = extract_regions(
-            frame, colour=args.colour, min_area_fraction=settings.vision.min_area_fraction
-        )
-        if not args.no_shapes:
-            _label_shapes(regions)
-        for i, r in enumerate(regions):
-            rec = region_record(name, i, r, scale)
-            if args.json:
-                print(json.dumps(rec), flush=False)
-            else:
-                x, y, w, h = rec["bbox"]
-                shape = f"{r.shape} {r.shape_confidence:.2f}" if r.shape else "-"
-                print(
-                    f"{name[-40:]:40s} {i:2d} {x:5d} {y:5d} {w:5d} {h:5d} "
-                    f"{rec['centroid'][0]:7.1f} {rec['centroid'][1]:7.1f} {rec['area']:8.0f} "
-                    f"{r.colour:8s} {r.colour_confidence:5.2f} {shape}"
-                )
-        if not regions and not args.json:
-            print(f"{name[-40:]:40s}  - no objects found")
-        if out_dir:
-            target = out_dir / output_name(relative_of.get(path, Path(path.name)), frame_index,
-                                           used)
-            try:
-                target.parent.mkdir(parents=True, exist_ok=True)
-                ok = cv2.imwrite(str(target), cv2.cvtColor(annotate(frame, regions),
-                                                           cv2.COLOR_RGB2BGR))
-            except (OSError, cv2.error) as exc:
-                ok, why = False, str(exc)
-            else:
-                why = "OpenCV could not write it"
-            if ok:
+        target = (out_dir / output_name(relative_of.get(item.path, Path(item.path.name)),
+                                        item.index, used) if out_dir else None)
+        why = _detect_frame(item, params, args.json, target)
+        if target is not None:
+            if why is None:
                 written += 1
             else:
                 failures += 1
@@ -246,3 +141,29 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         print(f"teachbot detect: {failures} input(s) could not be read or written",
               file=sys.stderr)
     return 1 if failures else 0
+
+
+def _detect_frame(item: Frame, params: DetectParams, as_json: bool,
+                  target: Path | None) -> str | None:
+    """Detect in one frame, print its regions, write its annotated image to ``target``;
+    why the image was not written, or None."""
+    from teachbot.agent.detection import detect_regions, region_record, write_annotated
+
+    assert item.rgb is not None
+    frame, regions = detect_regions(item.rgb, params)
+    name = item.name
+    for i, r in enumerate(regions):
+        rec = region_record(name, i, r, item.scale)
+        if as_json:
+            print(json.dumps(rec), flush=False)
+        else:
+            x, y, w, h = rec["bbox"]
+            shape = f"{r.shape} {r.shape_confidence:.2f}" if r.shape else "-"
+            print(
+                f"{name[-40:]:40s} {i:2d} {x:5d} {y:5d} {w:5d} {h:5d} "
+                f"{rec['centroid'][0]:7.1f} {rec['centroid'][1]:7.1f} {rec['area']:8.0f} "
+                f"{r.colour:8s} {r.colour_confidence:5.2f} {shape}"
+            )
+    if not regions and not as_json:
+        print(f"{name[-40:]:40s}  - no objects found")
+    return write_annotated(target, frame, regions) if target is not None else None

@@ -1,26 +1,82 @@
-"""``teachbot evaluate AREA ...``: the measured quality tables of docs/EVALUATION.md."""
+"""``teachbot evaluate AREA ...``: the measured quality tables of docs/EVALUATION.md.
+
+Each area is a module of :mod:`teachbot.evaluation` with ``register(subparsers)``.
+Those modules import numpy, OpenCV, MuJoCo ... at their top, so they are imported
+only when ``evaluate`` runs (or its help is asked for): building the ``teachbot``
+parser must stay cheap (issue 11 §1, ``teachbot --help`` <= 0.3 s).
+"""
 
 from __future__ import annotations
 
 import argparse
 import importlib
 import pkgutil
+from typing import Any
 
-from teachbot import evaluation as evaluations
+from teachbot.config import Settings
+
+PACKAGE = "teachbot.evaluation"
+
+
+def area_modules() -> list[str]:
+    """Names of the modules of :mod:`teachbot.evaluation` that may be areas (not ``_x``).
+
+    Found from the folder's file names, without importing any of them.
+    """
+    package = importlib.import_module(PACKAGE)
+    return sorted(info.name for info in pkgutil.iter_modules(package.__path__)
+                  if not info.name.startswith("_"))
+
+
+def area_parser() -> argparse.ArgumentParser:
+    """The full ``teachbot evaluate`` parser with every area (imports all area modules).
+
+    An area is a sub-command an evaluation module registers (``control`` registers
+    ``pid`` and ``qlearning``), so all are registered to find the one asked for.
+    """
+    parser = argparse.ArgumentParser(prog="teachbot evaluate", description=DESCRIPTION)
+    sub = parser.add_subparsers(dest="area", metavar="AREA")
+    for name in area_modules():
+        module = importlib.import_module(f"{PACKAGE}.{name}")
+        # helper modules of an area (no register) are not areas themselves
+        if callable(getattr(module, "register", None)):
+            module.register(sub)
+    return parser
+
+
+class _FullHelp(argparse.Action):
+    """``teachbot evaluate --help``: the help with every area (imports them all)."""
+
+    def __init__(self, option_strings: list[str], dest: str, **kwargs: Any) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: Any, option_string: str | None = None) -> None:
+        area_parser().print_help()
+        parser.exit()
+
+
+DESCRIPTION = ("Measure quality on a data set; each area prints the table "
+               "that docs/EVALUATION.md records.")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         "evaluate",
         help="measure quality on a data set (accuracy, precision/recall, ...)",
-        description="Measure quality on a data set; each area prints the table "
-        "that docs/EVALUATION.md records.",
+        description=DESCRIPTION,
+        add_help=False,
     )
-    sub = parser.add_subparsers(dest="area", metavar="AREA")
-    for info in sorted(pkgutil.iter_modules(evaluations.__path__), key=lambda m: m.name):
-        if not info.name.startswith("_"):
-            module = importlib.import_module(f"{evaluations.__name__}.{info.name}")
-            # helper modules of an area (no register) are not areas themselves
-            if callable(getattr(module, "register", None)):
-                module.register(sub)
-    parser.set_defaults(func=lambda args, settings: parser.print_help() or 0)
+    parser.add_argument("-h", "--help", action=_FullHelp, help="show the areas and exit")
+    parser.add_argument("area", nargs="?", metavar="AREA", help="what to measure")
+    parser.add_argument("rest", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace, settings: Settings) -> int:
+    """Parse ``AREA ...`` with the area's own parser and run it."""
+    if args.area is None:
+        area_parser().print_help()
+        return 0
+    inner = area_parser().parse_args([args.area, *args.rest])
+    return int(inner.func(inner, settings) or 0)
