@@ -32,6 +32,7 @@ from teachbot.control.kinematics import inverse_kinematics
 from teachbot.dialogue.ports import SeenObject
 from teachbot.learning.ensemble import UNKNOWN, HybridEnsemble, seed_learners
 from teachbot.learning.novelty import NoveltyParams
+from teachbot.learning.shape3d import DepthRoi
 from teachbot.robot.base import Frame, Robot
 from teachbot.types import RoiPic
 
@@ -223,10 +224,28 @@ def object_centre(frame: Frame, mask: np.ndarray) -> np.ndarray:
     return np.array([float(np.median(sel[:, 0])), float(np.median(sel[:, 1])), top / 2])
 
 
+#: At most this many of an object's depth points are kept per view (evenly spaced).
+MAX_POINTS = 3000
+
+
+def object_points(frame: Frame, mask: np.ndarray, max_points: int = MAX_POINTS) -> np.ndarray:
+    """The world points ``(n, 3)`` (float32, floor at z = 0) under ``mask``, at most
+    ``max_points`` of them, evenly spaced in image order (deterministic)."""
+    pts, valid = world_points(frame)
+    sel = pts[mask & valid]
+    if sel.shape[0] > max_points:
+        sel = sel[np.linspace(0, sel.shape[0] - 1, max_points).round().astype(int)]
+    return sel.astype(np.float32)
+
+
 def crop(frame: Frame, mask: np.ndarray, margin: int = 2,
          metres_per_pixel: float | None = None) -> RoiPic:
     """The RoiPic (RGB crop and mask) of the mask's bounding box plus ``margin``,
-    resampled to ``metres_per_pixel`` at the object's median depth when given."""
+    resampled to ``metres_per_pixel`` at the object's median depth when given.
+
+    A frame with depth gives a :class:`~teachbot.learning.shape3d.DepthRoi`:
+    the same crop plus the object's world points (:func:`object_points`), for
+    the ensemble's 3-D shape feature."""
     ys, xs = np.nonzero(mask)
     h, w = mask.shape
     y0, y1 = max(int(ys.min()) - margin, 0), min(int(ys.max()) + margin + 1, h)
@@ -241,6 +260,8 @@ def crop(frame: Frame, mask: np.ndarray, margin: int = 2,
         sub = cv2.resize(sub.astype(np.uint8), size, interpolation=cv2.INTER_NEAREST) > 0
         if not sub.any():
             sub[sub.shape[0] // 2, sub.shape[1] // 2] = True
+    if frame.depth is not None:
+        return DepthRoi(image=image, mask=sub, points=object_points(frame, mask))
     return RoiPic(image=image, mask=sub)
 
 
@@ -368,46 +389,16 @@ def take_views(
 ) -> ViewSet:
     """Look at the object at ``centre_world`` with the arm camera from several viewpoints.
 
-    The base drives within reach if needed and comes back afterwards; the
-    arm goes back to its rest pose. ``recognise`` takes the recognition
-    viewpoints (fewer, other than the teaching ones).
+    The base drives within reach if needed (on the approach bearing with the
+    most clearance to the other objects the head camera sees) and comes back
+    the same way; the arm goes back to its rest pose; viewpoints whose move
+    would touch another object are dropped. ``recognise`` takes the
+    recognition viewpoints (fewer, other than the teaching ones). The motion
+    lives in :func:`teachbot.agent.skills.views.take_views`.
     """
-    params = params or ViewParams()
-    if recognise:
-        points = _viewpoints(params.recognise_elevations_deg, params.recognise_distances)
-        wanted = params.n_recognise
-    else:
-        points = _viewpoints(params.elevations_deg, params.distances)
-        wanted = params.n_views
-    out = ViewSet(centre=np.asarray(centre_world, dtype=float))
-    move = _approach(robot, out.centre, params)
-    try:
-        for elevation, distance in points:
-            if len(out.rois) >= wanted:
-                break
-            try:
-                q = view_pose(robot, _to_base(robot, out.centre), elevation, distance)
-            except ValueError:
-                continue
-            _move_joints(robot, q, params.move_seconds)
-            robot.wait(params.settle_seconds)
-            frame = robot.frame("arm", depth=True)
-            out.frames += 1
-            mask = object_mask(frame, near=out.centre, params=params)
-            if mask is None or _touches_border(mask):
-                continue  # nothing there, or the object is not whole in the view
-            if not out.rois:  # the first close look corrects the head camera's estimate
-                out.centre = object_centre(frame, mask)
-            out.rois.append(crop(frame, mask, params.margin, params.metres_per_pixel))
-    finally:
-        rest = robot.rest_pose
-        if rest:
-            _move_joints(robot, rest, params.move_seconds * 1.5)
-        _go_back(robot, move, params)
-    out.ok = bool(out.rois)
-    if not out.ok:
-        out.cause = "unreachable" if out.frames == 0 else "no_views"
-    return out
+    from teachbot.agent.skills.views import take_views as take_views_clear
+
+    return take_views_clear(robot, centre_world, params=params, recognise=recognise)
 
 
 # ---------------------------------------------------------------------------
@@ -566,17 +557,32 @@ class CameraAppearance:
         rois = self.views_of(obj)
         if not rois:
             return None
+        return self.learn_views(rois, label, colour=obj.colour)
+
+    def learn_views(self, rois: Sequence[RoiPic], label: str, *, colour: str | None = None
+                    ) -> str:
+        """Teach views already taken as ``label`` (taught with ``colour``) and save;
+        the reference ``camera:<label>:<views of label>``."""
         if self.memory is not None:
-            self.memory.learn(rois, label)
+            self.memory.learn(list(rois), label)
         else:
-            self.ensemble.add_object(rois, label)
-        self._taught_colours.setdefault(label, set()).add(obj.colour)
+            self.ensemble.add_object(list(rois), label)
+        self._taught_colours.setdefault(label, set()).add(colour)
         self._lessons += 1
         self._cache.clear()
         return f"camera:{label}:{int((self.ensemble.labels == label).sum())}"
 
-    def _prior(self, obj: SeenObject) -> dict[str, float] | None:
-        if obj.colour is None or self.params.colour_prior >= 1.0:
+    def recognise_views(self, rois: Sequence[RoiPic], *, colour: str | None = None
+                        ) -> tuple[str, float] | None:
+        """``(label, confidence)`` of views already taken of one object of ``colour``,
+        or None: unknown, or nothing taught."""
+        if self.ensemble.labels.size == 0 or not rois:
+            return None
+        label, conf = self.ensemble.classify_views(list(rois), prior=self._prior(colour))
+        return None if label == UNKNOWN else (label, conf)
+
+    def _prior(self, colour: str | None) -> dict[str, float] | None:
+        if colour is None or self.params.colour_prior >= 1.0:
             return None
         prior = {}
         for label in self.labels:
@@ -584,7 +590,7 @@ class CameraAppearance:
             if self.colours_of is not None:
                 colours |= set(self.colours_of(label))
             colours.discard(None)
-            prior[label] = 1.0 if not colours or obj.colour in colours else self.params.colour_prior
+            prior[label] = 1.0 if not colours or colour in colours else self.params.colour_prior
         return prior
 
     def _key(self, obj: SeenObject) -> tuple:
@@ -602,12 +608,8 @@ class CameraAppearance:
         key = self._key(obj)
         if key not in self._cache:
             rois = self.views_of(obj, recognise=True)
-            answer = None
-            if rois:
-                label, conf = self.ensemble.classify_views(rois, prior=self._prior(obj))
-                answer = None if label == UNKNOWN else (label, conf)
             # the look moved the arm, not the base: the key before the look still holds
-            self._cache[key] = answer
+            self._cache[key] = self.recognise_views(rois, colour=obj.colour)
         return self._cache[key]
 
 

@@ -118,41 +118,82 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def evaluate_seed(seed: int, *, gl_backend: str | None = None) -> dict:
-    """One seed's protocol (module docstring); answers per object and setting."""
-    from teachbot.agent.recognition import CameraAppearance, camera_ensemble
-    from teachbot.learning.ensemble import UNKNOWN
+def collect_views(seed: int, *, gl_backend: str | None = None,
+                  params: object | None = None) -> dict:
+    """Run one seed's robot part: teach views of ``A`` and ``B``, the move, and
+    the recognition views of all four objects, as the robot takes them
+    (:func:`teachbot.agent.recognition.locate` and ``take_views``).
+
+    The views do not depend on what the ensemble answers, so one collection
+    serves every ensemble (:func:`judge_views`).
+
+    Returns
+    -------
+    dict
+        ``seed``, ``objects`` (names A, B, U1, U2), ``colours`` (the pointed
+        objects' colours), ``teach`` and ``look`` (name -> list of RoiPic),
+        ``displaced_max_m`` and ``sim_seconds``.
+    """
+    from teachbot.agent.recognition import ViewParams, locate, take_views
     from teachbot.robot.sim.world import SimWorld
 
+    views = params if isinstance(params, ViewParams) else ViewParams()
     scene = recognition_scene(seed)
     names = [o.name for o in scene.objects]
-    a, b = names[0], names[1]
-    row: dict = {"seed": seed, "objects": names, "two": {}, "one": {}, "views": {}}
+    out: dict = {"seed": seed, "objects": names, "colours": {}, "teach": {}, "look": {}}
+
+    def look(world, name: str, recognise: bool) -> list:
+        seen = pointed_object(world, name)
+        if seen is None:
+            return []
+        out["colours"][name] = seen.colour
+        centre = locate(world, seen, params=views)
+        if centre is None:
+            return []
+        return take_views(world, centre, params=views, recognise=recognise).rois
+
     with SimWorld(scene, gl_backend=gl_backend) as world:
         start = {n: world.truth.object_position(n)[:2].copy() for n in names}
-        two = CameraAppearance(robot=world)
-        one = camera_ensemble()
-        for name in (a, b):
-            seen = pointed_object(world, name)
-            ref = None if seen is None else two.learn(seen, name)
-            row["views"][name] = 0 if ref is None else len(two.last_views.rois)
-            if name == a and ref is not None:
-                one.add_object(two.last_views.rois, a)
+        for name in names[:2]:
+            out["teach"][name] = look(world, name, False)
         move_a_little(world, np.random.default_rng(seed + 7))
         for name in names:
-            seen = pointed_object(world, name)
-            answer = None if seen is None else two.recognise(seen)
-            row["two"][name] = None if answer is None else answer[0]
-            rois = [] if seen is None or two.last_views is None else two.last_views.rois
-            if rois and one.labels.size:
-                label, _ = one.classify_views(rois)
-                row["one"][name] = None if label == UNKNOWN else label
-            else:
-                row["one"][name] = None
-        row["displaced_max_m"] = max(
+            out["look"][name] = look(world, name, True)
+        out["displaced_max_m"] = max(
             float(np.linalg.norm(world.truth.object_position(n)[:2] - p))
             for n, p in start.items())
-        row["sim_seconds"] = world.time
+        out["sim_seconds"] = world.time
+    return out
+
+
+def judge_views(collected: dict, ensemble_factory=None) -> dict:
+    """One seed's answers (module docstring) from :func:`collect_views`' views,
+    through :class:`~teachbot.agent.recognition.CameraAppearance` (its
+    ``learn_views`` / ``recognise_views``) with ``ensemble_factory``
+    (default :func:`~teachbot.agent.recognition.camera_ensemble`)."""
+    from teachbot.agent.recognition import CameraAppearance, camera_ensemble
+
+    factory = ensemble_factory or camera_ensemble
+    names = collected["objects"]
+    a, b = names[0], names[1]
+    colours = collected["colours"]
+    two = CameraAppearance(ensemble_factory=factory)
+    one = CameraAppearance(ensemble_factory=factory)
+    row: dict = {"seed": collected["seed"], "objects": names, "two": {}, "one": {},
+                 "views": {n: len(collected["teach"][n]) for n in (a, b)}}
+    for name in (a, b):
+        rois = collected["teach"][name]
+        if rois:
+            two.learn_views(rois, name, colour=colours.get(name))
+            if name == a:
+                one.learn_views(rois, a, colour=colours.get(name))
+    for name in names:
+        rois = collected["look"][name]
+        for setting, app in (("two", two), ("one", one)):
+            answer = app.recognise_views(rois, colour=colours.get(name))
+            row[setting][name] = None if answer is None else answer[0]
+    row["displaced_max_m"] = collected["displaced_max_m"]
+    row["sim_seconds"] = collected["sim_seconds"]
     taught = {"two": {a, b}, "one": {a}}
     for setting in ("two", "one"):
         row[f"{setting}_right"] = {
@@ -160,6 +201,11 @@ def evaluate_seed(seed: int, *, gl_backend: str | None = None) -> dict:
             for n in names
         }
     return row
+
+
+def evaluate_seed(seed: int, *, gl_backend: str | None = None) -> dict:
+    """One seed's protocol (module docstring); answers per object and setting."""
+    return judge_views(collect_views(seed, gl_backend=gl_backend))
 
 
 def summarise(rows: list[dict]) -> dict:
