@@ -25,6 +25,14 @@ from typing import Any
 import numpy as np
 
 from teachbot.agent.cancel import CANCELLED, Cancelled, CancelToken, active, watching
+from teachbot.agent.views import (
+    CameraView,
+    ImaginedBody,
+    check_camera,
+    imagined_frame,
+    imagined_objects,
+    view_objects,
+)
 from teachbot.config import Settings
 from teachbot.dialogue.manager import DialogueManager, Turn
 from teachbot.dialogue.ports import (
@@ -516,6 +524,9 @@ class Controller:
         #: Cancelled by :meth:`cancel` (any thread): the running skill stops.
         self.cancel_token = CancelToken()
         self.last_turn: Turn | None = None
+        #: The imagined robot's pose and arm (scenes without a simulator or hardware),
+        #: moved by an interface that drives it; :meth:`view` draws from it.
+        self.imagined_body = ImaginedBody()
         options: dict[str, Any] = {"timeout_s": timeout_s}
         if clock is not None:
             options["clock"] = clock
@@ -664,6 +675,126 @@ class Controller:
             turn = self.dialogue.respond(text)
         self.last_turn = turn
         return turn
+
+    # ------------------------------------------------------------------ views
+
+    @property
+    def world(self) -> Any:
+        """The simulated (or hardware) robot the skills move, or None when imagined."""
+        return getattr(self.motion, "world", None)
+
+    def view(self, camera: str = "head") -> CameraView:
+        """A snapshot of ``camera`` ("head" or "arm") and what perception found in it.
+
+        The head view's objects carry the learned label (the appearance memory)
+        and mark the object under discussion after the last turn; the arm view
+        finds colour regions in the arm camera. In an imagined scene the frame
+        is drawn (:func:`teachbot.agent.views.imagined_frame`) from
+        :attr:`imagined_body`. A camera or an image scene has a head camera only.
+
+        Raises
+        ------
+        ValueError
+            For another camera name, or "arm" in a scene without an arm camera.
+        """
+        check_camera(camera)
+        referent = ((self.last_turn.referent if self.last_turn else None) or {}).get("id")
+        world = self.world
+        if world is not None:
+            frame = np.ascontiguousarray(
+                world.frame("scene" if camera == "head" else "arm", depth=False).rgb)
+            if camera == "head":
+                seen = self.perception.visible_objects()
+                objects = view_objects(seen, getattr(self.perception, "regions", None),
+                                       frame.shape, recognise=self.appearance.recognise,
+                                       referent=referent)
+            else:
+                arm = RegionPerception(lambda: frame, static=True)
+                objects = view_objects(arm.visible_objects(), arm.regions, frame.shape)
+            return CameraView(camera, frame, objects, imagined=False)
+        if isinstance(self.perception, ScriptedScene):
+            seen = imagined_objects(self.perception.visible_objects(), self.imagined_body)
+            frame = imagined_frame(seen, self.imagined_body, camera)
+            objects = view_objects(seen, None, frame.shape, recognise=self.appearance.recognise,
+                                   referent=referent) if camera == "head" else ()
+            return CameraView(camera, frame, objects, imagined=True)
+        if camera == "arm":
+            raise ValueError("this scene (a camera or an image) has no arm camera; "
+                             "ask for the 'head' camera")
+        seen = self.perception.visible_objects()
+        current = getattr(self.perception, "current_rgb", None)
+        frame = current() if current is not None else None
+        if frame is None:
+            source = getattr(self.perception, "frame_source", None)
+            if source is None:
+                raise ValueError("this scene has no camera frame to show")
+            frame = source()
+        frame = np.ascontiguousarray(frame)
+        objects = view_objects(seen, getattr(self.perception, "regions", None), frame.shape,
+                               recognise=self.appearance.recognise, referent=referent)
+        return CameraView(camera, frame, objects, imagined=False)
+
+    # ------------------------------------------------------------------ memory edits
+
+    def forget_object(self, object_id: int) -> Any:
+        """Forget a remembered object (``KnowledgeStore.forget_object``); its look is
+        unlearned where the appearance memory can unlearn one look (colour and
+        shape signatures; the camera-trained ensemble keeps its views of the
+        type). Returns the ObjectInfo as it was."""
+        info = self.store.forget_object(object_id, speaker=self.dialogue.speaker)
+        self._unlearn_look(info)
+        return info
+
+    def rename_object(self, object_id: int, name: str) -> Any:
+        """Call a remembered object ``name`` (``KnowledgeStore.rename_object``): its
+        look is relearned under the new name where the appearance memory can, and
+        a name the robot has no word for becomes a learned English word."""
+        before = next((o for o in self.store.objects() if o.id == object_id), None)
+        info = self.store.rename_object(object_id, name, speaker=self.dialogue.speaker)
+        if self.store.concept_for_word(info.type, "en") is None:
+            self.store.add_word(info.type, "en", info.type, speaker=self.dialogue.speaker)
+        if before is not None and self._unlearn_look(before):
+            self.appearance.learn(self._look(info), info.type)
+        self.dialogue.reload_words()
+        return info
+
+    @staticmethod
+    def _look(info: Any) -> SeenObject:
+        return SeenObject(id=f"memory{info.id}", colour=info.colour, shape=info.shape,
+                          position=(0.5, 0.5), area=0.0)
+
+    def _unlearn_look(self, info: Any) -> bool:
+        unlearn = getattr(self.appearance, "unlearn", None)
+        if unlearn is None:
+            return False
+        unlearn(self._look(info), info.type)
+        return True
+
+    def forget_word(self, word: str, language: str) -> list[str]:
+        """Forget a learned word; the dialogue stops understanding it at once."""
+        concepts = self.store.forget_word(word, language, speaker=self.dialogue.speaker)
+        self.dialogue.reload_words()
+        return concepts
+
+    def rename_word(self, word: str, language: str, new: str) -> list[str]:
+        """Spell a learned word ``new`` instead; the dialogue understands the new one."""
+        concepts = self.store.rename_word(word, language, new, speaker=self.dialogue.speaker)
+        self.dialogue.reload_words()
+        return concepts
+
+    def memory(self) -> dict[str, Any]:
+        """Remembered objects, learned words and places, as JSON data."""
+        store = self.store
+        return {
+            "objects": [{"id": o.id, "type": o.type, "colour": o.colour, "shape": o.shape,
+                         "size": o.size, "place": o.place} for o in store.objects()],
+            "words": [{"word": w, "language": lang, "concept": c}
+                      for w, lang, c in store.learned_words()],
+            "places": [{"name": n, "level": lv, "parent": p} for n, lv, p in store.places()],
+            "counts": store.counts(),
+        }
+
+    # ------------------------------------------------------------------ stopping
 
     def cancel(self, reason: str = "stop") -> None:
         """Stop the skill running now (if any), from any thread; returns at once."""

@@ -384,6 +384,14 @@ class Session:
                 continue  # a kind the lexicon does not take (e.g. the root): skip the word
         return lexicon
 
+    def reload_words(self) -> None:
+        """Read the learned words from the store again (after one was forgotten or
+        respelled outside the conversation)."""
+        self._names.clear()
+        self.view.forget()
+        if self.parse is not None:
+            self.lexicon = self._build_lexicon()
+
     def teach_lexicon(self, word: str, language: str, concept: str, kind: str) -> None:
         self._names.clear()
         self.view.forget()
