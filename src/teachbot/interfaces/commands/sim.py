@@ -18,17 +18,15 @@ import math
 import os
 import sys
 from pathlib import Path
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from teachbot.config import Settings
-from teachbot.evaluation.episodes import (
-    VideoRecorder,
-    parse_task,
-    run_episode,
-    run_skill_episode,
-    skill_of,
-)
+
+if TYPE_CHECKING:
+    import numpy as np
+
+# The episode runners (MuJoCo, numpy) are imported when the command runs: the
+# parser of every command is built for ``teachbot --help``.
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -119,6 +117,14 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     if out is not None and (problem := check_out_dir(out)):
         print(f"teachbot sim: {problem}", file=sys.stderr)
         return 2
+    from teachbot.evaluation.episodes import (
+        VideoRecorder,
+        parse_task,
+        run_episode,
+        run_skill_episode,
+        skill_of,
+    )
+
     recorder = VideoRecorder(args.fps) if out else None
     keys: list[tuple[str, np.ndarray]] = []
 
@@ -129,16 +135,12 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
 
     policy = None
     if args.policy:
-        from teachbot.control.qlearning import QLearner
+        from teachbot.agent.policy_file import load_policy
 
-        try:
-            policy = QLearner.load(args.policy)
-        except (OSError, ValueError, KeyError) as exc:
-            print(f"teachbot sim: cannot load policy {args.policy}: {exc}", file=sys.stderr)
-            return 2
-        if policy.q.shape != (5, 5):
-            print(f"teachbot sim: policy {args.policy} has a {policy.q.shape} Q-table; the "
-                  "skill uses the seed's 5 states x 5 actions", file=sys.stderr)
+        try:  # the skill centres with the seed's 5 states x 5 actions
+            policy = load_policy(args.policy, n_states=5, n_actions=5)
+        except ValueError as exc:
+            print(f"teachbot sim: --policy: {exc}", file=sys.stderr)
             return 2
     if args.task:
         try:

@@ -7,9 +7,6 @@ import json
 import sys
 from pathlib import Path
 
-from teachbot.agent.voice import lexicon_recogniser
-from teachbot.speech.tts import SpeechUnavailable, read_wav, synthesise, write_wav
-
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     say = subparsers.add_parser(
@@ -45,52 +42,41 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def handle_say(args: argparse.Namespace, settings: object) -> int:
+    from teachbot.agent.speech_files import SpeechUnavailable, say_to_file
+
     try:
-        audio = synthesise(args.text, language=args.lang, voice=args.voice, rate=args.rate)
+        said = say_to_file(args.text, args.out, language=args.lang, voice=args.voice,
+                           rate=args.rate)
     except (ValueError, SpeechUnavailable) as exc:
-        print(f"teachbot say: {exc}", file=sys.stderr)
-        return 2
-    try:
-        write_wav(audio, args.out)
-    except ValueError as exc:
         print(f"teachbot say: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:
         print(f"teachbot say: cannot write {args.out}: {exc.strerror or exc}", file=sys.stderr)
         return 2
-    print(f"wrote {args.out} ({audio.duration:.2f} s at {audio.sample_rate} Hz)")
+    print(f"wrote {args.out} ({said.seconds:.2f} s at {said.sample_rate} Hz)")
     return 0
 
 
 def handle_listen(args: argparse.Namespace, settings: object) -> int:
-    from teachbot.language import parse
+    from teachbot.agent.speech_files import SpeechUnavailable, listen_file
 
     try:
-        audio = read_wav(args.wav)
-        result = lexicon_recogniser(min_confidence=args.min_confidence).recognise(audio)
+        heard = listen_file(args.wav, min_confidence=args.min_confidence)
     except (ValueError, SpeechUnavailable) as exc:
         print(f"teachbot listen: {exc}", file=sys.stderr)
         return 2
-    command = parse(result.text, language="en") if result.text and not result.rejected else None
     if args.json:
         out = {
-            "text": result.text,
-            "confidence": round(result.confidence, 4),
-            "rejected": result.rejected,
-            "intent": command.intent.value if command else None,
-            "object": _object_dict(command),
+            "text": heard.text,
+            "confidence": round(heard.confidence, 4),
+            "rejected": heard.rejected,
+            "intent": heard.intent,
+            "object": heard.object,
         }
         print(json.dumps(out, ensure_ascii=False))
         return 0
-    state = "rejected (out of grammar)" if result.rejected else "accepted"
-    print(f"heard: {result.text or '(nothing)'}  [{state}, confidence {result.confidence:.3f}]")
-    if command is not None:
-        print(f"intent: {command.intent.value}  object: {_object_dict(command)}")
+    state = "rejected (out of grammar)" if heard.rejected else "accepted"
+    print(f"heard: {heard.text or '(nothing)'}  [{state}, confidence {heard.confidence:.3f}]")
+    if heard.intent is not None:
+        print(f"intent: {heard.intent}  object: {heard.object}")
     return 0
-
-
-def _object_dict(command: object | None) -> dict | None:
-    obj = getattr(command, "object", None)
-    if obj is None:
-        return None
-    return {k: v for k, v in vars(obj).items() if isinstance(v, str | int | float) and v}

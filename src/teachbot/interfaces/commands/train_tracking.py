@@ -18,100 +18,16 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-
-import numpy as np
-from tqdm import tqdm
+from typing import Any
 
 from teachbot.config import Settings
-from teachbot.control.qlearning import (
-    Action,
-    FineStateModel,
-    PromptTeacher,
-    QLearner,
-    SeedStateModel,
-    SimulatedTeacher,
-    evaluate_policy,
-    greedy_is_optimal,
-    run_episode,
-)
-from teachbot.control.tracking_env import TrackingEnv
-from teachbot.evaluation.control import strict_json
+
+# The learning (numpy, the tracking env, MuJoCo for --sim) is in
+# teachbot.evaluation.tracking_training, imported when the command runs.
 
 
-def handle_sim(args: argparse.Namespace, settings: Settings) -> int:
-    """``--sim``: guided Q-learning in the simulator, words as guidance and reward."""
-    from teachbot.control.guidance import (
-        MountedStateModel,
-        WordTeacher,
-        interpret,
-        run_guided_episode,
-    )
-    from teachbot.robot.sim.guided import GuidedSimConfig, greedy_catch_rate, make_env
-
-    if args.states != "seed":
-        raise ValueError("--sim learns the seed's 5 states only")
-    config = GuidedSimConfig(camera_roll=args.camera_roll, budget=args.budget,
-                             language=args.language, threshold=args.threshold,
-                             alpha=args.alpha, max_steps=args.max_steps)
-    learner = (_load(args, 5) if args.load
-               else QLearner(5, alpha=args.alpha, gamma=config.gamma, seed=args.seed))
-    if learner is None:
-        return 2
-    teacher = (WordTeacher(threshold=args.threshold, budget=args.budget, language=args.language,
-                           seed=args.seed + 1)
-               if args.teacher != "none" else WordTeacher(threshold=args.threshold, budget=0,
-                                                          language=args.language))
-    hear = _prompt_person(interpret) if args.teacher == "prompt" else None
-    env = make_env(config)
-    model = MountedStateModel(args.threshold, {k: Action(k) for k in range(1, 6)})
-    outcomes: dict[str, int] = {}
-    first_optimal, words = None, 0
-    try:
-        for episode in tqdm(range(1, args.episodes + 1), desc="training", file=sys.stderr,
-                            disable=args.quiet or args.teacher == "prompt"):
-            log = run_guided_episode(env, learner, model, teacher, hear=hear,
-                                     seed=args.seed * 100_003 + episode)
-            model = MountedStateModel(args.threshold, log.right_action)
-            outcomes[log.outcome] = outcomes.get(log.outcome, 0) + 1
-            words += len(log.words)
-            if first_optimal is None and greedy_is_optimal(learner, model):
-                first_optimal = episode
-            if log.stopped:
-                break
-        tests = list(range(900_000, 900_000 + (args.test_episodes or 3)))
-        scores = greedy_catch_rate(learner, config, tests, env=env)
-    finally:
-        env.close()
-    saved = _save(args, settings, learner, {"camera_roll": args.camera_roll, "states": "seed",
-                                            "trained_in": "sim"})
-    if saved is False:
-        return 2
-    result = {"sim": True, "camera_roll": args.camera_roll, "teacher": args.teacher,
-              "language": args.language, "episodes": sum(outcomes.values()),
-              "training_outcomes": outcomes, "words_heard": words,
-              "first_optimal_episode": first_optimal,
-              "greedy_optimal": greedy_is_optimal(learner, model),
-              "right_action": {k: v.name for k, v in model.right_action.items()},
-              "test": scores, "q": np.round(learner.q, 3).tolist(), "saved": saved}
-    if args.json:
-        json.dump(strict_json(result), sys.stdout, indent=1, allow_nan=False)
-        print()
-        return 0
-    print(f"trained {result['episodes']} episodes in the simulator (camera roll "
-          f"{args.camera_roll:g} deg), {words} words heard; outcomes {outcomes}")
-    print(f"greedy policy optimal for this mounting: {result['greedy_optimal']} "
-          f"(first at episode {first_optimal}); right actions {result['right_action']}")
-    print(f"greedy test on {len(tests)} new scenes: catch rate {scores['catch_rate']:.2f}")
-    for st, row in enumerate(learner.q, start=1):
-        print(f"  S{st} " + " ".join(f"{v:6.2f}" for v in row)
-              + f"   greedy {learner.greedy(st).name}")
-    if saved:
-        print(f"saved {saved}")
-    return 0
-
-
-def _prompt_person(interpret):
-    """A person at the terminal: each answer goes through the guidance words."""
+def _prompt_person(check: Any):
+    """A person at the terminal in the simulator: each answer must be guidance words."""
 
     def hear(kind: str, context: dict) -> str | None:
         ex, ey = context["offset"] if kind == "suggest" else context["after"]
@@ -130,7 +46,7 @@ def _prompt_person(interpret):
             if not line.strip():
                 return None
             try:
-                interpret(line)
+                check(line)
             except ValueError as exc:
                 print(exc, file=sys.stderr)
                 continue
@@ -139,124 +55,88 @@ def _prompt_person(interpret):
     return hear
 
 
-def _load(args: argparse.Namespace, n_states: int) -> QLearner | None:
-    try:
-        learner = QLearner.load(args.load, seed=args.seed)
-    except (OSError, ValueError, KeyError) as exc:
-        print(f"teachbot train-tracking: cannot load {args.load}: {exc}", file=sys.stderr)
-        return None
-    if learner.n_states != n_states:
-        print(f"teachbot train-tracking: {args.load} has {learner.n_states} states, the "
-              f"'{args.states}' model has {n_states}", file=sys.stderr)
-        return None
-    return learner
-
-
-def _save(args: argparse.Namespace, settings: Settings, learner: QLearner,
-          meta: dict) -> str | bool | None:
-    """Write the table where asked; the place written, None for nowhere, False on error."""
-    places = []
-    if args.out:
-        try:
-            learner.save(args.out)
-        except (OSError, ValueError) as exc:
-            print(f"teachbot train-tracking: cannot save {args.out}: {exc}", file=sys.stderr)
-            return False
-        places.append(args.out)
-    if args.memory:
-        from teachbot.knowledge.store import KnowledgeStore
-
-        url = args.db or settings.knowledge.db_url
-        try:
-            with KnowledgeStore(url) as store:
-                store.save_policy(args.memory, learner.to_table(),
-                                  {**learner.options(), **meta})
-        except Exception as exc:  # the store names what was wrong
-            print(f"teachbot train-tracking: cannot keep the table in {url}: {exc}",
-                  file=sys.stderr)
-            return False
-        places.append(f"{url} policy {args.memory!r}")
-    return ", ".join(places) or None
+def _ask(prompt: str) -> str:
+    """A person at the terminal on the abstract env; all of the dialogue goes to
+    stderr so --json output stays clean."""
+    print(prompt, file=sys.stderr, end="", flush=True)
+    line = sys.stdin.readline()
+    if not line:
+        raise EOFError
+    return line.rstrip("\n")
 
 
 def handle(args: argparse.Namespace, settings: Settings) -> int:
-    if args.sim:
-        return handle_sim(args, settings)
-    if args.test_episodes is None:
-        args.test_episodes = 100
-    model = (SeedStateModel(threshold=args.threshold) if args.states == "seed"
-             else FineStateModel(threshold=args.threshold))
+    from teachbot.agent.policy_file import load_policy
+    from teachbot.evaluation.control import strict_json
+    from teachbot.evaluation.tracking_training import (
+        TrackingTraining,
+        check_guidance,
+        keep_learner,
+        train_tracking,
+    )
+
+    config = TrackingTraining(
+        teacher=args.teacher, episodes=args.episodes, budget=args.budget,
+        probability=args.probability, states=args.states, alpha=args.alpha,
+        threshold=args.threshold, max_steps=args.max_steps, test_episodes=args.test_episodes,
+        sim=args.sim, camera_roll=args.camera_roll, language=args.language, seed=args.seed)
+    learner = None
     if args.load:
-        learner = _load(args, model.n_states)
-        if learner is None:
+        try:
+            learner = load_policy(args.load, n_states=config.n_states, seed=args.seed)
+        except ValueError as exc:
+            print(f"teachbot train-tracking: --load: {exc}", file=sys.stderr)
             return 2
-    else:
-        learner = QLearner(model.n_states, alpha=args.alpha, seed=args.seed)
-    env = TrackingEnv(threshold=args.threshold, max_steps=args.max_steps,
-                      render_mode="ansi" if args.teacher == "prompt" else None)
-    if args.teacher == "prompt":
-
-        def ask(prompt: str) -> str:
-            # Show where the object is in the arm camera before each question; all
-            # of the dialogue goes to stderr so --json output stays clean.
-            print(env.render() + prompt, file=sys.stderr, end="", flush=True)
-            line = sys.stdin.readline()
-            if not line:
-                raise EOFError
-            return line.rstrip("\n")
-
-        teacher = PromptTeacher(input_fn=ask, output=sys.stderr, budget=args.budget)
-    elif args.teacher == "simulated":
-        teacher = SimulatedTeacher(threshold=args.threshold, budget=args.budget,
-                                   probability=args.probability, seed=args.seed + 1)
-    else:
-        teacher = None
-    outcomes: dict[str, int] = {}
-    first_optimal = None
-    episodes = range(1, args.episodes + 1)
-    for episode in tqdm(episodes, desc="training", file=sys.stderr,
-                        disable=args.quiet or args.teacher == "prompt"):
-        if args.teacher == "prompt":
-            print(f"--- episode {episode} ---", file=sys.stderr)
-        log = run_episode(env, learner, model, teacher=teacher, seed=args.seed * 100_003 + episode)
-        outcomes[log.outcome] = outcomes.get(log.outcome, 0) + 1
-        if args.teacher == "prompt":
-            print(f"episode {episode}: {log.outcome} after {log.steps} steps", file=sys.stderr)
-        if first_optimal is None and greedy_is_optimal(learner, model):
-            first_optimal = episode
-        if isinstance(teacher, PromptTeacher) and teacher.stopped:
-            break
-    scores = evaluate_policy(TrackingEnv(threshold=args.threshold, max_steps=args.max_steps),
-                             learner, model, episodes=args.test_episodes)
-    saved = _save(args, settings, learner, {"states": args.states, "trained_in": "abstract"})
-    if saved is False:
+    run = train_tracking(config, learner, ask=_ask, hear=_prompt_person(check_guidance),
+                         output=sys.stderr, quiet=args.quiet)
+    meta = ({"camera_roll": args.camera_roll, "states": "seed", "trained_in": "sim"} if args.sim
+            else {"states": args.states, "trained_in": "abstract"})
+    try:
+        places = keep_learner(run.learner, out=args.out, memory=args.memory,
+                              db_url=args.db or settings.knowledge.db_url, meta=meta)
+    except ValueError as exc:
+        print(f"teachbot train-tracking: {exc}", file=sys.stderr)
         return 2
-    result = {
-        "states": args.states, "teacher": args.teacher,
-        "episodes": sum(outcomes.values()), "training_outcomes": outcomes,
-        "guidance_given": getattr(teacher, "given", 0),
-        "first_optimal_episode": first_optimal,
-        "greedy_optimal": greedy_is_optimal(learner, model),
-        "test": scores, "q": np.round(learner.q, 3).tolist(), "saved": saved,
-    }
+    result = dict(run.result)
+    result["saved"] = ", ".join(places) or None
     if args.json:
-        json.dump(strict_json(result), sys.stdout, indent=1, allow_nan=False)
+        shown = {k: v for k, v in result.items() if k not in ("test_episodes", "test_scenes")}
+        json.dump(strict_json(shown), sys.stdout, indent=1, allow_nan=False)
         print()
         return 0
-    print(f"trained {result['episodes']} episodes with teacher '{args.teacher}' "
-          f"({result['guidance_given']} suggestions); outcomes {outcomes}")
-    print(f"greedy policy optimal: {result['greedy_optimal']} "
-          f"(first at episode {first_optimal})")
-    print(f"greedy test over {args.test_episodes} episodes: success "
-          f"{scores['success_rate']:.3f}, mean steps {scores['mean_steps']:.1f}")
-    if args.states == "seed":
-        print("Q table (rows states 1-5, columns L R U D C):")
-        for s, row in enumerate(learner.q, start=1):
-            print(f"  S{s} " + " ".join(f"{v:6.2f}" for v in row)
-                  + f"   greedy {learner.greedy(s).name}")
-    if saved:
-        print(f"saved {saved}")
+    print(_summary(result, run.learner, args))
     return 0
+
+
+def _summary(result: dict, learner: Any, args: argparse.Namespace) -> str:
+    lines = []
+    scores = result["test"]
+    if args.sim:
+        lines += [f"trained {result['episodes']} episodes in the simulator (camera roll "
+                  f"{args.camera_roll:g} deg), {result['words_heard']} words heard; outcomes "
+                  f"{result['training_outcomes']}",
+                  f"greedy policy optimal for this mounting: {result['greedy_optimal']} "
+                  f"(first at episode {result['first_optimal_episode']}); right actions "
+                  f"{result['right_action']}",
+                  f"greedy test on {result['test_scenes']} new scenes: catch rate "
+                  f"{scores['catch_rate']:.2f}"]
+    else:
+        lines += [f"trained {result['episodes']} episodes with teacher '{args.teacher}' "
+                  f"({result['guidance_given']} suggestions); outcomes "
+                  f"{result['training_outcomes']}",
+                  f"greedy policy optimal: {result['greedy_optimal']} "
+                  f"(first at episode {result['first_optimal_episode']})",
+                  f"greedy test over {result['test_episodes']} episodes: success "
+                  f"{scores['success_rate']:.3f}, mean steps {scores['mean_steps']:.1f}"]
+        if args.states == "seed":
+            lines.append("Q table (rows states 1-5, columns L R U D C):")
+    if args.sim or args.states == "seed":
+        for s, row in enumerate(learner.q, start=1):
+            lines.append(f"  S{s} " + " ".join(f"{v:6.2f}" for v in row)
+                         + f"   greedy {learner.greedy(s).name}")
+    if result["saved"]:
+        lines.append(f"saved {result['saved']}")
+    return "\n".join(lines)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -304,10 +184,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _checked(args: argparse.Namespace, settings: Settings) -> int:
-    if args.episodes < 1 or (args.test_episodes or 1) < 1 or args.max_steps < 1:
-        print("teachbot train-tracking: --episodes, --test-episodes and --max-steps must be "
-              "positive", file=sys.stderr)
-        return 2
     if args.budget < 0:
         args.budget = None
     try:
@@ -315,4 +191,3 @@ def _checked(args: argparse.Namespace, settings: Settings) -> int:
     except ValueError as exc:
         print(f"teachbot train-tracking: {exc}", file=sys.stderr)
         return 2
-
