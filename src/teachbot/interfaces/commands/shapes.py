@@ -15,87 +15,52 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
-
-from tqdm import tqdm
 
 from teachbot.config import Settings
-from teachbot.evaluation.shape_sets import training_set
-from teachbot.vision.shape import (
-    CLASSIFIER_NAMES,
-    DEFAULT_CLASSIFIER,
-    DEFAULT_MODEL_PATH,
-    MLP_FEATURES,
-    merge_models,
-    save_models,
-    train_classifiers,
-)
+from teachbot.interfaces.lazy import LazyChoices
+
+# Training (numpy, OpenCV, the classifiers) is in teachbot.evaluation.shape_training,
+# imported when the command runs.
 
 
-def _partial_refusal(args: argparse.Namespace) -> str | None:
-    """Why a run must not start (a partial model over the shipped one), or None."""
-    if not args.only or args.merge:
-        return None
-    if Path(args.out).resolve() != DEFAULT_MODEL_PATH.resolve():
-        return None
-    kept = [n for n in CLASSIFIER_NAMES if n not in args.only]
-    return (
-        f"--only {' '.join(args.only)} with the default --out would replace the shipped "
-        f"model by a partial one (losing {', '.join(kept)}; detect needs "
-        f"{DEFAULT_CLASSIFIER}); give --out FILE for a separate model, or --merge to "
-        "replace only these classifiers in the shipped model"
-    )
+def _classifier_names() -> tuple[str, ...]:
+    from teachbot.evaluation.shape_training import CLASSIFIER_NAMES
+
+    return tuple(CLASSIFIER_NAMES)
 
 
 def handler(args: argparse.Namespace, settings: Settings) -> int:
-    refusal = _partial_refusal(args)
-    if refusal is None and args.merge and not Path(args.out).is_file():
-        refusal = f"--merge needs an existing model file; {args.out} does not exist"
-    if refusal is None and not any(n in MLP_FEATURES for n in (args.only or CLASSIFIER_NAMES)):
-        refusal = (
-            f"{', '.join(args.only)} are rule classifiers with nothing to train; "
-            f"trainable: {', '.join(MLP_FEATURES)}"
-        )
-    if refusal:
-        print(f"teachbot shapes train: {refusal}", file=sys.stderr)
+    from tqdm import tqdm
+
+    from teachbot.evaluation.shape_training import ShapeTraining, refusal, train_shape_models
+
+    config = ShapeTraining(data=args.data, out=args.out, synthetic=args.synthetic,
+                           drawings=args.drawings, data_part=args.data_part, seed=args.seed,
+                           only=tuple(args.only) if args.only else None, merge=args.merge)
+    why = refusal(config)
+    if why:
+        print(f"teachbot shapes train: {why}", file=sys.stderr)
         return 2
+    bars: list[tqdm] = []  # opened at the first classifier, after the set's own bars
+
+    def step(name: str) -> None:
+        if not bars:
+            bars.append(tqdm(total=len(config.names), desc="training", file=sys.stderr,
+                             disable=args.quiet))
+        bars[0].set_postfix_str(name)
+        bars[0].update(1)
+
     try:
-        masks, labels = training_set(
-            args.data,
-            n_synthetic=args.synthetic,
-            seed=args.seed,
-            progress=not args.quiet,
-            n_drawings=args.drawings,
-            part=args.data_part,
-        )
+        trained = train_shape_models(config, progress=not args.quiet, on_classifier=step)
     except ValueError as exc:
         print(f"teachbot shapes train: {exc}", file=sys.stderr)
         return 2
-    if not masks:
-        print(
-            "teachbot shapes train: nothing to train on: give --synthetic, --drawings or --data",
-            file=sys.stderr,
-        )
-        return 2
-    names = args.only or CLASSIFIER_NAMES
-    bar = tqdm(total=len(names), desc="training", file=sys.stderr, disable=args.quiet)
-
-    def step(name: str) -> None:
-        bar.set_postfix_str(name)
-        bar.update(1)
-
-    models = train_classifiers(masks, labels, names=names, seed=args.seed, progress=step)
-    bar.close()
-    try:
-        if args.merge:
-            path = merge_models(models.values(), args.out)
-        else:
-            path = save_models(models.values(), args.out)
-    except (OSError, ValueError) as exc:
-        print(f"teachbot shapes train: cannot write the model {args.out}: {exc}", file=sys.stderr)
-        return 2
-    how = "merged into" if args.merge else "->"
-    print(f"trained {len(models)} classifiers on {len(masks)} masks {how} {path}")
+    finally:
+        for bar in bars:
+            bar.close()
+    how = "merged into" if trained.merged else "->"
+    print(f"trained {trained.classifiers} classifiers on {trained.masks} masks {how} "
+          f"{trained.path}")
     return 0
 
 
@@ -122,8 +87,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     train.add_argument(
         "--out",
         metavar="FILE",
-        default=str(DEFAULT_MODEL_PATH),
-        help="model file to write (default: the shipped model)",
+        default=None,
+        help="model file to write (default: the shipped model, "
+        "teachbot/vision/models/shapes_default.npz)",
     )
     train.add_argument(
         "--synthetic",
@@ -150,9 +116,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     train.add_argument(
         "--only",
         nargs="+",
-        choices=CLASSIFIER_NAMES,
+        choices=LazyChoices(_classifier_names),
+        metavar="NAME",
         default=None,
-        help="train only these classifiers",
+        help="train only these classifiers (%(choices)s)",
     )
     train.add_argument(
         "--merge",
