@@ -82,6 +82,9 @@ class GripSettings:
     drive_speed: float = 0.25
     turn_speed: float = 1.2
     verify_kind: bool = True
+    clearance: float = 0.03  # least gap between the base and another object (metres)
+    slow_radius: float = 0.35  # a sphere this near the way slows the base ...
+    slow_speed: float = 0.10  # ... to this (m/s)
 
 
 @dataclass(frozen=True)

@@ -29,11 +29,13 @@ import numpy as np
 
 from teachbot.agent.skills.motion import (
     BaseParams,
+    Footprint,
     arm_over,
     drive_to,
     in_grasp_range,
     line_to,
     rest_arm,
+    segment_distance,
     to_base,
     to_world,
 )
@@ -52,6 +54,7 @@ from teachbot.agent.skills.sensing import (
     search,
 )
 from teachbot.agent.skills.target import Target
+from teachbot.agent.skills.views import ROLLING_KINDS
 from teachbot.control.kinematics import forward_kinematics, nudge, within_reach
 from teachbot.control.qlearning import Action, QLearner, SeedStateModel
 from teachbot.robot.base import Robot
@@ -78,6 +81,9 @@ class GripParams:
     turn_speed: float = 1.2
     drive_timeout: float = 25.0
     verify_kind: bool = True  # name the kind from above before gripping
+    clearance: float = 0.03  # least gap kept between the base and another object's footprint
+    slow_radius: float = 0.35  # a sphere (it rolls) this near the way slows the base ...
+    slow_speed: float = 0.10  # ... to this, m/s
 
     @property
     def sense(self) -> SenseParams:
@@ -89,6 +95,16 @@ class GripParams:
     def base(self) -> BaseParams:
         return BaseParams(drive_speed=self.drive_speed, turn_speed=self.turn_speed,
                           drive_timeout=self.drive_timeout)
+
+    @property
+    def slow_base(self) -> BaseParams:
+        """The base moves near a rolling object."""
+        return BaseParams(drive_speed=min(self.slow_speed, self.drive_speed),
+                          turn_speed=self.turn_speed, drive_timeout=self.drive_timeout * 2)
+
+    @property
+    def footprint(self) -> Footprint:
+        return Footprint(margin=self.clearance)
 
 
 @dataclass
@@ -137,6 +153,7 @@ class GripContext:
     seen: Sighting | None = None
     doubt: bool = False  # the head camera saw another kind: only the view from above may clear it
     obstacles: list = field(default_factory=list)  # other objects seen, world (x, y)
+    rolling: list = field(default_factory=list)  # those of them that roll (spheres), world (x, y)
     target_world: np.ndarray | None = None
     hover: np.ndarray | None = None
     view: ArmView | None = None
@@ -185,9 +202,20 @@ def find(ctx) -> None:
 def _note_obstacles(ctx, look: Look) -> None:
     """The other objects seen, world (x, y): what the drives go round."""
     centre = ctx.seen.centre[:2]
-    ctx.obstacles = [s.centre[:2].copy() for s in look.everything
-                     if float(np.linalg.norm(s.centre[:2] - centre)) > 0.05]
+    others = [s for s in look.everything if float(np.linalg.norm(s.centre[:2] - centre)) > 0.05]
+    ctx.obstacles = [s.centre[:2].copy() for s in others]
+    ctx.rolling = [s.centre[:2].copy() for s in others
+                   if (s.kind or s.region.kind) in ROLLING_KINDS]
     ctx.outcome.obstacles = [[round(float(v), 3) for v in o] for o in ctx.obstacles]
+
+
+def _base_for(ctx, goal_xy: np.ndarray) -> BaseParams:
+    """Slow base moves when a rolling object lies near the way to ``goal_xy``."""
+    here = np.array(ctx.robot.base_pose()[:2])
+    goal = np.asarray(goal_xy, dtype=float)[:2]
+    near = any(segment_distance(np.asarray(o)[:2], here, goal) < ctx.params.slow_radius
+               for o in ctx.rolling)
+    return ctx.params.slow_base if near else ctx.params.base
 
 
 def in_range(ctx) -> bool:
@@ -208,7 +236,8 @@ def _relook(ctx) -> Sighting | None:
 def approach(ctx) -> None:
     """Drive until the object is in the arm's grasp range, looking again on the way."""
     p = ctx.params
-    drive_to(ctx.robot, ctx.target_world[:2], p.stand_off, p.base, obstacles=ctx.obstacles)
+    drive_to(ctx.robot, ctx.target_world[:2], p.stand_off, _base_for(ctx, ctx.target_world),
+             obstacles=ctx.obstacles, footprint=p.footprint)
     if p.head_depth:
         # look again from close by; without depth the base hides the object's
         # foot at this range, so the far estimate (in the world frame, through
@@ -218,7 +247,7 @@ def approach(ctx) -> None:
             raise SkillFailure("lost_after_approach", "target left the head camera's view")
         ctx.seen, ctx.target_world = seen, seen.centre
     if not in_range(ctx):
-        drive_to(ctx.robot, ctx.target_world[:2], p.stand_off, p.base)
+        drive_to(ctx.robot, ctx.target_world[:2], p.stand_off, _base_for(ctx, ctx.target_world))
         if p.head_depth:
             seen = _relook(ctx) or ctx.seen
             ctx.seen, ctx.target_world = seen, seen.centre
@@ -351,8 +380,9 @@ def lift(ctx) -> None:
 
 def carry(ctx) -> None:
     px, py, _ = ctx.places[ctx.target.place]
-    drive_to(ctx.robot, np.array([px, py]), ctx.params.stand_off, ctx.params.base,
-             obstacles=ctx.obstacles, choose_heading=False)
+    goal = np.array([px, py])
+    drive_to(ctx.robot, goal, ctx.params.stand_off, _base_for(ctx, goal),
+             obstacles=ctx.obstacles, footprint=ctx.params.footprint, choose_heading=False)
     if ctx.robot.gripper_opening() < 0.008:
         raise SkillFailure("dropped", "the object fell while carrying")
 

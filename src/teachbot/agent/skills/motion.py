@@ -172,6 +172,12 @@ def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
     return float(np.linalg.norm(p - (a + t * ab)))
 
 
+def segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    """Distance of the point ``p`` from the segment ``a`` - ``b`` (any dimension)."""
+    return _segment_distance(np.asarray(p, dtype=float), np.asarray(a, dtype=float),
+                             np.asarray(b, dtype=float))
+
+
 def path_blocker(a: np.ndarray, b: np.ndarray, obstacles, footprint: Footprint
                  ) -> np.ndarray | None:
     """The first obstacle (world x, y) within the corridor of the drive a -> b, or None."""
@@ -417,6 +423,7 @@ __all__ = [
     "line_to",
     "path_blocker",
     "rest_arm",
+    "segment_distance",
     "to_base",
     "to_world",
     "turn_by",
