@@ -683,7 +683,7 @@ class Controller:
         """The simulated (or hardware) robot the skills move, or None when imagined."""
         return getattr(self.motion, "world", None)
 
-    def view(self, camera: str = "head") -> CameraView:
+    def view(self, camera: str = "head", *, perceive: bool = True) -> CameraView:
         """A snapshot of ``camera`` ("head" or "arm") and what perception found in it.
 
         The head view's objects carry the learned label (the appearance memory)
@@ -691,6 +691,7 @@ class Controller:
         finds colour regions in the arm camera. In an imagined scene the frame
         is drawn (:func:`teachbot.agent.views.imagined_frame`) from
         :attr:`imagined_body`. A camera or an image scene has a head camera only.
+        ``perceive=False`` gives the frame alone (no objects; cheaper).
 
         Raises
         ------
@@ -703,6 +704,8 @@ class Controller:
         if world is not None:
             frame = np.ascontiguousarray(
                 world.frame("scene" if camera == "head" else "arm", depth=False).rgb)
+            if not perceive:
+                return CameraView(camera, frame, (), imagined=False)
             if camera == "head":
                 seen = self.perception.visible_objects()
                 objects = view_objects(seen, getattr(self.perception, "regions", None),
@@ -716,12 +719,12 @@ class Controller:
             seen = imagined_objects(self.perception.visible_objects(), self.imagined_body)
             frame = imagined_frame(seen, self.imagined_body, camera)
             objects = view_objects(seen, None, frame.shape, recognise=self.appearance.recognise,
-                                   referent=referent) if camera == "head" else ()
+                                   referent=referent) if camera == "head" and perceive else ()
             return CameraView(camera, frame, objects, imagined=True)
         if camera == "arm":
             raise ValueError("this scene (a camera or an image) has no arm camera; "
                              "ask for the 'head' camera")
-        seen = self.perception.visible_objects()
+        seen = self.perception.visible_objects() if perceive else []
         current = getattr(self.perception, "current_rgb", None)
         frame = current() if current is not None else None
         if frame is None:

@@ -11,8 +11,7 @@ over the simulator the server passes the MuJoCo tracking env of
 :mod:`teachbot.robot.sim.guided` (the arm camera rendered, the object found in
 it); without one it is the kinematic model of
 :class:`teachbot.control.tracking_env.TrackingEnv` (same rules, no
-rendering). The agent layer should offer this session itself (see
-docs/evaluation/web.md); until then it lives here over public APIs.
+rendering). :func:`open_teacher` picks the env for a Controller.
 """
 
 from __future__ import annotations
@@ -159,3 +158,16 @@ class TeacherSession:
 
     def close(self) -> None:
         self.env.close()
+
+
+def open_teacher(controller: Any, *, seed: int = 0) -> TeacherSession:
+    """The teacher's session for ``controller``'s robot: over the simulator's own
+    tracking env (a small MuJoCo world with the arm camera) when the robot is
+    simulated, else over the kinematic model."""
+    if getattr(controller, "world", None) is not None:
+        from teachbot.robot.sim.guided import GuidedSimConfig, make_env
+
+        return TeacherSession(seed=seed, env=make_env(GuidedSimConfig()),
+                              env_name="simulator arm camera")
+    return TeacherSession(seed=seed)
+

@@ -60,9 +60,18 @@ def test_stop_ends_a_running_fetch(sim_served):
         thread = threading.Thread(target=fetch)
         thread.start()
         time.sleep(1.0)
+        pressed = time.monotonic()
         stopped = c.post("/api/stop").json()
         thread.join(timeout=30)
+        answered = time.monotonic() - pressed
+        after = c.get("/api/state").json()
+        time.sleep(0.3)
+        later = c.get("/api/state").json()
     assert not stopped["moving"]
     turn = result["turn"]
     assert turn.get("stopped") is True, turn
-    assert turn["reply"] == "I stopped, as you asked."
+    assert turn["action"]["cause"] == "cancelled" and not turn["action"]["ok"]
+    assert turn["reply"].startswith("I stopped, as you asked")
+    assert answered < 2.0  # the stop waits for one control tick, not the whole fetch
+    # the robot stays where it stopped: it does not go home, and nothing moves after
+    assert after["joints"] == later["joints"] and after["base_pose"] == later["base_pose"]

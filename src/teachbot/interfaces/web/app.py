@@ -142,22 +142,9 @@ class AudioCache:
 
 def speak_wav(text: str, language: str) -> bytes | None:
     """The reply as WAV bytes (espeak-ng), or None where speech is not installed."""
-    import io
-    import wave
+    from teachbot.agent.audio import reply_wav
 
-    from teachbot.speech.tts import SpeechUnavailable, synthesise
-
-    try:
-        audio = synthesise(text, language=language if language in ("en", "ar") else "en")
-    except (SpeechUnavailable, ValueError, OSError):
-        return None
-    buffer = io.BytesIO()
-    with wave.open(buffer, "wb") as out:
-        out.setnchannels(1)
-        out.setsampwidth(2)
-        out.setframerate(int(audio.sample_rate))
-        out.writeframes(np.asarray(audio.samples, dtype="<i2").tobytes())
-    return buffer.getvalue()
+    return reply_wav(text, language)
 
 
 # ---------------------------------------------------------------------------- request bodies
@@ -349,15 +336,12 @@ def create_app(
         data = await request.body()
         if not (data[:4] == b"RIFF" and data[8:12] == b"WAVE"):
             raise ValueError("the body must be a WAV file (RIFF/WAVE, 16-bit PCM mono)")
-        from teachbot.agent.voice import VoiceChannel
-        from teachbot.speech.tts import parse_wav_bytes
+        from teachbot.agent.audio import read_wav, voice_channel_for
 
-        sound = parse_wav_bytes(data)
+        sound = read_wav(data)
         robot = access()
-        controller = robot.controller
         if not hasattr(robot, "voice"):
-            robot.voice = VoiceChannel(lambda: controller.dialogue.lexicon.forms("en"),
-                                       lambda: controller.state)
+            robot.voice = voice_channel_for(robot.controller)
         heard_ = await worker.run(robot.voice.hear, sound)
         if heard_.text is None:
             return {"heard": None, "turn": None, "reply": heard_.reply}
@@ -383,15 +367,7 @@ def create_app(
         robot = access()
 
         def shot() -> bytes:
-            frame = robot.frame(camera)
-            if overlay:
-                frame = frame.copy()
-                h, w = frame.shape[:2]
-                for obj in robot.view(camera)["objects"]:
-                    x, y, bw, bh = obj["box"]
-                    colour = (255, 60, 60) if obj["referent"] else (255, 255, 255)
-                    cv2.rectangle(frame, (int(x * w), int(y * h)),
-                                  (int((x + bw) * w), int((y + bh) * h)), colour, 1)
+            frame = robot.frame(camera, overlay=overlay)
             ok, png = cv2.imencode(".png", cv2.cvtColor(frame, cv2.COLOR_RGB2BGR))
             if not ok:
                 raise ValueError("could not encode the frame")
@@ -449,8 +425,7 @@ def create_app(
     @app.post("/api/stop", summary="Stop all motion now")
     async def stop() -> dict[str, Any]:
         robot = access()
-        robot.motion = None  # no further tick moves the base, even before the stop runs
-        robot.halt.set()  # a dialogue skill running now ends at its next simulated tick
+        robot.cancel()  # no further tick moves the base; a running skill stops at its next tick
         return await moved(await worker.run(robot.stop, "stop", urgent=True))
 
     @app.post("/api/heartbeat", summary="Keep a motion alive (the watchdog hears the client)")
@@ -474,6 +449,19 @@ def create_app(
     async def rename(object_id: int, body: RenameIn) -> dict[str, Any]:
         result = await worker.run(access().rename_object, object_id, body.name)
         bus.publish("learned", {"renamed": object_id, "name": body.name})
+        return result
+
+    @app.delete("/api/memory/words/{language}/{word}", summary="Forget a learned word")
+    async def forget_word(language: Literal["en", "ar"], word: str) -> dict[str, Any]:
+        result = await worker.run(access().forget_word, word, language)
+        bus.publish("learned", {"forgot_word": word, "language": language})
+        return result
+
+    @app.post("/api/memory/words/{language}/{word}/rename", summary="Spell a learned word anew")
+    async def rename_word(language: Literal["en", "ar"], word: str, body: RenameIn
+                          ) -> dict[str, Any]:
+        result = await worker.run(access().rename_word, word, language, body.name)
+        bus.publish("learned", {"renamed_word": word, "language": language, "name": body.name})
         return result
 
     # ------------------------------------------------------------------ teacher's panel
@@ -550,8 +538,7 @@ def create_app(
                 turn = await turn_of(text, bool(message.get("speak", False)))
                 return {"type": "reply", "id": message.get("id"), "turn": turn}
             if kind == "stop":
-                access().motion = None
-                access().halt.set()
+                access().cancel()
                 state_ = await worker.run(access().stop, "stop", urgent=True)
                 return {"type": "state", "state": state_}
             raise ValueError(f"unknown message type {kind!r}; known: ping, say, stop")

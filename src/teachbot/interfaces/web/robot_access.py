@@ -1,49 +1,36 @@
-"""What the web server does to the robot, through the Controller's public parts.
+"""What the web server does to the robot, through the Controller.
 
 Every method here runs on the server's one worker thread (the Controller and
 the simulator are not thread-safe; MuJoCo's OpenGL context belongs to the
-thread that made it). Things the agent layer does not offer yet live here as
-small adapters over public methods (see the H9 report for what the agent
-should offer instead): camera frames of both cameras with what perception
-found, direct base and arm motion with a stop, the gripper, and forgetting or
-renaming a remembered object.
+thread that made it), except :meth:`RobotAccess.cancel`, which any thread may
+call. Camera snapshots come from :meth:`Controller.view`, stopping a running
+skill from :meth:`Controller.cancel`, memory edits from the Controller's
+forget / rename, the teacher's panel from :func:`teachbot.agent.teacher.open_teacher`.
+Direct base and arm motion goes to the Controller's robot (``controller.world``).
 
 In the imagined scene (``--scene demo``) nothing physical exists: the base and
-arm are integrated here and the camera view is drawn from the scripted
-objects, shifted as the imagined base turns and drives, so every motion the
-page shows is marked ``imagined``.
+arm move the Controller's ``imagined_body``, from which its view is drawn, so
+every motion the page shows is marked ``imagined``.
 """
 
 from __future__ import annotations
 
 import math
-import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
-import cv2
 import numpy as np
 
-from teachbot.agent.controller import Controller, RegionPerception
-from teachbot.interfaces.web.teacher import TeacherSession
+from teachbot.agent.controller import Controller
+from teachbot.agent.teacher import TeacherSession, open_teacher
+from teachbot.agent.views import CAMERAS, check_camera
 from teachbot.types import ActionResult
 
-CAMERAS = ("head", "arm")
-#: Imagined arm joints of the demo scene (names as the simulator's arm).
-DEMO_JOINTS = ("yaw", "shoulder", "elbow", "wrist", "roll")
-_DEMO_SIZE = (320, 240)
-_RGB = {"red": (220, 40, 40), "green": (40, 170, 60), "blue": (40, 70, 220),
-        "yellow": (235, 210, 40), "orange": (240, 140, 30), "magenta": (200, 50, 200),
-        "white": (245, 245, 245), "black": (20, 20, 20), "grey": (128, 128, 128),
-        "cyan": (40, 200, 210), "brown": (120, 70, 30)}
-_STOPPED = {"en": "I stopped, as you asked.", "ar": "توقفت كما طلبت."}
+__all__ = ["CAMERAS", "MAX_ANGULAR", "MAX_LINEAR", "Motion", "RobotAccess"]
+
 MAX_LINEAR = 0.5  # m/s
 MAX_ANGULAR = 1.5  # rad/s
-
-
-class StopRequested(Exception):
-    """Raised inside the simulator's clock when the person pressed stop during a skill."""
 
 
 @dataclass
@@ -54,17 +41,6 @@ class Motion:
     angular: float
     until: float
     client: str
-
-
-@dataclass
-class ImaginedBody:
-    """The demo scene's base pose and arm (nothing moves for real)."""
-
-    x: float = 0.0
-    y: float = 0.0
-    yaw: float = 0.0
-    joints: dict[str, float] = field(default_factory=lambda: dict.fromkeys(DEMO_JOINTS, 0.0))
-    gripper_closed: bool = False
 
 
 class RobotAccess:
@@ -80,23 +56,20 @@ class RobotAccess:
 
     def __init__(self, controller: Controller, *, teacher_seed: int = 0) -> None:
         self.controller = controller
-        self.world = getattr(controller.motion, "world", None)
-        self.body = ImaginedBody()
+        self.world = controller.world
+        self.body = controller.imagined_body
         self.motion: Motion | None = None
         self.last_action: dict[str, Any] | None = None
         self.last_turn: dict[str, Any] | None = None
         self.teacher_seed = teacher_seed
         self._teacher: TeacherSession | None = None
         self.views = 0
-        # stop from any thread: the next simulated tick of a running dialogue skill raises
-        self.halt = threading.Event()
-        self._in_turn = False
-        if self.world is not None:
-            self.world.listeners.append(self._check_halt)
 
-    def _check_halt(self, _world: Any) -> None:
-        if self._in_turn and self.halt.is_set():
-            raise StopRequested("stopped by the person")
+    def cancel(self) -> None:
+        """From any thread: no further tick moves the base, and a skill running now
+        stops at its next control tick."""
+        self.motion = None
+        self.controller.cancel("stop")
 
     # ------------------------------------------------------------------ conversation
 
@@ -104,18 +77,10 @@ class RobotAccess:
         """One dialogue turn; the turn as JSON data (``Turn.to_dict()``).
 
         A stop pressed while the turn's skill runs ends the skill at its next
-        simulated tick (the dialogue replies that something went wrong and
-        the turn's ``error`` says it was stopped)."""
-        self.halt.clear()
-        self._in_turn = True
-        try:
-            turn = self.controller.respond(text).to_dict()
-        finally:
-            self._in_turn = False
-        if StopRequested.__name__ in (turn.get("error") or ""):
-            # the dialogue's own words ("nothing was changed") would not be true: the
-            # robot moved until the stop
-            turn["reply"] = _STOPPED.get(turn.get("language") or "en", _STOPPED["en"])
+        control tick; the action's cause is then "cancelled" and the turn says
+        ``stopped: true``."""
+        turn = self.controller.respond(text).to_dict()
+        if (turn.get("action") or {}).get("cause") == "cancelled":
             turn["stopped"] = True
         self.last_turn = turn
         if turn.get("action"):
@@ -160,89 +125,26 @@ class RobotAccess:
 
     # ------------------------------------------------------------------ cameras
 
-    def frame(self, camera: str) -> np.ndarray:
-        """The current RGB frame of ``camera`` ("head" or "arm")."""
-        if camera not in CAMERAS:
-            raise ValueError(f"camera must be one of {CAMERAS}, got {camera!r}")
+    def frame(self, camera: str, *, overlay: bool = False) -> np.ndarray:
+        """The current RGB frame of ``camera`` ("head" or "arm"), with what
+        perception found drawn over it when ``overlay``."""
+        check_camera(camera)
         self.views += 1
-        if self.world is not None:
-            name = "scene" if camera == "head" else "arm"
-            return np.ascontiguousarray(self.world.frame(name, depth=False).rgb)
-        return self._demo_frame(camera)
-
-    def _demo_objects(self) -> list[Any]:
-        """The scripted objects where the imagined camera sees them now."""
-        from dataclasses import replace
-
-        shift = -self.body.yaw * 0.4 - self.body.y * 0.5
-        scale = 1.0 / max(0.4, 1.0 - self.body.x)
-        out = []
-        for obj in self.controller.perception.visible_objects():
-            px, py = obj.position
-            nx = 0.5 + (px - 0.5) * scale + shift
-            if 0.0 <= nx <= 1.0:
-                out.append(replace(obj, position=(nx, py), area=obj.area * scale * scale))
-        return out
-
-    def _demo_frame(self, camera: str) -> np.ndarray:
-        w, h = _DEMO_SIZE
-        img = np.zeros((h, w, 3), np.uint8)
-        img[: h // 3] = (200, 215, 230)  # wall
-        img[h // 3:] = (150, 120, 90)  # table
-        horizon = int(h // 3 + (self.body.joints["shoulder"] * 30 if camera == "arm" else 0))
-        cv2.line(img, (0, horizon), (w, horizon), (90, 70, 50), 2)
-        for obj in self._demo_objects() if camera == "head" else self._demo_objects()[:1]:
-            colour = _RGB.get(obj.colour or "", (128, 128, 128))
-            cx, cy = int(obj.position[0] * w), int(obj.position[1] * h)
-            r = max(4, int(math.sqrt(obj.area * w * h) / 2))
-            if obj.shape == "square" or obj.shape == "rectangle":
-                cv2.rectangle(img, (cx - r, cy - r), (cx + r, cy + r), colour, -1)
-            elif obj.shape == "triangle":
-                pts = np.array([[cx, cy - r], [cx - r, cy + r], [cx + r, cy + r]], np.int32)
-                cv2.fillPoly(img, [pts], colour)
-            else:
-                cv2.circle(img, (cx, cy), r, colour, -1)
-        return img
+        view = self.controller.view(camera, perceive=overlay)
+        return view.drawn() if overlay else view.image
 
     def view(self, camera: str) -> dict[str, Any]:
         """What the camera shows and what perception found in it, for drawing over it.
 
-        Objects: ``id``, ``colour``, ``shape``, ``label`` (the learned name, if
-        recognised), ``box`` ``[x, y, w, h]`` in normalised view coordinates,
-        ``referent`` (the object under discussion).
+        Objects: ``id``, ``colour``, ``shape``, ``kind``, ``label`` (the learned
+        name, if recognised), ``box`` ``[x, y, w, h]`` in normalised view
+        coordinates, ``referent`` (the object under discussion).
         """
-        frame = self.frame(camera)
-        h, w = frame.shape[:2]
-        referent = ((self.last_turn or {}).get("referent") or {}).get("id")
-        objects: list[dict[str, Any]] = []
-        if camera == "head" and self.world is None:
-            seen, boxes = self._demo_objects(), None
-        elif camera == "head":
-            perception = self.controller.perception
-            seen = perception.visible_objects()
-            boxes = [r.bbox for r in getattr(perception, "regions", [])]
-        else:
-            arm = RegionPerception(lambda: frame, static=True)
-            seen = arm.visible_objects()
-            boxes = [r.bbox for r in arm.regions]
-        for obj in seen:
-            index = obj.features[0] if obj.features else None
-            if boxes is not None and isinstance(index, int) and 0 <= index < len(boxes):
-                bx, by, bw, bh = boxes[index]
-                box = [bx / w, by / h, bw / w, bh / h]
-            else:
-                side = math.sqrt(max(obj.area, 1e-6))
-                box = [obj.position[0] - side / 2, obj.position[1] - side / 2, side, side]
-            label = None
-            if camera == "head":
-                known = self.controller.appearance.recognise(obj)
-                label = known[0] if known else None
-            objects.append({"id": obj.id, "colour": obj.colour, "shape": obj.shape,
-                            "kind": obj.kind, "label": label,
-                            "box": [round(float(v), 4) for v in box],
-                            "referent": camera == "head" and obj.id == referent})
-        return {"camera": camera, "width": w, "height": h, "objects": objects,
-                "frame": self.views, "imagined": self.imagined}
+        check_camera(camera)
+        self.views += 1
+        data = self.controller.view(camera).to_dict()
+        data["frame"] = self.views
+        return data
 
     # ------------------------------------------------------------------ motion
 
@@ -275,21 +177,13 @@ class RobotAccess:
         if self.world is not None:
             self.world.wait(dt)
         else:
-            b = self.body
-            b.yaw += motion.angular * dt
-            b.x += motion.linear * math.cos(b.yaw) * dt
-            b.y += motion.linear * math.sin(b.yaw) * dt
+            self.body.advance(motion.linear, motion.angular, dt)
         return True
 
     def stop(self, cause: str = "stop") -> dict[str, Any]:
         """Stop the base and hold the arm where it is."""
         self.motion = None
-        if self.world is not None:
-            self.world.stop()
-        else:
-            self.controller.motion.stop()
-        self.halt.clear()
-        self._record(ActionResult("stop", True, cause, None, imagined=self.imagined))
+        self._record(self.controller.stop(cause))
         return self.state()
 
     def set_arm(self, joints: dict[str, float]) -> dict[str, Any]:
@@ -337,66 +231,49 @@ class RobotAccess:
 
     def memory(self) -> dict[str, Any]:
         """Remembered objects, learned words and places."""
-        store = self.controller.store
-        return {
-            "objects": [{"id": o.id, "type": o.type, "colour": o.colour, "shape": o.shape,
-                         "size": o.size, "place": o.place} for o in store.objects()],
-            "words": [{"word": w, "language": lang, "concept": c}
-                      for w, lang, c in store.learned_words()],
-            "places": [{"name": n, "level": lv, "parent": p} for n, lv, p in store.places()],
-            "counts": store.counts(),
-        }
+        return self.controller.memory()
 
-    def _rewrite(self, edit: Any) -> None:
-        # The store has no forget / rename: export, edit, restore exactly (one transaction).
-        store = self.controller.store
-        data = store.export_data()
-        edit(data)
-        store.import_data(data, replace=True)
+    def _known_object(self, object_id: int) -> None:
+        ids = {o["id"] for o in self.controller.memory()["objects"]}
+        if object_id not in ids:
+            raise LookupError(f"no remembered object with id {object_id}; known ids: {sorted(ids)}")
 
     def forget_object(self, object_id: int) -> dict[str, Any]:
         """Forget one remembered object (by its id in :meth:`memory`)."""
-        ids = {o.id for o in self.controller.store.objects()}
-        if object_id not in ids:
-            raise LookupError(f"no remembered object with id {object_id}; known ids: {sorted(ids)}")
-
-        def edit(data: dict[str, Any]) -> None:
-            data["objects"] = [o for o in data["objects"] if o["id"] != object_id]
-
-        self._rewrite(edit)
+        self._known_object(object_id)
+        self.controller.forget_object(object_id)
         return self.memory()
 
     def rename_object(self, object_id: int, name: str) -> dict[str, Any]:
-        """Call one remembered object something else (its type, a new concept if unknown)."""
-        store = self.controller.store
-        ids = {o.id for o in store.objects()}
-        if object_id not in ids:
-            raise LookupError(f"no remembered object with id {object_id}; known ids: {sorted(ids)}")
-        name = name.strip().lower()
-        if not name or len(name) > 40 or not all(c.isalpha() or c in " -_" for c in name):
-            raise ValueError("name must be 1-40 letters (spaces, '-' and '_' allowed)")
-        if not store.has_concept(name):
-            store.add_concept(name, words=[(name, "en")], origin="dialogue")
+        """Call one remembered object something else (its type; a new one if unknown)."""
+        self._known_object(object_id)
+        self.controller.rename_object(object_id, name)
+        return self.memory()
 
-        def edit(data: dict[str, Any]) -> None:
-            for o in data["objects"]:
-                if o["id"] == object_id:
-                    o["type"] = name
+    def _known_word(self, word: str, language: str) -> None:
+        words = self.controller.memory()["words"]
+        if not any(w["word"] == word and w["language"] == language for w in words):
+            known = ", ".join(f"{w['word']} ({w['language']})" for w in words) or "none"
+            raise LookupError(f"no learned word {word!r} ({language}); learned: {known}")
 
-        self._rewrite(edit)
+    def forget_word(self, word: str, language: str) -> dict[str, Any]:
+        """Forget one learned word (as listed in :meth:`memory`)."""
+        self._known_word(word, language)
+        self.controller.forget_word(word, language)
+        return self.memory()
+
+    def rename_word(self, word: str, language: str, new: str) -> dict[str, Any]:
+        """Spell one learned word differently."""
+        self._known_word(word, language)
+        self.controller.rename_word(word, language, new)
         return self.memory()
 
     @property
     def teacher(self) -> TeacherSession:
-        """The teacher's session, made on first use: over the simulator's own
-        tracking env (MuJoCo arm camera) when the robot is simulated."""
+        """The teacher's session, made on first use (over the simulator's own
+        tracking env when the robot is simulated)."""
         if self._teacher is None:
-            env, name = None, "kinematic model"
-            if self.world is not None:
-                from teachbot.robot.sim.guided import GuidedSimConfig, make_env
-
-                env, name = make_env(GuidedSimConfig()), "simulator arm camera"
-            self._teacher = TeacherSession(seed=self.teacher_seed, env=env, env_name=name)
+            self._teacher = open_teacher(self.controller, seed=self.teacher_seed)
         return self._teacher
 
     def snapshot_teacher(self) -> dict[str, Any]:
