@@ -56,7 +56,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"teachbot: {mask_secrets(str(exc))}", file=sys.stderr)
         return EXIT_BAD_INPUT
     name = f"teachbot {args.command}"
-    if args.command in ("chat", "serve") and not getattr(args, "machine", False):
+    if args.command in ("chat", "serve") and not getattr(args, "machine", False) \
+            and not getattr(args, "nodes", False):  # a robot of nodes: its own memory, said later
         print(f"teachbot: {memory_line(args.db, settings.knowledge.db_url)}", file=sys.stderr)
     try:
         return int(args.func(args, settings) or 0)

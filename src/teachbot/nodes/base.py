@@ -30,10 +30,6 @@ class NodeOptions:
     def __post_init__(self) -> None:
         if self.language not in ("en", "ar"):
             raise ValueError(f"language must be 'en' or 'ar', got {self.language!r}")
-        if self.scene == "sim":
-            raise ValueError("--scene sim is not yet split into nodes (the simulator's camera "
-                             "and arm share one world); use demo, none or an image file, or "
-                             "'teachbot chat --scene sim' in one process")
 
 
 def wait_for_node(bus: Bus, node: str, timeout: float) -> None:

@@ -94,6 +94,24 @@ class RemoteController:
     def state(self) -> str:
         return str(self.bus.call("dialogue", "state"))
 
+    def truth(self) -> dict | None:
+        """The simulator's ground truth since the previous call (``--scene sim``; None
+        for other scenes or when the motion node does not answer), as in one process."""
+        try:
+            return self.bus.call("motion", "truth")
+        except NodeUnavailable:
+            return None
+
+    def memory_url(self) -> str:
+        """The knowledge node's memory URL (password masked).
+
+        Raises
+        ------
+        NodeUnavailable
+            If the knowledge node does not answer.
+        """
+        return str(self.bus.call("knowledge", "where"))
+
     def close(self) -> None:
         self.bus.close()
 

@@ -54,11 +54,15 @@ class DialogueNode:
         self.bus = bus
         self.silence = Silence()
         settings = bus.settings
-        for node in ("knowledge", "learning"):  # the controller reads them as it starts
+        needed = ["knowledge", "learning"]  # the controller reads them as it starts
+        if options.scene == "sim":  # the simulator is built before the first turn can look
+            needed += ["motion", "camera", "perception"]
+        for node in needed:
             wait_for_node(bus, node, settings.turn_timeout_s)
         caps = bus.call("learning", "capabilities")
         appearance_cls = RemoteUnlearning if "unlearn" in caps["methods"] else RemoteAppearance
-        appearance = appearance_cls(bus, self.silence)
+        appearance = appearance_cls(
+            bus, self.silence, timeout=settings.motion_timeout_s if caps.get("moves") else None)
         appearance.decides_unknown = bool(caps.get("decides_unknown", False))
         self.memory = RemoteMemory(bus, self.silence)
         self.controller = Controller(

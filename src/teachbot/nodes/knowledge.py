@@ -24,6 +24,7 @@ class SharedMemory:
     def __init__(self, db_url: str) -> None:
         from teachbot.knowledge.store import KnowledgeStore
 
+        self.db_url = db_url
         self.store = KnowledgeStore(db_url)
         self.txn = 0
         self._context: Any = None
@@ -67,6 +68,13 @@ class SharedMemory:
 
         return call
 
+    def where(self) -> str:
+        """The memory's URL, its password masked (``chat --nodes`` says which memory)."""
+        import re
+
+        return re.sub(r"(?P<head>[a-z][a-z0-9+.-]*://[^/:@\s]*:)[^@/\s]+@",
+                      lambda m: m.group("head") + "***@", self.db_url, flags=re.IGNORECASE)
+
     def export(self) -> str:
         return self.store.export_json()
 
@@ -83,5 +91,7 @@ def start(bus: Bus, options: NodeOptions, app: Settings, stop: threading.Event) 
 def handlers(memory: SharedMemory) -> dict:
     table = {name: memory.method(name) for name in MEMORY_METHODS if name != "transaction"}
     table.update(begin=memory.begin, commit=memory.commit, rollback=memory.rollback,
-                 export_json=memory.export)
+                 export_json=memory.export, where=memory.where,
+                 # the simulated arm's taught tracking policy (read-only here)
+                 load_policy=memory.method("load_policy"))
     return table

@@ -5,7 +5,9 @@ one-process chat; on start it relearns every signature the knowledge node
 remembers, so a restart resumes from the memory. For an image it is the
 camera appearance of one-process chat (:func:`teachbot.agent.recognition.camera_appearance_for`,
 seed 002's ensemble saved beside the database file), over the same frames
-and vision pipeline as the perception node (same frame, same regions).
+and vision pipeline as the perception node (same frame, same regions). For
+``--scene sim`` it is the same ensemble, its views taken by the motion node's
+arm (:func:`teachbot.nodes.sim.remote_views_appearance`).
 """
 
 from __future__ import annotations
@@ -35,6 +37,12 @@ def start(bus: Bus, options: NodeOptions, app: Settings, stop: threading.Event) 
     from teachbot.agent.controller import demo_scene
     from teachbot.dialogue.ports import SignatureAppearance
 
+    if options.scene == "sim":
+        from teachbot.nodes.sim import remote_views_appearance
+
+        wait_for_node(bus, "knowledge", bus.settings.turn_timeout_s)
+        bus.detail = "camera ensemble; views by the motion node's arm"
+        return remote_views_appearance(bus, options.db_url, bus.settings.motion_timeout_s)
     if options.scene in ("demo", "none", ""):
         # the demo scene learns as in one process (the scene's own signature memory)
         appearance = demo_scene() if options.scene == "demo" else SignatureAppearance()
@@ -90,7 +98,9 @@ def handlers(appearance: Any) -> dict:
              "capabilities": lambda: {
                  "methods": sorted(n for n in ("learn", "recognise", "unlearn")
                                    if hasattr(appearance, n)),
-                 "decides_unknown": bool(getattr(appearance, "decides_unknown", False))}}
+                 "decides_unknown": bool(getattr(appearance, "decides_unknown", False)),
+                 # its answers move the simulated arm: callers wait as for a skill
+                 "moves": getattr(appearance, "robot", None) is not None}}
     if hasattr(appearance, "unlearn"):
         table["unlearn"] = appearance.unlearn
     return table

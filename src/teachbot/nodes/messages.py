@@ -55,13 +55,25 @@ class Answer(msgspec.Struct, frozen=True):
 
 
 class Frame(msgspec.Struct, frozen=True):
-    """One camera frame: a PNG image, or for a scripted scene the objects it shows."""
+    """One camera frame: a PNG image, or for a scripted scene the objects it shows.
+
+    A simulator frame also carries what the robot's depth perception needs:
+    ``depth`` (float32 metres, row-major, the PNG's height x width, ``inf``
+    where nothing was hit; raw bytes because PNG holds no floats and a
+    quantised depth would change the regions), ``intrinsics`` (fx, fy, cx, cy,
+    width, height) and ``pose`` (world_from_camera, 16 floats). ``stamp`` is
+    then the simulator's clock, ``camera`` the simulated camera.
+    """
 
     seq: int
     stamp: float
     source: str
     png: bytes | None = None
     objects: list[Any] | None = None
+    camera: str = "scene"
+    depth: bytes | None = None
+    intrinsics: list[float] | None = None
+    pose: list[float] | None = None
     v: int = SCHEMA_VERSION
 
 
@@ -121,19 +133,32 @@ def decode(data: bytes, kind: type) -> Any:
 def _allowed() -> dict[str, type]:
     from teachbot.dialogue.ports import SeenObject
     from teachbot.knowledge.store.records import ConceptInfo, ObjectInfo, PlaceAnswer, WordInfo
-    from teachbot.types import ActionResult, BaseMotion
+    from teachbot.types import ActionResult, BaseMotion, RoiPic
 
-    return {c.__name__: c for c in (SeenObject, ActionResult, BaseMotion, ConceptInfo,
-                                    ObjectInfo, PlaceAnswer, WordInfo)}
+    kinds: list[type] = [SeenObject, ActionResult, BaseMotion, ConceptInfo, ObjectInfo,
+                         PlaceAnswer, WordInfo, RoiPic]
+    try:  # a view with depth carries the object's 3-D points (the learning layer's type)
+        from teachbot.learning.shape3d import DepthRoi
+
+        kinds.append(DepthRoi)
+    except ImportError:
+        pass
+    return {c.__name__: c for c in kinds}
 
 
 _TYPES: dict[str, type] | None = None
 _TAG = "__dc__"
 _TUPLE = "__tuple__"
+_ARRAY = "__nd__"
+_MESSAGE = "__msg__"
+#: The only array element types that travel (an image, a mask, depth, a pose).
+_DTYPES = frozenset({"uint8", "bool", "int32", "int64", "float32", "float64"})
 
 
 def to_wire(value: Any) -> Any:
     """A value as plain msgpack data (dataclasses tagged, tuples marked)."""
+    if isinstance(value, Frame):  # a frame answered by a call (the simulator's camera)
+        return {_MESSAGE: "Frame", **msgspec.structs.asdict(value)}
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         data = {f.name: to_wire(getattr(value, f.name)) for f in dataclasses.fields(value)}
         data[_TAG] = type(value).__name__
@@ -144,9 +169,34 @@ def to_wire(value: Any) -> Any:
         return [to_wire(v) for v in value]
     if isinstance(value, dict):
         return {str(k): to_wire(v) for k, v in value.items()}
+    if hasattr(value, "dtype") and hasattr(value, "shape") and value.shape != ():
+        import numpy as np
+
+        array = np.ascontiguousarray(value)
+        if array.dtype.name not in _DTYPES:
+            raise ValueError(f"arrays of {array.dtype.name} may not travel on the bus; "
+                             f"allowed: {sorted(_DTYPES)}")
+        # raw little-endian bytes: exact (a view's pixels and masks must not change)
+        return {_ARRAY: [array.dtype.name, list(array.shape),
+                         array.astype(array.dtype.newbyteorder("<"), copy=False).tobytes()]}
     if hasattr(value, "item") and hasattr(value, "dtype"):  # numpy scalar
         return value.item()
     return value
+
+
+def _array(spec: Any) -> Any:
+    import numpy as np
+
+    try:
+        name, shape, data = spec
+        if name not in _DTYPES:
+            raise ValueError(f"arrays of {name!r} may not travel on the bus; "
+                             f"allowed: {sorted(_DTYPES)}")
+        shape = tuple(int(n) for n in shape)
+        dtype = np.dtype(name).newbyteorder("<")
+        return np.frombuffer(bytes(data), dtype=dtype).reshape(shape).astype(name)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"not a valid array on the wire: {exc}") from exc
 
 
 def from_wire(value: Any) -> Any:
@@ -163,6 +213,21 @@ def from_wire(value: Any) -> Any:
     if isinstance(value, dict):
         if _TUPLE in value and len(value) == 1:
             return tuple(from_wire(v) for v in value[_TUPLE])
+        if _ARRAY in value and len(value) == 1:
+            return _array(value[_ARRAY])
+        if _MESSAGE in value:
+            if value[_MESSAGE] != "Frame":
+                raise ValueError(f"message {value[_MESSAGE]!r} may not travel inside a call; "
+                                 "allowed: ['Frame']")
+            try:
+                frame = msgspec.convert({k: v for k, v in value.items() if k != _MESSAGE},
+                                        Frame)
+            except msgspec.ValidationError as exc:
+                raise ValueError(f"not a valid Frame: {exc}") from exc
+            if frame.v != SCHEMA_VERSION:
+                raise ValueError(f"Frame schema version {frame.v}; this node speaks "
+                                 f"{SCHEMA_VERSION}")
+            return frame
         if _TAG in value:
             if _TYPES is None:
                 _TYPES = _allowed()

@@ -1,7 +1,10 @@
 """The motion node: the arm and base (MotionPort) on the bus.
 
-The scripted demo scene's pretend arm (every success ``imagined``), or no arm
-for a still image or an empty view.
+The scripted demo scene's pretend arm (every success ``imagined``), no arm
+for a still image or an empty view, or for ``--scene sim`` the simulator
+itself (:class:`teachbot.nodes.sim.SimBody`): this node owns the one MuJoCo
+world, and also renders its cameras (``frame``), takes the arm's views for the
+learning node (``views``) and tells the ground truth (``truth``).
 """
 
 from __future__ import annotations
@@ -19,6 +22,13 @@ ACTIONS = ("point_at", "fetch", "grip", "release", "track", "put", "drive", "sto
 def start(bus: Bus, options: NodeOptions, app: Settings, stop: threading.Event) -> Any:
     from teachbot.dialogue.ports import NoMotion
 
+    if options.scene == "sim":
+        from teachbot.nodes.sim import SimBody
+
+        seed = app.sim.seed if options.seed is None else int(options.seed)
+        body = SimBody(bus, seed, app)
+        bus.detail = f"simulator, seed {seed}"
+        return body
     if options.scene == "demo":
         from teachbot.agent.controller import demo_scene
 
@@ -27,4 +37,13 @@ def start(bus: Bus, options: NodeOptions, app: Settings, stop: threading.Event) 
 
 
 def handlers(motion: Any) -> dict:
-    return {name: getattr(motion, name) for name in ACTIONS if hasattr(motion, name)}
+    from teachbot.nodes.sim import SimBody
+
+    if isinstance(motion, SimBody):
+        table = {name: getattr(motion.motion, name) for name in ACTIONS}
+        table.update(frame=motion.frame, views=motion.views, pose=motion.pose,
+                     truth=motion.truth)
+        return table
+    table = {name: getattr(motion, name) for name in ACTIONS if hasattr(motion, name)}
+    table["truth"] = lambda: None  # ground truth exists in the simulator only
+    return table

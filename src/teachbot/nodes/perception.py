@@ -3,7 +3,9 @@
 Frames arrive on ``camera/frame`` into a ring of one (a slow perception
 skips frames, it never queues them). ``visible_objects`` answers from the
 newest frame; with no frame newer than ``stale_s`` it says the camera is
-not answering.
+not answering. For ``--scene sim`` it is the one-process depth perception
+(:class:`~teachbot.agent.controller.RgbdPerception`) over the simulator's
+head frames (:class:`teachbot.nodes.sim.FrameRobot`).
 """
 
 from __future__ import annotations
@@ -80,12 +82,43 @@ class FramePerception:
         self.latest.subscriber.undeclare()
 
 
+class SimPerception:
+    """Depth perception of the simulator's head camera, as ``chat --scene sim``."""
+
+    def __init__(self, bus: Bus, min_area_fraction: float) -> None:
+        from teachbot.agent.controller import RgbdPerception
+        from teachbot.nodes.sim import FrameRobot
+
+        self.latest = LatestFrame(bus)
+        self.robot = FrameRobot(bus, self.latest)
+        self.pixels = RgbdPerception(self.robot, min_area_fraction=min_area_fraction)
+
+    def visible_objects(self) -> list:
+        return self.pixels.visible_objects()
+
+    def roi(self, index: Any) -> Any:
+        """The head camera's view of region ``index`` of the last answer (the
+        learning node's view when the arm cannot take one), or None."""
+        regions = self.pixels.regions
+        if isinstance(index, int) and 0 <= index < len(regions):
+            return regions[index].roi
+        return None
+
+    def close(self) -> None:
+        self.latest.subscriber.undeclare()
+
+
 def start(bus: Bus, options: NodeOptions, app: Settings,
-          stop: threading.Event) -> FramePerception:
+          stop: threading.Event) -> FramePerception | SimPerception:
+    if options.scene == "sim":
+        return SimPerception(bus, app.vision.min_area_fraction)
     return FramePerception(LatestFrame(bus), bus.settings.stale_s,
                            app.vision.min_area_fraction)
 
 
-def handlers(perception: FramePerception) -> dict:
-    return {"visible_objects": perception.visible_objects,
-            "frames": lambda: perception.latest.received}
+def handlers(perception: FramePerception | SimPerception) -> dict:
+    table = {"visible_objects": perception.visible_objects,
+             "frames": lambda: perception.latest.received}
+    if isinstance(perception, SimPerception):
+        table["roi"] = perception.roi
+    return table

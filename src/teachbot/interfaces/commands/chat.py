@@ -149,6 +149,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
             from teachbot.nodes.client import open_remote
 
             controller = open_remote(os.environ, nodes_config=args.nodes_config)
+            _say_node_memory(controller)
         else:
             controller = Controller.open(
                 args.db or settings.knowledge.db_url,
@@ -183,6 +184,21 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         if speaker is not None:
             speaker.close()
             _report_speech(speaker, args)
+
+
+def _say_node_memory(controller) -> None:
+    """Which memory a robot of nodes uses: the knowledge node's, not this machine's default."""
+    from teachbot.interfaces.cli import memory_line
+    from teachbot.nodes.bus import NodeUnavailable
+
+    try:
+        url = controller.memory_url()
+    except NodeUnavailable as exc:
+        print(f"teachbot: the knowledge node did not say its memory ({exc})", file=sys.stderr)
+        return
+    line = memory_line(url, url).rsplit(" (", 1)[0]
+    print(f"teachbot: {line} (the knowledge node's, robot {controller.settings.robot!r})",
+          file=sys.stderr)
 
 
 def _speaker(args: argparse.Namespace):
