@@ -51,7 +51,6 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from scipy.fft import dct
 from threadpoolctl import ThreadpoolController
 
 Moment = tuple[int, int]
@@ -491,7 +490,10 @@ def _radial_chebyshev_coefficients(degree: int) -> tuple[tuple[Moment, ...], np.
     values = _radial_all(rho, degree)
     odd = np.array([p[1] % 2 for p in pairs], dtype=bool)
     np.divide(values, rho[None, :], out=values, where=odd[:, None])
-    # Values at first-kind Chebyshev points -> coefficients is a DCT-II.
+    # Values at first-kind Chebyshev points -> coefficients is a DCT-II. scipy is
+    # imported here, not at the top: it costs ~0.2 s and detect's start-up never needs it.
+    from scipy.fft import dct
+
     coeffs = dct(values, type=2, axis=1) / (k_max + 1)
     coeffs[:, 0] /= 2.0
     return pairs, coeffs
