@@ -85,7 +85,7 @@ def test_unknown_teachbot_variables_are_errors_like_unknown_toml_keys():
     with pytest.raises(ValueError, match="TEACHBOT_SIM_WIDTH"):
         load_settings(environ={"TEACHBOT_SIM_WIDHT": "3"})
     # variables other parts read are not settings and pass
-    ok = load_settings(environ={"TEACHBOT_WEB_TOKEN": "t", "TEACHBOT_NODES_RATE": "2",
+    ok = load_settings(environ={"TEACHBOT_DEBUG": "1", "TEACHBOT_NODES_RATE": "2",
                                 "TEACHBOT_SIM_WIDTH": "64"})
     assert ok.sim.width == 64
 

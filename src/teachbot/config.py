@@ -264,6 +264,42 @@ class BaseSettings:
 
 
 @dataclass(frozen=True)
+class WebSettings:
+    """``teachbot serve``: where it listens, its token and its limits
+    (its command options win over these).
+
+    Attributes
+    ----------
+    host, port : str, int
+        Address and port to bind (127.0.0.1: this machine only; port 0 picks one).
+    token : str
+        The access token ("" makes a new one at every start; else 16-200
+        URL-safe characters: letters, digits, ``-`` and ``_``).
+    watchdog_s : float
+        A base motion stops when the client that started it is silent this long.
+    max_body_bytes, max_ws_message_bytes : int
+        Largest request body (413 past it) and WebSocket message (close 1009).
+    rate_per_s, rate_burst : float
+        Requests per second per client and the burst allowed (429 past them).
+    max_pending : int
+        Requests waiting for the robot at most (503 past it).
+    max_text_chars : int
+        Longest utterance ``say`` accepts.
+    """
+
+    host: str = "127.0.0.1"
+    port: int = 8765
+    token: str = ""
+    watchdog_s: float = 1.0
+    max_body_bytes: int = 2_000_000
+    max_ws_message_bytes: int = 16_384
+    rate_per_s: float = 20.0
+    rate_burst: float = 40.0
+    max_pending: int = 64
+    max_text_chars: int = 500
+
+
+@dataclass(frozen=True)
 class Settings:
     data_dir: str = "../shared/data"
     vision: VisionSettings = field(default_factory=VisionSettings)
@@ -278,6 +314,7 @@ class Settings:
     camera: CameraSettings = field(default_factory=CameraSettings)
     arm: ArmSettings = field(default_factory=ArmSettings)
     base: BaseSettings = field(default_factory=BaseSettings)
+    web: WebSettings = field(default_factory=WebSettings)
 
 
 # Accepted values beyond the type (what is wrong is said with what is accepted).
@@ -294,9 +331,20 @@ _RANGES: dict[tuple[str, str], tuple[float, float, str]] = {
     ("learning", "unknown_threshold"): (0.0, 1.0, "a confidence 0..1"),
     ("qlearning", "alpha"): (0.0, 1.0, "a rate 0 < x <= 1"),
     ("qlearning", "gamma"): (0.0, 1.0, "a discount 0 <= x <= 1"),
+    ("web", "port"): (0, 65535, "a port 0..65535 (0 picks a free one)"),
+    ("web", "watchdog_s"): (0.0, 60.0, "seconds 0 < x <= 60"),
+    ("web", "max_body_bytes"): (1, 1_000_000_000, "bytes 1..1000000000"),
+    ("web", "max_ws_message_bytes"): (1, 16_777_216, "bytes 1..16777216"),
+    ("web", "rate_per_s"): (0.0, 10_000.0, "requests per second 0 < x <= 10000"),
+    ("web", "rate_burst"): (1.0, 100_000.0, "requests 1..100000"),
+    ("web", "max_pending"): (1, 100_000, "requests 1..100000"),
+    ("web", "max_text_chars"): (1, 100_000, "characters 1..100000"),
 }
+# Ranges whose low end is itself refused (a rate of 0 would never act).
+_STRICT_LOW = {("qlearning", "alpha"), ("web", "watchdog_s"), ("web", "rate_per_s")}
+_TOKEN_CHARS = frozenset("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_")
 # Other parts read these TEACHBOT_* variables and TOML sections themselves.
-OTHER_ENV = ("TEACHBOT_WEB_TOKEN", "TEACHBOT_DEBUG")
+OTHER_ENV = ("TEACHBOT_DEBUG",)
 OTHER_ENV_PREFIXES = ("TEACHBOT_NODES_",)
 OTHER_SECTIONS = ("nodes",)
 
@@ -345,13 +393,23 @@ def _check_value(section: str, key: str, value: Any, where: str) -> None:
     limits = _RANGES.get((section, key))
     if limits is not None:
         low, high, what = limits
-        strict_low = key in {"alpha"}
+        strict_low = (section, key) in _STRICT_LOW
         strict_high = key in {"min_area_fraction"}
         bad = (value <= low if strict_low else value < low) or (
             value >= high if strict_high else value > high
         )
         if bad:
             raise ValueError(f"{where} = {value!r} is out of range; {what} is accepted")
+    if (section, key) == ("web", "token") and value and not (
+        16 <= len(value) <= 200 and set(value) <= _TOKEN_CHARS
+    ):
+        raise ValueError(
+            f"{where} is not accepted (the token is not shown); \"\" (a new token at every "
+            "start) or 16-200 URL-safe characters (letters, digits, '-', '_') are accepted"
+        )
+    if (section, key) == ("web", "host") and (not value or any(c.isspace() for c in value)):
+        raise ValueError(f"{where} = {value!r} is not an address; a host name or IP such as "
+                         "'127.0.0.1' or '0.0.0.0' is accepted")
     if (section, key) == ("vision", "median_ksize") and not (
         isinstance(value, int) and value >= 1 and value % 2 == 1 and value <= 99
     ):

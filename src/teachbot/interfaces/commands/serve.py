@@ -6,6 +6,8 @@ import argparse
 import os
 import secrets
 import sys
+from dataclasses import dataclass
+from typing import Any
 
 from teachbot.config import Settings
 
@@ -20,23 +22,57 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="One server for the browser page (camera views, conversation, memory, "
         "teacher's panel, base and arm buttons) and the remote API (JSON over HTTP, events "
         "over a WebSocket; OpenAPI at /docs). Every route needs the access token printed at "
-        f"start ({TOKEN_ENV} to fix it).",
+        f"start ({TOKEN_ENV} or settings web.token to fix it; the [web] settings section "
+        "holds the host, port, watchdog and limits, and these options win over it).",
     )
-    p.add_argument("--host", default="127.0.0.1",
-                   help="address to bind (default 127.0.0.1: this machine only)")
-    p.add_argument("--port", type=int, default=8765, help="port (default 8765; 0 picks one)")
+    p.add_argument("--host", default=None,
+                   help="address to bind (default: settings web.host, 127.0.0.1: this "
+                   "machine only)")
+    p.add_argument("--port", type=int, default=None,
+                   help="port (default: settings web.port, 8765; 0 picks one)")
     p.add_argument("--scene", default="sim",
                    help="'sim' (the MuJoCo simulator, default), 'demo' (an imagined scene), "
-                   "'none' or an image file")
+                   "'camera[:INDEX|:PATH|:URL]' (a live camera, no arm), 'none' or an image file")
     p.add_argument("--db", metavar="URL",
                    help="memory database URL (default: settings knowledge.db_url)")
     p.add_argument("--lang", choices=("en", "ar"), default="en",
                    help="reply language for utterances without letters (default en)")
     p.add_argument("--seed", type=int, default=None, help="the simulated scene's seed")
-    p.add_argument("--watchdog", type=float, default=1.0, metavar="SECONDS",
-                   help="stop motion when its client is silent this long (default 1)")
+    p.add_argument("--watchdog", type=float, default=None, metavar="SECONDS",
+                   help="stop motion when its client is silent this long (default: settings "
+                   "web.watchdog_s, 1)")
     p.add_argument("--no-speech", action="store_true", help="do not synthesise replies")
     p.set_defaults(func=run)
+
+
+@dataclass(frozen=True)
+class WebChoice:
+    """Where and how to serve: the settings' [web] section with the options applied."""
+
+    host: str
+    port: int
+    token: str
+    params: Any  # teachbot.interfaces.web.config.WebParams
+
+
+def web_choices(args: argparse.Namespace, settings: Settings) -> WebChoice:
+    """The options win over ``settings.web``; an empty token makes a new one.
+
+    Raises
+    ------
+    ValueError
+        For an option out of range (the settings were checked when loaded).
+    """
+    from teachbot.interfaces.web.config import WebParams
+
+    web = settings.web
+    port = web.port if args.port is None else args.port
+    if not 0 <= port <= 65535:
+        raise ValueError(f"--port must be 0..65535, got {port}")
+    params = WebParams.from_settings(web, watchdog_s=args.watchdog,
+                                     speak=False if args.no_speech else None)
+    token = web.token or secrets.token_urlsafe(24)
+    return WebChoice(args.host or web.host, port, token, params)
 
 
 def run(args: argparse.Namespace, settings: Settings) -> int:
@@ -44,28 +80,23 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         import uvicorn
 
         from teachbot.interfaces.web.app import create_app
-        from teachbot.interfaces.web.config import WebParams
     except ImportError as exc:
         print(f"teachbot serve: the web extra is not installed ({exc}); "
               "pip install 'teachbot[web]'", file=sys.stderr)
         return 2
     from teachbot.agent.controller import Controller
 
-    if not 0 <= args.port <= 65535:
-        print(f"teachbot serve: --port must be 0..65535, got {args.port}", file=sys.stderr)
-        return 2
     try:
-        params = WebParams(watchdog_s=args.watchdog, speak=not args.no_speech)
+        chosen = web_choices(args, settings)
     except ValueError as exc:
         print(f"teachbot serve: {exc}", file=sys.stderr)
         return 2
-    token = os.environ.get(TOKEN_ENV) or secrets.token_urlsafe(24)
-    if len(token) < 16:
-        print(f"teachbot serve: {TOKEN_ENV} must be at least 16 characters", file=sys.stderr)
-        return 2
+    params, token, host = chosen.params, chosen.token, chosen.host
     db = args.db or settings.knowledge.db_url
-    if args.scene not in ("sim", "demo", "none") and not os.path.isfile(args.scene):
-        print(f"teachbot serve: --scene must be 'sim', 'demo', 'none' or an image file; "
+    camera = args.scene == "camera" or args.scene.startswith("camera:")
+    if args.scene not in ("sim", "demo", "none") and not camera and not os.path.isfile(args.scene):
+        print(f"teachbot serve: --scene must be 'sim', 'demo', 'none', "
+              f"'camera[:INDEX|:PATH|:URL]' or an image file; "
               f"got {args.scene!r} (no such file)", file=sys.stderr)
         return 2
 
@@ -74,21 +105,21 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
                                settings=settings)
 
     app = create_app(open_controller, token=token, params=params)
-    if args.host not in ("127.0.0.1", "localhost", "::1"):
-        print(f"teachbot serve: WARNING: listening on {args.host}, not only this machine: "
+    if host not in ("127.0.0.1", "localhost", "::1"):
+        print(f"teachbot serve: WARNING: listening on {host}, not only this machine: "
               "anyone who can reach it and has the token can move the robot. The traffic is "
               "plain HTTP (put a TLS proxy in front for other networks).", file=sys.stderr)
-    config = uvicorn.Config(app, host=args.host, port=args.port, log_level="error",
+    config = uvicorn.Config(app, host=host, port=chosen.port, log_level="error",
                             ws_max_size=params.max_ws_message_bytes, lifespan="on")
     server = uvicorn.Server(config)
-    shown = "127.0.0.1" if args.host in ("0.0.0.0", "::") else args.host
+    shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host
 
     async def announce() -> None:
         import asyncio
 
         while not server.started:
             await asyncio.sleep(0.05)
-        port = server.servers[0].sockets[0].getsockname()[1] if server.servers else args.port
+        port = server.servers[0].sockets[0].getsockname()[1] if server.servers else chosen.port
         print(f"teachbot serve: open http://{shown}:{port}/?token={token}", flush=True)
         print(f"teachbot serve: API docs at http://{shown}:{port}/docs "
               "(after opening the link above)", flush=True)

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+from typing import Any
 
 
 @dataclass(frozen=True)
@@ -51,3 +52,13 @@ class WebParams:
         for name in ("rate_per_s", "rate_burst", "watchdog_s", "tick_s"):
             if not float(getattr(self, name)) > 0:
                 raise ValueError(f"{name} must be > 0, got {getattr(self, name)!r}")
+
+    @classmethod
+    def from_settings(cls, web: Any, **over: Any) -> WebParams:
+        """The limits of the settings' ``[web]`` section (``teachbot.config.WebSettings``),
+        with ``over`` (command options) winning."""
+        mine = {f.name for f in fields(cls)}
+        values = {f.name: getattr(web, f.name) for f in fields(web) if f.name in mine}
+        values.update({k: v for k, v in over.items() if v is not None})
+        return cls(**values)
+
