@@ -56,3 +56,144 @@ def test_imports_respect_layers(path: Path):
             assert parts[0] not in IMPURE_IMPORTS, (
                 f"{path.relative_to(SRC)} is in the pure layer {layer} but imports {name}"
             )
+
+
+# --- issue 11 §1: a thin interfaces layer -------------------------------------------
+
+# What a module of ``interfaces`` may import from teachbot: the layers it calls into
+# (agent; nodes, the layer issue 12 put between agent and interfaces for a robot of
+# separate processes; evaluation) and the leaves config and types. Anything else is
+# reached through a facade in agent or evaluation.
+INTERFACES_MAY_IMPORT = {"agent", "nodes", "evaluation", "config", "types", "interfaces"}
+
+# Imports that broke these rules when they were written, in files other helpers were
+# editing at the time (issue 11 §1 work in progress); each is to be removed by moving
+# the work behind a facade. New violations are not allowed: the tests below fail.
+KNOWN_INTERFACE_IMPORTS = {
+    "interfaces/commands/chat.py": {"teachbot.speech.queue", "teachbot.speech.tts",
+                                    "teachbot.speech.listen", "teachbot.knowledge.store",
+                                    "teachbot.dialogue.machine"},
+    "interfaces/web/app.py": {"teachbot.speech.tts"},
+    "interfaces/web/robot_access.py": {"teachbot.robot.sim.guided"},
+    "interfaces/web/teacher.py": {"teachbot.control.guidance", "teachbot.control.qlearning",
+                                  "teachbot.control.tracking_env"},
+}
+KNOWN_PRIVATE_IMPORTS = {
+    "evaluation/recognition.py": {"teachbot.agent.recognition._drive_by",
+                                  "teachbot.agent.recognition._turn_by"},
+    "evaluation/shapes.py": {"teachbot.vision.shape._final_label"},
+    "vision/photo.py": {"teachbot.vision.segment._shifted", "teachbot.vision.colour._HUE_LUT"},
+}
+ALL_MODULES = sorted(SRC.rglob("*.py"))
+
+
+def _rel(path: Path) -> str:
+    return path.relative_to(SRC).as_posix()
+
+
+def _imported_names(path: Path) -> list[str]:
+    """Every absolute import of ``path`` as dotted names; ``from m import n`` gives
+    both ``m`` and ``m.n`` (``n`` may be a module or a name in ``m``)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    names = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names.extend(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            names.append(node.module)
+            names.extend(f"{node.module}.{a.name}" for a in node.names)
+    return names
+
+
+def _package_of(path: Path) -> str:
+    parts = ("teachbot", *path.relative_to(SRC).with_suffix("").parts)
+    return ".".join(parts[:-1])
+
+
+def private_imports(path: Path, place: Path | None = None) -> set[str]:
+    """Imports of another module's underscore names (``from m import _x``, or a
+    private module ``p._m`` from outside the package ``p``) by ``path``, judged as if
+    it lived at ``place`` (default: where it is)."""
+    package = _package_of(place or path)
+    found = set()
+    for name in _imported_names(path):
+        parts = name.split(".")
+        if parts[0] != "teachbot":
+            continue
+        for i, part in enumerate(parts):
+            if part.startswith("_") and not part.startswith("__"):
+                owner = ".".join(parts[:i])
+                if package != owner and not package.startswith(owner + "."):
+                    found.add(name)
+                break
+    return found
+
+
+def interface_imports(path: Path) -> set[str]:
+    """teachbot imports of an ``interfaces`` module outside :data:`INTERFACES_MAY_IMPORT`."""
+    found = set()
+    for name in _imported_names(path):
+        parts = name.split(".")
+        if (parts[0] == "teachbot" and len(parts) > 1 and not parts[1].startswith("__")
+                and parts[1] not in INTERFACES_MAY_IMPORT):
+            if name.rsplit(".", 1)[0] in found:  # ``from m import n``: m is said already
+                continue
+            found.add(name)
+    return {n for n in found if not any(n.startswith(f + ".") for f in found)}
+
+
+INTERFACE_MODULES = [p for p in ALL_MODULES if _layer_of(p) == "interfaces"]
+
+
+@pytest.mark.parametrize("path", INTERFACE_MODULES, ids=_rel)
+def test_interfaces_import_only_agent_nodes_evaluation_config_types(path: Path):
+    extra = interface_imports(path) - KNOWN_INTERFACE_IMPORTS.get(_rel(path), set())
+    assert not extra, (f"{_rel(path)} imports {sorted(extra)}; interfaces may import only "
+                       f"{sorted(INTERFACES_MAY_IMPORT - {'interfaces'})} (a facade in agent "
+                       "or evaluation reaches the rest)")
+
+
+@pytest.mark.parametrize("path", ALL_MODULES, ids=_rel)
+def test_no_module_imports_another_modules_underscore_names(path: Path):
+    extra = private_imports(path) - KNOWN_PRIVATE_IMPORTS.get(_rel(path), set())
+    assert not extra, (f"{_rel(path)} imports the private {sorted(extra)}; make the name "
+                       "public in its module, or keep the use inside that module")
+
+
+@pytest.mark.parametrize("path", [p for p in ALL_MODULES if _layer_of(p) == "evaluation"],
+                         ids=_rel)
+def test_evaluation_never_imports_interfaces(path: Path):
+    bad = [n for n in _imported_names(path) if n.startswith("teachbot.interfaces")]
+    assert not bad, f"{_rel(path)} imports {bad}: the evaluation harness is below interfaces"
+
+
+COMMANDS = SRC / "interfaces" / "commands"
+
+
+@pytest.mark.parametrize("path", sorted(COMMANDS.glob("*.py")), ids=_rel)
+def test_commands_do_not_import_each_other(path: Path):
+    """A command parses, calls agent / evaluation / nodes and prints: what two commands
+    share lives below them, not in one of them."""
+    me = f"teachbot.interfaces.commands.{path.stem}"
+    bad = [n for n in _imported_names(path)
+           if n.startswith("teachbot.interfaces.commands.") and not n.startswith(me)
+           and n.split(".")[3] != "__init__"]
+    assert not bad, f"{_rel(path)} imports the command module(s) {bad}"
+
+
+def test_the_checks_catch_what_they_forbid(tmp_path: Path):
+    """The checkers themselves find a private import and a forbidden interfaces import."""
+    fake = SRC / "interfaces" / "commands" / "_probe_for_test.py"
+    source = ("from teachbot.vision.image import _check_array\n"
+              "from teachbot.knowledge.store import KnowledgeStore\n"
+              "from teachbot.agent.detection import detect_regions\n")
+    probe = tmp_path / "probe.py"
+    probe.write_text(source, encoding="utf-8")
+    # judged as if it lived at ``fake``: the functions only read the text and the place
+    assert private_imports(probe, fake) == {"teachbot.vision.image._check_array"}
+    assert interface_imports(probe) == {"teachbot.vision.image", "teachbot.knowledge.store"}
+    # inside its own module's package a private module is fine
+    own = tmp_path / "own.py"
+    own.write_text("from teachbot.evaluation._data import data_path\n", encoding="utf-8")
+    assert private_imports(own, SRC / "evaluation" / "objects.py") == set()
+    assert "teachbot.evaluation._data" in private_imports(own, SRC / "agent" / "story.py")

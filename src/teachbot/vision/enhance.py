@@ -17,7 +17,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from teachbot.vision.image import _check_array
+from teachbot.vision.image import check_array
 
 
 def int_operator(mu: np.ndarray) -> np.ndarray:
@@ -42,7 +42,7 @@ def fuzzy_intensify(image: np.ndarray, *, iterations: int = 1) -> np.ndarray:
     Each channel goes through the same table, so a colour image keeps its
     hue roughly while contrast grows. Returns uint8 of the input's shape.
     """
-    arr = _check_array(image)
+    arr = check_array(image)
     return cv2.LUT(np.ascontiguousarray(arr), fuzzy_lut(iterations))
 
 
@@ -53,7 +53,7 @@ def median_denoise(image: np.ndarray, *, ksize: int = 3) -> np.ndarray:
     """
     if ksize < 3 or ksize % 2 == 0:
         raise ValueError(f"ksize must be an odd integer >= 3, got {ksize}")
-    arr = _check_array(image)
+    arr = check_array(image)
     if arr.ndim == 3 and arr.shape[2] == 4:
         arr = arr[:, :, :3]
     return cv2.medianBlur(np.ascontiguousarray(arr), ksize)

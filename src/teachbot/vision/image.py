@@ -36,7 +36,9 @@ def _describe(image: object) -> str:
     return f"{type(image).__name__}"
 
 
-def _check_array(image: object) -> np.ndarray:
+def check_array(image: object) -> np.ndarray:
+    """``image`` if it is a 2-D or 3-D (1, 3 or 4 channel) array; else a ValueError
+    saying what it is and what is accepted."""
     if not isinstance(image, np.ndarray):
         raise ValueError(f"expected an image, got {_describe(image)}; accepted: {ACCEPTED}")
     if image.ndim not in (2, 3) or (image.ndim == 3 and image.shape[2] not in (1, 3, 4)):
@@ -78,7 +80,7 @@ def as_rgb(image: object, *, order: str = "rgb") -> np.ndarray:
     """
     if order not in ("rgb", "bgr"):
         raise ValueError(f"order must be 'rgb' or 'bgr', got {order!r}")
-    arr = _check_array(image)
+    arr = check_array(image)
     if arr.ndim == 2 or arr.shape[2] == 1:
         return np.ascontiguousarray(np.repeat(arr.reshape(arr.shape[0], arr.shape[1], 1), 3, 2))
     if arr.shape[2] == 4:
@@ -90,7 +92,7 @@ def as_rgb(image: object, *, order: str = "rgb") -> np.ndarray:
 
 def as_grey(image: object, *, order: str = "rgb") -> np.ndarray:
     """Validate ``image`` and return it as grey uint8 ``(H, W)`` (ITU-R BT.601 weights)."""
-    arr = _check_array(image)
+    arr = check_array(image)
     if arr.ndim == 2:
         return np.ascontiguousarray(arr)
     if arr.shape[2] == 1:
