@@ -160,6 +160,21 @@ class Robot(abc.ABC):
     def stop(self) -> None:
         """Stop the wheels and hold the arm where it is."""
 
+    # -- optional sensors of the base (a robot without them keeps these) ----
+
+    def range_m(self) -> float | None:
+        """Range ahead of the base in metres (HC-SR04); None when there is no
+        range sensor or nothing is within its reach."""
+        return None
+
+    def light(self) -> float | None:
+        """Light sensor level in [0, 1]; None without a light sensor."""
+        return None
+
+    def set_lamp(self, on: bool) -> bool:
+        """Switch the robot's lamp; False when it has none."""
+        return False
+
     def drive(self, forward: float, turn: float) -> None:
         """Set the base's forward speed (m/s) and turn rate (rad/s, left positive)
         through the differential-drive wheel velocities."""

@@ -31,6 +31,21 @@ class BaseParams:
     drive_timeout: float = 25.0
     position_tolerance: float = 0.01
     yaw_tolerance: float = math.radians(1.5)
+    range_stop: float = 0.04  # the range finder reading this little ahead stops a forward drive
+    range_gain: float = 1.2  # forward speed <= range_gain * (range - range_stop), m/s per m
+    blocked_seconds: float = 1.5  # held up by the range this long: "blocked"
+
+
+def range_limited(robot: Robot, forward: float, params: BaseParams) -> float:
+    """``forward`` slowed by the base's range reading (seed 001's HC-SR04):
+    proportional to the free range left before ``range_stop``, 0 at it.
+    Backwards and a robot without a range sensor are not limited."""
+    if forward <= 0:
+        return forward
+    r = robot.range_m()
+    if r is None:
+        return forward
+    return min(forward, max(0.0, params.range_gain * (r - params.range_stop)))
 
 
 def to_base(robot: Robot, p_world: np.ndarray) -> np.ndarray:
@@ -308,6 +323,7 @@ def drive_to(robot: Robot, goal_xy: np.ndarray, stand_off: float,
     g = robot.geometry
     t_end = robot.time + params.drive_timeout
     tick = 0.05
+    held = 0.0
     while robot.time < t_end:
         p = to_base(robot, np.array([goal_xy[0], goal_xy[1], 0.0]))
         bearing = math.atan2(p[1], p[0])
@@ -319,7 +335,12 @@ def drive_to(robot: Robot, goal_xy: np.ndarray, stand_off: float,
         turn = float(np.clip(3.0 * bearing, -params.turn_speed, params.turn_speed))
         forward = 0.0
         if abs(bearing) < 0.2:
-            forward = float(np.clip(2.0 * along, -params.drive_speed, params.drive_speed))
+            wanted = float(np.clip(2.0 * along, -params.drive_speed, params.drive_speed))
+            forward = range_limited(robot, wanted, params)
+            held = held + tick if wanted > 0.01 and forward < 0.005 else 0.0
+            if held >= params.blocked_seconds:
+                robot.stop()
+                raise SkillFailure("blocked", f"something {robot.range_m():.2f} m ahead")
         robot.drive(forward, turn)
         robot.wait(tick)
     robot.stop()
@@ -354,6 +375,7 @@ def drive_by(robot: Robot, distance: float, params: BaseParams | None = None) ->
     x0, y0, yaw0 = robot.base_pose()
     heading = np.array([math.cos(yaw0), math.sin(yaw0)])
     t_end = robot.time + params.drive_timeout
+    held = 0.0
     while robot.time < t_end:
         x, y, yaw = robot.base_pose()
         done = float(np.dot([x - x0, y - y0], heading))
@@ -366,6 +388,11 @@ def drive_by(robot: Robot, distance: float, params: BaseParams | None = None) ->
         forward = float(np.clip(2.5 * error, -params.drive_speed, params.drive_speed))
         if abs(forward) < 0.03:
             forward = math.copysign(0.03, forward)
+        wanted, forward = forward, range_limited(robot, forward, params)
+        held = held + 0.02 if wanted > 0 and forward < 0.005 else 0.0
+        if held >= params.blocked_seconds:
+            robot.stop()
+            raise SkillFailure("blocked", f"something {robot.range_m():.2f} m ahead")
         turn = float(np.clip(3.0 * math.remainder(yaw0 - yaw, 2 * math.pi), -0.5, 0.5))
         robot.drive(forward, turn)
         robot.wait(0.02)
@@ -422,6 +449,7 @@ __all__ = [
     "joints_to",
     "line_to",
     "path_blocker",
+    "range_limited",
     "rest_arm",
     "segment_distance",
     "to_base",

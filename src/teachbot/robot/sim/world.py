@@ -122,6 +122,10 @@ class SimWorld(Robot):
         Degrees the arm camera is turned about its optical axis from its
         mounting in the MJCF (0 by default): a differently mounted camera, for
         checking that a learned policy is not a fixed rule.
+    room_light : float
+        Brightness of the room, 1 the usual, 0 dark (scales the head light and
+        the sun; :meth:`set_room_light` changes it later). The robot's own lamp
+        (:meth:`set_lamp`) is off at the start.
     """
 
     cameras = ("scene", "arm", "overview")
@@ -138,6 +142,7 @@ class SimWorld(Robot):
         control_dt: float = 0.01,
         gl_backend: str | None = None,
         arm_camera_roll: float = 0.0,
+        room_light: float = 1.0,
     ) -> None:
         mode = "pd" if mode == "servo" else mode
         if mode not in MODES:
@@ -170,6 +175,16 @@ class SimWorld(Robot):
         self._ids()
         self._configure_servos()
         self._roll_camera("arm", float(arm_camera_roll))
+        m = self.model
+        self._lamp = mj.mj_name2id(m, mj.mjtObj.mjOBJ_LIGHT, "lamp")
+        self._sun = mj.mj_name2id(m, mj.mjtObj.mjOBJ_LIGHT, "sun")
+        self._room = (m.vis.headlight.ambient.copy(), m.vis.headlight.diffuse.copy(),
+                      m.light_diffuse[self._sun].copy())
+        # cameras see the room, not MuJoCo's drawing of the range finder's ray
+        self.scene_option = mj.MjvOption()
+        self.scene_option.flags[mj.mjtVisFlag.mjVIS_RANGEFINDER] = False
+        self._range_adr = int(m.sensor_adr[mj.mj_name2id(m, mj.mjtObj.mjOBJ_SENSOR, "range")])
+        self.set_room_light(room_light)
         self.servo_loop: JointServoLoop | None = None
         if mode == "pid":
             if abs(self.servo.loop.dt - self.model.opt.timestep) > 1e-12:
@@ -297,12 +312,12 @@ class SimWorld(Robot):
     def frame(self, camera: str, *, depth: bool = True) -> Frame:
         cam = self._camera(camera)
         r = self._renderer(cam.width, cam.height)
-        r.update_scene(self.data, camera=camera)
+        r.update_scene(self.data, camera=camera, scene_option=self.scene_option)
         rgb = r.render().copy()
         dep = None
         if depth:
             r.enable_depth_rendering()
-            r.update_scene(self.data, camera=camera)
+            r.update_scene(self.data, camera=camera, scene_option=self.scene_option)
             dep = r.render().astype(np.float32)
             r.disable_depth_rendering()
             # MuJoCo's depth is clipped at the far plane where nothing was hit.
@@ -415,6 +430,39 @@ class SimWorld(Robot):
         for _ in range(n):
             d.ctrl[act] = loop.update(d.qpos[qadr])
             mj.mj_step(m, d)
+
+    # -- the base's sensors and lamp ----------------------------------------
+
+    def range_m(self) -> float | None:
+        """Range finder on the base's front (HC-SR04 stand-in): metres to the
+        nearest thing straight ahead, None when nothing is within 4 m."""
+        value = float(self.data.sensordata[self._range_adr])
+        return None if value < 0 else value
+
+    def light(self) -> float:
+        """The room's brightness as a light sensor reads it, in [0, 1] (the lamp
+        on the robot does not shine on its sensor)."""
+        return self.room_light
+
+    def set_lamp(self, on: bool) -> bool:
+        """Switch the robot's lamp; True (the simulated robot has one)."""
+        self.model.light_active[self._lamp] = bool(on)
+        return True
+
+    @property
+    def lamp_on(self) -> bool:
+        return bool(self.model.light_active[self._lamp])
+
+    def set_room_light(self, level: float) -> None:
+        """Brightness of the room in [0, 1] (0: dark): scales the head light and the sun."""
+        level = float(level)
+        if not 0.0 <= level <= 1.0:
+            raise ValueError(f"room light must be in [0, 1], got {level}")
+        ambient, diffuse, sun = self._room
+        self.model.vis.headlight.ambient[:] = ambient * level
+        self.model.vis.headlight.diffuse[:] = diffuse * level
+        self.model.light_diffuse[self._sun] = sun * level
+        self.room_light = level
 
     def stop(self) -> None:
         self._wheels = (0.0, 0.0)
@@ -625,7 +673,7 @@ class GroundTruth:
         cam = w._camera(camera)
         r = w._renderer(cam.width, cam.height)
         r.enable_segmentation_rendering()
-        r.update_scene(w.data, camera=camera)
+        r.update_scene(w.data, camera=camera, scene_option=w.scene_option)
         seg = r.render()
         r.disable_segmentation_rendering()
         geom_type = int(w._mj.mjtObj.mjOBJ_GEOM)

@@ -77,6 +77,12 @@
       <!-- head camera: 0.42 m up, 40 degrees down, image x = robot's right -->
       <camera name="scene" pos="-0.08 0 0.42" xyaxes="0 -1 0 0.6428 0 0.7660" fovy="55"/>
       <site name="arm_mount" pos="0.10 0 0.10" size="0.005" rgba="0 0 0 0"/>
+      <!-- HC-SR04 stand-in (seed 001): a range finder on the base's front, 2 cm
+           up, looking straight ahead (4 m, the sensor's reach) -->
+      <site name="range" pos="0.152 0 0.02" zaxis="1 0 0" size="0.005" rgba="0 0 0 0"/>
+      <!-- the lamp the robot switches on in the dark (seed 001 §IV.C: a light
+           sensor switching LEDs): a spot beside the head camera, off at the start -->
+      <light name="lamp" pos="-0.06 0 0.45" dir="1 0 -0.75" directional="false" cutoff="60" exponent="1" ambient="0.35 0.35 0.35" diffuse="0.6 0.6 0.6" specular="0 0 0" castshadow="false" active="false"/>
 
       <body name="turret" pos="0.10 0 0.10" gravcomp="1">
         <joint name="yaw" type="hinge" axis="0 0 1" range="-3.3 3.3"/>
@@ -114,6 +120,9 @@
     </body>
     {OBJECT_BODIES}
   </worldbody>
+  <sensor>
+    <rangefinder name="range" site="range" cutoff="4"/>
+  </sensor>
   <actuator>
     <velocity name="base_x" joint="base_x" kv="600"/>
     <velocity name="base_y" joint="base_y" kv="600"/>

@@ -1,0 +1,63 @@
+"""The simulated base's range finder (HC-SR04 stand-in, seed 001) and lamp:
+the reading against the scene's geometry, the drive that stops on it, and the
+room light and lamp in the head camera's picture."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from teachbot.agent.skills.motion import BaseParams, drive_by, range_limited
+from teachbot.agent.skills.run import SkillFailure
+from teachbot.robot.sim.scenes import Scene, make_object
+from teachbot.robot.sim.world import SimWorld
+
+SMALL = {"scene_size": (160, 120), "arm_size": (80, 60)}
+#: The range finder's site on the base's front (robot.xml).
+SENSOR_X = 0.152
+
+
+def _box_ahead(x: float) -> Scene:
+    return Scene(objects=[make_object("box", "red", (x, 0.0), size=(0.06, 0.12, 0.06),
+                                      name="box")])
+
+
+def test_range_is_the_distance_to_the_object_ahead_and_none_when_clear():
+    with SimWorld(_box_ahead(0.55), **SMALL) as world:
+        world.wait(0.02)
+        assert world.range_m() == pytest.approx(0.55 - 0.03 - SENSOR_X, abs=0.003)
+        world.drive(0.0, -1.5)  # turned away (not to the table): nothing within 4 m
+        world.wait(1.2)
+        world.stop()
+        world.wait(0.05)
+        assert world.range_m() is None
+
+
+def test_a_drive_slows_on_the_range_and_stops_before_the_object():
+    with SimWorld(_box_ahead(0.50), **SMALL) as world:
+        world.wait(0.02)
+        start = world.truth.object_position("box").copy()
+        params = BaseParams()
+        assert range_limited(world, 0.25, params) == pytest.approx(0.25)  # 0.32 m free
+        with pytest.raises(SkillFailure) as failure:
+            drive_by(world, 0.60, params)  # would end 0.1 m inside the box
+        assert failure.value.cause == "blocked"
+        r = world.range_m()
+        assert r is not None and 0.02 <= r <= params.range_stop + 0.01
+        assert np.linalg.norm(world.truth.object_position("box")[:2] - start[:2]) < 0.002
+        assert range_limited(world, 0.25, params) == pytest.approx(0.0, abs=0.012)
+        assert range_limited(world, -0.1, params) == -0.1  # backing off is never held
+
+
+def test_room_light_and_lamp_change_the_head_cameras_picture():
+    with SimWorld(_box_ahead(0.55), **SMALL, room_light=0.0) as world:
+        assert world.light() == 0.0 and not world.lamp_on
+        dark = world.frame("scene", depth=False).rgb.mean()
+        assert world.set_lamp(True) and world.lamp_on
+        lit = world.frame("scene", depth=False).rgb.mean()
+        world.set_room_light(1.0)
+        world.set_lamp(False)
+        day = world.frame("scene", depth=False).rgb.mean()
+        assert dark < 5 < 40 < lit < day
+        with pytest.raises(ValueError, match="room light"):
+            world.set_room_light(1.5)
