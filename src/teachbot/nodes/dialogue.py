@@ -88,6 +88,23 @@ class DialogueNode:
     def greeting(self) -> str:
         return self.controller.greeting()
 
+    def view(self) -> dict[str, Any]:
+        """The head camera's frame (PNG) and what perception found in it, with the
+        learned labels and the object under discussion (``Controller.view``); None
+        for a scene without pixels (the client draws the imagined one)."""
+        import cv2
+
+        if self.controller.perception.current_rgb() is None:
+            return {"png": None, "view": None}
+        view = self.controller.view("head")
+        ok, png = cv2.imencode(".png", view.image[:, :, ::-1])
+        return {"png": png.tobytes() if ok else None, "view": view.to_dict()}
+
+    def referent(self) -> str | None:
+        """The id of the object under discussion after the last turn."""
+        turn = self.controller.last_turn
+        return ((turn.referent if turn else None) or {}).get("id")
+
     def state(self) -> str:
         return self.controller.state
 
@@ -97,5 +114,10 @@ def start(bus: Bus, options: NodeOptions, app: Settings, stop: threading.Event) 
 
 
 def handlers(node: DialogueNode) -> dict:
+    c = node.controller
     return {"respond": node.respond, "greeting": node.greeting, "state": node.state,
-            "tick": node.controller.dialogue.tick}
+            "tick": c.dialogue.tick, "view": node.view, "referent": node.referent,
+            # the web panel's memory (the Controller's own edits: words reloaded at once)
+            "memory": c.memory, "forget_object": c.forget_object,
+            "rename_object": c.rename_object, "forget_word": c.forget_word,
+            "rename_word": c.rename_word, "lexicon_forms": c.dialogue.lexicon.forms}

@@ -16,6 +16,7 @@ from teachbot.config import Settings
 from teachbot.dialogue.ports import MEMORY_METHODS
 from teachbot.nodes.base import NodeOptions
 from teachbot.nodes.bus import Bus, TransactionLost
+from teachbot.nodes.proxies import STORE_EXTRAS
 
 
 class SharedMemory:
@@ -91,7 +92,7 @@ def start(bus: Bus, options: NodeOptions, app: Settings, stop: threading.Event) 
 def handlers(memory: SharedMemory) -> dict:
     table = {name: memory.method(name) for name in MEMORY_METHODS if name != "transaction"}
     table.update(begin=memory.begin, commit=memory.commit, rollback=memory.rollback,
-                 export_json=memory.export, where=memory.where,
-                 # the simulated arm's taught tracking policy (read-only here)
-                 load_policy=memory.method("load_policy"))
+                 export_json=memory.export, where=memory.where)
+    # the web panel's memory edits and the simulated arm's taught tracking policy
+    table.update({name: memory.method(name) for name in STORE_EXTRAS})
     return table

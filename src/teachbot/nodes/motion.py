@@ -42,8 +42,10 @@ def handlers(motion: Any) -> dict:
     if isinstance(motion, SimBody):
         table = {name: getattr(motion.motion, name) for name in ACTIONS}
         table.update(frame=motion.frame, views=motion.views, pose=motion.pose,
-                     truth=motion.truth)
+                     truth=motion.truth, status=motion.status, wheels=motion.wheels,
+                     advance=motion.advance, arm=motion.arm, gripper=motion.gripper)
         return table
     table = {name: getattr(motion, name) for name in ACTIONS if hasattr(motion, name)}
     table["truth"] = lambda: None  # ground truth exists in the simulator only
+    table["status"] = lambda: {"held": getattr(motion, "holding", None), "imagined": True}
     return table

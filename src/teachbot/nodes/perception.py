@@ -93,6 +93,10 @@ class SimPerception:
         self.robot = FrameRobot(bus, self.latest)
         self.pixels = RgbdPerception(self.robot, min_area_fraction=min_area_fraction)
 
+    @property
+    def regions(self) -> list:
+        return self.pixels.regions
+
     def visible_objects(self) -> list:
         return self.pixels.visible_objects()
 
@@ -121,4 +125,6 @@ def handlers(perception: FramePerception | SimPerception) -> dict:
              "frames": lambda: perception.latest.received}
     if isinstance(perception, SimPerception):
         table["roi"] = perception.roi
+    table["boxes"] = lambda: [tuple(int(v) for v in r.bbox)
+                              for r in (getattr(perception, "regions", None) or [])]
     return table

@@ -19,6 +19,12 @@ from teachbot.dialogue.ports import MEMORY_METHODS, SeenObject
 from teachbot.nodes.bus import Bus, NodeUnavailable
 from teachbot.types import ActionResult, BaseMotion
 
+#: Store methods beyond the dialogue's Memory port that the web panel's memory
+#: edits use (through the dialogue node's Controller), served by the knowledge node.
+STORE_EXTRAS: tuple[str, ...] = (
+    "counts", "forget_object", "rename_object", "forget_word", "rename_word", "load_policy",
+)
+
 
 @dataclass
 class Silence:
@@ -54,6 +60,24 @@ class RemotePerception(_Remote):
 
     def visible_objects(self) -> list[SeenObject]:
         return list(self._call("visible_objects"))
+
+    @property
+    def regions(self) -> list[Any]:
+        """The boxes of the last answer's regions (``.bbox`` each), for views."""
+        from types import SimpleNamespace
+
+        return [SimpleNamespace(bbox=tuple(box)) for box in self._call("boxes")]
+
+    def current_rgb(self) -> Any:
+        """The RGB frame the last answer came from (None for a scene without pixels)."""
+        from teachbot.nodes.messages import Frame
+        from teachbot.nodes.perception import image_of
+
+        frame = self.bus.call("camera", "grab")
+        if isinstance(frame, Frame):
+            return image_of(frame)
+        png = (frame or {}).get("png")
+        return None if png is None else image_of(Frame(seq=0, stamp=0.0, source="", png=png))
 
 
 class RemoteMotion(_Remote):
@@ -161,6 +185,6 @@ class RemoteMemory(_Remote):
             raise
 
     def __getattr__(self, name: str) -> Any:
-        if name.startswith("_") or name not in MEMORY_METHODS:
+        if name.startswith("_") or name not in MEMORY_METHODS + STORE_EXTRAS:
             raise AttributeError(name)
         return lambda *args, **kwargs: self._call(name, *args, **kwargs)

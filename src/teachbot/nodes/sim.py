@@ -157,6 +157,44 @@ class SimBody:
     def pose(self) -> tuple[float, float, float]:
         return tuple(self.world.base_pose())
 
+    # -- direct motion (the web panel's drive, arm and gripper) -------------
+    def status(self) -> dict:
+        """Base pose, arm joints, gripper opening, simulator time, what is held."""
+        positions = self.world.joint_states().positions
+        held = self.motion.holding
+        return {"base_pose": [round(v, 4) for v in self.world.base_pose()],
+                "joints": {k: round(v, 4) for k, v in positions.items()
+                           if not k.startswith("finger")},
+                "gripper_opening": round(float(self.world.gripper_opening()), 4),
+                "sim_time": round(float(self.world.time), 3),
+                "held": None if held is None else held.id, "imagined": False}
+
+    def wheels(self, linear: float, angular: float) -> bool:
+        """Set the base's velocity (m/s, rad/s) until the next ``wheels`` or ``stop``."""
+        r, track = self.world.wheel_radius, self.world.wheel_track
+        self.world.set_wheel_velocities((linear - angular * track / 2) / r,
+                                        (linear + angular * track / 2) / r)
+        return True
+
+    def advance(self, seconds: float) -> float:
+        """Let ``seconds`` of simulated time pass (at most 1 s a call); the new time."""
+        seconds = float(seconds)
+        if not 0 < seconds <= 1.0:
+            raise ValueError(f"seconds must be in (0, 1], got {seconds!r}")
+        self.world.wait(seconds)
+        return float(self.world.time)
+
+    def arm(self, joints: dict) -> bool:
+        """Arm joint targets (radians, clamped to the limits), then half a second."""
+        self.world.set_joint_targets({str(k): float(v) for k, v in joints.items()})
+        self.world.wait(0.5)
+        return True
+
+    def gripper(self, opening: float) -> bool:
+        self.world.set_gripper(float(opening))
+        self.world.wait(0.5)
+        return True
+
     def truth(self) -> dict:
         """Ground truth since the previous call (as ``Controller.truth`` in one process)."""
         from teachbot.agent.controller import sim_truth

@@ -42,6 +42,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="stop motion when its client is silent this long (default: settings "
                    "web.watchdog_s, 1)")
     p.add_argument("--no-speech", action="store_true", help="do not synthesise replies")
+    p.add_argument("--nodes", action="store_true",
+                   help="serve the robot started by 'teachbot up' (its parts as Zenoh nodes) "
+                   "instead of opening one here; --scene/--db/--seed are then the robot's")
+    p.add_argument("--nodes-config", metavar="TOML",
+                   help="with --nodes: a file with a [nodes] table (endpoints, robot name)")
     p.set_defaults(func=run)
 
 
@@ -104,7 +109,18 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         return Controller.open(db, scene=args.scene, language=args.lang, seed=args.seed,
                                settings=settings)
 
-    app = create_app(open_controller, token=token, params=params)
+    open_access = None
+    if getattr(args, "nodes", False):
+        def open_access():  # a client of the running robot's nodes
+            from teachbot.interfaces.web.node_access import NodeAccess
+            from teachbot.nodes.client import open_remote
+
+            remote = open_remote(os.environ, nodes_config=args.nodes_config)
+            print(f"teachbot serve: the memory of robot {remote.settings.robot!r} is "
+                  f"{remote.memory_url()} (the knowledge node's)", file=sys.stderr)
+            return NodeAccess(remote)
+
+    app = create_app(open_controller, token=token, params=params, open_access=open_access)
     if host not in ("127.0.0.1", "localhost", "::1"):
         print(f"teachbot serve: WARNING: listening on {host}, not only this machine: "
               "anyone who can reach it and has the token can move the robot. The traffic is "

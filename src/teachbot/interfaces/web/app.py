@@ -189,6 +189,7 @@ def create_app(
     token: str,
     params: WebParams | None = None,
     teacher_seed: int = 0,
+    open_access: Callable[[], Any] | None = None,
 ) -> Any:
     """The ASGI app (FastAPI wrapped in :class:`Guard`).
 
@@ -200,6 +201,9 @@ def create_app(
     token : str
         The access token every request must present.
     params : WebParams, optional
+    open_access : callable, optional
+        Returns the robot access itself instead (``serve --nodes``: a
+        :class:`~teachbot.interfaces.web.node_access.NodeAccess` on a running robot).
     """
     params = params or WebParams()
     if not isinstance(token, str) or len(token) < 16:
@@ -234,6 +238,8 @@ def create_app(
     @asynccontextmanager
     async def lifespan(_: FastAPI):
         def open_robot() -> RobotAccess:
+            if open_access is not None:
+                return open_access()
             return RobotAccess(open_controller(), teacher_seed=teacher_seed)
 
         try:
