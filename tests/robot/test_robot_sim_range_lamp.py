@@ -61,3 +61,28 @@ def test_room_light_and_lamp_change_the_head_cameras_picture():
         assert dark < 5 < 40 < lit < day
         with pytest.raises(ValueError, match="room light"):
             world.set_room_light(1.5)
+
+
+def test_a_dark_room_turns_the_lamp_on_and_the_objects_are_then_found():
+    from teachbot.agent.skills.sensing import SenseParams, look_for, search
+    from teachbot.agent.skills.target import Target
+
+    scene = Scene(objects=[make_object("cube", "red", (0.55, 0.10), name="cube"),
+                           make_object("cylinder", "blue", (0.60, -0.15), name="cylinder")])
+    target = Target.parse("grip the red cube")
+    with SimWorld(scene, room_light=0.02) as world:
+        # what the robot would see in the dark without a lamp: no red cube
+        params = SenseParams()
+        without = SenseParams(dark_below=0.0)
+        assert not look_for(world, target, without).fits and not world.lamp_on
+        look, turns = search(world, target, params)
+        assert world.lamp_on and turns == 0
+        assert len(look.fits) == 1
+        assert np.linalg.norm(look.fits[0].centre[:2] - world.truth.object_position("cube")[:2]) \
+            < 0.03
+        colours = {s.region.colour for s in look.everything}
+        assert {"red", "blue"} <= colours
+        # the light sensor reads the room bright again: the lamp goes off
+        world.set_room_light(1.0)
+        look_for(world, target, params)
+        assert not world.lamp_on

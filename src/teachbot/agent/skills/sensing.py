@@ -17,6 +17,7 @@ import numpy as np
 from teachbot.agent.skills.motion import BaseParams, turn_by
 from teachbot.agent.skills.target import Target, seen_kind
 from teachbot.robot.base import Frame, Robot
+from teachbot.robot.hardware.base_link import lamp_decision
 from teachbot.types import Region
 from teachbot.vision.geometry import distance_from_height, metric_size, pixel_ray
 from teachbot.vision.segment import extract_regions
@@ -34,6 +35,8 @@ class SenseParams:
     max_search_turns: int = 9
     distinct_distance: float = 0.06  # sightings further apart are different objects
     distinct_area_share: float = 0.25  # ... and at least this share of the largest one's area
+    dark_below: float = 0.15  # mean image brightness (0..1) under which the lamp goes on ...
+    bright_above: float = 0.40  # ... and light-sensor level over which it goes off again
 
 
 @dataclass
@@ -200,6 +203,33 @@ class Look:
     everything: list[Sighting] = field(default_factory=list)
 
 
+def brightness(rgb: np.ndarray) -> float:
+    """Mean brightness of an RGB picture in [0, 1]."""
+    return float(np.asarray(rgb, dtype=np.float32).mean()) / 255.0
+
+
+def lit_frame(robot: Robot, camera: str = "scene", *, depth: bool = True,
+              params: SenseParams | None = None) -> Frame:
+    """A picture from ``camera``, with the lamp switched as seed 001 §IV.C does:
+    on when the light sensor (if the robot has one) reads dark, or when the
+    picture itself is dark (then the picture is taken again); off when the
+    light sensor reads bright again. A robot without a lamp just gives its picture."""
+    params = params or SenseParams()
+    lamp_on = bool(getattr(robot, "lamp_on", False))
+    level = robot.light()
+    if level is not None:
+        wanted = lamp_decision(level, lamp_on, dark_below=params.dark_below,
+                               bright_above=params.bright_above)
+        if wanted != lamp_on and robot.set_lamp(wanted):
+            lamp_on = wanted
+            robot.wait(0.05)
+    frame = robot.frame(camera, depth=depth)
+    if not lamp_on and brightness(frame.rgb) < params.dark_below and robot.set_lamp(True):
+        robot.wait(0.05)
+        frame = robot.frame(camera, depth=depth)
+    return frame
+
+
 def look_for(robot: Robot, target: Target, params: SenseParams) -> Look:
     """Look once with the head camera for ``target``.
 
@@ -207,7 +237,7 @@ def look_for(robot: Robot, target: Target, params: SenseParams) -> Look:
     kind, when vision tells one, is one the target accepts; a 2-D outline the
     target may look like ranks first.
     """
-    frame = robot.frame("scene", depth=params.head_depth)
+    frame = lit_frame(robot, "scene", depth=params.head_depth, params=params)
     everything = []
     # with depth one look finds every object (the others are obstacles to drive round)
     for region in head_regions(frame, None if params.head_depth else target.colour, params):

@@ -42,7 +42,7 @@ from teachbot.agent.skills.motion import (
     turn_by,
 )
 from teachbot.agent.skills.run import SkillFailure
-from teachbot.agent.skills.sensing import SenseParams, head_regions, sight_depth
+from teachbot.agent.skills.sensing import SenseParams, head_regions, lit_frame, sight_depth
 from teachbot.control.kinematics import forward_kinematics
 from teachbot.robot.base import Robot
 
@@ -132,7 +132,7 @@ def neighbours_seen(robot: Robot, exclude: np.ndarray | None = None, *,
                     exclude_radius: float = 0.06) -> list[Neighbour]:
     """The objects the head camera's depth shows, but the one at ``exclude`` (world x, y)."""
     params, sense = params or ClearanceParams(), sense or SenseParams()
-    frame = robot.frame("scene", depth=True)
+    frame = lit_frame(robot, "scene", depth=True, params=sense)
     found: list[Neighbour] = []
     for region in head_regions(frame, None, sense):
         s = sight_depth(frame, region, sense.min_region_pixels)
