@@ -12,6 +12,13 @@
 * frames: camera -> perception frames per second with a 640x480 PNG image
   (camera at --frame-hz), and how many ``visible_objects`` per second the
   perception node answers on those frames (vision pipeline each new frame).
+* ``--sim``: the simulator split into nodes (the motion node owns the world):
+  camera -> perception frames per second of the simulator's head camera (PNG +
+  float32 depth), the cost of a fresh frame through motion -> camera ->
+  perception against the same perception in one process, and whole
+  conversations on seeds: seed 0 with the test's script (tuned), seeds 1 and 2
+  with another script (held out): replies and ground truth equal or not, and
+  turn times, one process against nodes.
 """
 
 from __future__ import annotations
@@ -135,14 +142,104 @@ def frames(base: int, seconds: float, frame_hz: float) -> dict:
         fleet.stop()
 
 
+SIM_TUNED = ["describe the scene", "this is a yellow ball", "yes", "what is this?",
+             "صف المشهد", "أمسك المكعب البرتقالي", "ما لون الكرة؟"]
+SIM_HELD_OUT = ["what is this?", "it is a toy", "yes", "grab it", "describe the scene",
+                "ما هذا؟", "where is the toy?"]
+
+
+def sim_frames(seconds: float, frame_hz: float) -> dict:
+    """Frame stream and fresh-frame cost of the simulator split into nodes."""
+    from teachbot.agent.controller import sim_perception
+
+    settings = NodesSettings(robot="benchsim", base_port=free_base(), frame_hz=frame_hz)
+    fleet = Fleet(settings, NodeOptions(scene="sim", seed=0, db_url="sqlite://", mute=True))
+    fleet.start_all(("knowledge", "motion", "camera", "perception"))
+    bus = Bus(settings)
+    try:
+        bus.wait_for(["motion", "camera", "perception"], timeout=120)
+        bus.call("perception", "visible_objects", timeout=30)  # warm: imports, first render
+        time.sleep(1.0)
+        first = bus.call("perception", "frames")
+        start = time.perf_counter()
+        time.sleep(seconds)
+        fps = (bus.call("perception", "frames") - first) / (time.perf_counter() - start)
+        frame = bus.call("camera", "grab")
+        same = stats([timed(bus.call, "perception", "visible_objects") for _ in range(20)])
+        fresh = []
+        for _ in range(20):  # the world moves on: render, send, perceive anew
+            bus.call("motion", "advance", 0.01)
+            fresh.append(timed(bus.call, "perception", "visible_objects"))
+    finally:
+        bus.close()
+        fleet.stop()
+    perception, world = sim_perception(seed=0)
+    try:
+        perception.visible_objects()
+        single = []
+        for _ in range(20):
+            world.wait(0.01)
+            single.append(timed(perception.visible_objects))
+    finally:
+        world.close()
+    return {"camera_hz": frame_hz, "frames_per_s_received": round(fps, 1),
+            "frame_bytes": {"png": len(frame.png), "depth": len(frame.depth)},
+            "visible_objects_unchanged_world": same,
+            "visible_objects_after_the_world_moved_nodes": stats(fresh),
+            "visible_objects_after_the_world_moved_one_process": stats(single)}
+
+
+def sim_conversations(seeds: dict[int, list[str]]) -> dict:
+    """Each seed's script in one process and through the nodes: equal replies and truth?"""
+    out = {}
+    work = Path(tempfile.mkdtemp())
+    for seed, lines in seeds.items():
+        single, t_single = [], []
+        with Controller.open(f"sqlite:///{work / f'single{seed}.db'}", scene="sim",
+                             seed=seed) as c:
+            for line in lines:
+                start = time.perf_counter()
+                turn = c.respond(line).to_dict()
+                t_single.append(time.perf_counter() - start)
+                single.append({**turn, "truth": c.truth()})
+        settings = NodesSettings(robot=f"benchsim{seed}", base_port=free_base())
+        fleet = Fleet(settings, NodeOptions(db_url=f"sqlite:///{work / f'nodes{seed}.db'}",
+                                            scene="sim", seed=seed, mute=True))
+        fleet.start_all()
+        remote, t_nodes = [], []
+        try:
+            with RemoteController(settings, wait_s=180) as client:
+                for line in lines:
+                    start = time.perf_counter()
+                    turn = client.respond(line).to_dict()
+                    t_nodes.append(time.perf_counter() - start)
+                    remote.append({**turn, "truth": client.truth()})
+        finally:
+            fleet.stop()
+        pairs = list(zip(single, remote, strict=True))
+        out[f"seed_{seed}"] = {
+            "turns": len(lines),
+            "same_replies": sum(a["reply"] == b["reply"] for a, b in pairs),
+            "same_turns_and_truth": sum(a == b for a, b in pairs),
+            "one_process": stats(t_single), "nodes": stats(t_nodes)}
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--calls", type=int, default=200)
     parser.add_argument("--seconds", type=float, default=5.0)
     parser.add_argument("--frame-hz", type=float, default=100.0)
     parser.add_argument("--json", metavar="FILE")
+    parser.add_argument("--sim", action="store_true",
+                        help="only the simulator figures (a few minutes)")
     args = parser.parse_args(argv)
     result: dict = {}
+    if args.sim:
+        result["sim_frames"] = sim_frames(args.seconds, min(args.frame_hz, 30.0))
+        result["sim_conversations"] = sim_conversations(
+            {0: SIM_TUNED, 1: SIM_HELD_OUT, 2: SIM_HELD_OUT})
+        return _write(result, args.json)
     work = Path(tempfile.mkdtemp())
     for group, names in (("tuned", TUNED), ("held_out", HELD_OUT)):
         lines = lines_of(names)
@@ -170,11 +267,15 @@ def main(argv: list[str] | None = None) -> int:
         result[f"turn_{group}"] = {"scripts": list(names), "one_process": stats(single),
                                    "nodes": stats(nodes)}
     result["frames"] = frames(free_base(), args.seconds, args.frame_hz)
+    return _write(result, args.json)
+
+
+def _write(result: dict, path: str | None) -> int:
     text = json.dumps(result, indent=2, ensure_ascii=False)
     print(text)
-    if args.json:
-        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.json).write_text(text + "\n", encoding="utf-8")
+    if path:
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        Path(path).write_text(text + "\n", encoding="utf-8")
     return 0
 
 

@@ -84,6 +84,28 @@ def test_settings_from_toml_env_and_checks(tmp_path):
         NodesSettings().port_of("brain")
 
 
+def test_the_project_settings_file_may_hold_the_nodes_section(tmp_path):
+    import argparse
+
+    from teachbot.config import load_settings
+    from teachbot.nodes.options import nodes_config_file
+
+    path = tmp_path / "teachbot.toml"
+    path.write_text('[vision]\nmin_area_fraction = 0.001\n\n[nodes]\nrobot = "kitchen"\n'
+                    'timeout_s = 2.5\n')
+    assert load_settings(path).vision.min_area_fraction == 0.001  # [nodes] is not refused
+    args = argparse.Namespace(config=str(path), nodes_config=None)
+    nodes = load_nodes_settings(nodes_config_file(args))
+    assert (nodes.robot, nodes.timeout_s) == ("kitchen", 2.5)
+    other = tmp_path / "nodes.toml"
+    other.write_text('[nodes]\nrobot = "garage"\n')
+    args.nodes_config = str(other)  # --nodes-config wins
+    assert load_nodes_settings(nodes_config_file(args)).robot == "garage"
+    path.write_text('[nodes]\nrobot_name = "kitchen"\n')
+    with pytest.raises(ValueError, match="robot_name"):
+        load_nodes_settings(nodes_config_file(argparse.Namespace(config=str(path))))
+
+
 def test_zenoh_config_sets_access_and_loopback():
     from teachbot.nodes.bus import zenoh_config
 

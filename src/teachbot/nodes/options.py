@@ -23,7 +23,8 @@ def add_robot_options(p: argparse.ArgumentParser) -> None:
                    help="how long a question waits for an answer (default 60)")
     p.add_argument("--mute", action="store_true", help="speech node: do not synthesise")
     p.add_argument("--nodes-config", metavar="TOML", help="file with a [nodes] table "
-                   "(endpoints, timeouts, queues, access); TEACHBOT_NODES_<KEY> overrides")
+                   "(endpoints, timeouts, queues, access; default: the --config file's "
+                   "[nodes] section); TEACHBOT_NODES_<KEY> overrides")
     p.add_argument("--robot", metavar="NAME", help="robot name in the key expressions")
     p.add_argument("--base-port", type=int, metavar="PORT",
                    help="first node's port (default 7447)")
@@ -31,12 +32,18 @@ def add_robot_options(p: argparse.ArgumentParser) -> None:
                    help="join nodes on another machine (repeatable)")
 
 
+def nodes_config_file(args: argparse.Namespace) -> str | None:
+    """Where the ``[nodes]`` table is read from: ``--nodes-config``, else the ``--config``
+    file (the project's settings file may hold a ``[nodes]`` section too)."""
+    return getattr(args, "nodes_config", None) or getattr(args, "config", None)
+
+
 def robot_settings(args: argparse.Namespace, settings: Settings):
     """NodeOptions and NodesSettings from the shared options."""
     from teachbot.nodes.base import NodeOptions
     from teachbot.nodes.config import load_nodes_settings
 
-    nodes = load_nodes_settings(args.nodes_config, environ=os.environ, robot=args.robot,
+    nodes = load_nodes_settings(nodes_config_file(args), environ=os.environ, robot=args.robot,
                                 base_port=args.base_port,
                                 connect=tuple(args.connect) if args.connect else None)
     options = NodeOptions(db_url=args.db or settings.knowledge.db_url, scene=args.scene,

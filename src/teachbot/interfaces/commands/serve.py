@@ -114,8 +114,9 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         def open_access():  # a client of the running robot's nodes
             from teachbot.interfaces.web.node_access import NodeAccess
             from teachbot.nodes.client import open_remote
+            from teachbot.nodes.options import nodes_config_file
 
-            remote = open_remote(os.environ, nodes_config=args.nodes_config)
+            remote = open_remote(os.environ, nodes_config=nodes_config_file(args))
             print(f"teachbot serve: the memory of robot {remote.settings.robot!r} is "
                   f"{remote.memory_url()} (the knowledge node's)", file=sys.stderr)
             return NodeAccess(remote)
