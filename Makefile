@@ -11,7 +11,7 @@ export PYOPENGL_PLATFORM ?= osmesa
 MBROLA_PACKAGES := mbrola mbrola-ar1 mbrola-ar2 mbrola-us1
 APT_SOURCE := /etc/apt/sources.list.d/teachbot-contrib.sources
 
-.PHONY: demo test bench lint typecheck system voices venv clean
+.PHONY: demo test bench lint typecheck system voices venv clean speech-data
 
 system: .stamp-system
 .stamp-system:
@@ -38,6 +38,24 @@ voices: .stamp-voices
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null \
 	    || echo "Could not install$$missing: the robot speaks with espeak-ng's own voices"; fi
 	@touch $@
+
+# Recordings of people for `teachbot evaluate speech --set human`: the test audio
+# of pocketsphinx's source distribution (CMU, BSD licence), fetched from the
+# package registry at install time and never at run time; only the audio,
+# transcripts and licence are kept.
+SPEECH_DATA := var/speech/pocketsphinx-test
+speech-data: $(SPEECH_DATA)/.stamp
+$(SPEECH_DATA)/.stamp: | $(BIN)/python
+	@version=$$($(BIN)/python -c "import importlib.metadata as m; print(m.version('pocketsphinx'))") \
+	  && mkdir -p var/cache/pocketsphinx-sdist $(SPEECH_DATA) \
+	  && $(BIN)/pip download -q --no-deps --no-binary pocketsphinx "pocketsphinx==$$version" \
+	       -d var/cache/pocketsphinx-sdist \
+	  && tar xzf var/cache/pocketsphinx-sdist/pocketsphinx-$$version.tar.gz -C $(SPEECH_DATA) \
+	       --strip-components=1 pocketsphinx-$$version/LICENSE \
+	       pocketsphinx-$$version/test/data/goforward.raw pocketsphinx-$$version/test/data/cards \
+	       pocketsphinx-$$version/test/data/librivox \
+	  && echo "pocketsphinx $$version test recordings in $(SPEECH_DATA)" && touch $@ \
+	  || echo "Could not fetch pocketsphinx's test recordings: evaluate speech --set human says so"
 
 $(BIN)/python:
 	$(PY) -m venv $(VENV)
@@ -67,7 +85,7 @@ typecheck: venv
 test: system voices venv lint
 	$(BIN)/pytest -q
 
-bench: system venv
+bench: system venv speech-data
 	@for f in benchmarks/bench_*.py; do echo "== $$f"; $(BIN)/python $$f || exit 1; done
 
 clean:
