@@ -86,3 +86,18 @@ def test_a_dark_room_turns_the_lamp_on_and_the_objects_are_then_found():
         world.set_room_light(1.0)
         look_for(world, target, params)
         assert not world.lamp_on
+
+
+def test_the_approach_stops_on_the_range_for_an_object_it_did_not_plan_round():
+    """The head camera's estimate put the target beyond a box it never saw
+    (drive_to is given no obstacles): the range reading stops the approach."""
+    from teachbot.agent.skills.motion import drive_to
+
+    with SimWorld(_box_ahead(0.45), **SMALL) as world:
+        world.wait(0.02)
+        start = world.truth.object_position("box").copy()
+        with pytest.raises(SkillFailure) as failure:
+            drive_to(world, np.array([0.95, 0.0]), 0.20)
+        assert failure.value.cause == "blocked"
+        assert np.linalg.norm(world.truth.object_position("box")[:2] - start[:2]) < 0.002
+        assert world.base_pose()[0] < 0.45 - 0.03 - 0.15  # the base's front short of the box

@@ -43,14 +43,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("--skill", choices=("point", "track", "both", "honesty", "kinds", "chat"),
+    p.add_argument("--skill",
+                   choices=("point", "track", "both", "honesty", "kinds", "chat", "views"),
                    default="both",
                    help="which skill to evaluate (default both: point and track); honesty: "
                    "grip / point at an absent target in --scenes seeded scenes (an object of "
                    "its colour but another kind is there); kinds: the kind named from above "
                    "by the arm camera, every kind once per seed; chat: in the chat's simulated "
                    "scene of --scenes seeds, find (point at) every object seen, then bring "
-                   "one, as the chat's motion port does it (home pose after each)")
+                   "one, as the chat's motion port does it (home pose after each); views: the arm "
+                   "camera's views of every object of --scenes seeded scenes (teaching), "
+                   "counting the other objects moved more than 2 cm")
     p.add_argument("--scenes", type=int, default=20, help="pointing scenes (default 20)")
     p.add_argument("--first", type=int, default=0, help="first seed (default 0)")
     p.add_argument("--layout", choices=("front", "around"), default="front",
@@ -390,6 +393,75 @@ def evaluate_chat_scene(first: int, n_scenes: int, *, settings: Settings,
     return out
 
 
+def evaluate_views(first: int, n_scenes: int, *, settings: Settings, progress: bool = True,
+                   moved_above: float = 0.02) -> dict:
+    """View-taking (:func:`teachbot.agent.skills.views.take_views`, what teaching
+    does) of every object the head camera shows with at least 40 pixels, in
+    random scenes ``first`` .. ``first + n_scenes - 1``. The person's pointing
+    is the object's centre pixel (simulator segmentation); the robot locates it
+    with its own depth. By ground truth: the other objects moved more than
+    ``moved_above`` metres per view-taking (each is put back before the next),
+    the robot back where it started, views taken."""
+    from teachbot.agent.recognition import object_centre, object_mask
+    from teachbot.agent.skills.views import take_views
+    from teachbot.robot.sim.scenes import random_scene
+    from teachbot.robot.sim.world import SimWorld
+
+    rows = []
+    for seed in tqdm(range(first, first + n_scenes), desc="views", unit="scene",
+                     file=sys.stderr, disable=not progress):
+        with SimWorld(random_scene(seed), **_sim_options(settings)) as world:
+            names = [o.name for o in world.scene.objects]
+            seg = world.truth.segmentation("scene")
+            start_pose = np.array(world.base_pose())
+            for name in names:
+                if name not in seg or seg[name].sum() < 40:
+                    continue
+                before = {n: world.truth.object_position(n).copy() for n in names}
+                ys, xs = np.nonzero(seg[name])
+                frame = world.frame("scene", depth=True)
+                mask = object_mask(frame, pixel=(float(xs.mean()), float(ys.mean())))
+                if mask is None:
+                    rows.append({"seed": seed, "object": name, "views": 0, "cause": "not_located",
+                                 "displaced": {}, "back": True, "others": len(names) - 1})
+                    continue
+                t0 = time.perf_counter()
+                views = take_views(world, object_centre(frame, mask))
+                moved = {n: round(float(np.linalg.norm(world.truth.object_position(n)[:2]
+                                                       - before[n][:2])), 3)
+                         for n in names if n != name}
+                pose = np.array(world.base_pose())
+                rows.append({
+                    "seed": seed, "object": name, "kind": world.scene.get(name).kind,
+                    "views": len(views.rois), "cause": views.cause,
+                    "displaced": {n: d for n, d in moved.items() if d > moved_above},
+                    "displaced_kinds": [world.scene.get(n).kind for n, d in moved.items()
+                                        if d > moved_above],
+                    "back": bool(np.linalg.norm(pose[:2] - start_pose[:2]) < 0.03
+                                 and abs(math.remainder(pose[2] - start_pose[2], 2 * math.pi))
+                                 < 0.05),
+                    "others": len(names) - 1, "wall_seconds": round(time.perf_counter() - t0, 2)})
+                for n in names:  # put back what moved (and the robot), for the next object
+                    if np.linalg.norm(world.truth.object_position(n)[:2] - before[n][:2]) > 0.005:
+                        world.truth.move_object(n, before[n])
+                world.set_base_pose(*start_pose)
+                world.wait(0.2)
+    others = sum(r["others"] for r in rows)
+    displaced = sum(len(r["displaced"]) for r in rows)
+    return {
+        "scenes": n_scenes, "first_seed": first, "objects": len(rows),
+        "other_objects": others, "displaced_objects": displaced,
+        "displaced_object_rate": displaced / others if others else 0.0,
+        "takes_displacing": sum(bool(r["displaced"]) for r in rows),
+        "displaced_kinds": dict(Counter(k for r in rows for k in r.get("displaced_kinds", []))),
+        "with_views_rate": float(np.mean([r["views"] > 0 for r in rows])) if rows else 0.0,
+        "mean_views": float(np.mean([r["views"] for r in rows])) if rows else 0.0,
+        "back_rate": float(np.mean([r["back"] for r in rows])) if rows else 0.0,
+        "causes": dict(Counter(r["cause"] for r in rows if r["cause"])),
+        "rows": rows,
+    }
+
+
 def run(args: argparse.Namespace, settings: Settings) -> int:
     for name in ("scenes", "tracks"):
         if getattr(args, name) < 0:
@@ -418,6 +490,8 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         result["kinds"] = evaluate_kinds(args.first, args.scenes, settings=settings)
     if args.skill == "chat":
         result["chat"] = evaluate_chat_scene(args.first, args.scenes, settings=settings)
+    if args.skill == "views":
+        result["views"] = evaluate_views(args.first, args.scenes, settings=settings)
     result["wall_seconds"] = time.perf_counter() - t0
     if args.json:
         print(json.dumps(result))
@@ -463,6 +537,14 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
             print(f"chat scene, {verb}: {m['actions']} actions over {r['scenes']} scenes, ok "
                   f"{m['ok_rate']:.0%}, another object moved > 2 cm in {m['displacing_rate']:.0%}"
                   f", back home {m['home_rate']:.0%}")
+    if "views" in result:
+        r = result["views"]
+        print(f"view-taking of {r['objects']} objects over {r['scenes']} scenes (seeds "
+              f"{r['first_seed']}-{r['first_seed'] + r['scenes'] - 1}): other objects moved "
+              f"> 2 cm {r['displaced_objects']}/{r['other_objects']} "
+              f"({r['displaced_object_rate']:.1%}), in {r['takes_displacing']} takes; views "
+              f"taken {r['with_views_rate']:.0%} (mean {r['mean_views']:.1f}), back at the "
+              f"start {r['back_rate']:.0%}")
     if "kinds" in result:
         r = result["kinds"]
         print(f"kind from above over {r['seeds']} seeds x {len(r['accuracy_by_kind'])} kinds: "
