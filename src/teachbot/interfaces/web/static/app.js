@@ -12,7 +12,8 @@ const T = {
     t_up: "up", t_down: "down", t_catch: "catch", t_step: "let it choose", t_good: "good",
     t_bad: "bad", t_reset: "new episode", memory: "Memory", objects: "Objects",
     words: "Learned words", places: "Places", you: "You", robot: "Robot", forget: "forget",
-    rename: "rename", rename_prompt: "New name for this object:", nothing: "nothing",
+    rename: "rename", rename_prompt: "New name for this object:",
+    rename_word_prompt: "New spelling of this word:", nothing: "nothing",
     moving: "moving", still: "still", discussed: "Under discussion", play: "▶",
     placeholder: "Say something: what is this? this is a ball; bring the red ball",
     state: "state", action: "action", episode: "episode", steps: "steps",
@@ -29,7 +30,8 @@ const T = {
     t_down: "تحت", t_catch: "امسك", t_step: "دعه يختار", t_good: "جيد", t_bad: "سيء",
     t_reset: "جولة جديدة", memory: "الذاكرة", objects: "الأشياء", words: "كلمات متعلمة",
     places: "الأماكن", you: "أنت", robot: "الروبوت", forget: "انس", rename: "أعد التسمية",
-    rename_prompt: "الاسم الجديد لهذا الشيء:", nothing: "لا شيء", moving: "يتحرك",
+    rename_prompt: "الاسم الجديد لهذا الشيء:",
+    rename_word_prompt: "التهجئة الجديدة لهذه الكلمة:", nothing: "لا شيء", moving: "يتحرك",
     still: "ساكن", discussed: "موضوع الحديث", play: "▶",
     placeholder: "قل شيئا: ما هذا؟ هذه كرة؛ أحضر الكرة الحمراء",
     state: "الحالة", action: "الحركة", episode: "الجولة", steps: "الخطوات",
@@ -262,6 +264,11 @@ document.querySelectorAll("[data-drive]").forEach((button) => {
   });
 });
 $("stop").addEventListener("click", async () => {
+  // over the events socket first: it has a connection of its own, while the browser's
+  // few HTTP connections may all be waiting for the robot during a long skill
+  if (events && events.readyState === WebSocket.OPEN) {
+    events.send(JSON.stringify({ type: "stop" }));
+  }
   try { renderState(await api("/api/stop", { method: "POST" })); } catch (e) { /* shown */ }
 });
 $("grip").addEventListener("click", () => api("/api/grip", { method: "POST" })
@@ -341,7 +348,8 @@ async function refreshMemory() {
     const forget = document.createElement("button");
     forget.type = "button"; forget.textContent = t("forget"); forget.className = "forget";
     forget.addEventListener("click", () => api(`/api/memory/objects/${o.id}`,
-                                               { method: "DELETE" }).then(refreshMemory));
+                                               { method: "DELETE" }).then(refreshMemory)
+      .catch(() => {}));
     const rename = document.createElement("button");
     rename.type = "button"; rename.textContent = t("rename"); rename.className = "rename";
     rename.addEventListener("click", () => {
@@ -356,8 +364,23 @@ async function refreshMemory() {
   words.textContent = "";
   for (const w of m.words) {
     const li = document.createElement("li");
-    li.textContent = `${w.word} (${w.language}) → ${w.concept}`;
-    li.dir = "auto";
+    const path = `/api/memory/words/${w.language}/${encodeURIComponent(w.word)}`;
+    li.dataset.word = w.word; li.dataset.language = w.language;
+    const text = document.createElement("span");
+    text.textContent = `${w.word} (${w.language}) → ${w.concept}`;
+    text.dir = "auto";
+    const forget = document.createElement("button");
+    forget.type = "button"; forget.textContent = t("forget"); forget.className = "forget";
+    forget.addEventListener("click", () => api(path, { method: "DELETE" })
+      .then(refreshMemory).catch(() => {}));
+    const rename = document.createElement("button");
+    rename.type = "button"; rename.textContent = t("rename"); rename.className = "rename";
+    rename.addEventListener("click", () => {
+      const name = prompt(t("rename_word_prompt"), w.word);
+      if (name) api(`${path}/rename`, { method: "POST", json: { name } })
+        .then(refreshMemory).catch(() => {});
+    });
+    li.append(text, forget, rename);
     words.append(li);
   }
   const places = $("mem-places");
@@ -371,11 +394,15 @@ async function refreshMemory() {
 
 // ------------------------------------------------------------------ events
 
+let events = null;
+
 function connectEvents() {
   const scheme = location.protocol === "https:" ? "wss" : "ws";
   const ws = new WebSocket(`${scheme}://${location.host}/api/events?client=${client}`);
+  events = ws;
   ws.addEventListener("message", (msg) => {
     const data = JSON.parse(msg.data);
+    if (data.type === "state" && data.state) { renderState(data.state); return; }
     if (data.type !== "event") return;
     if (data.event === "learned") { refreshMemory(); api("/api/teach").then(renderTeacher); }
     if (data.event === "moved") refreshState();
@@ -391,4 +418,11 @@ setLang(lang);
 refreshAll();
 api("/api/teach").then(renderTeacher).catch(() => {});
 connectEvents();
-setInterval(() => { drawCamera("head"); drawCamera("arm"); refreshState(); }, 800);
+// one round of polls at a time: while a skill holds the robot they would pile up
+let polling = false;
+setInterval(async () => {
+  if (polling) return;
+  polling = true;
+  try { await Promise.all([drawCamera("head"), drawCamera("arm"), refreshState()]); }
+  finally { polling = false; }
+}, 800);
