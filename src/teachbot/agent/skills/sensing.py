@@ -18,6 +18,7 @@ from teachbot.agent.skills.motion import BaseParams, turn_by
 from teachbot.agent.skills.target import Target, seen_kind
 from teachbot.robot.base import Frame, Robot
 from teachbot.robot.hardware.base_link import lamp_decision
+from teachbot.robot.hardware.errors import HardwareError
 from teachbot.types import Region
 from teachbot.vision.geometry import distance_from_height, metric_size, pixel_ray
 from teachbot.vision.segment import extract_regions
@@ -216,7 +217,10 @@ def lit_frame(robot: Robot, camera: str = "scene", *, depth: bool = True,
     light sensor reads bright again. A robot without a lamp just gives its picture."""
     params = params or SenseParams()
     lamp_on = bool(getattr(robot, "lamp_on", False))
-    level = robot.light()
+    try:
+        level = robot.light()
+    except HardwareError:  # a hardware robot without its base: no light sensor
+        level = None
     if level is not None:
         wanted = lamp_decision(level, lamp_on, dark_below=params.dark_below,
                                bright_above=params.bright_above)

@@ -217,6 +217,14 @@ class HardwareRobot(Robot):
         self._need(self.base, "wheeled base", "[base] port")
         return self.base.light()
 
+    def set_lamp(self, on: bool) -> bool:
+        """Switch the lamp LEDs (D13 of the base's sketch); False without a base."""
+        if self.base is None:
+            return False
+        self.base.lamp(bool(on))
+        self.lamp_on = bool(on)
+        return True
+
     def close(self) -> None:
         """Stop and release every part."""
         try:
