@@ -76,7 +76,11 @@ def atomic_write(
         umask = os.umask(0)
         os.umask(umask)
         mode = 0o666 & ~umask
-    fd, temp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+    try:
+        fd, temp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+    except OSError as exc:  # say the file the caller asked for, not our temporary name
+        raise type(exc)(exc.errno, f"cannot write {str(target)!r}: {exc.strerror}; nothing "
+                        "was written") from exc
     try:
         try:
             _write_all(fd, payload)

@@ -44,6 +44,11 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "en": "Sorry, something went wrong inside me; nothing was changed. Please try again.",
         "ar": "عذرا، حدث خطأ داخلي ولم يتغير شيء. حاول مرة أخرى من فضلك.",
     },
+    "memory_read_only": {
+        "en": "My memory can only be read just now, so I could not keep that. I still know "
+        "everything I was taught before.",
+        "ar": "ذاكرتي للقراءة فقط الآن، فلم أستطع حفظ ذلك. ما زلت أعرف كل ما تعلمته من قبل.",
+    },
     # describe
     "see_nothing": {"en": "I do not see any object.", "ar": "لا أرى أي شيء."},
     "see_objects": {"en": "I see {count}: {items}.", "ar": "أرى {count}: {items}."},

@@ -32,6 +32,7 @@ from teachbot.dialogue.ports import (
 )
 from teachbot.dialogue.referents import Referent, words_of
 from teachbot.dialogue.seeing import View
+from teachbot.knowledge.store.errors import ReadOnlyMemoryError
 from teachbot.types import ActionResult, Command, Intent, ObjectDescription
 
 __all__ = ["MAX_UTTERANCE_CHARS", "WAITING_STATES", "Session", "Turn"]
@@ -249,11 +250,12 @@ class Session:
                 before = self.store.last_event_id()
                 parts.append(flows.turn(self, self.with_word(command)))
                 learned = [summary for _id, _kind, summary in self.store.events_since(before)]
-        except Exception:  # the dialogue must always reply; the transaction rolled back
+        except Exception as exc:  # the dialogue must always reply; the transaction rolled back
             self.last_error = traceback.format_exc()
             self.machine.set_state("idle", model=self)
             self._state_changed()
-            parts.append(self.say("internal_error"))
+            read_only = isinstance(exc, ReadOnlyMemoryError)
+            parts.append(self.say("memory_read_only" if read_only else "internal_error"))
             learned = []
         obj = command.object
         return Turn(

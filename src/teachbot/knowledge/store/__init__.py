@@ -41,6 +41,7 @@ from teachbot.knowledge.store.errors import (
     ForeignDatabaseError,
     ImportRefused,
     KnowledgeStoreError,
+    ReadOnlyMemoryError,
 )
 from teachbot.knowledge.store.facade import KnowledgeStore
 from teachbot.knowledge.store.migrations import create_version_1_layout, detect_version
@@ -65,6 +66,7 @@ __all__ = [
     "KnowledgeStoreError",
     "ObjectInfo",
     "PlaceAnswer",
+    "ReadOnlyMemoryError",
     "WordInfo",
     "create_version_1_layout",
     "detect_version",

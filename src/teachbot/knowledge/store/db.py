@@ -13,6 +13,7 @@ with a clear error and is not written into (not even the WAL switch).
 
 from __future__ import annotations
 
+import os
 import sqlite3
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -21,13 +22,14 @@ from typing import Any
 
 from sqlalchemy import Engine, create_engine, event
 from sqlalchemy.engine import URL, make_url
-from sqlalchemy.exc import ArgumentError
+from sqlalchemy.exc import ArgumentError, DBAPIError
 from sqlalchemy.orm import Session, sessionmaker
 
 from teachbot.knowledge.store.errors import (
     DamagedMemoryError,
     ForeignDatabaseError,
     KnowledgeStoreError,
+    ReadOnlyMemoryError,
 )
 
 ACCEPTED_URLS = (
@@ -170,14 +172,45 @@ def foreign_message(url_shown: str, tables: set[str]) -> str:
     )
 
 
-def _install_sqlite_behaviour(engine: Engine) -> None:
+def read_only_reason(path: Path) -> str | None:
+    """Why the SQLite file at ``path`` can only be read, or None when it can be written.
+
+    A read-only file system (``ST_RDONLY``), or a file or folder this user may
+    not write (SQLite needs the folder for its WAL and journal files).
+    """
+    folder = path.parent
+    try:
+        if os.statvfs(folder).f_flag & os.ST_RDONLY:
+            return f"its folder {str(folder)!r} is on a read-only file system"
+    except OSError:
+        return None
+    if path.exists() and not os.access(path, os.W_OK):
+        return f"this user may not write the file {str(path)!r}"
+    if not os.access(folder, os.W_OK | os.X_OK):
+        return f"this user may not write in its folder {str(folder)!r}"
+    return None
+
+
+def _read_only_connector(path: Path, immutable: bool) -> Any:
+    # A WAL database opens read-only only while its -shm file exists, or as
+    # "immutable" (safe on a read-only file system: nobody can change it there).
+    uri = f"{path.resolve().as_uri()}?mode=ro" + ("&immutable=1" if immutable else "")
+
+    def connect() -> sqlite3.Connection:
+        return sqlite3.connect(uri, uri=True, check_same_thread=False)
+
+    return connect
+
+
+def _install_sqlite_behaviour(engine: Engine, *, read_only: bool = False) -> None:
     @event.listens_for(engine, "connect")
     def _on_connect(dbapi_connection: Any, _record: Any) -> None:
         # We emit BEGIN ourselves (below), so DDL is transactional too.
         dbapi_connection.isolation_level = None
         cursor = dbapi_connection.cursor()
         cursor.execute("PRAGMA foreign_keys=ON")
-        cursor.execute("PRAGMA journal_mode=WAL")
+        if not read_only:
+            cursor.execute("PRAGMA journal_mode=WAL")
         cursor.execute("PRAGMA busy_timeout=5000")
         cursor.close()
 
@@ -188,6 +221,7 @@ def _install_sqlite_behaviour(engine: Engine) -> None:
         # "database is locked" at once, without waiting, when another process
         # wrote in between (SQLite's WAL snapshot rule).
         immediate = connection.get_execution_options().get("teachbot_write", False)
+        immediate = immediate and not read_only  # a read-only file takes no write lock
         connection.exec_driver_sql("BEGIN IMMEDIATE" if immediate else "BEGIN")
 
 
@@ -205,6 +239,8 @@ class Database:
         self.url = url
         self.shown_url = shown(parsed)
         path = sqlite_file(parsed)
+        #: why this memory can only be read (None: it can be written)
+        self.read_only: str | None = None
         if path is not None:
             if path.is_dir():
                 raise KnowledgeStoreError(
@@ -218,14 +254,26 @@ class Database:
                     f"its folder {str(path.parent)!r} ({exc.strerror or exc})"
                 ) from exc
             preflight_sqlite(path, self.shown_url)
+            self.read_only = read_only_reason(path)
+            if self.read_only and not path.is_file():
+                raise KnowledgeStoreError(
+                    f"cannot create the knowledge database {self.shown_url!r}: "
+                    f"{self.read_only}; point --db at a folder this user can write"
+                )
         try:
-            self.engine = create_engine(parsed)
+            if self.read_only and path is not None:
+                immutable = "read-only file system" in self.read_only
+                self.engine = create_engine(
+                    "sqlite://", creator=_read_only_connector(path, immutable)
+                )
+            else:
+                self.engine = create_engine(parsed)
         except Exception as exc:  # sqlalchemy.exc.ArgumentError, missing driver ...
             raise KnowledgeStoreError(
                 f"cannot use database URL {self.shown_url!r}: {exc}; accepted: {ACCEPTED_URLS}"
             ) from exc
         if self.engine.dialect.name == "sqlite":
-            _install_sqlite_behaviour(self.engine)
+            _install_sqlite_behaviour(self.engine, read_only=self.read_only is not None)
         self._sessions = sessionmaker(self.engine, expire_on_commit=False)
         self._active: Session | None = None
 
@@ -248,6 +296,13 @@ class Database:
             with session.begin():
                 session.connection(execution_options={"teachbot_write": True})
                 yield session
+        except DBAPIError as exc:
+            if self.read_only and "readonly" in str(exc.orig).replace("-", ""):
+                raise ReadOnlyMemoryError(
+                    f"the memory {self.shown_url!r} can only be read ({self.read_only}): "
+                    "nothing new was kept; everything learned before is still there"
+                ) from exc
+            raise
         finally:
             self._active = None
             session.close()

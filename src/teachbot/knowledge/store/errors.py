@@ -28,6 +28,11 @@ class ForeignDatabaseError(KnowledgeStoreError):
     """The database holds another application's tables: teachbot will not add its own."""
 
 
+class ReadOnlyMemoryError(KnowledgeStoreError):
+    """The memory can only be read (a read-only file system or folder): it answers,
+    but a step that would write is refused whole and changes nothing."""
+
+
 class ImportRefused(KnowledgeStoreError):
     """A memory import broke the rules; nothing was changed.
 
