@@ -155,19 +155,24 @@ def test_user_password_keeps_strangers_out(node_settings):
 
 
 def test_teachbot_up_shows_health_serves_and_stops_cleanly(tmp_path, node_settings):
+    import signal
     import subprocess
     import sys
 
     from teachbot.nodes.launch import settings_env
 
+    # --for is only a backstop: Ctrl-C (SIGINT) stops it once a turn was answered, so a
+    # loaded machine's slow start-up cannot end the run before the client got its turn
     proc = subprocess.Popen(
         [sys.executable, "-m", "teachbot.interfaces.cli", "up", "--scene", "demo", "--mute",
-         "--db", f"sqlite:///{tmp_path / 'up.db'}", "--for", "12", "--health-every", "1"],
+         "--db", f"sqlite:///{tmp_path / 'up.db'}", "--for", "150", "--health-every", "1"],
         env=settings_env(node_settings), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
         text=True)
     try:
-        with RemoteController(node_settings, wait_s=60) as client:
+        with RemoteController(node_settings, wait_s=120) as client:
             assert "three objects" in client.respond("what do you see?").reply
+        time.sleep(2.5)  # a health line with every node up
+        proc.send_signal(signal.SIGINT)
         out, _ = proc.communicate(timeout=60)
     finally:
         if proc.poll() is None:
