@@ -67,22 +67,13 @@ def test_imports_respect_layers(path: Path):
 INTERFACES_MAY_IMPORT = {"agent", "nodes", "evaluation", "config", "types", "interfaces"}
 
 # Imports that broke these rules when they were written, in files other helpers were
-# editing at the time (issue 11 §1 work in progress); each is to be removed by moving
-# the work behind a facade. New violations are not allowed: the tests below fail.
-KNOWN_INTERFACE_IMPORTS = {
-    "interfaces/commands/chat.py": {"teachbot.speech.queue", "teachbot.speech.tts",
-                                    "teachbot.speech.listen", "teachbot.knowledge.store",
-                                    "teachbot.dialogue.machine"},
-    "interfaces/web/app.py": {"teachbot.speech.tts"},
-    "interfaces/web/robot_access.py": {"teachbot.robot.sim.guided"},
-    "interfaces/web/teacher.py": {"teachbot.control.guidance", "teachbot.control.qlearning",
-                                  "teachbot.control.tracking_env"},
-}
+# editing at the time (issue 11 §1 work in progress); each is to be removed by making
+# the name public. New violations are not allowed: the tests below fail.
+KNOWN_INTERFACE_IMPORTS: dict[str, set[str]] = {}
 KNOWN_PRIVATE_IMPORTS = {
     "evaluation/recognition.py": {"teachbot.agent.recognition._drive_by",
                                   "teachbot.agent.recognition._turn_by"},
-    "evaluation/shapes.py": {"teachbot.vision.shape._final_label"},
-    "vision/photo.py": {"teachbot.vision.segment._shifted", "teachbot.vision.colour._HUE_LUT"},
+    "vision/photo.py": {"teachbot.vision.segment._shifted"},
 }
 ALL_MODULES = sorted(SRC.rglob("*.py"))
 

@@ -166,7 +166,7 @@ def _guidance(data: dict) -> str:
     track = next((s for s in data["steps"] if s["name"] == "track"), None)
     lesson = (track or {}).get("detail", {}).get("guided_learning") or {}
     words = lesson.get("words")
-    if not words:
+    if not words or track is None:
         return ""
     shown = " ".join(words[:60]) + (" ..." if len(words) > 60 else "")
     return (f"<p dir='auto'>What the person said while the robot learned ({len(words)} words, "

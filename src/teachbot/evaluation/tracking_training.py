@@ -14,7 +14,7 @@ from __future__ import annotations
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, TextIO
+from typing import Any, Literal, TextIO
 
 import numpy as np
 from tqdm import tqdm
@@ -65,7 +65,7 @@ class TrackingTraining:
     test_episodes: int | None = None
     sim: bool = False
     camera_roll: float = 0.0
-    language: str = "en"
+    language: Literal["en", "ar"] = "en"
     seed: int = 0
 
     def __post_init__(self) -> None:
@@ -76,6 +76,8 @@ class TrackingTraining:
         if self.states not in STATE_MODELS:
             raise ValueError(f"states {self.states!r}: one of {', '.join(STATE_MODELS)} "
                              "is accepted")
+        if self.language not in ("en", "ar"):
+            raise ValueError(f"language {self.language!r}: en or ar is accepted")
         if self.sim and self.states != "seed":
             raise ValueError("--sim learns the seed's 5 states only")
 
@@ -95,12 +97,12 @@ class TrainingRun:
 
 def new_learner(config: TrackingTraining) -> QLearner:
     """An untrained learner for ``config``'s state model."""
-    gamma: dict[str, float] = {}
-    if config.sim:
+    if config.sim:  # the simulator's discount, as the guided runs use
         from teachbot.robot.sim.guided import GuidedSimConfig
 
-        gamma = {"gamma": GuidedSimConfig().gamma}
-    return QLearner(config.n_states, alpha=config.alpha, seed=config.seed, **gamma)
+        return QLearner(config.n_states, alpha=config.alpha, gamma=GuidedSimConfig().gamma,
+                        seed=config.seed)
+    return QLearner(config.n_states, alpha=config.alpha, seed=config.seed)
 
 
 def check_guidance(text: str) -> None:
@@ -245,6 +247,8 @@ def keep_learner(learner: QLearner, *, out: str | None = None, memory: str | Non
     if memory:
         from teachbot.knowledge.store import KnowledgeStore
 
+        if not db_url:
+            raise ValueError(f"keeping the table as {memory!r} needs the memory's URL")
         try:
             with KnowledgeStore(db_url) as store:
                 store.save_policy(memory, learner.to_table(), {**learner.options(), **(meta or {})})

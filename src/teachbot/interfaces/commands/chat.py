@@ -130,9 +130,9 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     from teachbot.agent.controller import Controller
 
     if args.machine:
-        from teachbot.dialogue.machine import describe
+        from teachbot.agent.dialogue_chart import dialogue_diagram
 
-        print(describe())
+        print(dialogue_diagram())
         return 0
     if args.json and not (args.script or args.listen):
         print("teachbot chat: --json needs --script FILE or --listen WAV", file=sys.stderr)
@@ -203,13 +203,9 @@ def _say_node_memory(controller) -> None:
 
 
 def _speaker(args: argparse.Namespace):
-    from teachbot.speech.queue import SpeechQueue, VoiceParams
-    from teachbot.speech.tts import SpeechUnavailable
+    from teachbot.agent.voice_io import open_speaker
 
-    try:
-        speaker = SpeechQueue(VoiceParams(play="auto"), out_dir=args.speak_to)
-    except (SpeechUnavailable, OSError) as exc:
-        raise ValueError(f"cannot speak: {exc}") from exc
+    speaker = open_speaker(args.speak_to)  # ValueError saying why it cannot speak
     if not speaker.can_play and not args.speak_to:
         print("teachbot chat: no audio device here, replies are not played "
               "(use --speak-to DIR to keep them as WAV files)", file=sys.stderr)
@@ -241,15 +237,14 @@ def _turn_json(controller, turn) -> str:
 
 def _run_voice(controller, args: argparse.Namespace, speaker) -> int:
     from teachbot.agent.voice import VoiceConversation
-    from teachbot.speech.listen import Microphone, utterances_from_wavs
-    from teachbot.speech.tts import SpeechUnavailable
+    from teachbot.agent.voice_io import SpeechUnavailable, open_microphone, wav_utterances
 
     talk = VoiceConversation(controller, speaker=speaker, language=args.lang)
     try:
         if args.listen:
-            source = (audio for _path, audio in utterances_from_wavs(args.listen))
+            source = wav_utterances(args.listen)
         else:
-            microphone = Microphone()
+            microphone = open_microphone()
             print(f"listening on {microphone.device_name} (Ctrl-C to stop)", file=sys.stderr)
             source = microphone.utterances()
         for audio in source:
@@ -272,31 +267,30 @@ def _run_voice(controller, args: argparse.Namespace, speaker) -> int:
 
 
 def _memory(args: argparse.Namespace, settings: Settings) -> int:
-    from teachbot.knowledge.store import KnowledgeStore
+    from teachbot.agent.memory_file import exchange_memory
 
+    to_file = args.export if args.export and args.export != "-" else None
     try:
-        with KnowledgeStore(args.db or settings.knowledge.db_url) as store:
-            if args.import_:
-                added = store.import_json(Path(args.import_), replace=args.replace)
-                print(json.dumps({"imported": added}))
-            if args.export:
-                if args.export == "-":
-                    print(store.export_json())
-                else:  # atomic: a failed write leaves an older backup at FILE whole
-                    store.export_json(Path(args.export))
-                    print(f"wrote {args.export}", file=sys.stderr)
+        done = exchange_memory(args.db or settings.knowledge.db_url, import_from=args.import_,
+                               replace=args.replace, export=bool(args.export),
+                               export_to=to_file)
     except (OSError, ValueError) as exc:
         print(f"teachbot chat: {exc}", file=sys.stderr)
         return 2
+    if done.imported is not None:
+        print(json.dumps({"imported": done.imported}))
+    if to_file:  # atomic: a failed write leaves an older backup at FILE whole
+        print(f"wrote {args.export}", file=sys.stderr)
+    elif done.exported is not None:
+        print(done.exported)
     return 0
 
 
 def _salvage(args: argparse.Namespace, settings: Settings) -> int:
-    from teachbot.knowledge.store import KnowledgeStore
+    from teachbot.agent.memory_file import salvage_memory
 
     try:
-        report = KnowledgeStore.salvage_export(args.db or settings.knowledge.db_url,
-                                               Path(args.salvage))
+        report = salvage_memory(args.db or settings.knowledge.db_url, args.salvage)
     except (OSError, ValueError) as exc:
         print(f"teachbot chat: {exc}", file=sys.stderr)
         return 2

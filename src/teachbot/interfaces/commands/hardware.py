@@ -47,7 +47,7 @@ def run_check(args: argparse.Namespace, settings: Settings) -> int:
         base = replace(base, port=args.base_port)
     from teachbot.agent.hardware_check import check_arm, check_base, check_camera
 
-    results = []
+    results: list[dict[str, Any]] = []
     for configured, part, check in ((cam.device, "camera", lambda: check_camera(cam)),
                                     (arm.port, "arm", lambda: check_arm(arm)),
                                     (base.port, "base", lambda: check_base(base))):

@@ -74,7 +74,7 @@ def _write_video(out: Path, recorder, keys, fps: float) -> None:
     if recorder.frames:
         h, w = recorder.frames[0].shape[:2]
         video = out / "sim.mp4"
-        writer = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w, h))
+        writer = cv2.VideoWriter(str(video), cv2.VideoWriter.fourcc(*"mp4v"), fps, (w, h))
         if not writer.isOpened():
             raise OSError(f"the video writer could not open {video}")
         for f in recorder.frames:
