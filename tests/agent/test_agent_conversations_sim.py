@@ -2,9 +2,9 @@
 
 Each runs through ``Controller.open(db, scene="sim", seed=0)`` and is judged
 on the memory afterwards and on the simulator's ground truth
-(:mod:`teachbot.evaluation.dialogue_sim`). Objects the agent's
-own approach or views push are reported in ``displaced`` (an agent-layer
-figure, see docs/evaluation/dialogue.md), not hidden.
+(:mod:`teachbot.evaluation.dialogue_sim`), including the displacement
+judge: no object the person did not ask to move may be pushed more than
+2 cm (issue 10 §6; view-taking and carrying keep clear of the neighbours).
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import os
 
 import pytest
 
-from teachbot.evaluation.dialogue_sim import DISPLACED_M, run_conversation
+from teachbot.evaluation.dialogue_sim import run_conversation
 
 os.environ.setdefault("MUJOCO_GL", "osmesa")
 os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
@@ -23,10 +23,10 @@ os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
 def test_conversation_goes_right_by_memory_and_truth(name, tmp_path):
     outcome = run_conversation(name, seed=0, directory=tmp_path)
     assert outcome.failures == [], "\n".join(outcome.replies)
-    if name == "absent_kind":
-        # asked for what is not there: nothing at all may move
-        assert outcome.displaced == {}
-    assert all(d > DISPLACED_M for d in outcome.displaced.values())
+    # nothing the person did not ask to move was pushed (for the absent kind:
+    # nothing at all moved, the conversation's own judge checks that)
+    assert outcome.displaced == {}, outcome.displaced
+    assert outcome.ok
 
 
 def test_seed_ranges_and_their_errors():
