@@ -205,3 +205,46 @@ def test_a_slow_node_cannot_stall_its_caller(node_settings):
         stop.set()
         caller.close()
         node.close()
+
+
+def test_a_stop_reaches_a_node_busy_with_a_skill(node_settings):
+    """The urgent channel answers while the one-at-a-time queue runs a long request,
+    and the motion node's actions run under the token it cancels."""
+    import threading
+    import types
+
+    from teachbot.agent.cancel import CancelToken, active
+    from teachbot.nodes.sim import SimBody
+
+    body = types.SimpleNamespace(token=CancelToken())
+
+    def skill() -> str:  # stands in for a skill: polls its active token each tick
+        for _ in range(100):
+            token = active()
+            if token is not None and token.is_set():
+                return f"cancelled: {token.reason}"
+            time.sleep(0.05)
+        return "finished"
+
+    node = Bus(node_settings, "motion")
+    stop = threading.Event()
+    threading.Thread(target=node.serve, args=({"skill": SimBody.cancellable(body, skill)}, stop),
+                     daemon=True).start()
+    node.serve_urgent({"cancel": lambda reason: SimBody.cancel(body, reason)})
+    caller = Bus(node_settings)
+    try:
+        assert not caller.wait_for(["motion"], timeout=10)
+        result: list[str] = []
+        running = threading.Thread(target=lambda: result.append(
+            caller.call("motion", "skill", timeout=10)))
+        start = time.monotonic()
+        running.start()
+        time.sleep(0.5)
+        assert caller.call("motion", "cancel", "web stop", urgent=True) is True
+        running.join(timeout=10)
+        assert result == ["cancelled: web stop"]
+        assert time.monotonic() - start < 2.5  # not the 5 s the skill would take
+    finally:
+        stop.set()
+        caller.close()
+        node.close()

@@ -69,6 +69,9 @@ def run_node(name: str, options: NodeOptions, settings: NodesSettings, app: Sett
     part: Callable[[], Any] | None = None
     try:
         part = module.start(bus, options, app, stop)
+        urgent = getattr(module, "urgent_handlers", None)
+        if urgent is not None:
+            bus.serve_urgent(urgent(part))
         # Serve on a thread: the main thread waits in Python, where signals are handled
         # (a blocking Zenoh receive would hold SIGTERM off until the next request).
         server = threading.Thread(target=bus.serve, args=(module.handlers(part), stop),

@@ -140,8 +140,11 @@ class Bus:
 
     # -- requests -----------------------------------------------------------
     def call(self, node: str, method: str, *args: Any, timeout: float | None = None,
-             txn: int = 0, **kwargs: Any) -> Any:
+             txn: int = 0, urgent: bool = False, **kwargs: Any) -> Any:
         """Ask ``node`` to run ``method``; its value, rebuilt from the wire.
+
+        ``urgent`` calls go to the node's urgent queryable (:meth:`serve_urgent`),
+        answered at once even while the node works on another request (a stop).
 
         Raises
         ------
@@ -156,8 +159,8 @@ class Bus:
         wait = self.settings.timeout_s if timeout is None else timeout
         payload = encode(Call(method=method, args=to_wire(list(args)), kwargs=to_wire(kwargs),
                               txn=txn))
-        replies = self.session.get(self.key(node, "call", method), payload=payload,
-                                   timeout=wait)
+        replies = self.session.get(self.key(node, "urgent" if urgent else "call", method),
+                                   payload=payload, timeout=wait)
         for reply in replies:
             if reply.ok is None:
                 continue
@@ -195,6 +198,21 @@ class Bus:
                 answer = self._answer(handlers, str(query.key_expr).rsplit("/", 1)[-1],
                                       query.payload.to_bytes() if query.payload else b"")
                 query.reply(query.key_expr, encode(answer))
+
+    def serve_urgent(self, handlers: dict[str, Callable[..., Any]]) -> Any:
+        """Answer ``<node>/urgent/<method>`` on Zenoh's own thread, beside :meth:`serve`'s
+        one-at-a-time queue: for the few calls that must not wait for a running
+        request (a stop while a skill runs). The handlers must be quick and
+        thread-safe. Returns the queryable (undeclared when the session closes)."""
+        assert self.node is not None, "only a node serves"
+
+        def answer(query: Any) -> None:
+            method = str(query.key_expr).rsplit("/", 1)[-1]
+            reply = self._answer(handlers, method,
+                                 query.payload.to_bytes() if query.payload else b"")
+            query.reply(query.key_expr, encode(reply))
+
+        return self.session.declare_queryable(self.key(self.node, "urgent", "*"), answer)
 
     def _answer(self, handlers: dict[str, Callable[..., Any]], method: str,
                 payload: bytes) -> Answer:

@@ -94,6 +94,14 @@ class RemoteController:
     def state(self) -> str:
         return str(self.bus.call("dialogue", "state"))
 
+    def cancel(self, reason: str = "stop") -> bool:
+        """Stop the skill the motion node runs now (its urgent channel: answered at
+        once, beside the running request); False when the motion node is silent."""
+        try:
+            return bool(self.bus.call("motion", "cancel", reason, urgent=True))
+        except NodeUnavailable:
+            return False
+
     def truth(self) -> dict | None:
         """The simulator's ground truth since the previous call (``--scene sim``; None
         for other scenes or when the motion node does not answer), as in one process."""

@@ -40,7 +40,7 @@ def handlers(motion: Any) -> dict:
     from teachbot.nodes.sim import SimBody
 
     if isinstance(motion, SimBody):
-        table = {name: getattr(motion.motion, name) for name in ACTIONS}
+        table = {name: motion.cancellable(getattr(motion.motion, name)) for name in ACTIONS}
         table.update(frame=motion.frame, views=motion.views, pose=motion.pose,
                      truth=motion.truth, status=motion.status, wheels=motion.wheels,
                      advance=motion.advance, arm=motion.arm, gripper=motion.gripper)
@@ -49,3 +49,13 @@ def handlers(motion: Any) -> dict:
     table["truth"] = lambda: None  # ground truth exists in the simulator only
     table["status"] = lambda: {"held": getattr(motion, "holding", None), "imagined": True}
     return table
+
+
+def urgent_handlers(motion: Any) -> dict:
+    """``motion/urgent/cancel``: stop the skill running now (answered at once, while
+    the skill's own request is still running)."""
+    from teachbot.nodes.sim import SimBody
+
+    if isinstance(motion, SimBody):
+        return {"cancel": motion.cancel}
+    return {"cancel": lambda reason="stop": False}  # nothing here runs long enough to stop

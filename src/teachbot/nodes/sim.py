@@ -122,10 +122,31 @@ class SimBody:
         policies = BusPolicies(bus)
         self.motion = SimMotion(self.world, params=SkillParams.from_settings(app),
                                 taught_policy=lambda: stored_policy(policies, TRACKING_POLICY))
+        from teachbot.agent.cancel import CancelToken
+
+        #: Cancelled by ``motion/urgent/cancel`` (another thread): the skill stops at
+        #: its next control tick, as ``Controller.cancel`` in one process.
+        self.token = CancelToken()
         self._frames: dict[tuple[str, bool], Frame] = {}
         self._seq = 0
         self.rendered = 0
         self._truth_since = self.world.truth.object_positions()
+
+    def cancellable(self, action: Any) -> Any:
+        """``action`` run under this body's cancel token (cleared as it starts)."""
+        from teachbot.agent.cancel import watching
+
+        def run(*args: Any, **kwargs: Any) -> Any:
+            self.token.clear()
+            with watching(self.token):
+                return action(*args, **kwargs)
+
+        return run
+
+    def cancel(self, reason: str = "stop") -> bool:
+        """Stop the running skill (any thread; returns at once)."""
+        self.token.cancel(str(reason))
+        return True
 
     def frame(self, camera: str = "scene", since: float | None = None,
               depth: bool = True) -> Frame | None:

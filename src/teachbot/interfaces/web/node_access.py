@@ -11,9 +11,10 @@ In the imagined scene (``--scene demo``) the base and arm move an
 :class:`~teachbot.agent.views.ImaginedBody` kept here, from which the view is
 drawn, as in one process.
 
-Not over nodes: the teacher's panel (its Q-learning session runs on the robot
-in one process) and stopping a skill while it runs (the motion node answers
-one request at a time, so a stop waits for the skill to end).
+A stop while a skill runs goes to the motion node's urgent channel
+(``motion/urgent/cancel``), answered beside the running request. Not over
+nodes: the teacher's panel (its Q-learning session runs on the robot in one
+process).
 """
 
 from __future__ import annotations
@@ -114,9 +115,10 @@ class NodeAccess:
         self.imagined = bool(status.get("imagined", True))
 
     def cancel(self) -> None:
-        """From any thread: no further tick moves the base. A skill running on the
-        motion node finishes first (it answers one request at a time)."""
+        """From any thread: no further tick moves the base, and a skill running on the
+        motion node stops at its next control tick (its urgent channel)."""
         self.motion = None
+        self.remote.cancel("stop")
 
     # ------------------------------------------------------------------ conversation
 
