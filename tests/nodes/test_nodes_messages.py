@@ -82,6 +82,11 @@ def test_settings_from_toml_env_and_checks(tmp_path):
         NodesSettings(user="robot")
     with pytest.raises(ValueError, match="unknown node"):
         NodesSettings().port_of("brain")
+    from teachbot.nodes.base import NodeOptions
+
+    with pytest.raises(ValueError, match="camera is not split"):
+        NodeOptions(scene="camera:0")
+    assert NodeOptions(scene="sim", seed=3).seed == 3  # the simulator is split now
 
 
 def test_the_project_settings_file_may_hold_the_nodes_section(tmp_path):

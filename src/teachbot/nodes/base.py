@@ -30,6 +30,10 @@ class NodeOptions:
     def __post_init__(self) -> None:
         if self.language not in ("en", "ar"):
             raise ValueError(f"language must be 'en' or 'ar', got {self.language!r}")
+        if self.scene == "camera" or self.scene.startswith("camera:"):
+            raise ValueError("--scene camera is not split into nodes yet; the nodes take an "
+                             "image file, 'sim', 'demo' or 'none' ('teachbot chat --scene "
+                             "camera' runs it in one process)")
 
 
 def wait_for_node(bus: Bus, node: str, timeout: float) -> None:

@@ -14,8 +14,9 @@ def add_robot_options(p: argparse.ArgumentParser) -> None:
     """The options ``node``, ``up`` and ``chat`` share."""
     p.add_argument("--db", metavar="URL", help="memory database URL (default: settings "
                    "knowledge.db_url)")
-    p.add_argument("--scene", metavar="IMAGE|demo|none", default="none",
-                   help="what the camera sees: an image file, 'demo' or 'none' (default)")
+    p.add_argument("--scene", metavar="IMAGE|sim|demo|none", default="none",
+                   help="what the camera sees: an image file, 'sim' (the MuJoCo robot, owned "
+                   "by the motion node), 'demo' or 'none' (default)")
     p.add_argument("--seed", type=int, help="scene seed (as for teachbot chat)")
     p.add_argument("--lang", choices=("en", "ar"), default="en", help="default reply language")
     p.add_argument("--speaker", metavar="NAME", help="the person talking")
