@@ -37,6 +37,56 @@ def test_port_values_survive_the_wire(obj, result):
     assert isinstance(back.position, tuple) and isinstance(back.features, tuple)
 
 
+@settings(max_examples=40, deadline=None)
+@given(h=st.integers(1, 6), w=st.integers(1, 6), seed=st.integers(0, 2**16))
+def test_views_and_frames_survive_the_wire_bit_for_bit(h, w, seed):
+    import numpy as np
+
+    from teachbot.nodes.sim import frame_message, robot_frame
+    from teachbot.robot.base import CameraIntrinsics
+    from teachbot.robot.base import Frame as RobotFrame
+    from teachbot.types import RoiPic
+
+    rng = np.random.default_rng(seed)
+    roi = RoiPic(rng.integers(0, 256, (h, w, 3), dtype=np.uint8), rng.random((h, w)) > 0.5)
+    wire = msgspec.msgpack.decode(msgspec.msgpack.encode(to_wire([roi])))
+    (back,) = from_wire(wire)
+    assert back.image.dtype == np.uint8 and np.array_equal(back.image, roi.image)
+    assert back.mask.dtype == bool and np.array_equal(back.mask, roi.mask)
+    depth = rng.random((h, w)).astype(np.float32)
+    depth[0, 0] = np.inf  # nothing hit there
+    frame = RobotFrame("scene", roi.image, depth, CameraIntrinsics(1.5, 1.5, w / 2, h / 2, w, h),
+                       rng.random((4, 4)), 2.25)
+    message = decode(encode(frame_message(frame, seq=7)), Frame)
+    again = robot_frame(message)
+    assert np.array_equal(again.rgb, frame.rgb) and np.array_equal(again.depth, frame.depth)
+    assert np.array_equal(again.pose, frame.pose) and again.intrinsics == frame.intrinsics
+    assert again.time == 2.25 and again.camera == "scene"
+
+
+@settings(max_examples=60, deadline=None)
+@given(spec=st.one_of(
+    st.lists(st.one_of(st.text(max_size=8), st.integers(-3, 9), st.binary(max_size=16),
+                       st.lists(st.integers(-2, 5), max_size=3)), max_size=4),
+    st.integers(), st.text(max_size=8)))
+def test_garbage_arrays_give_a_clear_error(spec):
+    try:
+        from_wire({"__nd__": spec})
+    except ValueError as exc:
+        assert "array" in str(exc)
+
+
+def test_arrays_of_other_types_may_not_travel():
+    import numpy as np
+
+    with pytest.raises(ValueError, match="may not travel"):
+        to_wire(np.array(["a"], dtype=object))
+    with pytest.raises(ValueError, match="may not travel"):
+        from_wire({"__nd__": ["object", [1], b"x"]})
+    with pytest.raises(ValueError, match="message 'Call' may not travel"):
+        from_wire({"__msg__": "Call", "method": "x"})
+
+
 def test_store_snapshots_survive_the_wire():
     from teachbot.knowledge.store.records import ObjectInfo, PlaceAnswer
 
