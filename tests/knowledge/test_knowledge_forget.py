@@ -68,7 +68,7 @@ def test_forget_and_rename_learned_words(store_url):
     again.close()
 
 
-@pytest.mark.parametrize("edit, message", [
+REFUSED = [
     (lambda s, b, c: s.forget_object(9999), "known ids"),
     (lambda s, b, c: s.forget_object("1"), "integer"),
     (lambda s, b, c: s.rename_object(b, "42"), "only a number"),
@@ -78,13 +78,16 @@ def test_forget_and_rename_learned_words(store_url):
     (lambda s, b, c: s.forget_word("zzz", "en"), "no learned word"),
     (lambda s, b, c: s.forget_word("glorp", "fr"), "'en' or 'ar'"),
     (lambda s, b, c: s.rename_word("glorp", "en", "7"), "only a number"),
-])
-def test_refused_edits_say_why_and_change_nothing(edit, message):
+]
+
+
+def test_refused_edits_say_why_and_change_nothing():
     store, ball, cup = _taught("sqlite://")
     before = store.export_data()
-    with pytest.raises(KnowledgeStoreError, match=message):
-        edit(store, ball, cup)
-    assert store.export_data() == before
+    for edit, message in REFUSED:
+        with pytest.raises(KnowledgeStoreError, match=message):
+            edit(store, ball, cup)
+        assert store.export_data() == before, message
     store.close()
 
 
