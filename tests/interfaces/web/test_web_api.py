@@ -147,6 +147,39 @@ def test_memory_rename_and_forget(served):
         assert missing.status_code == 404 and "99999" in missing.json()["error"]
 
 
+def test_learned_words_can_be_renamed_and_forgotten(served):
+    with client(served) as c:
+        c.post("/api/say", json={"text": "the blue one is a zorb", "speak": False})
+        c.post("/api/say", json={"text": "yes", "speak": False})
+        words = c.get("/api/memory").json()["words"]
+        assert {"word": "zorb", "language": "en", "concept": "zorb"} in words
+        renamed = c.post("/api/memory/words/en/zorb/rename", json={"name": "zorbo"}).json()
+        assert any(w["word"] == "zorbo" for w in renamed["words"])
+        heard = c.post("/api/say", json={"text": "point at the zorbo", "speak": False}).json()
+        assert heard["turn"]["unknown_words"] == []
+        left = c.delete("/api/memory/words/en/zorbo").json()["words"]
+        assert not any(w["word"].startswith("zorb") for w in left)
+        missing = c.delete("/api/memory/words/en/zorbo")
+        assert missing.status_code == 404 and "zorbo" in missing.json()["error"]
+        seed = c.delete("/api/memory/words/en/ball")
+        assert seed.status_code == 404  # a built-in word is not a learned one
+        assert c.delete("/api/memory/words/fr/zorb").status_code == 422
+
+
+@settings(max_examples=30, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(word=st.text(min_size=1, max_size=60).filter(lambda w: "/" not in w and w.strip(".")),
+       name=st.one_of(st.text(max_size=50), st.integers(), st.none(), st.lists(st.text())))
+def test_no_word_edit_crashes_the_server(fuzz_client, word, name):
+    from urllib.parse import quote
+
+    c = fuzz_client
+    path = f"/api/memory/words/ar/{quote(word, safe='')}"
+    for response in (c.post(path + "/rename", json={"name": name}), c.delete(path)):
+        assert response.status_code in (400, 404, 422), response.text
+        assert "error" in response.json()
+
+
 def test_guidance_changes_the_q_table(served):
     with client(served) as c:
         before = c.get("/api/teach").json()
