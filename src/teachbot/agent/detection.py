@@ -16,7 +16,7 @@ import cv2
 import numpy as np
 
 from teachbot.types import Region
-from teachbot.vision.colour import COLOUR_NAMES
+from teachbot.vision.colour import CHROMATIC_NAMES, COLOUR_NAMES
 from teachbot.vision.draw import annotate
 from teachbot.vision.enhance import median_denoise
 from teachbot.vision.image import read_image_scaled
@@ -25,6 +25,7 @@ from teachbot.vision.segment import extract_regions
 __all__ = [
     "COLOUR_NAMES",
     "DETECT_MAX_SIDE",
+    "DETECT_MODES",
     "IMAGE_SUFFIXES",
     "VIDEO_SUFFIXES",
     "DetectParams",
@@ -40,6 +41,7 @@ __all__ = [
 #: Photos with a longer side beyond this are shrunk for detection (a 24-megapixel
 #: photo is 6000 px wide); boxes are reported in the photo's own pixels.
 DETECT_MAX_SIDE = 2048
+DETECT_MODES = ("colour", "photo")
 IMAGE_SUFFIXES = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".ppm", ".pgm"}
 VIDEO_SUFFIXES = {".mp4", ".avi", ".mkv", ".mov", ".m4v", ".mjpg", ".mjpeg"}
 
@@ -61,6 +63,10 @@ class DetectParams:
         Odd kernel size of the median filter.
     min_area_fraction
         Smallest region kept, as a fraction of the frame's area.
+    mode
+        ``"colour"``: the seeds' colour-first extraction; ``"photo"``: colour cut
+        by edges with a region scorer (:mod:`teachbot.vision.photo`, for real
+        photos; chromatic colours only, its own smallest size).
     """
 
     colour: str | None = None
@@ -68,6 +74,14 @@ class DetectParams:
     shapes: bool = True
     median_ksize: int = 5
     min_area_fraction: float = 0.001
+    mode: str = "colour"
+
+    def __post_init__(self) -> None:
+        if self.mode not in DETECT_MODES:
+            raise ValueError(f"unknown detect mode {self.mode!r}; known: {', '.join(DETECT_MODES)}")
+        if self.mode == "photo" and self.colour is not None and self.colour not in CHROMATIC_NAMES:
+            raise ValueError(f"--mode photo finds chromatic objects only; --colour "
+                             f"{self.colour} is not one ({', '.join(CHROMATIC_NAMES)})")
 
 
 @dataclass(frozen=True)
@@ -132,8 +146,15 @@ def _video_frames(path: Path) -> Iterator[Frame]:
 def detect_regions(rgb: np.ndarray, params: DetectParams) -> tuple[np.ndarray, list[Region]]:
     """The frame the regions were found in (denoised when asked) and the regions."""
     frame = median_denoise(rgb, ksize=params.median_ksize) if params.denoise else rgb
-    regions = extract_regions(frame, colour=params.colour,
-                              min_area_fraction=params.min_area_fraction)
+    if params.mode == "photo":
+        from teachbot.vision.photo import extract_photo_regions
+
+        regions = extract_photo_regions(frame)
+        if params.colour is not None:
+            regions = [r for r in regions if r.colour == params.colour]
+    else:
+        regions = extract_regions(frame, colour=params.colour,
+                                  min_area_fraction=params.min_area_fraction)
     if params.shapes:
         # the classifier's model is read on first use: not needed without shapes
         from teachbot.vision.shape import label_shapes

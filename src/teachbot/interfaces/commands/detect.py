@@ -49,6 +49,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print JSON lines instead of a table")
     p.add_argument("--denoise", action="store_true", help="median-filter frames first")
     p.add_argument("--no-shapes", action="store_true", help="skip shape recognition")
+    p.add_argument("--mode", choices=["colour", "photo"], default="colour",
+                   help="colour: the seeds' colour-first extraction (default, fast); photo: "
+                   "for real photos, colour cut by edges with a region scorer (slower, far "
+                   "fewer fragments; chromatic colours only)")
     p.set_defaults(func=run)
 
 
@@ -106,9 +110,15 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
             return 2
     from tqdm import tqdm
 
-    params = DetectParams(colour=args.colour, denoise=args.denoise, shapes=not args.no_shapes,
-                          median_ksize=settings.vision.median_ksize,
-                          min_area_fraction=settings.vision.min_area_fraction)
+    try:
+        params = DetectParams(colour=args.colour, denoise=args.denoise,
+                              shapes=not args.no_shapes,
+                              median_ksize=settings.vision.median_ksize,
+                              min_area_fraction=settings.vision.min_area_fraction,
+                              mode=getattr(args, "mode", "colour"))
+    except ValueError as exc:
+        print(f"teachbot detect: {exc}", file=sys.stderr)
+        return 2
     total = sum(video_length(p) if p.suffix.lower() in VIDEO_SUFFIXES else 1 for p in paths)
     used: set[Path] = set()
     failures = 0
