@@ -527,6 +527,7 @@ class Controller:
         #: The imagined robot's pose and arm (scenes without a simulator or hardware),
         #: moved by an interface that drives it; :meth:`view` draws from it.
         self.imagined_body = ImaginedBody()
+        self._body: Any = None
         options: dict[str, Any] = {"timeout_s": timeout_s}
         if clock is not None:
             options["clock"] = clock
@@ -677,6 +678,16 @@ class Controller:
         return turn
 
     # ------------------------------------------------------------------ views
+
+    @property
+    def body(self) -> Any:
+        """Direct motion of the base, arm and gripper for remote controls
+        (:class:`teachbot.agent.body.Body`), made on first use."""
+        if self._body is None:
+            from teachbot.agent.body import Body
+
+            self._body = Body(self)
+        return self._body
 
     @property
     def world(self) -> Any:

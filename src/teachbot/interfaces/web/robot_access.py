@@ -6,10 +6,11 @@ thread that made it), except :meth:`RobotAccess.cancel`, which any thread may
 call. Camera snapshots come from :meth:`Controller.view`, stopping a running
 skill from :meth:`Controller.cancel`, memory edits from the Controller's
 forget / rename, the teacher's panel from :func:`teachbot.agent.teacher.open_teacher`.
-Direct base and arm motion goes to the Controller's robot (``controller.world``).
+Direct base and arm motion goes through ``Controller.body``
+(:class:`teachbot.agent.body.Body`).
 
-In the imagined scene (``--scene demo``) nothing physical exists: the base and
-arm move the Controller's ``imagined_body``, from which its view is drawn, so
+In the imagined scene (``--scene demo``) nothing physical exists: the body
+moves the Controller's ``imagined_body``, from which its view is drawn, so
 every motion the page shows is marked ``imagined``.
 """
 
@@ -22,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from teachbot.agent.body import BodyLimits
 from teachbot.agent.controller import Controller
 from teachbot.agent.teacher import TeacherSession, open_teacher
 from teachbot.agent.views import CAMERAS, check_camera
@@ -29,8 +31,9 @@ from teachbot.types import ActionResult
 
 __all__ = ["CAMERAS", "MAX_ANGULAR", "MAX_LINEAR", "Motion", "RobotAccess"]
 
-MAX_LINEAR = 0.5  # m/s
-MAX_ANGULAR = 1.5  # rad/s
+#: The base speeds a remote control may ask (``teachbot.agent.body.BodyLimits``).
+MAX_LINEAR = BodyLimits().max_linear  # m/s
+MAX_ANGULAR = BodyLimits().max_angular  # rad/s
 
 
 @dataclass
@@ -56,8 +59,6 @@ class RobotAccess:
 
     def __init__(self, controller: Controller, *, teacher_seed: int = 0) -> None:
         self.controller = controller
-        self.world = controller.world
-        self.body = controller.imagined_body
         self.motion: Motion | None = None
         self.last_action: dict[str, Any] | None = None
         self.last_turn: dict[str, Any] | None = None
@@ -89,38 +90,22 @@ class RobotAccess:
 
     @property
     def imagined(self) -> bool:
-        return self.world is None
+        return self.controller.world is None
 
     def state(self) -> dict[str, Any]:
         """Phase, held object, last action and its cause, motion, pose, joints."""
-        motion = self.controller.motion
-        held = getattr(motion, "holding", None)
+        held = getattr(self.controller.motion, "holding", None)
         held = getattr(held, "id", held)
-        if self.world is not None:
-            x, y, yaw = self.world.base_pose()
-            positions = self.world.joint_states().positions
-            joints = {k: round(v, 4) for k, v in positions.items() if not k.startswith("finger")}
-            gripper = round(float(self.world.gripper_opening()), 4)
-            sim_time = round(float(self.world.time), 3)
-        else:
-            x, y, yaw = self.body.x, self.body.y, self.body.yaw
-            joints = {k: round(v, 4) for k, v in self.body.joints.items()}
-            gripper = 0.0 if self.body.gripper_closed else 1.0
-            sim_time = None
-        referent = (self.last_turn or {}).get("referent")
         return {
             "phase": self.controller.state,
             "held": held,
             "last_action": self.last_action,
-            "referent": referent,
+            "referent": (self.last_turn or {}).get("referent"),
             "moving": self.motion is not None,
             "motion": None if self.motion is None else
             {"linear": self.motion.linear, "angular": self.motion.angular},
-            "base_pose": [round(x, 4), round(y, 4), round(yaw, 4)],
-            "joints": joints,
-            "gripper_opening": gripper,
+            **self.controller.body.pose(),
             "imagined": self.imagined,
-            "sim_time": sim_time,
         }
 
     # ------------------------------------------------------------------ cameras
@@ -150,20 +135,15 @@ class RobotAccess:
 
     def drive(self, linear: float, angular: float, seconds: float, client: str) -> dict[str, Any]:
         """Start moving the base (m/s, rad/s) for at most ``seconds``; ticks advance it."""
-        for name, value, top in (("linear", linear, MAX_LINEAR), ("angular", angular, MAX_ANGULAR)):
-            if not math.isfinite(value) or abs(value) > top:
-                raise ValueError(f"{name} must be within ±{top}, got {value!r}")
         if not (math.isfinite(seconds) and 0 < seconds <= 30):
             raise ValueError(f"seconds must be in (0, 30], got {seconds!r}")
-        if linear == 0 and angular == 0:
-            return self.stop("zero velocity")
-        self.motion = Motion(float(linear), float(angular), time.monotonic() + seconds, client)
-        if self.world is not None:
-            r, track = self.world.wheel_radius, self.world.wheel_track
-            self.world.set_wheel_velocities((linear - angular * track / 2) / r,
-                                            (linear + angular * track / 2) / r)
-        self._record(ActionResult("drive", True, None, f"{linear:+.2f} m/s {angular:+.2f} rad/s",
-                                  imagined=self.imagined))
+        result = self.controller.body.set_velocity(linear, angular)
+        if result.name == "drive":
+            self.motion = Motion(float(linear), float(angular), time.monotonic() + seconds,
+                                 client)
+        else:  # a zero velocity halts
+            self.motion = None
+        self._record(result)
         return self.state()
 
     def tick(self, dt: float) -> bool:
@@ -174,54 +154,28 @@ class RobotAccess:
         if time.monotonic() >= motion.until:
             self.stop("time up")
             return False
-        if self.world is not None:
-            self.world.wait(dt)
-        else:
-            self.body.advance(motion.linear, motion.angular, dt)
+        self.controller.body.advance(dt)
         return True
 
     def stop(self, cause: str = "stop") -> dict[str, Any]:
         """Stop the base and hold the arm where it is."""
         self.motion = None
-        self._record(self.controller.stop(cause))
+        self._record(self.controller.body.halt(cause))
         return self.state()
 
     def set_arm(self, joints: dict[str, float]) -> dict[str, Any]:
         """Arm joint targets in radians (clamped to the joint limits in the simulator)."""
-        known = tuple(self.body.joints) if self.world is None else tuple(
-            k for k in self.world.joint_states().positions if not k.startswith("finger"))
-        bad = sorted(set(joints) - set(known))
-        if bad or not joints:
-            raise ValueError(f"unknown arm joint(s) {bad}; known: {', '.join(known)}")
-        for name, value in joints.items():
-            if not math.isfinite(value) or abs(value) > 2 * math.pi:
-                raise ValueError(f"joint {name} must be finite radians within ±2π, got {value!r}")
-        if self.world is not None:
-            self.world.set_joint_targets(joints)
-            self.world.wait(0.5)
-        else:
-            self.body.joints.update({k: float(v) for k, v in joints.items()})
-        self._record(ActionResult("arm", True, None, ",".join(sorted(joints)),
-                                  imagined=self.imagined))
+        self._record(self.controller.body.set_arm(joints))
         return self.state()
 
     def grip(self) -> dict[str, Any]:
         """Close the gripper on whatever is between the fingers."""
-        if self.world is not None:
-            self.world.set_gripper(0.0)
-            self.world.wait(0.5)
-        else:
-            self.body.gripper_closed = True
-        self._record(ActionResult("grip", True, None, None, imagined=self.imagined))
+        self._record(self.controller.body.grip())
         return self.state()
 
     def release(self) -> dict[str, Any]:
         """Open the gripper (the Controller's own release)."""
-        self.body.gripper_closed = False
-        result = self.controller.motion.release()
-        if result.name == "release" and not result.ok and self.world is None:
-            result = ActionResult("release", True, None, None, imagined=True)
-        self._record(result)
+        self._record(self.controller.body.release())
         return self.state()
 
     def _record(self, result: ActionResult) -> None:
