@@ -16,6 +16,7 @@ rendering). :func:`open_teacher` picks the env for a Controller.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -48,13 +49,19 @@ class TeacherSession:
         Default: the kinematic :class:`TrackingEnv`.
     env_name : str
         Shown on the panel (what the arm camera is).
+    learner : QLearner, optional
+        Start from this learner (a table the memory kept); default a fresh one.
+    keep : callable, optional
+        Called with the learner after every judged action (to keep the table).
     """
 
     def __init__(self, *, seed: int = 0, threshold: float = 0.1, env: Any = None,
-                 env_name: str = "kinematic model") -> None:
+                 env_name: str = "kinematic model", learner: QLearner | None = None,
+                 keep: Callable[[QLearner], None] | None = None) -> None:
         self.env = env if env is not None else TrackingEnv(threshold=threshold, max_steps=40)
         self.env_name = env_name
-        self.learner = QLearner(seed=seed)
+        self.learner = learner if learner is not None else QLearner(seed=seed)
+        self.keep = keep
         self.threshold = threshold
         self.seed = seed
         self.episode = 0
@@ -79,8 +86,11 @@ class TeacherSession:
         pending, self._pending = self._pending, None
         assert pending is not None
         self.updates += 1
-        return self.learner.update(pending.state, pending.action, reward, pending.next_state,
-                                   terminal=pending.terminal)
+        td = self.learner.update(pending.state, pending.action, reward, pending.next_state,
+                                 terminal=pending.terminal)
+        if self.keep is not None and reward != 0.0:
+            self.keep(self.learner)
+        return td
 
     def apply(self, word: str) -> dict[str, Any]:
         """Apply one click or word (English or Arabic guidance, or ``step`` / ``reset``).
@@ -163,11 +173,23 @@ class TeacherSession:
 def open_teacher(controller: Any, *, seed: int = 0) -> TeacherSession:
     """The teacher's session for ``controller``'s robot: over the simulator's own
     tracking env (a small MuJoCo world with the arm camera) when the robot is
-    simulated, else over the kinematic model."""
+    simulated, else over the kinematic model. It starts from the centring table
+    the memory keeps (``TRACKING_POLICY``) and keeps every judged update there, so
+    the robot's own tracking follows what the person taught on the panel."""
+    from teachbot.agent.controller import TRACKING_POLICY, stored_policy
+
+    store = getattr(controller, "store", None)
+    learner = stored_policy(store, TRACKING_POLICY) if store is not None else None
+
+    def keep(trained: QLearner) -> None:
+        if store is not None and hasattr(store, "save_policy"):
+            store.save_policy(TRACKING_POLICY, trained.to_table(),
+                              {**trained.options(), "taught_by": "teacher's panel"})
+
+    options: dict[str, Any] = {"seed": seed, "learner": learner, "keep": keep}
     if getattr(controller, "world", None) is not None:
         from teachbot.robot.sim.guided import GuidedSimConfig, make_env
 
-        return TeacherSession(seed=seed, env=make_env(GuidedSimConfig()),
-                              env_name="simulator arm camera")
-    return TeacherSession(seed=seed)
-
+        return TeacherSession(env=make_env(GuidedSimConfig()), env_name="simulator arm camera",
+                              **options)
+    return TeacherSession(**options)
