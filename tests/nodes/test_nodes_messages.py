@@ -200,3 +200,26 @@ def test_memory_transactions_commit_whole_or_not_at_all(tmp_path):
     reopened = SharedMemory(f"sqlite:///{tmp_path / 'm.db'}")
     assert [p[0] for p in reopened.store.places()].count("greenhouse") == 1
     reopened.close()
+
+
+def test_an_in_memory_store_answers_calls_from_another_thread():
+    """``--db sqlite://``: the store lives on its own thread, the node serves on another."""
+    import threading
+
+    from teachbot.nodes.knowledge import SharedMemory
+
+    memory = SharedMemory("sqlite://")
+    seen: list = []
+
+    def serve() -> None:  # as the node's serving thread does
+        memory.begin(1)
+        memory.method("add_place")("boathouse", _txn=1)
+        memory.commit(1)
+        seen.append([p[0] for p in memory.method("places")()])
+
+    worker = threading.Thread(target=serve)
+    worker.start()
+    worker.join(timeout=30)
+    assert seen and "boathouse" in seen[0]
+    assert "boathouse" in memory.export()
+    memory.close()

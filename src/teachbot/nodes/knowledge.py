@@ -19,17 +19,44 @@ from teachbot.nodes.bus import Bus, TransactionLost
 from teachbot.nodes.proxies import STORE_EXTRAS
 
 
+def _on_store_thread(method: Any) -> Any:
+    """Run ``method`` on the store's own thread (see :class:`SharedMemory`)."""
+    import functools
+
+    @functools.wraps(method)
+    def run(self: SharedMemory, *args: Any, **kwargs: Any) -> Any:
+        return self.on_thread(method, self, *args, **kwargs)
+
+    return run
+
+
 class SharedMemory:
-    """A KnowledgeStore with transactions held across calls."""
+    """A KnowledgeStore with transactions held across calls.
+
+    Every use of the store runs on one thread of its own, the one that opened
+    it: an in-memory SQLite (``sqlite://``) lives in the connection of the
+    thread that made it, and the node serves calls on another thread.
+    """
 
     def __init__(self, db_url: str) -> None:
+        from concurrent.futures import ThreadPoolExecutor
+
         from teachbot.knowledge.store import KnowledgeStore
 
         self.db_url = db_url
-        self.store = KnowledgeStore(db_url)
+        self._pool = ThreadPoolExecutor(1, thread_name_prefix="knowledge")
+        self._worker = self._pool.submit(threading.get_ident).result()
+        self.store = self.on_thread(KnowledgeStore, db_url)  # its errors surface here
         self.txn = 0
         self._context: Any = None
 
+    def on_thread(self, function: Any, *args: Any, **kwargs: Any) -> Any:
+        """``function(*args, **kwargs)`` on the store's thread; its value or its error."""
+        if threading.get_ident() == self._worker:
+            return function(*args, **kwargs)
+        return self._pool.submit(function, *args, **kwargs).result()
+
+    @_on_store_thread
     def begin(self, txn: int) -> bool:
         if self._context is not None:
             self.rollback(self.txn)
@@ -38,6 +65,7 @@ class SharedMemory:
         self.txn = int(txn)
         return True
 
+    @_on_store_thread
     def _end(self, txn: int, error: BaseException | None) -> bool:
         if self._context is None or int(txn) != self.txn:
             raise TransactionLost(f"transaction {txn} is not open here")
@@ -65,7 +93,7 @@ class SharedMemory:
         def call(*args: Any, _txn: int = 0, **kwargs: Any) -> Any:
             if _txn and _txn != self.txn:
                 raise TransactionLost(f"transaction {_txn} is not open here (restarted?)")
-            return function(*args, **kwargs)
+            return self.on_thread(function, *args, **kwargs)
 
         return call
 
@@ -77,12 +105,13 @@ class SharedMemory:
                       lambda m: m.group("head") + "***@", self.db_url, flags=re.IGNORECASE)
 
     def export(self) -> str:
-        return self.store.export_json()
+        return self.on_thread(self.store.export_json)
 
     def close(self) -> None:
         if self._context is not None:
             self.rollback(self.txn)
-        self.store.close()
+        self.on_thread(self.store.close)
+        self._pool.shutdown(wait=True)
 
 
 def start(bus: Bus, options: NodeOptions, app: Settings, stop: threading.Event) -> SharedMemory:
