@@ -91,3 +91,14 @@ def test_evaluate_area_help_reaches_the_area(capsys):
         main(["evaluate", "objects", "--help"])
     assert stop.value.code == 0
     assert "usage: teachbot evaluate objects" in capsys.readouterr().out
+
+
+def test_an_area_named_like_its_module_imports_only_that_module():
+    probe = ("import sys\n"
+             "from teachbot.interfaces.commands.evaluate import area_parser\n"
+             "area_parser('objects')\n"
+             "print(sorted(m for m in sys.modules if m.startswith('teachbot.evaluation.')))\n")
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                          timeout=120, check=True)
+    loaded = done.stdout.strip()
+    assert "teachbot.evaluation.objects" in loaded and "teachbot.evaluation.control" not in loaded

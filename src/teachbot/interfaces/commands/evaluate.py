@@ -28,20 +28,36 @@ def area_modules() -> list[str]:
                   if not info.name.startswith("_"))
 
 
-def area_parser() -> argparse.ArgumentParser:
-    """The full ``teachbot evaluate`` parser with every area (imports all area modules).
+def area_parser(area: str | None = None) -> argparse.ArgumentParser:
+    """The ``teachbot evaluate`` parser: with only the module named ``area`` when that
+    module registers ``area`` (most do: ``objects``, ``shapes`` ...), else with every
+    area (imports all area modules).
 
-    An area is a sub-command an evaluation module registers (``control`` registers
-    ``pid`` and ``qlearning``), so all are registered to find the one asked for.
+    An area is a sub-command its module registers (``control`` registers ``pid`` and
+    ``qlearning``), so an area without a module of its name needs them all.
     """
-    parser = argparse.ArgumentParser(prog="teachbot evaluate", description=DESCRIPTION)
-    sub = parser.add_subparsers(dest="area", metavar="AREA")
-    for name in area_modules():
-        module = importlib.import_module(f"{PACKAGE}.{name}")
-        # helper modules of an area (no register) are not areas themselves
-        if callable(getattr(module, "register", None)):
-            module.register(sub)
+    names = area_modules()
+    if area in names:
+        parser, sub = _empty_parser()
+        _register(area, sub)
+        if area in sub.choices:
+            return parser
+    parser, sub = _empty_parser()
+    for name in names:
+        _register(name, sub)
     return parser
+
+
+def _empty_parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction]:
+    parser = argparse.ArgumentParser(prog="teachbot evaluate", description=DESCRIPTION)
+    return parser, parser.add_subparsers(dest="area", metavar="AREA")
+
+
+def _register(name: str, sub: argparse._SubParsersAction) -> None:
+    module = importlib.import_module(f"{PACKAGE}.{name}")
+    # helper modules of an area (no register) are not areas themselves
+    if callable(getattr(module, "register", None)):
+        module.register(sub)
 
 
 class _FullHelp(argparse.Action):
@@ -78,5 +94,5 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     if args.area is None:
         area_parser().print_help()
         return 0
-    inner = area_parser().parse_args([args.area, *args.rest])
+    inner = area_parser(args.area).parse_args([args.area, *args.rest])
     return int(inner.func(inner, settings) or 0)
