@@ -57,7 +57,14 @@ class RemoteRobot:
         return {"Authorization": f"Bearer {self.token}", "X-Teachbot-Client": self.client_id}
 
     def _call(self, method: str, path: str, body: dict[str, Any] | None = None) -> Any:
-        response = self._http.request(method, path, json=body)
+        import httpx
+
+        try:
+            response = self._http.request(method, path, json=body)
+        except httpx.TransportError as exc:  # say where and what to check, not only errno
+            raise type(exc)(f"cannot reach the robot at {self.url} ({exc}); is 'teachbot "
+                            "serve' running there, and are the address and port right?",
+                            request=exc.request) from exc
         if response.status_code >= 400:
             try:
                 message = response.json().get("error", response.text)
@@ -114,6 +121,19 @@ class RemoteRobot:
 
     def rename(self, object_id: int, name: str) -> dict[str, Any]:
         return self._call("POST", f"/api/memory/objects/{int(object_id)}/rename", {"name": name})
+
+    def forget_word(self, word: str, language: str = "en") -> dict[str, Any]:
+        """Forget a learned word ("en" or "ar"); the memory after."""
+        from urllib.parse import quote
+
+        return self._call("DELETE", f"/api/memory/words/{language}/{quote(word, safe='')}")
+
+    def rename_word(self, word: str, new: str, language: str = "en") -> dict[str, Any]:
+        """Spell a learned word ``new`` instead; the memory after."""
+        from urllib.parse import quote
+
+        return self._call("POST", f"/api/memory/words/{language}/{quote(word, safe='')}/rename",
+                          {"name": new})
 
     def teach(self, word: str) -> dict[str, Any]:
         """A teacher's-panel word: left right up down catch step good bad reset."""

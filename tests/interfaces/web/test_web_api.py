@@ -153,11 +153,13 @@ def test_learned_words_can_be_renamed_and_forgotten(served):
         c.post("/api/say", json={"text": "yes", "speak": False})
         words = c.get("/api/memory").json()["words"]
         assert {"word": "zorb", "language": "en", "concept": "zorb"} in words
-        renamed = c.post("/api/memory/words/en/zorb/rename", json={"name": "zorbo"}).json()
+        with RemoteRobot(served.url, served.token) as robot:  # the Python client
+            renamed = robot.rename_word("zorb", "zorbo", "en")
         assert any(w["word"] == "zorbo" for w in renamed["words"])
         heard = c.post("/api/say", json={"text": "point at the zorbo", "speak": False}).json()
         assert heard["turn"]["unknown_words"] == []
-        left = c.delete("/api/memory/words/en/zorbo").json()["words"]
+        with RemoteRobot(served.url, served.token) as robot:  # the Python client
+            left = robot.forget_word("zorbo", "en")["words"]
         assert not any(w["word"].startswith("zorb") for w in left)
         missing = c.delete("/api/memory/words/en/zorbo")
         assert missing.status_code == 404 and "zorbo" in missing.json()["error"]
