@@ -7,7 +7,10 @@ arm camera at it from several elevations and distances, cuts the object out
 of each view with the depth image (the points above the floor near the
 object: black, white and grey objects included, the robot's own fingers left
 out), drives back to where it was and trains the hybrid ensemble with the
-views. Recognising takes a few new views the same way and lets the ensemble
+views. Each view keeps the object's depth points (a
+:class:`~teachbot.learning.shape3d.DepthRoi`), so the ensemble sees its 3-D
+shape (height, flat or round top, a handle) besides colour, pixel pattern and
+silhouette. Recognising takes a few new views the same way and lets the ensemble
 decide, with a calibrated "unknown" (:mod:`teachbot.learning.novelty`) and
 the colour the person taught as a soft prior, never an override.
 
@@ -405,33 +408,43 @@ def take_views(
 # The appearance port
 
 #: The calibrated "unknown" of the camera ensemble, tuned on evaluation seeds
-#: 0-39 (``teachbot evaluate recognition --first 0 --seeds 40``): every feature
-#: type must find the view near the label's own views (``combine="max"``);
-#: colour may be twice its leave-one-out radius away, the TinyPic six times (it
-#: varies most with the viewpoint), the silhouette (metric size and shape) 1.2
-#: times. Spreads and radii have floors (one pixel of silhouette size is about
-#: 0.03 in its log units), so an object whose taught views were all alike (a
-#: sphere) is not held to its own pixel quantisation.
+#: 0-39 (``teachbot evaluate recognition --first 0 --seeds 40``) and checked on
+#: 1000-1029: every feature type must find the view near the label's own views
+#: (``combine="max"``). The 3-D shape from the depth points (``shape3d``,
+#: :mod:`teachbot.learning.shape3d`) carries the "unknown" for objects of the
+#: taught colour: 1.6 times its leave-one-out radius (taught views scored at most
+#: 0.8 on seeds 1000-1029, untaught ones at least 1.7); colour & texture, at 8
+#: times, refuses other colours (they score 29 and more). TinyPic (12 times) and
+#: the silhouette (3 times) vary most with the viewpoint and are only backstops
+#: (before the 3-D feature they had to carry the unknown and refused taught
+#: spheres and prisms). Spreads and radii have floors (one pixel of silhouette
+#: size is about 0.03 in its log units, 3-D lengths and shares about the same),
+#: so an object whose taught views were all alike is not held to its own
+#: quantisation.
 CAMERA_NOVELTY = NoveltyParams(
     combine="max",
     margin=1.0,
-    weights=(("colour_texture", 1.0), ("tiny_pic", 1.0), ("silhouette", 1.0)),
-    margins=(("colour_texture", 2.0), ("tiny_pic", 6.0), ("silhouette", 1.2)),
-    min_spread=(("colour_texture", 0.01), ("tiny_pic", 0.02), ("silhouette", 0.03)),
+    weights=(("colour_texture", 1.0), ("tiny_pic", 1.0), ("silhouette", 1.0),
+             ("shape3d", 1.0)),
+    margins=(("colour_texture", 8.0), ("tiny_pic", 12.0), ("silhouette", 3.0),
+             ("shape3d", 1.6)),
+    min_spread=(("colour_texture", 0.01), ("tiny_pic", 0.02), ("silhouette", 0.03),
+                ("shape3d", 0.03)),
     min_radius=0.6,
 )
 #: Vote weights g of the camera ensemble's learner types (seed 002 eq. 1): on the
 #: tuning seeds the silhouette learners told the same-colour pairs apart in 40/40
 #: cases, TinyPic 37/40, colour & texture 30/40 and the ORB keypoint hash 22/40
-#: (left out).
-CAMERA_WEIGHTS = {"colour_texture": 0.5, "tiny_pic": 1.0, "silhouette": 2.0}
+#: (left out); the 3-D shape learners weigh as much as the silhouette's.
+CAMERA_WEIGHTS = {"colour_texture": 0.5, "tiny_pic": 1.0, "silhouette": 2.0, "shape3d": 2.0}
 
 
 def camera_ensemble() -> HybridEnsemble:
     """The hybrid ensemble for views from the robot's own camera: the seed's
-    colour & texture and TinyPic learners plus three silhouette learners, with
-    :data:`CAMERA_WEIGHTS` and the calibrated "unknown" :data:`CAMERA_NOVELTY`."""
-    learners = seed_learners(keypoint=0, silhouette=3, weights=CAMERA_WEIGHTS)
+    colour & texture and TinyPic learners plus three silhouette and three 3-D
+    shape learners, with :data:`CAMERA_WEIGHTS` and the calibrated "unknown"
+    :data:`CAMERA_NOVELTY`."""
+    learners = seed_learners(keypoint=0, silhouette=3, shape3d=3, weights=CAMERA_WEIGHTS)
     return HybridEnsemble(learners, novelty=CAMERA_NOVELTY)
 
 

@@ -22,9 +22,15 @@ Protocol per seed:
 The camera ensemble's parameters
 (:data:`teachbot.agent.recognition.CAMERA_NOVELTY` and ``CAMERA_WEIGHTS``)
 were chosen on seeds 0-39 (``--first 0 --seeds 40``); seeds 1000-1029 were
-looked at during development (a first version's failures); the held-out
-figures are seeds 2000 onwards (the default). Ground truth judges the answers and checks that no
-object was displaced by more than 2 cm while the robot took its views.
+looked at during development; seeds 2000-2029 were the first version's
+held-out seeds and have been looked at since (they showed the failures the
+3-D shape feature addresses); the held-out figures are seeds 3000 onwards
+(the default). Ground truth judges the answers and checks that no object
+was displaced by more than 2 cm while the robot took its views.
+
+The robot's part of a seed (:func:`collect_views`) does not depend on the
+ensemble's answers, so :func:`judge_views` can judge the same views with any
+ensemble (how the parameters were tuned).
 """
 
 from __future__ import annotations
@@ -45,7 +51,9 @@ COLOURS = ("red", "green", "blue", "yellow", "cyan", "magenta", "orange", "black
 #: Tuned on these seeds; seen during development; held-out seeds start at HELD_OUT_FIRST.
 TUNE_SEEDS = range(0, 40)
 DEVELOPMENT_SEEDS = range(1000, 1030)
-HELD_OUT_FIRST = 2000
+#: The first version's held-out seeds, looked at while building the 3-D feature.
+LOOKED_AT_SEEDS = range(2000, 2030)
+HELD_OUT_FIRST = 3000
 
 
 def recognition_scene(seed: int):
@@ -112,8 +120,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--first", type=int, default=HELD_OUT_FIRST,
                    help=f"first seed (default {HELD_OUT_FIRST}, held out; seeds 0-39 were "
-                   "used for tuning, 1000-1029 during development)")
-    p.add_argument("--seeds", type=int, default=20, help="number of seeds (default 20)")
+                   "used for tuning, 1000-1029 and 2000-2029 during development)")
+    p.add_argument("--seeds", type=int, default=30, help="number of seeds (default 30)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -242,7 +250,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     for seed in tqdm(seeds, desc="recognition", unit="scene", disable=args.json,
                      file=sys.stderr):
         rows.append(evaluate_seed(seed, gl_backend=gl))
-    seen = set(TUNE_SEEDS) | set(DEVELOPMENT_SEEDS)
+    seen = set(TUNE_SEEDS) | set(DEVELOPMENT_SEEDS) | set(LOOKED_AT_SEEDS)
     report = {
         "seeds": [seeds.start, seeds.stop - 1],
         "held_out": not seen & set(seeds),
