@@ -30,7 +30,6 @@ from teachbot.vision.colour import (
     colour_labels_u8,
     colour_mask_u8,
     rgb_to_hsv_u8,
-    vote_colour,
 )
 from teachbot.vision.image import as_rgb
 
@@ -67,12 +66,27 @@ def foreground_mask(hsv_u8: np.ndarray, colour: str | None = None) -> np.ndarray
     return colour_mask_u8(hsv_u8, colour)
 
 
+def _vote(labels: np.ndarray, mask_u8: np.ndarray) -> tuple[str, float]:
+    """:func:`~teachbot.vision.colour.vote_colour` of the pixels under a 0/255 mask,
+    counted by one histogram call instead of boolean indexing (same rule, same result)."""
+    n = len(COLOUR_NAMES)
+    counts = cv2.calcHist([labels], [0], mask_u8, [n], [0, n]).ravel().astype(np.int64)
+    total = int(counts.sum())
+    if total == 0:
+        return "unknown", 0.0
+    chroma = counts[3:]
+    # vote_colour's chromatic_first rule: with a third chromatic, only chromatic colours compete
+    best = 3 + int(np.argmax(chroma)) if chroma.sum() * 3 >= total else int(np.argmax(counts))
+    return COLOUR_NAMES[best], float(counts[best]) / total
+
+
 def regions_from_mask(
     mask: np.ndarray,
     rgb: np.ndarray,
     hsv_u8: np.ndarray,
     *,
     min_area: float,
+    labels: np.ndarray | None = None,
 ) -> list[Region]:
     """Trace a clean binary mask into :class:`~teachbot.types.Region` objects.
 
@@ -82,6 +96,8 @@ def regions_from_mask(
     rgb : the frame the mask came from (for the RoiPic crop)
     hsv_u8 : the frame in full-range HSV (for the colour vote, labelled per crop only)
     min_area : regions with a smaller filled area (pixels) are dropped
+    labels : the frame's colour codes (:func:`colour_labels_u8` of ``hsv_u8``), when
+        the caller has them already; each region's crop is labelled otherwise
     """
     contours, hierarchy = cv2.findContours(mask, cv2.RETR_TREE, cv2.CHAIN_APPROX_SIMPLE)
     if hierarchy is None or len(contours) == 0:
@@ -121,8 +137,9 @@ def regions_from_mask(
         if area < min_area:
             continue
         boolean = crop_mask > 0
-        labels = colour_labels_u8(hsv_u8[y : y + h, x : x + w])
-        colour, confidence = vote_colour(labels, boolean)
+        crop_labels = (colour_labels_u8(hsv_u8[y : y + h, x : x + w]) if labels is None
+                       else labels[y : y + h, x : x + w])
+        colour, confidence = _vote(crop_labels, crop_mask)
         centroid = (x + m["m10"] / area, y + m["m01"] / area)
         regions.append(
             Region(
@@ -168,6 +185,7 @@ def split_by_colour(
     min_area: float,
     min_share: float = 0.1,
     ksize: int | None = None,
+    labels: np.ndarray | None = None,
 ) -> list[Region]:
     """Split a region of mixed colours into one region per colour.
 
@@ -177,17 +195,22 @@ def split_by_colour(
     traced on its own. Returns ``[region]`` when nothing splits off.
     """
     x, y, w, h = region.bbox
-    labels = colour_labels_u8(hsv_u8[y : y + h, x : x + w])
-    counts = np.bincount(labels[region.roi.mask], minlength=len(COLOUR_NAMES))
-    total = max(1, int(region.roi.mask.sum()))
+    crop = (colour_labels_u8(hsv_u8[y : y + h, x : x + w]) if labels is None
+            else labels[y : y + h, x : x + w])
+    n = len(COLOUR_NAMES)
+    mask_u8 = region.roi.mask.view(np.uint8)  # 0/1: a mask for calcHist and bitwise_and
+    counts = cv2.calcHist([crop], [0], mask_u8, [n], [0, n]).ravel()
+    total = max(1.0, float(counts.sum()))
     parts: list[Region] = []
-    for code in range(3, len(COLOUR_NAMES)):
+    for code in range(3, n):
         if counts[code] < min_share * total:
             continue
-        sub = ((labels == code) & region.roi.mask).astype(np.uint8) * 255
+        same = cv2.inRange(crop, code, code)
+        sub = cv2.bitwise_and(same, same, mask=mask_u8)
         sub = clean_mask(sub, ksize=ksize)
         found = regions_from_mask(
-            sub, rgb[y : y + h, x : x + w], hsv_u8[y : y + h, x : x + w], min_area=min_area
+            sub, rgb[y : y + h, x : x + w], hsv_u8[y : y + h, x : x + w], min_area=min_area,
+            labels=crop,
         )
         parts.extend(_shifted(r, x, y) for r in found)
     return parts or [region]
@@ -281,12 +304,15 @@ def extract_regions(
     hsv = rgb_to_hsv_u8(rgb)
     mask = clean_mask(foreground_mask(hsv, colour), ksize=morph_ksize)
     min_area = max(1.0, min_area_fraction * rgb.shape[0] * rgb.shape[1])
-    regions = regions_from_mask(mask, rgb, hsv, min_area=min_area)
+    # one labelling of the frame serves every region's vote and split
+    labels = colour_labels_u8(hsv)
+    regions = regions_from_mask(mask, rgb, hsv, min_area=min_area, labels=labels)
     if colour is None and split_below > 0:
         split: list[Region] = []
         for r in regions:
             if r.colour_confidence < split_below:
-                split.extend(split_by_colour(r, rgb, hsv, min_area=min_area, ksize=morph_ksize))
+                split.extend(split_by_colour(r, rgb, hsv, min_area=min_area, ksize=morph_ksize,
+                                             labels=labels))
             else:
                 split.append(r)
         regions = split
