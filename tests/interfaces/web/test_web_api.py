@@ -52,6 +52,23 @@ def test_every_route_needs_the_token(served):
     assert refused.value.response.status_code == 401
 
 
+def test_a_new_link_wins_over_a_stale_cookie(served):
+    """A restarted server has a new token: its printed link must work although the
+    browser still sends the old server's cookie (same host, another token)."""
+    stale = {"teachbot_token": "the-previous-servers-token-0000"}
+    with httpx.Client(base_url=served.url, timeout=10, cookies=stale) as browser:
+        assert browser.get("/api/state").status_code == 401
+        page = browser.get(f"/?token={served.token}", follow_redirects=False)
+        assert page.status_code == 303 and served.token in page.headers["set-cookie"]
+    fresh = {"teachbot_token": served.token}
+    with httpx.Client(base_url=served.url, timeout=10, cookies=fresh) as browser:
+        # an old link with a fresh cookie still opens the page; a wrong link alone does not
+        assert browser.get("/?token=old-link-token-000000000", follow_redirects=False
+                           ).status_code in (200, 303)
+    with httpx.Client(base_url=served.url, timeout=10) as anon:
+        assert anon.get("/?token=old-link-token-000000000").status_code == 401
+
+
 def test_openapi_documents_the_api(served):
     with client(served) as c:
         paths = c.get("/openapi.json").json()["paths"]

@@ -8,6 +8,7 @@ from __future__ import annotations
 import sys
 import threading
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +18,14 @@ from playwright.sync_api import expect, sync_playwright
 sys.path.insert(0, str(Path(__file__).parent))
 from browser import launch
 
-from conftest import TOKEN, Served
+TOKEN = "memory-test-token-0123456789"
+
+
+@dataclass
+class Served:
+    url: str
+    token: str
+    server: object
 
 
 @pytest.fixture(scope="module")

@@ -31,12 +31,19 @@ def token_ok(given: str | None, token: str) -> bool:
     return hmac.compare_digest(given.encode("utf-8", "replace"), token.encode("utf-8"))
 
 
-def presented_token(scope: Scope) -> tuple[str | None, str]:
-    """The token a request presents and where it came from ("header", "cookie", "query")."""
+def presented_token(scope: Scope, *, prefer_query: bool = False) -> tuple[str | None, str]:
+    """The token a request presents and where it came from ("header", "cookie", "query").
+
+    ``prefer_query`` (the first page load): a ``?token=`` wins over a cookie, so
+    the link a restarted server printed works although the browser still holds
+    the cookie of the previous server's token."""
     headers = {k.decode("latin-1").lower(): v.decode("latin-1") for k, v in scope["headers"]}
     auth = headers.get("authorization", "")
     if auth.lower().startswith("bearer "):
         return auth[7:].strip(), "header"
+    query = parse_qs(scope.get("query_string", b"").decode("latin-1"))
+    if prefer_query and "token" in query:
+        return query["token"][0], "query"
     if "cookie" in headers:
         cookie: SimpleCookie = SimpleCookie()
         try:
@@ -45,7 +52,6 @@ def presented_token(scope: Scope) -> tuple[str | None, str]:
             cookie = SimpleCookie()
         if COOKIE in cookie:
             return cookie[COOKIE].value, "cookie"
-    query = parse_qs(scope.get("query_string", b"").decode("latin-1"))
     if "token" in query:
         return query["token"][0], "query"
     return None, ""
@@ -137,8 +143,10 @@ class Guard:
                 await _json(send, 429, {"error": message},
                             [(b"retry-after", str(max(1, round(wait))).encode())])
             return
-        given, where = presented_token(scope)
         page_load = kind == "http" and scope["method"] == "GET" and scope["path"] == "/"
+        given, where = presented_token(scope, prefer_query=page_load)
+        if where == "query" and not token_ok(given, self.token):
+            given, where = presented_token(scope)  # an old link: the cookie may still be right
         if not token_ok(given, self.token) or (where == "query" and not page_load):
             message = ("missing or wrong access token: send 'Authorization: Bearer TOKEN' "
                        "(or open the URL with ?token=TOKEN that 'teachbot serve' printed)")
