@@ -108,3 +108,15 @@ def test_bad_seeds_get_a_clear_error(capsys):
 
     assert main(["demo", "--seeds", "5-2"]) == 2
     assert "--seeds must look like 0-19" in capsys.readouterr().err
+
+
+def test_an_empty_seed_range_or_a_file_for_out_is_refused_before_the_story(tmp_path, capsys):
+    from teachbot.interfaces.cli import main
+
+    assert main(["demo", "--seeds", "", "--out", str(tmp_path / "d")]) == 2
+    assert "--seeds must look like" in capsys.readouterr().err
+    (tmp_path / "f").write_text("x", encoding="utf-8")
+    for out in (tmp_path / "f", tmp_path / "f" / "below"):
+        assert main(["demo", "--out", str(out)]) == 2
+        assert "is a file" in capsys.readouterr().err
+    assert not (tmp_path / "d").exists()  # nothing was started

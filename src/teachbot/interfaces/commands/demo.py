@@ -25,6 +25,7 @@ import sys
 from pathlib import Path
 
 from teachbot.config import Settings
+from teachbot.interfaces.outputs import folder_problem
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -58,10 +59,14 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     from teachbot.evaluation.demo import evaluation_table, format_table, parse_seeds, run_demo
 
     out = Path(args.out)
-    try:
-        seeds = parse_seeds(args.seeds) if args.seeds else None
+    try:  # an empty --seeds is a mistake too, not "one seed"
+        seeds = parse_seeds(args.seeds) if args.seeds is not None else None
     except ValueError as exc:
         print(f"teachbot demo: {exc}", file=sys.stderr)
+        return 2
+    problem = folder_problem(out)
+    if problem:  # said before the story, not after minutes of simulation
+        print(f"teachbot demo: {problem}", file=sys.stderr)
         return 2
     say = _progress(args.json)
     try:
