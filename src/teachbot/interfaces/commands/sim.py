@@ -15,12 +15,12 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from teachbot.config import Settings
+from teachbot.interfaces.outputs import folder_problem
 
 if TYPE_CHECKING:
     import numpy as np
@@ -91,30 +91,13 @@ def _write_video(out: Path, recorder, keys, fps: float) -> None:
 MAX_FPS = 30.0  # frames are kept in memory until the run ends (0.5 MB each)
 
 
-def check_out_dir(out: Path) -> str | None:
-    """Why ``out`` cannot take the video and key images, or None when it can.
-
-    Checked before the run, so a long simulation is not wasted on a bad folder.
-    """
-    if out.exists() and not out.is_dir():
-        return f"--out {out} is a file; a folder (new or existing) is accepted"
-    parent = out
-    while not parent.exists():
-        parent = parent.parent
-    if not parent.is_dir():
-        return f"--out {out}: {parent} is a file, so the folder cannot be created"
-    if not os.access(parent, os.W_OK | os.X_OK):
-        return f"--out {out}: folder {parent} is not writable"
-    return None
-
-
 def run(args: argparse.Namespace, settings: Settings) -> int:
     out = Path(args.out) if args.out else None
     if not (math.isfinite(args.fps) and 0 < args.fps <= MAX_FPS):
         print(f"teachbot sim: --fps {args.fps} is not accepted; a number 0 < fps <= "
               f"{MAX_FPS:g} is", file=sys.stderr)
         return 2
-    if out is not None and (problem := check_out_dir(out)):
+    if out is not None and (problem := folder_problem(out)):
         print(f"teachbot sim: {problem}", file=sys.stderr)
         return 2
     from teachbot.evaluation.episodes import (
