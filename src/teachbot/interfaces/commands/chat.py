@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 from teachbot.config import Settings
 
@@ -141,6 +142,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         return _salvage(args, settings)
     if args.export or args.import_:
         return _memory(args, settings)
+    controller: Any  # a Controller, or a RemoteController over the nodes: the same calls
     try:
         lines = _script_lines(args.script) if args.script else None
         if args.nodes:
@@ -235,6 +237,14 @@ def _turn_json(controller, turn) -> str:
     return json.dumps(data, ensure_ascii=False)
 
 
+def _typed_line(prompt: str) -> str | None:
+    print(f"robot> {prompt}", flush=True)
+    try:
+        return input("type it> ")
+    except EOFError:
+        return None
+
+
 def _run_voice(controller, args: argparse.Namespace, speaker) -> int:
     from teachbot.agent.voice import VoiceConversation
     from teachbot.agent.voice_io import SpeechUnavailable, open_microphone, wav_utterances
@@ -247,8 +257,9 @@ def _run_voice(controller, args: argparse.Namespace, speaker) -> int:
             microphone = open_microphone()
             print(f"listening on {microphone.device_name} (Ctrl-C to stop)", file=sys.stderr)
             source = microphone.utterances()
+        typed = _typed_line if sys.stdin.isatty() else None  # a name the ears cannot hear yet
         for audio in source:
-            spoken = talk.respond_to(audio)
+            spoken = talk.respond_to(audio, typed=typed)
             heard = spoken.heard.text or "(not caught)"
             if args.json:
                 data = json.loads(_turn_json(controller, spoken.turn)) if spoken.turn else {
