@@ -269,3 +269,76 @@ def test_serve_with_any_arguments_starts_or_refuses_clearly(port, host, scene, d
     assert "Traceback" not in err and "internal error" not in err, (argv, err)
     if code != 0:
         assert err.strip(), (argv, "failed without a word")
+
+
+@fuzz(15)
+@given(url=st.one_of(words, st.sampled_from(["http://127.0.0.1:9", "https://127.0.0.1:9/x",
+                                             "ftp://robot", "http://", "127.0.0.1:8765"])),
+       token=st.one_of(st.just(""), words), text=words,
+       extra=st.sampled_from([[], ["--state"], ["--stop"], ["--snapshot", "head"],
+                              ["--snapshot", "arm", "--out", "/nonexistent/x.png"],
+                              ["--timeout", "0"], ["--timeout", "-1"], ["--timeout", "nan"]]))
+def test_remote_with_any_url_or_token_ends_stated(url, token, text, extra):
+    argv = ["remote", "--url", url, *(["--token", token] if token else []), *extra, "--", text]
+    code, err = cli(argv)
+    assert_stated(code, err, argv)
+    if code == 1:
+        assert "teachbot remote:" in err
+
+
+@fuzz(15)
+@given(teacher=st.sampled_from(["none", "simulated", "prompt", "klingon"]),
+       episodes=st.one_of(counts, st.sampled_from(["1", "2"])),
+       options=st.lists(st.tuples(st.sampled_from(["--alpha", "--threshold", "--budget",
+                                                   "--probability", "--max-steps",
+                                                   "--test-episodes", "--seed"]), numbers),
+                        max_size=3),
+       out=st.sampled_from([None, "table.json", "table.npz", "table.txt", "missing/t.json"]),
+       load=st.sampled_from([None, "junk", "missing"]))
+def test_train_tracking_with_any_arguments_ends_stated(teacher, episodes, options, out, load,
+                                                       tmp_path_factory):
+    root = tmp_path_factory.mktemp("tracking")
+    argv = ["train-tracking", "--teacher", teacher, "--episodes", episodes]
+    for option, value in options:
+        if option in ("--max-steps", "--test-episodes"):
+            value = value if not_a_positive_count(value) else "5"  # keep runs short
+        argv += [option, value]
+    if out:
+        argv += ["--out", str(root / out)]
+    if load == "junk":
+        (root / "junk.json").write_text("{not json", encoding="utf-8")
+        argv += ["--load", str(root / "junk.json")]
+    elif load == "missing":
+        argv += ["--load", str(root / "nowhere.npz")]
+    code, err = cli(argv)
+    assert_stated(code, err, argv)
+
+
+@fuzz(10)
+@given(only=words.filter(lambda w: w.strip() not in
+                         ("knowledge", "camera", "perception", "learning", "motion", "speech",
+                          "dialogue")),
+       port=numbers, seconds=numbers)
+def test_up_with_an_unknown_node_refuses_clearly(only, port, seconds):
+    argv = ["up", "--only", only, "--base-port", port, "--for", seconds]
+    code, err = cli(argv)
+    assert code == 2 and err.strip() and "Traceback" not in err, (argv, err)
+
+
+@fuzz(10)
+@given(seeds=st.text(st.characters(blacklist_categories=("Cs", "Nd"), blacklist_characters="\0"),
+                     max_size=8),
+       out=st.sampled_from(["file", "readonly", "fine"]))
+def test_demo_with_unreadable_seeds_or_outputs_refuses_before_the_story(seeds, out,
+                                                                        tmp_path_factory):
+    root = tmp_path_factory.mktemp("demo")
+    (root / "f").write_text("x", encoding="utf-8")
+    (root / "ro").mkdir()
+    os.chmod(root / "ro", 0o555)
+    target = {"file": root / "f", "readonly": root / "ro" / "report", "fine": root / "d"}[out]
+    argv = ["demo", "--seeds", seeds, "--out", str(target), "--quick", "--no-speech"]
+    try:
+        code, err = cli(argv)
+    finally:
+        os.chmod(root / "ro", 0o755)
+    assert code == 2 and err.strip() and "Traceback" not in err, (argv, err)
