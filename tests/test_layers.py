@@ -66,15 +66,10 @@ def test_imports_respect_layers(path: Path):
 # reached through a facade in agent or evaluation.
 INTERFACES_MAY_IMPORT = {"agent", "nodes", "evaluation", "config", "types", "interfaces"}
 
-# Imports that broke these rules when they were written, in files other helpers were
-# editing at the time (issue 11 §1 work in progress); each is to be removed by making
-# the name public. New violations are not allowed: the tests below fail.
+# Imports allowed to break these rules for a while (a file another helper is editing,
+# with the fix planned); empty: every module keeps them.
 KNOWN_INTERFACE_IMPORTS: dict[str, set[str]] = {}
-KNOWN_PRIVATE_IMPORTS = {
-    "evaluation/recognition.py": {"teachbot.agent.recognition._drive_by",
-                                  "teachbot.agent.recognition._turn_by"},
-    "vision/photo.py": {"teachbot.vision.segment._shifted"},
-}
+KNOWN_PRIVATE_IMPORTS: dict[str, set[str]] = {}
 ALL_MODULES = sorted(SRC.rglob("*.py"))
 
 

@@ -297,7 +297,8 @@ def _move_joints(robot: Robot, target: dict[str, float], seconds: float,
         robot.wait(tick)
 
 
-def _turn_by(robot: Robot, angle: float, speed: float) -> None:
+def turn_by(robot: Robot, angle: float, speed: float) -> None:
+    """Turn the base by ``angle`` radians at ``speed`` rad/s (closed on the base's yaw)."""
     yaw0 = robot.base_pose()[2]
     t_end = robot.time + abs(angle) / speed * 3 + 1.0
     while robot.time < t_end:
@@ -309,7 +310,8 @@ def _turn_by(robot: Robot, angle: float, speed: float) -> None:
     robot.stop()
 
 
-def _drive_by(robot: Robot, distance: float, speed: float) -> None:
+def drive_by(robot: Robot, distance: float, speed: float) -> None:
+    """Drive the base ``distance`` metres (negative: back) at ``speed`` m/s."""
     x0, y0, _ = robot.base_pose()
     t_end = robot.time + abs(distance) / speed * 3 + 1.0
     sign = 1.0 if distance >= 0 else -1.0
@@ -338,19 +340,19 @@ def _approach(robot: Robot, centre_world: np.ndarray, params: ViewParams) -> _Ap
     move = _Approach()
     if abs(bearing) > math.radians(25) or abs(radial - params.stand_off) > params.reach_slack:
         move.turn = math.atan2(p[1], p[0])
-        _turn_by(robot, move.turn, params.turn_speed)
+        turn_by(robot, move.turn, params.turn_speed)
         p = _to_base(robot, centre_world)
         move.forward = math.hypot(p[0], p[1]) - g.mount[0] - params.stand_off
-        _drive_by(robot, move.forward, params.drive_speed)
+        drive_by(robot, move.forward, params.drive_speed)
         robot.wait(0.1)
     return move
 
 
 def _go_back(robot: Robot, move: _Approach, params: ViewParams) -> None:
     if move.forward:
-        _drive_by(robot, -move.forward, params.drive_speed)
+        drive_by(robot, -move.forward, params.drive_speed)
     if move.turn:
-        _turn_by(robot, -move.turn, params.turn_speed)
+        turn_by(robot, -move.turn, params.turn_speed)
     robot.wait(0.1)
 
 

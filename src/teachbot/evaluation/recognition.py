@@ -103,10 +103,10 @@ def pointed_object(world, name: str):
 
 def move_a_little(world, rng: np.random.Generator) -> None:
     """Turn by up to 0.12 rad and back off 3-8 cm: the robot has moved."""
-    from teachbot.agent.recognition import _drive_by, _turn_by
+    from teachbot.agent.recognition import drive_by, turn_by
 
-    _turn_by(world, float(rng.uniform(-0.12, 0.12)), 1.0)
-    _drive_by(world, -float(rng.uniform(0.03, 0.08)), 0.2)
+    turn_by(world, float(rng.uniform(-0.12, 0.12)), 1.0)
+    drive_by(world, -float(rng.uniform(0.03, 0.08)), 0.2)
     world.wait(0.2)
 
 

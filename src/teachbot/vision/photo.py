@@ -45,7 +45,7 @@ import numpy as np
 from teachbot.types import Region
 from teachbot.vision.colour import CHROMATIC_HUES, CHROMATIC_NAMES, colour_code, rgb_to_hsv_u8
 from teachbot.vision.image import as_rgb
-from teachbot.vision.segment import _shifted, regions_from_mask
+from teachbot.vision.segment import regions_from_mask, shifted
 
 
 def _hue_lut() -> np.ndarray:
@@ -490,4 +490,4 @@ def _to_frame(blob: _Blob, rgb: np.ndarray, scale: float) -> Region | None:
     r.colour_confidence = float(np.mean(cv2.LUT(hsv_crop[..., 0], HUE_LUT)[inside]
                                         == colour_code(blob.colour)))
     r.colour = blob.colour
-    return _shifted(r, x0, y0)
+    return shifted(r, x0, y0)

@@ -162,7 +162,8 @@ def regions_from_mask(
     return regions
 
 
-def _shifted(r: Region, dx: int, dy: int) -> Region:
+def shifted(r: Region, dx: int, dy: int) -> Region:
+    """``r`` moved by ``(dx, dy)`` pixels: a region found in a crop, in the frame's pixels."""
     x, y, w, h = r.bbox
     off = np.array([dx, dy], dtype=np.int32)
     return Region(
@@ -212,7 +213,7 @@ def split_by_colour(
             sub, rgb[y : y + h, x : x + w], hsv_u8[y : y + h, x : x + w], min_area=min_area,
             labels=crop,
         )
-        parts.extend(_shifted(r, x, y) for r in found)
+        parts.extend(shifted(r, x, y) for r in found)
     return parts or [region]
 
 
@@ -253,7 +254,7 @@ def split_touching(
         found = regions_from_mask(
             sub, rgb[y : y + h, x : x + w], hsv_u8[y : y + h, x : x + w], min_area=min_area
         )
-        parts.extend(_shifted(r, x, y) for r in found)
+        parts.extend(shifted(r, x, y) for r in found)
     return parts or [region]
 
 
