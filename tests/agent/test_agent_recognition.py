@@ -20,6 +20,7 @@ from teachbot.agent.recognition import (
     take_views,
 )
 from teachbot.dialogue.ports import SeenObject
+from teachbot.learning.shape3d import DepthRoi, shape3d_features
 from teachbot.robot.base import CameraIntrinsics, Frame
 from teachbot.robot.sim.scenes import Scene, make_object
 from teachbot.robot.sim.world import SimWorld
@@ -60,6 +61,11 @@ def test_views_cut_out_the_object_and_the_robot_comes_back(world):
     assert np.linalg.norm(views.centre[:2] - start["B"][:2]) < 0.015
     for roi in views.rois:
         assert roi.image.shape[:2] == roi.mask.shape and roi.mask.mean() > 0.3
+    # each view carries the object's depth points: its 3-D height is the mug's
+    height = world.scene.get("B").height
+    for roi in views.rois:
+        assert isinstance(roi, DepthRoi) and roi.points.shape[1] == 3
+        assert math.exp(shape3d_features(roi)[0]) == pytest.approx(height, abs=0.005)
     # the mask in one more arm view matches the simulator's segmentation
     from teachbot.agent.recognition import _approach, _go_back, _move_joints, _to_base, view_pose
 
