@@ -111,7 +111,7 @@ def test_evaluate_shapes_grouped_cv_by_drawer(tmp_path, capsys):
     ])
     assert code == 0
     report = json.loads(capsys.readouterr().out)
-    assert report["default"] == "zernike_contour" and report["groups"] == 3
+    assert report["default"] == "default" and report["groups"] == 3
     (results,) = report["sets"].values()
     assert sum(results["drawn_contour"]["counts"].values()) == len(masks)
     assert main(["evaluate", "shapes", "--data", str(folder), "--cv-by", "nosuch", "--quiet"]) == 2

@@ -32,6 +32,7 @@ from teachbot.vision.shape import (
     SHAPE_LABELS,
     ShapeClassifier,
     load_models,
+    to_learned_label,
     train_classifiers,
 )
 from teachbot.vision.shape_data import beyond_training_set
@@ -88,49 +89,92 @@ def grouped_cv(
     n_drawings: int,
     n_synthetic: int = 0,
     seed: int = 0,
+    model: str | Path = DEFAULT_MODEL_PATH,
 ) -> dict:
-    """Leave-one-group-out accuracy of MLP classifier ``name`` (trained per fold).
+    """Leave-one-group-out accuracy of classifier ``name`` (trained per fold).
 
-    Each fold trains on the other groups plus ``n_drawings`` synthetic stroke
+    Each fold trains on the other groups plus ``n_drawings`` synthetic
     drawings and ``n_synthetic`` synthetic silhouettes per class (the same
     sets as ``teachbot shapes train --drawings N --synthetic M``), and answers
     for the left-out group exactly as :meth:`ShapeClassifier.predict` does
     (square/rectangle by aspect, ``unknown`` below the confidence threshold).
+
+    ``default`` routes every mask first (silhouette or drawing) and trains
+    each of its two parts per fold on the masks routed to it plus that part's
+    own synthetic set, as the shipped parts are trained (drawing reader: the
+    synthetic drawings; silhouette reader: the synthetic silhouettes). A
+    part with fewer than two classes to train on answers with its shipped
+    weights from ``model`` (hand-drawn-shapes has no silhouettes; the shipped
+    silhouette reader never saw that set).
     """
-    from teachbot.vision.shape import MLPShapeClassifier, _final_label, make_classifier
     from teachbot.vision.shape_data import TRAINING_RANGES, synthetic_drawings, synthetic_shapes
+
+    drawn: tuple[list[np.ndarray], list[str]] = ([], [])
+    silhouettes: tuple[list[np.ndarray], list[str]] = ([], [])
+    if n_drawings > 0:
+        drawn = synthetic_drawings(n_drawings, seed=seed)
+    if n_synthetic > 0:
+        silhouettes = synthetic_shapes(n_synthetic, seed=seed, size=96, ranges=TRAINING_RANGES)
+    if name != "default":
+        extra = (drawn[0] + silhouettes[0], drawn[1] + silhouettes[1])
+        predicted = _grouped_predictions(name, masks, labels, groups, extra, seed=seed)
+        return _score_predictions(predicted, labels, [0.0])
+    from teachbot.vision.drawing import ink_measures
+    from teachbot.vision.shape_default import DefaultShapeConfig
+
+    config = DefaultShapeConfig()
+    inks = [ink_measures(m) for m in masks]
+    routed = {
+        config.silhouette: ([i for i, ink in enumerate(inks) if ink.silhouette], silhouettes),
+        config.drawing: ([i for i, ink in enumerate(inks) if not ink.silhouette], drawn),
+    }
+    predicted = [""] * len(masks)
+    for part, (idx, extra) in routed.items():
+        if not idx:
+            continue
+        given = [inks[i].filled if part == config.silhouette else masks[i] for i in idx]
+        sub_labels = [labels[i] for i in idx]
+        sub_groups = [groups[i] for i in idx]
+        trainable = {to_learned_label(t) for t in [*sub_labels, *extra[1]]}
+        if len(trainable) >= 2:
+            answers = _grouped_predictions(part, given, sub_labels, sub_groups, extra, seed=seed)
+        else:
+            answers = [lab for lab, _ in load_models(model)[part].predict(given)]
+        for i, answer in zip(idx, answers, strict=True):
+            predicted[i] = answer
+    result = _score_predictions(predicted, labels, [0.0])
+    result["routed"] = {part: len(idx) for part, (idx, _) in routed.items()}
+    return result
+
+
+def _grouped_predictions(
+    name: str,
+    masks: Sequence[np.ndarray],
+    labels: Sequence[str],
+    groups: Sequence[str],
+    extra: tuple[list[np.ndarray], list[str]],
+    *,
+    seed: int,
+) -> list[str]:
+    """Per-fold answers of MLP classifier ``name`` (see :func:`grouped_cv`)."""
+    from teachbot.vision.shape import MLPShapeClassifier, final_label, make_classifier
 
     base = make_classifier(name, seed=seed)
     if not isinstance(base, MLPShapeClassifier):
         raise ValueError(f"--cv-by needs trainable classifiers; {name!r} is a rule classifier")
     x = base.feature_matrix(masks)
-    extra_x = np.zeros((0, x.shape[1]))
-    extra_labels: list[str] = []
-    extra: list[np.ndarray] = []
-    if n_synthetic > 0:
-        extra, extra_labels = synthetic_shapes(
-            n_synthetic, seed=seed, size=96, ranges=TRAINING_RANGES
-        )
-    if n_drawings > 0:
-        drawn, drawn_labels = synthetic_drawings(n_drawings, seed=seed)
-        extra, extra_labels = extra + drawn, extra_labels + drawn_labels
-    if extra:
-        extra_x = base.feature_matrix(extra)
+    extra_x = base.feature_matrix(extra[0]) if extra[0] else np.zeros((0, x.shape[1]))
     groups_arr = np.asarray(groups)
     labels_arr = np.asarray(labels)
     predicted = [""] * len(masks)
     for group in sorted(set(groups)):
         test = groups_arr == group
         clf = make_classifier(name, seed=seed)
-        clf.fit_features(
-            np.vstack([x[~test], extra_x]), [*labels_arr[~test], *extra_labels]
-        )
+        clf.fit_features(np.vstack([x[~test], extra_x]), [*labels_arr[~test], *extra[1]])
         idx = np.flatnonzero(test)
         for i, (learned, conf) in zip(idx, clf.predict_learned_features(x[test]), strict=True):
-            predicted[i] = _final_label(
-                masks[i], learned, conf, clf.unknown_below, clf.aspect_of
-            )
-    return _score_predictions(predicted, labels, [0.0])
+            predicted[i] = final_label(masks[i], learned, conf, clf.unknown_below, clf.aspect_of)
+    return predicted
 
 
 def _score_predictions(predicted: Sequence[str], labels: Sequence[str], times: list[float]) -> dict:
@@ -228,7 +272,7 @@ def _cv_handler(args: argparse.Namespace, data: Path, names: list[str]) -> int:
     from teachbot.evaluation.shape_sets import read_labelled_dir
     from teachbot.vision.shape import MLP_FEATURES
 
-    names = [n for n in names if n in MLP_FEATURES]
+    names = [n for n in names if n in MLP_FEATURES or n == "default"]
     try:
         masks, labels, files = read_labelled_dir(data, part="all", progress=not args.quiet)
         groups = read_groups(data, files, args.cv_by)
@@ -240,6 +284,7 @@ def _cv_handler(args: argparse.Namespace, data: Path, names: list[str]) -> int:
                 groups,
                 n_drawings=args.cv_drawings,
                 n_synthetic=args.train_synthetic,
+                model=args.model,
             )
             for name in tqdm(names, desc="grouped CV", file=sys.stderr, disable=args.quiet)
         }

@@ -33,6 +33,20 @@ FOURIER_HARMONICS = 10
 CONTOUR_SAMPLES = 128
 #: Side of the canvas the closed drawing is normalised to.
 CANVAS = 96
+#: A mask is a silhouette (taken as closed as it is), not pen strokes, when
+#: ink covers at least this share of its largest object's filled outline ...
+#: (four-shapes: all 1.0; narrow hand-drawn triangles in thick strokes reach
+#: 0.72, and coverage >= 0.6 alone took 15 % of the hand drawings, open
+#: outlines among them, for silhouettes)
+SILHOUETTE_MIN_COVERAGE = 0.9
+#: ... its filled object is thick (largest inscribed radius over its longer
+#: side; an open stroke "filled" is the stroke: hand-drawn strokes with
+#: coverage >= 0.9 reach 0.10, four-shapes silhouettes start at 0.205) ...
+SILHOUETTE_MIN_THICKNESS = 0.12
+#: ... and that object has this share of the area of all outlines (a drawing
+#: in several strokes is not the silhouette of its biggest piece: six
+#: hand-drawn `other` shapes have a short thick stroke as their largest part).
+SILHOUETTE_MIN_SHARE = 0.8
 
 
 @dataclass(frozen=True)
@@ -97,6 +111,75 @@ def _fill_outer(thick: np.ndarray) -> np.ndarray:
     return filled
 
 
+@dataclass(frozen=True)
+class InkMeasures:
+    """How a mask's largest object is inked (see :func:`ink_measures`).
+
+    ``filled``: that object filled, cropped to its box plus 2 px (uint8 0/1);
+    ``coverage``: share of ``filled`` that is ink; ``thickness``: largest
+    inscribed radius of ``filled`` over the longer side of the box; ``share``:
+    the object's ink over all ink of the mask.
+    """
+
+    filled: np.ndarray
+    coverage: float
+    thickness: float
+    share: float
+
+    @property
+    def silhouette(self) -> bool:
+        """A filled silhouette rather than pen strokes (all three thresholds met)."""
+        return (
+            self.coverage >= SILHOUETTE_MIN_COVERAGE
+            and self.thickness >= SILHOUETTE_MIN_THICKNESS
+            and self.share >= SILHOUETTE_MIN_SHARE
+        )
+
+
+def ink_measures(mask: np.ndarray, *, pad: int = 2) -> InkMeasures:
+    """Coverage and thickness of the largest object of ``mask`` (one contour pass).
+
+    Raises ``ValueError`` for an empty or non-2-D mask.
+    """
+    arr = np.asarray(mask)
+    if arr.ndim != 2 or arr.size == 0:
+        raise ValueError(f"expected a non-empty 2-D mask; received shape {arr.shape}")
+    ink = (arr > 0).astype(np.uint8)
+    contours, _ = cv2.findContours(ink, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    if not contours:
+        raise ValueError("the mask is empty: no ink pixel to measure")
+    areas = [cv2.contourArea(c) for c in contours]
+    k = max(range(len(contours)), key=lambda i: (areas[i], len(contours[i])))
+    biggest = contours[k]
+    x, y, w, h = cv2.boundingRect(biggest)
+    filled = np.zeros((h + 2 * pad, w + 2 * pad), np.uint8)
+    cv2.drawContours(filled, [biggest], -1, 1, thickness=cv2.FILLED, offset=(pad - x, pad - y))
+    crop = np.zeros_like(filled)
+    crop[pad : pad + h, pad : pad + w] = ink[y : y + h, x : x + w]
+    crop &= filled
+    area = max(int(filled.sum()), 1)
+    inked = int(crop.sum())
+    # Share by outline area, so that specks of pixel noise hardly count.
+    total = max(sum(areas), 1e-6)
+    # The filled object's inscribed radius: pixel noise inside a silhouette
+    # must not make it thin (holes are what coverage measures).
+    radius = float(cv2.distanceTransform(filled, cv2.DIST_L2, 3).max())
+    share = min(areas[k] / total, 1.0) if total > 1e-6 else 1.0
+    return InkMeasures(filled, inked / area, radius / max(w, h, 1), share)
+
+
+def is_silhouette(mask: np.ndarray) -> bool:
+    """Whether ``mask`` is a filled silhouette rather than pen strokes.
+
+    True when the ink covers at least :data:`SILHOUETTE_MIN_COVERAGE` of its
+    largest object's filled outline, its largest inscribed radius is at
+    least :data:`SILHOUETTE_MIN_THICKNESS` of that object's size, and that
+    object holds :data:`SILHOUETTE_MIN_SHARE` of the ink. Raises
+    ``ValueError`` for an empty or non-2-D mask.
+    """
+    return ink_measures(mask).silhouette
+
+
 def read_drawing(mask: np.ndarray, config: ClosingConfig | None = None) -> ClosedDrawing:
     """Close, fill and clean a drawing (outline or silhouette); see :class:`ClosedDrawing`.
 
@@ -111,10 +194,10 @@ def read_drawing(mask: np.ndarray, config: ClosingConfig | None = None) -> Close
     grow = max(round(config.gap * inner), 1)
     hull_used = True
     radius = grow
-    solid = cv2.erode(_fill_outer(cv2.dilate(canvas, _disc(grow))), _disc(grow))
-    # A silhouette (ink covers most of its own outline's inside) is closed
-    # already: radius 1, nothing to take back.
-    radii = [1] if canvas.sum() >= 0.6 * solid.sum() else sorted({1, 2, max(grow // 2, 1), grow})
+    # A silhouette (ink covers most of its own outline's inside and is thick)
+    # is closed already: radius 1, nothing to take back.
+    silhouette = ink_measures(canvas).silhouette
+    radii = [1] if silhouette else sorted({1, 2, max(grow // 2, 1), grow})
     for r in radii:
         thick = cv2.dilate(canvas, _disc(r))
         filled = _fill_outer(thick)

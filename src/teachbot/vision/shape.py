@@ -32,12 +32,15 @@ Classifiers (all :class:`ShapeClassifier`: ``fit(masks, labels)``,
 ``contour``         polygon approximation, circularity, solidity (fast rules)
 ``neuro_contour``   the 8 contour-geometry values -> MLP
 ``zernike_contour`` the seed's 24 values plus the 8 contour values -> MLP:
-                    the default behind :func:`classify_mask`, because the
+                    the default's reader of silhouettes, because the
                     high orders (120, 140) of a pixel grid vary with rotation
                     and size (aliasing), see docs/EVALUATION.md
 ``drawn_contour``   outline drawings: gaps closed, filled, then polygon
                     vertices at 8 tolerances, curvature corners, Fourier
                     descriptors and shape fits -> MLP (:mod:`.drawing`)
+``default``         silhouettes to ``zernike_contour``, outline drawings to
+                    ``drawn_contour`` (:mod:`.shape_default`): the classifier
+                    behind :func:`classify_mask` and :func:`label_shapes`
 ==================  ===========================================================
 
 The MLPs are trained with scikit-learn and stored as plain arrays
@@ -410,13 +413,14 @@ def harris_features(mask: np.ndarray) -> np.ndarray:
 # --------------------------------------------------------------------------- decisions
 
 
-def _final_label(
+def final_label(
     mask: np.ndarray,
     learned: str,
     confidence: float,
     unknown_below: float,
     aspect: Callable[[np.ndarray], float] = min_area_aspect,
 ) -> str:
+    """The answered label of a learned class: ``unknown`` rule, square/rectangle by aspect."""
     if learned == "other" or confidence < unknown_below:
         return "unknown"
     if learned == "quadrilateral":
@@ -467,7 +471,7 @@ class ShapeClassifier:
         """``(label, confidence)`` per mask; labels from :data:`SHAPE_LABELS`."""
         out = []
         for mask, (learned, conf) in zip(masks, self.predict_learned(masks), strict=True):
-            label = _final_label(mask, learned, conf, self.unknown_below, self.aspect_of)
+            label = final_label(mask, learned, conf, self.unknown_below, self.aspect_of)
             out.append((label, conf))
         return out
 
@@ -494,12 +498,16 @@ class MLPShapeClassifier(ShapeClassifier):
         hidden: int = 64,
         seed: int = 0,
         unknown_below: float = UNKNOWN_BELOW,
+        members: int = 1,
     ) -> None:
         super().__init__(unknown_below=unknown_below)
+        if int(members) < 1:
+            raise ValueError(f"members must be >= 1; received {members!r}")
         self.name = name
         self.features = features
         self.hidden = hidden
         self.seed = seed
+        self.members = int(members)
         self.params: dict[str, np.ndarray] | None = None
 
     def feature_matrix(self, masks: Iterable[np.ndarray]) -> np.ndarray:
@@ -518,25 +526,31 @@ class MLPShapeClassifier(ShapeClassifier):
         mean = x.mean(axis=0)
         scale = x.std(axis=0)
         scale[scale < 1e-12] = 1.0
-        net = MLPClassifier(
-            hidden_layer_sizes=(self.hidden,),
-            alpha=1e-3,
-            max_iter=600,
-            random_state=self.seed,
-            tol=1e-5,
-        )
-        with warnings.catch_warnings():
-            # The iteration cap is deliberate (fixed, reproducible training time).
-            warnings.simplefilter("ignore", ConvergenceWarning)
-            net.fit((x - mean) / scale, y)
+        nets = []
+        for k in range(self.members):
+            net = MLPClassifier(
+                hidden_layer_sizes=(self.hidden,),
+                alpha=1e-3,
+                max_iter=600,
+                random_state=self.seed + k,
+                tol=1e-5,
+            )
+            with warnings.catch_warnings():
+                # The iteration cap is deliberate (fixed, reproducible training time).
+                warnings.simplefilter("ignore", ConvergenceWarning)
+                net.fit((x - mean) / scale, y)
+            nets.append(net)
+        # Members averaged in logit space are one wider net: their hidden units
+        # side by side, output weights divided by their number. Same arrays,
+        # same forward pass; one member gives exactly the single net.
         self.params = {
             "mean": mean,
             "scale": scale,
-            "w0": net.coefs_[0],
-            "b0": net.intercepts_[0],
-            "w1": net.coefs_[1],
-            "b1": net.intercepts_[1],
-            "classes": np.array(net.classes_, dtype=str),
+            "w0": np.concatenate([n.coefs_[0] for n in nets], axis=1),
+            "b0": np.concatenate([n.intercepts_[0] for n in nets]),
+            "w1": np.concatenate([n.coefs_[1] for n in nets], axis=0) / len(nets),
+            "b1": np.mean([n.intercepts_[1] for n in nets], axis=0),
+            "classes": np.array(nets[0].classes_, dtype=str),
         }
         return self
 
@@ -702,18 +716,49 @@ CLASSIFIER_NAMES = (
     "neuro_zernike",
     "zernike_contour",
     "drawn_contour",
+    "default",
 )
-#: The classifier behind :func:`classify_mask` and :func:`label_shapes`.
-DEFAULT_CLASSIFIER = "zernike_contour"
+#: The classifier behind :func:`classify_mask` and :func:`label_shapes`:
+#: silhouettes by ``zernike_contour``, outline drawings by ``drawn_contour``
+#: (:mod:`teachbot.vision.shape_default`).
+DEFAULT_CLASSIFIER = "default"
+#: Classifiers assembled from other trained ones (no weights of their own).
+COMPOSITE_CLASSIFIERS = ("default",)
+
+
+#: Training options per MLP classifier. ``drawn_contour`` learns from few
+#: real drawings (11 circles): five members (seeds 0-4) averaged, so that one
+#: unlucky initialisation does not decide a class.
+MLP_OPTIONS: dict[str, dict[str, object]] = {"drawn_contour": {"members": 5}}
 
 
 def make_classifier(name: str, **options: object) -> ShapeClassifier:
-    """A fresh classifier by name (see :data:`CLASSIFIER_NAMES`)."""
+    """A fresh classifier by name (see :data:`CLASSIFIER_NAMES`).
+
+    ``default`` is assembled from trained parts: use :func:`train_classifiers`
+    or :func:`load_models` for it.
+    """
     if name in MLP_FEATURES:
+        options = {**MLP_OPTIONS.get(name, {}), **options}
         return MLPShapeClassifier(name, MLP_FEATURES[name], **options)  # type: ignore[arg-type]
     if name in RULE_CLASSIFIERS:
         return RULE_CLASSIFIERS[name](**options)  # type: ignore[arg-type]
+    if name in COMPOSITE_CLASSIFIERS:
+        raise ValueError(
+            f"{name!r} is assembled from trained classifiers; get it from train_classifiers() "
+            "or load_models()"
+        )
     raise ValueError(f"unknown shape classifier {name!r}; accepted: {CLASSIFIER_NAMES}")
+
+
+def _with_composites(models: dict[str, ShapeClassifier]) -> dict[str, ShapeClassifier]:
+    """Add ``default`` to ``models`` when its parts are there."""
+    from teachbot.vision.shape_default import DefaultShapeConfig, build_default
+
+    config = DefaultShapeConfig()
+    if config.silhouette in models and config.drawing in models:
+        models["default"] = build_default(models, config)
+    return models
 
 
 # --------------------------------------------------------------------------- model files
@@ -788,9 +833,9 @@ def load_models(path: str | Path = DEFAULT_MODEL_PATH) -> dict[str, ShapeClassif
         if name in MLP_FEATURES:
             if f"{name}/w0" in arrays:
                 out[name] = MLPShapeClassifier(name, MLP_FEATURES[name]).load_arrays(arrays)
-        else:
+        elif name in RULE_CLASSIFIERS:
             out[name] = make_classifier(name)
-    return out
+    return _with_composites(out)
 
 
 _default_lock = threading.Lock()
@@ -798,11 +843,18 @@ _default_classifier: ShapeClassifier | None = None
 
 
 def default_classifier() -> ShapeClassifier:
-    """The shipped :data:`DEFAULT_CLASSIFIER` MLP, loaded once (thread-safe)."""
+    """The shipped :data:`DEFAULT_CLASSIFIER`, loaded once (thread-safe)."""
     global _default_classifier
     with _default_lock:
         if _default_classifier is None:
-            _default_classifier = load_models(DEFAULT_MODEL_PATH)[DEFAULT_CLASSIFIER]
+            models = load_models(DEFAULT_MODEL_PATH)
+            if DEFAULT_CLASSIFIER not in models:
+                raise ValueError(
+                    f"the shape model {DEFAULT_MODEL_PATH} lacks the parts of "
+                    f"{DEFAULT_CLASSIFIER!r}; run 'teachbot shapes train' (see "
+                    "docs/evaluation/perception-2d.md)"
+                )
+            _default_classifier = models[DEFAULT_CLASSIFIER]
         return _default_classifier
 
 
@@ -810,7 +862,10 @@ def default_classifier() -> ShapeClassifier:
 
 
 def classify_mask(mask: np.ndarray) -> tuple[str, float]:
-    """Shape label and confidence of one object mask (shipped :data:`DEFAULT_CLASSIFIER`)."""
+    """Shape label and confidence of one object mask (shipped :data:`DEFAULT_CLASSIFIER`).
+
+    Silhouettes and outline drawings alike (:mod:`teachbot.vision.shape_default`).
+    """
     return default_classifier().predict([_as_mask(mask)])[0]
 
 
@@ -843,9 +898,10 @@ def classify_drawing(mask: np.ndarray) -> tuple[str, float]:
 def label_shapes(regions: list[Region]) -> list[Region]:
     """Set ``shape`` and ``shape_confidence`` of each region from its ``roi.mask`` (in place).
 
-    Uses the shipped :data:`DEFAULT_CLASSIFIER` MLP: the seed's 24 neuro-Zernike
-    values plus 8 contour-geometry values (about 1 ms per region). A region whose
-    mask is empty gets ``"unknown"`` with confidence 0.
+    Uses the shipped :data:`DEFAULT_CLASSIFIER` (silhouettes: the seed's 24
+    neuro-Zernike values plus 8 contour-geometry values; outline drawings:
+    ``drawn_contour``). A region whose mask is empty gets ``"unknown"`` with
+    confidence 0.
     """
     clf = default_classifier()
     for region in regions:
@@ -871,9 +927,19 @@ def train_classifiers(
             f"need as many labels as masks (> 0); received {len(masks)} masks, {len(labels)} labels"
         )
     out: dict[str, ShapeClassifier] = {}
-    for name in names:
+    wanted = list(names)
+    if "default" in wanted:
+        from teachbot.vision.shape_default import DefaultShapeConfig
+
+        config = DefaultShapeConfig()
+        # Its parts are trained as any other classifier (each on all masks).
+        wanted = [n for n in wanted if n != "default"]
+        wanted += [n for n in (config.silhouette, config.drawing) if n not in wanted]
+    for name in wanted:
         if progress is not None:
             progress(name)
         clf = make_classifier(name, seed=seed) if name in MLP_FEATURES else make_classifier(name)
         out[name] = clf.fit(masks, labels)
+    if "default" in names:
+        _with_composites(out)
     return out

@@ -14,6 +14,7 @@ circles to every method).
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -224,7 +225,15 @@ class StrokeRanges:
     overshoot: tuple[float, float] = (0.0, 0.25)  # corner overshoot, per side
     line_px: tuple[int, int] = (1, 3)  # stroke width on the 70 px canvas
     rectangle_aspect: tuple[float, float] = (1.4, 4.0)
-    circle_aspect: tuple[float, float] = (1.0, 1.15)
+    circle_aspect: tuple[float, float] = (1.0, 1.18)  # labels allow short/long >= 0.85
+    # How hand-drawn circles go wrong (seen on the three circles the model
+    # missed, see docs/evaluation/perception-2d.md): flattened sides, the pen
+    # running past its start (spiral overlap), ends that miss each other.
+    circle_squareness: tuple[float, float] = (2.0, 2.8)  # superellipse exponent
+    circle_flat_side: float = 0.35  # probability of one flattened side ("D")
+    circle_overlap: tuple[float, float] = (-0.08, 0.15)  # extra turn (< 0: gap)
+    circle_spiral: tuple[float, float] = (-0.1, 0.1)  # radius change over the stroke
+    scene_share: float = 0.3  # `other` drawn in several strokes (cylinder, face, heart)
 
 
 def _moon_or_heart(rng: np.random.Generator) -> np.ndarray:
@@ -242,12 +251,31 @@ def _moon_or_heart(rng: np.random.Generator) -> np.ndarray:
     return pts / np.linalg.norm(pts, axis=1).max()
 
 
+def _drawn_circle(rng: np.random.Generator, ranges: StrokeRanges) -> np.ndarray:
+    """One pen stroke around a circle as people draw it (radius about 1).
+
+    A superellipse (exponent 2: round; up to 2.8: a little square), sometimes
+    one side flattened, stretched to an aspect of up to 1.18, drawn as one
+    stroke that turns a little more or less than once while its radius drifts
+    (a spiral: the ends overlap or miss each other), with a slow wobble.
+    """
+    turn = 1.0 + rng.uniform(*ranges.circle_overlap)
+    t = np.linspace(0.0, 2 * np.pi * turn, max(int(240 * turn), 24))
+    p = rng.uniform(*ranges.circle_squareness)
+    c, s = np.cos(t), np.sin(t)
+    x = np.sign(c) * np.abs(c) ** (2 / p)
+    y = np.sign(s) * np.abs(s) ** (2 / p)
+    if rng.random() < ranges.circle_flat_side:
+        x = np.minimum(x, rng.uniform(0.7, 0.92))
+    radius = 1.0 + rng.uniform(*ranges.circle_spiral) * np.linspace(0.0, 1.0, len(t))
+    pts = np.stack([x * radius, y * radius / rng.uniform(*ranges.circle_aspect)], axis=1)
+    pts = pts + _wobble(len(pts), rng.uniform(*ranges.wobble), rng)
+    pts -= pts.mean(axis=0)
+    return pts / np.linalg.norm(pts, axis=1).max()
+
+
 def _drawn_outline(kind: str, rng: np.random.Generator, ranges: StrokeRanges) -> list[np.ndarray]:
     """Closed outline (or, for polygons, its sides) of a shape of radius about 1."""
-    if kind == "circle":
-        t = np.linspace(0, 2 * np.pi, 120, endpoint=False)
-        a = rng.uniform(*ranges.circle_aspect)
-        return [np.stack([np.cos(t), np.sin(t) / a], axis=1)]
     if kind == "rectangle":
         a = rng.uniform(*ranges.rectangle_aspect)
         w, h = 1.0, 1.0 / a
@@ -280,17 +308,21 @@ def render_drawing(
 
     The outline is rotated, drawn as one stroke with a slow wobble, a gap
     where the pen did not meet its start, corners that overshoot, and a
-    random line width.
+    random line width; circles as :func:`_drawn_circle` describes.
     """
     if kind not in SYNTHETIC_CLASSES:
         raise ValueError(f"unknown shape kind {kind!r}; accepted: {SYNTHETIC_CLASSES}")
     ranges = ranges or StrokeRanges()
+    if kind == "circle":
+        circle = _drawn_circle(rng, ranges) @ _rotation(rng.uniform(0, 2 * np.pi)).T
+        return _stroke_mask(circle, rng=rng, size=size, ranges=ranges)
+    if kind == "other" and rng.random() < ranges.scene_share:
+        return _stroke_mask(_drawn_scene(rng, ranges), rng=rng, size=size, ranges=ranges)
     (pts,) = _drawn_outline(kind, rng, ranges)
     angle = rng.uniform(0, 2 * np.pi) if kind != "square" else rng.uniform(-0.3, 0.3)
     if kind in ("rectangle", "triangle"):
         angle = rng.choice([0.0, np.pi / 2]) + rng.uniform(-0.35, 0.35)
-    rot = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
-    pts = pts @ rot.T
+    pts = pts @ _rotation(angle).T
     overshoot = rng.uniform(*ranges.overshoot) if len(pts) <= 12 else 0.0
     # Densify each side; an overshoot draws past the corner along the side.
     path = []
@@ -305,25 +337,112 @@ def render_drawing(
     keep = round(len(line) * (1 - gap))
     start = int(rng.integers(0, len(line)))
     line = np.roll(line, -start, axis=0)[: max(keep, 2)]
+    return _stroke_mask(line, rng=rng, size=size, ranges=ranges)
+
+
+def _rotation(angle: float) -> np.ndarray:
+    return np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+
+
+def _stroke_mask(
+    line: np.ndarray | list[np.ndarray],
+    *,
+    rng: np.random.Generator,
+    size: int,
+    ranges: StrokeRanges,
+) -> np.ndarray:
+    """Open polylines of radius about 1, scaled into a ``size`` canvas and drawn."""
+    lines = line if isinstance(line, list) else [line]
     radius = size * rng.uniform(0.36, 0.46)
-    line = line * radius + size / 2
     canvas = np.zeros((size, size), np.uint8)
     width = int(rng.integers(ranges.line_px[0], ranges.line_px[1] + 1))
-    poly = [np.round(line * 16).astype(np.int32)]
+    poly = [np.round((stroke * radius + size / 2) * 16).astype(np.int32) for stroke in lines]
     cv2.polylines(canvas, poly, False, 255, width, cv2.LINE_AA, shift=4)
     return canvas > 100
 
 
+def _drawn_scene(rng: np.random.Generator, ranges: StrokeRanges) -> list[np.ndarray]:
+    """An `other` drawing in several strokes, as the data set's README lists them.
+
+    A cylinder (an outline with an ellipse across its top: ink inside the
+    outline), a face (a round outline with eyes and a mouth), or a heart with
+    a shallow notch: round things that are not circles.
+    """
+    t = np.linspace(0, 2 * np.pi, 120)
+    choice = int(rng.integers(0, 3))
+    if choice == 0:  # cylinder: sides, bottom arc, top ellipse
+        w, h = rng.uniform(0.5, 0.8), rng.uniform(0.6, 0.9)
+        e = rng.uniform(0.2, 0.4) * w
+        top = np.stack([w * np.cos(t), -h + e * np.sin(t)], axis=1)
+        half = t[:60]
+        body = np.vstack([
+            [[-w, -h], [-w, h]],
+            np.stack([-w * np.cos(half), h + e * np.sin(half)], axis=1),
+            [[w, h], [w, -h]],
+        ])
+        strokes = [top, _densify(body)]
+    elif choice == 1:  # face
+        eye = rng.uniform(0.06, 0.12)
+        arc = np.linspace(0.2 * np.pi, 0.8 * np.pi, 30)
+        strokes = [
+            np.stack([np.cos(t), np.sin(t)], axis=1),
+            np.stack([-0.35 + eye * np.cos(t), -0.3 + eye * np.sin(t)], axis=1),
+            np.stack([0.35 + eye * np.cos(t), -0.3 + eye * np.sin(t)], axis=1),
+            np.stack([0.5 * np.cos(arc), 0.15 + 0.35 * np.sin(arc)], axis=1),
+        ]
+    else:  # heart, notch depth drawn at random
+        notch = rng.uniform(0.5, 3.0)
+        x = 16 * np.sin(t) ** 3
+        y = -(13 * np.cos(t) - notch * np.cos(2 * t) - 2 * np.cos(3 * t) - np.cos(4 * t))
+        strokes = [np.stack([x, y], axis=1) / 16.0]
+    angle = rng.uniform(-0.4, 0.4)
+    out = []
+    for stroke in strokes:
+        stroke = stroke @ _rotation(angle).T
+        out.append(stroke + _wobble(len(stroke), rng.uniform(*ranges.wobble), rng))
+    scale = max(float(np.abs(np.vstack(out)).max()), 1e-6)
+    return [stroke / scale for stroke in out]
+
+
+def _densify(points: np.ndarray, per_side: int = 20) -> np.ndarray:
+    t = np.linspace(0.0, 1.0, per_side, endpoint=False)[:, None]
+    sides = [p + t * (q - p) for p, q in itertools.pairwise(points)]
+    return np.vstack([*sides, points[-1:]])
+
+
+#: Camera-like masks among the synthetic drawings: outlines (60 %) and
+#: silhouettes of the training ranges; the thin and outlined ones are what the
+#: default classifier sends to its drawing reader besides people's drawings.
+CAMERA_LIKE_RANGES = ShapeRanges(
+    rotation_deg=(-30.0, 30.0), scale=(0.45, 0.9), outline_probability=0.6
+)
+
+
 def synthetic_drawings(
-    n_per_class: int, *, seed: int = 0, size: int = 70, ranges: StrokeRanges | None = None
+    n_per_class: int,
+    *,
+    seed: int = 0,
+    size: int = 70,
+    ranges: StrokeRanges | None = None,
+    camera_share: float = 0.15,
 ) -> tuple[list[np.ndarray], list[str]]:
-    """``n_per_class`` synthetic stroke drawings of each class, reproducible from ``seed``."""
+    """``n_per_class`` synthetic drawings of each class, reproducible from ``seed``.
+
+    A ``camera_share`` of them are camera-like masks (:data:`CAMERA_LIKE_RANGES`,
+    96 px canvas); the rest are pen strokes (:func:`render_drawing`).
+    """
     if n_per_class < 1:
         raise ValueError(f"n_per_class must be >= 1; received {n_per_class}")
+    if not 0.0 <= camera_share <= 1.0:
+        raise ValueError(f"camera_share must be in [0, 1]; received {camera_share!r}")
     rng = np.random.default_rng(seed)
+    camera = np.random.default_rng([seed, 1])  # its own stream: strokes stay as they were
     masks, labels = [], []
     for _ in range(n_per_class):
         for kind in SYNTHETIC_CLASSES:
-            masks.append(render_drawing(kind, rng=rng, size=size, ranges=ranges))
+            if camera.random() < camera_share:
+                masks.append(render_shape(kind, rng=camera, size=96, ranges=CAMERA_LIKE_RANGES))
+            else:
+                masks.append(render_drawing(kind, rng=rng, size=size, ranges=ranges))
             labels.append(kind)
     return masks, labels

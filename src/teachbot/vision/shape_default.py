@@ -1,0 +1,99 @@
+"""The default shape classifier: silhouettes and outline drawings, each by its own learner.
+
+A camera region is a filled silhouette; a person's drawing is pen strokes
+with open ends and wobble. One rule, measured on both kinds
+(:func:`teachbot.vision.drawing.ink_measures`: ink covering >= 60 % of its
+filled outline *and* thick, largest inscribed radius >= 0.12 of its size),
+sends each mask to
+
+* the silhouette learner (:attr:`DefaultShapeConfig.silhouette`, shipped:
+  ``zernike_contour``, the seed's neuro-Zernike vector plus contour geometry),
+  or
+* the drawing learner (:attr:`DefaultShapeConfig.drawing`, shipped:
+  ``drawn_contour``: gaps closed, filled, wobble-tolerant features).
+
+Each answers exactly as it does alone (its own square/rectangle aspect rule
+and ``unknown`` threshold). The composite has no weights of its own: the
+model file holds its two parts, so ``teachbot shapes train`` rebuilds it by
+training them (see docs/evaluation/perception-2d.md for the command).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from teachbot.vision.drawing import ink_measures
+from teachbot.vision.shape import ShapeClassifier
+
+DEFAULT_NAME = "default"
+
+
+@dataclass(frozen=True)
+class DefaultShapeConfig:
+    """Which trained classifiers serve the two kinds of mask (names in the model file)."""
+
+    silhouette: str = "neuro_contour"
+    drawing: str = "drawn_contour"
+
+
+class RoutedShapeClassifier(ShapeClassifier):
+    """Silhouettes to one classifier, outline drawings to another (see module doc)."""
+
+    name = DEFAULT_NAME
+
+    def __init__(self, silhouette: ShapeClassifier, drawing: ShapeClassifier) -> None:
+        super().__init__()
+        self.silhouette = silhouette
+        self.drawing = drawing
+
+    def route(self, mask: np.ndarray) -> tuple[ShapeClassifier, np.ndarray]:
+        """The part that reads ``mask`` and the mask it is given.
+
+        A silhouette goes to the silhouette learner as its largest object,
+        filled and cropped (what that learner's own preparation makes of it,
+        so it is not done twice); a drawing goes to the drawing learner as is.
+        """
+        ink = ink_measures(mask)
+        if ink.silhouette:
+            return self.silhouette, ink.filled
+        return self.drawing, mask
+
+    def predict_learned(self, masks: Sequence[np.ndarray]) -> list[tuple[str, float]]:
+        out = []
+        for mask in masks:
+            part, given = self.route(mask)
+            out.append(part.predict_learned([given])[0])
+        return out
+
+    def predict(self, masks: Sequence[np.ndarray]) -> list[tuple[str, float]]:
+        """``(label, confidence)`` per mask, as the routed part answers it."""
+        out = []
+        for mask in masks:
+            part, given = self.route(mask)
+            out.append(part.predict([given])[0])
+        return out
+
+    def aspect_of(self, mask: np.ndarray) -> float:
+        part, given = self.route(mask)
+        return part.aspect_of(given)
+
+
+def build_default(
+    classifiers: dict[str, ShapeClassifier], config: DefaultShapeConfig | None = None
+) -> RoutedShapeClassifier:
+    """The default classifier assembled from trained ``classifiers`` (by name).
+
+    Raises ``ValueError`` naming what is missing when a part is absent.
+    """
+    config = config or DefaultShapeConfig()
+    missing = [n for n in (config.silhouette, config.drawing) if n not in classifiers]
+    if missing:
+        raise ValueError(
+            f"the default shape classifier needs {missing}, which are not trained or not in "
+            f"the model file; train them with 'teachbot shapes train --only {' '.join(missing)}"
+            " --merge ...'"
+        )
+    return RoutedShapeClassifier(classifiers[config.silhouette], classifiers[config.drawing])
