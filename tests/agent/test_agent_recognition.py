@@ -191,3 +191,32 @@ def test_drop_in_for_the_controller(tmp_path):
             SeenObject(id="x", colour="red", shape=None)) is None
     finally:
         store.close()
+
+
+def _depth_views(height: float, n: int, seed: int) -> list[DepthRoi]:
+    """Views of one flat-topped object that look alike in the image; depth gives its height."""
+    rng = np.random.default_rng(seed)
+    mask = np.zeros((30, 30), bool)
+    mask[5:25, 5:25] = True
+    out = []
+    for _ in range(n):
+        r = 0.025 * np.sqrt(rng.uniform(0, 1, 400))
+        a = rng.uniform(0, 2 * np.pi, 400)
+        pts = np.stack([r * np.cos(a), r * np.sin(a), np.full(400, height)], axis=1)
+        img = np.zeros((30, 30, 3), np.uint8)
+        img[5:25, 5:25] = (200, 30, 30)
+        img += rng.integers(0, 8, img.shape, dtype=np.uint8)
+        out.append(DepthRoi(img, mask, points=pts + rng.normal(0, 0.0005, pts.shape)))
+    return out
+
+
+def test_the_3d_shape_refuses_a_lookalike_and_a_view_without_depth_is_judged_without_it():
+    app = CameraAppearance()
+    assert app.learn_views(_depth_views(0.03, 6, 0), "block", colour="red") == "camera:block:6"
+    assert app.recognise_views(_depth_views(0.03, 3, 1), colour="red")[0] == "block"
+    # same colour, same outline, twice as tall: not the taught block
+    assert app.recognise_views(_depth_views(0.06, 3, 2), colour="red") is None
+    # the perception's region (no depth points) is judged on colour and outline alone
+    flat = [RoiPic(v.image, v.mask) for v in _depth_views(0.03, 3, 3)]
+    assert app.recognise_views(flat, colour="red")[0] == "block"
+    assert app.recognise_views([], colour="red") is None

@@ -118,3 +118,23 @@ def test_the_ensemble_tells_heights_apart_and_a_new_height_is_unknown():
     arrays, meta = ens.to_state()
     back = HybridEnsemble.from_state(arrays, meta)
     assert back.classify_views(_views(0.08, 2, 7))[0] == "tall"
+
+
+def test_views_without_depth_are_judged_without_the_3d_shape():
+    from teachbot.learning.ensemble import UNKNOWN, HybridEnsemble, seed_learners
+    from teachbot.learning.novelty import NoveltyParams
+
+    ens = HybridEnsemble(
+        seed_learners(colour_texture=1, tiny_pic=0, keypoint=0, shape3d=1),
+        novelty=NoveltyParams(combine="max", margin=2.0,
+                              weights=(("colour_texture", 1.0), ("shape3d", 1.0)),
+                              min_spread=(("colour_texture", 0.01), ("shape3d", 0.03)),
+                              min_radius=0.6))
+    ens.add_object(_views(0.03, 6, 0), "low")
+    flat = [RoiPic(v.image, v.mask) for v in _views(0.03, 2, 1)]  # the same views, no depth
+    assert ens.classify_views(flat)[0] == UNKNOWN  # a zero 3-D shape is far from the taught
+    assert ens.classify_views(flat, skip_features=("shape3d",))[0] == "low"
+    with pytest.raises(ValueError, match="no learner"):
+        ens.classify_views(flat, skip_features=("shape3d", "colour_texture"))
+    with pytest.raises(ValueError, match="no feature type"):
+        ens.novelty.scores(ens.extract(flat), skip=("shape3d", "colour_texture"))

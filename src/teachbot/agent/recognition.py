@@ -441,6 +441,10 @@ CAMERA_NOVELTY = NoveltyParams(
 CAMERA_WEIGHTS = {"colour_texture": 0.5, "tiny_pic": 1.0, "silhouette": 2.0, "shape3d": 2.0}
 
 
+#: Feature types left out when the views have no depth points.
+NO_DEPTH = ("shape3d",)
+
+
 def camera_ensemble() -> HybridEnsemble:
     """The hybrid ensemble for views from the robot's own camera: the seed's
     colour & texture and TinyPic learners plus three silhouette and three 3-D
@@ -593,7 +597,10 @@ class CameraAppearance:
         or None: unknown, or nothing taught."""
         if self.ensemble.labels.size == 0 or not rois:
             return None
-        label, conf = self.ensemble.classify_views(list(rois), prior=self._prior(colour))
+        # a view without depth (the perception's region) has no 3-D shape to compare
+        skip = () if any(getattr(r, "points", None) is not None for r in rois) else NO_DEPTH
+        label, conf = self.ensemble.classify_views(list(rois), prior=self._prior(colour),
+                                                   skip_features=skip)
         return None if label == UNKNOWN else (label, conf)
 
     def _prior(self, colour: str | None) -> dict[str, float] | None:

@@ -58,7 +58,7 @@ from __future__ import annotations
 
 import importlib
 import json
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, cast
 
@@ -463,9 +463,11 @@ class HybridEnsemble:
         if params is not None and self.labels.size:
             self.novelty = NoveltyModel(params).fit(self.memory, self.labels.astype(str))
 
-    def novelty_scores(self, features: Mapping[str, np.ndarray]) -> np.ndarray | None:
-        """Novelty scores ``(n, k)`` of feature matrices, None without a novelty model."""
-        return None if self.novelty is None else self.novelty.scores(features)
+    def novelty_scores(self, features: Mapping[str, np.ndarray], *,
+                       skip: Collection[str] = ()) -> np.ndarray | None:
+        """Novelty scores ``(n, k)`` of feature matrices, None without a novelty model;
+        ``skip`` leaves feature types out (:meth:`NoveltyModel.scores`)."""
+        return None if self.novelty is None else self.novelty.scores(features, skip=skip)
 
     def predict(
         self, rois: Sequence[RoiPic], *, prior: Mapping[str, float] | np.ndarray | None = None
@@ -483,13 +485,27 @@ class HybridEnsemble:
         return str(labels[0]), float(conf[0])
 
     def classify_views(
-        self, rois: Sequence[RoiPic], *, prior: Mapping[str, float] | np.ndarray | None = None
+        self,
+        rois: Sequence[RoiPic],
+        *,
+        prior: Mapping[str, float] | np.ndarray | None = None,
+        skip_features: Collection[str] = (),
     ) -> tuple[str, float]:
         """One answer for several views of the same object: the views' votes and
-        novelty scores are averaged, then decided once."""
+        novelty scores are averaged, then decided once.
+
+        ``skip_features`` leaves feature types out of the vote and the novelty
+        score (e.g. ``("shape3d",)`` for views without depth points);
+        ValueError when no learner is left.
+        """
         features = self.extract(rois)
-        proba = self.predict_proba_features(features).mean(axis=0, keepdims=True)
-        scores = self.novelty_scores(features)
+        skip = set(skip_features)
+        members = [i for i, s in enumerate(self.learners) if s.feature not in skip]
+        if not members:
+            raise ValueError(f"skipping {sorted(skip)} leaves no learner in the ensemble")
+        proba = self.predict_proba_features(features, members=members).mean(axis=0,
+                                                                           keepdims=True)
+        scores = self.novelty_scores(features, skip=skip)
         if scores is not None:
             scores = scores.mean(axis=0, keepdims=True)
         labels, conf = self.decide(proba, prior=prior, novelty=scores)

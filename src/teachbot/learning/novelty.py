@@ -26,7 +26,7 @@ needs no state of its own beyond its parameters.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import asdict, dataclass
 from typing import Any, cast
 
@@ -190,13 +190,22 @@ class NoveltyModel:
             self._radius[f] = radii
         return self
 
-    def scores(self, features: Mapping[str, np.ndarray]) -> np.ndarray:
-        """Novelty scores ``(n, k)`` over :attr:`classes_`; at most 1 means known."""
+    def scores(self, features: Mapping[str, np.ndarray], *,
+               skip: Collection[str] = ()) -> np.ndarray:
+        """Novelty scores ``(n, k)`` over :attr:`classes_`; at most 1 means known.
+
+        ``skip`` leaves feature types out (e.g. the 3-D shape of a view that
+        had no depth); ValueError when nothing is left.
+        """
         if self.classes_.size == 0:
             raise ValueError("the novelty model is not fitted; teach an object first")
+        used = {f: w for f, w in self._weights.items() if f not in set(skip)}
+        if not used:
+            raise ValueError(f"skipping {sorted(skip)} leaves no feature type of "
+                             f"{sorted(self._weights)} to score")
         margins = dict(self.params.margins)
         parts = []
-        for f in self._weights:
+        for f in used:
             z = (np.asarray(features[f], dtype=np.float64) - self._centre[f]) / self._scale[f]
             margin = margins.get(f, self.params.margin)
             parts.append(np.stack([
@@ -205,7 +214,7 @@ class NoveltyModel:
             ], axis=1))
         if self.params.combine == "max":
             return cast(np.ndarray, np.max(parts, axis=0))
-        w = np.array(list(self._weights.values()))
+        w = np.array(list(used.values()))
         return cast(np.ndarray, np.tensordot(w, np.stack(parts), axes=1) / w.sum())
 
     def radius(self, feature: str, label: str) -> float:
