@@ -4,7 +4,7 @@ geometry on its own, and the whole skill in the simulator judged by ground truth
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pytest
@@ -32,7 +32,7 @@ class Planar:
     """Only what the planner reads of a robot: its pose and arm geometry."""
 
     pose: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    geometry: ArmGeometry = ArmGeometry()
+    geometry: ArmGeometry = field(default_factory=ArmGeometry)
 
     def base_pose(self):
         return self.pose
@@ -59,6 +59,18 @@ def _points(plan, start=(0.0, 0.0, 0.0)):
     return pts, yaw
 
 
+def test_a_turn_is_checked_over_the_arc_it_sweeps_not_a_full_circle():
+    """An object right behind the base is clear of a small turn, not of a half turn."""
+    params = ClearanceParams()
+    behind = Neighbour(np.array([-0.26, 0.0]), 0.03, 0.05)
+    ahead = [np.zeros(2), np.array([0.3, 0.02])]
+    assert plan_gap(ahead, np.array([1.0, 0.0]), np.array([0.7, 0.0]), [behind], params, 0.10,
+                    0.0) >= params.clearance
+    back = [np.zeros(2), np.array([0.0, 0.3])]
+    assert plan_gap(back, np.array([1.0, 0.0]), np.array([0.3, 0.3]), [behind], params, 0.10,
+                    0.0) < params.clearance
+
+
 def test_nothing_in_the_way_means_the_straight_approach():
     plan = plan_views(Planar(), np.array([0.7, 0.0]), 0.24, [])
     pts, yaw = _points(plan)
@@ -73,13 +85,16 @@ def test_an_object_on_the_straight_line_is_driven_round():
     pts, yaw = _points(plan)
     # the stand point is stand-off ahead of the object, facing it ...
     mount = pts[-1] + 0.10 * np.array([math.cos(yaw), math.sin(yaw)])
-    assert abs(np.linalg.norm(np.array([0.78, 0.0]) - mount) - 0.24) < 1e-6
+    assert plan.stand_off_change in params.stand_off_steps
+    assert abs(np.linalg.norm(np.array([0.78, 0.0]) - mount) - 0.24 - plan.stand_off_change) \
+        < 1e-6
     # ... and the planned route keeps the clearance the straight one broke
     u = np.array([math.cos(yaw), math.sin(yaw)])
     straight = plan_gap([np.zeros(2), np.array([0.44, 0.0])], np.array([1.0, 0.0]),
                         np.array([0.78, 0.0]), [sphere], params, 0.10)
     assert straight < 0 <= params.clearance <= plan.clearance
-    assert plan_gap(pts, u, np.array([0.78, 0.0]), [sphere], params, 0.10) >= params.clearance
+    assert plan_gap(pts, u, np.array([0.78, 0.0]), [sphere], params, 0.10, 0.0) \
+        >= params.clearance
     assert plan.slow  # a sphere near the way: the base goes slowly
 
 
@@ -92,7 +107,7 @@ def test_plan_never_crashes_and_ends_at_the_stand_off(tx, ty, others):
     plan = plan_views(Planar(), np.array([tx, ty]), 0.24, neighbours)
     pts, yaw = _points(plan)
     mount = pts[-1] + 0.10 * np.array([math.cos(yaw), math.sin(yaw)])
-    assert abs(np.linalg.norm(np.array([tx, ty]) - mount) - 0.24) < 1e-6
+    assert abs(np.linalg.norm(np.array([tx, ty]) - mount) - 0.24 - plan.stand_off_change) < 1e-6
     if not neighbours:
         assert plan.clearance == math.inf
 

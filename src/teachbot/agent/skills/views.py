@@ -65,11 +65,14 @@ class ClearanceParams:
     headings_deg : tuple of float
         Approach bearings tried, relative to the straight line from the base
         to the object, in order of preference.
+    stand_off_steps : tuple of float
+        Changes of the stand-off tried (metres), in order of preference: a
+        little nearer or further may clear a neighbour.
     base_half_length, base_half_width : float
         The base's box about its origin.
-    turn_radius : float
-        Radius the base (corners, the rested arm's hand) sweeps when it
-        turns in place.
+    turn_half_length : float
+        Half length of the box a turn in place sweeps (the rested arm's hand
+        sticks out behind the base); a turn is checked over the arc it turns.
     link_radius, hand_radius : float
         Half widths of the arm's links and of the hand with its fingers.
     slow_radius : float
@@ -80,10 +83,12 @@ class ClearanceParams:
 
     clearance: float = 0.04
     min_radius: float = 0.025
-    headings_deg: tuple[float, ...] = (0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0, 60.0, -60.0)
+    headings_deg: tuple[float, ...] = (0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0, 60.0, -60.0,
+                                       75.0, -75.0, 90.0, -90.0)
+    stand_off_steps: tuple[float, ...] = (0.0, -0.03, 0.03)
     base_half_length: float = 0.15
     base_half_width: float = 0.11
-    turn_radius: float = 0.19
+    turn_half_length: float = 0.18
     link_radius: float = 0.02
     hand_radius: float = 0.06
     slow_radius: float = 0.35
@@ -120,6 +125,7 @@ class ViewPlan:
     moves: list[tuple[str, float]] = field(default_factory=list)  # ("turn" | "drive", amount)
     heading_offset_deg: float = 0.0
     clearance: float = math.inf  # least gap to a neighbour along the plan (inf: none)
+    stand_off_change: float = 0.0  # metres nearer (-) or further (+) than asked
     slow: bool = False
 
 
@@ -167,17 +173,52 @@ def _box_gap(n: Neighbour, centre: np.ndarray, u: np.ndarray, half_length: float
     return math.hypot(dx, dy) - n.radius
 
 
+def _turn_gap(n: Neighbour, p: np.ndarray, start: float, turn: float,
+              params: ClearanceParams) -> float:
+    """Gap between a neighbour and the box the base sweeps turning by ``turn``
+    from heading ``start`` in place at ``p`` (sampled every 10 degrees)."""
+    steps = max(1, math.ceil(abs(turn) / math.radians(10)))
+    gap = math.inf
+    for i in range(steps + 1):
+        a = start + turn * i / steps
+        gap = min(gap, _box_gap(n, p, np.array([math.cos(a), math.sin(a)]),
+                                params.turn_half_length, params.base_half_width))
+    return gap
+
+
+def _turns(path: Sequence[np.ndarray], yaw: float, heading: float) -> list[tuple[float, float]]:
+    """(heading before, turn) at each point of ``path``: from ``yaw`` at the
+    start, along each leg, to ``heading`` at the end."""
+    out, facing = [], yaw
+    for a, b in itertools.pairwise(path):
+        d = b - a
+        if float(np.linalg.norm(d)) <= 0.01:
+            out.append((facing, 0.0))
+            continue
+        direction = math.atan2(d[1], d[0])
+        out.append((facing, math.remainder(direction - facing, 2 * math.pi)))
+        facing = direction
+    out.append((facing, math.remainder(heading - facing, 2 * math.pi)))
+    return out
+
+
 def plan_gap(path: Sequence[np.ndarray], u: np.ndarray, target: np.ndarray,
-             neighbours: Sequence[Neighbour], params: ClearanceParams, mount_x: float) -> float:
+             neighbours: Sequence[Neighbour], params: ClearanceParams, mount_x: float,
+             yaw: float | None = None) -> float:
     """Least gap to a neighbour of driving the polyline ``path`` (turning in
-    place at each of its points, straight in between), standing at its last
+    place at each of its points, from heading ``yaw`` at the start -- by
+    default the first leg's -- straight in between), standing at its last
     point with heading ``u`` and working the arm towards ``target``."""
     gap = math.inf
     stand = path[-1]
     mount = stand + mount_x * u
+    if yaw is None:
+        d = path[1] - path[0] if len(path) > 1 else u
+        yaw = math.atan2(d[1], d[0])
+    turns = _turns(path, yaw, math.atan2(u[1], u[0]))
     for n in neighbours:
-        for p in path:
-            gap = min(gap, float(np.linalg.norm(n.xy - p)) - params.turn_radius - n.radius)
+        for p, (facing, turn) in zip(path, turns, strict=True):
+            gap = min(gap, _turn_gap(n, p, facing, turn, params))
         for a, b in itertools.pairwise(path):
             gap = min(gap, _segment_distance(n.xy, a, b) - params.base_half_width - n.radius)
         gap = min(gap, _box_gap(n, stand, u, params.base_half_length, params.base_half_width),
@@ -219,25 +260,27 @@ def plan_views(robot: Robot, target_xy: np.ndarray, stand_off: float,
     mount_x = robot.geometry.mount[0]
     reach = mount_x + stand_off
     straight = math.atan2(target[1] - y, target[0] - x)
-    feasible: list[tuple[float, int, list[np.ndarray], float, float, float]] = []
-    best: tuple[float, list[np.ndarray], float, float] | None = None
-    for rank, offset in enumerate(params.headings_deg):
-        heading = straight + math.radians(offset)
-        u = np.array([math.cos(heading), math.sin(heading)])
-        stand = target - reach * u
-        for via in [None, *_vias(start, stand, neighbours, params)]:
-            path = [start, stand] if via is None else [start, via, stand]
-            gap = plan_gap(path, u, target, neighbours, params, mount_x)
-            length = sum(float(np.linalg.norm(b - a)) for a, b in itertools.pairwise(path))
-            if gap >= params.clearance:
-                feasible.append((length + 0.05 * rank, rank, path, heading, offset, gap))
-            if best is None or gap > best[0] + 1e-9:
-                best = (gap, path, heading, offset)
+    feasible: list[tuple[float, int, list[np.ndarray], float, float, float, float]] = []
+    best: tuple[float, list[np.ndarray], float, float, float] | None = None
+    for step_rank, step in enumerate(params.stand_off_steps):
+        for rank, offset in enumerate(params.headings_deg):
+            heading = straight + math.radians(offset)
+            u = np.array([math.cos(heading), math.sin(heading)])
+            stand = target - (reach + step) * u
+            for via in [None, *_vias(start, stand, neighbours, params)]:
+                path = [start, stand] if via is None else [start, via, stand]
+                gap = plan_gap(path, u, target, neighbours, params, mount_x, yaw)
+                length = sum(float(np.linalg.norm(b - a)) for a, b in itertools.pairwise(path))
+                cost = length + 0.05 * rank + 0.1 * step_rank
+                if gap >= params.clearance:
+                    feasible.append((cost, rank, path, heading, offset, gap, step))
+                if best is None or gap > best[0] + 1e-9:
+                    best = (gap, path, heading, offset, step)
     if feasible:
-        _, _, path, heading, offset, gap = min(feasible, key=lambda f: (f[0], f[1]))
+        _, _, path, heading, offset, gap, step = min(feasible, key=lambda f: (f[0], f[1]))
     else:
-        gap, path, heading, offset = best
-    plan = ViewPlan(heading_offset_deg=offset, clearance=gap)
+        gap, path, heading, offset, step = best
+    plan = ViewPlan(heading_offset_deg=offset, clearance=gap, stand_off_change=step)
     facing = yaw
     for a, b in itertools.pairwise(path):
         d = b - a
