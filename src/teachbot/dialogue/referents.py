@@ -57,10 +57,23 @@ def mentions_pronoun(command: Command) -> bool:
         if any(t in _AR_PRONOUNS for t in tokens):
             return True
         # A verb with an attached object pronoun: امسكها، أحضره، ضعها، إليها.
+        # ضعه: a two-letter imperative with its pronoun is three letters long.
         return any(
-            t.endswith(_AR_ATTACHED) and len(t) >= 4 and t not in ("الله",) for t in tokens[:2]
+            t.endswith(_AR_ATTACHED)
+            and (len(t) >= 4 or (i == 0 and len(t) == 3))
+            and t not in ("الله",)
+            for i, t in enumerate(tokens[:2])
         )
     return any(t in _EN_PRONOUNS for t in tokens)
+
+
+_PERSONAL = {"it", "it's", "its", "هو", "هي", "إنها", "إنه", "انها", "انه"}
+
+
+def personal_pronoun(command: Command) -> bool:
+    """True when the utterance says "it" / إنها (the thing talked about), not
+    "this" / هذه (which may point at whatever is shown)."""
+    return any(t in _PERSONAL for t in words_of(command.text))
 
 
 #: What an Arabic parser may leave of an attached pronoun (إليه -> يه).

@@ -20,6 +20,16 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "أماكنها. قل «إلغاء» في أي وقت.",
     },
     "nice_to_meet": {"en": "Nice to meet you, {name}.", "ar": "تشرفت بمعرفتك يا {name}."},
+    "hello_again": {"en": "Hello! What shall I do?", "ar": "أهلا! ماذا تريد أن أفعل؟"},
+    "welcome": {"en": "You are welcome.", "ar": "عفوا."},
+    "know_objects": {
+        "en": "I have learned {count}: {items}.",
+        "ar": "تعلمت {count}: {items}.",
+    },
+    "know_nothing_yet": {
+        "en": "I have not learned any object yet. Show me one and say 'this is a ...'.",
+        "ar": "لم أتعلم أي شيء بعد. أرني شيئا وقل «هذا ...».",
+    },
     "cancelled": {"en": "Okay, I stopped that.", "ar": "حسنا، توقفت عن ذلك."},
     "stopped": {"en": "Stopping.", "ar": "أتوقف الآن."},
     "nothing_to_cancel": {"en": "Okay.", "ar": "حسنا."},
@@ -193,12 +203,15 @@ TEMPLATES: dict[str, dict[str, str]] = {
     },
     # what colour / knowledge questions
     "colour_is": {"en": "{phrase} is {colour}.", "ar": "لون {phrase} {colour}."},
+    "colour_yes": {"en": "Yes, {phrase} is {colour}.", "ar": "نعم، لون {phrase} {colour}."},
+    "colour_no": {"en": "No, {phrase} is {colour}.", "ar": "لا، لون {phrase} {colour}."},
     "colour_usually": {"en": "{name} is usually {colour}.", "ar": "{name} عادة {colour}."},
     "colour_unknown": {
         "en": "I do not know what colour {name} is.",
         "ar": "لا أعرف لون {name}.",
     },
     "shape_is": {"en": "{phrase} is {shape}.", "ar": "شكل {phrase} {shape}."},
+    "shape_plain": {"en": "It is {shape}.", "ar": "شكل هذا الشيء {shape}."},
     "shape_unknown": {
         "en": "I cannot tell the shape of {name}.",
         "ar": "لا أستطيع أن أعرف شكل {name}.",

@@ -1333,7 +1333,16 @@ def _sequence_cut(tokens: list[Token]) -> int | None:
             return k
         if prev.word in _THEN and any(_command_verb(t) for t in first):
             return k
+        if any(_command_verb(t) for t in first) and _refers_back(tokens, k):
+            return k  # "pick up the box and put it in the tray": the second verb acts on "it"
     return None
+
+
+def _refers_back(tokens: list[Token], k: int) -> bool:
+    """Whether the command verb at ``k`` takes a pronoun object ("put it", وضعه)."""
+    if tokens[k].pronoun:
+        return True
+    return k + 1 < len(tokens) and tokens[k + 1].role == PRON
 
 
 _BUT = frozenset({"but", "rather", *(arabic.normalise(w) for w in ("بل", "لكن", "لكنه", "لكنها"))})

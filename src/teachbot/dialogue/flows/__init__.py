@@ -33,6 +33,7 @@ from teachbot.dialogue.flows import (
     learn,
     places,
     questions,
+    social,
     teach,
     word,
 )
@@ -79,6 +80,9 @@ def turn(ctx: Session, command: Command) -> str:
     from teachbot.dialogue.session import is_dont_know
 
     intent = command.intent
+    chat = social.small_talk(ctx, command)
+    if chat is not None:
+        return chat  # "thanks" / مرحبا is no answer to a pending question: it stays open
     if intent == Intent.CANCEL:
         was_idle = ctx.state == "idle"
         ctx.finish()
@@ -143,6 +147,8 @@ def route(ctx: Session, command: Command) -> str:
         if intent == Intent.TEACH and (obj.category or obj.function) and obj.type:
             return questions.start(ctx, command)
         return teach.start(ctx, command)
+    if intent == Intent.WHAT and social.asks_what_known(command):
+        return social.what_known(ctx)
     if intent == Intent.WHAT:
         about = questions.property_asked(command)
         if about is not None and not referents.has_description(obj):
@@ -159,6 +165,10 @@ def route(ctx: Session, command: Command) -> str:
         # "my name is Sara" / اسمي سارة: who teaches from now on (stored with words).
         ctx.speaker = name
         return ctx.say("nice_to_meet", name=name)
+    if intent == Intent.NO and ctx.referent is not None:
+        corrected = classify.correct_referent(ctx, command)
+        if corrected is not None:
+            return corrected  # "no, it is a cup" after the robot named it: relabel it
     if intent in (Intent.YES, Intent.NO, Intent.ANSWER):
         return ctx.say("no_question")
     return ctx.say("not_understood")

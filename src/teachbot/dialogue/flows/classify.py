@@ -140,6 +140,24 @@ def answer(ctx: Session, command: Command) -> str | None:
     return None
 
 
+def correct_referent(ctx: Session, command: Command) -> str | None:
+    """ "no, it is a cup" with no question pending: a correction of the object
+    under discussion (still in view), confirmed before it is learned; else None."""
+    from teachbot.dialogue.flows import teach
+
+    if ctx.referent is None:
+        return None
+    target = referents.visible(ctx.referent, ctx.visible())
+    if target is None:
+        return None
+    label = ctx.referent.type
+    correction = correction_name(ctx, command, label or "")
+    if correction is None:
+        return None
+    name, surface = correction
+    return teach.confirm(ctx, command, name, surface, target, replaces=label)
+
+
 def correction_name(ctx: Session, command: Command, label: str) -> tuple[str, str | None] | None:
     """The right name in a correction, as (concept, new surface word or None)."""
     from teachbot.dialogue.flows.learn import concept_id

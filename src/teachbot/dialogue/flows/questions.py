@@ -3,10 +3,11 @@ you know, what is an apple, and facts ("an apple is a fruit")."""
 
 from __future__ import annotations
 
+import re
 from typing import TYPE_CHECKING
 
 from teachbot.dialogue import replies
-from teachbot.dialogue.referents import resolve
+from teachbot.dialogue.referents import mentions_pronoun, resolve, visible
 from teachbot.types import Command, Intent
 
 if TYPE_CHECKING:
@@ -44,9 +45,15 @@ _PROPERTY_WORDS = {
 }
 
 
+#: "what is it for?" / "what's this for": "for" ends the question.
+_FOR_AT_END = re.compile(r"\bfor\s*[?.!]*\s*$")
+
+
 def property_asked(command: Command) -> str | None:
     """ "what is it used for?" -> "used_for"; "what shape is it?" -> "shape"."""
     text = command.text.casefold()
+    if _FOR_AT_END.search(text):
+        return "used_for"
     for key, words in _PROPERTY_WORDS.items():
         if any(w in text for w in words):
             return key
@@ -71,6 +78,10 @@ def property_of_referent(ctx: Session, command: Command, key: str) -> str:
     if key == "shape":
         if target.shape is None:
             return ctx.say("shape_unknown", noun, name=phrase)
+        if label is None:
+            # named by its shape only: "it is a triangle", not "the triangle is triangle"
+            shape = ctx.phrase(shape=target.shape) if ctx.language == "en" else None
+            return ctx.say("shape_plain", noun, shape=shape or ctx.concept_name(target.shape))
         return ctx.say("shape_is", noun, phrase=phrase, shape=ctx.concept_name(target.shape))
     uses = ctx.store.properties(label).get("used_for", []) if label else []
     if not uses:
@@ -229,6 +240,9 @@ def what_colour(ctx: Session, command: Command) -> str:
         if target.colour is None:
             return ctx.say("colour_unknown", name=phrase)
         return ctx.say("colour_is", phrase=phrase, colour=ctx.concept_name(target.colour))
+    asked = _colour_asked_of_referent(ctx, command)
+    if asked is not None:
+        return asked
     found, sure = ctx.view.matches(desc)
     phrase = ctx.desc_phrase(desc)
     if found and sure and found[0].colour:
@@ -246,3 +260,21 @@ def what_colour(ctx: Session, command: Command) -> str:
                 ctx, command, learn.Learning(name=desc.type, language=ctx.language, retry=command)
             )
     return ctx.say("colour_unknown", name=phrase)
+
+
+def _colour_asked_of_referent(ctx: Session, command: Command) -> str | None:
+    """ "is it red?" about the object under discussion: yes or no, with its colour
+    (never a switch to some other red object)."""
+    desc = command.object
+    if desc.colour is None or desc.type is not None or desc.shape is not None:
+        return None
+    if not mentions_pronoun(command):
+        return None
+    target = visible(ctx.referent, ctx.visible())
+    if target is None or target.colour is None:
+        return None
+    label = ctx.referent.type if ctx.referent is not None else None
+    phrase = ctx.phrase(type=label, shape=None if label else target.shape, definite=True)
+    colour = property_name(ctx, "colour", target.colour, label or target.shape or "thing")
+    key = "colour_yes" if target.colour == desc.colour else "colour_no"
+    return ctx.say(key, phrase=phrase, colour=colour)

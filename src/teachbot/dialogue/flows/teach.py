@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from teachbot.dialogue import referents
+from teachbot.knowledge.store.errors import KnowledgeStoreError
 from teachbot.types import Command, Intent, ObjectDescription
 
 if TYPE_CHECKING:
@@ -156,6 +157,13 @@ def confirm(
 ) -> str:
     """Ask "Did you say this is <name>?" about ``target`` (default: the referent
     if the utterance points back at it, else the object in focus that fits)."""
+    desc = command.object
+    if target is None and desc.colour is None and desc.shape is None:
+        if referents.personal_pronoun(command):
+            # "it is my toy": the object under discussion, not whatever is in focus
+            target = referents.visible(ctx.referent, ctx.visible())
+            if target is not None and ctx.referent is not None and ctx.referent.type != name:
+                replaces = replaces or ctx.referent.type
     if target is None:
         target = referents.resolve(command, ctx.referent, ctx.visible()) or ctx.view.in_focus(
             command.object
@@ -202,6 +210,7 @@ def _learn_confirmed(ctx: Session, pending: TeachConfirm) -> str:
         unlearn = getattr(ctx.appearance, "unlearn", None)
         if unlearn is not None:
             unlearn(target, pending.replaces)
+        _relabel_remembered(ctx, pending.replaces, name, target)
     learn_instance(ctx, name, target)
     ctx.finish()
     reply = ctx.say("learned_object", noun, phrase=phrase)
@@ -218,6 +227,20 @@ def _learn_confirmed(ctx: Session, pending: TeachConfirm) -> str:
         learning.asked.update({"type", "colour", "shape"})
         reply += " " + learn.next_question(ctx, learning)
     return reply
+
+
+def _relabel_remembered(ctx: Session, wrong: str, name: str, target: SeenObject) -> None:
+    """A corrected object is one object: its memory record under the wrong label
+    takes the right one (keeping its place), instead of a second record beside it."""
+    rename = getattr(ctx.store, "rename_object", None)
+    if rename is None:
+        return  # a memory without renames (a test fake): the new record is added
+    for rec in ctx.store.objects(type=wrong, colour=target.colour, shape=target.shape):
+        try:
+            rename(rec.id, name, speaker=ctx.speaker)
+        except KnowledgeStoreError:
+            # the right one is remembered already: the wrong record is the duplicate
+            ctx.store.forget_object(rec.id, speaker=ctx.speaker)  # type: ignore[attr-defined]
 
 
 def learn_instance(ctx: Session, name: str, target: SeenObject) -> None:
