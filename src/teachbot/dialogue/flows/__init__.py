@@ -128,6 +128,10 @@ def route(ctx: Session, command: Command) -> str:
         command = replace(command, unknown_words=[], object=replace(command.object, word=None))
     intent = command.intent
     obj = command.object
+    if intent == Intent.WHAT and not referents.has_description(obj):
+        about = questions.property_asked(command)
+        if about is not None:
+            return questions.property_of_referent(ctx, command, about)  # ما فائدتها؟
     needs_object = intent in (*act.OBJECT_VERBS, Intent.WHERE, Intent.WHAT_COLOUR)
     if needs_object and act.names_an_unknown_object(ctx, command):
         return act.unknown_object(ctx, command)  # "bring me the phone": learn what a phone is

@@ -1,0 +1,137 @@
+"""Sessions a new user had with ``teachbot chat --scene demo`` (brief S2-I), each
+written out whole as it went wrong before its fix.
+
+The demo scene: a red circle on the left (o1), a blue square in the middle
+(o2), a yellow triangle on the right (o3), with an imagined arm. Every test
+checks the replies against the actions taken and, where something is
+learned, the memory afterwards.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from teachbot.agent.controller import Controller
+from teachbot.language import parse
+
+
+@pytest.fixture
+def bot(tmp_path):
+    controller = Controller.open(f"sqlite:///{tmp_path}/memory.db", scene="demo")
+    yield controller
+    controller.close()
+
+
+def talk(bot, *lines):
+    return [bot.respond(line) for line in lines]
+
+
+def remembered(bot):
+    return sorted((o.type, o.colour, o.shape) for o in bot.store.objects())
+
+
+def test_greeting_and_thanks_get_a_reply_and_leave_a_question_open(bot):
+    turns = talk(bot, "hello", "what is this?", "thanks", "ball")
+    assert turns[0].reply.startswith("Hello")
+    assert "did not understand" not in turns[0].reply
+    assert turns[1].state == "learn_type"
+    assert turns[2].reply == "You are welcome." and turns[2].state == "learn_type"
+    # "thanks" was not taken as the object's name; the answer after it was
+    assert remembered(bot) == [("ball", "blue", "square")]
+    turns = talk(bot, "مرحبا", "شكرا")
+    assert "لم أسأل" not in turns[0].reply and turns[0].reply.startswith("أهلا")
+    assert turns[1].reply == "عفوا."
+
+
+@pytest.mark.parametrize(
+    ("script", "expected"),
+    [
+        (("this is a red ball", "yes", "what is it for?"), "for playing"),
+        (("هذه كرة حمراء", "نعم", "ما فائدتها؟"), "للعب"),
+    ],
+)
+def test_what_is_it_for_asks_the_use_of_the_referent(bot, script, expected):
+    turns = talk(bot, *script)
+    assert turns[-1].state == "idle", turns[-1].reply  # not "what is this?" again
+    assert expected in turns[-1].reply
+    assert turns[-1].referent["id"] == "o1"
+
+
+def test_what_do_you_know_lists_what_was_learned_in_both_languages(bot):
+    turns = talk(bot, "what do you know?")
+    assert "not learned any object" in turns[0].reply and turns[0].state == "idle"
+    turns = talk(
+        bot, "this is a red ball", "yes", "this is my blue box", "yes", "what do you know?"
+    )
+    assert turns[-1].state == "idle"
+    assert "red ball" in turns[-1].reply and "blue box" in turns[-1].reply
+    assert "two objects" in turns[-1].reply
+    assert talk(bot, "ماذا تعرف؟")[0].reply.startswith("تعلمت شيئين")
+
+
+@pytest.mark.parametrize(
+    ("script", "yes"),
+    [
+        (("this is a red ball", "yes", "no, it is a cup"), "yes"),
+        (("هذه كرة حمراء", "نعم", "لا، إنها كوب"), "نعم"),
+    ],
+)
+def test_a_correction_with_no_question_pending_relabels_the_one_object(bot, script, yes):
+    turns = talk(bot, *script)
+    assert turns[-1].state == "teach_confirm", turns[-1].reply  # not "I did not ask anything"
+    assert turns[-1].referent["id"] == "o1"
+    talk(bot, yes)
+    # one object, now a cup: not a ball and a cup side by side
+    assert remembered(bot) == [("cup", "red", "circle")]
+    turns = talk(bot, "what is this?" if yes == "yes" else "ما هذا؟")
+    assert turns[0].referent["id"] == "o1"
+    assert ("cup" if yes == "yes" else "كوب") in turns[0].reply
+
+
+def test_is_it_red_answers_about_the_referent_and_keeps_it(bot):
+    turns = talk(bot, "find the yellow triangle", "is it red?", "is it yellow?")
+    assert turns[0].referent["id"] == "o3"
+    assert turns[1].reply.startswith("No") and "yellow" in turns[1].reply
+    assert turns[1].referent["id"] == "o3"  # not a switch to the red circle
+    assert turns[2].reply.startswith("Yes")
+
+
+def test_what_shape_of_an_untaught_object_is_not_a_tautology(bot):
+    turns = talk(bot, "find the yellow triangle", "what shape is it?", "ما شكله؟")
+    assert turns[1].reply == "It is a triangle."
+    assert "مثلث" in turns[2].reply and "المثلث مثلث" not in turns[2].reply
+
+
+def test_it_is_my_toy_names_the_object_under_discussion(bot):
+    turns = talk(bot, "find the yellow triangle", "it is my toy", "yes")
+    assert turns[1].state == "teach_confirm"
+    assert turns[1].referent["id"] == "o3", turns[1].reply  # not the blue square in focus
+    assert "yellow" in turns[1].reply
+    assert remembered(bot) == [("toy", "yellow", "triangle")]
+
+
+@pytest.mark.parametrize(
+    "line", ["pick up the blue square and put it in the tray", "أحضر المربع الأزرق وضعه في الصينية"]
+)
+def test_take_it_and_put_it_somewhere_does_both_steps(bot, line):
+    turns = talk(bot, line)
+    actions = bot.dialogue.motion.actions
+    assert actions[-1][0] == "put" and "tray" in actions[-1]
+    assert turns[0].action["name"] == "put" and turns[0].action["ok"]
+    assert turns[0].action["imagined"]
+    assert ("tray" in turns[0].reply) or ("الصينية" in turns[0].reply)
+
+
+def test_arabic_short_imperative_with_pronoun_puts_the_referent(bot):
+    turns = talk(bot, "ابحث عن المثلث الأصفر", "ضعه في الصينية")
+    assert turns[1].action["name"] == "put" and turns[1].action["ok"], turns[1].reply
+    assert turns[1].referent["id"] == "o3"
+    assert "لا أمسك" not in turns[1].reply
+
+
+def test_parser_splits_and_then_a_pronoun_verb():
+    steps = parse("take the cup and put it in the sink").steps()
+    assert [s.intent.value for s in steps] == ["grip", "put"]
+    assert steps[1].target_place == "sink"
+    # a list of objects is not a sequence
+    assert len(parse("bring the ball and the cup").steps()) == 1
