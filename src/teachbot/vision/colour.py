@@ -138,6 +138,8 @@ def _hue_lut() -> np.ndarray:
 
 
 _HUE_LUT = _hue_lut()
+#: Full-range 8-bit hue -> chromatic colour code (read-only use outside this module).
+HUE_LUT = _HUE_LUT
 _S_CHROMA = int(np.ceil(S_MIN_CHROMATIC * 255))
 _V_CHROMA = int(np.ceil(V_MIN_CHROMATIC * 255))
 _V_BLACK = int(np.floor(V_MAX_BLACK * 255))

@@ -43,22 +43,9 @@ import cv2
 import numpy as np
 
 from teachbot.types import Region
-from teachbot.vision.colour import CHROMATIC_HUES, CHROMATIC_NAMES, colour_code, rgb_to_hsv_u8
+from teachbot.vision.colour import CHROMATIC_NAMES, HUE_LUT, colour_code, rgb_to_hsv_u8
 from teachbot.vision.image import as_rgb
 from teachbot.vision.segment import regions_from_mask, shifted
-
-
-def _hue_lut() -> np.ndarray:
-    """Full-range 8-bit hue -> colour code (the table of :mod:`teachbot.vision.colour`)."""
-    lut = np.zeros(256, dtype=np.uint8)
-    centres = (np.arange(256) + 0.5) / 256.0
-    for name, (lo, hi) in CHROMATIC_HUES.items():
-        inside = (centres > lo) | (centres <= hi) if lo > hi else (centres > lo) & (centres <= hi)
-        lut[inside] = colour_code(name)
-    return lut
-
-
-HUE_LUT = _hue_lut()
 
 
 @dataclass(frozen=True)

@@ -25,6 +25,7 @@ import numpy as np
 from teachbot.types import Region, RoiPic
 from teachbot.vision.colour import (
     COLOUR_NAMES,
+    HUE_LUT,
     V_MAX_BLACK,
     chromatic_mask_u8,
     colour_labels_u8,
@@ -66,17 +67,41 @@ def foreground_mask(hsv_u8: np.ndarray, colour: str | None = None) -> np.ndarray
     return colour_mask_u8(hsv_u8, colour)
 
 
-def _vote(labels: np.ndarray, mask_u8: np.ndarray) -> tuple[str, float]:
-    """:func:`~teachbot.vision.colour.vote_colour` of the pixels under a 0/255 mask,
-    counted by one histogram call instead of boolean indexing (same rule, same result)."""
+def chromatic_codes_u8(hsv_u8: np.ndarray, chroma: np.ndarray | None = None) -> np.ndarray:
+    """The chromatic colour code of each pixel, 0 where it is not chromatic.
+
+    :func:`colour_labels_u8` without its white and black steps: those only
+    matter for a region less than a third chromatic, which :func:`_vote` then
+    labels in full. ``chroma`` is :func:`chromatic_mask_u8` of the frame when the
+    caller has it.
+    """
+    if chroma is None:
+        chroma = chromatic_mask_u8(hsv_u8)
+    # codes are < 16, so AND with the 0/255 chroma mask keeps or clears them
+    return cv2.bitwise_and(cv2.LUT(hsv_u8[..., 0], HUE_LUT), chroma)
+
+
+def _vote(codes: np.ndarray, mask_u8: np.ndarray, hsv_u8: np.ndarray) -> tuple[str, float]:
+    """:func:`~teachbot.vision.colour.vote_colour` of the pixels under a mask (0 / non-0).
+
+    ``codes`` are :func:`chromatic_codes_u8` (or full labels) of the crop; counted by
+    one histogram call. With a third of the pixels chromatic only chromatic
+    colours compete (vote_colour's rule) and these counts decide; otherwise the
+    crop is labelled in full (white, black, grey) from ``hsv_u8``. Same result as
+    vote_colour on the full labels.
+    """
     n = len(COLOUR_NAMES)
-    counts = cv2.calcHist([labels], [0], mask_u8, [n], [0, n]).ravel().astype(np.int64)
+    counts = cv2.calcHist([codes], [0], mask_u8, [n], [0, n]).ravel().astype(np.int64)
     total = int(counts.sum())
     if total == 0:
         return "unknown", 0.0
     chroma = counts[3:]
-    # vote_colour's chromatic_first rule: with a third chromatic, only chromatic colours compete
-    best = 3 + int(np.argmax(chroma)) if chroma.sum() * 3 >= total else int(np.argmax(counts))
+    if chroma.sum() * 3 < total:
+        full = colour_labels_u8(hsv_u8)
+        counts = cv2.calcHist([full], [0], mask_u8, [n], [0, n]).ravel().astype(np.int64)
+        best = int(np.argmax(counts))
+    else:
+        best = 3 + int(np.argmax(chroma))
     return COLOUR_NAMES[best], float(counts[best]) / total
 
 
@@ -96,8 +121,9 @@ def regions_from_mask(
     rgb : the frame the mask came from (for the RoiPic crop)
     hsv_u8 : the frame in full-range HSV (for the colour vote, labelled per crop only)
     min_area : regions with a smaller filled area (pixels) are dropped
-    labels : the frame's colour codes (:func:`colour_labels_u8` of ``hsv_u8``), when
-        the caller has them already; each region's crop is labelled otherwise
+    labels : the frame's chromatic colour codes (:func:`chromatic_codes_u8` of
+        ``hsv_u8``), when the caller has them already; each region's crop is
+        coded otherwise
     """
     contours, hierarchy = cv2.findContours(mask, cv2.RETR_TREE, cv2.CHAIN_APPROX_SIMPLE)
     if hierarchy is None or len(contours) == 0:
@@ -137,9 +163,10 @@ def regions_from_mask(
         if area < min_area:
             continue
         boolean = crop_mask > 0
-        crop_labels = (colour_labels_u8(hsv_u8[y : y + h, x : x + w]) if labels is None
-                       else labels[y : y + h, x : x + w])
-        colour, confidence = _vote(crop_labels, crop_mask)
+        crop_hsv = hsv_u8[y : y + h, x : x + w]
+        crop_codes = (chromatic_codes_u8(crop_hsv) if labels is None
+                      else labels[y : y + h, x : x + w])
+        colour, confidence = _vote(crop_codes, crop_mask, crop_hsv)
         centroid = (x + m["m10"] / area, y + m["m01"] / area)
         regions.append(
             Region(
@@ -196,7 +223,7 @@ def split_by_colour(
     traced on its own. Returns ``[region]`` when nothing splits off.
     """
     x, y, w, h = region.bbox
-    crop = (colour_labels_u8(hsv_u8[y : y + h, x : x + w]) if labels is None
+    crop = (chromatic_codes_u8(hsv_u8[y : y + h, x : x + w]) if labels is None
             else labels[y : y + h, x : x + w])
     n = len(COLOUR_NAMES)
     mask_u8 = region.roi.mask.view(np.uint8)  # 0/1: a mask for calcHist and bitwise_and
@@ -303,10 +330,11 @@ def extract_regions(
         raise ValueError(f"min_area_fraction must be in [0, 1), got {min_area_fraction}")
     rgb = as_rgb(image, order=order)
     hsv = rgb_to_hsv_u8(rgb)
-    mask = clean_mask(foreground_mask(hsv, colour), ksize=morph_ksize)
+    raw = foreground_mask(hsv, colour)
+    mask = clean_mask(raw, ksize=morph_ksize)
     min_area = max(1.0, min_area_fraction * rgb.shape[0] * rgb.shape[1])
-    # one labelling of the frame serves every region's vote and split
-    labels = colour_labels_u8(hsv)
+    # one coding of the frame serves every region's vote and split
+    labels = chromatic_codes_u8(hsv, raw if colour is None else None)
     regions = regions_from_mask(mask, rgb, hsv, min_area=min_area, labels=labels)
     if colour is None and split_below > 0:
         split: list[Region] = []
