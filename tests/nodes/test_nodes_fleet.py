@@ -216,7 +216,8 @@ def test_a_stop_reaches_a_node_busy_with_a_skill(node_settings):
     from teachbot.agent.cancel import CancelToken, active
     from teachbot.nodes.sim import SimBody
 
-    body = types.SimpleNamespace(token=CancelToken())
+    body = types.SimpleNamespace(token=CancelToken(), _lock=threading.Lock(), _turn=None,
+                                 _stopped_turn=None, _stop_reason="stop")
 
     def skill() -> str:  # stands in for a skill: polls its active token each tick
         for _ in range(100):
@@ -230,20 +231,33 @@ def test_a_stop_reaches_a_node_busy_with_a_skill(node_settings):
     stop = threading.Event()
     threading.Thread(target=node.serve, args=({"skill": SimBody.cancellable(body, skill)}, stop),
                      daemon=True).start()
-    node.serve_urgent({"cancel": lambda reason: SimBody.cancel(body, reason)})
+    node.serve_urgent({"cancel": lambda reason, turn=None: SimBody.cancel(body, reason, turn)})
     caller = Bus(node_settings)
     try:
         assert not caller.wait_for(["motion"], timeout=10)
         result: list[str] = []
         running = threading.Thread(target=lambda: result.append(
-            caller.call("motion", "skill", timeout=10)))
+            caller.call("motion", "skill", _turn=3, timeout=10)))
         start = time.monotonic()
         running.start()
         time.sleep(0.5)
-        assert caller.call("motion", "cancel", "web stop", urgent=True) is True
+        assert caller.call("motion", "cancel", "web stop", turn=3, urgent=True) is True
         running.join(timeout=10)
         assert result == ["cancelled: web stop"]
         assert time.monotonic() - start < 2.5  # not the 5 s the skill would take
+        # a stop that came before its turn's skill started still stops it ...
+        assert caller.call("motion", "skill", _turn=3, timeout=10) == "cancelled: web stop"
+        caller.call("motion", "cancel", "early", turn=5, urgent=True)
+        assert caller.call("motion", "skill", _turn=5, timeout=10) == "cancelled: early"
+        # ... but not the next turn's
+        start = time.monotonic()
+        running = threading.Thread(target=lambda: result.append(
+            caller.call("motion", "skill", _turn=4, timeout=10)))
+        running.start()
+        time.sleep(0.3)
+        caller.call("motion", "cancel", "late", turn=3, urgent=True)
+        running.join(timeout=10)
+        assert result[-1] == "finished" and time.monotonic() - start > 4.0
     finally:
         stop.set()
         caller.close()

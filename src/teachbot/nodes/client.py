@@ -95,10 +95,11 @@ class RemoteController:
         return str(self.bus.call("dialogue", "state"))
 
     def cancel(self, reason: str = "stop") -> bool:
-        """Stop the skill the motion node runs now (its urgent channel: answered at
-        once, beside the running request); False when the motion node is silent."""
+        """Stop the skill of the turn running now (the dialogue node's urgent channel:
+        answered at once, beside the running turn), as ``Controller.cancel``; False
+        when no turn runs or the node is silent."""
         try:
-            return bool(self.bus.call("motion", "cancel", reason, urgent=True))
+            return bool(self.bus.call("dialogue", "cancel", reason, urgent=True))
         except NodeUnavailable:
             return False
 

@@ -10,6 +10,7 @@ within the timeout makes the turn roll back and the reply say which part
 from __future__ import annotations
 
 import dataclasses
+import logging
 import threading
 from typing import Any
 
@@ -25,6 +26,8 @@ from teachbot.nodes.proxies import (
     RemoteUnlearning,
     Silence,
 )
+
+log = logging.getLogger(__name__)
 
 #: How each part is named in the reply when it does not answer.
 PART_NAMES = {
@@ -53,6 +56,9 @@ class DialogueNode:
 
         self.bus = bus
         self.silence = Silence()
+        #: The turn running now (0: none yet); a stop names it to the motion node.
+        self.turn = 0
+        self.running = False
         settings = bus.settings
         needed = ["knowledge", "learning"]  # the controller reads them as it starts
         if options.scene == "sim":  # the simulator is built before the first turn can look
@@ -68,14 +74,20 @@ class DialogueNode:
         self.controller = Controller(
             self.memory,  # type: ignore[arg-type]
             RemotePerception(bus, self.silence),
-            motion=RemoteMotion(bus, self.silence, timeout=settings.motion_timeout_s),
+            motion=RemoteMotion(bus, self.silence, timeout=settings.motion_timeout_s,
+                                turn=lambda: self.turn),
             appearance=appearance,
             language=options.language, speaker=options.speaker, timeout_s=options.timeout_s)
         self.events = bus.publisher("events", "turn")
 
     def respond(self, text: str) -> dict[str, Any]:
         self.silence.parts.clear()
-        turn = self.controller.respond(text)
+        self.turn += 1
+        self.running = True
+        try:
+            turn = self.controller.respond(text)
+        finally:
+            self.running = False
         if self.silence.parts:
             turn = dataclasses.replace(
                 turn, reply=not_answering(list(self.silence.parts), turn.language))
@@ -108,9 +120,29 @@ class DialogueNode:
     def state(self) -> str:
         return self.controller.state
 
+    def cancel(self, reason: str = "stop") -> bool:
+        """Stop this turn's skill (the urgent channel: any thread, at once): the motion
+        node stops it, or stops it as it starts. False when no turn is running."""
+        if not self.running:
+            return False
+        turn = self.turn
+
+        def forward() -> None:  # not on Zenoh's callback thread: a get there could block it
+            try:
+                self.bus.call("motion", "cancel", reason, turn=turn, urgent=True)
+            except Exception:  # the motion node is gone: nothing runs there to stop
+                log.warning("the stop of turn %s did not reach the motion node", turn)
+
+        threading.Thread(target=forward, daemon=True).start()
+        return True
+
 
 def start(bus: Bus, options: NodeOptions, app: Settings, stop: threading.Event) -> DialogueNode:
     return DialogueNode(bus, options)
+
+
+def urgent_handlers(node: DialogueNode) -> dict:
+    return {"cancel": node.cancel}
 
 
 def handlers(node: DialogueNode) -> dict:

@@ -45,10 +45,20 @@ def handlers(motion: Any) -> dict:
                      truth=motion.truth, status=motion.status, wheels=motion.wheels,
                      advance=motion.advance, arm=motion.arm, gripper=motion.gripper)
         return table
-    table = {name: getattr(motion, name) for name in ACTIONS if hasattr(motion, name)}
+    table = {name: _ignoring_turn(getattr(motion, name)) for name in ACTIONS
+             if hasattr(motion, name)}
     table["truth"] = lambda: None  # ground truth exists in the simulator only
     table["status"] = lambda: {"held": getattr(motion, "holding", None), "imagined": True}
     return table
+
+
+def _ignoring_turn(action: Any) -> Any:
+    """An action that takes (and ignores) the dialogue's ``_turn``: nothing to stop here."""
+
+    def run(*args: Any, _turn: int | None = None, **kwargs: Any) -> Any:
+        return action(*args, **kwargs)
+
+    return run
 
 
 def urgent_handlers(motion: Any) -> dict:
@@ -58,4 +68,5 @@ def urgent_handlers(motion: Any) -> dict:
 
     if isinstance(motion, SimBody):
         return {"cancel": motion.cancel}
-    return {"cancel": lambda reason="stop": False}  # nothing here runs long enough to stop
+    # nothing here runs long enough to stop
+    return {"cancel": lambda reason="stop", turn=None: False}

@@ -81,9 +81,23 @@ class RemotePerception(_Remote):
 
 
 class RemoteMotion(_Remote):
-    """A :class:`~teachbot.dialogue.ports.MotionPort` on the motion node."""
+    """A :class:`~teachbot.dialogue.ports.MotionPort` on the motion node.
+
+    Every action names the dialogue's turn (``turn()``), so a stop for this turn
+    reaches the skill even when it came before the skill started.
+    """
 
     node = "motion"
+
+    def __init__(self, bus: Bus, silence: Silence, timeout: float | None = None,
+                 turn: Any = None) -> None:
+        super().__init__(bus, silence, timeout)
+        self.turn = turn
+
+    def _call(self, method: str, *args: Any, **kwargs: Any) -> Any:
+        if self.turn is not None:
+            kwargs["_turn"] = self.turn()
+        return super()._call(method, *args, **kwargs)
 
     def point_at(self, obj: SeenObject) -> ActionResult:
         return self._call("point_at", obj)

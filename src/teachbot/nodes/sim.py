@@ -26,6 +26,7 @@ the database, as in one process; only the views come from the motion node
 
 from __future__ import annotations
 
+import threading
 from typing import Any
 
 import numpy as np
@@ -127,25 +128,44 @@ class SimBody:
         #: Cancelled by ``motion/urgent/cancel`` (another thread): the skill stops at
         #: its next control tick, as ``Controller.cancel`` in one process.
         self.token = CancelToken()
+        self._lock = threading.Lock()
+        self._turn: int | None = None
+        self._stopped_turn: int | None = None
+        self._stop_reason = "stop"
         self._frames: dict[tuple[str, bool], Frame] = {}
         self._seq = 0
         self.rendered = 0
         self._truth_since = self.world.truth.object_positions()
 
     def cancellable(self, action: Any) -> Any:
-        """``action`` run under this body's cancel token (cleared as it starts)."""
+        """``action`` run under this body's cancel token.
+
+        The dialogue node names its turn (``_turn``): a stop for that turn that
+        came before the action started (the dialogue was still looking) cancels
+        it from the start, as ``Controller.cancel`` does in one process; a stop
+        for an older turn does not.
+        """
         from teachbot.agent.cancel import watching
 
-        def run(*args: Any, **kwargs: Any) -> Any:
-            self.token.clear()
+        def run(*args: Any, _turn: int | None = None, **kwargs: Any) -> Any:
+            with self._lock:
+                self._turn = _turn
+                if _turn is not None and self._stopped_turn == _turn:
+                    self.token.cancel(self._stop_reason)  # stopped before it started
+                else:
+                    self.token.clear()
             with watching(self.token):
                 return action(*args, **kwargs)
 
         return run
 
-    def cancel(self, reason: str = "stop") -> bool:
-        """Stop the running skill (any thread; returns at once)."""
-        self.token.cancel(str(reason))
+    def cancel(self, reason: str = "stop", turn: int | None = None) -> bool:
+        """Stop the running skill of ``turn`` (any turn when None), and any later skill
+        of that turn (any thread; returns at once)."""
+        with self._lock:
+            self._stopped_turn, self._stop_reason = turn, str(reason)
+            if turn is None or turn == self._turn:
+                self.token.cancel(str(reason))
         return True
 
     def frame(self, camera: str = "scene", since: float | None = None,

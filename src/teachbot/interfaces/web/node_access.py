@@ -11,8 +11,9 @@ In the imagined scene (``--scene demo``) the base and arm move an
 :class:`~teachbot.agent.views.ImaginedBody` kept here, from which the view is
 drawn, as in one process.
 
-A stop while a skill runs goes to the motion node's urgent channel
-(``motion/urgent/cancel``), answered beside the running request. Not over
+A stop while a skill runs goes to the dialogue node's urgent channel
+(``dialogue/urgent/cancel``, answered beside the running turn), which names the
+turn to the motion node's (``motion/urgent/cancel``). Not over
 nodes: the teacher's panel (its Q-learning session runs on the robot in one
 process).
 """
@@ -116,7 +117,7 @@ class NodeAccess:
 
     def cancel(self) -> None:
         """From any thread: no further tick moves the base, and a skill running on the
-        motion node stops at its next control tick (its urgent channel)."""
+        motion node stops at its next control tick (the urgent channels)."""
         self.motion = None
         self.remote.cancel("stop")
 
