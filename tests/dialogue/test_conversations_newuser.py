@@ -135,3 +135,11 @@ def test_parser_splits_and_then_a_pronoun_verb():
     assert steps[1].target_place == "sink"
     # a list of objects is not a sequence
     assert len(parse("bring the ball and the cup").steps()) == 1
+
+
+def test_a_plural_request_is_phrased_as_the_one_object_there(bot):
+    turns = talk(bot, "bring me 3 red balls", "what colour is it?")
+    assert turns[0].action["name"] == "fetch" and turns[0].action["target"] == "o1"
+    assert "balls" not in turns[0].reply  # only one is there: it never claims more
+    assert turns[0].referent["description"] == "a red ball"
+    assert "balls" not in turns[1].reply

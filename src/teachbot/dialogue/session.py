@@ -33,6 +33,7 @@ from teachbot.dialogue.ports import (
 from teachbot.dialogue.referents import Referent, words_of
 from teachbot.dialogue.seeing import View
 from teachbot.knowledge.store.errors import ReadOnlyMemoryError
+from teachbot.language import english
 from teachbot.types import ActionResult, Command, Intent, ObjectDescription
 
 __all__ = ["MAX_UTTERANCE_CHARS", "WAITING_STATES", "Session", "Turn"]
@@ -445,6 +446,7 @@ class Session:
     ) -> str:
         if word is None and type is not None and self.language == "en":
             word = self.user_words.get(type)
+        word = self._singular(word, type)
         return self.phrasing.noun_phrase(
             type=type, colour=colour, shape=shape, word=word, definite=definite, article=article
         )
@@ -460,8 +462,17 @@ class Session:
     def concept_name(self, concept: str) -> str:
         return self.name_of(concept, self.language) or concept.replace("_", " ")
 
+    def _singular(self, word: str | None, concept: str | None) -> str | None:
+        """ "balls" for a ball -> "ball": one object is phrased in the singular
+        ("a red ball", not "a red balls"); other own words stay as they are."""
+        if not word or concept is None or self.language != "en":
+            return word
+        names = {concept, self.name_of(concept, "en")}
+        return next((c for c in english.inflection_candidates(word) if c in names), word)
+
     def remember_word(self, concept: str, word: str | None) -> None:
         """Keep the user's own noun for ``concept`` ("my mug") for later replies."""
+        word = self._singular(word, concept)
         if word and self.language == "en" and word != self.name_of(concept, "en"):
             self.user_words[concept] = word
 
