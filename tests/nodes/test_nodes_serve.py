@@ -3,7 +3,10 @@
 
 from __future__ import annotations
 
+import json
 import socket
+import subprocess
+import sys
 import threading
 import time
 
@@ -12,9 +15,10 @@ import httpx
 import numpy as np
 import pytest
 
+from teachbot.knowledge.store import KnowledgeStore
 from teachbot.nodes.base import NodeOptions
 from teachbot.nodes.client import RemoteController
-from teachbot.nodes.launch import Fleet
+from teachbot.nodes.launch import Fleet, settings_env
 
 pytestmark = pytest.mark.timeout(180)
 TOKEN = "node-token-0123456789abcdef"
@@ -80,9 +84,25 @@ def test_serve_nodes_answers_the_web_api_from_the_nodes(tmp_path, node_settings)
             assert missing.status_code == 404 and "999" in missing.json()["error"]
             teach = web.get("/api/teach")
             assert teach.status_code == 400 and "--nodes" in teach.json()["error"]
+        # chat --nodes --export: the knowledge node's memory, never a local default one
+        exported = tmp_path / "export.json"
+        env = settings_env(node_settings)
+        out = subprocess.run([sys.executable, "-m", "teachbot.interfaces.cli", "chat", "--nodes",
+                              "--export", str(exported)], env=env, capture_output=True,
+                             text=True, timeout=120, check=False)
+        assert out.returncode == 0 and "knowledge node" in out.stderr, out.stderr
+        refused = subprocess.run([sys.executable, "-m", "teachbot.interfaces.cli", "chat",
+                                  "--nodes", "--import", str(exported)], env=env,
+                                 capture_output=True, text=True, timeout=120, check=False)
+        assert refused.returncode == 2 and "--import and --salvage" in refused.stderr
     finally:
         if server is not None:
             server.should_exit = True
             thread.join(timeout=20)
         codes = fleet.stop()
     assert all(c == 0 for c in codes.values()), codes
+    with KnowledgeStore(f"sqlite:///{db}") as store:
+        local = json.loads(store.export_json())
+    remote = json.loads(exported.read_text(encoding="utf-8"))
+    assert {k: v for k, v in remote.items() if k != "exported_at"} == \
+        {k: v for k, v in local.items() if k != "exported_at"}

@@ -34,6 +34,30 @@ class RemoteTurn:
             raise AttributeError(name) from None
 
 
+def export_node_memory(settings: NodesSettings, path: str | None = None, *,
+                       wait_s: float = 30.0) -> str:
+    """The knowledge node's memory as JSON (``chat --nodes --export``), written
+    atomically to ``path`` when given.
+
+    Raises
+    ------
+    ValueError
+        When no knowledge node of the robot answers within ``wait_s``.
+    """
+    from pathlib import Path
+
+    from teachbot.io_atomic import atomic_write
+
+    with Bus(settings) as bus:
+        if bus.wait_for(["knowledge"], timeout=wait_s):
+            raise ValueError(f"no knowledge node of robot {settings.robot!r} answered within "
+                             f"{wait_s:g} s (is 'teachbot up' running?)")
+        text = str(bus.call("knowledge", "export_json", timeout=settings.turn_timeout_s))
+    if path is not None:
+        atomic_write(Path(path), text)
+    return text
+
+
 def open_remote(environ: Mapping[str, str] | None = None, *, nodes_config: str | None = None,
                 wait_s: float = 30.0, **overrides: Any) -> RemoteController:
     """A :class:`RemoteController` on the robot named by the nodes settings

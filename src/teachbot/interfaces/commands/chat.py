@@ -138,6 +138,8 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     if args.json and not (args.script or args.listen):
         print("teachbot chat: --json needs --script FILE or --listen WAV", file=sys.stderr)
         return 2
+    if args.nodes and (args.salvage or args.export or args.import_):
+        return _node_memory(args)
     if args.salvage:
         return _salvage(args, settings)
     if args.export or args.import_:
@@ -187,6 +189,33 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         if speaker is not None:
             speaker.close()
             _report_speech(speaker, args)
+
+
+def _node_memory(args: argparse.Namespace) -> int:
+    """--export with --nodes: the knowledge node's memory, not a local one."""
+    import os
+
+    from teachbot.nodes.client import export_node_memory
+    from teachbot.nodes.config import load_nodes_settings
+    from teachbot.nodes.options import nodes_config_file
+
+    if args.salvage or args.import_:
+        print("teachbot chat: --import and --salvage work on a --db in this process; with "
+              "--nodes, stop the robot and run them where the knowledge node's database is",
+              file=sys.stderr)
+        return 2
+    try:
+        nodes = load_nodes_settings(nodes_config_file(args), environ=os.environ)
+        text = export_node_memory(nodes, None if args.export == "-" else args.export)
+    except (OSError, ValueError) as exc:
+        print(f"teachbot chat: {exc}", file=sys.stderr)
+        return 2
+    if args.export == "-":
+        print(text)
+    else:
+        print(f"wrote {args.export} (the memory of robot {nodes.robot!r}'s knowledge node)",
+              file=sys.stderr)
+    return 0
 
 
 def _say_node_memory(controller) -> None:
