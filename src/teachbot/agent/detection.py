@@ -21,6 +21,7 @@ from teachbot.vision.draw import annotate
 from teachbot.vision.enhance import median_denoise
 from teachbot.vision.image import read_image_scaled
 from teachbot.vision.segment import extract_regions
+from teachbot.vision.segment_shapes import ShapeCache
 
 __all__ = [
     "COLOUR_NAMES",
@@ -30,6 +31,7 @@ __all__ = [
     "VIDEO_SUFFIXES",
     "DetectParams",
     "Frame",
+    "ShapeCache",
     "detect_regions",
     "expand_inputs",
     "iter_numbered_frames",
@@ -143,8 +145,14 @@ def _video_frames(path: Path) -> Iterator[Frame]:
         yield Frame(str(path), path, None, f"{path}: the video has no readable frames")
 
 
-def detect_regions(rgb: np.ndarray, params: DetectParams) -> tuple[np.ndarray, list[Region]]:
-    """The frame the regions were found in (denoised when asked) and the regions."""
+def detect_regions(
+    rgb: np.ndarray, params: DetectParams, shape_cache: ShapeCache | None = None,
+) -> tuple[np.ndarray, list[Region]]:
+    """The frame the regions were found in (denoised when asked) and the regions.
+
+    With ``shape_cache`` (one per stream of frames), a region whose mask was seen
+    before gets its shape from the cache, the same answer as ``label_shapes``.
+    """
     frame = median_denoise(rgb, ksize=params.median_ksize) if params.denoise else rgb
     if params.mode == "photo":
         from teachbot.vision.photo import extract_photo_regions
@@ -155,7 +163,9 @@ def detect_regions(rgb: np.ndarray, params: DetectParams) -> tuple[np.ndarray, l
     else:
         regions = extract_regions(frame, colour=params.colour,
                                   min_area_fraction=params.min_area_fraction)
-    if params.shapes:
+    if params.shapes and shape_cache is not None:
+        shape_cache.label(regions)
+    elif params.shapes:
         # the classifier's model is read on first use: not needed without shapes
         from teachbot.vision.shape import label_shapes
 

@@ -13,7 +13,7 @@ from teachbot.config import Settings
 from teachbot.interfaces.lazy import LazyChoices
 
 if TYPE_CHECKING:
-    from teachbot.agent.detection import DetectParams, Frame
+    from teachbot.agent.detection import DetectParams, Frame, ShapeCache
 
 # Light at import (the parser of every command is built for ``teachbot --help``):
 # the vision work lives in teachbot.agent.detection, imported when detect runs.
@@ -91,6 +91,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     from teachbot.agent.detection import (
         VIDEO_SUFFIXES,
         DetectParams,
+        ShapeCache,
         expand_inputs,
         iter_numbered_frames,
         video_length,
@@ -120,6 +121,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         print(f"teachbot detect: {exc}", file=sys.stderr)
         return 2
     total = sum(video_length(p) if p.suffix.lower() in VIDEO_SUFFIXES else 1 for p in paths)
+    shapes = ShapeCache()  # a mask seen in an earlier frame is not classified again
     used: set[Path] = set()
     failures = 0
     written = 0
@@ -137,7 +139,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
             continue
         target = (out_dir / output_name(relative_of.get(item.path, Path(item.path.name)),
                                         item.index, used) if out_dir else None)
-        why = _detect_frame(item, params, args.json, target)
+        why = _detect_frame(item, params, args.json, target, shapes)
         if target is not None:
             if why is None:
                 written += 1
@@ -154,13 +156,13 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
 
 
 def _detect_frame(item: Frame, params: DetectParams, as_json: bool,
-                  target: Path | None) -> str | None:
+                  target: Path | None, shapes: ShapeCache | None = None) -> str | None:
     """Detect in one frame, print its regions, write its annotated image to ``target``;
     why the image was not written, or None."""
     from teachbot.agent.detection import detect_regions, region_record, write_annotated
 
     assert item.rgb is not None
-    frame, regions = detect_regions(item.rgb, params)
+    frame, regions = detect_regions(item.rgb, params, shapes)
     name = item.name
     for i, r in enumerate(regions):
         rec = region_record(name, i, r, item.scale)
