@@ -19,21 +19,23 @@ Here the same comparison is measured on COIL-100 photos, whose silhouette
 
 from __future__ import annotations
 
-import argparse
-import json
-import sys
 import time
 from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import cv2
 import numpy as np
-from tqdm import tqdm
 
 from teachbot.config import Settings
 from teachbot.evaluation._data import data_path, read_labelled_images
+from teachbot.evaluation.progress import Progress, tracked
 from teachbot.vision.edges import canny_edges, fuzzy_sobel_edges, laplace_edges, sobel_edges
 from teachbot.vision.image import read_image
+
+# evaluate_edges measures and returns an EdgesReport; teachbot.interfaces.evaluate.edges
+# parses the options and prints (issue 11 §1).
 
 OPERATORS: dict[str, Callable[[np.ndarray], np.ndarray]] = {
     "sobel": sobel_edges,
@@ -47,19 +49,41 @@ OPERATORS: dict[str, Callable[[np.ndarray], np.ndarray]] = {
 }
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser(
-        "edges",
-        help="Sobel, fuzzy Sobel, Laplace, Canny (4 threshold pairs) measured",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument("--data", metavar="DIR", help="data root (default: settings data_dir)")
-    p.add_argument(
-        "--images", type=int, default=200, help="number of COIL-100 images (every 6th, default 200)"
-    )
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=run)
+@dataclass(frozen=True)
+class EdgesParams:
+    """What ``evaluate edges`` measures on.
+
+    Parameters
+    ----------
+    data : Path or None
+        Data root holding ``coil-100``; None: the settings' ``data_dir``.
+    images : int
+        Number of COIL-100 images, every 6th of the set (>= 1).
+    """
+
+    data: Path | None = None
+    images: int = 200
+
+    def __post_init__(self) -> None:
+        if isinstance(self.images, bool) or not isinstance(self.images, int) or self.images < 1:
+            raise ValueError(f"images must be a whole number >= 1, got {self.images!r}")
+
+
+@dataclass(frozen=True)
+class EdgesReport:
+    """The measured criteria of every operator (see the module's docstring).
+
+    ``operators`` maps an operator's name to its ``edge_pct``, ``outline_recall``,
+    ``on_outline``, ``pieces``, ``noise_gain`` and ``ms``.
+    """
+
+    images: int
+    operators: dict[str, dict[str, float]] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object: ``{"images": n, "operators": {...}}``."""
+        return {"images": self.images, "operators": {k: dict(v) for k, v in
+                                                     self.operators.items()}}
 
 
 def silhouette_outline(rgb: np.ndarray) -> np.ndarray:
@@ -101,29 +125,39 @@ def measure(
     }
 
 
-def run(args: argparse.Namespace, settings: Settings) -> int:
-    items = read_labelled_images(data_path(Path(args.data or settings.data_dir), "coil-100"))
-    items = items[::6][: args.images]
+def evaluate_edges(params: EdgesParams, settings: Settings, *,
+                   progress: Progress | None = None) -> EdgesReport:
+    """Measure every operator of :data:`OPERATORS` on COIL-100 silhouettes.
+
+    Parameters
+    ----------
+    params : EdgesParams
+        Data root and number of images.
+    settings : Settings
+        Gives ``data_dir`` when ``params.data`` is None.
+    progress : callable, optional
+        ``progress(stage, done, total)`` for the stages ``"load"`` and ``"operators"``.
+
+    Returns
+    -------
+    EdgesReport
+
+    Raises
+    ------
+    ValueError
+        The data set or its ``labels.csv`` is missing.
+    """
+    items = read_labelled_images(data_path(Path(params.data or settings.data_dir), "coil-100"))
+    items = items[::6][: params.images]
+    if not items:
+        raise ValueError("the coil-100 labels.csv lists no images: nothing to measure")
     greys, outlines = [], []
-    for path, _ in tqdm(items, desc="load", unit="img", file=sys.stderr, disable=None):
+    for path, _ in tracked(items, "load", progress):
         rgb = read_image(path)
         greys.append(cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY))
         outlines.append(silhouette_outline(rgb))
-    report = {
+    operators = {
         name: measure(greys, outlines, op)
-        for name, op in tqdm(OPERATORS.items(), desc="operators", file=sys.stderr, disable=None)
+        for name, op in tracked(list(OPERATORS.items()), "operators", progress)
     }
-    if args.json:
-        print(json.dumps({"images": len(items), "operators": report}, indent=2))
-        return 0
-    print(f"COIL-100, {len(items)} images (128x128)")
-    print(
-        f"  {'operator':24s} {'edge %':>7s} {'outline recall':>15s} {'on outline':>11s} "
-        f"{'pieces':>7s} {'noise gain':>11s} {'ms':>6s}"
-    )
-    for name, m in report.items():
-        print(
-            f"  {name:24s} {m['edge_pct']:7.2f} {m['outline_recall']:15.3f} "
-            f"{m['on_outline']:11.3f} {m['pieces']:7.2f} {m['noise_gain']:11.2f} {m['ms']:6.2f}"
-        )
-    return 0
+    return EdgesReport(images=len(items), operators=operators)

@@ -1,9 +1,11 @@
 """``teachbot evaluate AREA ...``: the measured quality tables of docs/EVALUATION.md.
 
-Each area is a module of :mod:`teachbot.evaluation` with ``register(subparsers)``.
-Those modules import numpy, OpenCV, MuJoCo ... at their top, so they are imported
-only when ``evaluate`` runs (or its help is asked for): building the ``teachbot``
-parser must stay cheap (issue 11 §1, ``teachbot --help`` <= 0.3 s).
+Each area is a module of :mod:`teachbot.interfaces.evaluate` (parsing and printing
+around a report of :mod:`teachbot.evaluation`) or, not converted yet, a module of
+:mod:`teachbot.evaluation` with ``register(subparsers)``. Those modules import
+numpy, OpenCV, MuJoCo ... at their top, so they are imported only when ``evaluate``
+runs (or its help is asked for): building the ``teachbot`` parser must stay cheap
+(issue 11 §1, ``teachbot --help`` <= 0.3 s).
 """
 
 from __future__ import annotations
@@ -16,16 +18,24 @@ from typing import Any
 from teachbot.config import Settings
 
 PACKAGE = "teachbot.evaluation"
+#: Areas converted to a report dataclass: the parsing and printing live here.
+INTERFACE_PACKAGE = "teachbot.interfaces.evaluate"
+
+
+def _module_names(package_name: str) -> list[str]:
+    """Names of the public modules of a package, from its file names (none imported)."""
+    package = importlib.import_module(package_name)
+    return sorted(info.name for info in pkgutil.iter_modules(package.__path__)
+                  if not info.name.startswith("_"))
 
 
 def area_modules() -> list[str]:
-    """Names of the modules of :mod:`teachbot.evaluation` that may be areas (not ``_x``).
+    """Names of the modules that may be areas (not ``_x``): those of
+    :mod:`teachbot.interfaces.evaluate` and of :mod:`teachbot.evaluation`.
 
-    Found from the folder's file names, without importing any of them.
+    Found from the folders' file names, without importing any of them.
     """
-    package = importlib.import_module(PACKAGE)
-    return sorted(info.name for info in pkgutil.iter_modules(package.__path__)
-                  if not info.name.startswith("_"))
+    return sorted(set(_module_names(INTERFACE_PACKAGE)) | set(_module_names(PACKAGE)))
 
 
 def area_parser(area: str | None = None) -> argparse.ArgumentParser:
@@ -33,18 +43,25 @@ def area_parser(area: str | None = None) -> argparse.ArgumentParser:
     module registers ``area`` (most do: ``objects``, ``shapes`` ...), else with every
     area (imports all area modules).
 
-    An area is a sub-command its module registers (``control`` registers ``pid`` and
-    ``qlearning``), so an area without a module of its name needs them all.
+    A module of :mod:`teachbot.interfaces.evaluate` comes first; an area not converted
+    yet is registered by its :mod:`teachbot.evaluation` module. An area is a
+    sub-command its module registers (``pid`` and ``qlearning`` measure the control
+    module), so an area without a module of its name needs them all.
     """
-    names = area_modules()
-    if area in names:
-        parser, sub = _empty_parser()
-        _register(area, sub)
-        if area in sub.choices:
-            return parser
+    if area is not None:
+        for package in (INTERFACE_PACKAGE, PACKAGE):
+            if area in _module_names(package):
+                parser, sub = _empty_parser()
+                _register(package, area, sub)
+                if area in sub.choices:
+                    return parser
     parser, sub = _empty_parser()
-    for name in names:
-        _register(name, sub)
+    converted = _module_names(INTERFACE_PACKAGE)
+    for name in converted:
+        _register(INTERFACE_PACKAGE, name, sub)
+    for name in _module_names(PACKAGE):
+        if name not in converted:
+            _register(PACKAGE, name, sub)
     return parser
 
 
@@ -53,8 +70,8 @@ def _empty_parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction
     return parser, parser.add_subparsers(dest="area", metavar="AREA")
 
 
-def _register(name: str, sub: argparse._SubParsersAction) -> None:
-    module = importlib.import_module(f"{PACKAGE}.{name}")
+def _register(package: str, name: str, sub: argparse._SubParsersAction) -> None:
+    module = importlib.import_module(f"{package}.{name}")
     # helper modules of an area (no register) are not areas themselves
     if callable(getattr(module, "register", None)):
         module.register(sub)

@@ -1,0 +1,61 @@
+"""``evaluate_edges`` on a tiny COIL-like set: grey discs and squares on black."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+from teachbot.config import Settings
+from teachbot.evaluation.edges import OPERATORS, EdgesParams, EdgesReport, evaluate_edges
+from teachbot.interfaces.cli import main
+
+
+def tiny_coil(root: Path, n: int = 12) -> Path:
+    folder = root / "coil-100"
+    folder.mkdir(parents=True)
+    rows = ["file,label"]
+    for i in range(n):
+        img = np.zeros((128, 128, 3), np.uint8)
+        if i % 2:
+            cv2.circle(img, (64, 64), 30 + i, (90 + 10 * i, 160, 200), -1)
+        else:
+            cv2.rectangle(img, (30, 30), (90 - i, 100), (200, 120 + 5 * i, 60), -1)
+        cv2.imwrite(str(folder / f"obj{i}.png"), img)
+        rows.append(f"obj{i}.png,obj{i}")
+    (folder / "labels.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
+    return root
+
+
+def test_report_numbers_are_in_range_and_round_trip_to_json(tmp_path):
+    root = tiny_coil(tmp_path)
+    seen: list[tuple[str, int, int]] = []
+    report = evaluate_edges(EdgesParams(data=root, images=2), Settings(),
+                            progress=lambda *a: seen.append(a))
+    assert isinstance(report, EdgesReport)
+    assert report.images == 2  # every 6th of 12: images 0 and 6
+    assert list(report.operators) == list(OPERATORS)
+    for name, m in report.operators.items():
+        assert 0 < m["edge_pct"] < 50, name
+        # a plain shape on black: the outline is the only edge there is
+        assert m["outline_recall"] > 0.9 and m["on_outline"] > 0.9, (name, m)
+        assert m["pieces"] > 0 and m["noise_gain"] > 0 and m["ms"] >= 0
+    assert seen[0] == ("load", 0, 2) and ("operators", len(OPERATORS), len(OPERATORS)) in seen
+    assert json.loads(json.dumps(report.to_dict())) == report.to_dict()
+    assert set(report.to_dict()) == {"images", "operators"}
+
+
+def test_command_prints_the_report_and_refuses_bad_counts(tmp_path, capsys):
+    root = tiny_coil(tmp_path)
+    assert main(["evaluate", "edges", "--data", str(root), "--images", "1", "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed["images"] == 1 and set(printed["operators"]) == set(OPERATORS)
+    assert main(["evaluate", "edges", "--data", str(root), "--images", "1"]) == 0
+    assert "COIL-100, 1 images (128x128)" in capsys.readouterr().out
+    assert main(["evaluate", "edges", "--data", str(root), "--images", "0"]) == 2
+    assert "images must be a whole number >= 1" in capsys.readouterr().err
+    with pytest.raises(ValueError, match="images"):
+        EdgesParams(images=-3)
