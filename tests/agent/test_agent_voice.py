@@ -7,7 +7,13 @@ import numpy as np
 
 from teachbot.agent.voice import VoiceChannel, templates_for
 from teachbot.language import Lexicon
+from teachbot.speech.reject import RejectParams
 from teachbot.speech.tts import Audio, synthesise
+
+# These tests check the grammar's path; the open decoder's second opinion rejects about a
+# third of espeak-ng en-us commands (docs/evaluation/speech.md) and is tested in
+# tests/speech/test_speech_reject.py and below.
+GRAMMAR_ONLY = RejectParams(enabled=False)
 
 
 def _spoken(text: str) -> Audio:
@@ -21,7 +27,7 @@ def test_commands_the_old_grammar_rejected_are_heard():
     from teachbot.language import parse
 
     lexicon = Lexicon()
-    ears = VoiceChannel(lambda: lexicon.forms("en"), lambda: "idle")
+    ears = VoiceChannel(lambda: lexicon.forms("en"), lambda: "idle", reject=GRAMMAR_ONLY)
     for said in ("what is this", "describe the scene", "stop", "track the red cube"):
         heard = ears.hear(_spoken(said))
         assert heard.text is not None, (said, heard.recognition)
@@ -35,14 +41,14 @@ def test_a_pending_question_adds_its_short_answers():
     assert "<colour>" not in templates_for("idle")
     state = ["learn_colour"]
     lexicon = Lexicon()
-    ears = VoiceChannel(lambda: lexicon.forms("en"), lambda: state[0])
+    ears = VoiceChannel(lambda: lexicon.forms("en"), lambda: state[0], reject=GRAMMAR_ONLY)
     assert ears.hear(_spoken("red")).text == "red"
     assert ears.hear(_spoken("it is blue")).text == "it is blue"
 
 
 def test_a_learned_word_enters_the_grammar_and_the_grammar_is_rebuilt_once():
     lexicon = Lexicon()
-    ears = VoiceChannel(lambda: lexicon.forms("en"), lambda: "idle")
+    ears = VoiceChannel(lambda: lexicon.forms("en"), lambda: "idle", reject=GRAMMAR_ONLY)
     ears.recogniser()
     ears.recogniser()
     assert ears.rebuilds == 1
@@ -75,7 +81,7 @@ def test_a_spoken_conversation_teaches_the_memory(tmp_path):
     db = f"sqlite:///{tmp_path / 'memory.db'}"
     voice = SpeechQueue(VoiceParams(play="never"), out_dir=tmp_path / "replies")
     with Controller.open(db, scene="demo") as controller:
-        talk = VoiceConversation(controller, speaker=voice)
+        talk = VoiceConversation(controller, speaker=voice, reject=GRAMMAR_ONLY)
         first = talk.respond_to(_spoken("describe the scene"))
         assert first.turn is not None
         assert first.heard.text == "describe the scene"
@@ -89,3 +95,31 @@ def test_a_spoken_conversation_teaches_the_memory(tmp_path):
     assert [(o.type, o.colour) for o in learned] == [("ball", "red")]
     wavs = sorted((tmp_path / "replies").glob("*.wav"))
     assert len(wavs) == 3 and all(read_wav(w).duration > 0.5 for w in wavs)
+
+
+class _WaitingForAName:
+    """A controller stand-in at the seam: it waits for a name and records what it is told."""
+
+    state = "teach_name"
+
+    def __init__(self) -> None:
+        self.dialogue = type("D", (), {"lexicon": Lexicon()})()
+        self.told: list[str] = []
+
+    def respond(self, text: str) -> object:
+        self.told.append(text)
+        return type("Turn", (), {"reply": f"so this is a {text}", "language": "en"})()
+
+
+def test_a_name_the_ears_cannot_hear_is_typed_into_the_same_conversation():
+    from teachbot.agent.voice import VoiceConversation
+
+    controller = _WaitingForAName()
+    talk = VoiceConversation(controller, min_confidence=1.1)  # every decode is rejected
+    prompts: list[str] = []
+    answered = talk.respond_to(_spoken("kettle"), typed=lambda p: prompts.append(p) or " kettle ")
+    assert answered.heard.asks_to_type and "type it" in prompts[0]
+    assert controller.told == ["kettle"] and answered.typed == "kettle"
+    assert answered.reply == "so this is a kettle"
+    unanswered = talk.respond_to(_spoken("kettle"), typed=lambda p: None)
+    assert unanswered.turn is None and controller.told == ["kettle"]

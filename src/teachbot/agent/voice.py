@@ -6,10 +6,14 @@ lexicon (learned words included) and from what the dialogue is waiting for
 (an answer to the pending question may be a bare name, "yes", a colour ...),
 and rebuilds that grammar whenever the words or the question change.
 Speech outside the grammar, or decoded with low confidence, is rejected: the
-robot says it did not catch that and acts on nothing.
+robot says it did not catch that and acts on nothing. A grammar maps any
+sentence onto its nearest command, so an accepted hypothesis also needs a
+second opinion: the open-vocabulary decoder (any English word) must have heard
+much the same (:mod:`teachbot.speech.reject`).
 
 A new name cannot be recognised before it is in a grammar, so when the robot
-waits for a name and the speech is rejected it asks the person to type it;
+waits for a name and the speech is rejected it asks the person to type it
+(:meth:`VoiceConversation.respond_to` reads the typed line when given a way to);
 once typed and learned, the word is in every later grammar.
 
 Only English is decoded: no Arabic acoustic model ships with PocketSphinx.
@@ -21,9 +25,11 @@ from __future__ import annotations
 import warnings
 from collections import defaultdict
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from teachbot.speech.asr import COMMAND_TEMPLATES, GrammarRecogniser, Recognition
+from teachbot.speech.openvocab import OpenRecogniser
+from teachbot.speech.reject import CheckedRecogniser, CheckedRecognition, RejectParams
 from teachbot.speech.tts import Audio
 
 # Grammar slots (the names speech.asr's templates use) -> the lexicon kinds filling them.
@@ -103,13 +109,20 @@ class Heard:
     """One utterance as the voice channel understood it.
 
     ``text`` is what goes into the conversation (None when rejected);
-    ``reply`` is what the robot says instead when rejected.
+    ``reply`` is what the robot says instead when rejected; ``check`` is the
+    open decoder's second opinion (None when it was not asked).
     """
 
     recognition: Recognition
     text: str | None
     reply: str | None
     grammar_state: str
+    check: CheckedRecognition | None = None
+
+    @property
+    def asks_to_type(self) -> bool:
+        """Whether the robot asked for the word to be typed (a name it cannot hear yet)."""
+        return self.text is None and any(k in self.grammar_state.split("_") for k in NAME_STATES)
 
 
 class VoiceChannel:
@@ -127,6 +140,9 @@ class VoiceChannel:
         Lattice posterior below which a decode is rejected.
     recogniser_factory : callable, optional
         ``(words, templates) -> GrammarRecogniser``; injectable for tests.
+    reject : RejectParams, optional
+        The open decoder's second opinion (default on; ``RejectParams(enabled=False)``
+        keeps only the grammar's own rejection).
     """
 
     def __init__(
@@ -136,10 +152,13 @@ class VoiceChannel:
         *,
         min_confidence: float = 0.0,
         recogniser_factory: Callable[..., GrammarRecogniser] | None = None,
+        reject: RejectParams | None = None,
     ) -> None:
         self._forms = forms
         self._state = state
         self.min_confidence = float(min_confidence)
+        self.reject = reject or RejectParams()
+        self._open: OpenRecogniser | None = None  # one for every grammar: its model never changes
         self._factory = recogniser_factory or self._build
         self._key: tuple | None = None
         self._recogniser: GrammarRecogniser | None = None
@@ -171,24 +190,37 @@ class VoiceChannel:
     def hear(self, audio: Audio) -> Heard:
         """Decode one utterance; rejected speech gives a reply, not a turn."""
         state = self._state() or "idle"
-        result = self.recogniser().recognise(audio)
+        grammar = self.recogniser()
+        result = grammar.recognise(audio)
+        check = None
+        if not result.rejected and result.text and self.reject.enabled:
+            if self._open is None:
+                self._open = OpenRecogniser()
+            check = CheckedRecogniser(grammar, self._open, self.reject).check(audio, result)
+            if check.rejected:
+                result = replace(result, rejected=True)
         if not result.rejected and result.text:
-            return Heard(result, result.text, None, state)
+            return Heard(result, result.text, None, state, check)
         if any(key in state.split("_") for key in NAME_STATES):
             reply = ("I did not catch that name. A new word is not in what I can hear yet: "
                      "please type it, and from then on I will hear it.")
         else:
             reply = "Sorry, I did not catch that. Please say it again."
-        return Heard(result, None, reply, state)
+        return Heard(result, None, reply, state, check)
 
 
 @dataclass
 class VoiceTurn:
-    """One spoken exchange: what was heard, the turn it made (None when rejected), the reply."""
+    """One spoken exchange: what was heard, the turn it made (None when rejected), the reply.
+
+    ``typed`` is the line the person typed when the robot asked for a name it
+    cannot hear yet; ``turn`` and ``reply`` are then the typed line's.
+    """
 
     heard: Heard
     turn: object | None
     reply: str
+    typed: str | None = None
 
 
 class VoiceConversation:
@@ -203,27 +235,47 @@ class VoiceConversation:
         Where replies are spoken; None keeps them as text only.
     language : str
         The language replies to rejected speech are spoken in.
+    reject : RejectParams, optional
+        The open decoder's second opinion on accepted speech (default on).
     """
 
     def __init__(self, controller: object, *, speaker: object | None = None,
-                 min_confidence: float = 0.0, language: str = "en") -> None:
+                 min_confidence: float = 0.0, language: str = "en",
+                 reject: RejectParams | None = None) -> None:
         self.controller = controller
         self.speaker = speaker
         self.language = language
         lexicon = controller.dialogue.lexicon  # type: ignore[attr-defined]
         self.ears = VoiceChannel(lambda: lexicon.forms("en"),
                                  lambda: str(controller.state),  # type: ignore[attr-defined]
-                                 min_confidence=min_confidence)
+                                 min_confidence=min_confidence, reject=reject)
 
     def speak(self, text: str, language: str | None = None) -> None:
+        """Hand ``text`` to the speaker (when there is one); never blocks."""
         if self.speaker is not None and text:
             self.speaker.say(text, language or self.language)  # type: ignore[attr-defined]
 
-    def respond_to(self, audio: Audio) -> VoiceTurn:
+    def respond_to(self, audio: Audio, *,
+                   typed: Callable[[str], str | None] | None = None) -> VoiceTurn:
+        """Hear one utterance and answer it.
+
+        Parameters
+        ----------
+        audio : Audio
+            One utterance.
+        typed : callable, optional
+            ``prompt -> line or None``: how to read a typed line (the chat's
+            keyboard). When the robot asks for a name it cannot hear yet, the
+            typed line is the answer; None or an empty line leaves the question open.
+        """
         heard = self.ears.hear(audio)
         if heard.text is None:
             reply = heard.reply or ""
             self.speak(reply)
+            line = typed(reply) if typed is not None and heard.asks_to_type else None
+            if line and line.strip():
+                turn = self.respond_to_text(line.strip())
+                return VoiceTurn(heard, turn, str(getattr(turn, "reply", "")), line.strip())
             return VoiceTurn(heard, None, reply)
         turn = self.controller.respond(heard.text)  # type: ignore[attr-defined]
         reply = str(getattr(turn, "reply", ""))
@@ -231,7 +283,7 @@ class VoiceConversation:
         return VoiceTurn(heard, turn, reply)
 
     def respond_to_text(self, text: str) -> object:
-        """A typed turn in the same conversation (names the ears could not catch)."""
+        """A typed turn in the same conversation (a name the ears could not catch)."""
         turn = self.controller.respond(text)  # type: ignore[attr-defined]
         self.speak(str(getattr(turn, "reply", "")), getattr(turn, "language", None))
         return turn

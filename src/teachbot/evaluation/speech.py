@@ -154,11 +154,40 @@ def grammar_commands(n: int = 200, split: str = "dev", recogniser=None) -> list[
     return sample_commands(words, CONVERSATION_TEMPLATES, n, GRAMMAR_SEEDS[split])
 
 
+#: check_score thresholds swept for the open decoder's second opinion (chosen on dev: 0.2).
+CHECK_SWEEP = (-1.0, 0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6)
+
+
+def check_sweep(rows: list[dict], thresholds=CHECK_SWEEP) -> list[dict]:
+    """Accepted-wrong vs rejected-right if the second opinion's ``min_score`` were each value.
+
+    ``rows`` carry ``check_score`` for every hypothesis the grammar accepted.
+    """
+    ins = [r for r in rows if r["in_grammar"]]
+    outs = [r for r in rows if not r["in_grammar"]]
+
+    def kept(r: dict, t: float) -> bool:
+        return not r["rejected"] and r.get("check_score", 1.0) >= t
+
+    return [{
+        "min_score": t,
+        "in_grammar_rejected": sum(not kept(r, t) for r in ins) / max(len(ins), 1),
+        "accepted_wrong": sum(kept(r, t) and not r["meaning_ok"] for r in ins) / max(len(ins), 1),
+        "meaning_accuracy": sum(kept(r, t) and r["meaning_ok"] for r in ins) / max(len(ins), 1),
+        "out_of_grammar_rejected": sum(not kept(r, t) for r in outs) / max(len(outs), 1),
+    } for t in thresholds]
+
+
 def evaluate_speech(
     commands=COMMANDS, out_of_grammar=OUT_OF_GRAMMAR, *, voice=None, rate=None, progress=True,
-    recogniser=None,
+    recogniser=None, checker=None,
 ) -> dict:
-    """Round-trip figures; see the module docstring."""
+    """Round-trip figures; see the module docstring.
+
+    ``checker`` (a :class:`teachbot.speech.reject.CheckedRecogniser` around
+    ``recogniser``) adds the open decoder's second opinion to every accepted
+    hypothesis; the figures then include :func:`check_sweep`.
+    """
     from tqdm import tqdm
 
     from teachbot.agent.voice import lexicon_recogniser
@@ -179,7 +208,13 @@ def evaluate_speech(
             "confidence": round(result.confidence, 4),
             "rejected": result.rejected,
             "in_grammar": in_grammar,
+            "speech_s": round(audio.duration, 3),
         }
+        if checker is not None and not result.rejected:
+            check = checker.check(audio, result)
+            row.update(check_score=round(check.score, 4), agreement=round(check.agreement, 4),
+                       open_heard=check.open.text if check.open else "",
+                       open_s=round(check.open.seconds, 3) if check.open else 0.0)
         if in_grammar:
             row["word_errors"] = word_errors(said, result.text)
             row["meaning_ok"] = bool(result.text) and _meaning(said) == _meaning(result.text)
@@ -189,6 +224,12 @@ def evaluate_speech(
     ins = [r for r in rows if r["in_grammar"]]
     outs = [r for r in rows if not r["in_grammar"]]
     accepted = [r for r in ins if not r["rejected"]]
+    open_s = sorted(r["open_s"] for r in rows if "open_s" in r)
+    extra = {} if checker is None else {
+        "check_sweep": check_sweep(rows),
+        "median_second_pass_s": open_s[len(open_s) // 2] if open_s else None,
+        "median_speech_s": sorted(r["speech_s"] for r in rows)[len(rows) // 2],
+    }
     return {
         "commands": len(ins),
         "out_of_grammar": len(outs),
@@ -200,6 +241,7 @@ def evaluate_speech(
         "out_of_grammar_rejected": sum(r["rejected"] for r in outs) / max(len(outs), 1),
         "median_decode_s": sorted(decode_s)[len(decode_s) // 2],
         "threshold_sweep": threshold_sweep(rows),
+        **extra,
         "rows": rows,
     }
 
@@ -218,12 +260,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--set",
-        choices=("dev", "heldout", "grammar", "grammar-heldout"),
+        choices=("dev", "heldout", "grammar", "grammar-heldout", "human"),
         default="dev",
         help="dev: the 20 commands the voice was chosen on; heldout: 10 written after; "
         "grammar / grammar-heldout: --n commands sampled from the chat's conversation grammar "
-        "(two seeds) and 50 sentences outside it, in each of 4 voices and speeds",
+        "(two seeds) and 50 sentences outside it, in each of 4 voices and speeds, with the "
+        "open decoder's second opinion swept; human: recordings of people from pocketsphinx's "
+        "test data (make speech-data)",
     )
+    parser.add_argument("--grammar-only", action="store_true",
+                        help="with --set grammar: no second opinion (faster)")
     parser.add_argument("--n", type=int, default=200, help="with --set grammar: commands")
     parser.add_argument("--rate", type=int, default=None, help="espeak-ng words per minute")
     parser.add_argument("--rows", action="store_true", help="also print every utterance")
@@ -236,6 +282,8 @@ def handle(args: argparse.Namespace, settings: object) -> int:
 
     if args.set.startswith("grammar"):
         return _handle_grammar(args)
+    if args.set == "human":
+        return _handle_human(args)
     try:
         result = evaluate_speech(
             HELDOUT_COMMANDS if args.set == "heldout" else COMMANDS,
@@ -272,14 +320,18 @@ def _handle_grammar(args: argparse.Namespace) -> int:
         print("teachbot evaluate speech: --n must be >= 1", file=sys.stderr)
         return 2
     split = "heldout" if args.set == "grammar-heldout" else "dev"
+    from teachbot.speech.reject import CheckedRecogniser
+
     recogniser = conversation_recogniser()
+    checker = None if args.grammar_only else CheckedRecogniser(recogniser)
     commands = grammar_commands(args.n, split, recogniser)
     voices = [(args.voice, args.rate)] if args.voice else list(ROUND_TRIP_VOICES)
     table = []
     for voice, rate in voices:
         try:
             result = evaluate_speech(commands, OUT_OF_GRAMMAR_50, voice=voice, rate=rate,
-                                     progress=not args.json, recogniser=recogniser)
+                                     progress=not args.json, recogniser=recogniser,
+                                     checker=checker)
         except SpeechUnavailable as exc:
             print(f"teachbot evaluate speech: {voice}: {exc}", file=sys.stderr)
             continue
@@ -295,4 +347,100 @@ def _handle_grammar(args: argparse.Namespace) -> int:
         print(f"{row['voice']:16} {row['rate'] or 175:4}  {row['word_accuracy']:8.3f}  "
               f"{row['sentence_accuracy']:8.3f}  {row['meaning_accuracy']:7.3f}  "
               f"{row['in_grammar_rejected']:11.3f}  {row['out_of_grammar_rejected']:12.3f}")
+    for row in table if checker is not None else []:
+        print(f"\nsecond opinion, {row['voice']} {row['rate'] or 175} wpm (median "
+              f"{row['median_second_pass_s']:.2f} s per accepted utterance of median "
+              f"{row['median_speech_s']:.2f} s speech)")
+        print("min_score  in-gram rej  accepted wrong  meaning acc  out-gram rej")
+        for t in row["check_sweep"]:
+            print(f"{t['min_score']:9.2f}  {t['in_grammar_rejected']:11.3f}  "
+                  f"{t['accepted_wrong']:14.3f}  {t['meaning_accuracy']:11.3f}  "
+                  f"{t['out_of_grammar_rejected']:12.3f}")
     return 0 if table else 2
+
+
+#: A grammar for "go forward ten meters" like the one it was recorded for (goforward.gram).
+GOFORWARD_JSGF = (
+    "#JSGF V1.0;\ngrammar goforward;\npublic <move> = go (forward | backward) "
+    "(one | two | three | four | five | six | seven | eight | nine | ten) [meter | meters];\n"
+)
+
+
+def evaluate_human(root=None) -> dict:
+    """Recordings of people (pocketsphinx's test data): their own grammar, the general
+    model, and whether the chat's grammar (with and without the second opinion) rejects them.
+
+    Raises
+    ------
+    teachbot.speech.recordings.RecordingsMissing
+        When ``make speech-data`` has not fetched them.
+    """
+    from teachbot.speech.asr import GrammarRecogniser
+    from teachbot.speech.openvocab import OpenRecogniser, OpenVocabParams
+    from teachbot.speech.recordings import DEFAULT_ROOT, cards_grammar, pocketsphinx_recordings
+    from teachbot.speech.reject import CheckedRecogniser
+
+    root = DEFAULT_ROOT if root is None else root
+    recordings = pocketsphinx_recordings(root)
+    own = {"goforward": GrammarRecogniser(GOFORWARD_JSGF),
+           "cards": GrammarRecogniser(cards_grammar(root))}
+    general = {"fast": OpenRecogniser(), "full": OpenRecogniser(OpenVocabParams(fast=False))}
+    chat = CheckedRecogniser(conversation_recogniser(), general["fast"])
+    rows = []
+    for rec in recordings:
+        said = rec.transcript.replace("mister", "mr")  # the general model's spelling
+        row = {"corpus": rec.corpus, "name": rec.name, "said": rec.transcript,
+               "speech_s": round(rec.audio.duration, 2)}
+        if rec.corpus in own:
+            heard = own[rec.corpus].recognise(rec.audio).text
+            row.update(grammar_heard=heard, grammar_word_errors=word_errors(said, heard))
+        for key, decoder in general.items():
+            hyp = decoder.recognise(rec.audio)
+            row.update({f"lm_{key}_heard": hyp.text, f"lm_{key}_s": round(hyp.seconds, 2),
+                        f"lm_{key}_word_errors": word_errors(said, hyp.text)})
+        checked = chat.recognise(rec.audio)
+        row.update(chat_heard=checked.recognition.text,
+                   chat_grammar_rejected=checked.recognition.rejected,
+                   chat_rejected=checked.rejected)
+        rows.append(row)
+
+    def accuracy(key: str, subset: list[dict]) -> float | None:
+        words = sum(len(r["said"].split()) for r in subset)
+        return 1 - sum(r[key] for r in subset) / words if subset else None
+
+    with_grammar = [r for r in rows if "grammar_word_errors" in r]
+    return {
+        "recordings": len(rows),
+        "grammar_word_accuracy": accuracy("grammar_word_errors", with_grammar),
+        "lm_fast_word_accuracy": accuracy("lm_fast_word_errors", rows),
+        "lm_full_word_accuracy": accuracy("lm_full_word_errors", rows),
+        "chat_grammar_rejected": sum(r["chat_grammar_rejected"] for r in rows) / len(rows),
+        "chat_rejected_with_second_opinion": sum(r["chat_rejected"] for r in rows) / len(rows),
+        "rows": rows,
+    }
+
+
+def _handle_human(args: argparse.Namespace) -> int:
+    from teachbot.speech.recordings import RecordingsMissing
+
+    try:
+        result = evaluate_human()
+    except RecordingsMissing as exc:
+        print(f"teachbot evaluate speech: {exc}", file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps(result, ensure_ascii=False))
+        return 0
+    for key, value in result.items():
+        if key != "rows":
+            print(f"{key:36} {value:.3f}" if isinstance(value, float) else f"{key:36} {value}")
+    for r in result["rows"]:
+        print(f"\n{r['corpus']}/{r['name']} ({r['speech_s']} s): {r['said']!r}")
+        if "grammar_heard" in r:
+            print(f"  own grammar : {r['grammar_heard']!r}")
+        print(f"  general LM  : {r['lm_full_heard']!r} (fast: {r['lm_fast_heard']!r})")
+        flag = "rejected" if r["chat_rejected"] else "ACCEPTED"
+        if r["chat_rejected"] and not r["chat_grammar_rejected"]:
+            flag += " (by the second opinion)"
+        print(f"  chat grammar: {r['chat_heard']!r} -> {flag}")
+    return 0

@@ -1,0 +1,96 @@
+"""Open-vocabulary decoding with PocketSphinx's general English language model.
+
+The grammar decoder forces any speech onto some command, so it cannot tell by
+itself that a sentence was not a command at all. A second decoder that is free
+to hear any English word (the trigram model ``en-us.lm.bin`` and the CMU
+dictionary that ship in the pocketsphinx wheel) gives an opinion that does not
+share the grammar's bias; :mod:`teachbot.speech.reject` compares the two.
+
+The beams are narrowed and the second (flat) search pass is off, so a decode
+costs about one second per second of speech on this project's 2-core machine
+instead of 2-3 (measured in docs/evaluation/speech.md).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from teachbot.speech.asr import DEFAULT_DECODER_OPTIONS, SAMPLE_RATE, model_paths
+from teachbot.speech.tts import Audio, SpeechUnavailable, resample
+
+#: Narrow beams, no flat-lexicon pass: 2-3x faster than PocketSphinx's defaults.
+FAST_LM_OPTIONS: Mapping[str, object] = {
+    "fwdflat": False, "bestpath": False, "maxhmmpf": 3000, "maxwpf": 10,
+    "beam": 1e-40, "wbeam": 1e-30, "pbeam": 1e-35,
+}
+
+
+@dataclass(frozen=True)
+class OpenVocabParams:
+    """Settings of the open-vocabulary decoder.
+
+    Attributes
+    ----------
+    fast : bool
+        Use :data:`FAST_LM_OPTIONS` (narrow beams); False is PocketSphinx's defaults.
+    options : mapping
+        Further PocketSphinx options (override the above).
+    """
+
+    fast: bool = True
+    options: Mapping[str, object] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class OpenHypothesis:
+    """What the open-vocabulary decoder heard and how long it took."""
+
+    text: str
+    seconds: float
+
+    @property
+    def words(self) -> list[str]:
+        """The words heard, without PocketSphinx's alternate-pronunciation marks."""
+        return [w.split("(")[0] for w in self.text.split()]
+
+
+def language_model_path() -> Path:
+    """The general English trigram model that ships in the pocketsphinx wheel."""
+    hmm, _dictionary = model_paths("en")
+    path = hmm.parent / "en-us.lm.bin"
+    if not path.is_file():
+        raise SpeechUnavailable(f"pocketsphinx's general English model is missing: {path}")
+    return path
+
+
+class OpenRecogniser:
+    """Decode 16 kHz English speech with the general language model (any word)."""
+
+    def __init__(self, params: OpenVocabParams | None = None) -> None:
+        from pocketsphinx import Decoder
+
+        self.params = params or OpenVocabParams()
+        hmm, dictionary = model_paths("en")
+        options = dict(DEFAULT_DECODER_OPTIONS)
+        if self.params.fast:
+            options.update(FAST_LM_OPTIONS)
+        options.update(self.params.options)
+        self._decoder = Decoder(hmm=str(hmm), dict=str(dictionary),
+                                lm=str(language_model_path()), loglevel="FATAL", **options)
+
+    def recognise(self, audio: Audio) -> OpenHypothesis:
+        """Decode one utterance (any rate; resampled to 16 kHz)."""
+        if not isinstance(audio, Audio):
+            raise ValueError(f"audio must be a teachbot.speech.tts.Audio, got {type(audio)!r}")
+        if audio.samples.ndim != 1 or len(audio.samples) == 0:
+            raise ValueError(f"audio must be non-empty mono, got shape {audio.samples.shape}")
+        audio = resample(audio, SAMPLE_RATE)
+        start = time.perf_counter()
+        self._decoder.start_utt()
+        self._decoder.process_raw(audio.samples.astype("<i2").tobytes(), full_utt=True)
+        self._decoder.end_utt()
+        hyp = self._decoder.hyp()
+        return OpenHypothesis(hyp.hypstr if hyp is not None else "", time.perf_counter() - start)

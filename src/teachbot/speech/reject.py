@@ -1,0 +1,134 @@
+"""A second opinion for rejecting speech outside the grammar.
+
+The grammar decoder maps any sentence onto its nearest command, and its own
+confidence does not separate "said a command" from "said something else"
+(docs/evaluation/speech.md). The open-vocabulary decoder
+(:mod:`teachbot.speech.openvocab`) may hear any English word; when what it
+heard shares too little with the grammar's hypothesis, the grammar's
+hypothesis was forced and is rejected.
+
+:func:`agreement` is the share of letters the two hypotheses have in common,
+in order (twice the longest common subsequence of the two strings without
+spaces over their total length): letters rather than words, because the open
+decoder splits and joins words freely ("pick up" / "pickup", "the box" / "that
+box"); both lengths count, so a long sentence is not taken for the short
+command hidden in it (on the dev set this lost 0.27 of in-grammar commands at
+0.90 out-of-grammar rejected, against 0.35 for the grammar's share alone).
+The grammar's own lattice posterior adds a little (:func:`check_score`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from teachbot.speech.asr import GrammarRecogniser, Recognition
+from teachbot.speech.openvocab import OpenHypothesis, OpenRecogniser
+from teachbot.speech.tts import Audio
+
+
+@dataclass(frozen=True)
+class RejectParams:
+    """When the open decoder's second opinion rejects a grammar hypothesis.
+
+    Attributes
+    ----------
+    enabled : bool
+        Ask the open decoder at all (it costs about 1 s per second of speech).
+    min_score : float
+        :func:`check_score` below which an accepted hypothesis is rejected.
+        0.2 (with ``confidence_weight`` 0.2) was chosen on the dev set's sweep
+        as the lowest in-grammar loss that rejects >= 90 % of out-of-grammar
+        sentences (docs/evaluation/speech.md).
+    confidence_weight : float
+        Weight of log10 of the grammar's posterior in the score.
+    """
+
+    enabled: bool = True
+    min_score: float = 0.2
+    confidence_weight: float = 0.2
+
+    def __post_init__(self) -> None:
+        if not -1.0 <= self.min_score <= 1.0:
+            raise ValueError(f"min_score must be in -1..1, got {self.min_score!r}")
+        if not 0.0 <= self.confidence_weight <= 1.0:
+            raise ValueError(f"confidence_weight must be in 0..1, got {self.confidence_weight!r}")
+
+
+def _lcs(a: str, b: str) -> int:
+    row = [0] * (len(b) + 1)
+    for ca in a:
+        prev = 0
+        for j, cb in enumerate(b, 1):
+            prev, row[j] = row[j], (prev + 1 if ca == cb else max(row[j], row[j - 1]))
+    return row[-1]
+
+
+def agreement(grammar_text: str, open_text: str) -> float:
+    """Share (0..1) of letters the two hypotheses have in common, in order.
+
+    >>> round(agreement("where is the tray", "where is the train"), 3)
+    0.897
+    >>> agreement("", "anything")
+    0.0
+    """
+    said = "".join(w.split("(")[0] for w in grammar_text.lower().split())
+    heard = "".join(w.split("(")[0] for w in open_text.lower().split())
+    if not said:
+        return 0.0
+    return 2 * _lcs(said, heard) / (len(said) + len(heard))
+
+
+def check_score(agreement_share: float, confidence: float, confidence_weight: float) -> float:
+    """Agreement plus ``confidence_weight`` x log10 of the posterior (floored at 1e-6)."""
+    return agreement_share + confidence_weight * math.log10(max(confidence, 1e-6))
+
+
+@dataclass(frozen=True)
+class CheckedRecognition:
+    """A grammar decode with the open decoder's second opinion."""
+
+    recognition: Recognition
+    open: OpenHypothesis | None
+    agreement: float
+    score: float
+    rejected: bool
+
+
+class CheckedRecogniser:
+    """A grammar recogniser whose accepted hypotheses need the open decoder's agreement.
+
+    Parameters
+    ----------
+    grammar : GrammarRecogniser
+        The first opinion (and the text that goes into the conversation).
+    open_recogniser : OpenRecogniser, optional
+        The second opinion; built on first use (it loads the 30 MB language model).
+    params : RejectParams
+        When the second opinion rejects; ``enabled=False`` skips it.
+    """
+
+    def __init__(self, grammar: GrammarRecogniser, open_recogniser: OpenRecogniser | None = None,
+                 params: RejectParams | None = None) -> None:
+        self.grammar = grammar
+        self._open = open_recogniser
+        self.params = params or RejectParams()
+
+    @property
+    def open_recogniser(self) -> OpenRecogniser:
+        if self._open is None:
+            self._open = OpenRecogniser()
+        return self._open
+
+    def recognise(self, audio: Audio) -> CheckedRecognition:
+        """Decode with the grammar; if accepted, ask the open decoder (costs ~1 s / s of speech)."""
+        return self.check(audio, self.grammar.recognise(audio))
+
+    def check(self, audio: Audio, first: Recognition) -> CheckedRecognition:
+        """The second opinion on a grammar decode ``first`` of ``audio``."""
+        if first.rejected or not first.text or not self.params.enabled:
+            return CheckedRecognition(first, None, 0.0, 0.0, first.rejected or not first.text)
+        second = self.open_recogniser.recognise(audio)
+        share = agreement(first.text, second.text)
+        score = check_score(share, first.confidence, self.params.confidence_weight)
+        return CheckedRecognition(first, second, share, score, score < self.params.min_score)

@@ -1,0 +1,56 @@
+"""The open decoder's second opinion: real espeak-ng speech, real PocketSphinx decoders."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from teachbot.speech.reject import (
+    CheckedRecogniser,
+    RejectParams,
+    agreement,
+    check_score,
+)
+from teachbot.speech.tts import synthesise
+
+
+def test_agreement_counts_letters_in_order():
+    assert agreement("find the ball", "find the ball") == 1.0
+    assert agreement("pick up the cup", "pickup the cup") == 1.0  # words joined
+    assert agreement("find the ball", "") == 0.0
+    assert agreement("find the ball", "ball the find") < 0.6  # order matters
+    assert agreement("go forward", "go forward ten meters") < 0.7  # length counts
+    assert agreement("yes(2)", "yes") == 1.0  # alternate-pronunciation marks ignored
+
+
+@given(st.text(max_size=40), st.text(max_size=40))
+def test_agreement_never_crashes_and_stays_a_share(a, b):
+    assert 0.0 <= agreement(a, b) <= 1.0
+
+
+def test_check_score_adds_the_log_posterior():
+    assert check_score(0.8, 1.0, 0.1) == pytest.approx(0.8)
+    assert check_score(0.8, 0.01, 0.1) == pytest.approx(0.6)
+    assert check_score(0.8, 0.0, 0.1) == pytest.approx(0.2)  # floored at 1e-6
+
+
+@pytest.mark.parametrize("bad", [{"min_score": 2.0}, {"confidence_weight": -1.0}])
+def test_bad_params_say_what_is_accepted(bad):
+    with pytest.raises(ValueError, match="must be in"):
+        RejectParams(**bad)
+
+
+def test_the_second_opinion_rejects_what_the_grammar_forced():
+    from teachbot.evaluation.speech import conversation_recogniser
+
+    checker = CheckedRecogniser(conversation_recogniser())
+    outside = checker.recognise(synthesise("send an email to my boss"))
+    assert not outside.recognition.rejected  # the grammar alone found a command in it
+    assert outside.rejected and outside.open is not None
+    assert outside.score < RejectParams().min_score
+    inside = checker.recognise(synthesise("what is that"))
+    assert inside.recognition.text == "what is that" and not inside.rejected
+    assert inside.agreement > 0.8
+    off = CheckedRecogniser(checker.grammar, params=RejectParams(enabled=False))
+    assert not off.recognise(synthesise("send an email to my boss")).rejected
