@@ -13,17 +13,16 @@ while the brightness is scaled from 0.4x to 1.6x (values clipped at 255):
 
 from __future__ import annotations
 
-import argparse
-import json
-import sys
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
 from teachbot.config import Settings
 from teachbot.evaluation._data import data_path, read_boxed_images, scale_box
 from teachbot.evaluation.detection import FRUIT_COLOURS
+from teachbot.evaluation.progress import Progress, tracked
 from teachbot.vision.colour import colour_labels, mean_rgb_colour, vote_colour
 from teachbot.vision.image import read_image
 from teachbot.vision.metrics import iou
@@ -32,26 +31,62 @@ from teachbot.vision.synthetic import synthetic_scene
 
 SCALES = (0.4, 0.6, 0.8, 1.0, 1.2, 1.4, 1.6)
 
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser(
-        "lighting",
-        help="HSV table vs mean-RGB colour naming under brightness 0.4x-1.6x",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument("--data", metavar="DIR", help="data root (default: settings data_dir)")
-    p.add_argument("--limit", type=int, default=0, help="use only the first N photos")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=run)
+# evaluate_lighting measures and returns a LightingReport; teachbot.interfaces.evaluate.lighting
+# parses the options and prints (issue 11 §1).
 
 
-def _samples_fruit(folder: Path, limit: int) -> list[tuple[np.ndarray, np.ndarray, set[str]]]:
+@dataclass(frozen=True)
+class LightingParams:
+    """What ``evaluate lighting`` measures on.
+
+    Parameters
+    ----------
+    data : Path or None
+        Data root holding ``fruit-detection-voc``; None: the settings' ``data_dir``.
+    limit : int
+        Use only the first ``limit`` photos; 0: all of them.
+    synthetic : int
+        Number of seeded synthetic frames (4 shapes each).
+    """
+
+    data: Path | None = None
+    limit: int = 0
+    synthetic: int = 40
+
+    def __post_init__(self) -> None:
+        for name in ("limit", "synthetic"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+                raise ValueError(f"{name} must be a whole number >= 0, got {value!r}")
+
+
+@dataclass(frozen=True)
+class LightingScore:
+    """Share of one set's objects whose colour each method names right, by scale."""
+
+    objects: int
+    scales: list[float]
+    hsv_table: list[float]
+    mean_rgb: list[float]
+
+
+@dataclass(frozen=True)
+class LightingReport:
+    """One :class:`LightingScore` per set (``fruit photos``, ``synthetic shapes``)."""
+
+    sets: dict[str, LightingScore] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object: set name -> objects, scales, hsv_table, mean_rgb."""
+        return {name: asdict(score) for name, score in self.sets.items()}
+
+
+def _samples_fruit(
+    folder: Path, limit: int, progress: Progress | None = None
+) -> list[tuple[np.ndarray, np.ndarray, set[str]]]:
     out = []
     images = read_boxed_images(folder)
-    for item in tqdm(
-        images[:limit] if limit else images, desc="fruit", unit="img", file=sys.stderr, disable=None
-    ):
+    for item in tracked(images[:limit] if limit else images, "fruit", progress):
         img = read_image(item.path, max_side=600)
         scale = img.shape[1] / item.width
         regions = extract_regions(img, min_area_fraction=0.005)
@@ -98,21 +133,35 @@ def score(samples: list[tuple[np.ndarray, np.ndarray, set[str]]]) -> dict[str, l
     return acc
 
 
-def run(args: argparse.Namespace, settings: Settings) -> int:
-    root = Path(args.data or settings.data_dir)
+def evaluate_lighting(params: LightingParams, settings: Settings, *,
+                      progress: Progress | None = None) -> LightingReport:
+    """Name the colours of fruit photos and synthetic shapes at every brightness scale.
+
+    Parameters
+    ----------
+    params : LightingParams
+        Data root, photo limit and number of synthetic frames.
+    settings : Settings
+        Gives ``data_dir`` when ``params.data`` is None.
+    progress : callable, optional
+        ``progress(stage, done, total)`` for the stage ``"fruit"`` (photos read).
+
+    Returns
+    -------
+    LightingReport
+
+    Raises
+    ------
+    ValueError
+        The fruit data set or its ``labels.csv`` is missing.
+    """
+    root = Path(params.data or settings.data_dir)
     sets = {
-        "fruit photos": _samples_fruit(data_path(root, "fruit-detection-voc"), args.limit),
-        "synthetic shapes": _samples_synthetic(),
+        "fruit photos": _samples_fruit(data_path(root, "fruit-detection-voc"), params.limit,
+                                       progress),
+        "synthetic shapes": _samples_synthetic(params.synthetic),
     }
-    report = {
-        name: {"objects": len(s), "scales": list(SCALES), **score(s)} for name, s in sets.items()
-    }
-    if args.json:
-        print(json.dumps(report, indent=2))
-        return 0
-    for name, r in report.items():
-        print(f"{name} ({r['objects']} objects): colour named right, by brightness scale")
-        print("  method     " + " ".join(f"{s:>5.1f}x" for s in SCALES))
-        for method in ("hsv_table", "mean_rgb"):
-            print(f"  {method:10s} " + " ".join(f"{a:6.3f}" for a in r[method]))
-    return 0
+    return LightingReport({
+        name: LightingScore(objects=len(s), scales=list(SCALES), **score(s))
+        for name, s in sets.items()
+    })
