@@ -147,3 +147,34 @@ def test_cli_scores_the_command_corpus(capsys):
 def test_cli_missing_command_corpus_is_a_clear_error(tmp_path, capsys):
     assert main(["evaluate", "language", "--data", str(tmp_path), "--set", "commands"]) == 2
     assert "no command corpus" in capsys.readouterr().err
+
+
+# -- the report of teachbot.evaluation.language --------------------------------------
+def test_evaluate_language_reports_a_tiny_set_and_round_trips_to_json(tmp_path):
+    from teachbot.evaluation.language import LanguageParams, evaluate_language
+
+    header = "\t".join(["utterance", "intent", *SLOTS, "split"])
+    (tmp_path / "utterances_en.tsv").write_text("\n".join([
+        header,
+        "find the red ball\tfind\tball\tred\t\t\t\t\t\tdev",
+        "find the red ball!\tfind\tcube\tred\t\t\t\t\t\ttest",
+    ]) + "\n", encoding="utf-8")
+    (tmp_path / "commands_en.tsv").write_text(
+        "utterance\tintent\tobject\tplace\tplace_word\tsplit\n"
+        "take the towel to the bathroom\tbring\ttowel\tbathroom\tbathroom\ttune\n",
+        encoding="utf-8")
+    seen = []
+    report = evaluate_language(LanguageParams(data=tmp_path, languages=("en",), repeats=1),
+                               progress=lambda *a: seen.append(a))
+    score = report.languages["en"]
+    assert score.utterances["all"]["n"] == 2 and score.utterances["all"]["exact_match"] == 0.5
+    assert score.commands["all"]["n"] == 1 and score.commands["tune"]["all_three"] == 1.0
+    assert 0 <= score.utterances["latency_ms"]["median"] < 100
+    assert seen[0] == ("language en", 0, 2) and seen[-1] == ("language en", 2, 2)
+    as_dict = report.to_dict()
+    assert next(iter(as_dict["en"])) == "commands"  # as the --json object had it
+    assert json.loads(json.dumps(as_dict)) == as_dict
+    with pytest.raises(ValueError, match="repeats must be >= 1"):
+        LanguageParams(repeats=0)
+    with pytest.raises(ValueError, match="languages must be some of en, ar"):
+        LanguageParams(languages=("fr",))
