@@ -143,3 +143,47 @@ def test_a_plural_request_is_phrased_as_the_one_object_there(bot):
     assert "balls" not in turns[0].reply  # only one is there: it never claims more
     assert turns[0].referent["description"] == "a red ball"
     assert "balls" not in turns[1].reply
+
+
+@pytest.mark.parametrize(
+    ("script", "expected"),
+    [
+        (("the blue square is a book", "yes"), [("book", "blue", "square")]),
+        (("the red circle is my ball", "yes"), [("ball", "red", "circle")]),
+        (("المثلث الأصفر موزة", "نعم"), [("banana", "yellow", "triangle")]),
+    ],
+)
+def test_a_name_for_an_object_described_by_its_looks(bot, script, expected):
+    turns = talk(bot, *script)
+    assert turns[0].state == "teach_confirm", turns[0].reply
+    assert "the square is blue" not in turns[0].reply  # not a colour fact
+    assert (
+        turns[0].referent["id"]
+        == {"square": "o2", "circle": "o1", "triangle": "o3"}[expected[0][2]]
+    )
+    assert remembered(bot) == expected
+
+
+def test_a_colour_fact_and_a_kind_fact_are_not_taken_for_names(bot):
+    turns = talk(bot, "the ball is red", "the ball is a toy", "the green circle is a frog")
+    assert "remember that the ball is red" in turns[0].reply
+    assert "kind of toy" in turns[1].reply
+    assert "cannot see a green circle" in turns[2].reply  # nothing is named at random
+    assert all(t.state == "idle" for t in turns)
+
+
+@pytest.mark.parametrize(
+    ("script", "word"),
+    [
+        (("where is my phone?", "the blue square is a book", "yes"), "phone"),
+        (("أين هاتفي؟", "المربع الأزرق كتاب", "نعم"), "هاتف"),
+        (("شو هذا", "هذه تفاحة", "نعم"), "شو"),
+    ],
+)
+def test_a_new_lesson_is_not_swallowed_as_a_word_meaning(bot, script, word):
+    turns = talk(bot, *script)
+    assert turns[0].state == "word_meaning"
+    assert "means" not in turns[1].reply and "تعني" not in turns[1].reply, turns[1].reply
+    assert turns[1].state == "teach_confirm"
+    assert bot.store.concept_for_word(word, turns[0].language) is None
+    assert len(remembered(bot)) == 1

@@ -101,7 +101,7 @@ def turn(ctx: Session, command: Command) -> str:
             return got
         # Not an answer: a complete request replaces the question (said once);
         # anything else leaves the question open.
-        if intent in COMPLETE or command.then is not None:
+        if intent in COMPLETE or command.then is not None or teach.names_seen_subject(ctx, command):
             ctx.finish()
             return ctx.say("question_dropped") + " " + route(ctx, command)
         if teach.introduced_name(command) is None:
@@ -173,6 +173,8 @@ def route(ctx: Session, command: Command) -> str:
         corrected = classify.correct_referent(ctx, command)
         if corrected is not None:
             return corrected  # "no, it is a cup" after the robot named it: relabel it
+    if intent == Intent.ANSWER and teach.subject_lesson(ctx, command) is not None:
+        return teach.start(ctx, command)  # المربع الأزرق كتاب: read as an answer
     if intent in (Intent.YES, Intent.NO, Intent.ANSWER):
         return ctx.say("no_question")
     return ctx.say("not_understood")

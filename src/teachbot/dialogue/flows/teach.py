@@ -8,7 +8,7 @@ alone ("ball") would fit some other object better.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 from teachbot.dialogue import referents
@@ -93,8 +93,97 @@ def fact(ctx: Session, command: Command) -> str:
     return ctx.say("fact_noted", ctx.noun(desc.type), phrase=phrase, value=value)
 
 
+_DEMONSTRATIVE_START = re.compile(r"^\s*(?:this|that|these|those|هذا|هذه|ذلك|تلك)\b", re.IGNORECASE)
+
+
+_EN_SUBJECT_IS = re.compile(
+    r"^\s*(?:the|this|that)\s+(.+?)\s+(?:is|'s)\s+(?:(?:my|our|your|his|her|a|an|the)\s+)*"
+    r"(.+?)\s*[.!]*\s*$",
+    re.IGNORECASE,
+)
+
+
+@dataclass
+class Lesson:
+    """ "the blue square is a book": the seen object (by its looks) and its name."""
+
+    looks: ObjectDescription
+    name: str
+    surface: str | None
+
+
+def subject_lesson(ctx: Session, command: Command) -> Lesson | None:
+    """A name given to an object described by its looks ("the blue square is a
+    book", "the red circle is my ball", المثلث الأصفر موزة), else None. The
+    subject must be a colour and / or shape, the name a kind (not a colour:
+    "the ball is red" is a fact)."""
+    if command.intent not in (Intent.TEACH, Intent.ANSWER):
+        return None
+    text = command.text.strip()
+    if command.language == "ar":
+        words = text.strip(" .!؟?").split()
+        k = 0
+        while k < len(words) and words[k].startswith("ال"):
+            k += 1
+        if k == 0 or k == len(words) or any(w.startswith("ال") for w in words[k:]):
+            return None
+        subject_text, name_text = " ".join(words[:k]), " ".join(words[k:])
+    else:
+        match = _EN_SUBJECT_IS.match(text)
+        if match is None:
+            return None
+        subject_text, name_text = match.group(1), match.group(2)
+    subject = ctx.parse_text(subject_text, command.language)
+    named = ctx.parse_text(name_text, command.language)
+    if subject is None or named is None:
+        return None
+    looks = subject.object
+    if not (looks.colour or looks.shape) or (looks.type and looks.type != looks.shape):
+        return None  # "the ball is a toy": a kind, not an object described by its looks
+    said = named.object
+    if said.colour or said.place or (said.shape and not said.type):
+        return None
+    if said.type and said.type != looks.shape:
+        return Lesson(ObjectDescription(colour=looks.colour, shape=looks.shape), said.type, None)
+    if named.unknown_words:
+        surface = " ".join(named.unknown_words)
+        return Lesson(
+            ObjectDescription(colour=looks.colour, shape=looks.shape),
+            *_new_name_from(surface, command.language),
+        )
+    return None
+
+
+def teach_subject(ctx: Session, command: Command, lesson: Lesson) -> str:
+    """Confirm the name for the object that fits the subject's looks."""
+    found, sure = ctx.view.matches(lesson.looks)
+    if not found or not sure:
+        return ctx.say("not_sure", phrase=ctx.desc_phrase(lesson.looks, definite=False))
+    target = found[0]
+    named = replace(command, object=ObjectDescription(type=lesson.name, colour=target.colour))
+    known = ctx.recognise(target)  # a label it had: the new name corrects it
+    wrong = known[0] if known and known[0] != lesson.name else None
+    return confirm(ctx, named, lesson.name, lesson.surface, target, replaces=wrong)
+
+
+def names_seen_subject(ctx: Session, command: Command) -> bool:
+    """A lesson about an object it points at: "the blue square is a book" /
+    المربع الأزرق كتاب, "this is an apple" / هذه تفاحة (never the answer to a
+    question about a word)."""
+    if subject_lesson(ctx, command) is not None:
+        return True
+    return (
+        command.intent == Intent.TEACH
+        and command.object.type is not None
+        and bool(_DEMONSTRATIVE_START.match(command.text))
+    )
+
+
 def start(ctx: Session, command: Command) -> str:
     obj = command.object
+    lesson = subject_lesson(ctx, command)
+    if lesson is not None:
+        return teach_subject(ctx, command, lesson)
     if is_fact(command):
         return fact(ctx, command)
     if command.intent == Intent.LEARN and obj.type is None:

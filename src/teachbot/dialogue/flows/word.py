@@ -29,13 +29,13 @@ def start(ctx: Session, command: Command) -> str:
 
 
 def answer(ctx: Session, command: Command) -> str | None:
-    from teachbot.dialogue.flows import learn, route
+    from teachbot.dialogue.flows import learn, route, teach
 
     pending: WordMeaning = ctx.pending
     command = ctx.resolve_words(command)
     word, language, retry = pending.word, pending.language, pending.retry
-    if command.intent not in ANSWERISH:
-        return None
+    if command.intent not in ANSWERISH or teach.names_seen_subject(ctx, command):
+        return None  # "the blue square is a book": a new lesson, not what the word means
     obj = command.object
     meaning = obj.type or obj.colour or obj.shape or obj.place or obj.size
     if meaning is not None and not ctx.store.has_concept(meaning):
