@@ -87,6 +87,44 @@ def _check_out_dir(out_dir: Path) -> str | None:
     return None
 
 
+class _NoBar:
+    """The progress bar where tqdm would show none (stderr not a terminal)."""
+
+    def update(self, n: int = 1) -> None:
+        pass
+
+    def write(self, message: str) -> None:
+        print(message, file=sys.stderr)
+
+    def close(self) -> None:
+        pass
+
+
+class _Bar(_NoBar):
+    """tqdm's bar; messages are written above it."""
+
+    def __init__(self, total: int) -> None:
+        from tqdm import tqdm
+
+        self._tqdm = tqdm
+        self._bar = tqdm(total=total or None, unit="frame", file=sys.stderr, desc="detect")
+
+    def update(self, n: int = 1) -> None:
+        self._bar.update(n)
+
+    def write(self, message: str) -> None:
+        self._tqdm.write(message, file=sys.stderr)
+
+    def close(self) -> None:
+        self._bar.close()
+
+
+def _progress(total: int) -> _NoBar:
+    """tqdm's bar on a terminal; on a pipe or file, where tqdm draws nothing, tqdm
+    is not even imported (a twentieth of a second of start-up)."""
+    return _Bar(total) if sys.stderr.isatty() else _NoBar()
+
+
 def run(args: argparse.Namespace, settings: Settings) -> int:
     from teachbot.agent.detection import (
         VIDEO_SUFFIXES,
@@ -109,8 +147,6 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
         if problem:
             print(f"teachbot detect: {problem}", file=sys.stderr)
             return 2
-    from tqdm import tqdm
-
     try:
         params = DetectParams(colour=args.colour, denoise=args.denoise,
                               shapes=not args.no_shapes,
@@ -130,12 +166,12 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
             f"{'file':40s} {'#':>2s} {'x':>5s} {'y':>5s} {'w':>5s} {'h':>5s} "
             f"{'cx':>7s} {'cy':>7s} {'area':>8s} {'colour':8s} {'conf':>5s} shape"
         )
-    bar = tqdm(total=total or None, unit="frame", file=sys.stderr, disable=None, desc="detect")
+    bar = _progress(total)
     for item in iter_numbered_frames(paths):
         bar.update(1)
         if item.error is not None:
             failures += 1
-            tqdm.write(f"teachbot detect: {item.error}", file=sys.stderr)
+            bar.write(f"teachbot detect: {item.error}")
             continue
         target = (out_dir / output_name(relative_of.get(item.path, Path(item.path.name)),
                                         item.index, used) if out_dir else None)
@@ -145,7 +181,7 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
                 written += 1
             else:
                 failures += 1
-                tqdm.write(f"teachbot detect: {target}: not written ({why})", file=sys.stderr)
+                bar.write(f"teachbot detect: {target}: not written ({why})")
     bar.close()
     if out_dir:
         print(f"teachbot detect: {written} annotated image(s) in {out_dir}", file=sys.stderr)
