@@ -10,11 +10,17 @@ from typing import Any
 from teachbot.config import Settings
 from teachbot.evaluation.progress import Progress, tracked
 from teachbot.language.evaluate import (
+    COMMAND_SPLITS,
+    SLOTS,
+    SPLITS,
     evaluate_commands,
     evaluate_rows,
     parse_command_rows,
     parse_rows,
 )
+
+__all__ = ["COMMAND_SPLITS", "LANGUAGES", "SETS", "SLOTS", "SPLITS", "LanguageParams",
+           "LanguageReport", "LanguageScore", "evaluate_language"]
 
 LANGUAGES = ("en", "ar")
 SETS = ("all", "utterances", "commands")

@@ -9,13 +9,15 @@ from typing import Any
 
 from teachbot.config import Settings
 from teachbot.evaluation.language import (
+    COMMAND_SPLITS,
     LANGUAGES,
+    SLOTS,
+    SPLITS,
     LanguageParams,
     LanguageReport,
     evaluate_language,
 )
 from teachbot.interfaces.evaluate._progress import Bars
-from teachbot.language.evaluate import COMMAND_SPLITS, SLOTS, SPLITS
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
