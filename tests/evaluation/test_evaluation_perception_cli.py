@@ -60,3 +60,25 @@ def test_an_object_on_the_table_is_seen(capsys):
     r = json.loads(capsys.readouterr().out)["main"]
     assert r["view"] == "table" and r["objects"] >= 1
     assert r["recall"] == 1.0 and r["kind_accuracy"] == 1.0  # a black cylinder on the table
+
+
+def test_evaluate_perception_reports_one_scene_and_round_trips_to_json():
+    from teachbot.config import Settings
+    from teachbot.evaluation.perception import PerceptionParams, evaluate_perception
+
+    seen = []
+    report = evaluate_perception(PerceptionParams(seeds=(1,), held_out=()), Settings(),
+                                 progress=lambda *a: seen.append(a))
+    r = report.main
+    assert report.held_out is None and list(report.ranges) == ["main"]
+    assert r["scenes"] == 1 and r["objects"] >= 1 and r["overlaps_tuning"]
+    for key in ("recall", "kind_accuracy", "q_mean", "colour_accuracy"):
+        assert 0.0 <= r[key] <= 1.0, key
+    assert r["q_min"] <= r["q_mean"] and report.wall_seconds > 0
+    assert seen == [("seeds", 0, 1), ("seeds", 1, 1)]
+    as_dict = report.to_dict()
+    assert list(as_dict) == ["tuned_on", "min_pixels", "main", "wall_seconds"]
+    assert json.loads(json.dumps(as_dict)) == as_dict
+    for bad in ({"seeds": ()}, {"min_pixels": 0}, {"view": "up"}, {"held_out": (-1,)}):
+        with pytest.raises(ValueError):
+            PerceptionParams(**bad)

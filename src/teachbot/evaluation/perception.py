@@ -26,16 +26,16 @@ both ranges are reported apart. Goals: >= 95 % per kind, q >= 0.97.
 
 from __future__ import annotations
 
-import argparse
 import json
-import sys
 import time
 from collections import Counter, defaultdict
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
 from teachbot.config import Settings
+from teachbot.evaluation.progress import Progress, tracked
 
 GOAL_KIND = 0.95
 GOAL_Q = 0.97
@@ -63,28 +63,6 @@ def parse_seeds(text: str) -> list[int]:
     if any(s < 0 for s in seeds):
         raise ValueError(f"seeds must be >= 0, got {text!r}")
     return seeds
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser(
-        "perception",
-        help="depth-based objects, 3-D kind accuracy per kind and RoI quality q in the simulator",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument("--seeds", default="0-49", help="scene seeds, e.g. 0-49 (default)")
-    p.add_argument("--held-out", default="100-199", metavar="SEEDS",
-                   help="a second range reported apart (default 100-199; '' to skip)")
-    p.add_argument("--min-pixels", type=int, default=30,
-                   help="smallest visible object counted (default 30 pixels, as evaluate grasp)")
-    p.add_argument("--view", choices=VIEWS, default="front",
-                   help="front: objects ahead (default); around: objects all round, the robot "
-                   "turned to one; table: one more object standing on the table, the robot "
-                   "facing it")
-    p.add_argument("--mono", action="store_true",
-                   help="also evaluate the RGB-only background-difference path")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=run)
 
 
 def _box(mask: np.ndarray) -> tuple[int, int, int, int]:
@@ -236,8 +214,8 @@ def stand_on_table(world, obj) -> None:
 
 
 def evaluate_range(seeds: list[int], *, settings: Settings, min_pixels: int = 30,
-                   mono: bool = False, progress: bool = True, desc: str = "perception",
-                   view: str = "front") -> dict:
+                   mono: bool = False, progress: Progress | None = None,
+                   desc: str = "perception", view: str = "front") -> dict:
     """Run the RGB-D pipeline, the chromatic baseline (and the mono path) over ``seeds``."""
     from teachbot.robot.sim.scenes import Scene
     from teachbot.robot.sim.world import SimWorld
@@ -250,7 +228,7 @@ def evaluate_range(seeds: list[int], *, settings: Settings, min_pixels: int = 30
     fp = base_fp = mono_fp = 0
     seconds, base_seconds = [], []
     backgrounds: dict[tuple, np.ndarray] = {}
-    for seed in tqdm(seeds, desc=desc, unit="scene", file=sys.stderr, disable=not progress):
+    for seed in tracked(seeds, desc, progress):
         scene, on_table = view_scene(seed, view)
         with SimWorld(scene, scene_size=size, gl_backend=gl) as world:
             if on_table is not None:
@@ -305,70 +283,95 @@ def _plain(value):
     raise TypeError(f"not JSON serialisable: {type(value).__name__}")
 
 
-def _fmt(x: float | None) -> str:
-    return "  -  " if x is None else f"{x:.1%}"
+@dataclass(frozen=True)
+class PerceptionParams:
+    """What ``evaluate perception`` measures on.
+
+    Parameters
+    ----------
+    seeds : tuple of int
+        Scene seeds of the main range (default 0-49).
+    held_out : tuple of int
+        A second range reported apart (default 100-199; empty to skip).
+    min_pixels : int
+        Smallest visible object counted, in pixels (>= 1).
+    view : str
+        One of :data:`VIEWS`: ``front``, ``around`` or ``table``.
+    mono : bool
+        Also evaluate the RGB-only background-difference path.
+    """
+
+    seeds: tuple[int, ...] = tuple(range(50))
+    held_out: tuple[int, ...] = tuple(range(100, 200))
+    min_pixels: int = 30
+    view: str = "front"
+    mono: bool = False
+
+    def __post_init__(self) -> None:
+        if not self.seeds:
+            raise ValueError("seeds must name at least one scene seed")
+        if any(not isinstance(s, int) or s < 0 for s in (*self.seeds, *self.held_out)):
+            raise ValueError("seeds must be whole numbers >= 0")
+        if isinstance(self.min_pixels, bool) or not isinstance(self.min_pixels, int) \
+                or self.min_pixels < 1:
+            raise ValueError("--min-pixels must be >= 1")
+        if self.view not in VIEWS:
+            raise ValueError(f"view must be one of {', '.join(VIEWS)}, got {self.view!r}")
 
 
-def print_report(name: str, r: dict) -> None:
-    print(f"{name}: seeds {r['seeds']} ({r['scenes']} {r['view']} scenes, {r['objects']} "
-          "objects)")
-    b = r["chromatic_baseline"]
-    print(f"  found (IoU >= 0.5)  all {_fmt(r['recall'])}  black {_fmt(r['recall_black'])}  "
-          f"white {_fmt(r['recall_white'])}  chromatic {_fmt(r['recall_chromatic'])}   "
-          f"[chromatic extraction: all {_fmt(b['recall'])}, black {_fmt(b['recall_black'])}, "
-          f"white {_fmt(b['recall_white'])}]")
-    print(f"  RoI quality q  mean {r['q_mean']:.3f}  min {r['q_min']:.3f}  (objects not cut by "
-          f"the border: {r['q_mean_inside']:.3f})   [chromatic: {b['q_mean']:.3f}; seed 002 best "
-          f"{SEED_BEST_Q:.3f}; goal {GOAL_Q:.2f}]")
-    print(f"  kind accuracy {r['kind_accuracy']:.1%} overall, lowest per kind "
-          f"{_fmt(r['min_kind_accuracy'])} (goal {GOAL_KIND:.0%}); colour "
-          f"{r['colour_accuracy']:.1%}; false positives {r['false_positives']}; "
-          f"{r['ms_per_frame']:.1f} ms/frame "
-          f"[chromatic {b['ms_per_frame']:.1f}]")
-    print("    kind       n   correct  accuracy  inside-frame  confusions")
-    for kind, d in r["per_kind"].items():
-        conf = {k: v for k, v in r["confusion"][kind].items() if k != kind}
-        print(f"    {kind:9s} {d['n']:3d}  {d['correct']:4d}     {_fmt(d['accuracy']):>6s}   "
-              f"{_fmt(d['accuracy_inside']):>6s}       {conf or ''}")
-    if "mono_background" in r:
-        m = r["mono_background"]
-        print(f"  --mono background difference: found {_fmt(m['recall'])} (black "
-              f"{_fmt(m['recall_black'])}, white {_fmt(m['recall_white'])}), q {m['q_mean']:.3f}, "
-              f"colour {_fmt(m['colour_accuracy'])}, false positives {m['false_positives']}")
+@dataclass(frozen=True)
+class PerceptionReport:
+    """The figures of each seed range (:func:`evaluate_range`'s dicts: recall by colour
+    class, kind accuracy per kind, q, false positives, misses, the baselines)."""
+
+    tuned_on: str
+    min_pixels: int
+    main: dict[str, Any]
+    held_out: dict[str, Any] | None = None
+    wall_seconds: float = 0.0
+    ranges: dict[str, dict[str, Any]] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        ranges = {"main": self.main}
+        if self.held_out is not None:
+            ranges["held_out"] = self.held_out
+        object.__setattr__(self, "ranges", ranges)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object (numpy numbers as Python ones)."""
+        out: dict[str, Any] = {"tuned_on": self.tuned_on, "min_pixels": self.min_pixels,
+                               **self.ranges, "wall_seconds": self.wall_seconds}
+        return json.loads(json.dumps(out, default=_plain))
 
 
-def run(args: argparse.Namespace, settings: Settings) -> int:
-    try:
-        seeds = parse_seeds(args.seeds)
-        held = parse_seeds(args.held_out) if args.held_out.strip() else []
-    except ValueError as e:
-        print(f"teachbot evaluate perception: {e}", file=sys.stderr)
-        return 2
-    if args.min_pixels < 1:
-        print("teachbot evaluate perception: --min-pixels must be >= 1", file=sys.stderr)
-        return 2
+def evaluate_perception(params: PerceptionParams, settings: Settings, *,
+                        progress: Progress | None = None) -> PerceptionReport:
+    """Run the RGB-D pipeline and its baselines over the main and held-out seeds.
+
+    Parameters
+    ----------
+    params : PerceptionParams
+        Seed ranges, smallest object, view and whether to run the mono path.
+    settings : Settings
+        The simulator's image size and GL backend.
+    progress : callable, optional
+        ``progress(stage, done, total)`` per scene, stages ``"seeds"`` and ``"held-out"``.
+
+    Returns
+    -------
+    PerceptionReport
+    """
     t0 = time.perf_counter()
     tuned = set(parse_seeds(TUNED_SEEDS))
-    result: dict = {"tuned_on": TUNED_SEEDS, "min_pixels": args.min_pixels}
-    result["main"] = evaluate_range(seeds, settings=settings, min_pixels=args.min_pixels,
-                                    mono=args.mono, progress=not args.json, desc="seeds",
-                                    view=args.view)
-    result["main"]["overlaps_tuning"] = bool(tuned & set(seeds))
-    if held:
-        result["held_out"] = evaluate_range(held, settings=settings, min_pixels=args.min_pixels,
-                                            mono=args.mono, progress=not args.json,
-                                            desc="held-out", view=args.view)
-        result["held_out"]["overlaps_tuning"] = bool(tuned & set(held))
-    result["wall_seconds"] = time.perf_counter() - t0
-    if args.json:
-        print(json.dumps(result, default=_plain))
-        return 0
-    print(f"thresholds tuned on seeds {TUNED_SEEDS}; objects with >= {args.min_pixels} visible "
-          "pixels in the head camera")
-    for key in ("main", "held_out"):
-        if key in result:
-            r = result[key]
-            label = "tuned range" if r["overlaps_tuning"] else "held out"
-            print_report(f"{key.replace('_', '-')} ({label})", r)
-    print(f"wall time {result['wall_seconds']:.1f} s")
-    return 0
+    ranges = {}
+    for key, seeds, desc in (("main", params.seeds, "seeds"),
+                             ("held_out", params.held_out, "held-out")):
+        if not seeds:
+            continue
+        ranges[key] = evaluate_range(list(seeds), settings=settings,
+                                     min_pixels=params.min_pixels, mono=params.mono,
+                                     progress=progress, desc=desc, view=params.view)
+        ranges[key]["overlaps_tuning"] = bool(tuned & set(seeds))
+    return PerceptionReport(tuned_on=TUNED_SEEDS, min_pixels=params.min_pixels,
+                            main=ranges["main"], held_out=ranges.get("held_out"),
+                            wall_seconds=time.perf_counter() - t0)
