@@ -187,3 +187,48 @@ def test_a_new_lesson_is_not_swallowed_as_a_word_meaning(bot, script, word):
     assert turns[1].state == "teach_confirm"
     assert bot.store.concept_for_word(word, turns[0].language) is None
     assert len(remembered(bot)) == 1
+
+
+@pytest.mark.parametrize(
+    ("script", "yes"),
+    [
+        (("this is a red ball", "yes", "no wait, it is an apple"), "yes"),
+        (("هذه كرة حمراء", "نعم", "لا انتظر، إنها تفاحة"), "نعم"),
+    ],
+)
+def test_no_wait_is_a_change_of_mind_not_a_stop(bot, script, yes):
+    turns = talk(bot, *script)
+    assert turns[-1].intent == "no" and turns[-1].state == "teach_confirm", turns[-1].reply
+    talk(bot, yes)
+    assert remembered(bot) == [("apple", "red", "circle")]
+    assert talk(bot, "wait")[0].intent == "stop"  # "wait" alone still stops
+
+
+@pytest.mark.parametrize(
+    ("line", "target"),
+    [
+        ("find the one on the right", "o3"),
+        ("grab the left one", "o1"),
+        ("bring the object in the middle", "o2"),
+        ("ابحث عن الذي على اليمين", "o3"),
+        ("امسك الشيء الذي على اليسار", "o1"),
+    ],
+)
+def test_an_object_named_by_its_side_of_the_view(bot, line, target):
+    turns = talk(bot, line)
+    assert turns[0].action is not None, turns[0].reply
+    assert turns[0].action["target"] == target and turns[0].action["ok"]
+    assert turns[0].referent["id"] == target
+    assert turns[0].state == "idle"
+
+
+def test_put_it_on_the_left_keeps_the_referent(bot):
+    turns = talk(bot, "find the yellow triangle", "put it on the left")
+    assert turns[1].referent["id"] == "o3"
+
+
+@pytest.mark.parametrize("line", ["how many objects do you see?", "كم شيئا ترى؟"])
+def test_how_many_counts_what_is_in_view(bot, line):
+    turns = talk(bot, line)
+    assert turns[0].state == "idle" and turns[0].action is None
+    assert "three objects" in turns[0].reply or "ثلاثة أشياء" in turns[0].reply

@@ -1508,6 +1508,7 @@ def parse(text: str, lexicon: Lexicon | None = None, *, language: str | None = N
     elif not isinstance(lexicon, Lexicon):
         raise ValueError(f"lexicon must be a Lexicon or None, got {type(lexicon).__name__}")
     lang = language or detect_language(text)
+    text = _without_hesitation(text)
     tokens = tokenize(text, lexicon, default_lang=lang)
     question = any(mark in text for mark in _QUESTION_MARKS)
     motion = base_motion([t.word for t in tokens if t.role != POLITE])
@@ -1532,6 +1533,26 @@ def parse(text: str, lexicon: Lexicon | None = None, *, language: str | None = N
             return first
         tokens = tokenize(text, lexicon, default_lang=lang)  # the halves were edited
     return _parse_tokens(text, tokens, lang, question, lexicon)
+
+
+#: "no wait, it is an apple" / لا انتظر، إنها تفاحة: a change of mind, not "stop".
+_HESITATION = re.compile(
+    r"^\s*(?:(no|oh|um|لا)[\s,،]+)?(?:wait|hang on|hold on|انتظر|لحظة)\s*[,،.!]+\s*(?=\S)",
+    re.IGNORECASE,
+)
+
+
+def _without_hesitation(text: str) -> str:
+    """Drop a leading "wait," that only introduces what follows (a "no" stays);
+    "wait" alone, or "wait!" at the end, is still a stop."""
+    match = _HESITATION.match(text)
+    if match is None:
+        return text
+    rest = text[match.end() :]
+    no = match.group(1)
+    if no:
+        return ("لا، " if no == "لا" else "no, ") + rest
+    return rest
 
 
 # Intents that can be a step of a sequence.

@@ -32,6 +32,7 @@ from teachbot.dialogue.flows import (
     drive,
     learn,
     places,
+    positions,
     questions,
     social,
     teach,
@@ -126,6 +127,17 @@ def route(ctx: Session, command: Command) -> str:
     if referents.only_pronoun_fragments(fragments) and ctx.referent is not None:
         # أشر إليه: the pronoun, not a new word
         command = replace(command, unknown_words=[], object=replace(command.object, word=None))
+    if positions.asks_how_many(command) and command.intent in (
+        Intent.FIND,
+        Intent.DESCRIBE,
+        Intent.WHAT,
+        Intent.LOOK,
+        Intent.UNKNOWN,
+    ):
+        return describe.scene(ctx)  # "how many objects do you see?": count them aloud
+    if command.intent in (*act.OBJECT_VERBS, Intent.WHERE, Intent.WHAT_COLOUR, Intent.WHAT):
+        # "the one on the right" / الذي على اليمين: the object at that side of the view
+        command = positions.by_side(ctx, command) or command
     intent = command.intent
     obj = command.object
     if intent == Intent.WHAT and not referents.has_description(obj):
