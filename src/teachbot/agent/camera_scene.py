@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from teachbot.agent.controller import RegionPerception
+from teachbot.agent.perception import RegionPerception
 from teachbot.dialogue.ports import NoMotion, SeenObject
 from teachbot.robot.base import CameraIntrinsics, Frame
 from teachbot.robot.hardware.calibration import intrinsics_from_fov, load_calibration
