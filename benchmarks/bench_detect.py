@@ -179,16 +179,18 @@ def main() -> int:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--frames", type=int, default=300)
     parser.add_argument("--no-photo", action="store_true", help="skip the photo-mode run")
+    parser.add_argument("--hold", type=int, default=5,
+                        help="frames each photo is shown for (default 5; 1: every frame new)")
     args = parser.parse_args()
     cv2.setNumThreads(1)
     with tempfile.TemporaryDirectory() as tmp:
         video = Path(tmp) / "frames.mp4"
         one = Path(tmp) / "one.mp4"
-        source = make_video(video, args.frames)
+        source = make_video(video, args.frames, hold=max(1, args.hold))
         make_video(one, 1)
         print(f"# {platform.machine()} {os.cpu_count()} cores, Python {platform.python_version()},"
-              f" OpenCV {cv2.__version__}; {args.frames} frames 640x480 from {source}; "
-              f"median of {args.repeats} runs")
+              f" OpenCV {cv2.__version__}; {args.frames} frames 640x480 from {source}, each "
+              f"shown for {max(1, args.hold)} frame(s); median of {args.repeats} runs")
         full = measure(video, args.repeats, not args.no_photo)
         start = measure(one, args.repeats, not args.no_photo)
         shape_ms, n_regions = shape_ms_per_region(video)
