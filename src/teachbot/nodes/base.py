@@ -71,6 +71,7 @@ def run_node(name: str, options: NodeOptions, settings: NodesSettings, app: Sett
         signal.signal(signal.SIGTERM, _stop)
         signal.signal(signal.SIGINT, _stop)
     part: Callable[[], Any] | None = None
+    server: threading.Thread | None = None
     try:
         part = module.start(bus, options, app, stop)
         urgent = getattr(module, "urgent_handlers", None)
@@ -88,4 +89,9 @@ def run_node(name: str, options: NodeOptions, settings: NodesSettings, app: Sett
         if close is not None:
             close()
         bus.close()
+        if server is not None:
+            # Wait until the serving thread has left Zenoh's receive: a daemon thread still
+            # inside it when the interpreter finalises is unwound through Rust frames
+            # ("FATAL: exception not rethrown", SIGABRT; seen about 1 exit in 25).
+            server.join(timeout=10)
     return 0

@@ -54,6 +54,11 @@ class Camera:
         return Frame(seq=self.seq, stamp=time.time(), source=self.source, png=self.png,
                      objects=self.objects)
 
+    def close(self) -> None:
+        """Wait for the publishing thread (the node is stopping: ``stop`` is set)."""
+        self.stop.set()
+        self.thread.join(timeout=5)
+
     def _loop(self) -> None:
         period = 1.0 / self.bus.settings.frame_hz
         while not self.stop.is_set():
@@ -113,6 +118,11 @@ class SimCamera:
                                     or new.stamp >= self.latest[camera].stamp):
                 self.latest[camera] = new
             return self.latest.get(camera)
+
+    def close(self) -> None:
+        """Wait for the polling thread to leave Zenoh (it may be inside a call)."""
+        self.stop.set()
+        self.thread.join(timeout=self.bus.settings.timeout_s + 5)
 
     def grab(self, since: float | None = None) -> Frame | None:
         frame = self._refresh("scene")
