@@ -267,47 +267,57 @@ def _suppress(
     return [(b, p) for b, p, _ in kept]
 
 
-def _hue_share(blob: _Blob, hsv: np.ndarray) -> float:
-    code = colour_code(blob.colour)
-    inside = blob.mask > 0
-    return float(np.mean(cv2.LUT(hsv[..., 0], HUE_LUT)[inside] == code))
-
-
 FEATURE_NAMES = (
     "log_area", "solidity", "mean_s", "mean_v", "thickness", "aspect", "extent",
     "edge_support", "border_sides", "hue_share", "std_hue", "ring_contrast", "circularity",
 )
 
 
-def _ring_contrast(blob: _Blob, lab: np.ndarray) -> float:
+def _ring_size(frame_shape: tuple[int, ...]) -> int:
+    return _odd(0.04 * min(frame_shape[:2]))
+
+
+def _ring_contrast(mask: np.ndarray, lab: np.ndarray, k: int) -> float:
     """Lab distance between the blob's mean colour and a ring just outside it (/100)."""
-    k = _odd(0.04 * min(lab.shape[:2]))
-    ring = cv2.subtract(cv2.dilate(blob.mask, cv2.getStructuringElement(cv2.MORPH_ELLIPSE,
-                                                                        (k, k))), blob.mask)
+    ring = cv2.subtract(cv2.dilate(mask, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k))),
+                        mask)
     if cv2.countNonZero(ring) == 0:
         return 0.0
-    inside = np.array(cv2.mean(lab, mask=blob.mask)[:3])
+    inside = np.array(cv2.mean(lab, mask=mask)[:3])
     outside = np.array(cv2.mean(lab, mask=ring)[:3])
     return float(np.linalg.norm(inside - outside)) / 100.0
 
 
 def blob_features(blob: _Blob, planes: Planes) -> np.ndarray:
-    """Shape, colour and boundary measures of one blob (see :data:`FEATURE_NAMES`)."""
-    hsv, edges = planes.hsv, planes.edges
+    """Shape, colour and boundary measures of one blob (see :data:`FEATURE_NAMES`).
+
+    Measured on a crop around the blob, wide enough for the ring and the
+    distance transform, so the figures are those of the whole frame.
+    """
     h, w = blob.mask.shape
-    contours, _ = cv2.findContours(blob.mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+    k = _ring_size(blob.mask.shape)
+    bx, by, bbw, bbh = cv2.boundingRect(blob.mask)
+    pad = k // 2 + 2
+    x0, y0 = max(0, bx - pad), max(0, by - pad)
+    x1, y1 = min(w, bx + bbw + pad), min(h, by + bbh + pad)
+    mask = blob.mask[y0:y1, x0:x1]
+    hsv = planes.hsv[y0:y1, x0:x1]
+    contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE,
+                                   offset=(x0, y0))
     contour = max(contours, key=cv2.contourArea)
     hull_area = cv2.contourArea(cv2.convexHull(contour))
     x, y, bw, bh = cv2.boundingRect(contour)
     (_, _), (rw, rh), _ = cv2.minAreaRect(contour)
-    _h, mean_s, mean_v, _ = cv2.mean(hsv, mask=blob.mask)
+    _h, mean_s, mean_v, _ = cv2.mean(hsv, mask=mask)
     pts = contour.reshape(-1, 2)
     inner = (pts[:, 0] > 0) & (pts[:, 1] > 0) & (pts[:, 0] < w - 1) & (pts[:, 1] < h - 1)
-    support = float(np.mean(edges[pts[inner, 1], pts[inner, 0]] > 0)) if inner.any() else 0.0
-    hue = hsv[..., 0][blob.mask > 0].astype(np.float32) * (2 * np.pi / 256)
+    support = (float(np.mean(planes.edges[pts[inner, 1], pts[inner, 0]] > 0)) if inner.any()
+               else 0.0)
+    inside = mask > 0
+    hue = hsv[..., 0][inside].astype(np.float32) * (2 * np.pi / 256)
     resultant = float(np.hypot(np.cos(hue).mean(), np.sin(hue).mean()))
     sides = (x == 0) + (y == 0) + (x + bw == w) + (y + bh == h)
-    thickness = 2.0 * float(cv2.distanceTransform(blob.mask, cv2.DIST_L2, 3).max())
+    thickness = 2.0 * float(cv2.distanceTransform(mask, cv2.DIST_L2, 3).max())
     return np.array([
         np.log(blob.area / (h * w)),
         blob.area / hull_area if hull_area else 0.0,
@@ -317,9 +327,9 @@ def blob_features(blob: _Blob, planes: Planes) -> np.ndarray:
         blob.area / max(1, bw * bh),
         support,
         float(sides),
-        _hue_share(blob, hsv),
+        float(np.mean(cv2.LUT(hsv[..., 0], HUE_LUT)[inside] == colour_code(blob.colour))),
         np.sqrt(max(0.0, -2 * np.log(max(resultant, 1e-6)))),
-        _ring_contrast(blob, planes.lab),
+        _ring_contrast(mask, planes.lab[y0:y1, x0:x1], k),
         4 * np.pi * blob.area / max(1.0, cv2.arcLength(contour, True)) ** 2,
     ], dtype=np.float64)
 
