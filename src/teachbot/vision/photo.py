@@ -177,9 +177,9 @@ def _cut_by_edges(mask: np.ndarray, edges: np.ndarray, min_area: float) -> list[
     keep = [i for i in range(1, n) if stats[i, cv2.CC_STAT_AREA] >= min_area]
     if len(keep) <= 1:
         return _components(mask, min_area)
-    markers = np.zeros(mask.shape, np.int32)
-    for j, i in enumerate(keep, start=1):
-        markers[labels == i] = j
+    renumber = np.zeros(n, np.int32)  # component -> marker (0: left to the watershed)
+    renumber[keep] = np.arange(1, len(keep) + 1, dtype=np.int32)
+    markers = renumber[labels]
     background = len(keep) + 1
     markers[mask == 0] = background
     dist = cv2.distanceTransform(mask, cv2.DIST_L2, 3)
@@ -190,7 +190,7 @@ def _cut_by_edges(mask: np.ndarray, edges: np.ndarray, min_area: float) -> list[
     for j in range(1, background):
         # the watershed's ridge (label -1, also the frame's outermost pixels)
         # goes back to the parts beside it
-        m = cv2.bitwise_and(cv2.dilate((markers == j).astype(np.uint8) * 255, grow), mask)
+        m = cv2.bitwise_and(cv2.dilate(cv2.inRange(markers, j, j), grow), mask)
         if cv2.countNonZero(m) >= min_area:
             parts.append(_fill_holes(m))  # a highlight ringed by its own edge
     return parts
