@@ -232,3 +232,24 @@ def test_how_many_counts_what_is_in_view(bot, line):
     turns = talk(bot, line)
     assert turns[0].state == "idle" and turns[0].action is None
     assert "three objects" in turns[0].reply or "ثلاثة أشياء" in turns[0].reply
+
+
+@pytest.mark.parametrize(
+    "line", ["bring the red circle and the blue square", "أحضر الدائرة الحمراء والمربع الأزرق"]
+)
+def test_two_objects_for_one_verb_are_both_brought(bot, line):
+    turns = talk(bot, line)
+    fetched = [a for a in bot.dialogue.motion.actions if a[0] == "fetch"]
+    assert fetched == [("fetch", "o1"), ("fetch", "o2")], turns[0].reply
+    assert turns[0].reply.count("(") == 2 or turns[0].reply.count("مشهد متخيل") == 2
+
+
+def test_a_missing_second_object_is_said_not_claimed(bot):
+    turns = talk(bot, "find the red circle and the green cube")
+    assert "cannot see a green cube" in turns[0].reply
+    assert [a for a in bot.dialogue.motion.actions if a[0] == "point_at"] == [("point_at", "o1")]
+
+
+def test_one_ball_of_two_colours_is_not_split():
+    assert len(parse("bring the red and blue ball").steps()) == 1
+    assert [s.object.type for s in parse("أحضر الكرة والكوب").steps()] == ["ball", "cup"]

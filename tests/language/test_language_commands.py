@@ -202,9 +202,12 @@ def test_going_to_a_place_alone_is_one_drive_step():
         assert _steps(command) == [("drive", None, place)], text
 
 
-def test_and_between_two_objects_is_not_a_sequence():
+def test_and_between_two_objects_is_the_same_verb_twice():
+    # Before (brief S2-I) the cup was silently dropped; now each object is a step.
     command = parse("find the ball and the cup", LEXICON)
-    assert command.then is None and command.intent == Intent.FIND
+    assert command.intent == Intent.FIND and command.object.type == "ball"
+    assert command.then is not None and command.then.intent == Intent.FIND
+    assert command.then.object.type == "cup" and command.then.then is None
 
 
 @pytest.mark.parametrize(

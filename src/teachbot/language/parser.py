@@ -1532,7 +1532,52 @@ def parse(text: str, lexicon: Lexicon | None = None, *, language: str | None = N
             first.then = second
             return first
         tokens = tokenize(text, lexicon, default_lang=lang)  # the halves were edited
-    return _parse_tokens(text, tokens, lang, question, lexicon)
+    command = _parse_tokens(text, tokens, lang, question, lexicon)
+    if command.intent in _TWO_OBJECT_VERBS and command.then is None:
+        tokens = tokenize(text, lexicon, default_lang=lang)
+        found = _second_object(tokens, lang, lexicon)
+        if found is not None and found[1].intent == command.intent:
+            # "bring the red ball and the blue cube": both, in turn; the first
+            # object is read from the words before "and" only
+            first = _parse_tokens(text, tokens[: found[0]], lang, question, lexicon)
+            if first.intent == command.intent:
+                first.then = found[1]
+                return first
+    return command
+
+
+#: Verbs that take a second object after "and": "bring the ball and the cup".
+_TWO_OBJECT_VERBS = frozenset({Intent.BRING, Intent.GRIP, Intent.FIND, Intent.LOOK})
+
+
+def _second_object(tokens: list[Token], lang: str, lexicon: Lexicon) -> tuple[int, Command] | None:
+    """ "bring the ball and the cup" -> where the second noun phrase starts and the
+    command "bring the cup" (the same verb with the noun phrase after "and" / و),
+    or None when there is none."""
+    verb = next((i for i, t in enumerate(tokens) if _command_verb(t)), None)
+    if verb is None:
+        return None
+    for k in range(verb + 2, len(tokens)):
+        tok = tokens[k]
+        if _command_verb_at(tokens, k) is not None:
+            return None  # a second verb: a sequence, not a second object
+        if lang == "en" and tok.word == "and" and k + 1 < len(tokens):
+            nxt = tokens[k + 1]
+            if nxt.role != DET and not nxt.sense("type", "shape"):
+                continue  # "the red and blue ball": one ball of two colours
+            rest = " ".join(t.surface for t in tokens[k + 1 :])
+        elif lang == "ar" and tok.surface.startswith("و") and tok.surface[1:].startswith("ال"):
+            if not tok.has_slot:
+                continue
+            rest = " ".join([tok.surface[1:]] + [t.surface for t in tokens[k + 1 :]])
+        else:
+            continue
+        second = parse(tokens[verb].surface + " " + rest, lexicon, language=lang)
+        obj = second.object
+        if obj.type or obj.colour or obj.shape:
+            return k, second
+        return None
+    return None
 
 
 #: "no wait, it is an apple" / لا انتظر، إنها تفاحة: a change of mind, not "stop".
