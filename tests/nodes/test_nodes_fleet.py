@@ -175,8 +175,12 @@ def test_teachbot_up_shows_health_serves_and_stops_cleanly(tmp_path, node_settin
         proc.send_signal(signal.SIGINT)
         out, _ = proc.communicate(timeout=60)
     finally:
-        if proc.poll() is None:
-            proc.kill()
+        if proc.poll() is None:  # SIGTERM: up stops its nodes (a SIGKILL would orphan them)
+            proc.terminate()
+            try:
+                proc.wait(timeout=40)
+            except subprocess.TimeoutExpired:
+                proc.kill()
     assert proc.returncode == 0, out
     assert any(all(f"{n}:up" in line for n in NODE_NAMES) for line in out.splitlines()), out
     assert "teachbot up: stopped " + " ".join(f"{n}=0" for n in reversed(NODE_NAMES)) in out

@@ -43,6 +43,12 @@ def run(args: argparse.Namespace, settings: Settings) -> int:
     except ValueError as exc:
         print(f"teachbot up: {exc}", file=sys.stderr)
         return 2
+    import signal
+
+    def _terminate(*_: object) -> None:  # SIGTERM stops the nodes too, as Ctrl-C does
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, _terminate)
     fleet = Fleet(nodes, options, config=getattr(args, "config", None),
                   nodes_config=args.nodes_config, log_dir=args.logs)
     fleet.start_all(names)
