@@ -45,3 +45,40 @@ def test_evaluate_qlearning_in_the_simulator_json(capsys):
     variants = {(r["variant"], r["seeds"]) for r in result["rows"]}
     assert len(variants) == 5 and all(r["runs"] == 1 for r in result["rows"])
     assert all(r["right_action"]["1"] == "DOWN" for r in result["rows"])
+
+
+def test_evaluate_pid_and_qlearning_reports_round_trip_to_json():
+    import pytest
+
+    from teachbot.evaluation.control import (
+        PidParams,
+        QlearningParams,
+        evaluate_pid,
+        evaluate_qlearning,
+    )
+
+    seen = []
+    pid = evaluate_pid(PidParams(tune_iterations=1, duration=1.0, plot=None),
+                       progress=lambda *a: seen.append(a))
+    assert pid.plot is None and pid.sim_rows == [] and len(pid.rows) == 11
+    assert seen[0] == ("pid", 0, 11) and seen[-1] == ("pid", 11, 11)
+    ideal = pid.rows[0]
+    assert ideal["dt"] == 0.0 and 0 < ideal["overshoot"] < 100 and ideal["rise_time"] > 0
+    as_dict = pid.to_dict()
+    assert json.loads(json.dumps(as_dict, allow_nan=False)) == as_dict
+    assert set(as_dict) == {"plant", "seed_fig7", "rows", "sim_rows", "plot"}
+
+    q = evaluate_qlearning(QlearningParams(seeds=2, horizon=10, train_episodes=(2,),
+                                           test_episodes=3))
+    assert not q.sim and q.figures["seeds"] == 2
+    for r in q.figures["variants"].values():
+        assert 1 <= r["episodes"]["mean"] <= 10 and 0 <= r["optimal_at_horizon"] <= 2
+    for r in q.figures["state_models"]:
+        assert 0.0 <= r["success_rate"]["mean"] <= 1.0
+    as_dict = q.to_dict()
+    assert json.loads(json.dumps(as_dict, allow_nan=False)) == as_dict
+    for bad in ({"seeds": 0}, {"horizon": -1}, {"train_episodes": (0,)}, {"rolls": ()}):
+        with pytest.raises(ValueError):
+            QlearningParams(**bad)
+    with pytest.raises(ValueError, match="tune_iterations"):
+        PidParams(tune_iterations=0)

@@ -15,14 +15,12 @@ seeds, tested on scenes never trained on.
 
 from __future__ import annotations
 
-import argparse
-import json
-import sys
+import dataclasses
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
 from teachbot.config import Settings
 from teachbot.control.pid import IncrementalPID, PositionalPID, from_per_sample
@@ -52,6 +50,7 @@ from teachbot.control.servo import (
 )
 from teachbot.control.tracking_env import TrackingEnv
 from teachbot.control.tuning import load_recovery, simulate_step, tune_pid
+from teachbot.evaluation.progress import Progress, Steps
 
 SEED_FIG7 = {"overshoot": 20.0, "settling_time": 0.2}
 DEFAULT_PLOT = Path("docs/images/pid_step.png")
@@ -88,11 +87,11 @@ def _discrete_row(name: str, gains: tuple[float, float, float], dt: float, *,
     return row, (t, y_pos)
 
 
-def run_pid(args: argparse.Namespace) -> dict[str, Any]:
+def run_pid(args: PidParams, progress: Progress | None = None) -> dict[str, Any]:
     kp, ki, kd = SEED_GAINS
     rows: list[dict[str, Any]] = []
     curves: dict[str, tuple[np.ndarray, np.ndarray]] = {}
-    steps = tqdm(total=11, desc="pid", file=sys.stderr, disable=args.quiet)
+    steps = Steps("pid", 11, progress)
 
     loop = closed_loop(pid_tf(kp, ki, kd), servo_plant())
     t = long_time_grid()
@@ -145,10 +144,9 @@ def run_pid(args: argparse.Namespace) -> dict[str, Any]:
             rows.append(row)
             curves[f"tuned ({kind}), {dt*1e3:g} ms"] = (tt, yy)
             steps.update()
-    steps.close()
     sim_rows = _sim_step_rows(curves) if args.sim else []
     plot = None
-    if args.plot != "none":
+    if args.plot is not None:
         plot = _plot_pid(curves, Path(args.plot))
     return {"plant": "400/(s^2+50s)", "seed_fig7": SEED_FIG7, "rows": rows,
             "sim_rows": sim_rows, "plot": None if plot is None else str(plot)}
@@ -225,50 +223,6 @@ def _plot_pid(curves: dict[str, tuple[np.ndarray, np.ndarray]], path: Path) -> P
     return path
 
 
-def _print_pid(result: dict[str, Any]) -> None:
-    print(f"plant {result['plant']}; seed 001 Fig. 7: about {SEED_FIG7['overshoot']:g} % "
-          f"overshoot, settled near {SEED_FIG7['settling_time']:g} s")
-    print(f"{'loop':62} {'Kp':>8} {'Ki':>9} {'Kd':>8} {'rise ms':>8} {'OS %':>7} "
-          f"{'settle ms':>9} {'peak|u|':>8} {'pos-inc':>8} {'load err':>8} {'recover ms':>10}")
-    for r in result["rows"]:
-        if r.get("overshoot") is None:
-            print(f"{r['loop']:62} {r['kp']:8.3g} {r['ki']:9.4g} {r['kd']:8.3g}  {r['note']}")
-            continue
-
-        def ms(v: float) -> str:
-            return "inf" if v == float("inf") else f"{v * 1e3:.1f}"
-
-        peak_u = "-" if r.get("peak_u") is None else f"{r['peak_u']:.3g}"
-        gap = r.get("positional_vs_incremental_max_gap")
-        gap_s = "-" if gap is None else f"{gap:.1e}"
-        load_err = "-" if r.get("load_peak_error") is None else f"{r['load_peak_error']:.3f}"
-        recover = "-" if r.get("load_recovery_time") is None else ms(r["load_recovery_time"])
-        print(f"{r['loop']:62} {r['kp']:8.3g} {r['ki']:9.4g} {r['kd']:8.3g} "
-              f"{ms(r['rise_time']):>8} {r['overshoot']:7.2f} {ms(r['settling_time']):>9} "
-              f"{peak_u:>8} {gap_s:>8} {load_err:>8} {recover:>10}")
-    if result.get("sim_rows"):
-        print("\nMuJoCo arm joints, unit step under the PID servo loop (1 kHz, the tuner's "
-              "load-aware gains per form); gap = largest |q - y| to the sampled-plant loop")
-        print(f"{'joint':36} {'form':12} {'Kp':>6} {'Ki':>6} {'Kd':>6} {'rise ms':>8} "
-              f"{'OS %':>6} {'settle ms':>9} {'gap':>7}")
-        for r in result["sim_rows"]:
-            print(f"{r['joint']:36} {r['form']:12} {r['kp']:6.1f} {r['ki']:6.0f} "
-                  f"{r['kd']:6.3f} {r['rise_time'] * 1e3:8.1f} {r['overshoot']:6.2f} "
-                  f"{r['settling_time'] * 1e3:9.1f} {r['max_gap_to_sampled_plant']:7.4f}")
-    if result["plot"]:
-        print(f"plot: {result['plot']}")
-
-
-def handle_pid(args: argparse.Namespace, settings: Settings) -> int:
-    result = run_pid(args)
-    if args.json:
-        json.dump(strict_json(result), sys.stdout, indent=1, allow_nan=False)
-        print()
-    else:
-        _print_pid(result)
-    return 0
-
-
 # --- qlearning ---------------------------------------------------------------------------------
 
 
@@ -278,7 +232,7 @@ def _summary(values: list[float]) -> dict[str, float]:
             "median": float(np.median(a)), "min": float(a.min()), "max": float(a.max())}
 
 
-def run_qlearning(args: argparse.Namespace) -> dict[str, Any]:
+def run_qlearning(args: QlearningParams, progress: Progress | None = None) -> dict[str, Any]:
     model = SeedStateModel(threshold=args.threshold)
     variants: dict[str, dict[str, Any]] = {
         "unguided (seed step 10: Q-weighted random)": {"guided": False, "selection": "q_weighted"},
@@ -297,8 +251,7 @@ def run_qlearning(args: argparse.Namespace) -> dict[str, Any]:
     results: dict[str, Any] = {}
     tables: dict[str, list[list[float]]] = {}
     sweep_alphas = [a for a in (0.5, 0.3, 0.1) if a != args.alpha]
-    bar = tqdm(total=(len(variants) + 2 * len(sweep_alphas)) * args.seeds, desc="qlearning",
-               file=sys.stderr, disable=args.quiet)
+    bar = Steps("qlearning", (len(variants) + 2 * len(sweep_alphas)) * args.seeds, progress)
     for name, spec in variants.items():
         results[name] = _run_variant(args, model, spec, alpha=args.alpha, bar=bar,
                                      tables=tables, name=name)
@@ -308,12 +261,11 @@ def run_qlearning(args: argparse.Namespace) -> dict[str, Any]:
             spec = {"guided": guided, "budget": args.budget}
             r = _run_variant(args, model, spec, alpha=alpha, bar=bar)
             sweep.append({"alpha": alpha, "guided": guided, **r})
-    bar.close()
     unguided = results["unguided (seed step 10: Q-weighted random)"]
     guided = results[f"guided, teacher budget {args.budget}"]
     ratio = {key: guided[key]["mean"] / unguided[key]["mean"]
              for key in ("episodes", "settled", "steps")}
-    models = _compare_state_models(args)
+    models = _compare_state_models(args, progress)
     return {"seeds": args.seeds, "threshold": args.threshold, "alpha": args.alpha,
             "gamma": 0.8, "budget": args.budget, "variants": results,
             "horizon": args.horizon, "guided_over_unguided": ratio, "goal_ratio": 1 / 3,
@@ -323,8 +275,8 @@ def run_qlearning(args: argparse.Namespace) -> dict[str, Any]:
             "state_models": models}
 
 
-def _run_variant(args: argparse.Namespace, model: SeedStateModel, spec: dict[str, Any], *,
-                 alpha: float, bar: tqdm, tables: dict[str, Any] | None = None,
+def _run_variant(args: QlearningParams, model: SeedStateModel, spec: dict[str, Any], *,
+                 alpha: float, bar: Steps, tables: dict[str, Any] | None = None,
                  name: str = "") -> dict[str, Any]:
     episodes, settled, steps, guidance, optimal = [], [], [], [], 0
     for seed in range(args.seeds):
@@ -354,12 +306,13 @@ def _run_variant(args: argparse.Namespace, model: SeedStateModel, spec: dict[str
             "optimal_at_horizon": optimal}
 
 
-def _env(args: argparse.Namespace, **overrides: Any) -> TrackingEnv:
+def _env(args: QlearningParams, **overrides: Any) -> TrackingEnv:
     options = {"threshold": args.threshold, "max_steps": args.max_steps, **overrides}
     return TrackingEnv(**options)
 
 
-def _compare_state_models(args: argparse.Namespace) -> list[dict[str, Any]]:
+def _compare_state_models(args: QlearningParams,
+                          progress: Progress | None = None) -> list[dict[str, Any]]:
     """Greedy tracking after a fixed number of training episodes, per state model."""
     models = {"seed 5 states": SeedStateModel(threshold=args.threshold),
               "fine 5x5 offset bins (25)": FineStateModel(
@@ -370,8 +323,7 @@ def _compare_state_models(args: argparse.Namespace) -> list[dict[str, Any]]:
                   "still, catch reward 5": CATCH_5,
                   "drift 0.02 + noise 0.02": {"drift": 0.02, "observation_noise": 0.02}}
     rows = []
-    bar = tqdm(total=len(models) * len(conditions) * 2 * args.seeds, desc="state models",
-               file=sys.stderr, disable=args.quiet)
+    bar = Steps("state models", len(models) * len(conditions) * 2 * args.seeds, progress)
     for model_name, model in models.items():
         for cond_name, cond in conditions.items():
             for guided in (False, True):
@@ -397,72 +349,12 @@ def _compare_state_models(args: argparse.Namespace) -> list[dict[str, Any]]:
                         "success_rate": _summary([s["success_rate"] for s in scores[n]]),
                         "mean_steps": _nanmean([s["mean_steps"] for s in scores[n]]),
                     })
-    bar.close()
     return rows
 
 
 def _nanmean(values: list[float]) -> float:
     finite = [v for v in values if np.isfinite(v)]
     return float(np.mean(finite)) if finite else float("nan")
-
-
-def _print_qlearning(result: dict[str, Any]) -> None:
-    print(f"episodes until the greedy policy is optimal in all 5 states (first time, and for "
-          f"good within {result['horizon']} episodes), {result['seeds']} seeds, alpha "
-          f"{result['alpha']}, gamma {result['gamma']}, threshold {result['threshold']}")
-    print(f"{'variant':58} {'first: mean±sd (min-max)':>25} {'for good: mean±sd':>18} "
-          f"{'steps(horizon)':>14} {'guidance':>8} {'optimal@end':>11}")
-    for name, r in result["variants"].items():
-        print(f"{name:58} {_fmt(r['episodes'], True):>25} {_fmt(r['settled']):>18} "
-              f"{r['steps']['mean']:14.0f} {r['guidance']['mean']:8.1f} "
-              f"{r['optimal_at_horizon']:>6}/{result['seeds']}")
-    ratio = result["guided_over_unguided"]
-    print(f"guided / unguided (budget {result['budget']}): first optimal {ratio['episodes']:.2f}, "
-          f"optimal for good {ratio['settled']:.2f} (goal <= {result['goal_ratio']:.2f})")
-    print("\nlearning rate: episodes to first optimal (and for good), guided vs unguided")
-    for r in result["alpha_sweep"]:
-        kind = f"guided, budget {result['budget']}" if r["guided"] else "unguided"
-        print(f"  alpha {r['alpha']:<4} {kind:20} first {_fmt(r['episodes']):>14}   "
-              f"for good {_fmt(r['settled']):>14}")
-    print("\nlearned Q tables (seed 0; rows states 1-5, columns L R U D C):")
-    named = dict(result["q_tables_seed0"])
-    named.update({f"seed 000 {k}": v for k, v in result["seed_q_tables"].items()})
-    for name, table in named.items():
-        print(f"  {name}")
-        for s, row in enumerate(table, start=1):
-            best = Action(int(np.argmax(row)) + 1).name
-            print(f"    S{s} " + " ".join(f"{v:6.2f}" for v in row) + f"   greedy {best}")
-    print("\nstate models: greedy tracking after N training episodes "
-          "(success rate mean±sd, mean steps to catch)")
-    print(f"{'model':44} {'condition':24} {'guided':>6} {'N':>4} {'success':>14} {'steps':>6}")
-    for r in result["state_models"]:
-        s = r["success_rate"]
-        print(f"{r['model']:44} {r['condition']:24} {('yes' if r['guided'] else 'no'):>6} "
-              f"{r['train_episodes']:>4} {s['mean']:7.3f}±{s['std']:5.3f} {r['mean_steps']:6.1f}")
-
-
-def _fmt(summary: dict[str, float], with_range: bool = False) -> str:
-    text = f"{summary['mean']:.2f} ± {summary['std']:.2f}"
-    if with_range:
-        text += f" ({summary['min']:.0f}-{summary['max']:.0f})"
-    return text
-
-
-def handle_qlearning(args: argparse.Namespace, settings: Settings) -> int:
-    if args.sim:
-        result = run_sim_qlearning(args)
-    else:
-        if args.seeds is None:
-            args.seeds = 20
-        result = run_qlearning(args)
-    if args.json:
-        json.dump(strict_json(result), sys.stdout, indent=1, allow_nan=False)
-        print()
-    elif args.sim:
-        _print_sim_qlearning(result)
-    else:
-        _print_qlearning(result)
-    return 0
 
 
 # --- qlearning --sim -----------------------------------------------------------------------------
@@ -473,7 +365,8 @@ HELD_OUT_SCENES = 900_000
 """Greedy test scenes: seeds never trained on."""
 
 
-def run_sim_qlearning(args: argparse.Namespace) -> dict[str, Any]:
+def run_sim_qlearning(args: QlearningParams,
+                      progress: Progress | None = None) -> dict[str, Any]:
     """Seed 000 §2D in the simulator with a scripted person's words (issue 10 §7).
 
     For each camera mounting and each variant (unguided: the person only says
@@ -497,7 +390,7 @@ def run_sim_qlearning(args: argparse.Namespace) -> dict[str, Any]:
                 f"guided, {args.budget} direction words": {"budget": args.budget}}
     tests = list(range(HELD_OUT_SCENES, HELD_OUT_SCENES + args.test_scenes))
     total = len(args.rolls) * (len(variants) * 2 * n + 1) + n
-    bar = tqdm(total=total, desc="qlearning --sim", file=sys.stderr, disable=args.quiet)
+    bar = Steps("qlearning --sim", total, progress)
     rows: list[dict[str, Any]] = []
     rules: dict[str, Any] = {}
     for roll in args.rolls:
@@ -534,34 +427,9 @@ def run_sim_qlearning(args: argparse.Namespace) -> dict[str, Any]:
                 "words_first_seed": first.words[:12],
             })
         env.close()
-    bar.close()
     return {"sim": True, "threshold": args.threshold, "alpha": args.alpha, "gamma": 0.8,
             "budget": args.budget, "max_episodes": args.max_episodes,
             "test_scenes": tests, "diagonal_rule": rules, "rows": rows}
-
-
-def _print_sim_qlearning(result: dict[str, Any]) -> None:
-    print(f"guided Q-learning in the simulator (seed 000 §2D): episodes until the greedy "
-          f"policy is optimal for the camera as mounted (cap {result['max_episodes']}), and the "
-          f"learned policy's catch rate on {len(result['test_scenes'])} scenes never trained on")
-    print(f"{'roll':>4} {'variant':44} {'seeds':9} {'episodes mean±sd (min-max)':>27} "
-          f"{'optimal':>7} {'steps':>6} {'words':>6} {'test catch':>10}")
-    for r in result["rows"]:
-        print(f"{r['camera_roll']:>4g} {r['variant']:44} {r['seeds']:9} "
-              f"{_fmt(r['episodes'], True):>27} {r['optimal']:>3}/{r['runs']:<3} "
-              f"{r['steps']['mean']:6.1f} {r['guidance']['mean']:6.1f} "
-              f"{r['test_catch_rate']['mean']:10.2f}")
-    print("\nthe seed's diagonal rule (state k -> action k) on the same test scenes:")
-    for roll, score in result["diagonal_rule"].items():
-        print(f"  camera roll {roll:>4} deg: catch rate {score['catch_rate']:.2f}")
-    print("\nlearned greedy policy (first seed) per mounting:")
-    seen = set()
-    for r in result["rows"]:
-        if r["camera_roll"] in seen:
-            continue
-        seen.add(r["camera_roll"])
-        print(f"  roll {r['camera_roll']:>4g}: right {list(r['right_action'].values())}, "
-              f"learned {r['greedy_first_seed']}")
 
 
 def strict_json(value: Any) -> Any:
@@ -579,75 +447,180 @@ def strict_json(value: Any) -> Any:
     return value
 
 
-def _positive_int(text: str) -> int:
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
-    return value
+# --- parameters and reports (issue 11 §1: teachbot.interfaces.evaluate.pid / .qlearning
+# parse the options and print) ---------------------------------------------------------------
+
+__all__ = ["SEED_FIG7", "Action", "PidParams", "PidReport", "QlearningParams",
+           "QlearningReport", "evaluate_pid", "evaluate_qlearning", "strict_json"]
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    pid = subparsers.add_parser(
-        "pid",
-        help="servo PID: step metrics of seed 001's gains per discretisation, and tuned gains",
-        description="Step metrics (10-90 % rise, overshoot, 2 % settling) of the servo "
-        "400/(s^2+50s) under seed 001's gains Kp=5.8, Ki=0.041, Kd=4.98 read as a continuous "
-        "ideal PID, as per-sample coefficients of eq. 8/10 at 1 ms and 10 ms, and as continuous "
-        "gains sampled; positional against incremental form; and gains tuned by minimising "
-        "ITAE under actuator saturation. Writes a step plot.",
-    )
-    pid.add_argument("--duration", type=float, default=5.0, metavar="S",
-                     help="seconds simulated for sampled loops (default 5)")
-    pid.add_argument("--u-max", type=float, default=10.0, metavar="U",
-                     help="actuator limit |u| for the tuned loops (default 10)")
-    pid.add_argument("--load", type=float, default=2.0, metavar="U",
-                     help="size of the load step (plant input units) applied after the step "
-                     "settles, for the load-aware tuning and the load columns (default 2)")
-    pid.add_argument("--tune-iterations", type=_positive_int, default=40, metavar="N",
-                     help="differential-evolution generations of the tuner (default 40)")
-    pid.add_argument("--plot", default=str(DEFAULT_PLOT), metavar="PNG",
-                     help=f"where to write the plot (default {DEFAULT_PLOT}; 'none' skips)")
-    pid.add_argument("--sim", action="store_true",
-                     help="also step each arm joint in MuJoCo under the PID servo loop "
-                     "(both forms) and compare with the sampled-plant figure")
-    pid.add_argument("--json", action="store_true", help="print the results as JSON")
-    pid.add_argument("--quiet", action="store_true", help="no progress bar")
-    pid.set_defaults(func=handle_pid)
+def _check_positive(owner: object, *names: str) -> None:
+    for name in names:
+        value = getattr(owner, name)
+        values = value if isinstance(value, tuple) else (value,)
+        if any(isinstance(v, bool) or not isinstance(v, int) or v < 1 for v in values):
+            raise ValueError(f"{name} must be a positive whole number, got {value!r}")
 
-    q = subparsers.add_parser(
-        "qlearning",
-        help="interactive Q-learning: episodes to an optimal policy, guided vs unguided",
-        description="Seed 000 §2D on the abstract tracking environment: episodes (and steps, "
-        "i.e. rewards a trainer gives) until the greedy policy is optimal in all five states, "
-        "guided by a simulated teacher with a budget against unguided Q-learning, over many "
-        "seeds; the learned Q tables beside the seed's; and the seed's five-state model "
-        "against a finer one (offset bins and distance).",
-    )
-    q.add_argument("--seeds", type=_positive_int, default=None,
-                   help="random seeds (default 20; with --sim 5 dev + 5 held-out learners)")
-    q.add_argument("--sim", action="store_true",
-                   help="in the MuJoCo simulator, with a scripted person's words as guidance "
-                   "and reward, per camera mounting (slow: minutes)")
-    q.add_argument("--rolls", type=float, nargs="+", default=[0.0, 90.0], metavar="DEG",
-                   help="--sim: arm camera mountings, degrees about its axis (default 0 90)")
-    q.add_argument("--max-episodes", type=_positive_int, default=40,
-                   help="--sim: training episodes per learner before giving up (default 40)")
-    q.add_argument("--test-scenes", type=_positive_int, default=4,
-                   help="--sim: held-out scenes each learned policy is tested on (default 4)")
-    q.add_argument("--budget", type=int, default=20,
-                   help="teacher's suggestions per training run (default 20)")
-    q.add_argument("--alpha", type=float, default=0.1, help="learning rate (default 0.1)")
-    q.add_argument("--threshold", type=float, default=0.1,
-                   help="dead band, fraction of the half image (default 0.1)")
-    q.add_argument("--max-steps", type=_positive_int, default=50,
-                   help="steps per episode before it is cut (default 50)")
-    q.add_argument("--horizon", type=_positive_int, default=100,
-                   help="training episodes per run; first/for-good optimal are measured "
-                   "within it (default 100)")
-    q.add_argument("--train-episodes", type=_positive_int, nargs="+", default=[5, 20, 50, 100],
-                   metavar="N", help="training lengths for the state-model comparison")
-    q.add_argument("--test-episodes", type=_positive_int, default=100,
-                   help="greedy test episodes per learner (default 100)")
-    q.add_argument("--json", action="store_true", help="print the results as JSON")
-    q.add_argument("--quiet", action="store_true", help="no progress bar")
-    q.set_defaults(func=handle_qlearning)
+
+@dataclass(frozen=True)
+class PidParams:
+    """What ``evaluate pid`` measures.
+
+    Parameters
+    ----------
+    duration : float
+        Seconds simulated for the sampled loops.
+    u_max : float
+        Actuator limit |u| of the tuned loops.
+    load : float
+        Size of the load step applied after the step settles (plant input units).
+    tune_iterations : int
+        Differential-evolution generations of the tuner (>= 1).
+    plot : Path or None
+        Where to write the step plot; None: no plot.
+    sim : bool
+        Also step each arm joint in MuJoCo under the PID servo loop.
+    """
+
+    duration: float = 5.0
+    u_max: float = 10.0
+    load: float = 2.0
+    tune_iterations: int = 40
+    plot: Path | None = DEFAULT_PLOT
+    sim: bool = False
+
+    def __post_init__(self) -> None:
+        _check_positive(self, "tune_iterations")
+        if not np.isfinite(self.duration) or self.duration <= 0:
+            raise ValueError(f"duration must be a positive number of seconds, "
+                             f"got {self.duration!r}")
+        if not np.isfinite(self.u_max) or self.u_max <= 0:
+            raise ValueError(f"u_max must be a positive number, got {self.u_max!r}")
+        if not np.isfinite(self.load):
+            raise ValueError(f"load must be a finite number, got {self.load!r}")
+
+
+@dataclass(frozen=True)
+class PidReport:
+    """Step metrics per loop (``rows``), the MuJoCo joint steps (``sim_rows``) and the
+    plot written."""
+
+    plant: str
+    seed_fig7: dict[str, float]
+    rows: list[dict[str, Any]]
+    sim_rows: list[dict[str, Any]] = field(default_factory=list)
+    plot: str | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object (strict JSON: inf and nan as None)."""
+        return strict_json(dataclasses.asdict(self))
+
+
+def evaluate_pid(params: PidParams, settings: Settings | None = None, *,
+                 progress: Progress | None = None) -> PidReport:
+    """The servo PID table of docs/EVALUATION.md (see the module's docstring).
+
+    Parameters
+    ----------
+    params : PidParams
+    settings : Settings, optional
+        Not read; taken like every area's.
+    progress : callable, optional
+        ``progress(stage, done, total)``, stage ``"pid"``.
+
+    Returns
+    -------
+    PidReport
+    """
+    return PidReport(**run_pid(params, progress))
+
+
+@dataclass(frozen=True)
+class QlearningParams:
+    """What ``evaluate qlearning`` measures (the ``sim`` ones only with ``sim``).
+
+    Parameters
+    ----------
+    seeds : int or None
+        Random seeds; None: 20, or with ``sim`` 5 dev and 5 held-out learners.
+    sim : bool
+        In the MuJoCo simulator with a scripted person's words (slow: minutes).
+    rolls : tuple of float
+        ``sim``: arm camera mountings, degrees about its axis.
+    max_episodes : int
+        ``sim``: training episodes per learner before giving up.
+    test_scenes : int
+        ``sim``: held-out scenes each learned policy is tested on.
+    budget : int
+        Teacher's suggestions per training run.
+    alpha : float
+        Learning rate.
+    threshold : float
+        Dead band, fraction of the half image.
+    max_steps : int
+        Steps per episode before it is cut.
+    horizon : int
+        Training episodes per run.
+    train_episodes : tuple of int
+        Training lengths for the state-model comparison.
+    test_episodes : int
+        Greedy test episodes per learner.
+    """
+
+    seeds: int | None = None
+    sim: bool = False
+    rolls: tuple[float, ...] = (0.0, 90.0)
+    max_episodes: int = 40
+    test_scenes: int = 4
+    budget: int = 20
+    alpha: float = 0.1
+    threshold: float = 0.1
+    max_steps: int = 50
+    horizon: int = 100
+    train_episodes: tuple[int, ...] = (5, 20, 50, 100)
+    test_episodes: int = 100
+
+    def __post_init__(self) -> None:
+        _check_positive(self, "max_episodes", "test_scenes", "max_steps", "horizon",
+                        "train_episodes", "test_episodes")
+        if self.seeds is not None:
+            _check_positive(self, "seeds")
+        if not self.rolls:
+            raise ValueError("rolls must name at least one camera mounting")
+
+
+@dataclass(frozen=True)
+class QlearningReport:
+    """The figures of ``evaluate qlearning`` (``sim`` False: variants, alpha sweep,
+    Q tables, state models; ``sim`` True: rows per mounting, variant and seed block)."""
+
+    sim: bool
+    figures: dict[str, Any]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object (strict JSON: inf and nan as None)."""
+        return strict_json(self.figures)
+
+
+def evaluate_qlearning(params: QlearningParams, settings: Settings | None = None, *,
+                       progress: Progress | None = None) -> QlearningReport:
+    """Episodes to an optimal tracking policy, guided vs unguided (seed 000 §2D).
+
+    Parameters
+    ----------
+    params : QlearningParams
+    settings : Settings, optional
+        Not read; taken like every area's.
+    progress : callable, optional
+        ``progress(stage, done, total)``: stages ``"qlearning"`` and ``"state models"``,
+        or ``"qlearning --sim"``.
+
+    Returns
+    -------
+    QlearningReport
+    """
+    if params.sim:
+        return QlearningReport(True, run_sim_qlearning(params, progress))
+    if params.seeds is None:
+        params = dataclasses.replace(params, seeds=20)
+    return QlearningReport(False, run_qlearning(params, progress))

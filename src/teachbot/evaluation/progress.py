@@ -30,3 +30,19 @@ def tracked(items: Iterable[T], stage: str, progress: Progress | None,
     for i, item in enumerate(items, start=1):
         yield item
         progress(stage, i, n)
+
+
+class Steps:
+    """A counter of one stage's steps told to ``progress`` (for loops that are not one
+    iterable): ``update()`` after each step."""
+
+    def __init__(self, stage: str, total: int, progress: Progress | None) -> None:
+        self.stage, self.total, self.done = stage, total, 0
+        self._progress = progress
+        if progress is not None:
+            progress(stage, 0, total)
+
+    def update(self, n: int = 1) -> None:
+        self.done += n
+        if self._progress is not None:
+            self._progress(self.stage, self.done, self.total)
