@@ -32,13 +32,13 @@ Classifiers (all :class:`ShapeClassifier`: ``fit(masks, labels)``,
 ``contour``         polygon approximation, circularity, solidity (fast rules)
 ``neuro_contour``   the 8 contour-geometry values -> MLP
 ``zernike_contour`` the seed's 24 values plus the 8 contour values -> MLP:
-                    the default's reader of silhouettes, because the
+                    the default before ``default``, because the
                     high orders (120, 140) of a pixel grid vary with rotation
                     and size (aliasing), see docs/EVALUATION.md
 ``drawn_contour``   outline drawings: gaps closed, filled, then polygon
                     vertices at 8 tolerances, curvature corners, Fourier
                     descriptors and shape fits -> MLP (:mod:`.drawing`)
-``default``         silhouettes to ``zernike_contour``, outline drawings to
+``default``         silhouettes to ``neuro_contour``, outline drawings to
                     ``drawn_contour`` (:mod:`.shape_default`): the classifier
                     behind :func:`classify_mask` and :func:`label_shapes`
 ==================  ===========================================================
@@ -719,7 +719,7 @@ CLASSIFIER_NAMES = (
     "default",
 )
 #: The classifier behind :func:`classify_mask` and :func:`label_shapes`:
-#: silhouettes by ``zernike_contour``, outline drawings by ``drawn_contour``
+#: silhouettes by ``neuro_contour``, outline drawings by ``drawn_contour``
 #: (:mod:`teachbot.vision.shape_default`).
 DEFAULT_CLASSIFIER = "default"
 #: Classifiers assembled from other trained ones (no weights of their own).
@@ -898,8 +898,8 @@ def classify_drawing(mask: np.ndarray) -> tuple[str, float]:
 def label_shapes(regions: list[Region]) -> list[Region]:
     """Set ``shape`` and ``shape_confidence`` of each region from its ``roi.mask`` (in place).
 
-    Uses the shipped :data:`DEFAULT_CLASSIFIER` (silhouettes: the seed's 24
-    neuro-Zernike values plus 8 contour-geometry values; outline drawings:
+    Uses the shipped :data:`DEFAULT_CLASSIFIER` (silhouettes: 8
+    contour-geometry values -> MLP, about 0.3 ms; outline drawings:
     ``drawn_contour``). A region whose mask is empty gets ``"unknown"`` with
     confidence 0.
     """

@@ -2,14 +2,16 @@
 
 A camera region is a filled silhouette; a person's drawing is pen strokes
 with open ends and wobble. One rule, measured on both kinds
-(:func:`teachbot.vision.drawing.ink_measures`: ink covering >= 60 % of its
-filled outline *and* thick, largest inscribed radius >= 0.12 of its size),
-sends each mask to
+(:func:`teachbot.vision.drawing.ink_measures`: ink covering >= 90 % of its
+largest object's filled outline, that object thick, largest inscribed radius
+>= 0.12 of its size, and holding >= 80 % of the outline area), sends each
+mask to
 
-* the silhouette learner (:attr:`DefaultShapeConfig.silhouette`, shipped:
-  ``zernike_contour``, the seed's neuro-Zernike vector plus contour geometry),
-  or
-* the drawing learner (:attr:`DefaultShapeConfig.drawing`, shipped:
+* the silhouette learner (:attr:`DefaultShapeConfig.silhouette`:
+  ``neuro_contour``, 8 contour-geometry values -> MLP; as accurate as
+  ``zernike_contour`` on every measured set and within the 0.3 ms per region
+  budget, which the seed's neuro-Zernike vector alone exceeds), or
+* the drawing learner (:attr:`DefaultShapeConfig.drawing`:
   ``drawn_contour``: gaps closed, filled, wobble-tolerant features).
 
 Each answers exactly as it does alone (its own square/rectangle aspect rule
@@ -33,7 +35,11 @@ DEFAULT_NAME = "default"
 
 @dataclass(frozen=True)
 class DefaultShapeConfig:
-    """Which trained classifiers serve the two kinds of mask (names in the model file)."""
+    """Which trained classifiers serve the two kinds of mask (names in the model file).
+
+    ``silhouette="zernike_contour"`` puts the seed's vector back (same
+    accuracy measured, about 4x the cost; docs/evaluation/perception-2d.md).
+    """
 
     silhouette: str = "neuro_contour"
     drawing: str = "drawn_contour"
