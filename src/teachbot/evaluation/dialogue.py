@@ -21,13 +21,16 @@ the command works afterwards.
 
 from __future__ import annotations
 
-import argparse
 import json
 import statistics
-import sys
 import tempfile
 import time
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
+
+from teachbot.config import Settings
+from teachbot.evaluation.progress import Progress, Steps
 
 _PROJECT_ROOT = Path(__file__).resolve().parents[4]
 DEFAULT_SCRIPTS = Path("examples") / "dialogues"
@@ -35,6 +38,9 @@ CONVERSATION_SETS = ("tuned", "held_out")
 #: Words a reply uses to claim an action happened (never after a failed one).
 CLAIMS = ("Here is", "I am holding", "I put", "I let", "I would", "I am pointing", "كنت سأ")
 TARGET_MS = 20.0
+
+# evaluate_dialogue (and evaluate_dialogue_sim) measure and return a report;
+# teachbot.interfaces.evaluate.dialogue parses the options and prints (issue 11 §1).
 
 #: (language, setup utterances that teach, the command to repeat, what a working reply contains).
 #: The demo scene imagines its actions, and a working reply says so ("I would bring ...").
@@ -58,83 +64,6 @@ LEARNING_TESTS: tuple[tuple[str, tuple[str, ...], str, str], ...] = (
     ("ar", ("أين الكرة؟", "في المطبخ"), "أين الكرة؟", "المطبخ"),
     ("ar", ("ما هذا المثلث الأصفر؟", "لعبة"), "ما هذا المثلث الأصفر؟", "لعبة"),
 )
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
-        "dialogue",
-        help="reply latency per dialogue turn and the 'same command after learning' test",
-        description="Time every turn of the example dialogues through the full controller "
-        "(parser + dialogue + SQLite store, demo scene, no speech; target <= 20 ms a turn) "
-        "and run the seed 000 learning test: after a learning dialogue, the same command "
-        "works, in the same session and after a restart on the same database file.",
-    )
-    parser.add_argument(
-        "--scripts",
-        type=Path,
-        default=None,
-        help="folder of dialogue scripts *.txt (default: examples/dialogues of the project)",
-    )
-    parser.add_argument(
-        "--repeats",
-        type=int,
-        default=5,
-        help="runs of each script, fresh database each (default 5)",
-    )
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument(
-        "--sim",
-        action="store_true",
-        help="instead: whole conversations in the simulator over --seeds, judged by memory "
-        "and ground truth (seed 0 tuned, the rest held out)",
-    )
-    parser.add_argument(
-        "--seeds", default="0-4", help="scene seeds for --sim: '0-4', '0,3,7' (default 0-4)"
-    )
-    parser.set_defaults(func=handle)
-
-
-def handle_sim(args: argparse.Namespace) -> int:
-    """``evaluate dialogue --sim``: the simulator conversation suite."""
-    from tqdm import tqdm
-
-    from teachbot.evaluation import dialogue_sim
-
-    try:
-        seeds = dialogue_sim.parse_seeds(args.seeds)
-    except ValueError as exc:
-        print(exc, file=sys.stderr)
-        return 2
-    names = list(dialogue_sim.CONVERSATIONS)
-    outcomes = []
-    with tqdm(total=len(seeds) * len(names), desc="conversations", file=sys.stderr) as bar:
-        for seed in seeds:
-            for name in names:
-                outcomes.append(dialogue_sim.run_conversation(name, seed))
-                bar.update(1)
-    report = dialogue_sim.summarise(outcomes)
-    if args.json:
-        print(json.dumps(report, ensure_ascii=False))
-        return 0
-    print("Conversations in the simulator (memory and ground truth checked afterwards)")
-    print(
-        "| set | language | conversations | right (all judges) | share | right without "
-        "the displacement judge | share |"
-    )
-    print("|---|---|---|---|---|---|---|")
-    for part, langs in report["sets"].items():
-        for lang, row in langs.items():
-            print(
-                f"| {part} | {lang} | {row['conversations']} | {row['right']} | "
-                f"{row['share']:.2f} | {row['right_dialogue']} | {row['share_dialogue']:.2f} |"
-            )
-    for fail in report["failures"]:
-        print(
-            f"  [seed {fail['seed']} {fail['name']}] {fail['failures']} displaced "
-            f"{fail['displaced']}"
-        )
-    print(f"{report['seconds']} s")
-    return 0
 
 
 def _scripts_dir(arg: Path | None) -> Path:
@@ -169,8 +98,10 @@ def _summary(times_ms: list[float]) -> dict[str, float]:
     }
 
 
-def measure_latency(scripts: list[Path], *, repeats: int, progress=None) -> dict[str, dict]:
-    """Per-language latency summaries over ``repeats`` runs of each script."""
+def measure_latency(scripts: list[Path], *, repeats: int,
+                    progress: Steps | None = None) -> dict[str, dict]:
+    """Per-language latency summaries over ``repeats`` runs of each script (``progress``
+    counts the turns)."""
     from teachbot.agent.controller import Controller
 
     per_language: dict[str, list[float]] = {}
@@ -324,81 +255,132 @@ def conversation_suite(folder: Path | None = None) -> dict[str, dict]:
     return report
 
 
-def handle(args: argparse.Namespace, settings: object) -> int:
-    from tqdm import tqdm
+@dataclass(frozen=True)
+class DialogueParams:
+    """What ``evaluate dialogue`` runs.
 
-    if getattr(args, "sim", False):
-        return handle_sim(args)
+    Parameters
+    ----------
+    scripts : Path or None
+        Folder of dialogue scripts ``*.txt`` (and ``conversations/``); None: the
+        project's ``examples/dialogues``.
+    repeats : int
+        Runs of each script, a fresh database each (>= 1).
+    sim : bool
+        Instead: whole conversations in the simulator over ``seeds``.
+    seeds : tuple of int
+        Scene seeds for ``sim`` (seed 0 tuned, the rest held out).
+    """
 
-    if args.repeats < 1:
-        print(f"--repeats must be >= 1, got {args.repeats}", file=sys.stderr)
-        return 2
-    folder = _scripts_dir(args.scripts)
+    scripts: Path | None = None
+    repeats: int = 5
+    sim: bool = False
+    seeds: tuple[int, ...] = (0, 1, 2, 3, 4)
+
+    def __post_init__(self) -> None:
+        if isinstance(self.repeats, bool) or not isinstance(self.repeats, int) \
+                or self.repeats < 1:
+            raise ValueError(f"--repeats must be >= 1, got {self.repeats}")
+        if self.sim and not self.seeds:
+            raise ValueError("seeds must name at least one scene seed")
+
+
+@dataclass(frozen=True)
+class DialogueReport:
+    """Reply latency per language, the long session, the learning test and the
+    conversation suite (the dicts of :func:`measure_latency`, :func:`warm_session`,
+    :func:`learning_test`, :func:`conversation_suite`)."""
+
+    scripts: int
+    repeats: int
+    latency: dict[str, Any]
+    warm_session: dict[str, Any]
+    learning_test: dict[str, Any]
+    conversations: dict[str, Any]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object: latency, warm_session, learning_test, conversations."""
+        return {"latency": self.latency, "warm_session": self.warm_session,
+                "learning_test": self.learning_test, "conversations": self.conversations}
+
+
+@dataclass(frozen=True)
+class DialogueSimReport:
+    """The simulator conversation suite as :func:`dialogue_sim.summarise` gives it
+    (``sets`` per part and language, ``failures``, ``seconds``)."""
+
+    figures: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object of ``--sim``."""
+        return self.figures
+
+
+def evaluate_dialogue(params: DialogueParams, settings: Settings | None = None, *,
+                      progress: Progress | None = None) -> DialogueReport:
+    """Time the example dialogues, run the long session, the learning test and the
+    conversation suite (``params.sim`` is for :func:`evaluate_dialogue_sim`).
+
+    Parameters
+    ----------
+    params : DialogueParams
+    settings : Settings, optional
+        Not read (a demo scene and temporary databases); taken like every area's.
+    progress : callable, optional
+        ``progress(stage, done, total)`` per turn timed, stage ``"turns"``.
+
+    Returns
+    -------
+    DialogueReport
+
+    Raises
+    ------
+    ValueError
+        The folder holds no ``*.txt`` script.
+    """
+    folder = _scripts_dir(params.scripts)
     scripts = sorted(folder.glob("*.txt"))
     if not scripts:
-        print(f"no dialogue scripts (*.txt) in {folder} (use --scripts DIR)", file=sys.stderr)
-        return 2
-    total = args.repeats * sum(len(_lines(s)) for s in scripts)
-    with tqdm(total=total, desc="turns", unit="turn", file=sys.stderr) as bar:
-        latency = measure_latency(scripts, repeats=args.repeats, progress=bar)
-    warm = warm_session()
-    learning = learning_test()
-    suite = conversation_suite(folder / "conversations")
-    if args.json:
-        print(
-            json.dumps(
-                {
-                    "latency": latency,
-                    "warm_session": warm,
-                    "learning_test": learning,
-                    "conversations": suite,
-                },
-                ensure_ascii=False,
-            )
-        )
-        return 0
-    print("Conversation suite (issue 9: whole conversations, memory checked afterwards)")
-    print("| set | language | conversations | right | share |")
-    print("|---|---|---|---|---|")
-    for name, part in suite.items():
-        for lang, row in part["per_language"].items():
-            print(
-                f"| {name} | {lang} | {row['conversations']} | {row['right']} | "
-                f"{row['share']:.2f} |"
-            )
-    for name, part in suite.items():
-        for row in part["rows"]:
-            if row["problems"]:
-                print(f"  [{name} FAIL] {row['language']} {row['lines']}: {row['problems'][0]}")
-    print()
-    print(
-        f"Reply latency per turn ({len(scripts)} scripts x {args.repeats} runs, "
-        f"target <= {TARGET_MS:g} ms)"
-    )
-    print("| set | turns | median ms | p95 ms | max ms | share <= 20 ms |")
-    print("|---|---|---|---|---|---|")
-    for name, row in latency.items():
-        print(
-            f"| {name} | {row['turns']} | {row['median_ms']} | {row['p95_ms']} | "
-            f"{row['max_ms']} | {row['within_target']:.3f} |"
-        )
-    print(f"internal errors: {latency['all']['internal_errors']}")
-    print()
-    print("One long session (new word, then its meaning, 40 times; first 5 left out)")
-    print("| turns | n | median ms | p95 ms | max ms | share <= 20 ms |")
-    print("|---|---|---|---|---|---|")
-    for name, row in warm.items():
-        print(
-            f"| {name} | {row['turns']} | {row['median_ms']} | {row['p95_ms']} | "
-            f"{row['max_ms']} | {row['within_target']:.3f} |"
-        )
-    print()
-    print("Learning test (seed 000: the same command works after the learning dialogue)")
-    print(
-        f"cases {learning['cases']}: worked before {learning['worked_before']}, "
-        f"same session {learning['same_session']}, after restart {learning['after_restart']}"
-    )
-    for row in learning["rows"]:  # type: ignore[union-attr]
-        mark = "ok" if row["same_session"] and row["after_restart"] else "FAIL"
-        print(f"  [{mark}] {row['language']} {row['command']!r} -> {row['reply_after_restart']}")
-    return 0
+        raise ValueError(f"no dialogue scripts (*.txt) in {folder} (use --scripts DIR)")
+    total = params.repeats * sum(len(_lines(s)) for s in scripts)
+    latency = measure_latency(scripts, repeats=params.repeats,
+                              progress=Steps("turns", total, progress))
+    return DialogueReport(scripts=len(scripts), repeats=params.repeats, latency=latency,
+                          warm_session=warm_session(), learning_test=learning_test(),
+                          conversations=conversation_suite(folder / "conversations"))
+
+
+def evaluate_dialogue_sim(params: DialogueParams, settings: Settings | None = None, *,
+                          progress: Progress | None = None) -> DialogueSimReport:
+    """Whole conversations in the simulator over ``params.seeds``, judged by memory and
+    ground truth (:mod:`teachbot.evaluation.dialogue_sim`).
+
+    Parameters
+    ----------
+    params : DialogueParams
+    settings : Settings, optional
+        Not read; taken like every area's.
+    progress : callable, optional
+        ``progress(stage, done, total)`` per conversation, stage ``"conversations"``.
+
+    Returns
+    -------
+    DialogueSimReport
+    """
+    from teachbot.evaluation import dialogue_sim
+
+    names = list(dialogue_sim.CONVERSATIONS)
+    steps = Steps("conversations", len(params.seeds) * len(names), progress)
+    outcomes = []
+    for seed in params.seeds:
+        for name in names:
+            outcomes.append(dialogue_sim.run_conversation(name, seed))
+            steps.update()
+    return DialogueSimReport(dialogue_sim.summarise(outcomes))
+
+
+def parse_sim_seeds(text: str) -> tuple[int, ...]:
+    """``--seeds`` of ``--sim`` (``'0-4'``, ``'0,3,7'``); ValueError says what is accepted."""
+    from teachbot.evaluation import dialogue_sim
+
+    return tuple(dialogue_sim.parse_seeds(text))
