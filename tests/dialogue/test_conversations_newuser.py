@@ -133,8 +133,8 @@ def test_parser_splits_and_then_a_pronoun_verb():
     steps = parse("take the cup and put it in the sink").steps()
     assert [s.intent.value for s in steps] == ["grip", "put"]
     assert steps[1].target_place == "sink"
-    # a list of objects is not a sequence
-    assert len(parse("bring the ball and the cup").steps()) == 1
+    # a pronoun after the verb is the object of the first step
+    assert parse("find the ball and bring it").steps()[1].intent.value == "bring"
 
 
 def test_a_plural_request_is_phrased_as_the_one_object_there(bot):
@@ -253,3 +253,18 @@ def test_a_missing_second_object_is_said_not_claimed(bot):
 def test_one_ball_of_two_colours_is_not_split():
     assert len(parse("bring the red and blue ball").steps()) == 1
     assert [s.object.type for s in parse("أحضر الكرة والكوب").steps()] == ["ball", "cup"]
+
+
+def test_an_arabic_plural_request_is_phrased_as_the_one_object_there(bot):
+    turns = talk(bot, "أحضر 3 كرات حمراء")
+    assert turns[0].action["target"] == "o1"
+    assert "الكرات" not in turns[0].reply and "الكرة الحمراء" in turns[0].reply
+
+
+def test_a_name_never_confirmed_is_not_used_afterwards(bot):
+    turns = talk(bot, "this is a red ball", "what is this?", "what colour is it?", "bring it")
+    assert turns[0].state == "teach_confirm"
+    assert "do not know this red circle" in turns[1].reply  # the question was dropped
+    assert "ball" not in turns[2].reply and "ball" not in turns[3].reply
+    assert turns[3].referent["description"] == "a red circle"
+    assert remembered(bot) == []

@@ -465,8 +465,15 @@ class Session:
     def _singular(self, word: str | None, concept: str | None) -> str | None:
         """ "balls" for a ball -> "ball": one object is phrased in the singular
         ("a red ball", not "a red balls"); other own words stay as they are."""
-        if not word or concept is None or self.language != "en":
+        if not word or concept is None:
             return word
+        if self.language == "ar":
+            plural = getattr(self.lexicon, "plural", None)
+            try:
+                is_plural = plural is not None and plural(concept, "ar") == word
+            except (KeyError, ValueError):
+                is_plural = False
+            return None if is_plural else word  # كرات -> the concept's own singular noun
         names = {concept, self.name_of(concept, "en")}
         return next((c for c in english.inflection_candidates(word) if c in names), word)
 

@@ -259,7 +259,7 @@ def confirm(
         )
     colour = command.object.colour or (target.colour if target else None)
     if target is not None:
-        ctx.refer(target, name, command.object.word)
+        ctx.refer(target)  # the name is its label only once confirmed (see _learn_confirmed)
     ctx.wait(
         "teach_confirm",
         TeachConfirm(
