@@ -59,3 +59,28 @@ def test_command_prints_the_report_and_refuses_bad_counts(tmp_path, capsys):
     assert "images must be a whole number >= 1" in capsys.readouterr().err
     with pytest.raises(ValueError, match="images"):
         EdgesParams(images=-3)
+
+
+def test_evaluate_finds_converted_areas_first_and_the_rest_by_fallback():
+    """Converted areas come from teachbot.interfaces.evaluate, the others still register
+    from their teachbot.evaluation module; a converted area imports only its own."""
+    import subprocess
+    import sys
+
+    probe = ("import sys\n"
+             "from teachbot.interfaces.commands.evaluate import area_parser\n"
+             "sub = area_parser('edges')._subparsers._group_actions[0]\n"
+             "print(sorted(sub.choices))\n"
+             "print(sorted(m for m in sys.modules if m.startswith('teachbot.evaluation.')))\n")
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                          timeout=120, check=True)
+    choices, loaded = done.stdout.strip().splitlines()
+    assert choices == "['edges']"
+    assert "teachbot.evaluation.edges" in loaded and "teachbot.evaluation.control" not in loaded
+    from teachbot.interfaces.commands.evaluate import area_parser
+
+    every = area_parser()._subparsers._group_actions[0].choices
+    assert {"edges", "lighting", "language", "dialogue", "pid", "qlearning", "perception",
+            "objects", "shapes"} <= set(every)
+    assert every["edges"].get_default("func").__module__ == "teachbot.interfaces.evaluate.edges"
+    assert list(every) == sorted(every)

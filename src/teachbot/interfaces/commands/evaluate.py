@@ -56,12 +56,9 @@ def area_parser(area: str | None = None) -> argparse.ArgumentParser:
                 if area in sub.choices:
                     return parser
     parser, sub = _empty_parser()
-    converted = _module_names(INTERFACE_PACKAGE)
-    for name in converted:
-        _register(INTERFACE_PACKAGE, name, sub)
-    for name in _module_names(PACKAGE):
-        if name not in converted:
-            _register(PACKAGE, name, sub)
+    converted = set(_module_names(INTERFACE_PACKAGE))
+    for name in area_modules():  # one sorted list, so the help lists areas a-z
+        _register(INTERFACE_PACKAGE if name in converted else PACKAGE, name, sub)
     return parser
 
 
