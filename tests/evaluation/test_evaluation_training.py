@@ -52,3 +52,8 @@ def test_shape_training_refuses_a_partial_shipped_model_and_rules(tmp_path: Path
     assert "does not exist" in refusal(ShapeTraining(merge=True, out=str(tmp_path / "x.npz")))
     assert "nothing to train" in refusal(ShapeTraining(only=("contour",),
                                                        out=str(tmp_path / "m.npz")))
+
+
+def test_shape_training_says_what_the_default_is_made_of(tmp_path: Path):
+    said = refusal(ShapeTraining(only=("default",), out=str(tmp_path / "m.npz")))
+    assert "assembled from neuro_contour" in said and "drawn_contour" in said

@@ -14,6 +14,7 @@ from pathlib import Path
 from teachbot.evaluation.shape_sets import training_set
 from teachbot.vision.shape import (
     CLASSIFIER_NAMES,
+    COMPOSITE_CLASSIFIERS,
     DEFAULT_CLASSIFIER,
     DEFAULT_MODEL_PATH,
     MLP_FEATURES,
@@ -21,6 +22,7 @@ from teachbot.vision.shape import (
     save_models,
     train_classifiers,
 )
+from teachbot.vision.shape_default import DefaultShapeConfig
 
 __all__ = ["CLASSIFIER_NAMES", "DEFAULT_MODEL_PATH", "ShapeTraining", "TrainedShapes",
            "refusal", "train_shape_models"]
@@ -77,6 +79,13 @@ def refusal(config: ShapeTraining) -> str | None:
         )
     if config.merge and not config.out_path.is_file():
         return f"--merge needs an existing model file; {config.out_path} does not exist"
+    if composite := [n for n in config.names if n in COMPOSITE_CLASSIFIERS]:
+        parts = DefaultShapeConfig()
+        return (
+            f"{', '.join(composite)} has no weights of its own: it is assembled from "
+            f"{parts.silhouette} (silhouettes) and {parts.drawing} (drawings); train those, "
+            f"e.g. --only {parts.silhouette} {parts.drawing}"
+        )
     if not any(n in MLP_FEATURES for n in config.names):
         return (
             f"{', '.join(config.names)} are rule classifiers with nothing to train; "
