@@ -268,3 +268,13 @@ def test_a_name_never_confirmed_is_not_used_afterwards(bot):
     assert "ball" not in turns[2].reply and "ball" not in turns[3].reply
     assert turns[3].referent["description"] == "a red circle"
     assert remembered(bot) == []
+
+
+def test_what_is_next_to_an_object_names_its_nearest_neighbour(bot):
+    turns = talk(bot, "what is next to the yellow triangle?", "what colour is it?")
+    assert turns[0].state == "idle" and turns[0].action is None
+    assert turns[0].reply == "Next to the yellow triangle I see a blue square."
+    assert turns[0].referent["id"] == "o2" and "blue" in turns[1].reply
+    turns = talk(bot, "ما الذي بجانب المثلث الأصفر؟", "what is beside the green cube?")
+    assert turns[0].reply == "بجانب المثلث الأصفر مربع أزرق."
+    assert "cannot see a green cube" in turns[1].reply  # nothing invented

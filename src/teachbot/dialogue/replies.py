@@ -26,6 +26,11 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "en": "I have learned {count}: {items}.",
         "ar": "تعلمت {count}: {items}.",
     },
+    "next_to": {"en": "Next to {anchor} I see {other}.", "ar": "بجانب {anchor} {other}."},
+    "next_to_nothing": {
+        "en": "I see nothing next to {anchor}.",
+        "ar": "لا أرى شيئا بجانب {anchor}.",
+    },
     "know_nothing_yet": {
         "en": "I have not learned any object yet. Show me one and say 'this is a ...'.",
         "ar": "لم أتعلم أي شيء بعد. أرني شيئا وقل «هذا ...».",
@@ -340,8 +345,22 @@ PLACE_PREPOSITIONS = {
 }
 
 #: Places one puts things *in* ("in the tray", not "at the tray").
-CONTAINERS = frozenset({"tray", "box", "basket", "bin", "drawer", "bag", "bowl", "cupboard",
-                        "fridge", "sink", "closet", "wardrobe"})
+CONTAINERS = frozenset(
+    {
+        "tray",
+        "box",
+        "basket",
+        "bin",
+        "drawer",
+        "bag",
+        "bowl",
+        "cupboard",
+        "fridge",
+        "sink",
+        "closet",
+        "wardrobe",
+    }
+)
 
 #: How the robot knows a place. "seen" only for what perception saw in this
 #: session; a "seen" place from an earlier session is "seen_before".

@@ -127,6 +127,9 @@ def route(ctx: Session, command: Command) -> str:
     if referents.only_pronoun_fragments(fragments) and ctx.referent is not None:
         # أشر إليه: the pronoun, not a new word
         command = replace(command, unknown_words=[], object=replace(command.object, word=None))
+    beside = positions.next_to_asked(command)
+    if beside is not None:
+        return positions.next_to(ctx, command, beside)  # "what is next to the blue square?"
     if positions.asks_how_many(command) and command.intent in (
         Intent.FIND,
         Intent.DESCRIBE,

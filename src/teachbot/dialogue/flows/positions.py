@@ -84,3 +84,49 @@ def by_side(ctx: Session, command: Command) -> Command | None:
 
 def asks_how_many(command: Command) -> bool:
     return bool(_HOW_MANY.search(command.text))
+
+
+_NEXT_TO = re.compile(
+    r"(?:\bnext to|\bbeside|\bnear)\s+(.+?)\s*[?.!؟]*\s*$"
+    r"|(?:بجانب|بجوار|قرب|جنب)\s+(.+?)\s*[?.!؟]*\s*$",
+    re.IGNORECASE,
+)
+
+
+def next_to_asked(command: Command) -> str | None:
+    """ "what is next to the blue square?" / ما الذي بجانب المربع الأزرق؟ -> the
+    words naming the object to look beside, else None."""
+    if command.intent not in (Intent.WHAT, Intent.DESCRIBE, Intent.WHERE):
+        return None
+    if not re.match(r"\s*(?:what|which|ما|ماذا)\b", command.text, re.IGNORECASE):
+        return None  # "where is the ball near the door?" is not this question
+    match = _NEXT_TO.search(command.text)
+    if match is None:
+        return None
+    return match.group(1) or match.group(2)
+
+
+def next_to(ctx: Session, command: Command, anchor_words: str) -> str:
+    """The object in view nearest to the one named (by image position)."""
+    anchor_cmd = ctx.parse_text(anchor_words, command.language)
+    desc = anchor_cmd.object if anchor_cmd is not None else ObjectDescription()
+    if not referents.has_description(desc):
+        return ctx.say("not_understood")
+    found, sure = ctx.view.matches(desc)
+    if not found or not sure:
+        return ctx.say("not_sure", phrase=ctx.desc_phrase(desc, definite=False))
+    anchor = found[0]
+    others = [o for o in ctx.visible() if o.id != anchor.id]
+    if not others:
+        return ctx.say("next_to_nothing", anchor=ctx.seen_phrase(anchor, definite=True))
+
+    def distance(o: SeenObject) -> float:
+        return (o.position[0] - anchor.position[0]) ** 2 + (o.position[1] - anchor.position[1]) ** 2
+
+    nearest = min(others, key=distance)
+    ctx.refer(nearest)
+    return ctx.say(
+        "next_to",
+        anchor=ctx.seen_phrase(anchor, definite=True),
+        other=ctx.seen_phrase(nearest),
+    )
