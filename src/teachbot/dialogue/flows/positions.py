@@ -77,8 +77,11 @@ def by_side(ctx: Session, command: Command) -> Command | None:
     target = at_side(ctx.visible(), side)
     if target is None:
         return None
-    ctx.refer(target)
-    looks = ObjectDescription(colour=target.colour, shape=target.shape)
+    kind = ctx.seen_type(target)  # "the black can", as "what do you see?" calls it
+    ctx.refer(target, kind, ctx.seen_word(target, kind))
+    looks = ObjectDescription(
+        type=kind, colour=target.colour, shape=target.shape, word=ctx.seen_word(target, kind)
+    )
     return replace(command, object=looks, unknown_words=[], target_place=command.target_place)
 
 
