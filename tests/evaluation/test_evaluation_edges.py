@@ -84,3 +84,37 @@ def test_evaluate_finds_converted_areas_first_and_the_rest_by_fallback():
             "objects", "shapes"} <= set(every)
     assert every["edges"].get_default("func").__module__ == "teachbot.interfaces.evaluate.edges"
     assert list(every) == sorted(every)
+
+
+def test_params_refuse_any_bad_value_with_a_value_error():
+    """Whatever a caller passes, a converted area's parameters either build or raise a
+    ValueError naming the field -- never another exception."""
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    from teachbot.evaluation.control import PidParams, QlearningParams
+    from teachbot.evaluation.dialogue import DialogueParams
+    from teachbot.evaluation.language import LanguageParams
+    from teachbot.evaluation.lighting import LightingParams
+    from teachbot.evaluation.perception import PerceptionParams
+
+    values = st.one_of(st.integers(-10**6, 10**6), st.floats(allow_nan=True), st.booleans(),
+                       st.text(max_size=4), st.none(),
+                       st.tuples(st.integers(-3, 3)), st.tuples())
+    cases = [(EdgesParams, "images"), (LightingParams, "limit"), (LightingParams, "synthetic"),
+             (LanguageParams, "repeats"), (LanguageParams, "set"), (LanguageParams, "languages"),
+             (PerceptionParams, "seeds"), (PerceptionParams, "min_pixels"),
+             (PerceptionParams, "view"), (PidParams, "tune_iterations"),
+             (PidParams, "duration"), (QlearningParams, "horizon"),
+             (QlearningParams, "train_episodes"), (DialogueParams, "repeats")]
+
+    @settings(max_examples=150, deadline=None, derandomize=True)
+    @given(case=st.sampled_from(cases), value=values)
+    def check(case, value):
+        cls, name = case
+        try:
+            cls(**{name: value})
+        except ValueError as exc:
+            assert name.split("_")[0] in str(exc) or "seed" in str(exc), (name, value, exc)
+
+    check()

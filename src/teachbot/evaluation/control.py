@@ -458,7 +458,8 @@ def _check_positive(owner: object, *names: str) -> None:
     for name in names:
         value = getattr(owner, name)
         values = value if isinstance(value, tuple) else (value,)
-        if any(isinstance(v, bool) or not isinstance(v, int) or v < 1 for v in values):
+        if not values or any(isinstance(v, bool) or not isinstance(v, int) or v < 1
+                             for v in values):
             raise ValueError(f"{name} must be a positive whole number, got {value!r}")
 
 
@@ -491,6 +492,10 @@ class PidParams:
 
     def __post_init__(self) -> None:
         _check_positive(self, "tune_iterations")
+        for name in ("duration", "u_max", "load"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                raise ValueError(f"{name} must be a number, got {value!r}")
         if not np.isfinite(self.duration) or self.duration <= 0:
             raise ValueError(f"duration must be a positive number of seconds, "
                              f"got {self.duration!r}")

@@ -57,10 +57,10 @@ class LanguageParams:
     def __post_init__(self) -> None:
         if self.set not in SETS:
             raise ValueError(f"set must be one of {', '.join(SETS)}, got {self.set!r}")
-        bad = [lang for lang in self.languages if lang not in LANGUAGES]
-        if bad or not self.languages:
+        if not isinstance(self.languages, tuple) or not self.languages \
+                or any(lang not in LANGUAGES for lang in self.languages):
             raise ValueError(f"languages must be some of {', '.join(LANGUAGES)}, "
-                             f"got {list(self.languages)!r}")
+                             f"got {self.languages!r}")
         if isinstance(self.repeats, bool) or not isinstance(self.repeats, int) \
                 or self.repeats < 1:
             raise ValueError(f"--repeats must be >= 1, got {self.repeats}")

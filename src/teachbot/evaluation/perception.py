@@ -308,9 +308,12 @@ class PerceptionParams:
     mono: bool = False
 
     def __post_init__(self) -> None:
+        if not isinstance(self.seeds, tuple) or not isinstance(self.held_out, tuple):
+            raise ValueError("seeds and held_out must be tuples of scene seeds")
         if not self.seeds:
             raise ValueError("seeds must name at least one scene seed")
-        if any(not isinstance(s, int) or s < 0 for s in (*self.seeds, *self.held_out)):
+        if any(isinstance(s, bool) or not isinstance(s, int) or s < 0
+               for s in (*self.seeds, *self.held_out)):
             raise ValueError("seeds must be whole numbers >= 0")
         if isinstance(self.min_pixels, bool) or not isinstance(self.min_pixels, int) \
                 or self.min_pixels < 1:
