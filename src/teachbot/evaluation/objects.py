@@ -11,18 +11,17 @@ same split: 1-nearest-neighbour on the raw pixels of the whole image
 
 from __future__ import annotations
 
-import argparse
-import json
-import sys
 import time
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from sklearn.neighbors import KNeighborsClassifier
 from threadpoolctl import threadpool_limits
-from tqdm import tqdm
 
 from teachbot.config import Settings
+from teachbot.evaluation.progress import Progress, tracked
 from teachbot.learning.datasets import SUBSETS, angle_block_split, load_labelled_dir, read_labels
 from teachbot.learning.ensemble import (
     LEARNER_TYPES,
@@ -52,100 +51,131 @@ SEED_TABLE_3 = {
 }
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser(
-        "objects",
-        help="object learning: precision/recall per learner type and for the ensemble",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument(
-        "--data",
-        metavar="DIR",
-        help="directory with images and labels.csv (file,label,pose_deg); "
-        "default: <data_dir>/coil-100",
-    )
-    group = p.add_mutually_exclusive_group()
-    group.add_argument(
-        "--objects", type=int, metavar="N", help="use the first N objects in labels.csv order"
-    )
-    group.add_argument(
-        "--subset",
-        choices=[*SUBSETS, "all"],
-        default="all",
-        help="named COIL-100 subset (default all)",
-    )
-    p.add_argument(
-        "--pose-step",
-        type=float,
-        default=15.0,
-        metavar="DEG",
-        help="keep poses that are multiples of DEG (default 15: COIL-20's 72 poses "
-        "become 24 like COIL-100's); 0 keeps all",
-    )
-    p.add_argument("--train", type=int, default=15, help="training views per object (15)")
-    p.add_argument("--blocks", type=int, default=3, help="angle blocks per object (3)")
-    p.add_argument(
-        "--vote",
-        choices=VOTES,
-        default="mean",
-        help="ensemble vote: weighted mean (default) or seed eq. (1) as printed",
-    )
-    p.add_argument(
-        "--stop",
-        choices=("sample", "output"),
-        default="sample",
-        help="RPROP stop rule: error summed per sample (default) or the seed's mean over outputs",
-    )
-    p.add_argument(
-        "--keypoints",
-        choices=("sift", "orb"),
-        default="orb",
-        help="detector of the keypoint hash learners (default orb)",
-    )
-    p.add_argument(
-        "--outputs",
-        choices=("normalised", "raw"),
-        default="normalised",
-        help="what RPROP learners vote with: outputs divided by their sum (default) or "
-        "the raw sigmoid outputs (the seed's o)",
-    )
-    p.add_argument(
-        "--unseen",
-        type=int,
-        default=0,
-        metavar="K",
-        help="never teach the last K selected objects; report how many of their views "
-        'come out "unknown" (open set)',
-    )
-    p.add_argument("--zernike", type=int, default=0, metavar="K",
-                   help="add K neuro-Zernike shape learners (not in the seed; slow features)")
-    p.add_argument("--weights", default="", metavar="F=G,...",
-                   help="learner weights g per feature type, e.g. keypoint_orb=0.5 "
-                        "(default 1 for all)")
-    p.add_argument("--novelty", type=float, default=0.0, metavar="MARGIN",
-                   help='add a row for the ensemble with the calibrated "unknown" '
-                   "(teachbot.learning.novelty, colour & texture and TinyPic distances, "
-                   "MARGIN times the leave-one-out radius; not in the seed; default off)")
-    p.add_argument("--seed", type=int, default=0, help="random seed of the learners")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=run)
+# evaluate_objects measures and returns an ObjectsReport; teachbot.interfaces.evaluate.objects
+# parses the options and prints (issue 11 §1).
+
+STOP_RULES = ("sample", "output")
+KEYPOINTS = ("sift", "orb")
+OUTPUTS = ("normalised", "raw")
 
 
-def _select_labels(directory: Path, args: argparse.Namespace) -> list[str] | None:
-    if args.objects:
-        if args.objects < 2:
-            raise ValueError(f"--objects must be at least 2, got {args.objects}")
+@dataclass(frozen=True)
+class ObjectsParams:
+    """What ``evaluate objects`` measures on (defaults = the command's option defaults).
+
+    Parameters
+    ----------
+    data : Path or None
+        Directory with images and ``labels.csv``; None: ``<data_dir>/coil-100``.
+    objects : int or None
+        Use the first N objects in ``labels.csv`` order (N >= 2); None: ``subset``.
+    subset : str
+        A named COIL-100 subset or ``"all"`` (used when ``objects`` is None).
+    pose_step : float
+        Keep poses that are multiples of this many degrees; 0 keeps all.
+    train, blocks : int
+        Training views per object and angle blocks per object.
+    vote, stop, keypoints, outputs : str
+        Ensemble vote, RPROP stop rule, keypoint detector, what RPROP learners vote with.
+    unseen : int
+        Never teach the last K selected objects (open set).
+    zernike : int
+        Number of neuro-Zernike shape learners to add.
+    weights : dict of str to float
+        Learner weight per feature type (missing: 1).
+    novelty : float
+        Margin of the calibrated "unknown" row; 0: no such row.
+    seed : int
+        Random seed of the learners.
+    """
+
+    data: Path | None = None
+    objects: int | None = None
+    subset: str = "all"
+    pose_step: float = 15.0
+    train: int = 15
+    blocks: int = 3
+    vote: str = "mean"
+    stop: str = "sample"
+    keypoints: str = "orb"
+    outputs: str = "normalised"
+    unseen: int = 0
+    zernike: int = 0
+    weights: dict[str, float] = field(default_factory=dict)
+    novelty: float = 0.0
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        for name in ("train", "blocks", "unseen", "zernike", "seed"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+                raise ValueError(f"{name} must be a whole number >= 0, got {value!r}")
+        if self.objects is not None and (isinstance(self.objects, bool)
+                                         or not isinstance(self.objects, int)):
+            raise ValueError(f"objects must be a whole number or None, got {self.objects!r}")
+        for name in ("pose_step", "novelty"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int | float) or value < 0:
+                raise ValueError(f"{name} must be a number >= 0, got {value!r}")
+        for name, accepted in (("subset", (*SUBSETS, "all")), ("vote", VOTES),
+                               ("stop", STOP_RULES), ("keypoints", KEYPOINTS),
+                               ("outputs", OUTPUTS)):
+            if getattr(self, name) not in accepted:
+                raise ValueError(f"{name} must be one of {', '.join(accepted)}, "
+                                 f"got {getattr(self, name)!r}")
+        if not isinstance(self.weights, dict) or not all(
+                isinstance(k, str) and isinstance(v, int | float) and not isinstance(v, bool)
+                for k, v in self.weights.items()):
+            raise ValueError(f"weights must map feature names to numbers, got {self.weights!r}")
+
+
+@dataclass(frozen=True)
+class ObjectsReport:
+    """Precision/recall per learner type, ensemble and baseline; fields = the ``--json`` keys.
+
+    ``results`` maps a classifier name to ``precision, recall, tp, fp, fn, learners``;
+    ``unseen_objects`` is None without ``unseen`` objects, else their names, view
+    count and each classifier's ``unknown_rate``.
+    """
+
+    data: str
+    objects: int
+    views: int
+    train_views: int
+    test_views: int
+    split: str
+    vote: str
+    outputs: str
+    stop_rule: str
+    keypoints: str
+    weights: dict[str, float]
+    threshold: float
+    results: dict[str, dict[str, Any]]
+    baseline_1nn_raw_pixels: dict[str, Any]
+    seconds: dict[str, float]
+    ensemble_misses: list[dict[str, Any]]
+    unseen_objects: dict[str, Any] | None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object."""
+        return asdict(self)
+
+
+def _select_labels(directory: Path, params: ObjectsParams) -> list[str] | None:
+    if params.objects:
+        if params.objects < 2:
+            raise ValueError(f"--objects must be at least 2, got {params.objects}")
         order = list(dict.fromkeys(r[1] for r in read_labels(directory)))
-        if args.objects > len(order):
-            raise ValueError(f"--objects {args.objects}: {directory} has only {len(order)}")
-        return order[: args.objects]
-    if args.subset != "all":
-        return list(SUBSETS[args.subset])
+        if params.objects > len(order):
+            raise ValueError(f"--objects {params.objects}: {directory} has only {len(order)}")
+        return order[: params.objects]
+    if params.subset != "all":
+        return list(SUBSETS[params.subset])
     return None
 
 
-def _parse_weights(text: str) -> dict[str, float]:
+def parse_weights(text: str) -> dict[str, float]:
+    """``"F=G,..."`` -> ``{F: G}`` (ValueError naming an item that is not FEATURE=NUMBER)."""
     weights = {}
     for item in filter(None, (t.strip() for t in text.split(","))):
         name, sep, value = item.partition("=")
@@ -177,34 +207,65 @@ def raw_pixel_baseline(
     return {**pr.to_dict(), "seconds": time.perf_counter() - t0}
 
 
-def evaluate(directory: Path, args: argparse.Namespace) -> dict:
-    labels = _select_labels(directory, args)
-    bar = lambda rows: tqdm(rows, desc="read", unit="img", file=sys.stderr, disable=None)  # noqa: E731
+def evaluate_objects(params: ObjectsParams, settings: Settings, *,
+                     progress: Progress | None = None) -> ObjectsReport:
+    """Teach the ensemble on each object's training views and score it on the rest.
+
+    Parameters
+    ----------
+    params : ObjectsParams
+        Data, object selection, split and learner options.
+    settings : Settings
+        Gives ``data_dir`` when ``params.data`` is None.
+    progress : callable, optional
+        ``progress(stage, done, total)`` for the stages ``"read"`` (images) and
+        ``"features"`` (RoIs).
+
+    Returns
+    -------
+    ObjectsReport
+
+    Raises
+    ------
+    ValueError
+        Missing ``labels.csv``, too few or too many objects, or ``unseen`` leaving
+        fewer than 2 objects to teach.
+    """
+    directory = Path(params.data) if params.data else Path(settings.data_dir) / "coil-100"
+    # One BLAS thread: the 2 shared cores are faster without oversubscription.
+    with threadpool_limits(1):
+        return _evaluate(directory, params, progress)
+
+
+def _evaluate(directory: Path, params: ObjectsParams,
+              progress: Progress | None) -> ObjectsReport:
+    labels = _select_labels(directory, params)
     views = load_labelled_dir(
-        directory, labels=labels, pose_step_deg=args.pose_step or None, progress=bar
+        directory, labels=labels, pose_step_deg=params.pose_step or None,
+        progress=(lambda rows: tracked(rows, "read", progress)) if progress else None,
     )
     y = np.array([v.label for v in views])
     poses = np.array([v.pose_deg for v in views])
-    train, test = angle_block_split(y, poses, n_train=args.train, n_blocks=args.blocks)
+    train, test = angle_block_split(y, poses, n_train=params.train, n_blocks=params.blocks)
     order = list(dict.fromkeys(y.tolist()))
-    if not 0 <= args.unseen <= len(order) - 2:
-        raise ValueError(f"--unseen must leave at least 2 objects to teach, got {args.unseen} "
+    if not 0 <= params.unseen <= len(order) - 2:
+        raise ValueError(f"--unseen must leave at least 2 objects to teach, got {params.unseen} "
                          f"of {len(order)}")
-    unseen_labels = order[len(order) - args.unseen :] if args.unseen else []
+    unseen_labels = order[len(order) - params.unseen :] if params.unseen else []
     is_unseen = np.isin(y, unseen_labels)
     unseen = np.flatnonzero(is_unseen)
     train, test = train[~is_unseen[train]], test[~is_unseen[test]]
     learners = seed_learners(
-        keypoint_feature=f"keypoint_{args.keypoints}",
-        zernike=args.zernike,
-        weights=_parse_weights(args.weights),
-        random_state=args.seed,
-        error_per=args.stop,
+        keypoint_feature=f"keypoint_{params.keypoints}",
+        zernike=params.zernike,
+        weights=dict(params.weights),
+        random_state=params.seed,
+        error_per=params.stop,
     )
-    ens = HybridEnsemble(learners, vote=args.vote, outputs=args.outputs)
+    ens = HybridEnsemble(learners, vote=params.vote, outputs=params.outputs)
     t0 = time.perf_counter()
     feats = {name: [] for name in ens.feature_names}
-    for v in tqdm(views, desc="features", unit="roi", file=sys.stderr, disable=None):
+    for v in tracked(views, "features", progress):
         for name in ens.feature_names:
             feats[name].append(ens.extractors[name](v.roi))
     feats = {k: np.stack(v).astype(np.float32) for k, v in feats.items()}
@@ -236,12 +297,12 @@ def evaluate(directory: Path, args: argparse.Namespace) -> dict:
         if p != y[i] or c < ens.threshold
     ]
     novel_name = "ensemble + calibrated unknown"
-    if args.novelty:
-        ens.set_novelty(_novelty_params(args.novelty))
+    if params.novelty:
+        ens.set_novelty(_novelty_params(params.novelty))
         pred_n, conf_n = ens.decide(ens.predict_proba_features(test_feats),
                                     novelty=ens.novelty_scores(test_feats))
         rows[novel_name] = {**seed_precision_recall(y[test], pred_n, conf_n).to_dict(),
-                            "learners": len(ens.learners), "margin": args.novelty}
+                            "learners": len(ens.learners), "margin": params.novelty}
     open_set = None
     if unseen.size:
         # Views of objects never taught: the right answer is "unknown".
@@ -253,27 +314,27 @@ def evaluate(directory: Path, args: argparse.Namespace) -> dict:
         ]:
             u_pred, _ = ens.decide(ens.predict_proba_features(unseen_feats, members=members))
             open_set[name] = {"unknown_rate": float(np.mean(u_pred == UNKNOWN))}
-        if args.novelty:
+        if params.novelty:
             u_pred, _ = ens.decide(ens.predict_proba_features(unseen_feats),
                                    novelty=ens.novelty_scores(unseen_feats))
             open_set[novel_name] = {"unknown_rate": float(np.mean(u_pred == UNKNOWN))}
     baseline = raw_pixel_baseline(directory, [v.file for v in views], y, train, test)
-    per_block = args.train // args.blocks
-    return {
+    per_block = params.train // params.blocks
+    return ObjectsReport(**{
         "data": str(directory),
         "objects": int(np.unique(y).size) - len(unseen_labels),
         "views": len(views),
         "train_views": int(train.size),
         "test_views": int(test.size),
         "split": (
-            f"per object, poses sorted by angle and cut into {args.blocks} equal "
+            f"per object, poses sorted by angle and cut into {params.blocks} equal "
             f"sectors; the first {per_block} poses of each sector train, the rest "
-            f"test ({args.train} training views per object)"
+            f"test ({params.train} training views per object)"
         ),
-        "vote": args.vote,
-        "outputs": args.outputs,
-        "stop_rule": args.stop,
-        "keypoints": args.keypoints,
+        "vote": params.vote,
+        "outputs": params.outputs,
+        "stop_rule": params.stop,
+        "keypoints": params.keypoints,
         "weights": {s.name: s.weight for s in ens.learners},
         "threshold": ens.threshold,
         "results": rows,
@@ -281,53 +342,4 @@ def evaluate(directory: Path, args: argparse.Namespace) -> dict:
         "seconds": {"features_per_roi": t_feat, "fit": t_fit, "classify_per_roi": t_pred},
         "ensemble_misses": misses,
         "unseen_objects": open_set,
-    }
-
-
-def _print_table(report: dict) -> None:
-    print(
-        f"data: {report['data']}  objects: {report['objects']}  views: {report['views']} "
-        f"(train {report['train_views']}, test {report['test_views']})"
-    )
-    print(f"split: {report['split']}")
-    print(
-        f"vote: {report['vote']} ({report['outputs']} outputs)  stop rule: "
-        f"{report['stop_rule']}  "
-        f"unknown below confidence {report['threshold']}"
-    )
-    print(f"{'classifier':<28}{'precision':>10}{'recall':>8}{'tp':>6}{'fp':>6}{'fn':>6}")
-    rows = dict(report["results"])
-    rows["baseline: 1-NN raw pixels"] = report["baseline_1nn_raw_pixels"]
-    for name, r in rows.items():
-        print(
-            f"{name:<28}{r['precision']:>10.3f}{r['recall']:>8.3f}"
-            f"{r['tp']:>6}{r['fp']:>6}{r['fn']:>6}"
-        )
-    open_set = report.get("unseen_objects")
-    if open_set:
-        print(f"never taught: {len(open_set['objects'])} objects, {open_set['views']} views; "
-              'share answered "unknown" (higher is better):')
-        for name, r in open_set.items():
-            if isinstance(r, dict):
-                print(f"  {name:<26}{r['unknown_rate']:>10.3f}")
-    s = report["seconds"]
-    print(
-        f"time: features {s['features_per_roi'] * 1e3:.2f} ms/RoI, training "
-        f"{s['fit']:.2f} s, ensemble vote {s['classify_per_roi'] * 1e3:.3f} ms/RoI"
-    )
-
-
-def run(args: argparse.Namespace, settings: Settings) -> int:
-    directory = Path(args.data) if args.data else Path(settings.data_dir) / "coil-100"
-    try:
-        # One BLAS thread: the 2 shared cores are faster without oversubscription.
-        with threadpool_limits(1):
-            report = evaluate(directory, args)
-    except ValueError as exc:
-        print(f"teachbot evaluate objects: {exc}", file=sys.stderr)
-        return 2
-    if args.json:
-        print(json.dumps(report, indent=2))
-    else:
-        _print_table(report)
-    return 0
+    })
