@@ -14,17 +14,16 @@ are trained first on the synthetic training set plus the training part of
 
 from __future__ import annotations
 
-import argparse
-import json
-import sys
 import time
 from collections.abc import Sequence
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
 from teachbot.config import Settings
+from teachbot.evaluation.progress import Progress, Steps, tracked
 from teachbot.vision.shape import (
     CLASSIFIER_NAMES,
     DEFAULT_CLASSIFIER,
@@ -36,6 +35,109 @@ from teachbot.vision.shape import (
     train_classifiers,
 )
 from teachbot.vision.shape_data import beyond_training_set
+
+# evaluate_shapes measures and returns a ShapesReport (ShapesCvReport with cv_by);
+# teachbot.interfaces.evaluate.shapes parses the options and prints (issue 11 §1).
+
+PARTS = ("test", "train", "all")
+
+
+@dataclass(frozen=True)
+class ShapesParams:
+    """What ``evaluate shapes`` measures on (defaults = the command's option defaults).
+
+    Parameters
+    ----------
+    data : Path or None
+        Labelled directory; None: ``<data_dir>/four-shapes``.
+    part : str
+        ``test`` (held-out blocks), ``train`` or ``all`` files of ``data``.
+    train : bool
+        Train the classifiers now instead of loading ``model``.
+    train_synthetic : int
+        Synthetic training silhouettes per class (with ``train`` or ``cv_by``).
+    model : Path or str
+        Model file of the shipped classifiers.
+    synthetic : int
+        Synthetic beyond-training masks per class; 0 skips that set.
+    classifiers : tuple of str or None
+        Evaluate only these; None: all of ``CLASSIFIER_NAMES``.
+    cv_by : str or None
+        A ``labels.csv`` column: grouped cross-validation, leaving each value out.
+    cv_drawings : int
+        With ``cv_by``: synthetic stroke drawings per class added to each fold.
+    show_progress : bool
+        Let the data set readers draw their own bars on stderr.
+    """
+
+    data: Path | None = None
+    part: str = "test"
+    train: bool = False
+    train_synthetic: int = 300
+    model: Path | str = DEFAULT_MODEL_PATH
+    synthetic: int = 100
+    classifiers: tuple[str, ...] | None = None
+    cv_by: str | None = None
+    cv_drawings: int = 200
+    show_progress: bool = False
+
+    def __post_init__(self) -> None:
+        for name in ("train_synthetic", "synthetic", "cv_drawings"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+                raise ValueError(f"{name} must be a whole number >= 0, got {value!r}")
+        if self.part not in PARTS:
+            raise ValueError(f"part must be one of {', '.join(PARTS)}, got {self.part!r}")
+        if self.classifiers is not None:
+            if isinstance(self.classifiers, str) or not all(
+                    c in CLASSIFIER_NAMES for c in self.classifiers):
+                raise ValueError(f"classifiers must be a sequence of "
+                                 f"{', '.join(CLASSIFIER_NAMES)}, got {self.classifiers!r}")
+        if self.cv_by is not None and (not isinstance(self.cv_by, str) or not self.cv_by):
+            raise ValueError(f"cv_by must be a labels.csv column name, got {self.cv_by!r}")
+        for name in ("train", "show_progress"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
+
+    @property
+    def names(self) -> list[str]:
+        """The classifiers to evaluate."""
+        return list(self.classifiers or CLASSIFIER_NAMES)
+
+
+@dataclass(frozen=True)
+class ShapesReport:
+    """Per set, per classifier: ``accuracy, per_class, counts, confusion,
+    median_ms_per_mask`` (see :func:`score`); ``to_dict()`` is the ``--json`` object."""
+
+    default: str
+    model: str
+    sets: dict[str, dict[str, dict[str, Any]]]
+    seed_table3: dict[str, tuple[int, int, int]] = field(
+        default_factory=lambda: dict(SEED_TABLE3))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object: default, model, sets, seed_table3."""
+        out = asdict(self)
+        out["seed_table3"] = {k: list(v) for k, v in self.seed_table3.items()}
+        return out
+
+
+@dataclass(frozen=True)
+class ShapesCvReport:
+    """Grouped cross-validation: one set (``<dir> (leave one <column> out)``)."""
+
+    default: str
+    model: str
+    sets: dict[str, dict[str, dict[str, Any]]]
+    groups: int
+    synthetic_drawings_per_class: int
+    synthetic_silhouettes_per_class: int
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object of ``--cv-by``."""
+        return asdict(self)
+
 
 #: Seed 000 Table 3 (percent correct: circle, triangle, rectangle).
 SEED_TABLE3 = {
@@ -50,6 +152,7 @@ SEED_TABLE3 = {
 
 
 def true_label(label: str) -> str:
+    """``label`` lower-cased, or ``"unknown"`` when it is not a shape label."""
     label = label.strip().lower()
     return label if label in SHAPE_LABELS else "unknown"
 
@@ -194,197 +297,99 @@ def _score_predictions(predicted: Sequence[str], labels: Sequence[str], times: l
     }
 
 
-def _print_set(name: str, results: dict[str, dict]) -> None:
-    first = next(iter(results.values()))
-    classes = list(first["per_class"])
-    counts = ", ".join(f"{c} {first['counts'][c]}" for c in classes)
-    print(f"\n== {name} ({counts})")
-    header = f"{'classifier':<14}" + "".join(f"{c:>10}" for c in classes)
-    print(header + f"{'all':>8}{'ms':>7}")
-    for clf, res in results.items():
-        cells = "".join(f"{res['per_class'][c]:>10.1f}" for c in classes)
-        print(f"{clf:<14}{cells}{res['accuracy']:>8.2f}{res['median_ms_per_mask']:>7.2f}")
-    for clf, res in results.items():
-        print(f"\nconfusion {clf} (rows true, columns predicted)")
-        print(" " * 11 + "".join(f"{p[:9]:>10}" for p in SHAPE_LABELS))
-        for t, row in res["confusion"].items():
-            print(f"{t:<11}" + "".join(f"{row[p]:>10}" for p in SHAPE_LABELS))
+def _data_dir(params: ShapesParams, settings: Settings) -> Path:
+    return Path(params.data) if params.data else Path(settings.data_dir) / "four-shapes"
 
 
-def handler(args: argparse.Namespace, settings: Settings) -> int:
+def evaluate_shapes(params: ShapesParams, settings: Settings, *,
+                    progress: Progress | None = None) -> ShapesReport | ShapesCvReport:
+    """Score every selected classifier on ``data`` and the synthetic beyond-training set.
+
+    With ``params.cv_by`` this is :func:`evaluate_shapes_cv`.
+
+    Parameters
+    ----------
+    params : ShapesParams
+        Data, part, model (or training) and classifiers.
+    settings : Settings
+        Gives ``data_dir`` when ``params.data`` is None.
+    progress : callable, optional
+        ``progress(stage, done, total)`` for ``"training"`` (with ``train``) and one
+        stage per set (classifiers scored).
+
+    Returns
+    -------
+    ShapesReport or ShapesCvReport
+
+    Raises
+    ------
+    ValueError
+        Missing ``labels.csv``, or a model file lacking a selected classifier.
+    """
+    if params.cv_by:
+        return evaluate_shapes_cv(params, settings, progress=progress)
     from teachbot.evaluation.shape_sets import read_labelled_dir, training_set
 
-    data = Path(args.data) if args.data else Path(settings.data_dir) / "four-shapes"
-    names = args.classifiers or list(CLASSIFIER_NAMES)
-    if args.cv_by:
-        return _cv_handler(args, data, names)
-    try:
-        if args.train:
-            masks, labels = training_set(
-                data, n_synthetic=args.train_synthetic, seed=0, progress=not args.quiet
-            )
-            bar = tqdm(total=len(names), desc="training", file=sys.stderr, disable=args.quiet)
-            models = train_classifiers(
-                masks, labels, names=names, progress=lambda _n: bar.update(1)
-            )
-            bar.close()
-        else:
-            models = load_models(args.model)
-        test_masks, test_labels, _ = read_labelled_dir(
-            data, part=args.part, progress=not args.quiet
-        )
-    except ValueError as exc:
-        print(f"teachbot evaluate shapes: {exc}", file=sys.stderr)
-        return 2
+    data, names, shown = _data_dir(params, settings), params.names, params.show_progress
+    if params.train:
+        masks, labels = training_set(data, n_synthetic=params.train_synthetic, seed=0,
+                                     progress=shown)
+        steps = Steps("training", len(names), progress)
+        models = train_classifiers(masks, labels, names=names,
+                                   progress=lambda _n: steps.update())
+    else:
+        models = load_models(params.model)
+    test_masks, test_labels, _ = read_labelled_dir(data, part=params.part, progress=shown)
     missing = [n for n in names if n not in models]
     if missing:
-        print(f"teachbot evaluate shapes: model file lacks {missing}; use --train", file=sys.stderr)
-        return 2
-    sets = {f"{data.name} ({args.part})": (test_masks, test_labels)}
-    if args.synthetic > 0:
-        sets["synthetic beyond training"] = beyond_training_set(args.synthetic, seed=1000)
+        raise ValueError(f"model file lacks {missing}; use --train")
+    sets = {f"{data.name} ({params.part})": (test_masks, test_labels)}
+    if params.synthetic > 0:
+        sets["synthetic beyond training"] = beyond_training_set(params.synthetic, seed=1000)
     report: dict[str, dict] = {}
     for set_name, (masks, labels) in sets.items():
-        results = {}
-        for name in tqdm(names, desc=set_name, file=sys.stderr, disable=args.quiet, leave=False):
-            results[name] = score(models[name], masks, labels)
-        report[set_name] = results
-    if args.json:
-        json.dump(
-            {
-                "default": DEFAULT_CLASSIFIER,
-                "model": "trained now" if args.train else str(args.model),
-                "sets": report,
-                "seed_table3": SEED_TABLE3,
-            },
-            sys.stdout,
-            indent=1,
-        )
-        print()
-    else:
-        print(f"model: {'trained now (--train)' if args.train else args.model}")
-        for set_name, results in report.items():
-            _print_set(set_name, results)
-    return 0
+        report[set_name] = {name: score(models[name], masks, labels)
+                            for name in tracked(names, set_name, progress)}
+    return ShapesReport(default=DEFAULT_CLASSIFIER,
+                        model="trained now" if params.train else str(params.model),
+                        sets=report)
 
 
-def _cv_handler(args: argparse.Namespace, data: Path, names: list[str]) -> int:
+def evaluate_shapes_cv(params: ShapesParams, settings: Settings, *,
+                       progress: Progress | None = None) -> ShapesCvReport:
+    """Leave-one-group-out accuracy (:func:`grouped_cv`) of the trainable classifiers.
+
+    Parameters
+    ----------
+    params : ShapesParams
+        ``cv_by`` names the ``labels.csv`` column to group by.
+    settings : Settings
+        Gives ``data_dir`` when ``params.data`` is None.
+    progress : callable, optional
+        ``progress(stage, done, total)`` for ``"grouped CV"`` (classifiers done).
+
+    Raises
+    ------
+    ValueError
+        No ``cv_by``, missing ``labels.csv`` or no such column.
+    """
     from teachbot.evaluation.shape_sets import read_labelled_dir
     from teachbot.vision.shape import MLP_FEATURES
 
-    names = [n for n in names if n in MLP_FEATURES or n == "default"]
-    try:
-        masks, labels, files = read_labelled_dir(data, part="all", progress=not args.quiet)
-        groups = read_groups(data, files, args.cv_by)
-        results = {
-            name: grouped_cv(
-                name,
-                masks,
-                labels,
-                groups,
-                n_drawings=args.cv_drawings,
-                n_synthetic=args.train_synthetic,
-                model=args.model,
-            )
-            for name in tqdm(names, desc="grouped CV", file=sys.stderr, disable=args.quiet)
-        }
-    except ValueError as exc:
-        print(f"teachbot evaluate shapes: {exc}", file=sys.stderr)
-        return 2
-    set_name = f"{data.name} (leave one {args.cv_by} out)"
-    if args.json:
-        json.dump(
-            {
-                "default": DEFAULT_CLASSIFIER,
-                "model": "trained per fold",
-                "sets": {set_name: results},
-                "groups": len(set(groups)),
-                "synthetic_drawings_per_class": args.cv_drawings,
-                "synthetic_silhouettes_per_class": args.train_synthetic,
-            },
-            sys.stdout,
-            indent=1,
-        )
-        print()
-    else:
-        print(
-            f"trained per fold on the other {args.cv_by}s + {args.cv_drawings} synthetic "
-            f"drawings + {args.train_synthetic} synthetic silhouettes per class"
-        )
-        _print_set(set_name, results)
-    return 0
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
-        "shapes",
-        help="shape classifiers: accuracy per class and confusion (seed 000 Table 3)",
-        description="Accuracy per class and confusion matrices of every shape classifier "
-        "on a labelled directory (labels.csv: file,label; labels other than circle, square, "
-        "rectangle, triangle count as unknown) and on a synthetic set rotated and scaled "
-        "beyond the training range.",
+    if not params.cv_by:
+        raise ValueError("cv_by must name a labels.csv column for grouped cross-validation")
+    data = _data_dir(params, settings)
+    names = [n for n in params.names if n in MLP_FEATURES or n == "default"]
+    masks, labels, files = read_labelled_dir(data, part="all", progress=params.show_progress)
+    groups = read_groups(data, files, params.cv_by)
+    results = {
+        name: grouped_cv(name, masks, labels, groups, n_drawings=params.cv_drawings,
+                         n_synthetic=params.train_synthetic, model=params.model)
+        for name in tracked(names, "grouped CV", progress)
+    }
+    return ShapesCvReport(
+        default=DEFAULT_CLASSIFIER, model="trained per fold",
+        sets={f"{data.name} (leave one {params.cv_by} out)": results},
+        groups=len(set(groups)), synthetic_drawings_per_class=params.cv_drawings,
+        synthetic_silhouettes_per_class=params.train_synthetic,
     )
-    parser.add_argument(
-        "--data",
-        metavar="DIR",
-        default=None,
-        help="labelled directory (default: <data_dir>/four-shapes)",
-    )
-    parser.add_argument(
-        "--part",
-        choices=("test", "train", "all"),
-        default="test",
-        help="which part of DIR: the held-out blocks (default), the "
-        "training blocks, or all files (use 'all' for a directory that "
-        "was never trained on)",
-    )
-    parser.add_argument(
-        "--train",
-        action="store_true",
-        help="train the classifiers now instead of using the shipped model",
-    )
-    parser.add_argument(
-        "--train-synthetic",
-        type=int,
-        default=300,
-        metavar="N",
-        help="with --train or --cv-by: synthetic training silhouettes per class (default 300)",
-    )
-    parser.add_argument(
-        "--model",
-        default=str(DEFAULT_MODEL_PATH),
-        metavar="FILE",
-        help="model file (default: the shipped one)",
-    )
-    parser.add_argument(
-        "--synthetic",
-        type=int,
-        default=100,
-        metavar="N",
-        help="synthetic beyond-training masks per class (default 100; 0 skips)",
-    )
-    parser.add_argument(
-        "--classifiers",
-        nargs="+",
-        choices=CLASSIFIER_NAMES,
-        default=None,
-        help="evaluate only these",
-    )
-    parser.add_argument(
-        "--cv-by",
-        metavar="COLUMN",
-        default=None,
-        help="grouped cross-validation instead: leave each value of this labels.csv "
-        "column out in turn (e.g. drawer), training the MLP classifiers per fold",
-    )
-    parser.add_argument(
-        "--cv-drawings",
-        type=int,
-        default=200,
-        metavar="N",
-        help="with --cv-by: synthetic stroke drawings per class added to each fold "
-        "(default 200, as the shipped drawn_contour)",
-    )
-    parser.add_argument("--json", action="store_true", help="print the results as JSON")
-    parser.add_argument("--quiet", action="store_true", help="no progress bars")
-    parser.set_defaults(func=handler)
