@@ -16,16 +16,15 @@
 
 from __future__ import annotations
 
-import argparse
 import json
-import sys
 import time
 from collections import Counter
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import cv2
 import numpy as np
-from tqdm import tqdm
 
 from teachbot.config import Settings
 from teachbot.evaluation._data import (
@@ -34,6 +33,7 @@ from teachbot.evaluation._data import (
     read_labelled_images,
     scale_box,
 )
+from teachbot.evaluation.progress import Progress, tracked
 from teachbot.types import BBox, Region
 from teachbot.vision.image import read_image
 from teachbot.vision.metrics import iou, roi_quality
@@ -50,41 +50,6 @@ from teachbot.vision.segment import extract_regions
 FRUIT_COLOURS = {"apple": {"red", "green"}, "banana": {"yellow"}, "orange": {"orange"}}
 FRUIT_HUES = {"red", "green", "yellow", "orange"}
 SEED_Q = {"Apple": 0.945, "Banana": 0.859, "Dice": 0.960, "Mobile": 0.949, "Pear": 0.959}
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser(
-        "detection",
-        help="colour-first extraction on fruit photos (recall, precision, q) and COIL-100 (q)",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument("--data", metavar="DIR", help="data root (default: settings data_dir)")
-    p.add_argument(
-        "--max-side",
-        type=int,
-        default=800,
-        help="shrink photos to this longer side first (default 800)",
-    )
-    p.add_argument(
-        "--min-area",
-        type=float,
-        default=0.005,
-        help="smallest region as a fraction of the frame (default 0.005)",
-    )
-    p.add_argument("--limit", type=int, default=0, help="use only the first N images of each set")
-    p.add_argument("--mode", choices=["colour", "photo", "both"], default="both",
-                   help="fruit photos by the colour-first variants, the photo mode, or both "
-                   "(default both)")
-    p.add_argument("--part", choices=list(PARTS), default="all",
-                   help="which fruit photos: tune (index not a multiple of 4), held-out "
-                   "(multiples of 4) or all; 'all' reports tune and held-out side by side")
-    p.add_argument("--no-coil", action="store_true", help="skip COIL-100")
-    p.add_argument("--fit-scorer", metavar="JSON",
-                   help="fit the photo mode's region scorer on the tune photos and write it "
-                   "to JSON (the shipped one is src/teachbot/vision/models/photo_scorer.json)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=run)
 
 
 #: Which photos each part holds, by index in file-name order.
@@ -155,7 +120,7 @@ def _aggregate(rows: list[dict], seconds: float) -> dict:
 def evaluate_fruit(
     folder: Path, *, max_side: int, min_area: float, limit: int = 0,
     options: dict | None = None, mode: str = "colour", part: str = "all",
-    photo_config: PhotoConfig | None = None,
+    photo_config: PhotoConfig | None = None, progress: Progress | None = None,
 ) -> dict:
     """Recall, precision and q on the fruit photos of one ``part``.
 
@@ -163,6 +128,7 @@ def evaluate_fruit(
     ``extract_photo_regions`` with ``photo_config``. ``precision`` is over the
     fruit-coloured regions, ``precision_all`` over all returned regions. With
     ``part="all"`` the figures of each part are also given under its name.
+    ``progress(stage, done, total)`` hears of each photo (stage ``fruit <mode>``).
     """
     if mode not in ("colour", "photo"):
         raise ValueError(f"unknown mode {mode!r}; known: colour, photo")
@@ -172,8 +138,7 @@ def evaluate_fruit(
         images = images[:limit]
     rows: list[tuple[int, dict]] = []
     t0 = time.perf_counter()
-    for index, item in tqdm(images, desc=f"fruit {mode}", unit="img", file=sys.stderr,
-                            disable=None):
+    for index, item in tracked(images, f"fruit {mode}", progress):
         img = read_image(item.path, max_side=max_side)
         scale = img.shape[1] / item.width
         if mode == "photo":
@@ -258,16 +223,18 @@ def coil_truth_box(img: np.ndarray) -> BBox | None:
     )
 
 
-def evaluate_coil(folder: Path, *, limit: int = 0) -> dict:
+def evaluate_coil(folder: Path, *, limit: int = 0, progress: Progress | None = None) -> dict:
+    """q of the found RoI against :func:`coil_truth_box`, chromatic and not-black regions.
+
+    ``progress(stage, done, total)`` hears of each image (stages ``coil <mode>``).
+    """
     items = read_labelled_images(folder)
     if limit:
         items = items[:limit]
     result = {}
     for mode, colour in (("chromatic", None), ("not-black", "any")):
         qs = []
-        for path, _label in tqdm(
-            items, desc=f"coil {mode}", unit="img", file=sys.stderr, disable=None
-        ):
+        for path, _label in tracked(items, f"coil {mode}", progress):
             img = read_image(path)
             gt = coil_truth_box(img)
             if gt is None:
@@ -285,72 +252,138 @@ def evaluate_coil(folder: Path, *, limit: int = 0) -> dict:
     return result
 
 
-def _fruit_reports(args: argparse.Namespace, fruit_dir: Path) -> dict:
+PHOTO_TITLE = "photo mode (colour cut by edges, region scorer)"
+MODES = ("colour", "photo", "both")
+
+# evaluate_detection measures and returns a DetectionReport;
+# teachbot.interfaces.evaluate.detection parses the options and prints (issue 11 §1).
+
+
+@dataclass(frozen=True)
+class DetectionParams:
+    """What ``evaluate detection`` measures on (defaults = the command's option defaults).
+
+    Parameters
+    ----------
+    data : Path or None
+        Data root with ``fruit-detection-voc`` and ``coil-100``; None: ``data_dir``.
+    max_side : int
+        Shrink photos to this longer side first.
+    min_area : float
+        Smallest region as a fraction of the frame (colour modes).
+    limit : int
+        Use only the first N images of each set; 0: all.
+    mode : str
+        ``colour`` (the colour-first variants), ``photo`` or ``both``.
+    part : str
+        Fruit photos of ``tune``, ``held-out`` or ``all`` (see :data:`PARTS`).
+    coil : bool
+        Also measure COIL-100.
+    """
+
+    data: Path | None = None
+    max_side: int = 800
+    min_area: float = 0.005
+    limit: int = 0
+    mode: str = "both"
+    part: str = "all"
+    coil: bool = True
+
+    def __post_init__(self) -> None:
+        for name, low in (("max_side", 1), ("limit", 0)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < low:
+                raise ValueError(f"{name} must be a whole number >= {low}, got {value!r}")
+        if (isinstance(self.min_area, bool) or not isinstance(self.min_area, int | float)
+                or not 0 <= self.min_area < 1):
+            raise ValueError(f"min_area must be a fraction in [0, 1), got {self.min_area!r}")
+        if self.mode not in MODES:
+            raise ValueError(f"mode must be one of {', '.join(MODES)}, got {self.mode!r}")
+        if self.part not in PARTS:
+            raise ValueError(f"part must be one of {', '.join(PARTS)}, got {self.part!r}")
+        if not isinstance(self.coil, bool):
+            raise ValueError(f"coil must be True or False, got {self.coil!r}")
+
+
+@dataclass(frozen=True)
+class DetectionReport:
+    """Fruit figures per variant (keys of :data:`FRUIT_VARIANTS` and ``fruit_photo``,
+    each as :func:`evaluate_fruit` returns), COIL-100 q per mode (None when skipped)."""
+
+    fruit: dict[str, dict[str, Any]]
+    coil: dict[str, dict[str, Any]] | None = None
+    seed_002_table_2_hsv: dict[str, float] = field(default_factory=lambda: dict(SEED_Q))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object: the fruit variants, ``coil``, ``seed_002_table_2_hsv``."""
+        out: dict[str, Any] = json.loads(json.dumps(self.fruit))
+        if self.coil is not None:
+            out["coil"] = json.loads(json.dumps(self.coil))
+        out["seed_002_table_2_hsv"] = dict(self.seed_002_table_2_hsv)
+        return out
+
+
+@dataclass(frozen=True)
+class ScorerFit:
+    """What ``--fit-scorer`` did: candidates seen, how many match a box, the file written."""
+
+    candidates: int
+    matching: int
+    target: Path
+
+
+def evaluate_detection(params: DetectionParams, settings: Settings, *,
+                       progress: Progress | None = None) -> DetectionReport:
+    """Extract regions on the fruit photos (per mode and variant) and on COIL-100.
+
+    Parameters
+    ----------
+    params : DetectionParams
+        Data root, image size, modes, part and limit.
+    settings : Settings
+        Gives ``data_dir`` when ``params.data`` is None.
+    progress : callable, optional
+        ``progress(stage, done, total)`` per image; stages ``fruit colour``,
+        ``fruit photo``, ``coil chromatic``, ``coil not-black``.
+
+    Returns
+    -------
+    DetectionReport
+
+    Raises
+    ------
+    ValueError
+        A data set or its ``labels.csv`` is missing.
+    """
+    root = Path(params.data or settings.data_dir)
+    fruit_dir = data_path(root, "fruit-detection-voc")
     runs: list[tuple[str, str, dict]] = []
-    if args.mode in ("colour", "both"):
+    if params.mode in ("colour", "both"):
         runs += [(key, "colour", options) for key, (_t, options) in FRUIT_VARIANTS.items()]
-    if args.mode in ("photo", "both"):
+    if params.mode in ("photo", "both"):
         runs.append(("fruit_photo", "photo", {}))
-    return {
-        key: evaluate_fruit(fruit_dir, max_side=args.max_side, min_area=args.min_area,
-                            limit=args.limit, options=options, mode=mode, part=args.part)
+    fruit = {
+        key: evaluate_fruit(fruit_dir, max_side=params.max_side, min_area=params.min_area,
+                            limit=params.limit, options=options, mode=mode, part=params.part,
+                            progress=progress)
         for key, mode, options in runs
     }
+    coil = (evaluate_coil(data_path(root, "coil-100"), limit=params.limit, progress=progress)
+            if params.coil else None)
+    return DetectionReport(fruit=fruit, coil=coil)
 
 
-def _print_fruit(key: str, f: dict) -> None:
-    title = FRUIT_VARIANTS[key][0] if key in FRUIT_VARIANTS else PHOTO_TITLE
-    print(f"fruit-detection-voc, {title}")
-    print(f"  {'part':9s} {'images':>6s} {'boxes':>5s} "
-          + " ".join(f"{k:>7s}" for k in FRUIT_COLOURS)
-          + f" {'recall':>7s} {'prec.':>6s} {'regions':>7s} {'fruit-p':>7s} {'q':>6s} {'ms':>6s}")
-    parts = [(n, f[n]) for n in ("tune", "held-out") if n in f] + [(f["part"], f)]
-    for name, v in parts:
-        print(f"  {name:9s} {v['images']:6d} {v['boxes']:5d} "
-              + " ".join(f"{v['per_class'][k]['recall']:7.3f}" if k in v["per_class"]
-                         else f"{'-':>7s}" for k in FRUIT_COLOURS)
-              + f" {v['recall']:7.3f} {v['precision_all']:6.3f} {v['regions_all']:7d} "
-              f"{v['precision']:7.3f} {v['mean_q']:6.3f} {1000 * v['seconds_per_image']:6.1f}")
+def fit_detection_scorer(params: DetectionParams, settings: Settings,
+                         target: Path) -> ScorerFit:
+    """Fit the photo mode's region scorer on the tune photos and write it to ``target``.
 
-
-PHOTO_TITLE = "photo mode (colour cut by edges, region scorer)"
-
-
-def _run_fit(args: argparse.Namespace, fruit_dir: Path) -> int:
-    features, labels = scorer_training_set(fruit_dir, max_side=args.max_side, part="tune")
+    Uses ``params.data`` and ``params.max_side`` only (the scorer always learns
+    from the ``tune`` part, never the held-out one).
+    """
+    root = Path(params.data or settings.data_dir)
+    features, labels = scorer_training_set(data_path(root, "fruit-detection-voc"),
+                                           max_side=params.max_side, part="tune")
     scorer = fit_scorer(features, labels)
-    target = Path(args.fit_scorer)
+    target = Path(target)
     target.write_text(json.dumps(scorer.to_dict(), indent=1) + "\n", encoding="utf-8")
-    print(f"{labels.size} candidates on the tune photos, {int(labels.sum())} match a box; "
-          f"scorer written to {target}")
-    return 0
-
-
-def run(args: argparse.Namespace, settings: Settings) -> int:
-    root = Path(args.data or settings.data_dir)
-    fruit_dir = data_path(root, "fruit-detection-voc")
-    if args.fit_scorer:
-        return _run_fit(args, fruit_dir)
-    report = _fruit_reports(args, fruit_dir)
-    if not args.no_coil:
-        report["coil"] = evaluate_coil(data_path(root, "coil-100"), limit=args.limit)
-    report["seed_002_table_2_hsv"] = SEED_Q
-    if args.json:
-        print(json.dumps(report, indent=2))
-        return 0
-    print("(prec.: share of all returned regions that box a fruit of their colour at IoU >= 0.5; "
-          "fruit-p: the same over the fruit-coloured regions)")
-    for key, f in report.items():
-        if key in FRUIT_VARIANTS or key == "fruit_photo":
-            _print_fruit(key, f)
-    if "coil" in report:
-        print("COIL-100 RoI quality q (seed 002 eq. 2)")
-        for mode, v in report["coil"].items():
-            print(
-                f"  {mode:10s} images {v['images']:5d} mean {v['mean_q']:.3f} "
-                f"median {v['median_q']:.3f} min {v['min_q']:.3f} max {v['max_q']:.3f}"
-            )
-    print(
-        "seed 002 Table 2 (HSV), average q: " + ", ".join(f"{k} {v:.3f}" for k, v in SEED_Q.items())
-    )
-    return 0
+    return ScorerFit(candidates=int(labels.size), matching=int(labels.sum()), target=target)
