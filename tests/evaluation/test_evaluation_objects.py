@@ -33,7 +33,8 @@ def test_report_numbers_are_in_range_and_round_trip_to_json(data_dir):
     ("train", -1, "train must be a whole number >= 0"),
     ("vote", "max", "vote must be one of"),
     ("subset", "nope", "subset must be one of"),
-    ("novelty", "x", "novelty must be a number >= 0"),
+    ("novelty", "x", "novelty must be a number"),
+    ("novelty", -1.0, "margin > 0"),
     ("weights", {"tiny_pic": "2"}, "weights must map feature names to numbers"),
     ("objects", 2.5, "objects must be a whole number or None"),
 ])

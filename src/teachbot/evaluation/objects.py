@@ -115,8 +115,12 @@ class ObjectsParams:
             raise ValueError(f"objects must be a whole number or None, got {self.objects!r}")
         for name in ("pose_step", "novelty"):
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int | float) or value < 0:
-                raise ValueError(f"{name} must be a number >= 0, got {value!r}")
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                raise ValueError(f"{name} must be a number, got {value!r}")
+        if self.pose_step < 0:
+            raise ValueError(f"pose_step must be >= 0 (0 keeps all poses), got {self.pose_step}")
+        if self.novelty < 0:
+            raise ValueError(f"--novelty must be 0 (off) or a margin > 0, got {self.novelty}")
         for name, accepted in (("subset", (*SUBSETS, "all")), ("vote", VOTES),
                                ("stop", STOP_RULES), ("keypoints", KEYPOINTS),
                                ("outputs", OUTPUTS)):
