@@ -35,16 +35,15 @@ ensemble (how the parameters were tuned).
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
-import sys
 import time
+from dataclasses import asdict, dataclass
+from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
 from teachbot.config import Settings
+from teachbot.evaluation.progress import Progress, tracked
 
 #: Colours whose objects the evaluation builds (the simulator's colour table).
 COLOURS = ("red", "green", "blue", "yellow", "cyan", "magenta", "orange", "black", "white")
@@ -108,22 +107,6 @@ def move_a_little(world, rng: np.random.Generator) -> None:
     turn_by(world, float(rng.uniform(-0.12, 0.12)), 1.0)
     drive_by(world, -float(rng.uniform(0.03, 0.08)), 0.2)
     world.wait(0.2)
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser(
-        "recognition",
-        help="learning objects from the robot's own camera: taught objects told apart, "
-             "untaught ones unknown (seeded MuJoCo scenes)",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument("--first", type=int, default=HELD_OUT_FIRST,
-                   help=f"first seed (default {HELD_OUT_FIRST}, held out; seeds 0-39 were "
-                   "used for tuning, 1000-1029 and 2000-2029 during development)")
-    p.add_argument("--seeds", type=int, default=30, help="number of seeds (default 30)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=run)
 
 
 def collect_views(seed: int, *, gl_backend: str | None = None,
@@ -238,44 +221,77 @@ def summarise(rows: list[dict]) -> dict:
     }
 
 
-def run(args: argparse.Namespace, settings: Settings) -> int:
-    if args.seeds < 1:
-        print(f"teachbot evaluate recognition: --seeds must be >= 1, got {args.seeds}",
-              file=sys.stderr)
-        return 2
+# evaluate_recognition measures and returns a RecognitionReport;
+# teachbot.interfaces.evaluate.recognition parses the options and prints (issue 11 §1).
+
+
+@dataclass(frozen=True)
+class RecognitionParams:
+    """Which seeds ``evaluate recognition`` runs (defaults = the command's defaults).
+
+    Parameters
+    ----------
+    first : int
+        First seed (default: the first held-out seed).
+    seeds : int
+        Number of seeds, >= 1.
+    """
+
+    first: int = HELD_OUT_FIRST
+    seeds: int = 30
+
+    def __post_init__(self) -> None:
+        if isinstance(self.first, bool) or not isinstance(self.first, int) or self.first < 0:
+            raise ValueError(f"--first must be a whole number >= 0, got {self.first!r}")
+        if isinstance(self.seeds, bool) or not isinstance(self.seeds, int) or self.seeds < 1:
+            raise ValueError(f"--seeds must be >= 1, got {self.seeds!r}")
+
+
+@dataclass(frozen=True)
+class RecognitionReport:
+    """Shares of right answers (:func:`summarise`) and one row per seed
+    (:func:`judge_views`); ``held_out``: no seed was used in tuning or development."""
+
+    seeds: list[int]
+    held_out: bool
+    two_labels: dict[str, float]
+    one_label: dict[str, float]
+    displaced_over_2cm: int
+    wall_seconds: float
+    rows: list[dict[str, Any]]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object."""
+        return asdict(self)
+
+
+def evaluate_recognition(params: RecognitionParams, settings: Settings, *,
+                         progress: Progress | None = None) -> RecognitionReport:
+    """Run the protocol (module docstring) on seeds ``first`` .. ``first + seeds - 1``.
+
+    Parameters
+    ----------
+    params : RecognitionParams
+        The seeds.
+    settings : Settings
+        Gives the simulator's ``gl_backend``.
+    progress : callable, optional
+        ``progress("recognition", done, total)`` after each scene.
+
+    Returns
+    -------
+    RecognitionReport
+    """
     gl = getattr(getattr(settings, "sim", None), "gl_backend", None)
     t0 = time.perf_counter()
-    rows = []
-    seeds = range(args.first, args.first + args.seeds)
-    for seed in tqdm(seeds, desc="recognition", unit="scene", disable=args.json,
-                     file=sys.stderr):
-        rows.append(evaluate_seed(seed, gl_backend=gl))
+    seeds = range(params.first, params.first + params.seeds)
+    rows = [evaluate_seed(seed, gl_backend=gl)
+            for seed in tracked(seeds, "recognition", progress)]
     seen = set(TUNE_SEEDS) | set(DEVELOPMENT_SEEDS) | set(LOOKED_AT_SEEDS)
-    report = {
-        "seeds": [seeds.start, seeds.stop - 1],
-        "held_out": not seen & set(seeds),
+    return RecognitionReport(
+        seeds=[seeds.start, seeds.stop - 1],
+        held_out=not seen & set(seeds),
         **summarise(rows),
-        "wall_seconds": time.perf_counter() - t0,
-        "rows": rows,
-    }
-    if args.json:
-        print(json.dumps(report))
-        return 0
-    two, one = report["two_labels"], report["one_label"]
-    tag = "held-out" if report["held_out"] else "includes tuning or development seeds"
-    print(f"recognition from the robot's own camera, seeds {seeds.start}-{seeds.stop - 1} "
-          f"({tag}), {len(rows)} scenes")
-    print(f"  two taught (same colour, different kinds): told apart {two['taught_told_apart']:.1%}"
-          f"; untaught unknown {two['untaught_unknown']:.1%} (same colour "
-          f"{two['untaught_same_colour_unknown']:.1%}, other colour "
-          f"{two['untaught_other_colour_unknown']:.1%})")
-    print(f"  one taught: recognised {one['taught_recognised']:.1%}; others unknown "
-          f"{one['others_unknown']:.1%}")
-    print(f"  scenes with an object displaced > 2 cm: {report['displaced_over_2cm']}; "
-          f"{report['wall_seconds']:.0f} s")
-    for r in rows:
-        wrong = [f"{s}:{n}->{r[s][n] or 'unknown'}" for s in ("two", "one")
-                 for n in r["objects"] if not r[f"{s}_right"][n]]
-        if wrong:
-            print(f"  seed {r['seed']}: " + ", ".join(wrong))
-    return 0
+        wall_seconds=time.perf_counter() - t0,
+        rows=rows,
+    )
