@@ -290,6 +290,8 @@ class DetectionParams:
     coil: bool = True
 
     def __post_init__(self) -> None:
+        if self.data is not None and not isinstance(self.data, str | Path):
+            raise ValueError(f"data must be a directory path or None, got {self.data!r}")
         for name, low in (("max_side", 1), ("limit", 0)):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < low:
@@ -299,7 +301,7 @@ class DetectionParams:
             raise ValueError(f"min_area must be a fraction in [0, 1), got {self.min_area!r}")
         if self.mode not in MODES:
             raise ValueError(f"mode must be one of {', '.join(MODES)}, got {self.mode!r}")
-        if self.part not in PARTS:
+        if not isinstance(self.part, str) or self.part not in PARTS:
             raise ValueError(f"part must be one of {', '.join(PARTS)}, got {self.part!r}")
         if not isinstance(self.coil, bool):
             raise ValueError(f"coil must be True or False, got {self.coil!r}")

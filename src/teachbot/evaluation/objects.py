@@ -11,6 +11,7 @@ same split: 1-nearest-neighbour on the raw pixels of the whole image
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -106,6 +107,8 @@ class ObjectsParams:
     seed: int = 0
 
     def __post_init__(self) -> None:
+        if self.data is not None and not isinstance(self.data, str | Path):
+            raise ValueError(f"data must be a directory path or None, got {self.data!r}")
         for name in ("train", "blocks", "unseen", "zernike", "seed"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:
@@ -115,8 +118,9 @@ class ObjectsParams:
             raise ValueError(f"objects must be a whole number or None, got {self.objects!r}")
         for name in ("pose_step", "novelty"):
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int | float):
-                raise ValueError(f"{name} must be a number, got {value!r}")
+            if (isinstance(value, bool) or not isinstance(value, int | float)
+                    or not math.isfinite(value)):
+                raise ValueError(f"{name} must be a finite number, got {value!r}")
         if self.pose_step < 0:
             raise ValueError(f"pose_step must be >= 0 (0 keeps all poses), got {self.pose_step}")
         if self.novelty < 0:

@@ -82,6 +82,10 @@ class ShapesParams:
     show_progress: bool = False
 
     def __post_init__(self) -> None:
+        for name in ("data", "model"):
+            value = getattr(self, name)
+            if not isinstance(value, str | Path) and not (name == "data" and value is None):
+                raise ValueError(f"{name} must be a path, got {value!r}")
         for name in ("train_synthetic", "synthetic", "cv_drawings"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:
@@ -89,7 +93,7 @@ class ShapesParams:
         if self.part not in PARTS:
             raise ValueError(f"part must be one of {', '.join(PARTS)}, got {self.part!r}")
         if self.classifiers is not None:
-            if isinstance(self.classifiers, str) or not all(
+            if not isinstance(self.classifiers, tuple | list) or not all(
                     c in CLASSIFIER_NAMES for c in self.classifiers):
                 raise ValueError(f"classifiers must be a sequence of "
                                  f"{', '.join(CLASSIFIER_NAMES)}, got {self.classifiers!r}")
