@@ -24,11 +24,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
 from teachbot.vision.drawing import ink_measures
-from teachbot.vision.shape import ShapeClassifier
 
 DEFAULT_NAME = "default"
 
@@ -45,15 +45,38 @@ class DefaultShapeConfig:
     drawing: str = "drawn_contour"
 
 
-class RoutedShapeClassifier(ShapeClassifier):
-    """Silhouettes to one classifier, outline drawings to another (see module doc)."""
+class ShapeClassifier(Protocol):
+    """What the router needs of a part (:class:`teachbot.vision.shape.ShapeClassifier`
+    has it; named here so this module does not import the one that builds it)."""
+
+    name: str
+    unknown_below: float
+
+    def predict_learned(self, masks: Sequence[np.ndarray]) -> list[tuple[str, float]]: ...
+
+    def predict(self, masks: Sequence[np.ndarray]) -> list[tuple[str, float]]: ...
+
+    def aspect_of(self, mask: np.ndarray) -> float: ...
+
+
+class RoutedShapeClassifier:
+    """Silhouettes to one classifier, outline drawings to another (see module doc).
+
+    It has the interface of :class:`teachbot.vision.shape.ShapeClassifier`; it is
+    assembled from trained parts and has nothing of its own to train.
+    """
 
     name = DEFAULT_NAME
+    trainable = False
 
     def __init__(self, silhouette: ShapeClassifier, drawing: ShapeClassifier) -> None:
-        super().__init__()
         self.silhouette = silhouette
         self.drawing = drawing
+        self.unknown_below = silhouette.unknown_below
+
+    def fit(self, masks: Sequence[np.ndarray], labels: Sequence[str]) -> RoutedShapeClassifier:
+        """Nothing to fit: the parts are trained on their own."""
+        return self
 
     def route(self, mask: np.ndarray) -> tuple[ShapeClassifier, np.ndarray]:
         """The part that reads ``mask`` and the mask it is given.
