@@ -8,10 +8,16 @@ of what was said). Out-of-grammar sentences measure the rejection rate.
 
 from __future__ import annotations
 
-import argparse
-import json
-import sys
 import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from teachbot.config import Settings
+from teachbot.evaluation.progress import Progress, tracked
+
+# evaluate_speech measures and returns a report; teachbot.interfaces.evaluate.speech
+# parses the options and prints (issue 11 §1).
 
 COMMANDS = (
     "find the red ball",
@@ -178,18 +184,18 @@ def check_sweep(rows: list[dict], thresholds=CHECK_SWEEP) -> list[dict]:
     } for t in thresholds]
 
 
-def evaluate_speech(
-    commands=COMMANDS, out_of_grammar=OUT_OF_GRAMMAR, *, voice=None, rate=None, progress=True,
-    recogniser=None, checker=None,
+def round_trip(
+    commands=COMMANDS, out_of_grammar=OUT_OF_GRAMMAR, *, voice=None, rate=None,
+    progress: Progress | None = None, recogniser=None, checker=None,
 ) -> dict:
-    """Round-trip figures; see the module docstring.
+    """Round-trip figures of one voice; see the module docstring.
+
+    ``progress(stage, done, total)`` is told the stage ``"speech"`` per utterance.
 
     ``checker`` (a :class:`teachbot.speech.reject.CheckedRecogniser` around
     ``recogniser``) adds the open decoder's second opinion to every accepted
     hypothesis; the figures then include :func:`check_sweep`.
     """
-    from tqdm import tqdm
-
     from teachbot.agent.voice import lexicon_recogniser
     from teachbot.speech.tts import synthesise
 
@@ -197,7 +203,7 @@ def evaluate_speech(
         recogniser = lexicon_recogniser(min_confidence=0.0)
     rows, errors, words, decode_s = [], 0, 0, []
     items = [(s, True) for s in commands] + [(s, False) for s in out_of_grammar]
-    for said, in_grammar in tqdm(items, desc="speech", disable=not progress, file=sys.stderr):
+    for said, in_grammar in tracked(items, "speech", progress):
         audio = synthesise(said, voice=voice, rate=rate)
         start = time.perf_counter()
         result = recogniser.recognise(audio)
@@ -246,119 +252,6 @@ def evaluate_speech(
     }
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    parser = subparsers.add_parser(
-        "speech",
-        help="espeak-ng -> PocketSphinx round trip: word accuracy and rejection rate",
-        description="Synthesise 20 English commands (or 10 held-out ones) and 10 "
-        "out-of-grammar sentences with espeak-ng en-us, decode them with the "
-        "lexicon command grammar and print word / sentence / meaning accuracy "
-        "and the rejection rates.",
-    )
-    parser.add_argument(
-        "--voice", default=None, help="espeak-ng voice (default en-us), e.g. en-us+klatt3"
-    )
-    parser.add_argument(
-        "--set",
-        choices=("dev", "heldout", "grammar", "grammar-heldout", "human"),
-        default="dev",
-        help="dev: the 20 commands the voice was chosen on; heldout: 10 written after; "
-        "grammar / grammar-heldout: --n commands sampled from the chat's conversation grammar "
-        "(two seeds) and 50 sentences outside it, in each of 4 voices and speeds, with the "
-        "open decoder's second opinion swept; human: recordings of people from pocketsphinx's "
-        "test data (make speech-data)",
-    )
-    parser.add_argument("--grammar-only", action="store_true",
-                        help="with --set grammar: no second opinion (faster)")
-    parser.add_argument("--n", type=int, default=200, help="with --set grammar: commands")
-    parser.add_argument("--rate", type=int, default=None, help="espeak-ng words per minute")
-    parser.add_argument("--rows", action="store_true", help="also print every utterance")
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.set_defaults(func=handle)
-
-
-def handle(args: argparse.Namespace, settings: object) -> int:
-    from teachbot.speech.tts import SpeechUnavailable
-
-    if args.set.startswith("grammar"):
-        return _handle_grammar(args)
-    if args.set == "human":
-        return _handle_human(args)
-    try:
-        result = evaluate_speech(
-            HELDOUT_COMMANDS if args.set == "heldout" else COMMANDS,
-            voice=args.voice,
-            rate=args.rate,
-            progress=not args.json,
-        )
-    except SpeechUnavailable as exc:
-        print(f"teachbot evaluate speech: {exc}", file=sys.stderr)
-        return 2
-    if args.json:
-        print(json.dumps(result, ensure_ascii=False))
-        return 0
-    for key, value in result.items():
-        if key not in ("rows", "threshold_sweep"):
-            print(f"{key:28} {value:.3f}" if isinstance(value, float) else f"{key:28} {value}")
-    print("min_confidence  in-grammar rejected  out-of-grammar rejected  accepted meaning acc")
-    for row in result["threshold_sweep"]:
-        print(
-            f"{row['min_confidence']:14.2f}  {row['in_grammar_rejected']:19.2f}  "
-            f"{row['out_of_grammar_rejected']:23.2f}  {row['accepted_meaning_accuracy']:20.2f}"
-        )
-    if args.rows:
-        for r in result["rows"]:
-            flag = "REJ" if r["rejected"] else "ok "
-            print(f"{flag} {r['confidence']:.3f}  {r['said']!r} -> {r['heard']!r}")
-    return 0
-
-
-def _handle_grammar(args: argparse.Namespace) -> int:
-    from teachbot.speech.tts import SpeechUnavailable
-
-    if args.n < 1:
-        print("teachbot evaluate speech: --n must be >= 1", file=sys.stderr)
-        return 2
-    split = "heldout" if args.set == "grammar-heldout" else "dev"
-    from teachbot.speech.reject import CheckedRecogniser
-
-    recogniser = conversation_recogniser()
-    checker = None if args.grammar_only else CheckedRecogniser(recogniser)
-    commands = grammar_commands(args.n, split, recogniser)
-    voices = [(args.voice, args.rate)] if args.voice else list(ROUND_TRIP_VOICES)
-    table = []
-    for voice, rate in voices:
-        try:
-            result = evaluate_speech(commands, OUT_OF_GRAMMAR_50, voice=voice, rate=rate,
-                                     progress=not args.json, recogniser=recogniser,
-                                     checker=checker)
-        except SpeechUnavailable as exc:
-            print(f"teachbot evaluate speech: {voice}: {exc}", file=sys.stderr)
-            continue
-        result.pop("rows")
-        table.append({"voice": voice, "rate": rate, **result})
-    if args.json:
-        print(json.dumps({"set": split, "commands": len(commands), "voices": table}))
-        return 0 if table else 2
-    print(f"{len(commands)} commands ({split} seed) and {len(OUT_OF_GRAMMAR_50)} "
-          "out-of-grammar sentences")
-    print("voice            rate  word acc  sentence  meaning  in-gram rej  out-gram rej")
-    for row in table:
-        print(f"{row['voice']:16} {row['rate'] or 175:4}  {row['word_accuracy']:8.3f}  "
-              f"{row['sentence_accuracy']:8.3f}  {row['meaning_accuracy']:7.3f}  "
-              f"{row['in_grammar_rejected']:11.3f}  {row['out_of_grammar_rejected']:12.3f}")
-    for row in table if checker is not None else []:
-        print(f"\nsecond opinion, {row['voice']} {row['rate'] or 175} wpm (median "
-              f"{row['median_second_pass_s']:.2f} s per accepted utterance of median "
-              f"{row['median_speech_s']:.2f} s speech)")
-        print("min_score  in-gram rej  accepted wrong  meaning acc  out-gram rej")
-        for t in row["check_sweep"]:
-            print(f"{t['min_score']:9.2f}  {t['in_grammar_rejected']:11.3f}  "
-                  f"{t['accepted_wrong']:14.3f}  {t['meaning_accuracy']:11.3f}  "
-                  f"{t['out_of_grammar_rejected']:12.3f}")
-    return 0 if table else 2
-
-
 #: A grammar for "go forward ten meters" like the one it was recorded for (goforward.gram).
 GOFORWARD_JSGF = (
     "#JSGF V1.0;\ngrammar goforward;\npublic <move> = go (forward | backward) "
@@ -366,7 +259,7 @@ GOFORWARD_JSGF = (
 )
 
 
-def evaluate_human(root=None) -> dict:
+def evaluate_human(root: Path | None = None) -> dict:
     """Recordings of people (pocketsphinx's test data): their own grammar, the general
     model, and whether the chat's grammar (with and without the second opinion) rejects them.
 
@@ -420,27 +313,144 @@ def evaluate_human(root=None) -> dict:
     }
 
 
-def _handle_human(args: argparse.Namespace) -> int:
-    from teachbot.speech.recordings import RecordingsMissing
+SETS = ("dev", "heldout", "grammar", "grammar-heldout", "human")
 
-    try:
-        result = evaluate_human()
-    except RecordingsMissing as exc:
-        print(f"teachbot evaluate speech: {exc}", file=sys.stderr)
-        return 2
-    if args.json:
-        print(json.dumps(result, ensure_ascii=False))
-        return 0
-    for key, value in result.items():
-        if key != "rows":
-            print(f"{key:36} {value:.3f}" if isinstance(value, float) else f"{key:36} {value}")
-    for r in result["rows"]:
-        print(f"\n{r['corpus']}/{r['name']} ({r['speech_s']} s): {r['said']!r}")
-        if "grammar_heard" in r:
-            print(f"  own grammar : {r['grammar_heard']!r}")
-        print(f"  general LM  : {r['lm_full_heard']!r} (fast: {r['lm_fast_heard']!r})")
-        flag = "rejected" if r["chat_rejected"] else "ACCEPTED"
-        if r["chat_rejected"] and not r["chat_grammar_rejected"]:
-            flag += " (by the second opinion)"
-        print(f"  chat grammar: {r['chat_heard']!r} -> {flag}")
-    return 0
+
+@dataclass(frozen=True)
+class SpeechParams:
+    """What ``evaluate speech`` measures.
+
+    Parameters
+    ----------
+    set : str
+        One of :data:`SETS`: ``dev`` (20 commands), ``heldout`` (10 written after),
+        ``grammar`` / ``grammar-heldout`` (``n`` commands sampled from the chat's
+        grammar, two seeds, in every voice of :data:`ROUND_TRIP_VOICES`) or
+        ``human`` (pocketsphinx's recordings of people).
+    voice : str or None
+        espeak-ng voice; None: en-us (with a grammar set: all four voices).
+    rate : int or None
+        espeak-ng words per minute; None: the voice's default.
+    n : int
+        Commands sampled with a grammar set (>= 1).
+    grammar_only : bool
+        With a grammar set: no second opinion of the open decoder (faster).
+    """
+
+    set: str = "dev"
+    voice: str | None = None
+    rate: int | None = None
+    n: int = 200
+    grammar_only: bool = False
+
+    def __post_init__(self) -> None:
+        if self.set not in SETS:
+            raise ValueError(f"set must be one of {', '.join(SETS)}, got {self.set!r}")
+        if isinstance(self.n, bool) or not isinstance(self.n, int) or self.n < 1:
+            raise ValueError(f"--n must be >= 1, got {self.n!r}")
+
+
+@dataclass(frozen=True)
+class SpeechReport:
+    """Figures of one voice on ``dev`` or ``heldout`` (the keys of :func:`round_trip`)."""
+
+    figures: dict[str, Any]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object."""
+        return dict(self.figures)
+
+
+@dataclass(frozen=True)
+class SpeechGrammarReport:
+    """A grammar set in every voice: one row of :func:`round_trip` figures per voice
+    (without its utterance rows); ``unavailable`` maps a voice espeak-ng could not
+    speak to the reason."""
+
+    set: str
+    commands: int
+    voices: list[dict[str, Any]] = field(default_factory=list)
+    unavailable: dict[str, str] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object: ``{"set", "commands", "voices": [...]}``."""
+        return {"set": self.set, "commands": self.commands, "voices": list(self.voices)}
+
+
+@dataclass(frozen=True)
+class SpeechHumanReport:
+    """Recordings of people (the keys of :func:`evaluate_human`)."""
+
+    figures: dict[str, Any]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object."""
+        return dict(self.figures)
+
+
+def evaluate_speech(
+    params: SpeechParams, settings: Settings | None = None, *,
+    progress: Progress | None = None,
+) -> SpeechReport | SpeechGrammarReport | SpeechHumanReport:
+    """The round trip (or the recordings of people) ``params.set`` asks for.
+
+    Parameters
+    ----------
+    params : SpeechParams
+        Set, voice, speed and sample size.
+    settings : Settings, optional
+        Not used (the sets are built in); taken for the common signature.
+    progress : callable, optional
+        ``progress("speech", done, total)`` per utterance (once per voice).
+
+    Returns
+    -------
+    SpeechReport, SpeechGrammarReport or SpeechHumanReport
+
+    Raises
+    ------
+    teachbot.speech.tts.SpeechUnavailable
+        espeak-ng cannot speak (``dev`` / ``heldout``).
+    teachbot.speech.recordings.RecordingsMissing
+        ``human`` without ``make speech-data``.
+    """
+    del settings
+    if params.set.startswith("grammar"):
+        return _evaluate_grammar(params, progress)
+    if params.set == "human":
+        return SpeechHumanReport(evaluate_human())
+    commands = HELDOUT_COMMANDS if params.set == "heldout" else COMMANDS
+    return SpeechReport(round_trip(commands, voice=params.voice, rate=params.rate,
+                                   progress=progress))
+
+
+def _evaluate_grammar(params: SpeechParams, progress: Progress | None) -> SpeechGrammarReport:
+    from teachbot.speech.reject import CheckedRecogniser
+    from teachbot.speech.tts import SpeechUnavailable
+
+    split = "heldout" if params.set == "grammar-heldout" else "dev"
+    recogniser = conversation_recogniser()
+    checker = None if params.grammar_only else CheckedRecogniser(recogniser)
+    commands = grammar_commands(params.n, split, recogniser)
+    voices = [(params.voice, params.rate)] if params.voice else list(ROUND_TRIP_VOICES)
+    table, unavailable = [], {}
+    for voice, rate in voices:
+        try:
+            result = round_trip(commands, OUT_OF_GRAMMAR_50, voice=voice, rate=rate,
+                                progress=progress, recogniser=recogniser, checker=checker)
+        except SpeechUnavailable as exc:
+            unavailable[str(voice)] = str(exc)
+            continue
+        result.pop("rows")
+        table.append({"voice": voice, "rate": rate, **result})
+    return SpeechGrammarReport(set=split, commands=len(commands), voices=table,
+                               unavailable=unavailable)
+
+
+def unavailable_errors() -> tuple[type[Exception], ...]:
+    """The errors :func:`evaluate_speech` raises when a part is missing (espeak-ng, the
+    recordings), imported only when asked so that the command's parser stays light."""
+    from teachbot.speech.recordings import RecordingsMissing
+    from teachbot.speech.tts import SpeechUnavailable
+
+    return (SpeechUnavailable, RecordingsMissing)

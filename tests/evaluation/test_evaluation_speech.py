@@ -1,0 +1,39 @@
+"""``evaluate_speech`` directly: parameters checked, a tiny round trip, JSON round trip."""
+
+import json
+
+import pytest
+
+from teachbot.evaluation.speech import (
+    SpeechGrammarReport,
+    SpeechParams,
+    SpeechReport,
+    round_trip,
+)
+
+
+@pytest.mark.parametrize("bad", [{"set": "klingon"}, {"n": 0}, {"n": True}, {"n": 1.5}])
+def test_bad_params_say_what_is_accepted(bad):
+    with pytest.raises(ValueError, match=r"set must be one of|--n must be >= 1"):
+        SpeechParams(**bad)
+
+
+def test_tiny_round_trip_is_in_range_and_json_round_trips():
+    seen = []
+    figures = round_trip(("find the red ball", "yes"), ("tell me a joke",),
+                         progress=lambda stage, done, total: seen.append((stage, done, total)))
+    report = SpeechReport(figures)
+    assert report.to_dict()["commands"] == 2 and report.to_dict()["out_of_grammar"] == 1
+    for key in ("word_accuracy", "sentence_accuracy", "meaning_accuracy",
+                "in_grammar_rejected", "out_of_grammar_rejected"):
+        assert 0.0 <= figures[key] <= 1.0, key
+    assert [r["said"] for r in figures["rows"]] == ["find the red ball", "yes", "tell me a joke"]
+    assert seen[0] == ("speech", 0, 3) and seen[-1] == ("speech", 3, 3)
+    assert json.loads(json.dumps(report.to_dict())) == report.to_dict()
+
+
+def test_grammar_report_json_leaves_out_unavailable_voices():
+    report = SpeechGrammarReport(set="dev", commands=2, voices=[{"voice": None, "rate": None}],
+                                 unavailable={"zz": "no such voice"})
+    assert report.to_dict() == {"set": "dev", "commands": 2,
+                                "voices": [{"voice": None, "rate": None}]}
