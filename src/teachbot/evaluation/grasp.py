@@ -13,46 +13,21 @@ success >= 95 %; the seed's best average q is 0.960.
 
 from __future__ import annotations
 
-import argparse
-import json
-import sys
 import time
 from collections import Counter, defaultdict
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
 from teachbot.config import Settings
+from teachbot.evaluation.progress import Progress, Steps, tracked
+
+# evaluate_grasp measures and returns a GraspReport; teachbot.interfaces.evaluate.grasp
+# parses the options and prints (issue 11 §1).
 
 SEED_BEST_Q = 0.960
 GOAL_SUCCESS = 0.95
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser(
-        "grasp",
-        help="grasp success over seeded MuJoCo scenes, failure causes, RoI quality q",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument("--scenes", type=int, default=50, help="number of scenes (default 50)")
-    p.add_argument("--first", type=int, default=0, help="first scene seed (default 0)")
-    p.add_argument("--min-pixels", type=int, default=30,
-                   help="smallest visible object counted for q (default 30 pixels)")
-    p.add_argument("--layout", choices=("front", "around"), default="front",
-                   help="objects in front of the robot (default) or anywhere around it "
-                   "(search and longer drives)")
-    p.add_argument("--objects", type=int, metavar="N",
-                   help="objects per scene (default: 3-5 drawn from each seed; at most 9)")
-    p.add_argument("--spacing", type=float, default=0.13, metavar="M",
-                   help="least distance between object centres, metres (default 0.13)")
-    p.add_argument("--mono", action="store_true",
-                   help="head camera without depth: locate by seed 001 eq. 24-25 from RGB")
-    p.add_argument("--tracking", type=int, default=0, metavar="N",
-                   help="also learn centring inside the simulator's tracking env over N seeds, "
-                   "guided vs unguided, and run the shipped policy there (default 0: skip)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=run)
 
 
 def roi_quality_of_scene(world, *, min_pixels: int = 30) -> list[dict]:
@@ -85,7 +60,7 @@ def roi_quality_of_scene(world, *, min_pixels: int = 30) -> list[dict]:
 
 def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int = 30,
              layout: str = "front", mono: bool = False, n_objects: int | None = None,
-             spacing: float = 0.13, progress: bool = True) -> dict:
+             spacing: float = 0.13, progress: Progress | None = None) -> dict:
     from teachbot.evaluation.episodes import run_episode
     from teachbot.robot.sim.scenes import random_scene
     from teachbot.robot.sim.world import SimWorld
@@ -93,8 +68,7 @@ def evaluate(first: int, n_scenes: int, *, settings: Settings, min_pixels: int =
     episodes = []
     q_rows: list[dict] = []
     t0 = time.perf_counter()
-    for seed in tqdm(range(first, first + n_scenes), desc="grasp", unit="scene",
-                     file=sys.stderr, disable=not progress):
+    for seed in tracked(range(first, first + n_scenes), "grasp", progress):
         size = (settings.sim.width, settings.sim.height)
         scene = random_scene(seed, layout=layout, n_objects=n_objects, min_spacing=spacing)
         with SimWorld(scene, scene_size=size,
@@ -225,7 +199,7 @@ def model_checks(*, configurations: int = 100, seed: int = 0) -> dict:
 
 
 def evaluate_tracking(n_seeds: int, *, max_episodes: int = 80, budget: int = 20,
-                      progress: bool = True) -> dict:
+                      progress: Progress | None = None) -> dict:
     """Seed 000 §2D inside the simulator: episodes until the greedy policy is
     optimal, guided (simulated teacher, ``budget`` suggestions) vs unguided,
     and the shipped (abstract-env trained) policy's catch rate in the simulator."""
@@ -243,7 +217,7 @@ def evaluate_tracking(n_seeds: int, *, max_episodes: int = 80, budget: int = 20,
     model = SeedStateModel(threshold=env.threshold)
     runs: dict[str, list[int]] = {"guided": [], "unguided": []}
     optimal: dict[str, int] = {"guided": 0, "unguided": 0}
-    bar = tqdm(total=2 * n_seeds, desc="sim tracking", file=sys.stderr, disable=not progress)
+    bar = Steps("sim tracking", 2 * n_seeds, progress)
     for seed in range(n_seeds):
         for mode in ("guided", "unguided"):
             teacher = (SimulatedTeacher(threshold=env.threshold, budget=budget, seed=seed)
@@ -254,7 +228,6 @@ def evaluate_tracking(n_seeds: int, *, max_episodes: int = 80, budget: int = 20,
             runs[mode].append(result.episodes)
             optimal[mode] += result.optimal
             bar.update()
-    bar.close()
     shipped = evaluate_policy(env, default_centring_policy(), model, episodes=30)
     env.close()
     return {
@@ -269,62 +242,82 @@ def evaluate_tracking(n_seeds: int, *, max_episodes: int = 80, budget: int = 20,
     }
 
 
-def run(args: argparse.Namespace, settings: Settings) -> int:
-    if args.scenes < 1:
-        print(f"teachbot evaluate grasp: --scenes must be >= 1, got {args.scenes}",
-              file=sys.stderr)
-        return 2
-    result = evaluate(args.first, args.scenes, settings=settings, min_pixels=args.min_pixels,
-                      layout=args.layout, mono=args.mono, n_objects=args.objects,
-                      spacing=args.spacing)
-    if args.tracking > 0:
-        result["tracking"] = evaluate_tracking(args.tracking)
+LAYOUTS = ("front", "around")
+
+
+@dataclass(frozen=True)
+class GraspParams:
+    """What ``evaluate grasp`` measures.
+
+    Parameters
+    ----------
+    scenes : int
+        Number of scenes (>= 1), seeds ``first`` .. ``first + scenes - 1``.
+    first : int
+        First scene seed.
+    min_pixels : int
+        Smallest visible object counted for q.
+    layout : str
+        ``front`` (objects in front of the robot) or ``around``.
+    objects : int or None
+        Objects per scene; None: 3-5 drawn from each seed.
+    spacing : float
+        Least distance between object centres, metres.
+    mono : bool
+        Head camera without depth (locate from RGB).
+    tracking : int
+        Seeds of centring learnt in the simulator's tracking env (0: skip).
+    """
+
+    scenes: int = 50
+    first: int = 0
+    min_pixels: int = 30
+    layout: str = "front"
+    objects: int | None = None
+    spacing: float = 0.13
+    mono: bool = False
+    tracking: int = 0
+
+    def __post_init__(self) -> None:
+        if isinstance(self.scenes, bool) or not isinstance(self.scenes, int) or self.scenes < 1:
+            raise ValueError(f"--scenes must be >= 1, got {self.scenes}")
+        if self.layout not in LAYOUTS:
+            raise ValueError(f"layout must be one of {', '.join(LAYOUTS)}, got {self.layout!r}")
+
+
+@dataclass(frozen=True)
+class GraspReport:
+    """The figures of :func:`evaluate` plus ``model_checks`` (and ``tracking`` when
+    asked), keyed as in the ``--json`` object."""
+
+    figures: dict[str, Any]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object."""
+        return dict(self.figures)
+
+
+def evaluate_grasp(params: GraspParams, settings: Settings, *,
+                   progress: Progress | None = None) -> GraspReport:
+    """Grasp episodes over seeded scenes, RoI quality, model checks (and tracking).
+
+    Parameters
+    ----------
+    params : GraspParams
+        Scenes, layout and options.
+    settings : Settings
+        Simulator size and GL backend.
+    progress : callable, optional
+        ``progress(stage, done, total)`` for ``"grasp"`` and ``"sim tracking"``.
+
+    Returns
+    -------
+    GraspReport
+    """
+    result = evaluate(params.first, params.scenes, settings=settings,
+                      min_pixels=params.min_pixels, layout=params.layout, mono=params.mono,
+                      n_objects=params.objects, spacing=params.spacing, progress=progress)
+    if params.tracking > 0:
+        result["tracking"] = evaluate_tracking(params.tracking, progress=progress)
     result["model_checks"] = model_checks()
-    if args.json:
-        print(json.dumps(result))
-        return 0
-    mode = " (head camera RGB only)" if args.mono else ""
-    print(f"grasp success {result['success_rate']:.1%} over {args.scenes} {args.layout} scenes"
-          f"{mode} "
-          f"(goal >= {GOAL_SUCCESS:.0%})")
-    for verb, rate in result["success_by_task"].items():
-        print(f"  {verb:6s} {rate:.1%}")
-    if result["failures"]:
-        print("failure causes: " + ", ".join(f"{k} {v}" for k, v in result["failures"].items()))
-    print(f"robot's belief wrong in {result['false_beliefs']} episodes")
-    print(f"other objects displaced > 2 cm: {result['displaced_objects']} "
-          f"({result['displaced_object_rate']:.1%} of the others; "
-          f"{result['tasks_displacing']:.1%} of the tasks)")
-    print(f"mean {result['mean_sim_seconds']:.1f} s simulated, "
-          f"{result['mean_wall_seconds']:.2f} s wall per task, "
-          f"{result['mean_centring_steps']:.1f} Q-centring steps")
-    print(f"robot's estimate of the final object position: mean error "
-          f"{result['mean_position_error_m'] * 100:.1f} cm, largest "
-          f"{result['max_position_error_m'] * 100:.1f} cm")
-    print(f"RoI quality q: mean {result['roi_q_mean']:.3f}, median {result['roi_q_median']:.3f} "
-          f"over {result['roi_objects']} objects (seed's best average {SEED_BEST_Q})")
-    print(f"  one all-colour extraction instead of asking for the colour: "
-          f"{result['roi_q_all_colours_mean']:.3f}")
-    print(f"  boxes of >= 400 px: {result['roi_q_mean_boxes_400px_up']:.3f} "
-          f"({result['roi_objects_400px_up']} objects)")
-    for kind, q in result["roi_q_by_kind"].items():
-        print(f"  {kind:9s} {q:.3f}")
-    for colour, q in result["roi_q_by_colour"].items():
-        print(f"  {colour:9s} {q:.3f}")
-    m = result["model_checks"]
-    print("servo match, largest error in % of the response over 0.3 s: open loop "
-          + ", ".join(f"{j} {v:.2f}" for j, v in m["open_loop_error_pct"].items())
-          + "; closed loop " + ", ".join(f"{j} {v:.2f}" for j, v in
-                                         m["closed_loop_error_pct"].items()))
-    print(f"forward kinematics vs MuJoCo bodies: largest error {m['fk_max_error_m']:.2e} m "
-          f"over {m['fk_configurations']} poses")
-    if "tracking" in result:
-        t = result["tracking"]
-        print(f"centring learnt in the simulator over {t['seeds']} seeds: guided "
-              f"{t['guided_episodes_mean']:.1f} +- {t['guided_episodes_std']:.1f} episodes "
-              f"({t['guided_optimal']} optimal), unguided {t['unguided_episodes_mean']:.1f} +- "
-              f"{t['unguided_episodes_std']:.1f} ({t['unguided_optimal']} optimal)")
-        s = t["shipped_policy_in_sim"]
-        print(f"shipped policy in the simulator: caught {s['success_rate']:.0%}, "
-              f"{s['mean_steps']:.1f} steps")
-    return 0
+    return GraspReport(result)
