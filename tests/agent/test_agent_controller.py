@@ -74,7 +74,7 @@ def test_controller_demo_scene_and_errors(tmp_path):
 
 
 def test_image_scene_learns_appearance_and_keeps_it_after_restart(image_path, tmp_path):
-    from teachbot.agent.recognition import CameraAppearance
+    from teachbot.agent.appearance import CameraAppearance
 
     url = f"sqlite:///{tmp_path}/img.db"
     with Controller.open(url, scene=str(image_path)) as controller:

@@ -11,14 +11,9 @@ import math
 import numpy as np
 import pytest
 
-from teachbot.agent.recognition import (
-    CameraAppearance,
-    RecognitionParams,
-    ViewParams,
-    locate,
-    object_mask,
-    take_views,
-)
+from teachbot.agent.appearance import CameraAppearance, RecognitionParams
+from teachbot.agent.recognition import ViewParams, locate, object_mask
+from teachbot.agent.skills.views import take_views
 from teachbot.dialogue.ports import SeenObject
 from teachbot.learning.shape3d import DepthRoi, shape3d_features
 from teachbot.robot.base import CameraIntrinsics, Frame
@@ -178,7 +173,7 @@ def test_bad_parameters_are_refused():
 
 
 def test_drop_in_for_the_controller(tmp_path):
-    from teachbot.agent.recognition import camera_appearance_for
+    from teachbot.agent.appearance import camera_appearance_for
     from teachbot.knowledge.store import KnowledgeStore
 
     store = KnowledgeStore(f"sqlite:///{tmp_path / 'kb.db'}")

@@ -171,7 +171,7 @@ class Controller:
         motion: MotionPort | None = None
         appearance: AppearancePort | None = None
         perception: PerceptionPort
-        from teachbot.agent.recognition import camera_appearance_for
+        from teachbot.agent.appearance import camera_appearance_for
 
         if scene is None or scene == "none":
             perception = ScriptedScene()

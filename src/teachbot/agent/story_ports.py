@@ -120,7 +120,8 @@ def use_camera_appearance(controller: Any, world: Any, db_url: str, n_views: int
     """The robot learns from its own arm-camera views (CameraAppearance) when that
     port exists; the controller's own appearance port is kept when it is one."""
     try:
-        from teachbot.agent.recognition import CameraAppearance, RecognitionParams, ViewParams
+        from teachbot.agent.appearance import CameraAppearance, RecognitionParams
+        from teachbot.agent.recognition import ViewParams
     except ImportError:
         return "head-camera region (no CameraAppearance)"
     dialogue = controller.dialogue

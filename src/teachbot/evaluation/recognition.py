@@ -20,7 +20,7 @@ Protocol per seed:
    ``A`` and unknown for ``B``, ``U1`` and ``U2``.
 
 The camera ensemble's parameters
-(:data:`teachbot.agent.recognition.CAMERA_NOVELTY` and ``CAMERA_WEIGHTS``)
+(:data:`teachbot.agent.appearance.CAMERA_NOVELTY` and ``CAMERA_WEIGHTS``)
 were chosen on seeds 0-39 (``--first 0 --seeds 40``); seeds 1000-1029 were
 looked at during development; seeds 2000-2029 were the first version's
 held-out seeds and have been looked at since (they showed the failures the
@@ -125,7 +125,8 @@ def collect_views(seed: int, *, gl_backend: str | None = None,
         objects' colours), ``teach`` and ``look`` (name -> list of RoiPic),
         ``displaced_max_m`` and ``sim_seconds``.
     """
-    from teachbot.agent.recognition import ViewParams, locate, take_views
+    from teachbot.agent.recognition import ViewParams, locate
+    from teachbot.agent.skills.views import take_views
     from teachbot.robot.sim.world import SimWorld
 
     views = params if isinstance(params, ViewParams) else ViewParams()
@@ -159,10 +160,10 @@ def collect_views(seed: int, *, gl_backend: str | None = None,
 
 def judge_views(collected: dict, ensemble_factory=None) -> dict:
     """One seed's answers (module docstring) from :func:`collect_views`' views,
-    through :class:`~teachbot.agent.recognition.CameraAppearance` (its
+    through :class:`~teachbot.agent.appearance.CameraAppearance` (its
     ``learn_views`` / ``recognise_views``) with ``ensemble_factory``
-    (default :func:`~teachbot.agent.recognition.camera_ensemble`)."""
-    from teachbot.agent.recognition import CameraAppearance, camera_ensemble
+    (default :func:`~teachbot.agent.appearance.camera_ensemble`)."""
+    from teachbot.agent.appearance import CameraAppearance, camera_ensemble
 
     factory = ensemble_factory or camera_ensemble
     names = collected["objects"]

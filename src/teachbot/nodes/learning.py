@@ -3,7 +3,7 @@
 For the scripted demo scene it is the colour-and-shape signature memory of
 one-process chat; on start it relearns every signature the knowledge node
 remembers, so a restart resumes from the memory. For an image it is the
-camera appearance of one-process chat (:func:`teachbot.agent.recognition.camera_appearance_for`,
+camera appearance of one-process chat (:func:`teachbot.agent.appearance.camera_appearance_for`,
 seed 002's ensemble saved beside the database file), over the same frames
 and vision pipeline as the perception node (same frame, same regions). For
 ``--scene sim`` it is the same ensemble, its views taken by the motion node's
@@ -50,7 +50,7 @@ def start(bus: Bus, options: NodeOptions, app: Settings, stop: threading.Event) 
         count = relearn_signatures(appearance, bus.call("knowledge", "objects"))
         bus.detail = f"relearned {count} signature(s) from the memory"
         return appearance
-    from teachbot.agent.recognition import camera_appearance_for
+    from teachbot.agent.appearance import camera_appearance_for
     from teachbot.nodes.perception import FramePerception, LatestFrame
 
     perception = FramePerception(LatestFrame(bus), bus.settings.stale_s,

@@ -187,7 +187,9 @@ class SimBody:
     def views(self, obj: Any, recognise: bool = False) -> list:
         """The arm camera's views of ``obj`` (empty when it cannot be found or
         viewed), as :class:`CameraAppearance` takes them in one process."""
-        from teachbot.agent.recognition import RecognitionParams, locate, take_views
+        from teachbot.agent.appearance import RecognitionParams
+        from teachbot.agent.recognition import locate
+        from teachbot.agent.skills.views import take_views
 
         params = RecognitionParams().views
         centre = locate(self.world, obj, params=params)
@@ -303,7 +305,7 @@ def remote_views_appearance(bus: Bus, db_url: str, timeout: float) -> Any:
     """The one-process camera appearance of ``--scene sim``, its views taken by the
     motion node's arm and its fallback view (the head camera's region) from the
     perception node."""
-    from teachbot.agent.recognition import CameraAppearance
+    from teachbot.agent.appearance import CameraAppearance
     from teachbot.knowledge.appearance import appearance_path
 
     class RemoteViewsAppearance(CameraAppearance):
