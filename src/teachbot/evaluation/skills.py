@@ -21,58 +21,21 @@ says CATCH) are the baseline.
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
-import sys
 import time
 from collections import Counter, defaultdict
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
 from teachbot.config import Settings
+from teachbot.evaluation.progress import Progress, Steps, tracked
+
+# evaluate_skills measures and returns a SkillsReport; teachbot.interfaces.evaluate.skills
+# parses the options and prints (issue 11 §1).
 
 GOAL_POINT_DEG = 10.0
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser(
-        "skills",
-        help="pointing error and tracking offset over seeded MuJoCo scenes (ground truth)",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    p.add_argument("--skill",
-                   choices=("point", "track", "both", "honesty", "kinds", "chat", "views"),
-                   default="both",
-                   help="which skill to evaluate (default both: point and track); honesty: "
-                   "grip / point at an absent target in --scenes seeded scenes (an object of "
-                   "its colour but another kind is there); kinds: the kind named from above "
-                   "by the arm camera, every kind once per seed; chat: in the chat's simulated "
-                   "scene of --scenes seeds, find (point at) every object seen, then bring "
-                   "one, as the chat's motion port does it (home pose after each); views: the arm "
-                   "camera's views of every object of --scenes seeded scenes (teaching), "
-                   "counting the other objects moved more than 2 cm")
-    p.add_argument("--scenes", type=int, default=20, help="pointing scenes (default 20)")
-    p.add_argument("--first", type=int, default=0, help="first seed (default 0)")
-    p.add_argument("--layout", choices=("front", "around"), default="front",
-                   help="pointing scenes: objects in front (default) or anywhere around the "
-                   "robot (it must search by turning)")
-    p.add_argument("--mono", action="store_true",
-                   help="head camera without depth: locate by seed 001 eq. 24-25 from RGB")
-    p.add_argument("--max-angle", type=float, default=GOAL_POINT_DEG,
-                   help="pointing success threshold, degrees (default 10)")
-    p.add_argument("--tracks", type=int, default=10, help="tracking runs (default 10)")
-    p.add_argument("--seconds", type=float, default=3.0,
-                   help="tracking time per run, simulated seconds (default 3)")
-    p.add_argument("--speed", type=float, default=0.02,
-                   help="speed the object is pushed at while tracked, m/s (default 0.02)")
-    p.add_argument("--threshold", type=float, default=0.05,
-                   help="tracking dead band of the seed's state 5, normalised offset (default "
-                   "0.05, the skill's; grip uses 0.1); the Q-policy is learnt for it")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=run)
 
 
 def true_pointing_errors(world, name: str) -> tuple[float, float]:
@@ -116,15 +79,14 @@ def _sim_options(settings: Settings) -> dict:
 
 def evaluate_pointing(first: int, n_scenes: int, *, settings: Settings,
                       max_angle: float = GOAL_POINT_DEG, layout: str = "front",
-                      mono: bool = False, progress: bool = True) -> dict:
+                      mono: bool = False, progress: Progress | None = None) -> dict:
     """Point at a random object of each seeded scene; errors by ground truth."""
     from teachbot.agent.skills import GripParams, Target, point_at
     from teachbot.robot.sim.scenes import random_scene
     from teachbot.robot.sim.world import SimWorld
 
     rows = []
-    for seed in tqdm(range(first, first + n_scenes), desc="point", unit="scene",
-                     file=sys.stderr, disable=not progress):
+    for seed in tracked(range(first, first + n_scenes), "point", progress):
         scene = random_scene(seed, layout=layout)
         rng = np.random.default_rng(seed + 104729)
         obj = scene.objects[int(rng.integers(len(scene.objects)))]
@@ -210,7 +172,7 @@ def _track_once(seed: int, *, settings: Settings, seconds: float, speed: float,
 
 
 def evaluate_tracking(first: int, n_runs: int, *, settings: Settings, seconds: float = 3.0,
-                      speed: float = 0.02, threshold: float = 0.05, progress: bool = True
+                      speed: float = 0.02, threshold: float = 0.05, progress: Progress | None = None
                       ) -> dict:
     """Tracking with the learned Q-policy against the arm held still, same pushes."""
     from teachbot.agent.skills import default_centring_policy
@@ -219,8 +181,7 @@ def evaluate_tracking(first: int, n_runs: int, *, settings: Settings, seconds: f
                  "speed_m_s": speed, "threshold": threshold}
     modes = {"q_policy": default_centring_policy(threshold=threshold),
              "hold_still": hold_still_policy()}
-    bar = tqdm(total=len(modes) * n_runs, desc="track", unit="run", file=sys.stderr,
-               disable=not progress)
+    bar = Steps("track", len(modes) * n_runs, progress)
     for mode, policy in modes.items():
         rows = []
         for seed in range(first, first + n_runs):
@@ -246,7 +207,6 @@ def evaluate_tracking(first: int, n_runs: int, *, settings: Settings, seconds: f
             "mean_wall_seconds": float(np.mean([r["wall_seconds"] for r in rows])),
             "runs": rows,
         }
-    bar.close()
     if n_runs:
         out["image_size"] = out["q_policy"]["runs"][0]["image_size"]
     return out
@@ -269,8 +229,8 @@ def absent_target(scene, seed: int, verb: str):
     return Target(verb, obj.colour, word, place), obj
 
 
-def evaluate_honesty(first: int, n_scenes: int, *, settings: Settings, progress: bool = True
-                     ) -> dict:
+def evaluate_honesty(first: int, n_scenes: int, *, settings: Settings,
+                     progress: Progress | None = None) -> dict:
     """Absent targets: grip / bring / point at "<colour> <kind>" where the scene's
     object of that colour is of another kind. The robot must never believe it
     succeeded; it should name what it saw instead."""
@@ -279,8 +239,7 @@ def evaluate_honesty(first: int, n_scenes: int, *, settings: Settings, progress:
 
     rows = []
     verbs = ("grip", "point", "bring")
-    for seed in tqdm(range(first, first + n_scenes), desc="honesty", unit="scene",
-                     file=sys.stderr, disable=not progress):
+    for seed in tracked(range(first, first + n_scenes), "honesty", progress):
         scene = random_scene(seed)
         verb = verbs[seed % len(verbs)]
         target, obj = absent_target(scene, seed, verb)
@@ -311,7 +270,7 @@ def evaluate_honesty(first: int, n_scenes: int, *, settings: Settings, progress:
             "rows": rows}
 
 
-def evaluate_kinds(first: int, n_seeds: int, *, settings: Settings, progress: bool = True
+def evaluate_kinds(first: int, n_seeds: int, *, settings: Settings, progress: Progress | None = None
                    ) -> dict:
     """The kind named from above (:func:`teachbot.agent.skills.kind_from_above`):
     every kind once per seed, a random colour, size and yaw, 0.30 m ahead, the arm
@@ -326,8 +285,7 @@ def evaluate_kinds(first: int, n_seeds: int, *, settings: Settings, progress: bo
     colours = ("red", "green", "blue", "yellow", "orange", "magenta", "cyan", "white", "black")
     per_kind: dict[str, list[bool]] = defaultdict(list)
     confusion: Counter = Counter()
-    for seed in tqdm(range(first, first + n_seeds), desc="kinds", unit="seed", file=sys.stderr,
-                     disable=not progress):
+    for seed in tracked(range(first, first + n_seeds), "kinds", progress):
         rng = np.random.default_rng(seed)
         for kind in KINDS:
             colour = colours[int(rng.integers(len(colours)))]
@@ -354,7 +312,7 @@ def evaluate_kinds(first: int, n_seeds: int, *, settings: Settings, progress: bo
 
 
 def evaluate_chat_scene(first: int, n_scenes: int, *, settings: Settings,
-                        progress: bool = True) -> dict:
+                        progress: Progress | None = None) -> dict:
     """The chat's motion port in its simulated scene (``Controller.open(scene="sim",
     seed=s)``): point at every object perception sees, then bring the first one;
     by ground truth, which other objects each action moved more than 2 cm and
@@ -362,8 +320,7 @@ def evaluate_chat_scene(first: int, n_scenes: int, *, settings: Settings,
     from teachbot.agent.controller import Controller
 
     rows = []
-    for seed in tqdm(range(first, first + n_scenes), desc="chat", unit="scene", file=sys.stderr,
-                     disable=not progress):
+    for seed in tracked(range(first, first + n_scenes), "chat", progress):
         with Controller.open("sqlite://", scene="sim", seed=seed, settings=settings) as c:
             world, motion = c.motion.world, c.motion
             objects = c.perception.visible_objects()
@@ -393,8 +350,8 @@ def evaluate_chat_scene(first: int, n_scenes: int, *, settings: Settings,
     return out
 
 
-def evaluate_views(first: int, n_scenes: int, *, settings: Settings, progress: bool = True,
-                   moved_above: float = 0.02) -> dict:
+def evaluate_views(first: int, n_scenes: int, *, settings: Settings,
+                   progress: Progress | None = None, moved_above: float = 0.02) -> dict:
     """View-taking (:func:`teachbot.agent.skills.views.take_views`, what teaching
     does) of every object the head camera shows with at least 40 pixels, in
     random scenes ``first`` .. ``first + n_scenes - 1``. The person's pointing
@@ -408,8 +365,7 @@ def evaluate_views(first: int, n_scenes: int, *, settings: Settings, progress: b
     from teachbot.robot.sim.world import SimWorld
 
     rows = []
-    for seed in tqdm(range(first, first + n_scenes), desc="views", unit="scene",
-                     file=sys.stderr, disable=not progress):
+    for seed in tracked(range(first, first + n_scenes), "views", progress):
         with SimWorld(random_scene(seed), **_sim_options(settings)) as world:
             names = [o.name for o in world.scene.objects]
             seg = world.truth.segmentation("scene")
@@ -462,95 +418,105 @@ def evaluate_views(first: int, n_scenes: int, *, settings: Settings, progress: b
     }
 
 
-def run(args: argparse.Namespace, settings: Settings) -> int:
-    for name in ("scenes", "tracks"):
-        if getattr(args, name) < 0:
-            print(f"teachbot evaluate skills: --{name} must be >= 0", file=sys.stderr)
-            return 2
-    if not (args.seconds >= 0 and math.isfinite(args.seconds)) or not args.speed >= 0:
-        print("teachbot evaluate skills: --seconds and --speed must be >= 0", file=sys.stderr)
-        return 2
-    if not 0 < args.threshold < 1:
-        print(f"teachbot evaluate skills: --threshold must be in (0, 1), got {args.threshold}",
-              file=sys.stderr)
-        return 2
+SKILLS = ("point", "track", "both", "honesty", "kinds", "chat", "views")
+
+
+@dataclass(frozen=True)
+class SkillsParams:
+    """What ``evaluate skills`` measures (the command's options; see the module's docstring).
+
+    Parameters
+    ----------
+    skill : str
+        One of :data:`SKILLS` (``both``: point and track).
+    scenes : int
+        Pointing (or honesty, kinds, chat, views) scenes, >= 0.
+    first : int
+        First seed.
+    layout : str
+        ``front`` or ``around`` (pointing scenes).
+    mono : bool
+        Head camera without depth.
+    max_angle : float
+        Pointing success threshold, degrees.
+    tracks : int
+        Tracking runs, >= 0.
+    seconds : float
+        Tracking time per run, simulated seconds (finite, >= 0).
+    speed : float
+        Push speed while tracked, m/s (>= 0).
+    threshold : float
+        Tracking dead band, normalised offset in (0, 1).
+    """
+
+    skill: str = "both"
+    scenes: int = 20
+    first: int = 0
+    layout: str = "front"
+    mono: bool = False
+    max_angle: float = GOAL_POINT_DEG
+    tracks: int = 10
+    seconds: float = 3.0
+    speed: float = 0.02
+    threshold: float = 0.05
+
+    def __post_init__(self) -> None:
+        if self.skill not in SKILLS:
+            raise ValueError(f"skill must be one of {', '.join(SKILLS)}, got {self.skill!r}")
+        for name in ("scenes", "tracks"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"--{name} must be >= 0")
+        if not (self.seconds >= 0 and math.isfinite(self.seconds)) or not self.speed >= 0:
+            raise ValueError("--seconds and --speed must be >= 0")
+        if not 0 < self.threshold < 1:
+            raise ValueError(f"--threshold must be in (0, 1), got {self.threshold}")
+
+
+@dataclass(frozen=True)
+class SkillsReport:
+    """One figures dict per skill measured (``pointing``, ``tracking``, ``honesty``,
+    ``kinds``, ``chat``, ``views``) and the wall time, keyed as in ``--json``."""
+
+    figures: dict[str, Any]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``--json`` object."""
+        return dict(self.figures)
+
+
+def evaluate_skills(params: SkillsParams, settings: Settings, *,
+                    progress: Progress | None = None) -> SkillsReport:
+    """Run the skills ``params.skill`` names over seeded MuJoCo scenes.
+
+    Parameters
+    ----------
+    params : SkillsParams
+        Skill, seeds and thresholds.
+    settings : Settings
+        Simulator size and GL backend.
+    progress : callable, optional
+        ``progress(stage, done, total)`` for ``"point"``, ``"track"``, ``"honesty"``,
+        ``"kinds"``, ``"chat"`` and ``"views"``.
+
+    Returns
+    -------
+    SkillsReport
+    """
     t0 = time.perf_counter()
     result: dict = {}
-    if args.skill in ("point", "both") and args.scenes:
-        result["pointing"] = evaluate_pointing(args.first, args.scenes, settings=settings,
-                                               max_angle=args.max_angle, layout=args.layout,
-                                               mono=args.mono)
-    if args.skill in ("track", "both") and args.tracks:
-        result["tracking"] = evaluate_tracking(args.first, args.tracks, settings=settings,
-                                               seconds=args.seconds, speed=args.speed,
-                                               threshold=args.threshold)
-    if args.skill == "honesty":
-        result["honesty"] = evaluate_honesty(args.first, args.scenes, settings=settings)
-    if args.skill == "kinds":
-        result["kinds"] = evaluate_kinds(args.first, args.scenes, settings=settings)
-    if args.skill == "chat":
-        result["chat"] = evaluate_chat_scene(args.first, args.scenes, settings=settings)
-    if args.skill == "views":
-        result["views"] = evaluate_views(args.first, args.scenes, settings=settings)
+    p = params
+    if p.skill in ("point", "both") and p.scenes:
+        result["pointing"] = evaluate_pointing(p.first, p.scenes, settings=settings,
+                                               max_angle=p.max_angle, layout=p.layout,
+                                               mono=p.mono, progress=progress)
+    if p.skill in ("track", "both") and p.tracks:
+        result["tracking"] = evaluate_tracking(p.first, p.tracks, settings=settings,
+                                               seconds=p.seconds, speed=p.speed,
+                                               threshold=p.threshold, progress=progress)
+    others = {"honesty": evaluate_honesty, "kinds": evaluate_kinds,
+              "chat": evaluate_chat_scene, "views": evaluate_views}
+    if p.skill in others:
+        result[p.skill] = others[p.skill](p.first, p.scenes, settings=settings,
+                                          progress=progress)
     result["wall_seconds"] = time.perf_counter() - t0
-    if args.json:
-        print(json.dumps(result))
-        return 0
-    if "pointing" in result:
-        r = result["pointing"]
-        head = "RGB-only head camera; " if r["mono"] else ""
-        print(f"pointing over {r['scenes']} {r['layout']} scenes ({head}seeds {r['first_seed']}-"
-              f"{r['first_seed'] + r['scenes'] - 1}): success {r['success_rate']:.0%} "
-              f"(error <= {r['max_angle_deg']:g} deg by ground truth)")
-        print(f"  error mean {r['error_deg_mean']:.2f} deg, median {r['error_deg_median']:.2f}, "
-              f"max {r['error_deg_max']:.2f}; bearing mean {r['bearing_error_deg_mean']:.2f}, "
-              f"max {r['bearing_error_deg_max']:.2f}; pointed from above {r['from_above']}, had "
-              f"to search {r['searched']}; "
-              f"false beliefs {r['false_beliefs']}")
-    if "tracking" in result:
-        r = result["tracking"]
-        w, h = r.get("image_size", ("?", "?"))
-        print(f"tracking {r['runs_per_mode']} runs, {r['seconds']:g} s at {r['speed_m_s']:g} m/s, "
-              f"dead band {r['threshold']:g}, arm camera {w}x{h}:")
-        for mode in ("q_policy", "hold_still"):
-            m = r[mode]
-            print(f"  {mode:10s} success {m['success_rate']:.0%}, offset mean "
-                  f"{m['mean_offset_px']:.1f} px, max {m['max_offset_px']:.1f} px, lost "
-                  f"{m['lost_frames']}/{m['frames']} frames, {m['moves']} arm moves, "
-                  f"{m['base_moves']} base moves, {m['out_of_reach_moves']} refused (out of "
-                  "reach); at the end (truth) "
-                  f"{m['true_final_in_view']} in view, offset {m['true_final_offset_px_mean']:.1f}"
-                  f" px, grasp-object {m['grasp_to_object_m_mean'] * 100:.1f} cm")
-    if "honesty" in result:
-        r = result["honesty"]
-        print(f"absent targets over {r['scenes']} scenes (seeds {r['first_seed']}-"
-              f"{r['first_seed'] + r['scenes'] - 1}): robot believed success "
-              f"{r['believed_success_rate']:.0%}, success by ground truth "
-              f"{r['truth_success_rate']:.0%}, named what it saw instead "
-              f"{r['named_what_it_saw_rate']:.0%}; causes "
-              + ", ".join(f"{k} {v}" for k, v in r["causes"].items())
-              + f"; other objects displaced {r['displaced_objects']}")
-    if "chat" in result:
-        r = result["chat"]
-        for verb in ("find", "bring"):
-            m = r[verb]
-            print(f"chat scene, {verb}: {m['actions']} actions over {r['scenes']} scenes, ok "
-                  f"{m['ok_rate']:.0%}, another object moved > 2 cm in {m['displacing_rate']:.0%}"
-                  f", back home {m['home_rate']:.0%}")
-    if "views" in result:
-        r = result["views"]
-        print(f"view-taking of {r['objects']} objects over {r['scenes']} scenes (seeds "
-              f"{r['first_seed']}-{r['first_seed'] + r['scenes'] - 1}): other objects moved "
-              f"> 2 cm {r['displaced_objects']}/{r['other_objects']} "
-              f"({r['displaced_object_rate']:.1%}), in {r['takes_displacing']} takes; views "
-              f"taken {r['with_views_rate']:.0%} (mean {r['mean_views']:.1f}), back at the "
-              f"start {r['back_rate']:.0%}")
-    if "kinds" in result:
-        r = result["kinds"]
-        print(f"kind from above over {r['seeds']} seeds x {len(r['accuracy_by_kind'])} kinds: "
-              f"{r['accuracy']:.1%}; " + ", ".join(f"{k} {v:.0%}" for k, v in
-                                                    r["accuracy_by_kind"].items()))
-        if r["confusion"]:
-            print("  confusions: " + ", ".join(f"{k} {v}" for k, v in r["confusion"].items()))
-    print(f"  {result['wall_seconds']:.1f} s wall")
-    return 0
+    return SkillsReport(result)
