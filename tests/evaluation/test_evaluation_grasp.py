@@ -9,9 +9,10 @@ from teachbot.config import Settings
 from teachbot.evaluation.grasp import GraspParams, GraspReport, evaluate_grasp
 
 
-@pytest.mark.parametrize("bad", [{"scenes": 0}, {"scenes": True}, {"layout": "sideways"}])
+@pytest.mark.parametrize("bad", [{"scenes": 0}, {"scenes": True}, {"layout": "sideways"},
+                                 {"first": "0"}, {"spacing": None}])
 def test_bad_params_say_what_is_accepted(bad):
-    with pytest.raises(ValueError, match=r"--scenes must be >= 1|layout must be one of"):
+    with pytest.raises(ValueError, match=r"must be"):
         GraspParams(**bad)
 
 

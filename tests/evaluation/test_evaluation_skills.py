@@ -11,7 +11,7 @@ from teachbot.evaluation.skills import SkillsParams, SkillsReport, evaluate_skil
 
 @pytest.mark.parametrize("bad", [{"skill": "juggle"}, {"scenes": -1}, {"tracks": -1},
                                  {"seconds": float("inf")}, {"speed": -0.1},
-                                 {"threshold": 1.0}])
+                                 {"threshold": 1.0}, {"scenes": "2"}, {"speed": "fast"}])
 def test_bad_params_say_what_is_accepted(bad):
     with pytest.raises(ValueError, match=r"must be"):
         SkillsParams(**bad)

@@ -281,6 +281,14 @@ class GraspParams:
     def __post_init__(self) -> None:
         if isinstance(self.scenes, bool) or not isinstance(self.scenes, int) or self.scenes < 1:
             raise ValueError(f"--scenes must be >= 1, got {self.scenes}")
+        whole = [self.first, self.min_pixels, self.tracking]
+        if self.objects is not None:
+            whole.append(self.objects)
+        if any(isinstance(v, bool) or not isinstance(v, int) for v in whole):
+            raise ValueError("--first, --min-pixels, --objects and --tracking must be whole "
+                             "numbers")
+        if isinstance(self.spacing, bool) or not isinstance(self.spacing, int | float):
+            raise ValueError(f"--spacing must be a number of metres, got {self.spacing!r}")
         if self.layout not in LAYOUTS:
             raise ValueError(f"layout must be one of {', '.join(LAYOUTS)}, got {self.layout!r}")
 

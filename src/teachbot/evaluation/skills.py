@@ -464,8 +464,12 @@ class SkillsParams:
         if self.skill not in SKILLS:
             raise ValueError(f"skill must be one of {', '.join(SKILLS)}, got {self.skill!r}")
         for name in ("scenes", "tracks"):
-            if getattr(self, name) < 0:
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
                 raise ValueError(f"--{name} must be >= 0")
+        numbers = (self.seconds, self.speed, self.threshold, self.max_angle)
+        if any(isinstance(v, bool) or not isinstance(v, int | float) for v in numbers):
+            raise ValueError("--seconds, --speed, --threshold and --max-angle must be numbers")
         if not (self.seconds >= 0 and math.isfinite(self.seconds)) or not self.speed >= 0:
             raise ValueError("--seconds and --speed must be >= 0")
         if not 0 < self.threshold < 1:
