@@ -77,6 +77,23 @@ class Frame(msgspec.Struct, frozen=True):
     v: int = SCHEMA_VERSION
 
 
+def image_of(frame: Frame) -> Any:
+    """The RGB pixels of a frame message (its PNG decoded).
+
+    Raises
+    ------
+    ValueError
+        If the frame carries no readable PNG.
+    """
+    import cv2
+    import numpy as np
+
+    image = cv2.imdecode(np.frombuffer(frame.png or b"", np.uint8), cv2.IMREAD_COLOR)
+    if image is None:
+        raise ValueError(f"frame {frame.seq} is not a readable PNG")
+    return image[:, :, ::-1].copy()
+
+
 class Say(msgspec.Struct, frozen=True):
     text: str
     language: str = "en"

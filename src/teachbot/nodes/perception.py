@@ -17,7 +17,7 @@ from typing import Any
 from teachbot.config import Settings
 from teachbot.nodes.base import NodeOptions
 from teachbot.nodes.bus import Bus, NodeUnavailable
-from teachbot.nodes.messages import Frame, decode, from_wire
+from teachbot.nodes.messages import Frame, decode, from_wire, image_of
 
 
 class LatestFrame:
@@ -43,16 +43,6 @@ class LatestFrame:
         if frame is None or time.monotonic() - arrived > stale_s:
             raise NodeUnavailable("camera", "no fresh frame")
         return frame
-
-
-def image_of(frame: Frame) -> Any:
-    import cv2
-    import numpy as np
-
-    image = cv2.imdecode(np.frombuffer(frame.png or b"", np.uint8), cv2.IMREAD_COLOR)
-    if image is None:
-        raise ValueError(f"frame {frame.seq} is not a readable PNG")
-    return image[:, :, ::-1].copy()
 
 
 class FramePerception:

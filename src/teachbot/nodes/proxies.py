@@ -70,8 +70,7 @@ class RemotePerception(_Remote):
 
     def current_rgb(self) -> Any:
         """The RGB frame the last answer came from (None for a scene without pixels)."""
-        from teachbot.nodes.messages import Frame
-        from teachbot.nodes.perception import image_of
+        from teachbot.nodes.messages import Frame, image_of
 
         frame = self.bus.call("camera", "grab")
         if isinstance(frame, Frame):

@@ -61,7 +61,7 @@ def robot_frame(message: Frame) -> Any:
     ValueError
         If the frame has no pixels, no camera geometry, or a depth of the wrong size.
     """
-    from teachbot.nodes.perception import image_of
+    from teachbot.nodes.messages import image_of
     from teachbot.robot.base import CameraIntrinsics
     from teachbot.robot.base import Frame as RobotFrame
 
