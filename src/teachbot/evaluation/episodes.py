@@ -199,7 +199,7 @@ def run_skill_episode(
     from teachbot.agent.skills.point import point_at
     from teachbot.agent.skills.target import Target
     from teachbot.agent.skills.track import track
-    from teachbot.evaluation.skills import GOAL_POINT_DEG, Pusher, true_pointing_errors
+    from teachbot.evaluation.judges import GOAL_POINT_DEG, Pusher, true_pointing_errors
     from teachbot.robot.sim.scenes import random_scene
     from teachbot.robot.sim.world import SimWorld
 
