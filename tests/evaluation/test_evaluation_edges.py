@@ -61,9 +61,9 @@ def test_command_prints_the_report_and_refuses_bad_counts(tmp_path, capsys):
         EdgesParams(images=-3)
 
 
-def test_evaluate_finds_converted_areas_first_and_the_rest_by_fallback():
-    """Converted areas come from teachbot.interfaces.evaluate, the others still register
-    from their teachbot.evaluation module; a converted area imports only its own."""
+def test_evaluate_finds_every_area_in_the_front_ends_and_imports_only_the_one_asked():
+    """Areas come from teachbot.interfaces.evaluate; an area asked for imports only its own
+    evaluation module; no evaluation module registers a command itself."""
     import subprocess
     import sys
 
@@ -84,6 +84,15 @@ def test_evaluate_finds_converted_areas_first_and_the_rest_by_fallback():
             "objects", "shapes"} <= set(every)
     assert every["edges"].get_default("func").__module__ == "teachbot.interfaces.evaluate.edges"
     assert list(every) == sorted(every)
+    assert {"detection", "recognition", "grasp", "skills", "speech", "edges"} <= set(every)
+    import importlib
+    import pkgutil
+
+    import teachbot.evaluation as package
+
+    for info in pkgutil.iter_modules(package.__path__):
+        module = importlib.import_module(f"teachbot.evaluation.{info.name}")
+        assert not callable(getattr(module, "register", None)), info.name
 
 
 def test_params_refuse_any_bad_value_with_a_value_error():

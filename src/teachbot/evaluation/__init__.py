@@ -1,5 +1,8 @@
-"""Sub-commands of ``teachbot evaluate``, one module each.
+"""Measuring the robot: one module per area, each with a parameters dataclass,
+``evaluate_<area>(params, settings, *, progress=None)`` and a report dataclass
+whose ``to_dict()`` is the area's ``--json`` object; plus the episode runners
+and ground-truth judges (:mod:`.episodes`, :mod:`.judges`) and the data readers.
 
-A module here defines ``register(subparsers)`` adding e.g. ``shapes`` with
-``func=callable(args, settings) -> int``, exactly like the top-level commands.
+Nothing here parses arguments or prints: ``teachbot evaluate AREA`` is
+:mod:`teachbot.interfaces.evaluate`.
 """

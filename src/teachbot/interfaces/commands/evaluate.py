@@ -1,8 +1,7 @@
 """``teachbot evaluate AREA ...``: the measured quality tables of docs/EVALUATION.md.
 
-Each area is a module of :mod:`teachbot.interfaces.evaluate` (parsing and printing
-around a report of :mod:`teachbot.evaluation`) or, not converted yet, a module of
-:mod:`teachbot.evaluation` with ``register(subparsers)``. Those modules import
+Each area is a module of :mod:`teachbot.interfaces.evaluate`: its options and
+printing around a report of :mod:`teachbot.evaluation`. Those modules import
 numpy, OpenCV, MuJoCo ... at their top, so they are imported only when ``evaluate``
 runs (or its help is asked for): building the ``teachbot`` parser must stay cheap
 (issue 11 §1, ``teachbot --help`` <= 0.3 s).
@@ -17,48 +16,30 @@ from typing import Any
 
 from teachbot.config import Settings
 
-PACKAGE = "teachbot.evaluation"
-#: Areas converted to a report dataclass: the parsing and printing live here.
-INTERFACE_PACKAGE = "teachbot.interfaces.evaluate"
-
-
-def _module_names(package_name: str) -> list[str]:
-    """Names of the public modules of a package, from its file names (none imported)."""
-    package = importlib.import_module(package_name)
-    return sorted(info.name for info in pkgutil.iter_modules(package.__path__)
-                  if not info.name.startswith("_"))
+#: The areas' front ends (parsing and printing); the measuring is in teachbot.evaluation.
+PACKAGE = "teachbot.interfaces.evaluate"
 
 
 def area_modules() -> list[str]:
-    """Names of the modules that may be areas (not ``_x``): those of
-    :mod:`teachbot.interfaces.evaluate` and of :mod:`teachbot.evaluation`.
-
-    Found from the folders' file names, without importing any of them.
-    """
-    return sorted(set(_module_names(INTERFACE_PACKAGE)) | set(_module_names(PACKAGE)))
+    """Names of the area modules (not ``_x``), from the folder's file names (none imported)."""
+    package = importlib.import_module(PACKAGE)
+    return sorted(info.name for info in pkgutil.iter_modules(package.__path__)
+                  if not info.name.startswith("_"))
 
 
 def area_parser(area: str | None = None) -> argparse.ArgumentParser:
     """The ``teachbot evaluate`` parser: with only the module named ``area`` when that
     module registers ``area`` (most do: ``objects``, ``shapes`` ...), else with every
-    area (imports all area modules).
-
-    A module of :mod:`teachbot.interfaces.evaluate` comes first; an area not converted
-    yet is registered by its :mod:`teachbot.evaluation` module. An area is a
-    sub-command its module registers (``pid`` and ``qlearning`` measure the control
-    module), so an area without a module of its name needs them all.
+    area (imports all area modules, so the help lists them a-z).
     """
-    if area is not None:
-        for package in (INTERFACE_PACKAGE, PACKAGE):
-            if area in _module_names(package):
-                parser, sub = _empty_parser()
-                _register(package, area, sub)
-                if area in sub.choices:
-                    return parser
+    if area is not None and area in area_modules():
+        parser, sub = _empty_parser()
+        _register(area, sub)
+        if area in sub.choices:
+            return parser
     parser, sub = _empty_parser()
-    converted = set(_module_names(INTERFACE_PACKAGE))
-    for name in area_modules():  # one sorted list, so the help lists areas a-z
-        _register(INTERFACE_PACKAGE if name in converted else PACKAGE, name, sub)
+    for name in area_modules():
+        _register(name, sub)
     return parser
 
 
@@ -67,8 +48,8 @@ def _empty_parser() -> tuple[argparse.ArgumentParser, argparse._SubParsersAction
     return parser, parser.add_subparsers(dest="area", metavar="AREA")
 
 
-def _register(package: str, name: str, sub: argparse._SubParsersAction) -> None:
-    module = importlib.import_module(f"{package}.{name}")
+def _register(name: str, sub: argparse._SubParsersAction) -> None:
+    module = importlib.import_module(f"{PACKAGE}.{name}")
     # helper modules of an area (no register) are not areas themselves
     if callable(getattr(module, "register", None)):
         module.register(sub)
