@@ -110,3 +110,23 @@ def test_without_a_cancel_all_phases_run():
                                    ("b", lambda c: c.done.append("b"), None)))
     assert ctx.done == ["a", "b"] and outcome.failure_cause is None
     assert [p for p, _ in outcome.phases] == ["a", "b", "done"]
+
+
+def test_a_stop_pressed_while_a_turn_waits_in_a_queue_stops_that_turn():
+    """A stop between asking and the turn's start (the web's queue) is not wiped by the
+    new turn; a stop from before the asking is (it was for an earlier command)."""
+    import time
+
+    from teachbot.agent.cancel import CancelToken
+
+    token = CancelToken()
+    token.cancel("stop")
+    asked = time.monotonic()
+    token.clear(before=asked)
+    assert not token.is_set()  # pressed before this turn was asked for
+    asked = time.monotonic()
+    token.cancel("stop")
+    token.clear(before=asked)
+    assert token.is_set() and token.reason == "stop"  # pressed while it waited
+    token.clear()
+    assert not token.is_set()

@@ -18,6 +18,7 @@ variable (:func:`watching`), so no skill signature changes.
 from __future__ import annotations
 
 import threading
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from contextvars import ContextVar
@@ -47,10 +48,13 @@ class CancelToken:
         self._event = threading.Event()
         self._default = reason
         self.reason: str | None = None
+        #: when (``time.monotonic()``) the last cancel came, or None
+        self.cancelled_at: float | None = None
 
     def cancel(self, reason: str | None = None) -> None:
         """Ask the running skill to stop (thread-safe; idempotent)."""
         self.reason = reason or self._default
+        self.cancelled_at = time.monotonic()
         self._event.set()
 
     def is_set(self) -> bool:
@@ -61,8 +65,15 @@ class CancelToken:
     def cancelled(self) -> bool:
         return self._event.is_set()
 
-    def clear(self) -> None:
-        """Ready for the next skill (called when a new turn starts)."""
+    def clear(self, *, before: float | None = None) -> None:
+        """Ready for the next skill (called when a new turn starts).
+
+        With ``before`` (a ``time.monotonic()`` instant: when the turn was
+        asked for), a cancel that came after it stands: a stop pressed while a
+        command waited in a queue stops that command as soon as it starts.
+        """
+        if before is not None and self.cancelled_at is not None and self.cancelled_at >= before:
+            return
         self._event.clear()
         self.reason = None
 

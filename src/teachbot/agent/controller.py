@@ -244,12 +244,14 @@ class Controller:
         self._truth_since = world.truth.object_positions()
         return out
 
-    def respond(self, text: str) -> Turn:
+    def respond(self, text: str, *, asked_at: float | None = None) -> Turn:
         """Answer one utterance (see :meth:`DialogueManager.respond`).
 
         A :meth:`cancel` while the turn's skill runs stops the robot at the
-        next control tick; the action's cause is then ``"cancelled"``."""
-        self.cancel_token.clear()
+        next control tick; the action's cause is then ``"cancelled"``. With
+        ``asked_at`` (``time.monotonic()`` when the utterance arrived, for
+        callers that queue turns), a cancel made since then also stops it."""
+        self.cancel_token.clear(before=asked_at)
         with watching(self.cancel_token):
             turn = self.dialogue.respond(text)
         self.last_turn = turn

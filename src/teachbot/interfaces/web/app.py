@@ -314,8 +314,9 @@ def create_app(
         if len(text) > params.max_text_chars:
             raise ValueError(f"text is over {params.max_text_chars} characters")
         robot = access()
+        asked_at = time.monotonic()  # a stop from now on stops this turn, queued or running
         bus.publish("heard", {"text": text})
-        turn = await worker.run(robot.say, text)
+        turn = await worker.run(robot.say, text, asked_at)
         bus.publish("understood", {k: turn.get(k) for k in
                                    ("intent", "object", "language", "unknown_words", "state")})
         if turn.get("referent"):

@@ -123,8 +123,11 @@ class NodeAccess:
 
     # ------------------------------------------------------------------ conversation
 
-    def say(self, text: str) -> dict[str, Any]:
-        """One dialogue turn through the dialogue node; the turn as JSON data."""
+    def say(self, text: str, asked_at: float | None = None) -> dict[str, Any]:
+        """One dialogue turn through the dialogue node; the turn as JSON data.
+
+        ``asked_at`` is accepted for the same call as :class:`RobotAccess`; the
+        nodes' stop channel already reaches a turn that has not started."""
         turn = self.remote.respond(text).to_dict()
         if (turn.get("action") or {}).get("cause") == "cancelled":
             turn["stopped"] = True

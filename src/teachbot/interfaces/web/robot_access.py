@@ -74,13 +74,13 @@ class RobotAccess:
 
     # ------------------------------------------------------------------ conversation
 
-    def say(self, text: str) -> dict[str, Any]:
+    def say(self, text: str, asked_at: float | None = None) -> dict[str, Any]:
         """One dialogue turn; the turn as JSON data (``Turn.to_dict()``).
 
-        A stop pressed while the turn's skill runs ends the skill at its next
-        control tick; the action's cause is then "cancelled" and the turn says
-        ``stopped: true``."""
-        turn = self.controller.respond(text).to_dict()
+        A stop pressed while the turn's skill runs (or since ``asked_at``, while
+        the turn waited for the robot) ends the skill at its next control tick;
+        the action's cause is then "cancelled" and the turn says ``stopped: true``."""
+        turn = self.controller.respond(text, asked_at=asked_at).to_dict()
         if (turn.get("action") or {}).get("cause") == "cancelled":
             turn["stopped"] = True
         self.last_turn = turn
