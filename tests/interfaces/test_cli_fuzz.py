@@ -15,45 +15,20 @@ import json
 import math
 import os
 import re
-import signal
 import struct
-from contextlib import contextmanager, redirect_stderr, redirect_stdout
+from contextlib import redirect_stderr, redirect_stdout
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from fuzz_support import assert_stated, bounded, fuzz
+from hypothesis import given
 from hypothesis import strategies as st
 
 from teachbot.config import Settings, known_environment, load_settings
 from teachbot.interfaces.cli import main
 from teachbot.knowledge.store import KnowledgeStore
 
-STATED = {0, 1, 2, 74}
 LIMIT_S = 20
-# Fixed examples in the suite; CLI_FUZZ_RANDOM=1 draws fresh ones (with pytest's
-# --hypothesis-seed) and CLI_FUZZ_SCALE=N runs N times as many: the held-out sweep.
-RANDOM = bool(os.environ.get("CLI_FUZZ_RANDOM"))
-SCALE = int(os.environ.get("CLI_FUZZ_SCALE", "1"))
-FUZZ = settings(max_examples=40 * SCALE, deadline=None, derandomize=not RANDOM,
-                suppress_health_check=[HealthCheck.function_scoped_fixture,
-                                       HealthCheck.too_slow])
-
-
-class Hang(Exception):
-    pass
-
-
-@contextmanager
-def bounded(seconds: int):
-    def alarm(signum, frame):
-        raise Hang(f"no answer within {seconds} s")
-
-    old = signal.signal(signal.SIGALRM, alarm)
-    signal.alarm(seconds)
-    try:
-        yield
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, old)
+FUZZ = fuzz(40)
 
 
 def cli(argv: list[str], monkeypatch, env: dict[str, str] | None = None, stdin: str = ""):
@@ -71,13 +46,6 @@ def cli(argv: list[str], monkeypatch, env: dict[str, str] | None = None, stdin: 
             except SystemExit as exc:  # argparse: usage and "error: ..." on stderr
                 code = exc.code if isinstance(exc.code, int) else 2
     return code, out.getvalue(), err.getvalue()
-
-
-def assert_stated(code, err, argv):
-    assert code in STATED, (code, argv, err)
-    assert "Traceback" not in err and "internal error" not in err, (argv, err)
-    if code not in (0, 1):
-        assert err.strip(), (argv, "failed without a word")
 
 
 # --------------------------------------------------------------------------- values
@@ -207,7 +175,7 @@ chat_options = st.lists(
 )
 
 
-@settings(FUZZ, max_examples=20 * SCALE)
+@fuzz(20)
 @given(extra=chat_options, lines=st.lists(texts, max_size=3),
        env=st.dictionaries(env_names, tokens.filter(lambda s: "\0" not in s), max_size=1))
 def test_chat_any_arguments_and_script(extra, lines, env, memory, tmp_path_factory, monkeypatch):
@@ -230,7 +198,7 @@ def test_chat_any_arguments_and_script(extra, lines, env, memory, tmp_path_facto
             (argv, out, err)
 
 
-@settings(FUZZ, max_examples=20 * SCALE)
+@fuzz(20)
 @given(content=st.one_of(
     st.binary(max_size=300),
     st.builds(lambda d: json.dumps(d), st.dictionaries(texts, st.one_of(scalars, st.lists(scalars)),
@@ -267,7 +235,7 @@ wavs = st.one_of(
 )
 
 
-@settings(FUZZ, max_examples=30 * SCALE)
+@fuzz(30)
 @given(data=wavs, json_out=st.booleans())
 def test_listen_any_file(data, json_out, tmp_path_factory, monkeypatch):
     path = tmp_path_factory.mktemp("wav") / "x.wav"

@@ -13,46 +13,19 @@ from __future__ import annotations
 
 import io
 import os
-import signal
 import subprocess
 import sys
 import time
-from contextlib import contextmanager, redirect_stderr, redirect_stdout
+from contextlib import redirect_stderr, redirect_stdout
 from pathlib import Path
 
-from hypothesis import HealthCheck, given, settings
+from fuzz_support import STATED, assert_stated, bounded, fuzz
+from hypothesis import given
 from hypothesis import strategies as st
 
 from teachbot.interfaces.cli import main
 
-STATED = {0, 1, 2, 74}
 LIMIT_S = 30
-RANDOM = bool(os.environ.get("CLI_FUZZ_RANDOM"))
-SCALE = int(os.environ.get("CLI_FUZZ_SCALE", "1"))
-
-
-def fuzz(n: int):
-    return settings(max_examples=n * SCALE, deadline=None, derandomize=not RANDOM,
-                    suppress_health_check=[HealthCheck.function_scoped_fixture,
-                                           HealthCheck.too_slow])
-
-
-class Hang(Exception):
-    pass
-
-
-@contextmanager
-def bounded(seconds: int):
-    def alarm(signum, frame):
-        raise Hang(f"no answer within {seconds} s")
-
-    old = signal.signal(signal.SIGALRM, alarm)
-    signal.alarm(seconds)
-    try:
-        yield
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, old)
 
 
 def cli(argv: list[str], env: dict[str, str] | None = None) -> tuple[int, str]:
@@ -73,13 +46,6 @@ def cli(argv: list[str], env: dict[str, str] | None = None) -> tuple[int, str]:
             del os.environ[key]
         os.environ.update(saved)
     return code, err.getvalue()
-
-
-def assert_stated(code: int, err: str, argv: list[str]) -> None:
-    assert code in STATED, (code, argv, err)
-    assert "Traceback" not in err and "internal error" not in err, (argv, err)
-    if code not in (0, 1):
-        assert err.strip(), (argv, "failed without a word")
 
 
 words = st.text(st.characters(blacklist_categories=("Cs",), blacklist_characters="\0"),
