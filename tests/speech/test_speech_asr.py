@@ -112,3 +112,19 @@ def test_default_decoder_hears_espeak_commands_through_digital_silence():
     wrong = sum(sum(a != b for a, b in zip(s.split(), h.split(), strict=False))
                 + abs(len(s.split()) - len(h.split())) for s, h in zip(said, heard, strict=True))
     assert 1 - wrong / words >= 0.8, list(zip(said, heard, strict=True))
+
+
+def test_each_utterance_decodes_as_if_it_were_the_first(recogniser):
+    """Decode order does not matter: CMN, noise estimate and dither restart per utterance."""
+    said = (*ROUND_TRIP, "the weather is nice today", "pick up the yellow cup")
+    audios = [synthesise(s) for s in said]
+
+    def decode(order):
+        return {i: (r.text, r.score, r.confidence)
+                for i in order for r in [recogniser.recognise(audios[i])]}
+
+    forward = decode(range(len(audios)))
+    backward = decode(reversed(range(len(audios))))
+    assert forward == backward
+    fresh = GrammarRecogniser.from_words(WORDS).recognise(audios[-1])
+    assert (fresh.text, fresh.score, fresh.confidence) == forward[len(audios) - 1]

@@ -300,6 +300,10 @@ class GrammarRecogniser:
             raise ValueError(f"audio must be non-empty mono, got shape {audio.samples.shape}")
         audio = resample(audio, SAMPLE_RATE)
         decoder = self._decoder
+        # PocketSphinx carries its cepstral mean, noise estimate and dither
+        # generator from one utterance to the next, so a decode depended on the
+        # ones before it (docs/evaluation/speech.md): start each from the same state.
+        decoder.reinit_feat()
         decoder.start_utt()
         decoder.process_raw(audio.samples.astype("<i2").tobytes(), full_utt=True)
         decoder.end_utt()

@@ -89,6 +89,7 @@ class OpenRecogniser:
             raise ValueError(f"audio must be non-empty mono, got shape {audio.samples.shape}")
         audio = resample(audio, SAMPLE_RATE)
         start = time.perf_counter()
+        self._decoder.reinit_feat()  # each utterance from the same CMN/noise/dither state
         self._decoder.start_utt()
         self._decoder.process_raw(audio.samples.astype("<i2").tobytes(), full_utt=True)
         self._decoder.end_utt()
