@@ -88,6 +88,31 @@ class GripSettings:
 
 
 @dataclass(frozen=True)
+class ViewsSettings:
+    """Taking views of an object with the arm camera without pushing its
+    neighbours (metres, degrees); names as in
+    :class:`teachbot.agent.skills.views.ClearanceParams`."""
+
+    clearance: float = 0.04
+    min_radius: float = 0.025
+    headings_deg: tuple[float, ...] = (0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0, 60.0, -60.0,
+                                       75.0, -75.0, 90.0, -90.0)
+    stand_off_steps: tuple[float, ...] = (0.0, -0.03, 0.03)
+    base_half_length: float = 0.15
+    base_half_width: float = 0.11
+    turn_half_length: float = 0.18
+    link_radius: float = 0.02
+    hand_radius: float = 0.06
+    slow_radius: float = 0.35
+    slow_speed: float = 0.08
+
+    def __post_init__(self) -> None:
+        # a TOML file gives lists; keep the settings hashable and immutable
+        for name in ("headings_deg", "stand_off_steps"):
+            object.__setattr__(self, name, tuple(getattr(self, name)))
+
+
+@dataclass(frozen=True)
 class PointSettings:
     """The pointing skill; names as in :class:`teachbot.agent.skills.point.PointParams`
     (angles in degrees here)."""
@@ -306,6 +331,7 @@ class Settings:
     knowledge: KnowledgeSettings = field(default_factory=KnowledgeSettings)
     sim: SimSettings = field(default_factory=SimSettings)
     grip: GripSettings = field(default_factory=GripSettings)
+    views: ViewsSettings = field(default_factory=ViewsSettings)
     point: PointSettings = field(default_factory=PointSettings)
     track: TrackSettings = field(default_factory=TrackSettings)
     drive: DriveSettings = field(default_factory=DriveSettings)
@@ -339,9 +365,25 @@ _RANGES: dict[tuple[str, str], tuple[float, float, str]] = {
     ("web", "rate_burst"): (1.0, 100_000.0, "requests 1..100000"),
     ("web", "max_pending"): (1, 100_000, "requests 1..100000"),
     ("web", "max_text_chars"): (1, 100_000, "characters 1..100000"),
+    ("views", "clearance"): (0.0, 0.3, "metres 0..0.3"),
+    ("views", "min_radius"): (0.0, 0.5, "metres 0..0.5"),
+    ("views", "base_half_length"): (0.0, 1.0, "metres 0 < x <= 1"),
+    ("views", "base_half_width"): (0.0, 1.0, "metres 0 < x <= 1"),
+    ("views", "turn_half_length"): (0.0, 1.0, "metres 0 < x <= 1"),
+    ("views", "link_radius"): (0.0, 0.3, "metres 0..0.3"),
+    ("views", "hand_radius"): (0.0, 0.3, "metres 0..0.3"),
+    ("views", "slow_radius"): (0.0, 5.0, "metres 0..5"),
+    ("views", "slow_speed"): (0.0, 1.0, "m/s 0 < x <= 1"),
+}
+#: Arrays of numbers: (least length, largest magnitude of an element, what is accepted).
+_ARRAYS: dict[tuple[str, str], tuple[int, float, str]] = {
+    ("views", "headings_deg"): (1, 120.0, "a non-empty array of degrees, each within +-120"),
+    ("views", "stand_off_steps"): (1, 0.2, "a non-empty array of metres, each within +-0.2"),
 }
 # Ranges whose low end is itself refused (a rate of 0 would never act).
-_STRICT_LOW = {("qlearning", "alpha"), ("web", "watchdog_s"), ("web", "rate_per_s")}
+_STRICT_LOW = {("qlearning", "alpha"), ("web", "watchdog_s"), ("web", "rate_per_s"),
+               ("views", "base_half_length"), ("views", "base_half_width"),
+               ("views", "turn_half_length"), ("views", "slow_speed")}
 _TOKEN_CHARS = frozenset("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_")
 # Other parts read these TEACHBOT_* variables and TOML sections themselves.
 OTHER_ENV = ("TEACHBOT_DEBUG",)
@@ -390,6 +432,14 @@ def _check_value(section: str, key: str, value: Any, where: str) -> None:
     if choices is not None and value not in choices:
         shown = ", ".join(repr(c) for c in choices if c)
         raise ValueError(f"{where} = {value!r} is not known; accepted: {shown}")
+    array = _ARRAYS.get((section, key))
+    if array is not None:
+        least, largest, what = array
+        if len(value) < least or not all(
+            isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+            and abs(v) <= largest for v in value
+        ):
+            raise ValueError(f"{where} = {list(value)!r} is not accepted; {what} is accepted")
     limits = _RANGES.get((section, key))
     if limits is not None:
         low, high, what = limits
@@ -419,6 +469,12 @@ def _check_value(section: str, key: str, value: Any, where: str) -> None:
         )
 
 
+def _numbers(like: Any) -> bool:
+    """Whether ``like`` is a non-empty tuple of numbers (not truth values)."""
+    return isinstance(like, tuple) and bool(like) and all(
+        isinstance(v, int | float) and not isinstance(v, bool) for v in like)
+
+
 def _coerce(value: str, like: Any, where: str) -> Any:
     """A text value of an environment variable as the type of ``like``."""
     text = value.strip()
@@ -434,7 +490,13 @@ def _coerce(value: str, like: Any, where: str) -> Any:
             return int(text)
         if isinstance(like, float):
             return float(text)
+        if _numbers(like):  # an array of numbers: comma-separated ("0, 15, -15")
+            kind = int if all(isinstance(v, int) for v in like) else float
+            return tuple(kind(part) for part in text.split(",")) if text else ()
     except ValueError:
+        if _numbers(like):
+            raise ValueError(f"{where}={value!r} is not accepted; numbers separated by "
+                             "commas are accepted") from None
         raise ValueError(
             f"{where}={value!r} is not {_type_name(like)}; {_type_name(like)} is accepted"
         ) from None
@@ -446,7 +508,8 @@ def _merge(section: Any, values: Mapping[str, Any], where: str, name: str = "") 
     unknown = set(values) - set(defaults)
     if unknown:
         raise ValueError(
-            f"unknown setting(s) {sorted(unknown)} in {where}; known: {sorted(defaults)}"
+            f"unknown setting(s) {sorted(unknown)} in {where}{f' [{name}]' if name else ''}; "
+            f"known: {sorted(defaults)}"
         )
     checked = {}
     for key, value in values.items():
@@ -520,7 +583,7 @@ def load_settings(
     ----------
     path : path-like, optional
         A TOML file with sections ``[vision]``, ``[knowledge]``, ``[sim]``,
-        ``[grip]``, ``[point]``, ``[track]``, ``[drive]``, ``[learning]``,
+        ``[grip]``, ``[views]``, ``[point]``, ``[track]``, ``[drive]``, ``[learning]``,
         ``[qlearning]`` and top-level keys such as ``data_dir``.
     environ : mapping, optional
         Environment to read ``TEACHBOT_*`` overrides from (default: none, so

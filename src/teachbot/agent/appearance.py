@@ -18,7 +18,7 @@ from teachbot.agent.recognition import (
     ViewSet,
     locate,
 )
-from teachbot.agent.skills.views import take_views
+from teachbot.agent.skills.views import ClearanceParams, take_views
 from teachbot.dialogue.ports import SeenObject
 from teachbot.learning.ensemble import UNKNOWN, HybridEnsemble, seed_learners
 from teachbot.learning.novelty import NoveltyParams
@@ -82,9 +82,13 @@ class RecognitionParams:
         Prior weight of a label never taught with the object's colour (1: no
         prior); the ensemble's vote is multiplied by it, so colour can tip a
         close vote but never overrule a clear one or the "unknown".
+    clearance : ClearanceParams
+        How far the view-taking keeps from the other objects (the settings'
+        ``[views]`` section, :class:`teachbot.agent.skills.config.SkillParams`).
     """
 
     views: ViewParams = field(default_factory=ViewParams)
+    clearance: ClearanceParams = field(default_factory=ClearanceParams)
     colour_prior: float = 0.5
 
     def __post_init__(self) -> None:
@@ -181,7 +185,8 @@ class CameraAppearance:
             centre = locate(self.robot, obj, params=self.params.views)
             if centre is not None:
                 self.last_views = take_views(self.robot, centre, params=self.params.views,
-                                             recognise=recognise)
+                                             recognise=recognise,
+                                             clearance=self.params.clearance)
                 if self.last_views.rois:
                     return self.last_views.rois
         return self._region_view(obj)

@@ -171,7 +171,7 @@ class Controller:
         motion: MotionPort | None = None
         appearance: AppearancePort | None = None
         perception: PerceptionPort
-        from teachbot.agent.appearance import camera_appearance_for
+        from teachbot.agent.appearance import RecognitionParams, camera_appearance_for
 
         if scene is None or scene == "none":
             perception = ScriptedScene()
@@ -188,10 +188,14 @@ class Controller:
                 store.close()
                 raise
             closers.append(world.close)
-            motion = SimMotion(world, params=SkillParams.from_settings(settings),
+            skill_params = SkillParams.from_settings(settings)
+            motion = SimMotion(world, params=skill_params,
                                taught_policy=lambda: stored_policy(store, TRACKING_POLICY))
-            # the robot takes its own views of what it is taught (seed 002)
-            appearance = camera_appearance_for(perception, store, db_url, robot=world)
+            # the robot takes its own views of what it is taught (seed 002), keeping
+            # the settings' [views] clearance from the other objects
+            appearance = camera_appearance_for(
+                perception, store, db_url, robot=world,
+                params=RecognitionParams(clearance=skill_params.views))
         elif scene == "camera" or scene.startswith("camera:"):
             from teachbot.agent.camera_scene import open_camera_scene
 

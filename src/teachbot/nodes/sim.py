@@ -195,7 +195,8 @@ class SimBody:
         centre = locate(self.world, obj, params=params)
         if centre is None:
             return []
-        return list(take_views(self.world, centre, params=params, recognise=recognise).rois)
+        return list(take_views(self.world, centre, params=params, recognise=recognise,
+                               clearance=self.motion.params.views).rois)
 
     def pose(self) -> tuple[float, float, float]:
         return tuple(self.world.base_pose())

@@ -10,6 +10,7 @@ from teachbot.agent.skills.grip import GripParams
 from teachbot.agent.skills.point import PointParams
 from teachbot.agent.skills.policy import default_centring_policy
 from teachbot.agent.skills.track import TrackParams
+from teachbot.agent.skills.views import ClearanceParams
 from teachbot.config import Settings
 from teachbot.control.qlearning import QLearner
 
@@ -22,6 +23,7 @@ class SkillParams:
     point: PointParams = field(default_factory=PointParams)
     track: TrackParams = field(default_factory=TrackParams)
     drive: DriveParams = field(default_factory=DriveParams)
+    views: ClearanceParams = field(default_factory=ClearanceParams)
     alpha: float = 0.1
     gamma: float = 0.8
     seed: int = 0
@@ -38,6 +40,7 @@ class SkillParams:
                    point=replace(PointParams(), **point),
                    track=replace(TrackParams(), **asdict(settings.track)),
                    drive=replace(DriveParams(), **asdict(settings.drive)),
+                   views=replace(ClearanceParams(), **asdict(settings.views)),
                    alpha=q.alpha, gamma=q.gamma, seed=q.seed)
 
     def grip_policy(self) -> QLearner:

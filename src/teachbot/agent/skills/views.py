@@ -54,6 +54,9 @@ ROLLING_KINDS = frozenset({"sphere", "ball"})
 class ClearanceParams:
     """How far the robot keeps from the objects it is not working on (metres, radians).
 
+    Set by the settings' ``[views]`` section (:class:`teachbot.config.ViewsSettings`,
+    ``TEACHBOT_VIEWS_*``) through :class:`teachbot.agent.skills.config.SkillParams`.
+
     Attributes
     ----------
     clearance : float
