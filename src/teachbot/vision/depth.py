@@ -308,7 +308,8 @@ def median_background(frames: list[np.ndarray] | np.ndarray) -> np.ndarray:
     stack = np.asarray(frames)
     if stack.ndim != 4 or stack.shape[0] < 1 or stack.shape[3] != 3:
         raise ValueError(f"frames must be N RGB (H, W, 3) images, got shape {stack.shape}")
-    return cast(np.ndarray, np.median(stack, axis=0).astype(np.uint8))
+    median: np.ndarray = np.median(stack, axis=0)
+    return median.astype(np.uint8)
 
 
 def merge_occluded(n: int, labels: np.ndarray, depth: np.ndarray, points: np.ndarray,
