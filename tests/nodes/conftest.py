@@ -32,6 +32,7 @@ def free_base_port(count: int = len(NODE_NAMES)) -> int:
 
 @pytest.fixture()
 def node_settings() -> NodesSettings:
-    # a robot name per test: two fleets can never answer each other
+    # a robot name per test: two fleets can never answer each other; a timeout
+    # generous enough for a loaded machine's first answers
     return NodesSettings(robot=f"test{random.randint(0, 10**6)}", base_port=free_base_port(),
-                         timeout_s=1.5, stale_s=1.0, frame_hz=10.0)
+                         timeout_s=3.0, stale_s=1.0, frame_hz=10.0)

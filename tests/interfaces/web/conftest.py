@@ -68,3 +68,9 @@ def served_alone() -> Iterator[Served]:
 def sim_served() -> Iterator[Served]:
     """A server over the MuJoCo simulator (the default scene of ``teachbot serve``)."""
     yield from _serve("sim")
+
+
+@pytest.fixture()
+def fresh_sim_served() -> Iterator[Served]:
+    """A simulator server of one test's own (its robot where the scene put it)."""
+    yield from _serve("sim")

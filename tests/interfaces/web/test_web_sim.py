@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import json
 import time
 
 import cv2
 import httpx
 import numpy as np
+from websockets.sync.client import connect
 
 
 def test_sim_camera_motion_and_stop(sim_served):
@@ -45,21 +47,34 @@ def test_sim_guidance_runs_on_the_simulated_arm_camera(sim_served):
         assert judged["q"] != before["q"]
 
 
-def test_stop_ends_a_running_fetch(sim_served):
+def test_stop_ends_a_running_fetch(fresh_sim_served):
     import threading
 
+    # a server of its own: the tests above turn the base, so what is in view
+    # (and how far the fetch must go) would depend on how long they ran
+    sim_served = fresh_sim_served
     headers = {"Authorization": f"Bearer {sim_served.token}", "X-Teachbot-Client": "stopper"}
     result: dict = {}
     with httpx.Client(base_url=sim_served.url, headers=headers, timeout=60) as c:
-        colour = next(o["colour"] for o in c.get("/api/view/head").json()["objects"])
+        seen = [o["colour"] for o in c.get("/api/view/head").json()["objects"]]
+        colour = next(k for k in seen if seen.count(k) == 1)  # one object it can mean
 
         def fetch():
             result["turn"] = c.post("/api/say", json={"text": f"bring the {colour} one",
                                                       "speak": False}).json()["turn"]
 
-        thread = threading.Thread(target=fetch)
-        thread.start()
-        time.sleep(1.0)
+        events = "ws" + sim_served.url[4:] + "/api/events?events=heard"
+        with connect(events, additional_headers={"Authorization":
+                                                 f"Bearer {sim_served.token}"}) as ws:
+            assert json.loads(ws.recv(timeout=10))["type"] == "hello"
+            thread = threading.Thread(target=fetch)
+            thread.start()
+            # the server has the command once it says it heard it: from then on a
+            # stop stops it, whether it still waits or already runs
+            heard = json.loads(ws.recv(timeout=30))
+            assert heard["data"]["text"] == f"bring the {colour} one", heard
+        time.sleep(0.2)
+        assert thread.is_alive(), ("the fetch ended before the stop", result)
         pressed = time.monotonic()
         stopped = c.post("/api/stop").json()
         thread.join(timeout=30)
@@ -69,7 +84,7 @@ def test_stop_ends_a_running_fetch(sim_served):
         later = c.get("/api/state").json()
     assert not stopped["moving"]
     turn = result["turn"]
-    assert turn.get("stopped") is True, turn
+    assert turn.get("stopped") is True, (turn["reply"], turn.get("action"), answered)
     assert turn["action"]["cause"] == "cancelled" and not turn["action"]["ok"]
     assert turn["reply"].startswith("I stopped, as you asked")
     assert answered < 2.0  # the stop waits for one control tick, not the whole fetch
