@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 
 from teachbot.config import Settings
 from teachbot.evaluation import grasp
@@ -15,7 +13,13 @@ from teachbot.evaluation.grasp import (
     GraspReport,
     evaluate_grasp,
 )
-from teachbot.interfaces.evaluate._progress import Bars
+from teachbot.interfaces.evaluate.options import (
+    add_json_option,
+    add_layout_option,
+    add_mono_option,
+    add_scene_options,
+    run_scenes,
+)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -25,23 +29,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description=grasp.__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("--scenes", type=int, default=50, help="number of scenes (default 50)")
-    p.add_argument("--first", type=int, default=0, help="first scene seed (default 0)")
+    add_scene_options(p, scenes=50, scenes_help="number of scenes (default 50)",
+                      first_help="first scene seed (default 0)")
     p.add_argument("--min-pixels", type=int, default=30,
                    help="smallest visible object counted for q (default 30 pixels)")
-    p.add_argument("--layout", choices=("front", "around"), default="front",
-                   help="objects in front of the robot (default) or anywhere around it "
-                   "(search and longer drives)")
+    add_layout_option(p, "objects in front of the robot (default) or anywhere around it "
+                      "(search and longer drives)")
     p.add_argument("--objects", type=int, metavar="N",
                    help="objects per scene (default: 3-5 drawn from each seed; at most 9)")
     p.add_argument("--spacing", type=float, default=0.13, metavar="M",
                    help="least distance between object centres, metres (default 0.13)")
-    p.add_argument("--mono", action="store_true",
-                   help="head camera without depth: locate by seed 001 eq. 24-25 from RGB")
+    add_mono_option(p)
     p.add_argument("--tracking", type=int, default=0, metavar="N",
                    help="also learn centring inside the simulator's tracking env over N seeds, "
                    "guided vs unguided, and run the shipped policy there (default 0: skip)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_json_option(p, "print one JSON object")
     p.set_defaults(func=run)
 
 
@@ -53,21 +55,8 @@ def params_from(args: argparse.Namespace) -> GraspParams:
 
 
 def run(args: argparse.Namespace, settings: Settings) -> int:
-    try:
-        params = params_from(args)
-    except ValueError as exc:
-        print(f"teachbot evaluate grasp: {exc}", file=sys.stderr)
-        return 2
-    bars = Bars("scene")
-    try:
-        report = evaluate_grasp(params, settings, progress=bars)
-    finally:
-        bars.close()
-    if args.json:
-        print(json.dumps(report.to_dict()))
-        return 0
-    print_table(report, params)
-    return 0
+    return run_scenes("grasp", args, settings, params_from=params_from,
+                      evaluate=evaluate_grasp, show=print_table)
 
 
 def print_table(report: GraspReport, params: GraspParams) -> None:

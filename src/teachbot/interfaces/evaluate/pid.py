@@ -3,21 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 from pathlib import Path
 from typing import Any
 
 from teachbot.config import Settings
-from teachbot.evaluation.control import DEFAULT_PLOT, SEED_FIG7, PidParams, PidReport, evaluate_pid
-from teachbot.interfaces.evaluate._progress import Bars
-
-
-def _positive_int(text: str) -> int:
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
-    return value
+from teachbot.evaluation.pid import DEFAULT_PLOT, SEED_FIG7, PidParams, PidReport, evaluate_pid
+from teachbot.interfaces.evaluate.options import add_output_options, positive_int, run_quiet
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -37,15 +28,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     pid.add_argument("--load", type=float, default=2.0, metavar="U",
                      help="size of the load step (plant input units) applied after the step "
                      "settles, for the load-aware tuning and the load columns (default 2)")
-    pid.add_argument("--tune-iterations", type=_positive_int, default=40, metavar="N",
+    pid.add_argument("--tune-iterations", type=positive_int, default=40, metavar="N",
                      help="differential-evolution generations of the tuner (default 40)")
     pid.add_argument("--plot", default=str(DEFAULT_PLOT), metavar="PNG",
                      help=f"where to write the plot (default {DEFAULT_PLOT}; 'none' skips)")
     pid.add_argument("--sim", action="store_true",
                      help="also step each arm joint in MuJoCo under the PID servo loop "
                      "(both forms) and compare with the sampled-plant figure")
-    pid.add_argument("--json", action="store_true", help="print the results as JSON")
-    pid.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_output_options(pid)
     pid.set_defaults(func=run)
 
 
@@ -57,14 +47,8 @@ def params_from(args: argparse.Namespace) -> PidParams:
 
 
 def run(args: argparse.Namespace, settings: Settings) -> int:
-    report = evaluate_pid(params_from(args), settings,
-                          progress=None if args.quiet else Bars())
-    if args.json:
-        json.dump(report.to_dict(), sys.stdout, indent=1, allow_nan=False)
-        print()
-    else:
-        print_table(report)
-    return 0
+    return run_quiet(args, settings, params_from=params_from, evaluate=evaluate_pid,
+                     show=print_table)
 
 
 def print_table(report: PidReport) -> None:

@@ -3,22 +3,18 @@
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 from typing import Any
 
 import numpy as np
 
 from teachbot.config import Settings
-from teachbot.evaluation.control import Action, QlearningParams, QlearningReport, evaluate_qlearning
-from teachbot.interfaces.evaluate._progress import Bars
-
-
-def _positive_int(text: str) -> int:
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
-    return value
+from teachbot.evaluation.qlearning import (
+    Action,
+    QlearningParams,
+    QlearningReport,
+    evaluate_qlearning,
+)
+from teachbot.interfaces.evaluate.options import add_output_options, positive_int, run_quiet
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -31,33 +27,32 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "seeds; the learned Q tables beside the seed's; and the seed's five-state model "
         "against a finer one (offset bins and distance).",
     )
-    q.add_argument("--seeds", type=_positive_int, default=None,
+    q.add_argument("--seeds", type=positive_int, default=None,
                    help="random seeds (default 20; with --sim 5 dev + 5 held-out learners)")
     q.add_argument("--sim", action="store_true",
                    help="in the MuJoCo simulator, with a scripted person's words as guidance "
                    "and reward, per camera mounting (slow: minutes)")
     q.add_argument("--rolls", type=float, nargs="+", default=[0.0, 90.0], metavar="DEG",
                    help="--sim: arm camera mountings, degrees about its axis (default 0 90)")
-    q.add_argument("--max-episodes", type=_positive_int, default=40,
+    q.add_argument("--max-episodes", type=positive_int, default=40,
                    help="--sim: training episodes per learner before giving up (default 40)")
-    q.add_argument("--test-scenes", type=_positive_int, default=4,
+    q.add_argument("--test-scenes", type=positive_int, default=4,
                    help="--sim: held-out scenes each learned policy is tested on (default 4)")
     q.add_argument("--budget", type=int, default=20,
                    help="teacher's suggestions per training run (default 20)")
     q.add_argument("--alpha", type=float, default=0.1, help="learning rate (default 0.1)")
     q.add_argument("--threshold", type=float, default=0.1,
                    help="dead band, fraction of the half image (default 0.1)")
-    q.add_argument("--max-steps", type=_positive_int, default=50,
+    q.add_argument("--max-steps", type=positive_int, default=50,
                    help="steps per episode before it is cut (default 50)")
-    q.add_argument("--horizon", type=_positive_int, default=100,
+    q.add_argument("--horizon", type=positive_int, default=100,
                    help="training episodes per run; first/for-good optimal are measured "
                    "within it (default 100)")
-    q.add_argument("--train-episodes", type=_positive_int, nargs="+", default=[5, 20, 50, 100],
+    q.add_argument("--train-episodes", type=positive_int, nargs="+", default=[5, 20, 50, 100],
                    metavar="N", help="training lengths for the state-model comparison")
-    q.add_argument("--test-episodes", type=_positive_int, default=100,
+    q.add_argument("--test-episodes", type=positive_int, default=100,
                    help="greedy test episodes per learner (default 100)")
-    q.add_argument("--json", action="store_true", help="print the results as JSON")
-    q.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_output_options(q)
     q.set_defaults(func=run)
 
 
@@ -71,14 +66,8 @@ def params_from(args: argparse.Namespace) -> QlearningParams:
 
 
 def run(args: argparse.Namespace, settings: Settings) -> int:
-    report = evaluate_qlearning(params_from(args), settings,
-                                progress=None if args.quiet else Bars())
-    if args.json:
-        json.dump(report.to_dict(), sys.stdout, indent=1, allow_nan=False)
-        print()
-    else:
-        print_tables(report)
-    return 0
+    return run_quiet(args, settings, params_from=params_from, evaluate=evaluate_qlearning,
+                     show=print_tables)
 
 
 def print_tables(report: QlearningReport) -> None:

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 
 from teachbot.config import Settings
 from teachbot.evaluation import skills
@@ -15,7 +13,13 @@ from teachbot.evaluation.skills import (
     SkillsReport,
     evaluate_skills,
 )
-from teachbot.interfaces.evaluate._progress import Bars
+from teachbot.interfaces.evaluate.options import (
+    add_json_option,
+    add_layout_option,
+    add_mono_option,
+    add_scene_options,
+    run_scenes,
+)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -36,13 +40,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    "one, as the chat's motion port does it (home pose after each); views: the arm "
                    "camera's views of every object of --scenes seeded scenes (teaching), "
                    "counting the other objects moved more than 2 cm")
-    p.add_argument("--scenes", type=int, default=20, help="pointing scenes (default 20)")
-    p.add_argument("--first", type=int, default=0, help="first seed (default 0)")
-    p.add_argument("--layout", choices=("front", "around"), default="front",
-                   help="pointing scenes: objects in front (default) or anywhere around the "
-                   "robot (it must search by turning)")
-    p.add_argument("--mono", action="store_true",
-                   help="head camera without depth: locate by seed 001 eq. 24-25 from RGB")
+    add_scene_options(p, scenes=20, scenes_help="pointing scenes (default 20)",
+                      first_help="first seed (default 0)")
+    add_layout_option(p, "pointing scenes: objects in front (default) or anywhere around the "
+                      "robot (it must search by turning)")
+    add_mono_option(p)
     p.add_argument("--max-angle", type=float, default=GOAL_POINT_DEG,
                    help="pointing success threshold, degrees (default 10)")
     p.add_argument("--tracks", type=int, default=10, help="tracking runs (default 10)")
@@ -53,7 +55,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--threshold", type=float, default=0.05,
                    help="tracking dead band of the seed's state 5, normalised offset (default "
                    "0.05, the skill's; grip uses 0.1); the Q-policy is learnt for it")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_json_option(p, "print one JSON object")
     p.set_defaults(func=run)
 
 
@@ -66,21 +68,8 @@ def params_from(args: argparse.Namespace) -> SkillsParams:
 
 
 def run(args: argparse.Namespace, settings: Settings) -> int:
-    try:
-        params = params_from(args)
-    except ValueError as exc:
-        print(f"teachbot evaluate skills: {exc}", file=sys.stderr)
-        return 2
-    bars = Bars("scene")
-    try:
-        report = evaluate_skills(params, settings, progress=bars)
-    finally:
-        bars.close()
-    if args.json:
-        print(json.dumps(report.to_dict()))
-        return 0
-    print_table(report)
-    return 0
+    return run_scenes("skills", args, settings, params_from=params_from,
+                      evaluate=evaluate_skills, show=lambda report, _params: print_table(report))
 
 
 def print_table(report: SkillsReport) -> None:
