@@ -3,8 +3,10 @@
 Each flow module has ``start(ctx, command)`` (begin the conversation from
 ``idle``) and ``answer(ctx, command)`` (take the answer to its own waiting
 state, or return None when the utterance does not fit the question), with
-a typed dataclass for what its waiting state holds. ``ctx`` is the
-:class:`~teachbot.dialogue.session.Session`.
+a typed dataclass for what its waiting state holds. ``ctx`` is a
+:class:`~teachbot.dialogue.context.Context` (the session); a flow that hands a
+command on to whichever conversation fits calls ``ctx.route``, never this
+package, so no flow imports it back.
 
 =========== ===========================================================
 describe    what is in view, what is at a place, what a concept is
@@ -42,7 +44,22 @@ from teachbot.dialogue.machine import FLOW_OF
 from teachbot.types import Command, Intent
 
 if TYPE_CHECKING:
-    from teachbot.dialogue.session import Session
+    from teachbot.dialogue.context import Context
+
+_DONT_KNOW = (
+    "don't know",
+    "dont know",
+    "do not know",
+    "no idea",
+    "not sure",
+    "nothing",
+    "لا أعرف",
+    "لا اعرف",
+    "لا أدري",
+    "لا ادري",
+    "لست متأكد",
+    "لا شيء",
+)
 
 FLOWS = {
     "act": act,
@@ -75,11 +92,9 @@ COMPLETE = (
 )
 
 
-def turn(ctx: Session, command: Command) -> str:
+def turn(ctx: Context, command: Command) -> str:
     """The reply to one utterance: cancel / stop, else the pending question's
     answer if it fits, else the utterance as a new command."""
-    from teachbot.dialogue.session import is_dont_know
-
     intent = command.intent
     chat = social.small_talk(ctx, command)
     if chat is not None:
@@ -111,7 +126,7 @@ def turn(ctx: Session, command: Command) -> str:
     return route(ctx, command)
 
 
-def route(ctx: Session, command: Command) -> str:
+def route(ctx: Context, command: Command) -> str:
     """Start the conversation an utterance asks for (from ``idle``); a sequence
     ("move to the kitchen and grab the fork") runs its steps in order."""
     steps = command.steps()
@@ -193,3 +208,11 @@ def route(ctx: Session, command: Command) -> str:
     if intent in (Intent.YES, Intent.NO, Intent.ANSWER):
         return ctx.say("no_question")
     return ctx.say("not_understood")
+
+
+def is_dont_know(command: Command) -> bool:
+    """ "I don't know" / لا أعرف as an answer: the same as "no" to a question."""
+    if command.intent == Intent.NO:
+        return True
+    text = " ".join(command.text.casefold().replace("’", "'").split())
+    return any(phrase in text for phrase in _DONT_KNOW)

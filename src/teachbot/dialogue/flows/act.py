@@ -1,7 +1,7 @@
 """Acting on objects: find, bring, grip, track, look, put, release.
 
 Every reply about an action is built from its :class:`~teachbot.types.ActionResult`
-(:meth:`Session.action_reply`): an imagined scene says it imagines, a failure
+(:meth:`Context.action_reply`): an imagined scene says it imagines, a failure
 says its cause. A command without its object or place asks for it
 (``syntax_missing``); only an utterance that names an object (or a place)
 and nothing else answers that question.
@@ -13,11 +13,12 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 from teachbot.dialogue import referents
+from teachbot.dialogue.flows.common import place_words
 from teachbot.types import Command, Intent, ObjectDescription
 
 if TYPE_CHECKING:
+    from teachbot.dialogue.context import Context
     from teachbot.dialogue.ports import SeenObject
-    from teachbot.dialogue.session import Session
 
 OBJECT_VERBS = (Intent.FIND, Intent.BRING, Intent.GRIP, Intent.TRACK, Intent.LOOK, Intent.PUT)
 #: Intents an answer to "what should I grip?" / "where?" may have.
@@ -40,7 +41,7 @@ class Missing:
     missing: str  # "object" or "place"
 
 
-def start(ctx: Session, command: Command) -> str:
+def start(ctx: Context, command: Command) -> str:
     if command.intent == Intent.RELEASE:
         return release(ctx)
     if command.intent == Intent.PUT:
@@ -62,7 +63,7 @@ class Offer:
     type: str | None
 
 
-def answer(ctx: Session, command: Command) -> str | None:
+def answer(ctx: Context, command: Command) -> str | None:
     """The answer to "what should I grip?" / "where should I put it?" / "shall I
     take the orange cube instead?"."""
     if isinstance(ctx.pending, Offer):
@@ -93,12 +94,10 @@ def answer(ctx: Session, command: Command) -> str | None:
         return None
     ctx.finish()
     merged = replace(retry, object=replace(obj, place=obj.place or retry.object.place))
-    from teachbot.dialogue import flows  # the waiting command may be a question ("where is")
-
-    return flows.route(ctx, merged)
+    return ctx.route(merged)  # the waiting command may be a question ("where is")
 
 
-def names_an_unknown_object(ctx: Session, command: Command) -> bool:
+def names_an_unknown_object(ctx: Context, command: Command) -> bool:
     """True when the object is a noun the robot has no concept for ("bring me the
     phone": the parser's head noun in ``object.word``, or a type not in memory)."""
     desc = command.object
@@ -109,7 +108,7 @@ def names_an_unknown_object(ctx: Session, command: Command) -> bool:
     return ctx.store.concept_for_word(desc.word, command.language) is None
 
 
-def unknown_object(ctx: Session, command: Command) -> str:
+def unknown_object(ctx: Context, command: Command) -> str:
     """Say the robot does not know what the thing looks like and ask what it is:
     a known name makes it a synonym, anything else starts the learning dialogue
     (seed 000); then the command is carried out."""
@@ -129,13 +128,13 @@ def unknown_object(ctx: Session, command: Command) -> str:
     )
 
 
-def ask_missing(ctx: Session, command: Command) -> str:
+def ask_missing(ctx: Context, command: Command) -> str:
     ctx.wait("syntax_missing", Missing(retry=command, missing="object"))
     verb = str(command.intent.value)
     return ctx.say("ask_missing_object", verb=ctx.phrasing.verb(verb, None))
 
 
-def act(ctx: Session, command: Command) -> str:
+def act(ctx: Context, command: Command) -> str:
     from teachbot.dialogue.flows import learn
 
     desc = command.object
@@ -168,7 +167,7 @@ def act(ctx: Session, command: Command) -> str:
 
 
 def act_on(
-    ctx: Session,
+    ctx: Context,
     command: Command,
     target: SeenObject,
     desc: ObjectDescription,
@@ -211,19 +210,19 @@ def act_on(
     return ctx.action_reply(result, done, phrase=phrase, noun=noun, verb=verb)
 
 
-def label_for(ctx: Session, obj: SeenObject, desc: ObjectDescription) -> str | None:
+def label_for(ctx: Context, obj: SeenObject, desc: ObjectDescription) -> str | None:
     label = desc.type or (ctx.recognise(obj) or (None, 0))[0]
     return label if label and label != "thing" and ctx.store.has_concept(label) else None
 
 
-def remember_seen(ctx: Session, obj: SeenObject, desc: ObjectDescription) -> None:
+def remember_seen(ctx: Context, obj: SeenObject, desc: ObjectDescription) -> None:
     label = desc.type or (ctx.recognise(obj) or (None, 0))[0]
     if label and label != "thing" and ctx.store.has_concept(label):
         ctx.store.record_object(label, colour=obj.colour, shape=obj.shape, speaker=ctx.speaker)
         ctx.forget_recognitions()
 
 
-def release(ctx: Session) -> str:
+def release(ctx: Context) -> str:
     held = ctx.holding
     noun = ctx.noun(held[1], held[0].shape) if held else None
     result = ctx.do("release", target=held[0].id if held else None)
@@ -232,14 +231,12 @@ def release(ctx: Session) -> str:
     return ctx.action_reply(result, "released", phrase="", noun=noun, verb="release")
 
 
-def put(ctx: Session, command: Command) -> str:
-    from teachbot.dialogue.flows import places
-
+def put(ctx: Context, command: Command) -> str:
     place = command.target_place or command.object.place
     if place is None:
         ctx.wait("syntax_missing", Missing(retry=command, missing="place"))
         return ctx.say("ask_missing_place", ctx.desc_noun(command.object))
-    where = places.place_words(ctx, [place])
+    where = place_words(ctx, [place])
     desc = replace(command.object, place=None)
     # "put it ...": what the robot holds, if it holds something; else the referent.
     target = None
@@ -285,7 +282,7 @@ def put(ctx: Session, command: Command) -> str:
     )
 
 
-def offer(ctx: Session, command: Command, other: SeenObject) -> str:
+def offer(ctx: Context, command: Command, other: SeenObject) -> str:
     """ "I see no orange ball; there is an orange cube. Shall I take it?" -- say
     what is there instead and wait for yes / no (never act on it unasked)."""
     desc = command.object
@@ -309,7 +306,7 @@ def offer(ctx: Session, command: Command, other: SeenObject) -> str:
     )
 
 
-def _answer_offer(ctx: Session, command: Command) -> str | None:
+def _answer_offer(ctx: Context, command: Command) -> str | None:
     pending: Offer = ctx.pending
     other = pending.obj
     if command.intent == Intent.YES:

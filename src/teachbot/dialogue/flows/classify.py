@@ -12,11 +12,12 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from teachbot.dialogue import referents
+from teachbot.dialogue.flows.common import concept_id, learn_instance
 from teachbot.types import Command, Intent, ObjectDescription
 
 if TYPE_CHECKING:
+    from teachbot.dialogue.context import Context
     from teachbot.dialogue.ports import SeenObject
-    from teachbot.dialogue.session import Session
 
 #: What follows the last of these in a correction is the right name.
 _CORRECTION_TAIL = re.compile(
@@ -34,7 +35,7 @@ class ClassifyConfirm:
     label: str
 
 
-def start(ctx: Session, command: Command) -> str:
+def start(ctx: Context, command: Command) -> str:
     from teachbot.dialogue.flows import learn
 
     desc = _looks(ctx, command.object, command)
@@ -86,7 +87,7 @@ def start(ctx: Session, command: Command) -> str:
     return ctx.say("this_is" if label[1] >= 0.6 else "this_is_unsure", noun, phrase=phrase)
 
 
-def _looks(ctx: Session, desc: ObjectDescription, command: Command) -> ObjectDescription:
+def _looks(ctx: Context, desc: ObjectDescription, command: Command) -> ObjectDescription:
     """The description to pick the object by: "this orange circle" names a colour,
     not the fruit; "this cube" looks like a cube is known to look."""
     if desc.type is None:
@@ -108,7 +109,7 @@ def _looks(ctx: Session, desc: ObjectDescription, command: Command) -> ObjectDes
     return ObjectDescription(colour=colour, shape=shape)
 
 
-def answer(ctx: Session, command: Command) -> str | None:
+def answer(ctx: Context, command: Command) -> str | None:
     from teachbot.dialogue.flows import learn, teach
 
     pending: ClassifyConfirm = ctx.pending
@@ -122,7 +123,7 @@ def answer(ctx: Session, command: Command) -> str | None:
         ctx.finish()  # "ball": the same name in other words; confirm it for this object
         return teach.confirm(ctx, command, label, None, target)
     if command.intent == Intent.YES:
-        teach.learn_instance(ctx, label, target)
+        learn_instance(ctx, label, target)
         ctx.finish()
         return ctx.say("glad_right", ctx.noun(label))
     if command.intent == Intent.NO:
@@ -140,7 +141,7 @@ def answer(ctx: Session, command: Command) -> str | None:
     return None
 
 
-def correct_referent(ctx: Session, command: Command) -> str | None:
+def correct_referent(ctx: Context, command: Command) -> str | None:
     """ "no, it is a cup" with no question pending: a correction of the object
     under discussion (still in view), confirmed before it is learned; else None."""
     from teachbot.dialogue.flows import teach
@@ -158,9 +159,8 @@ def correct_referent(ctx: Session, command: Command) -> str | None:
     return teach.confirm(ctx, command, name, surface, target, replaces=label)
 
 
-def correction_name(ctx: Session, command: Command, label: str) -> tuple[str, str | None] | None:
+def correction_name(ctx: Context, command: Command, label: str) -> tuple[str, str | None] | None:
     """The right name in a correction, as (concept, new surface word or None)."""
-    from teachbot.dialogue.flows.learn import concept_id
 
     if command.intent not in (Intent.NO, Intent.TEACH, Intent.ANSWER, Intent.UNKNOWN):
         return None

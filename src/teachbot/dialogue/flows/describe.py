@@ -9,7 +9,7 @@ from teachbot.dialogue.referents import mentions_pronoun
 from teachbot.types import Command, Intent
 
 if TYPE_CHECKING:
-    from teachbot.dialogue.session import Session
+    from teachbot.dialogue.context import Context
 
 
 def wants(command: Command) -> bool:
@@ -28,7 +28,7 @@ def only_place(command: Command) -> bool:
     return obj.place is not None and obj.type is None and obj.colour is None and obj.shape is None
 
 
-def start(ctx: Session, command: Command) -> str:
+def start(ctx: Context, command: Command) -> str:
     from teachbot.dialogue.flows import places, questions
 
     obj = command.object
@@ -39,11 +39,11 @@ def start(ctx: Session, command: Command) -> str:
     return scene(ctx)
 
 
-def answer(ctx: Session, command: Command) -> str | None:
+def answer(ctx: Context, command: Command) -> str | None:
     return None  # describing never waits for an answer
 
 
-def scene(ctx: Session) -> str:
+def scene(ctx: Context) -> str:
     objects = sorted(ctx.visible(), key=lambda o: o.position[0])
     if not objects:
         return ctx.say("see_nothing")

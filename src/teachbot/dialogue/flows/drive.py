@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 from teachbot.types import Command
 
 if TYPE_CHECKING:
-    from teachbot.dialogue.session import Session
+    from teachbot.dialogue.context import Context
 
 _VERB = {
     # direction: (English, Arabic), each a verb phrase after "I would" / كنت س
@@ -31,7 +31,7 @@ def motion_words(direction: str, amount: float | None, language: str) -> str:
     return f"{ar} {amount:g} درجة" if turn else f"{ar} {amount:g} متر"
 
 
-def start(ctx: Session, command: Command) -> str:
+def start(ctx: Context, command: Command) -> str:
     motion = command.drive
     if motion is None:
         return ctx.say("not_understood")
@@ -40,5 +40,5 @@ def start(ctx: Session, command: Command) -> str:
     return ctx.action_reply(result, "drove", phrase="", noun=None, verb="drive", where=where)
 
 
-def answer(ctx: Session, command: Command) -> str | None:
+def answer(ctx: Context, command: Command) -> str | None:
     return None  # driving never waits for an answer

@@ -11,11 +11,19 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
+from teachbot.dialogue.flows.common import (
+    concept_id,
+    for_use,
+    kind_name,
+    learn_instance,
+    name_in_text,
+    property_name,
+)
 from teachbot.types import Command, Intent
 
 if TYPE_CHECKING:
+    from teachbot.dialogue.context import Context
     from teachbot.dialogue.ports import SeenObject
-    from teachbot.dialogue.session import Session
 
 #: Intents an answer may have in this dialogue.
 ANSWERISH = (Intent.ANSWER, Intent.YES, Intent.NO, Intent.TEACH, Intent.TELL_PLACE, Intent.UNKNOWN)
@@ -48,14 +56,14 @@ class Learning:
     replaces: str | None = None  # a wrong label the user rejected for ``obj``
 
 
-def start(ctx: Session, command: Command, learning: Learning | None = None) -> str:
+def start(ctx: Context, command: Command, learning: Learning | None = None) -> str:
     """Learn about ``learning.name`` (or the unknown object the command is about)."""
     if learning is None:
         learning = Learning(name=command.object.type, language=ctx.language, retry=command)
     return next_question(ctx, learning)
 
 
-def next_question(ctx: Session, learning: Learning) -> str:
+def next_question(ctx: Context, learning: Learning) -> str:
     """Ask the next missing slot, or store what was learned when nothing is missing."""
     name_text = ctx.phrase(type=learning.name, definite=True) if learning.name else ""
     for slot in _SLOTS:
@@ -76,8 +84,7 @@ def next_question(ctx: Session, learning: Learning) -> str:
     return _finish(ctx, learning)
 
 
-def _finish(ctx: Session, learning: Learning) -> str:
-    from teachbot.dialogue.flows import questions, teach
+def _finish(ctx: Context, learning: Learning) -> str:
 
     assert learning.name is not None
     name = learning.name
@@ -114,18 +121,18 @@ def _finish(ctx: Session, learning: Learning) -> str:
             unlearn = getattr(ctx.appearance, "unlearn", None)
             if unlearn is not None:
                 unlearn(learning.obj, learning.replaces)
-        teach.learn_instance(ctx, name, learning.obj)
+        learn_instance(ctx, name, learning.obj)
     details = []
     if learning.category:
         details.append(
             ("a kind of " if ctx.language == "en" else "نوع من ")
-            + questions.kind_name(ctx, learning.category)
+            + kind_name(ctx, learning.category)
         )
     for key in ("colour", "shape"):
         if properties.get(key):
-            details.append(questions.property_name(ctx, key, properties[key], name))
+            details.append(property_name(ctx, key, properties[key], name))
     if learning.use:
-        details.append(questions.for_use(ctx, learning.use))
+        details.append(for_use(ctx, learning.use))
     sep = ", " if ctx.language == "en" else "، "
     noun = ctx.noun(name, word=learning.surface if learning.language == "ar" else None)
     if not learning.is_new and learning.obj is not None:
@@ -142,13 +149,11 @@ def _finish(ctx: Session, learning: Learning) -> str:
         )
     ctx.finish()
     if learning.retry is not None:
-        from teachbot.dialogue.flows import route
-
-        reply += " " + route(ctx, ctx.reparse(learning.retry))
+        reply += " " + ctx.route(ctx.reparse(learning.retry))
     return reply
 
 
-def answer(ctx: Session, command: Command) -> str | None:
+def answer(ctx: Context, command: Command) -> str | None:
     learning: Learning = ctx.pending
     command = ctx.resolve_words(command)
     slot = ctx.state.removeprefix("learn_")
@@ -176,9 +181,7 @@ def answer(ctx: Session, command: Command) -> str | None:
     return next_question(ctx, learning)
 
 
-def _answer_type(ctx: Session, learning: Learning, command: Command) -> str | None:
-    from teachbot.dialogue.flows.teach import name_in_text
-
+def _answer_type(ctx: Context, learning: Learning, command: Command) -> str | None:
     if command.intent == Intent.NO and command.object.type is None:
         ctx.finish()
         return ctx.say("learning_given_up", ctx.noun(None, learning.shape))
@@ -215,7 +218,7 @@ def _answer_words(command: Command) -> list[str]:
     return list(command.unknown_words) or ([command.answer] if command.answer else [])
 
 
-def _function_in(ctx: Session, command: Command) -> str | None:
+def _function_in(ctx: Context, command: Command) -> str | None:
     """The function concept an answer names ("for playing" -> playing), or its words."""
     functions = set(ctx.store.concepts(kind="function"))
     tokens = command.text.replace("؟", " ").replace("?", " ").replace(".", " ").split()
@@ -233,16 +236,3 @@ def _function_in(ctx: Session, command: Command) -> str | None:
     words = [t for t in tokens if t.casefold() not in _NEGATIVE_WORDS]
     text = command.answer or " ".join(words[-3:])
     return text.strip() or None
-
-
-def concept_id(surface: str, language: str) -> str:
-    """A concept id for a new name: English lower-case words joined by '_', Arabic
-    without the article ال (the lexicon strips it from what people type)."""
-    words = surface.strip().split()
-    if language == "en":
-        return "_".join(w.casefold() for w in words)[:200]
-    return " ".join(_strip_article(w) for w in words)[:200]
-
-
-def _strip_article(word: str) -> str:
-    return word[2:] if word.startswith("ال") and len(word) > 4 else word

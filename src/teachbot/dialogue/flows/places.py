@@ -13,10 +13,11 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 from teachbot.dialogue import referents, replies
+from teachbot.dialogue.flows.common import concept_id, place_words
 from teachbot.types import Command, Intent, ObjectDescription
 
 if TYPE_CHECKING:
-    from teachbot.dialogue.session import Session
+    from teachbot.dialogue.context import Context
 
 ANSWERISH = (Intent.ANSWER, Intent.YES, Intent.NO, Intent.TEACH, Intent.TELL_PLACE, Intent.UNKNOWN)
 
@@ -29,7 +30,7 @@ class WherePlace:
     asked_again: bool = False
 
 
-def start(ctx: Session, command: Command) -> str:
+def start(ctx: Context, command: Command) -> str:
     from teachbot.dialogue.flows import act
 
     if command.intent == Intent.TELL_PLACE:
@@ -43,21 +44,7 @@ def start(ctx: Session, command: Command) -> str:
     return where(ctx, desc)
 
 
-def place_words(ctx: Session, chain: list[str] | tuple[str, ...]) -> str:
-    levels = {name: level for name, level, _parent in ctx.store.places()}
-    parts = []
-    for place in chain:
-        level = levels.get(place, "spot")
-        if level == "spot" and place in replies.CONTAINERS:  # things go *in* a tray
-            level = "container"
-        name = ctx.concept_name(place)
-        if ctx.language == "ar" and " " not in name and not name.startswith("ال"):
-            name = "ال" + name
-        parts.append(replies.PLACE_PREPOSITIONS[level][ctx.language].format(name=name))
-    return " ".join(parts)
-
-
-def where(ctx: Session, desc: ObjectDescription) -> str:
+def where(ctx: Context, desc: ObjectDescription) -> str:
     phrase = ctx.desc_phrase(desc)
     noun = ctx.desc_noun(desc)
     found, level = ctx.view.graded_matches(desc)
@@ -79,7 +66,7 @@ def where(ctx: Session, desc: ObjectDescription) -> str:
     return ctx.say("is_at", noun, phrase=phrase, where=place_words(ctx, answer.chain), how=how)
 
 
-def answer(ctx: Session, command: Command) -> str | None:
+def answer(ctx: Context, command: Command) -> str | None:
     pending: WherePlace = ctx.pending
     command = ctx.resolve_words(command)
     desc = pending.desc
@@ -104,8 +91,6 @@ def answer(ctx: Session, command: Command) -> str | None:
             return None
         words = command.unknown_words
         if words:
-            from teachbot.dialogue.flows.learn import concept_id
-
             # A place the robot has no word for: learn it as a new place.
             surface = " ".join(words)
             place = concept_id(surface, command.language)
@@ -128,7 +113,7 @@ def answer(ctx: Session, command: Command) -> str | None:
     return _remember_told_place(ctx, desc, place, container)
 
 
-def _safe_container(ctx: Session, place: str | None, container: str | None) -> str | None:
+def _safe_container(ctx: Context, place: str | None, container: str | None) -> str | None:
     """The containing place, unless it would make the hierarchy circular (dropped)."""
     if place is None or container is None or container == place:
         return None
@@ -137,7 +122,7 @@ def _safe_container(ctx: Session, place: str | None, container: str | None) -> s
     return container
 
 
-def contents(ctx: Session, place: str) -> str:
+def contents(ctx: Context, place: str) -> str:
     """What the robot remembers at a place and the places inside it."""
     where_text = place_words(ctx, [place])
     objects = ctx.store.objects_at(place)
@@ -154,7 +139,7 @@ def contents(ctx: Session, place: str) -> str:
     return ctx.say("contents", where=where_text, items=replies.join_items(items, ctx.language))
 
 
-def tell_place(ctx: Session, command: Command) -> str:
+def tell_place(ctx: Context, command: Command) -> str:
     desc = command.object
     place = desc.place or command.target_place
     target = referents.resolve(
@@ -172,11 +157,19 @@ def tell_place(ctx: Session, command: Command) -> str:
     return _remember_told_place(ctx, desc, place, container)
 
 
-def _remember_told_place(ctx: Session, desc: ObjectDescription, place: str,
-                         container: str | None) -> str:
+def _remember_told_place(
+    ctx: Context, desc: ObjectDescription, place: str, container: str | None
+) -> str:
     """Store what the person told ("told", never "seen") and say it back from the memory."""
-    ctx.store.set_place(place, type=desc.type, colour=desc.colour, shape=desc.shape,
-                        container=container, source="told", speaker=ctx.speaker)
+    ctx.store.set_place(
+        place,
+        type=desc.type,
+        colour=desc.colour,
+        shape=desc.shape,
+        container=container,
+        source="told",
+        speaker=ctx.speaker,
+    )
     return ctx.say(
         "place_learned",
         ctx.desc_noun(desc),
@@ -185,7 +178,7 @@ def _remember_told_place(ctx: Session, desc: ObjectDescription, place: str,
     )
 
 
-def _place_in_place(ctx: Session, inner_place: str, place: str) -> str:
+def _place_in_place(ctx: Context, inner_place: str, place: str) -> str:
     """ "the table is in the kitchen": the place hierarchy, not an object."""
     inner = (
         place_words(ctx, [inner_place]).split(" ", 1)[-1]

@@ -18,8 +18,8 @@ from teachbot.language.arabic import normalise
 from teachbot.types import Command, Intent, ObjectDescription
 
 if TYPE_CHECKING:
+    from teachbot.dialogue.context import Context
     from teachbot.dialogue.ports import SeenObject
-    from teachbot.dialogue.session import Session
 
 _SIDES = {
     "left": "left",
@@ -68,7 +68,7 @@ def at_side(objects: list[SeenObject], side: str) -> SeenObject | None:
     return min(objects, key=lambda o: abs(o.position[0] - 0.5))
 
 
-def by_side(ctx: Session, command: Command) -> Command | None:
+def by_side(ctx: Context, command: Command) -> Command | None:
     """The command with the object at the named side described by its looks,
     or None when it names no side or nothing is in view there."""
     side = side_asked(command)
@@ -109,7 +109,7 @@ def next_to_asked(command: Command) -> str | None:
     return match.group(1) or match.group(2)
 
 
-def next_to(ctx: Session, command: Command, anchor_words: str) -> str:
+def next_to(ctx: Context, command: Command, anchor_words: str) -> str:
     """The object in view nearest to the one named (by image position)."""
     anchor_cmd = ctx.parse_text(anchor_words, command.language)
     desc = anchor_cmd.object if anchor_cmd is not None else ObjectDescription()

@@ -7,16 +7,17 @@ import re
 from typing import TYPE_CHECKING
 
 from teachbot.dialogue import replies
+from teachbot.dialogue.flows.common import for_use, kind_name, property_name
 from teachbot.dialogue.referents import mentions_pronoun, resolve, visible
 from teachbot.types import Command, Intent
 
 if TYPE_CHECKING:
-    from teachbot.dialogue.session import Session
+    from teachbot.dialogue.context import Context
 
 _DEMONSTRATIVES = {"this", "that", "these", "those", "هذا", "هذه", "ذلك", "تلك"}
 
 
-def wants(ctx: Session, command: Command) -> bool:
+def wants(ctx: Context, command: Command) -> bool:
     """A WHAT question about a kind (not about the object in view)."""
     from teachbot.dialogue.referents import words_of
 
@@ -60,7 +61,7 @@ def property_asked(command: Command) -> str | None:
     return None
 
 
-def property_of_referent(ctx: Session, command: Command, key: str) -> str:
+def property_of_referent(ctx: Context, command: Command, key: str) -> str:
     """The use or shape of the object under discussion (or the one in focus)."""
     target = resolve(command, ctx.referent, ctx.visible()) or ctx.view.in_focus()
     if target is None:
@@ -89,7 +90,7 @@ def property_of_referent(ctx: Session, command: Command, key: str) -> str:
     return ctx.say("use_is", noun, phrase=phrase, use=for_use(ctx, uses[0]))
 
 
-def start(ctx: Session, command: Command) -> str:
+def start(ctx: Context, command: Command) -> str:
     from teachbot.dialogue.flows import learn
 
     obj = command.object
@@ -106,38 +107,15 @@ def start(ctx: Session, command: Command) -> str:
     return about_concept(ctx, obj.type)  # type: ignore[arg-type]
 
 
-def answer(ctx: Session, command: Command) -> str | None:
+def answer(ctx: Context, command: Command) -> str | None:
     return None  # questions are answered at once
 
 
-def _sep(ctx: Session) -> str:
+def _sep(ctx: Context) -> str:
     return ", " if ctx.language == "en" else "، "
 
 
-def kind_name(ctx: Session, category: str) -> str:
-    """A kind after "a kind of" / "نوع من": bare in English, definite in Arabic."""
-    return ctx.phrase(type=category, article=False, definite=ctx.language == "ar")
-
-
-def for_use(ctx: Session, function: str) -> str:
-    """ "for playing" / للعب (ل + ال: one lam drops before a word starting with lam)."""
-    word = ctx.concept_name(function)
-    if ctx.language == "en":
-        return "for " + word
-    if word.startswith("ال"):
-        word = word[2:]
-    return ("ل" if word.startswith("ل") else "لل") + word
-
-
-def property_name(ctx: Session, key: str, value: str, noun: str) -> str:
-    """A colour agrees with the noun in Arabic (التفاحة حمراء); others as they are."""
-    if key == "colour" and ctx.language == "ar":
-        form = "feminine" if ctx.noun(noun).agrees_feminine else "masculine"
-        return ctx.name_of(value, "ar", form) or ctx.concept_name(value)
-    return ctx.concept_name(value)
-
-
-def about_concept(ctx: Session, concept: str) -> str:
+def about_concept(ctx: Context, concept: str) -> str:
     info = ctx.store.concept(concept)
     if info is None:
         return ctx.say("kinds_none", name=concept)
@@ -162,7 +140,7 @@ def about_concept(ctx: Session, concept: str) -> str:
     )
 
 
-def teach_fact(ctx: Session, name: str, *, category: str | None, function: str | None) -> str:
+def teach_fact(ctx: Context, name: str, *, category: str | None, function: str | None) -> str:
     """ "an apple is a fruit" / "a ball is used for playing": a fact about a kind."""
     if category is not None and (category == name or ctx.store.is_a(category, name)):
         # "a thing is a toy": the kinds would go round in a circle; refuse, say why.
@@ -201,7 +179,7 @@ def teach_fact(ctx: Session, name: str, *, category: str | None, function: str |
     )
 
 
-def is_a(ctx: Session, name: str, category: str) -> str:
+def is_a(ctx: Context, name: str, category: str) -> str:
     fields = {
         "name": ctx.phrase(type=name, definite=ctx.language == "ar"),
         "category": ctx.phrase(type=category, article=ctx.language == "en"),
@@ -212,7 +190,7 @@ def is_a(ctx: Session, name: str, category: str) -> str:
     return ctx.say("is_a_no", noun, **fields)
 
 
-def list_kinds(ctx: Session, category: str) -> str:
+def list_kinds(ctx: Context, category: str) -> str:
     kinds = list(ctx.store.kinds_of(category, kinds=("type",)))
     name = ctx.concept_name(category)
     if not kinds:
@@ -224,7 +202,7 @@ def list_kinds(ctx: Session, category: str) -> str:
     )
 
 
-def what_colour(ctx: Session, command: Command) -> str:
+def what_colour(ctx: Context, command: Command) -> str:
     from teachbot.dialogue.flows import learn
 
     desc = command.object
@@ -262,7 +240,7 @@ def what_colour(ctx: Session, command: Command) -> str:
     return ctx.say("colour_unknown", name=phrase)
 
 
-def _colour_asked_of_referent(ctx: Session, command: Command) -> str | None:
+def _colour_asked_of_referent(ctx: Context, command: Command) -> str | None:
     """ "is it red?" about the object under discussion: yes or no, with its colour
     (never a switch to some other red object)."""
     desc = command.object

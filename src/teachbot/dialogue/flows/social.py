@@ -10,11 +10,12 @@ import re
 from typing import TYPE_CHECKING
 
 from teachbot.dialogue import replies
+from teachbot.dialogue.flows.common import place_words
 from teachbot.language.arabic import normalise
 from teachbot.types import Command
 
 if TYPE_CHECKING:
-    from teachbot.dialogue.session import Session
+    from teachbot.dialogue.context import Context
 
 _GREETINGS = {
     "hello",
@@ -66,7 +67,7 @@ _GREETINGS_N = {_clean(w) for w in _GREETINGS}
 _THANKS_N = {_clean(w) for w in _THANKS}
 
 
-def small_talk(ctx: Session, command: Command) -> str | None:
+def small_talk(ctx: Context, command: Command) -> str | None:
     """The reply to a greeting or a thank-you, else None."""
     text = _clean(command.text)
     if text in _GREETINGS_N:
@@ -82,10 +83,8 @@ def asks_what_known(command: Command) -> bool:
     return any(p.search(text) or p.search(normalise(text)) for p in _KNOW)
 
 
-def what_known(ctx: Session, limit: int = 6) -> str:
+def what_known(ctx: Context, limit: int = 6) -> str:
     """The objects the robot has learned (newest first), with a told place."""
-    from teachbot.dialogue.flows import places
-
     learned = [o for o in ctx.store.objects() if getattr(o, "type", None)]
     if not learned:
         return ctx.say("know_nothing_yet")
@@ -94,7 +93,7 @@ def what_known(ctx: Session, limit: int = 6) -> str:
         phrase = ctx.phrase(type=rec.type, colour=getattr(rec, "colour", None))
         place = getattr(rec, "place", None)
         if place:
-            phrase += " " + places.place_words(ctx, [place])
+            phrase += " " + place_words(ctx, [place])
         items.append(phrase)
     return ctx.say(
         "know_objects",

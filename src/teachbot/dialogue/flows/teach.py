@@ -12,21 +12,16 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 from teachbot.dialogue import referents
+from teachbot.dialogue.flows.common import concept_id, learn_instance, name_in_text
 from teachbot.knowledge.store.errors import KnowledgeStoreError
 from teachbot.types import Command, Intent, ObjectDescription
 
 if TYPE_CHECKING:
+    from teachbot.dialogue.context import Context
     from teachbot.dialogue.ports import SeenObject
-    from teachbot.dialogue.session import Session
 
 _INTRODUCTION = re.compile(
     r"^\s*(my name is|my name's|i am|i'm|call me|اسمي|أنا|انا)\s", re.IGNORECASE
-)
-#: "it is a can" / "this is a can": the name when the parser dropped the word.
-_NAME_IN_TEXT = re.compile(
-    r"^\s*(?:(?:no|yes)[,.]?\s+)?(?:it's|it is|this is|that's|that is|its)?\s*(?:an?|the)\s+"
-    r"([a-z][a-z ]{0,40}?)\s*[.!?]*\s*$",
-    re.IGNORECASE,
 )
 
 
@@ -67,7 +62,7 @@ def is_fact(command: Command) -> bool:
     return _FACT.match(command.text) is not None
 
 
-def fact(ctx: Session, command: Command) -> str:
+def fact(ctx: Context, command: Command) -> str:
     """Remember the colour the user gives for their object; say how it looks to
     the robot when that differs (never re-name it)."""
     desc = command.object
@@ -112,7 +107,7 @@ class Lesson:
     surface: str | None
 
 
-def subject_lesson(ctx: Session, command: Command) -> Lesson | None:
+def subject_lesson(ctx: Context, command: Command) -> Lesson | None:
     """A name given to an object described by its looks ("the blue square is a
     book", "the red circle is my ball", المثلث الأصفر موزة), else None. The
     subject must be a colour and / or shape, the name a kind (not a colour:
@@ -154,7 +149,7 @@ def subject_lesson(ctx: Session, command: Command) -> Lesson | None:
     return None
 
 
-def teach_subject(ctx: Session, command: Command, lesson: Lesson) -> str:
+def teach_subject(ctx: Context, command: Command, lesson: Lesson) -> str:
     """Confirm the name for the object that fits the subject's looks."""
     found, sure = ctx.view.matches(lesson.looks)
     if not found or not sure:
@@ -166,7 +161,7 @@ def teach_subject(ctx: Session, command: Command, lesson: Lesson) -> str:
     return confirm(ctx, named, lesson.name, lesson.surface, target, replaces=wrong)
 
 
-def names_seen_subject(ctx: Session, command: Command) -> bool:
+def names_seen_subject(ctx: Context, command: Command) -> bool:
     """A lesson about an object it points at: "the blue square is a book" /
     المربع الأزرق كتاب, "this is an apple" / هذه تفاحة (never the answer to a
     question about a word)."""
@@ -179,7 +174,7 @@ def names_seen_subject(ctx: Session, command: Command) -> bool:
     )
 
 
-def start(ctx: Session, command: Command) -> str:
+def start(ctx: Context, command: Command) -> str:
     obj = command.object
     lesson = subject_lesson(ctx, command)
     if lesson is not None:
@@ -200,13 +195,13 @@ def start(ctx: Session, command: Command) -> str:
     return confirm(ctx, command, obj.type, None, target=None)
 
 
-def answer(ctx: Session, command: Command) -> str | None:
+def answer(ctx: Context, command: Command) -> str | None:
     if ctx.state == "teach_name":
         return _answer_name(ctx, command)
     return _answer_confirm(ctx, command)
 
 
-def _answer_name(ctx: Session, command: Command) -> str | None:
+def _answer_name(ctx: Context, command: Command) -> str | None:
     command = ctx.resolve_words(command)
     if command.intent not in (Intent.TEACH, Intent.ANSWER, Intent.UNKNOWN, Intent.LEARN):
         return None
@@ -221,7 +216,7 @@ def _answer_name(ctx: Session, command: Command) -> str | None:
     return ctx.say("ask_what_to_learn")
 
 
-def _answer_confirm(ctx: Session, command: Command) -> str | None:
+def _answer_confirm(ctx: Context, command: Command) -> str | None:
     pending: TeachConfirm = ctx.pending
     if command.intent == Intent.YES:
         return _learn_confirmed(ctx, pending)
@@ -236,7 +231,7 @@ def _answer_confirm(ctx: Session, command: Command) -> str | None:
 
 
 def confirm(
-    ctx: Session,
+    ctx: Context,
     command: Command,
     name: str,
     surface: str | None,
@@ -278,7 +273,7 @@ def confirm(
     )
 
 
-def _learn_confirmed(ctx: Session, pending: TeachConfirm) -> str:
+def _learn_confirmed(ctx: Context, pending: TeachConfirm) -> str:
     from teachbot.dialogue.flows import learn
 
     name, surface, target = pending.name, pending.surface, pending.obj
@@ -318,7 +313,7 @@ def _learn_confirmed(ctx: Session, pending: TeachConfirm) -> str:
     return reply
 
 
-def _relabel_remembered(ctx: Session, wrong: str, name: str, target: SeenObject) -> None:
+def _relabel_remembered(ctx: Context, wrong: str, name: str, target: SeenObject) -> None:
     """A corrected object is one object: its memory record under the wrong label
     takes the right one (keeping its place), instead of a second record beside it."""
     rename = getattr(ctx.store, "rename_object", None)
@@ -332,45 +327,19 @@ def _relabel_remembered(ctx: Session, wrong: str, name: str, target: SeenObject)
             ctx.store.forget_object(rec.id, speaker=ctx.speaker)  # type: ignore[attr-defined]
 
 
-def learn_instance(ctx: Session, name: str, target: SeenObject) -> None:
-    """Remember ``target`` as a ``name`` (appearance and memory) and refer to it."""
-    ctx.forget_recognitions()
-    ref = ctx.appearance.learn(target, name) if ctx.appearance is not None else None
-    ctx.store.record_object(
-        name,
-        colour=target.colour,
-        shape=target.shape,
-        size=target.size,
-        appearance_ref=ref,
-        speaker=ctx.speaker,
-    )
-    ctx.refer(target, name)
-
-
 def _new_name(command: Command) -> tuple[str, str]:
     return _new_name_from(" ".join(command.unknown_words), command.language)
 
 
 def _new_name_from(surface: str, language: str) -> tuple[str, str]:
-    from teachbot.dialogue.flows.learn import concept_id
-
     return concept_id(surface, language), surface
 
 
-def _named(ctx: Session, surface: str, language: str) -> tuple[str, str | None]:
+def _named(ctx: Context, surface: str, language: str) -> tuple[str, str | None]:
     concept = ctx.store.concept_for_word(surface, language)
     if concept is not None:
         return concept, None
     return _new_name_from(surface, language)
-
-
-def name_in_text(text: str) -> str | None:
-    """ "it is a can" -> "can": the name the parser may drop (a word it reads as a verb)."""
-    match = _NAME_IN_TEXT.match(text)
-    if match is None:
-        return None
-    name = match.group(1).strip()
-    return name or None
 
 
 def answer_words(command: Command) -> list[str]:

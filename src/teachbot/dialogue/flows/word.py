@@ -5,10 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from teachbot.dialogue.flows.common import concept_id
 from teachbot.types import Command, Intent
 
 if TYPE_CHECKING:
-    from teachbot.dialogue.session import Session
+    from teachbot.dialogue.context import Context
 
 ANSWERISH = (Intent.ANSWER, Intent.YES, Intent.NO, Intent.TEACH, Intent.TELL_PLACE, Intent.UNKNOWN)
 
@@ -22,14 +23,14 @@ class WordMeaning:
     retry: Command
 
 
-def start(ctx: Session, command: Command) -> str:
+def start(ctx: Context, command: Command) -> str:
     word = command.unknown_words[0]
     ctx.wait("word_meaning", WordMeaning(word=word, language=command.language, retry=command))
     return ctx.say("ask_word_meaning", word=word)
 
 
-def answer(ctx: Session, command: Command) -> str | None:
-    from teachbot.dialogue.flows import learn, route, teach
+def answer(ctx: Context, command: Command) -> str | None:
+    from teachbot.dialogue.flows import learn, teach
 
     pending: WordMeaning = ctx.pending
     command = ctx.resolve_words(command)
@@ -50,12 +51,12 @@ def answer(ctx: Session, command: Command) -> str | None:
             if word in fixed.unknown_words:  # the parser did not pick the new word up
                 fixed = ctx.resolve_words(fixed)
             if fixed.intent != Intent.UNKNOWN or fixed.object.type:
-                reply += " " + route(ctx, fixed)
+                reply += " " + ctx.route(fixed)
         return reply
     # Not a known word: it names something new; learn it (seed 000: type, colour, shape, use).
     ctx.finish()
     learning = learn.Learning(
-        name=learn.concept_id(word, language),
+        name=concept_id(word, language),
         surface=word,
         language=language,
         retry=retry if retry.text else None,
@@ -66,7 +67,7 @@ def answer(ctx: Session, command: Command) -> str | None:
     learning.asked.add("type")
     if command.intent != Intent.NO and command.unknown_words:
         # "it is an animal": the unknown word names its kind.
-        learning.category = learn.concept_id(" ".join(command.unknown_words[-1:]), language)
+        learning.category = concept_id(" ".join(command.unknown_words[-1:]), language)
         learning.asked.add("category")
     elif command.intent != Intent.NO and command.object.category:
         learning.category = command.object.category
