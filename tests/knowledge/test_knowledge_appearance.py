@@ -123,3 +123,49 @@ def test_the_calibrated_unknown_is_saved_and_one_label_is_a_memory(views, tmp_pa
     again = AppearanceMemory(path)  # the file says it has a novelty model
     assert again.ensemble.novelty_params == params
     assert [again.recognise(r) for r in other] == [memory.recognise(r) for r in other]
+
+
+def _factory():
+    return HybridEnsemble(seed_learners(colour_texture=2, tiny_pic=1, keypoint=1))
+
+
+def test_forgetting_one_look_unlearns_its_views_only_and_survives_a_reload(views, tmp_path):
+    from teachbot.knowledge.appearance import AppearanceMemory, look_key
+
+    path = tmp_path / "kb.db.appearance.npz"
+    memory = AppearanceMemory(path, ensemble_factory=_factory)
+    by_label = {lab: [v.roi for v in views if v.label == lab] for lab in ("obj4", "obj13")}
+    memory.learn(by_label["obj4"][:4], "cup", look=look_key("red", "circle"))
+    memory.learn(by_label["obj13"][:4], "cup", look=look_key("blue", "square"))
+    assert memory.views_of("cup").sum() == 8
+    assert memory.forget("cup", look_key("red", "circle")) == 4
+    again = AppearanceMemory(path, ensemble_factory=_factory)
+    assert again.looks == [look_key("blue", "square")] * 4
+    assert again.views_of("cup", look_key("red", "circle")).sum() == 0
+    assert again.forget("cup", look_key("red", "circle")) == 0  # nothing of that look is left
+    assert again.forget("cup") == 4 and again.labels == []
+    assert AppearanceMemory(path, ensemble_factory=_factory).recognise(by_label["obj4"][0]) is None
+
+
+def test_relabelling_one_look_moves_its_views_to_the_new_name(views, tmp_path):
+    from teachbot.knowledge.appearance import AppearanceMemory, look_key
+
+    path = tmp_path / "kb.db.appearance.npz"
+    memory = AppearanceMemory(path, ensemble_factory=_factory)
+    rois = {lab: [v.roi for v in views if v.label == lab] for lab in ("obj4", "obj13")}
+    memory.learn(rois["obj4"][:4], "cup", look=look_key("red", None))
+    memory.learn(rois["obj13"][:4], "box", look=look_key("blue", None))
+    assert memory.relabel("cup", "mug", look_key("red", None)) == 4
+    again = AppearanceMemory(path, ensemble_factory=_factory)
+    assert again.labels == ["box", "mug"]
+    assert again.recognise(rois["obj4"][5])[0] == "mug"
+
+
+def test_a_file_from_before_looks_matches_any_look(views, tmp_path):
+    from teachbot.knowledge.appearance import ANY_LOOK, AppearanceMemory, look_key
+
+    path = save_appearance(_ensemble(views), tmp_path / "kb.db.appearance.npz")  # no looks
+    memory = AppearanceMemory(path, ensemble_factory=_factory)
+    assert set(memory.looks) == {ANY_LOOK}
+    n = int(memory.views_of("obj4").sum())
+    assert memory.forget("obj4", look_key("green", "circle")) == n

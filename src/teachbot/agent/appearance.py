@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from teachbot.agent.recognition import (
     ViewParams,
@@ -24,6 +25,9 @@ from teachbot.learning.ensemble import UNKNOWN, HybridEnsemble, seed_learners
 from teachbot.learning.novelty import NoveltyParams
 from teachbot.robot.base import Robot
 from teachbot.types import RoiPic
+
+if TYPE_CHECKING:
+    from teachbot.knowledge.appearance import AppearanceMemory
 
 #: The calibrated "unknown" of the camera ensemble, tuned on evaluation seeds
 #: 0-39 (``teachbot evaluate recognition --first 0 --seeds 40``) and checked on
@@ -142,20 +146,21 @@ class CameraAppearance:
         self.robot = robot
         self.params = params or RecognitionParams()
         self.load_error: str | None = None
-        self.memory = None
-        self.ensemble = ensemble_factory()
+        self.memory: AppearanceMemory | None = None
         self._taught_colours: dict[str, set[str | None]] = {}
         self._cache: dict[tuple, tuple[str, float] | None] = {}
         self._lessons = 0
         self.last_views: ViewSet | None = None
-        if path is not None:
-            from teachbot.knowledge.appearance import AppearanceMemory
+        from teachbot.knowledge.appearance import AppearanceMemory
 
+        if path is not None:
             try:
                 self.memory = AppearanceMemory(path, ensemble_factory=ensemble_factory)
-                self.ensemble = self.memory.ensemble
             except ValueError as exc:  # a damaged file: keep it, learn in memory only
                 self.load_error = str(exc)
+        #: The taught views and their looks (the file's memory, or one in this process).
+        self.taught = (self.memory if self.memory is not None
+                       else AppearanceMemory(None, ensemble_factory=ensemble_factory))
         if self.ensemble.novelty_params is None:
             # a file from before the calibrated "unknown": calibrate on what it stores
             stored = set(self.ensemble.memory) or set(self.ensemble.feature_names)
@@ -164,6 +169,11 @@ class CameraAppearance:
                 self.ensemble.set_novelty(NoveltyParams(
                     combine=CAMERA_NOVELTY.combine, margin=CAMERA_NOVELTY.margin,
                     weights=weights, margins=CAMERA_NOVELTY.margins))
+
+    @property
+    def ensemble(self) -> HybridEnsemble:
+        """The trained ensemble (a new one after the last view is forgotten)."""
+        return self.taught.ensemble
 
     @property
     def labels(self) -> list[str]:
@@ -197,20 +207,58 @@ class CameraAppearance:
         rois = self.views_of(obj)
         if not rois:
             return None
-        return self.learn_views(rois, label, colour=obj.colour)
+        return self.learn_views(rois, label, colour=obj.colour, shape=obj.shape)
 
-    def learn_views(self, rois: Sequence[RoiPic], label: str, *, colour: str | None = None
-                    ) -> str:
-        """Teach views already taken as ``label`` (taught with ``colour``) and save;
-        the reference ``camera:<label>:<views of label>``."""
-        if self.memory is not None:
-            self.memory.learn(list(rois), label)
-        else:
-            self.ensemble.add_object(list(rois), label)
+    @staticmethod
+    def _look(obj: SeenObject) -> str:
+        from teachbot.knowledge.appearance import look_key
+
+        return look_key(obj.colour, obj.shape)
+
+    def learn_views(self, rois: Sequence[RoiPic], label: str, *, colour: str | None = None,
+                    shape: str | None = None) -> str:
+        """Teach views already taken as ``label`` (of an object of ``colour`` and
+        2-D ``shape``, its look) and save; the reference
+        ``camera:<label>:<views of label>``."""
+        from teachbot.knowledge.appearance import look_key
+
+        self.taught.learn(list(rois), label, look=look_key(colour, shape))
         self._taught_colours.setdefault(label, set()).add(colour)
+        self._changed()
+        return f"camera:{label}:{int((self.ensemble.labels == label).sum())}"
+
+    def unlearn(self, obj: SeenObject, label: str) -> None:
+        """Forget that ``obj``'s look is ``label``: the views taught as ``label``
+        from an object of its colour and shape are dropped and the ensemble
+        retrained (and saved), so that object is not recognised any more (the
+        remembered object was forgotten, or the teacher corrected the label)."""
+        if self.taught.forget(label, self._look(obj)):
+            self._forget_colour(label, obj.colour)
+            self._changed()
+
+    def relabel(self, obj: SeenObject, old: str, new: str) -> None:
+        """The views taught as ``old`` from an object of ``obj``'s look are
+        ``new`` from now on (the remembered object was renamed); retrained and saved."""
+        if self.taught.relabel(old, new, self._look(obj)):
+            self._forget_colour(old, obj.colour)
+            self._taught_colours.setdefault(new, set()).add(obj.colour)
+            self._changed()
+
+    def _forget_colour(self, label: str, colour: str | None) -> None:
+        """Drop ``colour`` from the label's taught colours unless a view of it is left."""
+        from teachbot.knowledge.appearance import ANY_LOOK, look_colour
+
+        left = self.taught.views_of(label)
+        if not left.any():
+            self._taught_colours.pop(label, None)
+            return
+        kept = {look_colour(k) for k, v in zip(self.taught.looks, left, strict=True) if v}
+        if colour not in kept and ANY_LOOK not in self.taught.looks:
+            self._taught_colours.get(label, set()).discard(colour)
+
+    def _changed(self) -> None:
         self._lessons += 1
         self._cache.clear()
-        return f"camera:{label}:{int((self.ensemble.labels == label).sum())}"
 
     def recognise_views(self, rois: Sequence[RoiPic], *, colour: str | None = None
                         ) -> tuple[str, float] | None:

@@ -337,8 +337,8 @@ class Controller:
     def forget_object(self, object_id: int) -> Any:
         """Forget a remembered object (``KnowledgeStore.forget_object``); its look is
         unlearned where the appearance memory can unlearn one look (colour and
-        shape signatures; the camera-trained ensemble keeps its views of the
-        type). Returns the ObjectInfo as it was."""
+        shape signatures; the camera ensemble's views taught from an object of
+        its colour and shape). Returns the ObjectInfo as it was."""
         info = self.store.forget_object(object_id, speaker=self.dialogue.speaker)
         self._unlearn_look(info)
         return info
@@ -351,7 +351,11 @@ class Controller:
         info = self.store.rename_object(object_id, name, speaker=self.dialogue.speaker)
         if self.store.concept_for_word(info.type, "en") is None:
             self.store.add_word(info.type, "en", info.type, speaker=self.dialogue.speaker)
-        if before is not None and self._unlearn_look(before):
+        relabel = getattr(self.appearance, "relabel", None)
+        if before is not None and relabel is not None:  # the camera views move over
+            relabel(self._look(before), before.type, info.type)
+        elif (before is not None and not getattr(self.appearance, "decides_unknown", False)
+              and self._unlearn_look(before)):  # a look learned again (not camera views)
             self.appearance.learn(self._look(info), info.type)
         self.dialogue.reload_words()
         return info
