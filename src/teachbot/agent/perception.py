@@ -139,27 +139,51 @@ class RgbdPerception(RegionPerception):
     Falls back to the colour extraction when no support plane is in view.
     Regions touching the bottom edge (the robot's own base) are left out.
 
+    A robot with a lamp (``set_lamp``) is looked through
+    :func:`teachbot.agent.skills.sensing.lit_frame`, as the skills look: the
+    lamp goes on in a dark room (light sensor or a dark picture) and off when
+    the room is bright again, so "describe the table" sees what a skill would.
+
     Parameters
     ----------
     robot : Robot
-        Anything with ``frame("scene", depth=True)`` and a ``time``.
+        Anything with ``frame("scene", depth=True)`` and a ``time``; with
+        ``light()`` and ``set_lamp(on)`` too, its lamp is switched.
     min_area_fraction : float
         Smallest object as a share of the frame.
+    sense : SenseParams, optional
+        The lamp's thresholds (``dark_below``, ``bright_above``) of the skills.
     """
 
-    def __init__(self, robot: Any, *, min_area_fraction: float = 0.0005) -> None:
+    def __init__(self, robot: Any, *, min_area_fraction: float = 0.0005,
+                 sense: Any = None) -> None:
         super().__init__(lambda: robot.frame("scene", depth=False).rgb,
-                         min_area_fraction=min_area_fraction, frame_key=lambda: robot.time)
+                         min_area_fraction=min_area_fraction, frame_key=self._frame_key)
         self.robot = robot
+        self.sense = sense
+        self.has_lamp = callable(getattr(robot, "set_lamp", None))
+
+    def _frame_key(self) -> object:
+        # the room's light is part of the key: a change of it switches the lamp
+        light = getattr(self.robot, "light", None) if self.has_lamp else None
+        return (self.robot.time, light() if callable(light) else None)
+
+    def _look(self) -> Any:
+        """The head camera's RGB-D frame, with the lamp switched as the skills do."""
+        if not self.has_lamp:
+            return self.robot.frame("scene", depth=True)
+        from teachbot.agent.skills.sensing import lit_frame
+
+        return lit_frame(self.robot, "scene", depth=True, params=self.sense)
 
     def visible_objects(self) -> list[SeenObject]:
-        if self._cache is not None and self.frame_key() == self._key:
+        if self._cache is not None and self._frame_key() == self._key:
             return list(self._cache)
         from teachbot.vision.rgbd import regions_from_rgbd
         from teachbot.vision.segment import extract_regions
 
-        self._key = self.frame_key()
-        frame = self.robot.frame("scene", depth=True)
+        frame = self._look()
+        self._key = self._frame_key()  # after the look: switching the lamp lets time pass
         try:
             regions = regions_from_rgbd(frame.rgb, frame.depth, frame.intrinsics, frame.pose)
         except ValueError:  # no support plane in view

@@ -242,7 +242,8 @@ def sim_truth(world: Any, since: dict[str, Any] | None = None, *, moved_above: f
               ) -> dict:
     """Ground truth of a simulated world now: each object's position, which is
     held (in the gripper, lifted), and which moved more than ``moved_above``
-    metres since the positions ``since`` (name -> xyz)."""
+    metres since the positions ``since`` (name -> xyz), and whether the robot's
+    lamp is on."""
     truth = world.truth
     positions = truth.object_positions()
     grasp = world.grasp_site_position()
@@ -258,4 +259,5 @@ def sim_truth(world: Any, since: dict[str, Any] | None = None, *, moved_above: f
                 moved[name] = round(d, 4)
     return {"held": held[0] if held else None, "moved": moved,
             "objects": {n: [round(float(v), 4) for v in p] for n, p in positions.items()},
-            "base_pose": [round(float(v), 4) for v in world.base_pose()]}
+            "base_pose": [round(float(v), 4) for v in world.base_pose()],
+            "lamp": bool(getattr(world, "lamp_on", False))}
