@@ -83,12 +83,43 @@ ANSWER_TEMPLATES: Mapping[str, tuple[str, ...]] = {
 NAME_STATES = ("name", "type", "meaning")
 
 
+#: Verb concepts that take no object: they have their own template ("stop", "cancel").
+NO_OBJECT_VERBS = frozenset({"stop", "cancel"})
+
+
+def _inflected(form: str, same_concept: Iterable[str]) -> bool:
+    """Whether ``form`` is another form's -s / -es / -ing ("looks", "describing")."""
+    return any(form in (b + "s", b + "es", b + "ing", b[:-1] + "ing")
+               for b in same_concept if b != form)
+
+
+def _shape_adjective(form: str) -> bool:
+    """A shape word that is no noun ("round", "circular", "cubic"): not a thing to name."""
+    return form == "round" or form.endswith(("al", "ar", "ic"))
+
+
 def slot_words(forms: Iterable[tuple[str, str, str]]) -> dict[str, list[str]]:
-    """``(form, concept, kind)`` triples (``Lexicon.forms("en")``) to word lists per slot."""
+    """``(form, concept, kind)`` triples (``Lexicon.forms("en")``) to word lists per slot.
+
+    The grammar holds only what a person says as a command: a verb's base form
+    (not "looks" / "looking", which the parser reads the same), no "stop" /
+    "cancel" verbs before an object, and shape adjectives ("round",
+    "cylindrical") not as things. Each word left out is one path less that
+    speech outside the grammar could be forced onto (docs/evaluation/speech.md).
+    """
+    triples = list(forms)
+    verbs: dict[str, set[str]] = defaultdict(set)
+    for form, concept, kind in triples:
+        if kind == "verb":
+            verbs[concept].add(form)
     by_kind: dict[str, list[str]] = defaultdict(list)
-    for form, _concept, kind in forms:
+    for form, concept, kind in triples:
+        if kind == "verb" and (concept in NO_OBJECT_VERBS or _inflected(form, verbs[concept])):
+            continue
         by_kind[kind].append(form)
-    return {slot: [f for k in kinds for f in by_kind[k]] for slot, kinds in LEXICON_SLOTS.items()}
+    return {slot: [f for k in kinds for f in by_kind[k]
+                   if not (slot == "thing" and k == "shape" and _shape_adjective(f))]
+            for slot, kinds in LEXICON_SLOTS.items()}
 
 
 def templates_for(state: str) -> tuple[str, ...]:
