@@ -207,3 +207,27 @@ def test_random_shapes_always_get_a_valid_label(kind, seed, size):
     label, conf = classify_mask(mask)
     assert label in SHAPE_LABELS
     assert 0.0 <= conf <= 1.0
+
+
+def test_camera_regions_are_read_as_silhouettes_even_with_holes():
+    """A colour blob with highlight holes fails the drawing test of the default
+    (it would go to the drawing reader); a camera region is read by the
+    silhouette part, as the same blob filled is."""
+    from teachbot.vision.drawing import ink_measures
+    from teachbot.vision.shape import default_classifier, region_classifier
+
+    blob = disc(60, 60, 45, size=120).astype(np.uint8)
+    rng = np.random.default_rng(3)
+    for _ in range(40):  # specular highlights: small holes all over the fruit
+        x, y = rng.integers(25, 95, size=2)
+        cv2.circle(blob, (int(x), int(y)), 4, 0, -1)
+    holed = blob.astype(bool)
+    assert not ink_measures(holed).silhouette  # the default would take it for strokes
+    assert region_classifier() is default_classifier().silhouette
+    region = Region(bbox=(0, 0, 120, 120), centroid=(60.0, 60.0), area=float(holed.sum()),
+                    contour=np.zeros((0, 2), np.int32), holes=[], colour="orange",
+                    colour_confidence=1.0,
+                    roi=RoiPic(image=np.zeros((120, 120, 3), np.uint8), mask=holed))
+    label_shapes([region])
+    assert region.shape == region_classifier().predict([holed])[0][0] == "circle"
+    assert region.shape_confidence > 0.9

@@ -62,9 +62,9 @@ class ShapeCache:
     def _classifier(self) -> Predict:
         if self._predict is None:
             # the shipped model is read on first use only: not needed without shapes
-            from teachbot.vision.shape import default_classifier
+            from teachbot.vision.shape import region_classifier
 
-            self._predict = default_classifier().predict
+            self._predict = region_classifier().predict
         return self._predict
 
     def label(self, regions: list[Region]) -> list[Region]:

@@ -157,6 +157,7 @@ __all__ = [
     "neuro_zernike_features",
     "neuro_zernike_moments",
     "prepare_mask",
+    "region_classifier",
     "raw_region_features",
     "save_models",
     "to_learned_label",
@@ -183,6 +184,20 @@ def default_classifier() -> ShapeClassifier:
                 )
             _default_classifier = models[DEFAULT_CLASSIFIER]
         return _default_classifier
+
+
+def region_classifier() -> ShapeClassifier:
+    """The reader of camera regions: the default's silhouette part.
+
+    A region of the colour extraction is a blob of one colour, a filled
+    silhouette by how it is made (highlights may leave holes, which the
+    silhouette reader's own preparation fills); it is never pen strokes, so
+    the default's drawing test (:func:`teachbot.vision.drawing.ink_measures`)
+    is not asked of it. Irregular fruit blobs used to fail that test and
+    cost the drawing reader's 1.5-2.6 ms each.
+    """
+    clf = default_classifier()
+    return getattr(clf, "silhouette", clf)
 
 
 # --------------------------------------------------------------------------- public entry points
@@ -225,12 +240,13 @@ def classify_drawing(mask: np.ndarray) -> tuple[str, float]:
 def label_shapes(regions: list[Region]) -> list[Region]:
     """Set ``shape`` and ``shape_confidence`` of each region from its ``roi.mask`` (in place).
 
-    Uses the shipped :data:`DEFAULT_CLASSIFIER` (silhouettes: 8
-    contour-geometry values -> MLP, about 0.3 ms; outline drawings:
-    ``drawn_contour``). A region whose mask is empty gets ``"unknown"`` with
-    confidence 0.
+    Uses the silhouette part of the shipped :data:`DEFAULT_CLASSIFIER`
+    (:func:`region_classifier`: 8 contour-geometry values -> MLP, about
+    0.3 ms); drawings are read by :func:`classify_mask` /
+    :func:`classify_drawing`. A region whose mask is empty gets ``"unknown"``
+    with confidence 0.
     """
-    clf = default_classifier()
+    clf = region_classifier()
     for region in regions:
         mask = np.asarray(region.roi.mask)
         if mask.ndim != 2 or not mask.any():
