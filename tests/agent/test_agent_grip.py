@@ -137,3 +137,21 @@ def test_tasks_from_parsed_english_and_arabic_commands():
     assert task_from_command(parse("grip the cube")) == GripTask("grip", None, "cube")
     with pytest.raises(ValueError, match="not grip"):
         task_from_command(parse("where is the red cube?"))
+
+
+def test_planned_drives_keep_clear_of_the_other_objects_by_ground_truth():
+    """Seed 22: the straight approach once pushed its magenta box 34 cm, then
+    (with the range finder) stopped ``blocked``. The planned drives take the
+    approach off the straight bearing and back the carry out straight before
+    it turns; every drive keeps a gap, and nothing else moves."""
+    from teachbot.evaluation.episodes import run_episode
+
+    episode = run_episode(22)
+    assert episode.outcome["task"] == "put the white can in the tray"
+    assert episode.truth_success, (episode.truth_cause, episode.outcome["failure_cause"])
+    assert episode.displaced == {}
+    approach, carry = episode.outcome["drives"]
+    assert approach["heading_offset_deg"] != 0.0
+    assert carry["back_off"] > 0.0 and carry["goal"] == [-0.1, -0.8]  # the tray
+    assert all(d["clearance"] is not None and d["clearance"] > 0.0
+               for d in episode.outcome["drives"])

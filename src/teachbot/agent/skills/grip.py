@@ -31,6 +31,7 @@ from teachbot.agent.skills.motion import (
     BaseParams,
     Footprint,
     arm_over,
+    drive_by,
     drive_to,
     in_grasp_range,
     line_to,
@@ -54,7 +55,14 @@ from teachbot.agent.skills.sensing import (
     search,
 )
 from teachbot.agent.skills.target import Target
-from teachbot.agent.skills.views import ROLLING_KINDS
+from teachbot.agent.skills.views import (
+    ROLLING_KINDS,
+    ClearanceParams,
+    Neighbour,
+    ViewPlan,
+    execute,
+    plan_views,
+)
 from teachbot.control.kinematics import forward_kinematics, nudge, within_reach
 from teachbot.control.qlearning import Action, QLearner, SeedStateModel
 from teachbot.robot.base import Robot
@@ -106,6 +114,13 @@ class GripParams:
     def footprint(self) -> Footprint:
         return Footprint(margin=self.clearance)
 
+    @property
+    def clearance_params(self) -> ClearanceParams:
+        """The view planner's clearance numbers for the approach and the carry
+        (:func:`teachbot.agent.skills.views.plan_views`)."""
+        return ClearanceParams(clearance=self.clearance, slow_radius=self.slow_radius,
+                               slow_speed=min(self.slow_speed, self.drive_speed))
+
 
 @dataclass
 class GripOutcome:
@@ -132,6 +147,7 @@ class GripOutcome:
     candidates: list[dict] = field(default_factory=list)
     search_turns: int = 0
     obstacles: list[list[float]] = field(default_factory=list)
+    drives: list[dict] = field(default_factory=list)  # the planned drives: goal, heading, gap
     phases: list[tuple[str, float]] = field(default_factory=list)
 
     def to_dict(self) -> dict:
@@ -153,6 +169,7 @@ class GripContext:
     seen: Sighting | None = None
     doubt: bool = False  # the head camera saw another kind: only the view from above may clear it
     obstacles: list = field(default_factory=list)  # other objects seen, world (x, y)
+    neighbours: list = field(default_factory=list)  # the same as views.Neighbour (size, kind)
     rolling: list = field(default_factory=list)  # those of them that roll (spheres), world (x, y)
     target_world: np.ndarray | None = None
     hover: np.ndarray | None = None
@@ -204,6 +221,10 @@ def _note_obstacles(ctx, look: Look) -> None:
     centre = ctx.seen.centre[:2]
     others = [s for s in look.everything if float(np.linalg.norm(s.centre[:2] - centre)) > 0.05]
     ctx.obstacles = [s.centre[:2].copy() for s in others]
+    min_radius = ctx.params.clearance_params.min_radius
+    ctx.neighbours = [Neighbour(s.centre[:2].astype(float).copy(),
+                                max(float(s.width) / 2, min_radius), float(s.height),
+                                s.kind or s.region.kind) for s in others]
     ctx.rolling = [s.centre[:2].copy() for s in others
                    if (s.kind or s.region.kind) in ROLLING_KINDS]
     ctx.outcome.obstacles = [[round(float(v), 3) for v in o] for o in ctx.obstacles]
@@ -233,11 +254,85 @@ def _relook(ctx) -> Sighting | None:
     return min(pool, key=lambda s: float(np.linalg.norm(s.centre[:2] - ctx.target_world[:2])))
 
 
+class _Posed:
+    """A robot as the planner sees it from another pose (``base_pose`` and
+    ``geometry`` are all :func:`~teachbot.agent.skills.views.plan_views` reads)."""
+
+    def __init__(self, robot: Robot, pose: tuple[float, float, float]) -> None:
+        self.geometry = robot.geometry
+        self._pose = pose
+
+    def base_pose(self) -> tuple[float, float, float]:
+        return self._pose
+
+
+def plan_drive(robot: Robot, goal_xy: np.ndarray, stand_off: float, neighbours,
+               params: ClearanceParams, back_offs: tuple[float, ...] = (0.0,)
+               ) -> tuple[float, ViewPlan]:
+    """The drive that stands the base ``stand_off`` from ``goal_xy`` with the
+    most clearance from ``neighbours``: first straight back by one of
+    ``back_offs`` metres (in order of preference; a base standing among
+    objects, as after a grasp, may have no room to turn where it is), then the
+    view planner's way (:func:`~teachbot.agent.skills.views.plan_views`).
+    Returns ``(back-off, plan)`` with ``plan.clearance`` the least gap of both."""
+    x, y, yaw = robot.base_pose()
+    here = np.array([x, y])
+    u = np.array([math.cos(yaw), math.sin(yaw)])
+    best: tuple[float, float, ViewPlan] | None = None
+    for back in back_offs:
+        behind = here - back * u
+        reverse = min((segment_distance(n.xy, here, behind) - params.base_half_width - n.radius
+                       for n in neighbours), default=math.inf) if back > 0 else math.inf
+        plan = plan_views(_Posed(robot, (float(behind[0]), float(behind[1]), yaw)), goal_xy,
+                          stand_off, neighbours, params)
+        plan.clearance = min(plan.clearance, reverse)
+        if plan.clearance >= params.clearance:
+            return back, plan
+        if best is None or plan.clearance > best[1] + 1e-9:
+            best = (back, plan.clearance, plan)
+    assert best is not None
+    return best[0], best[2]
+
+
+#: Straight back-offs tried before a carry turns (metres, in order of preference).
+CARRY_BACK_OFFS = (0.0, 0.05, 0.10, 0.15, 0.20, 0.25)
+
+
+def planned_drive(ctx, goal_xy: np.ndarray, back_offs: tuple[float, ...] = (0.0,)) -> None:
+    """Bring the base ``stand_off`` from ``goal_xy`` (world x, y) facing it,
+    keeping clear of the other objects seen (:func:`plan_drive`: a straight
+    back-off, then the view planner's stand point and way there -- bearings
+    round the goal, stand-offs a little nearer or further, a point beside an
+    object in the way; base box, corridor, the arc of each turn and the arm's
+    plane checked against each neighbour's footprint), carried out on
+    odometry, then the last centimetres on the goal's bearing. Without
+    neighbours the drive is straight."""
+    robot, p = ctx.robot, ctx.params
+    goal = np.asarray(goal_xy, dtype=float)[:2]
+    change = 0.0
+    base = _base_for(ctx, goal)
+    if ctx.neighbours:
+        back, plan = plan_drive(robot, goal, p.stand_off, ctx.neighbours, p.clearance_params,
+                                back_offs)
+        base = p.slow_base if plan.slow else p.base
+        ctx.outcome.drives.append({
+            "goal": [round(float(v), 3) for v in goal], "back_off": back,
+            "heading_offset_deg": plan.heading_offset_deg,
+            "stand_off_change": plan.stand_off_change,
+            "clearance": None if math.isinf(plan.clearance) else round(float(plan.clearance), 3),
+            "slow": plan.slow})
+        if back > 0:
+            drive_by(robot, -back, base)
+        execute(robot, plan.moves, base)
+        change = plan.stand_off_change
+    drive_to(robot, goal, p.stand_off + change, base)
+
+
 def approach(ctx) -> None:
-    """Drive until the object is in the arm's grasp range, looking again on the way."""
+    """Drive until the object is in the arm's grasp range (a planned drive,
+    :func:`planned_drive`), looking again on the way."""
     p = ctx.params
-    drive_to(ctx.robot, ctx.target_world[:2], p.stand_off, _base_for(ctx, ctx.target_world),
-             obstacles=ctx.obstacles, footprint=p.footprint)
+    planned_drive(ctx, ctx.target_world[:2])
     if p.head_depth:
         # look again from close by; without depth the base hides the object's
         # foot at this range, so the far estimate (in the world frame, through
@@ -380,9 +475,7 @@ def lift(ctx) -> None:
 
 def carry(ctx) -> None:
     px, py, _ = ctx.places[ctx.target.place]
-    goal = np.array([px, py])
-    drive_to(ctx.robot, goal, ctx.params.stand_off, _base_for(ctx, goal),
-             obstacles=ctx.obstacles, footprint=ctx.params.footprint, choose_heading=False)
+    planned_drive(ctx, np.array([px, py]), CARRY_BACK_OFFS)
     if ctx.robot.gripper_opening() < 0.008:
         raise SkillFailure("dropped", "the object fell while carrying")
 
@@ -519,9 +612,11 @@ def put_held(
     outcome = GripOutcome(task=task.text, success=False, target=task.target,
                           final_object_position=None, sim_seconds=0.0, wall_seconds=0.0,
                           estimated_height=height)
+    xy = [np.asarray(o, dtype=float)[:2] for o in obstacles]
+    radius = max(Footprint().object_radius, params.clearance_params.min_radius)
     ctx = GripContext(robot, task, params, places, default_centring_policy(), outcome,
                       SkillRun(robot, outcome, on_phase), height=float(height),
-                      obstacles=[np.asarray(o, dtype=float)[:2] for o in obstacles])
+                      obstacles=xy, neighbours=[Neighbour(o, radius, 0.1) for o in xy])
     return run_phases(ctx, (("hold", _hold_measures, None), ("carry", carry, None),
                             ("place", place, None)))
 

@@ -64,6 +64,7 @@ class PointOutcome:
     pointing_from_above: bool = False
     search_turns: int = 0
     obstacles: list[list[float]] = field(default_factory=list)
+    drives: list[dict] = field(default_factory=list)  # the planned drives: goal, heading, gap
     seen_kind: str | None = None
     kind_features: dict[str, float] = field(default_factory=dict)
     alternatives: list[str] = field(default_factory=list)

@@ -72,6 +72,7 @@ class TrackOutcome:
     candidates: list[dict] = field(default_factory=list)
     search_turns: int = 0
     obstacles: list[list[float]] = field(default_factory=list)
+    drives: list[dict] = field(default_factory=list)  # the planned drives: goal, heading, gap
     sim_seconds: float = 0.0
     wall_seconds: float = 0.0
     phases: list[tuple[str, float]] = field(default_factory=list)
