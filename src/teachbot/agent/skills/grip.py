@@ -328,11 +328,11 @@ def planned_drive(ctx, goal_xy: np.ndarray, back_offs: tuple[float, ...] = (0.0,
     drive_to(robot, goal, p.stand_off + change, base)
 
 
-def approach(ctx) -> None:
-    """Drive until the object is in the arm's grasp range (a planned drive,
-    :func:`planned_drive`), looking again on the way."""
+def _close_in(ctx, drive: Callable[[Any], None]) -> None:
+    """``drive`` the base towards the target, then look again from close by and
+    finish the last centimetres straight if it is not yet in grasp range."""
     p = ctx.params
-    planned_drive(ctx, ctx.target_world[:2])
+    drive(ctx)
     if p.head_depth:
         # look again from close by; without depth the base hides the object's
         # foot at this range, so the far estimate (in the world frame, through
@@ -346,6 +346,25 @@ def approach(ctx) -> None:
         if p.head_depth:
             seen = _relook(ctx) or ctx.seen
             ctx.seen, ctx.target_world = seen, seen.centre
+
+
+def approach(ctx) -> None:
+    """Drive until the object is in the arm's grasp range (a planned drive,
+    :func:`planned_drive`), looking again on the way: the grip's approach."""
+    _close_in(ctx, lambda c: planned_drive(c, c.target_world[:2]))
+
+
+def approach_straight(ctx) -> None:
+    """The approach of the skills that carry nothing (point, track): the base
+    drives straight, heading chosen round the obstacles seen
+    (:func:`~teachbot.agent.skills.motion.drive_to`). The planned drive was
+    measured for gripping only; in the demo's tracking (seed 21) its stand
+    point left the arm following a slid mug into a sphere, which the straight
+    approach does not."""
+    p = ctx.params
+    _close_in(ctx, lambda c: drive_to(c.robot, c.target_world[:2], p.stand_off,
+                                      _base_for(c, c.target_world), obstacles=c.obstacles,
+                                      footprint=p.footprint))
 
 
 def centre(ctx) -> None:

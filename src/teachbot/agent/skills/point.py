@@ -19,7 +19,7 @@ import numpy as np
 from teachbot.agent.skills.grip import (
     GripContext,
     GripParams,
-    approach,
+    approach_straight,
     centre,
     find,
     in_range,
@@ -64,7 +64,6 @@ class PointOutcome:
     pointing_from_above: bool = False
     search_turns: int = 0
     obstacles: list[list[float]] = field(default_factory=list)
-    drives: list[dict] = field(default_factory=list)  # the planned drives: goal, heading, gap
     seen_kind: str | None = None
     kind_features: dict[str, float] = field(default_factory=dict)
     alternatives: list[str] = field(default_factory=list)
@@ -201,7 +200,8 @@ def _rest(ctx: PointContext) -> None:
 
 POINT_PHASES = (
     ("find", find, None),
-    ("approach", approach, lambda ctx: _needs_inspection(ctx) and not in_range(ctx)),
+    ("approach", approach_straight,
+     lambda ctx: _needs_inspection(ctx) and not in_range(ctx)),
     ("inspect", _inspect, _needs_inspection),
     ("point", _aim, None),
     ("rest", _rest, lambda ctx: ctx.point.rest_after and bool(ctx.robot.rest_pose)),

@@ -15,7 +15,14 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from teachbot.agent.skills.grip import GripContext, GripParams, approach, find, in_range, verify
+from teachbot.agent.skills.grip import (
+    GripContext,
+    GripParams,
+    approach_straight,
+    find,
+    in_range,
+    verify,
+)
 from teachbot.agent.skills.motion import arm_over, line_to, rest_arm, to_base
 from teachbot.agent.skills.policy import default_centring_policy
 from teachbot.agent.skills.run import SkillFailure, SkillRun, run_phases
@@ -72,7 +79,6 @@ class TrackOutcome:
     candidates: list[dict] = field(default_factory=list)
     search_turns: int = 0
     obstacles: list[list[float]] = field(default_factory=list)
-    drives: list[dict] = field(default_factory=list)  # the planned drives: goal, heading, gap
     sim_seconds: float = 0.0
     wall_seconds: float = 0.0
     phases: list[tuple[str, float]] = field(default_factory=list)
@@ -185,7 +191,7 @@ def _summary(ctx: TrackContext) -> None:
 
 TRACK_PHASES = (
     ("find", find, None),
-    ("approach", approach, lambda ctx: not in_range(ctx)),
+    ("approach", approach_straight, lambda ctx: not in_range(ctx)),
     ("acquire", _acquire, None),
     ("verify", verify, lambda ctx: bool(ctx.params.verify_kind and ctx.target.kind)),
     ("track", _follow, None),
