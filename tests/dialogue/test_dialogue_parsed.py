@@ -192,3 +192,19 @@ def test_a_kind_named_in_a_fact_is_a_known_word_afterwards(tmp_path):
     assert turns[4].unknown_words == [] and "الزورب" in turns[4].reply
     dm2, _ = make(url)  # after a restart the word is still known
     assert "kind of toy" in dm2.respond("what is a gizmo?").reply
+
+
+def test_a_turn_lists_every_action_it_asked_for_in_order():
+    """A command in two parts moves the robot twice; the turn's JSON lists both
+    actions (``actions``) and keeps the last as ``action``."""
+    dm, scene = make()
+    before = len(scene.actions)
+    turn = dm.respond("find the blue square and bring it")
+    asked = scene.actions[before:]
+    assert len(asked) == 2 and asked[-1] == ("fetch", "o2"), asked
+    data = turn.to_dict()
+    assert [a["name"] for a in data["actions"]] == [name for name, _ in asked]
+    assert all(a["ok"] for a in data["actions"])
+    assert data["action"] == data["actions"][-1]
+    single = dm.respond("bring the red ball")
+    assert [a["name"] for a in single.to_dict()["actions"]] == ["fetch"]
