@@ -37,3 +37,15 @@ def test_grammar_report_json_leaves_out_unavailable_voices():
                                  unavailable={"zz": "no such voice"})
     assert report.to_dict() == {"set": "dev", "commands": 2,
                                 "voices": [{"voice": None, "rate": None}]}
+
+
+def test_each_grammar_set_has_its_own_seed_and_commands():
+    from teachbot.evaluation.speech import GRAMMAR_SEEDS, GRAMMAR_SETS, SETS, grammar_commands
+
+    assert set(GRAMMAR_SETS) <= set(SETS) and set(GRAMMAR_SETS.values()) == set(GRAMMAR_SEEDS)
+    assert len(set(GRAMMAR_SEEDS.values())) == len(GRAMMAR_SEEDS)
+    sets = {split: grammar_commands(30, split) for split in GRAMMAR_SEEDS}
+    assert all(len(commands) == 30 for commands in sets.values())
+    assert sets["heldout2"] != sets["dev"] and sets["heldout2"] != sets["heldout"]
+    assert grammar_commands(30, "heldout2") == sets["heldout2"]  # seeded: the same again
+    assert SpeechParams(set="grammar-heldout2").set == "grammar-heldout2"

@@ -134,8 +134,12 @@ OUT_OF_GRAMMAR_50 = (
 
 #: Voices and speeds of the large round trip (issue 15: >= 4 voices and speeds).
 ROUND_TRIP_VOICES = (("en-us", None), ("en-us", 140), ("en-us+klatt3", None), ("mb-us1", None))
-#: Seeds of the sampled command sets: tune on "dev", report "heldout" untouched.
-GRAMMAR_SEEDS = {"dev": 1, "heldout": 2}
+#: Seeds of the sampled command sets: tune on "dev", report a held-out set untouched.
+#: "heldout" (seed 2) was scored twice by 2026-12-24 and is no longer untouched;
+#: "heldout2" (seed 3) was added then and is scored once, after tuning on dev.
+GRAMMAR_SEEDS = {"dev": 1, "heldout": 2, "heldout2": 3}
+#: ``--set`` name of each grammar split.
+GRAMMAR_SETS = {"grammar": "dev", "grammar-heldout": "heldout", "grammar-heldout2": "heldout2"}
 
 
 def conversation_recogniser():
@@ -313,7 +317,7 @@ def evaluate_human(root: Path | None = None) -> dict:
     }
 
 
-SETS = ("dev", "heldout", "grammar", "grammar-heldout", "human")
+SETS = ("dev", "heldout", *GRAMMAR_SETS, "human")
 
 
 @dataclass(frozen=True)
@@ -324,8 +328,9 @@ class SpeechParams:
     ----------
     set : str
         One of :data:`SETS`: ``dev`` (20 commands), ``heldout`` (10 written after),
-        ``grammar`` / ``grammar-heldout`` (``n`` commands sampled from the chat's
-        grammar, two seeds, in every voice of :data:`ROUND_TRIP_VOICES`) or
+        ``grammar`` / ``grammar-heldout`` / ``grammar-heldout2`` (``n`` commands
+        sampled from the chat's grammar, seeds 1 / 2 / 3 of :data:`GRAMMAR_SEEDS`,
+        in every voice of :data:`ROUND_TRIP_VOICES`) or
         ``human`` (pocketsphinx's recordings of people).
     voice : str or None
         espeak-ng voice; None: en-us (with a grammar set: all four voices).
@@ -428,7 +433,7 @@ def _evaluate_grammar(params: SpeechParams, progress: Progress | None) -> Speech
     from teachbot.speech.reject import CheckedRecogniser
     from teachbot.speech.tts import SpeechUnavailable
 
-    split = "heldout" if params.set == "grammar-heldout" else "dev"
+    split = GRAMMAR_SETS[params.set]
     recogniser = conversation_recogniser()
     checker = None if params.grammar_only else CheckedRecogniser(recogniser)
     commands = grammar_commands(params.n, split, recogniser)
