@@ -265,6 +265,7 @@ def reach(dm, state):
         "syntax_missing": [C("grip")],
         "offer_other": [C("bring", type="ball", colour="yellow")],
         "where_place": [C("where", type="cup")],
+        "did_you_mean": [C("unknown", text="brign the red ball", unknown=["brign"])],
     }
     for command in paths[state]:
         dm.handle(command)

@@ -41,6 +41,7 @@ FLOW_OF: dict[str, str] = {
     "syntax_missing": "act",
     "offer_other": "act",
     "where_place": "places",
+    "did_you_mean": "spelling",
 }
 
 WAITING_STATES: tuple[str, ...] = tuple(FLOW_OF)
@@ -63,6 +64,7 @@ _ASKED_FROM: dict[str, list[str]] = {
     "syntax_missing": ["syntax_missing"],
     "offer_other": ["syntax_missing"],
     "where_place": ["where_place"],
+    "did_you_mean": [],
 }
 
 #: The table: ask_<state> into each waiting state, ``finish`` back to idle.

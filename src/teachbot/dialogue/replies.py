@@ -125,6 +125,11 @@ TEMPLATES: dict[str, dict[str, str]] = {
         "en": "All right, I will not learn {it} now.",
         "ar": "حسنا، لن أتعلم{h} الآن.",
     },
+    # a misspelt command
+    "did_you_mean": {
+        "en": "Did you mean \"{text}\"?",
+        "ar": "هل تقصد «{text}»؟",
+    },
     # new words
     "ask_word_meaning": {
         "en": "I do not know the word '{word}'. What does it mean?",

@@ -18,6 +18,7 @@ word        a new word's meaning
 places      where is X, X is in PLACE, the place hierarchy
 questions   what colour / is an apple food / what fruit do you know / facts
 drive       base motion ("turn left", "move forward")
+spelling    "did you mean ...?" for a misspelt command
 =========== ===========================================================
 """
 
@@ -37,6 +38,7 @@ from teachbot.dialogue.flows import (
     positions,
     questions,
     social,
+    spelling,
     teach,
     word,
 )
@@ -69,6 +71,7 @@ FLOWS = {
     "learn": learn,
     "places": places,
     "questions": questions,
+    "spelling": spelling,
     "teach": teach,
     "word": word,
 }
@@ -119,10 +122,20 @@ def turn(ctx: Context, command: Command) -> str:
         # anything else leaves the question open.
         if intent in COMPLETE or command.then is not None or teach.names_seen_subject(ctx, command):
             ctx.finish()
-            return ctx.say("question_dropped") + " " + route(ctx, command)
+            return ctx.say("question_dropped") + " " + new_command(ctx, command)
         if teach.introduced_name(command) is None:
             return ctx.say("still_waiting")
         ctx.finish()
+    return new_command(ctx, command)
+
+
+def new_command(ctx: Context, command: Command) -> str:
+    """A command from ``idle``: first "did you mean ...?" when it looks misspelt
+    ("brign the red ball"), else the conversation it asks for (:func:`route`)."""
+    if teach.introduced_name(command) is None:
+        asked = spelling.start(ctx, command)
+        if asked is not None:
+            return asked
     return route(ctx, command)
 
 
