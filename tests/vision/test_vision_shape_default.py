@@ -43,13 +43,79 @@ def test_ink_measures_tell_a_silhouette_from_strokes():
     assert is_silhouette(filled_square())
     assert not is_silhouette(drawn_triangle())  # thin strokes, open
     ring = np.zeros((70, 70), np.uint8)
-    cv2.circle(ring, (35, 35), 25, 1, 3)
+    cv2.circle(ring, (35, 35), 25, 1, 2)
     measured = ink_measures(ring > 0)
-    assert measured.coverage < 0.5 and not measured.silhouette  # a closed outline
+    # A closed outline in a pen line (thin for its size): strokes, not a frame.
+    assert measured.coverage < 0.5 and measured.ring_width < 0.07 and not measured.silhouette
     pieces = filled_square(10)
     pieces[40:60, 40:45] = True  # a second stroke as large as the first
     pieces[5:25, 60:65] = True
     assert ink_measures(pieces).share < 0.8 and not is_silhouette(pieces)
+
+
+def frame(side: int = 34, width: int = 5, size: int = 96) -> np.ndarray:
+    """A square outline as a camera sees a small hollow object: wide for its size."""
+    mask = np.zeros((size, size), np.uint8)
+    x0 = (size - side) // 2
+    cv2.rectangle(mask, (x0, x0), (x0 + side, x0 + side), 1, width)
+    return mask > 0
+
+
+def noisy_ring(seed: int = 0) -> np.ndarray:
+    """A thin clean circle outline (2-3 px on 200 px) among segmentation noise specks."""
+    mask = np.zeros((200, 200), np.uint8)
+    cv2.circle(mask, (100, 100), 70, 1, 3)
+    rng = np.random.default_rng(seed)
+    ys, xs = rng.integers(0, 200, size=(2, 400))
+    far = np.hypot(ys - 100, xs - 100) > 75  # specks apart from the outline
+    mask[ys[far], xs[far]] = 1
+    return mask > 0
+
+
+def test_a_clean_closed_frame_is_read_as_the_silhouette_it_encloses():
+    measured = ink_measures(frame())
+    assert not measured.solid and measured.clean_frame and measured.silhouette
+    assert measured.interior > 0.4 and measured.ring_coverage > 0.99
+    assert measured.ring_width >= 0.1
+    default = load_models()["default"]
+    part, given = default.route(frame())
+    assert part is default.silhouette
+    assert given.sum() > 0.9 * (given.shape[0] - 4) * (given.shape[1] - 4)  # given filled
+    assert classify_mask(frame())[0] == "square"
+    assert classify_mask(frame(side=50, width=7))[0] == "square"
+
+
+def test_a_thin_outline_among_noise_specks_goes_to_the_silhouette_reader():
+    ring = noisy_ring()
+    measured = ink_measures(ring)
+    assert measured.specks >= 20 and measured.ring_width < 0.07 and measured.clean_frame
+    default = load_models()["default"]
+    assert default.route(ring)[0] is default.silhouette
+    assert classify_mask(ring)[0] == "circle"
+    ring_only = np.zeros((200, 200), np.uint8)
+    cv2.circle(ring_only, (100, 100), 70, 1, 3)
+    assert ink_measures(ring_only > 0).specks == 0
+    assert not ink_measures(ring_only > 0).silhouette  # a thin pen line: the drawing reader
+
+
+def test_open_thin_or_busy_outlines_stay_with_the_drawing_reader():
+    default = load_models()["default"]
+    gapped = frame()
+    gapped[30:40, 25:40] = False  # the outline is open: no interior
+    assert not ink_measures(gapped).silhouette
+    assert default.route(gapped)[0] is default.drawing
+    assert not ink_measures(outline_frame_thin := frame(side=60, width=2)).clean_frame
+    assert default.route(outline_frame_thin)[0] is default.drawing
+    face = frame(side=50, width=6).astype(np.uint8)
+    cv2.circle(face, (40, 42), 3, 1, -1)  # a face inside: a drawing of something else
+    cv2.circle(face, (56, 42), 3, 1, -1)
+    cv2.line(face, (34, 58), (62, 58), 1, 4)  # its mouth, a stroke of its own
+    measured = ink_measures(face > 0)
+    assert measured.inner > 0.05 and not measured.clean_frame
+    split = frame(side=50, width=6).astype(np.uint8)
+    cv2.line(split, (23, 35), (73, 35), 1, 5)  # a second hole: a cylinder's top
+    measured = ink_measures(split > 0)
+    assert measured.inner > 0.05 and not measured.silhouette
 
 
 def test_ink_measures_reject_bad_masks():
@@ -145,7 +211,11 @@ def test_grouped_cv_of_the_default_routes_and_counts_every_mask(tmp_path, capsys
     assert report["default"] == "default"
     assert sum(results["default"]["counts"].values()) == len(masks)
     assert sum(results["default"]["routed"].values()) == len(masks)
-    assert results["default"]["routed"]["drawn_contour"] >= len(drawn) - 1
+    # Routed as the default routes: thin strokes to the drawing reader; thick
+    # pen strokes closed round an empty interior are clean frames, read filled.
+    to_drawing = sum(not ink_measures(m).silhouette for m in masks)
+    assert results["default"]["routed"]["drawn_contour"] == to_drawing
+    assert to_drawing >= len(drawn) // 2
 
 
 def test_an_ensemble_of_members_is_their_logit_average_in_one_net():

@@ -47,6 +47,28 @@ SILHOUETTE_MIN_THICKNESS = 0.12
 #: in several strokes is not the silhouette of its biggest piece: six
 #: hand-drawn `other` shapes have a short thick stroke as their largest part).
 SILHOUETTE_MIN_SHARE = 0.8
+#: A clean closed outline filled is a silhouette too (a camera mask of a
+#: hollow object, or a silhouette drawn as its outline): the largest object
+#: encloses an interior of at least this share of its filled outline ...
+FRAME_MIN_INTERIOR = 0.2
+#: ... its ink covers the ring between outline and interior (no gaps) ...
+FRAME_MIN_RING_COVERAGE = 0.9
+#: ... the interior is empty and single: no stroke inside it (a face's eyes)
+#: and no second hole (a cylinder's top) of more than this share of the ring's
+#: ink or of the interior, respectively (camera outlines with noise: <= 0.022)
+#: ...
+FRAME_MAX_INNER = 0.05
+#: ... and the ring is either a frame, its mean width at least this share of
+#: the object's longer side (pen lines are thin: closed hand-drawn outlines
+#: holding >= 0.8 of the ink reach 0.053; 2-4 px outlines of 13-21 px objects
+#: 0.07-0.14, and the drawing reader had called some of them ``unknown``) ...
+FRAME_MIN_WIDTH = 0.07
+#: ... or the mask has segmentation noise, at least this many specks (outer
+#: outlines of at most 2 px + 0.2 % of the object's area) beside the object:
+#: scanned pen strokes have none (hand-drawn-shapes: 0 in 590), while noise
+#: scattered round a thin outline misleads the drawing reader's size and
+#: stray-ink measures.
+NOISY_MIN_SPECKS = 20
 
 
 @dataclass(frozen=True)
@@ -118,26 +140,92 @@ class InkMeasures:
     ``filled``: that object filled, cropped to its box plus 2 px (uint8 0/1);
     ``coverage``: share of ``filled`` that is ink; ``thickness``: largest
     inscribed radius of ``filled`` over the longer side of the box; ``share``:
-    the object's ink over all ink of the mask.
+    the object's ink over all ink of the mask; ``interior``: its largest hole
+    over ``filled`` (0 without a hole); ``ring_coverage``: share of ``filled``
+    outside that hole that is ink; ``ring_width``: mean width of that ring over
+    the longer side of the box; ``specks``: outer outlines of at most 2 px +
+    0.2 % of the object's area beside it (pixel noise); ``inner``: the larger
+    of the largest ink component inside the interior (over the ring's ink) and
+    the second hole (over the interior), 0 when there is none.
     """
 
     filled: np.ndarray
     coverage: float
     thickness: float
     share: float
+    interior: float = 0.0
+    ring_coverage: float = 0.0
+    ring_width: float = 0.0
+    specks: int = 0
+    inner: float = 0.0
 
     @property
-    def silhouette(self) -> bool:
-        """A filled silhouette rather than pen strokes (all three thresholds met)."""
+    def solid(self) -> bool:
+        """A filled silhouette, ink all over (coverage, thickness and share thresholds met)."""
         return (
             self.coverage >= SILHOUETTE_MIN_COVERAGE
             and self.thickness >= SILHOUETTE_MIN_THICKNESS
             and self.share >= SILHOUETTE_MIN_SHARE
         )
 
+    @property
+    def clean_frame(self) -> bool:
+        """A clean closed outline whose filling is a silhouette (see ``FRAME_*``).
+
+        One object holding the ink, enclosing one empty interior, its ring
+        fully inked, and either wide for its size (a frame, not a pen line) or
+        in a mask with segmentation noise (a camera mask, not a scan of strokes).
+        """
+        return (
+            self.share >= SILHOUETTE_MIN_SHARE
+            and self.interior >= FRAME_MIN_INTERIOR
+            and self.ring_coverage >= FRAME_MIN_RING_COVERAGE
+            and self.inner <= FRAME_MAX_INNER
+            and (self.ring_width >= FRAME_MIN_WIDTH or self.specks >= NOISY_MIN_SPECKS)
+        )
+
+    @property
+    def silhouette(self) -> bool:
+        """Read as a silhouette (filled), not as strokes: :attr:`solid` or :attr:`clean_frame`."""
+        return self.solid or self.clean_frame
+
+
+def _ring(filled: np.ndarray, crop: np.ndarray) -> tuple[float, float, float, float]:
+    """Interior share, ring coverage, mean ring width (px) and inner ink of one object's ``crop``.
+
+    See :class:`InkMeasures` (``interior``, ``ring_coverage``, ``ring_width``, ``inner``).
+    """
+    contours, hierarchy = cv2.findContours(crop, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_NONE)
+    if hierarchy is None:
+        return 0.0, 0.0, 0.0, 0.0
+    links = hierarchy[0]
+    tops = [i for i in range(len(contours)) if links[i][3] < 0]
+    outer = max(tops, key=lambda i: (cv2.contourArea(contours[i]), len(contours[i])))
+    holes = [i for i in range(len(contours)) if links[i][3] == outer]
+    if not holes:
+        return 0.0, 0.0, 0.0, 0.0
+    hole_areas = sorted((cv2.contourArea(contours[i]), i) for i in holes)
+    hole = hole_areas[-1][1]
+    inside = np.zeros_like(filled)
+    cv2.drawContours(inside, contours, hole, 1, thickness=cv2.FILLED)
+    ring = filled & (1 - inside)
+    ring_area = int(ring.sum())
+    if ring_area == 0:
+        return 0.0, 0.0, 0.0, 0.0
+    interior = cv2.contourArea(contours[hole]) / max(cv2.contourArea(contours[outer]), 1.0)
+    perimeters = cv2.arcLength(contours[outer], True) + cv2.arcLength(contours[hole], True)
+    mean_perimeter = perimeters / 2
+    # Ink inside the interior: every component of the crop but the ring's own.
+    _, _, stats, _ = cv2.connectedComponentsWithStats(crop, connectivity=8)
+    pieces = sorted(stats[1:, cv2.CC_STAT_AREA])
+    inner_ink = pieces[-2] / max(pieces[-1], 1) if len(pieces) > 1 else 0.0
+    second = hole_areas[-2][0] / max(hole_areas[-1][0], 1.0) if len(hole_areas) > 1 else 0.0
+    return (float(min(interior, 1.0)), int((crop & ring).sum()) / ring_area,
+            ring_area / max(mean_perimeter, 1.0), float(max(inner_ink, second)))
+
 
 def ink_measures(mask: np.ndarray, *, pad: int = 2) -> InkMeasures:
-    """Coverage and thickness of the largest object of ``mask`` (one contour pass).
+    """Coverage, thickness and ring of the largest object of ``mask``.
 
     Raises ``ValueError`` for an empty or non-2-D mask.
     """
@@ -165,17 +253,27 @@ def ink_measures(mask: np.ndarray, *, pad: int = 2) -> InkMeasures:
     # must not make it thin (holes are what coverage measures).
     radius = float(cv2.distanceTransform(filled, cv2.DIST_L2, 3).max())
     share = min(areas[k] / total, 1.0) if total > 1e-6 else 1.0
-    return InkMeasures(filled, inked / area, radius / max(w, h, 1), share)
+    coverage = inked / area
+    side = max(w, h, 1)
+    speck = 2.0 + 0.002 * areas[k]
+    specks = sum(1 for i, a in enumerate(areas) if i != k and a <= speck)
+    interior = ring_coverage = ring_width = inner = 0.0
+    if coverage < SILHOUETTE_MIN_COVERAGE:  # a solid one needs no ring
+        interior, ring_coverage, width, inner = _ring(filled, crop)
+        ring_width = width / side
+    return InkMeasures(filled, coverage, radius / side, share, interior, ring_coverage,
+                       ring_width, specks, inner)
 
 
 def is_silhouette(mask: np.ndarray) -> bool:
-    """Whether ``mask`` is a filled silhouette rather than pen strokes.
+    """Whether ``mask`` is read as a silhouette (filled) rather than as pen strokes.
 
-    True when the ink covers at least :data:`SILHOUETTE_MIN_COVERAGE` of its
-    largest object's filled outline, its largest inscribed radius is at
-    least :data:`SILHOUETTE_MIN_THICKNESS` of that object's size, and that
-    object holds :data:`SILHOUETTE_MIN_SHARE` of the ink. Raises
-    ``ValueError`` for an empty or non-2-D mask.
+    True for a solid silhouette (the ink covers at least
+    :data:`SILHOUETTE_MIN_COVERAGE` of its largest object's filled outline,
+    its largest inscribed radius is at least :data:`SILHOUETTE_MIN_THICKNESS`
+    of that object's size, and that object holds :data:`SILHOUETTE_MIN_SHARE`
+    of the ink) and for a clean closed outline (:attr:`InkMeasures.clean_frame`).
+    Raises ``ValueError`` for an empty or non-2-D mask.
     """
     return ink_measures(mask).silhouette
 
@@ -196,7 +294,8 @@ def read_drawing(mask: np.ndarray, config: ClosingConfig | None = None) -> Close
     radius = grow
     # A silhouette (ink covers most of its own outline's inside and is thick)
     # is closed already: radius 1, nothing to take back.
-    silhouette = ink_measures(canvas).silhouette
+    # (Only a solid one: an outline filled is closed by the radii below too.)
+    silhouette = ink_measures(canvas).solid
     radii = [1] if silhouette else sorted({1, 2, max(grow // 2, 1), grow})
     for r in radii:
         thick = cv2.dilate(canvas, _disc(r))

@@ -2,17 +2,26 @@
 
 A camera region is a filled silhouette; a person's drawing is pen strokes
 with open ends and wobble. One rule, measured on both kinds
-(:func:`teachbot.vision.drawing.ink_measures`: ink covering >= 90 % of its
-largest object's filled outline, that object thick, largest inscribed radius
->= 0.12 of its size, and holding >= 80 % of the outline area), sends each
-mask to
+(:attr:`teachbot.vision.drawing.InkMeasures.silhouette`), sends each mask to
 
 * the silhouette learner (:attr:`DefaultShapeConfig.silhouette`:
   ``neuro_contour``, 8 contour-geometry values -> MLP; as accurate as
   ``zernike_contour`` on every measured set and within the 0.3 ms per region
-  budget, which the seed's neuro-Zernike vector alone exceeds), or
+  budget, which the seed's neuro-Zernike vector alone exceeds), given its
+  largest object filled, when the mask is
+
+  - *solid*: ink covering >= 90 % of that object's filled outline, the object
+    thick (largest inscribed radius >= 0.12 of its size) and holding >= 80 %
+    of the outline area, or
+  - a *clean frame*, a clean closed outline whose filling is the silhouette:
+    the object holding >= 80 % of the ink and enclosing one empty interior of
+    >= 20 % of it, its ring fully inked, and either wide for its size (mean
+    width >= 0.07 of its longer side) or among >= 20 specks of segmentation
+    noise (pen lines are thinner and scans have no specks: none of the 590
+    hand-drawn drawings is a clean frame); otherwise to
 * the drawing learner (:attr:`DefaultShapeConfig.drawing`:
-  ``drawn_contour``: gaps closed, filled, wobble-tolerant features).
+  ``drawn_contour``: gaps closed, filled, wobble-tolerant features), given
+  the mask as it is.
 
 Each answers exactly as it does alone (its own square/rectangle aspect rule
 and ``unknown`` threshold). The composite has no weights of its own: the
@@ -81,9 +90,10 @@ class RoutedShapeClassifier:
     def route(self, mask: np.ndarray) -> tuple[ShapeClassifier, np.ndarray]:
         """The part that reads ``mask`` and the mask it is given.
 
-        A silhouette goes to the silhouette learner as its largest object,
-        filled and cropped (what that learner's own preparation makes of it,
-        so it is not done twice); a drawing goes to the drawing learner as is.
+        A silhouette (solid, or a clean frame) goes to the silhouette learner
+        as its largest object, filled and cropped (what that learner's own
+        preparation makes of it, so it is not done twice); a drawing goes to
+        the drawing learner as is.
         """
         ink = ink_measures(mask)
         if ink.silhouette:
