@@ -18,7 +18,8 @@ VALUES = st.one_of(st.integers(-10**6, 10**6), st.floats(allow_nan=True), st.boo
 CASES = [(ObjectsParams, f) for f in ("data", "objects", "subset", "pose_step", "train",
                                       "vote", "outputs", "unseen", "weights", "novelty")]
 CASES += [(ShapesParams, f) for f in ("data", "part", "train", "model", "synthetic",
-                                      "classifiers", "cv_by", "cv_drawings")]
+                                      "classifiers", "cv_by", "cv_drawings",
+                                      "synthetic_seed")]
 CASES += [(DetectionParams, f) for f in ("data", "max_side", "min_area", "limit", "mode",
                                          "part", "coil")]
 CASES += [(RecognitionParams, f) for f in ("first", "seeds")]
@@ -32,3 +33,21 @@ def test_params_build_or_raise_a_value_error_naming_the_field(case, value):
         cls(**{name: value})
     except ValueError as exc:
         assert name in str(exc), (cls.__name__, name, value, exc)
+
+
+def test_the_synthetic_seed_chooses_another_beyond_training_set():
+    import pytest
+
+    from teachbot.config import Settings
+    from teachbot.evaluation.shapes import evaluate_shapes
+
+    def confusion(seed):
+        params = ShapesParams(synthetic=20, synthetic_seed=seed, classifiers=("neuro_zernike",))
+        report = evaluate_shapes(params, Settings()).to_dict()
+        return report["sets"]["synthetic beyond training"]["neuro_zernike"]["confusion"]
+
+    first = confusion(1000)
+    assert confusion(1000) == first  # the same seed, the same set and answers
+    assert confusion(2000) != first  # another seed, other masks (seeded, so always so)
+    with pytest.raises(ValueError, match="synthetic_seed"):
+        ShapesParams(synthetic_seed=-1)

@@ -60,6 +60,9 @@ class ShapesParams:
         Model file of the shipped classifiers.
     synthetic : int
         Synthetic beyond-training masks per class; 0 skips that set.
+    synthetic_seed : int
+        Seed of that set (1000, the set the figures were first given on;
+        2000 and 4000 were held out for the default of 2026-12-24).
     classifiers : tuple of str or None
         Evaluate only these; None: all of ``CLASSIFIER_NAMES``.
     cv_by : str or None
@@ -76,6 +79,7 @@ class ShapesParams:
     train_synthetic: int = 300
     model: Path | str = DEFAULT_MODEL_PATH
     synthetic: int = 100
+    synthetic_seed: int = 1000
     classifiers: tuple[str, ...] | None = None
     cv_by: str | None = None
     cv_drawings: int = 200
@@ -86,7 +90,7 @@ class ShapesParams:
             value = getattr(self, name)
             if not isinstance(value, str | Path) and not (name == "data" and value is None):
                 raise ValueError(f"{name} must be a path, got {value!r}")
-        for name in ("train_synthetic", "synthetic", "cv_drawings"):
+        for name in ("train_synthetic", "synthetic", "cv_drawings", "synthetic_seed"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < 0:
                 raise ValueError(f"{name} must be a whole number >= 0, got {value!r}")
@@ -349,7 +353,8 @@ def evaluate_shapes(params: ShapesParams, settings: Settings, *,
         raise ValueError(f"model file lacks {missing}; use --train")
     sets = {f"{data.name} ({params.part})": (test_masks, test_labels)}
     if params.synthetic > 0:
-        sets["synthetic beyond training"] = beyond_training_set(params.synthetic, seed=1000)
+        sets["synthetic beyond training"] = beyond_training_set(params.synthetic,
+                                                                   seed=params.synthetic_seed)
     report: dict[str, dict] = {}
     for set_name, (masks, labels) in sets.items():
         report[set_name] = {name: score(models[name], masks, labels)

@@ -25,6 +25,7 @@ def params_from(args: argparse.Namespace) -> ShapesParams:
     return ShapesParams(
         data=Path(args.data) if args.data else None, part=args.part, train=args.train,
         train_synthetic=args.train_synthetic, model=args.model, synthetic=args.synthetic,
+        synthetic_seed=args.synthetic_seed,
         classifiers=tuple(args.classifiers) if args.classifiers else None,
         cv_by=args.cv_by, cv_drawings=args.cv_drawings, show_progress=not args.quiet,
     )
@@ -119,6 +120,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=ShapesParams.synthetic,
         metavar="N",
         help="synthetic beyond-training masks per class (default 100; 0 skips)",
+    )
+    parser.add_argument(
+        "--synthetic-seed",
+        type=int,
+        default=ShapesParams.synthetic_seed,
+        metavar="S",
+        help="seed of that synthetic set (default 1000; 2000 and 4000 were held out)",
     )
     parser.add_argument(
         "--classifiers",
