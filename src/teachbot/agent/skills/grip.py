@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from teachbot.agent.skills.drives import CARRY_BACK_OFFS, plan_drive
 from teachbot.agent.skills.motion import (
     BaseParams,
     Footprint,
@@ -59,9 +60,7 @@ from teachbot.agent.skills.views import (
     ROLLING_KINDS,
     ClearanceParams,
     Neighbour,
-    ViewPlan,
     execute,
-    plan_views,
 )
 from teachbot.control.kinematics import forward_kinematics, nudge, within_reach
 from teachbot.control.qlearning import Action, QLearner, SeedStateModel
@@ -252,50 +251,6 @@ def _relook(ctx) -> Sighting | None:
     if not pool:
         return None
     return min(pool, key=lambda s: float(np.linalg.norm(s.centre[:2] - ctx.target_world[:2])))
-
-
-class _Posed:
-    """A robot as the planner sees it from another pose (``base_pose`` and
-    ``geometry`` are all :func:`~teachbot.agent.skills.views.plan_views` reads)."""
-
-    def __init__(self, robot: Robot, pose: tuple[float, float, float]) -> None:
-        self.geometry = robot.geometry
-        self._pose = pose
-
-    def base_pose(self) -> tuple[float, float, float]:
-        return self._pose
-
-
-def plan_drive(robot: Robot, goal_xy: np.ndarray, stand_off: float, neighbours,
-               params: ClearanceParams, back_offs: tuple[float, ...] = (0.0,)
-               ) -> tuple[float, ViewPlan]:
-    """The drive that stands the base ``stand_off`` from ``goal_xy`` with the
-    most clearance from ``neighbours``: first straight back by one of
-    ``back_offs`` metres (in order of preference; a base standing among
-    objects, as after a grasp, may have no room to turn where it is), then the
-    view planner's way (:func:`~teachbot.agent.skills.views.plan_views`).
-    Returns ``(back-off, plan)`` with ``plan.clearance`` the least gap of both."""
-    x, y, yaw = robot.base_pose()
-    here = np.array([x, y])
-    u = np.array([math.cos(yaw), math.sin(yaw)])
-    best: tuple[float, float, ViewPlan] | None = None
-    for back in back_offs:
-        behind = here - back * u
-        reverse = min((segment_distance(n.xy, here, behind) - params.base_half_width - n.radius
-                       for n in neighbours), default=math.inf) if back > 0 else math.inf
-        plan = plan_views(_Posed(robot, (float(behind[0]), float(behind[1]), yaw)), goal_xy,
-                          stand_off, neighbours, params)
-        plan.clearance = min(plan.clearance, reverse)
-        if plan.clearance >= params.clearance:
-            return back, plan
-        if best is None or plan.clearance > best[1] + 1e-9:
-            best = (back, plan.clearance, plan)
-    assert best is not None
-    return best[0], best[2]
-
-
-#: Straight back-offs tried before a carry turns (metres, in order of preference).
-CARRY_BACK_OFFS = (0.0, 0.05, 0.10, 0.15, 0.20, 0.25)
 
 
 def planned_drive(ctx, goal_xy: np.ndarray, back_offs: tuple[float, ...] = (0.0,)) -> None:
