@@ -126,7 +126,7 @@ def test_two_tasks_in_a_row_in_one_world():
 
 def test_tasks_from_parsed_english_and_arabic_commands():
     from teachbot.agent.skills import task_from_command
-    from teachbot.language.parser import parse
+    from teachbot.language.parsing import parse
 
     assert task_from_command(parse("grip the red cube")) == GripTask("grip", "red", "cube")
     assert task_from_command(parse("put the green box on the table")) == GripTask(

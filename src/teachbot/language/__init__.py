@@ -14,7 +14,7 @@ from teachbot.language.arabic import dual, guess_gender, sound_plural
 from teachbot.language.detect import detect_language
 from teachbot.language.english import warm_up
 from teachbot.language.lexicon import Lexicon, Sense
-from teachbot.language.parser import parse
+from teachbot.language.parsing import parse
 
 __all__ = [
     "Lexicon",

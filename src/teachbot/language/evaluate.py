@@ -14,7 +14,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 from teachbot.language.lexicon import Lexicon
-from teachbot.language.parser import parse
+from teachbot.language.parsing import parse
 from teachbot.types import Command
 
 SLOTS = ("type", "colour", "shape", "size", "place", "target_place", "function")
