@@ -123,3 +123,16 @@ def test_a_name_the_ears_cannot_hear_is_typed_into_the_same_conversation():
     assert answered.reply == "so this is a kettle"
     unanswered = talk.respond_to(_spoken("kettle"), typed=lambda p: None)
     assert unanswered.turn is None and controller.told == ["kettle"]
+
+
+def test_the_decoder_settings_reach_every_grammar_the_channel_builds():
+    from teachbot.speech.asr import DecoderParams
+
+    lexicon = Lexicon()
+    ears = VoiceChannel(lambda: lexicon.forms("en"), lambda: "idle", reject=GRAMMAR_ONLY,
+                        decoder=DecoderParams(language_weight=7.5))
+    assert ears.recogniser()._decoder.config["lw"] == 7.5
+    default = VoiceChannel(lambda: lexicon.forms("en"), lambda: "teach_colour",
+                           reject=GRAMMAR_ONLY)
+    assert default.decoder == DecoderParams()
+    assert default.recogniser()._decoder.config["lw"] == DecoderParams().language_weight

@@ -128,3 +128,18 @@ def test_each_utterance_decodes_as_if_it_were_the_first(recogniser):
     assert forward == backward
     fresh = GrammarRecogniser.from_words(WORDS).recognise(audios[-1])
     assert (fresh.text, fresh.score, fresh.confidence) == forward[len(audios) - 1]
+
+
+def test_decoder_params_reach_pocketsphinx_and_are_checked():
+    from teachbot.speech.asr import DecoderParams
+
+    options = DecoderParams(word_insertion=0.5, use_filler=False).options()
+    assert options == {"dither": True, "seed": 7, "lw": 10.0, "wip": 0.5, "fsgusefiller": False}
+    assert DecoderParams(language_weight=None).options() == {"dither": True, "seed": 7}
+    recogniser = GrammarRecogniser(["yes", "no"], params=DecoderParams(language_weight=8.0,
+                                                                      pbeam=1e-50))
+    assert recogniser._decoder.config["lw"] == 8.0
+    assert recogniser._decoder.config["pbeam"] == pytest.approx(1e-50)
+    assert GrammarRecogniser(["yes", "no"])._decoder.config["lw"] == 10.0  # the default
+    with pytest.raises(ValueError, match="language_weight must be > 0"):
+        DecoderParams(language_weight=-1.0)

@@ -54,3 +54,25 @@ def test_the_second_opinion_rejects_what_the_grammar_forced():
     assert inside.agreement > 0.8
     off = CheckedRecogniser(checker.grammar, params=RejectParams(enabled=False))
     assert not off.recognise(synthesise("send an email to my boss")).rejected
+
+
+def test_phone_agreement_hears_sound_not_spelling():
+    from teachbot.speech.openvocab import OpenRecogniser
+
+    pronounce = OpenRecogniser().pronunciation
+    assert pronounce("hello") == "HH AH L OW" and pronounce("zzqxv") is None
+    assert pronounce("the(2)") == "DH IY" and pronounce("two words") is None
+    # "tray" / "train" share more sounds than letters; the same words agree fully
+    assert agreement("where is the tray", "where is the train", pronounce) > agreement(
+        "where is the tray", "where is the train")
+    assert agreement("pick up the cup", "pickup the cup", pronounce) == 1.0
+    assert agreement("find the ball", "", pronounce) == 0.0
+    assert agreement("find the ball", "tell me a joke", pronounce) < 0.5
+    # a word the dictionary lacks is compared by its letters
+    assert agreement("find the zzqxv", "find the zzqxv", pronounce) == 1.0
+
+
+def test_units_must_be_known():
+    assert RejectParams().units == "phones" and RejectParams(units="letters").units == "letters"
+    with pytest.raises(ValueError, match="units must be one of phones, letters"):
+        RejectParams(units="syllables")

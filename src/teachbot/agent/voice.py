@@ -27,7 +27,7 @@ from collections import defaultdict
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 
-from teachbot.speech.asr import COMMAND_TEMPLATES, GrammarRecogniser, Recognition
+from teachbot.speech.asr import COMMAND_TEMPLATES, DecoderParams, GrammarRecogniser, Recognition
 from teachbot.speech.openvocab import OpenRecogniser
 from teachbot.speech.reject import CheckedRecogniser, CheckedRecognition, RejectParams
 from teachbot.speech.tts import Audio
@@ -174,6 +174,8 @@ class VoiceChannel:
     reject : RejectParams, optional
         The open decoder's second opinion (default on; ``RejectParams(enabled=False)``
         keeps only the grammar's own rejection).
+    decoder : DecoderParams, optional
+        The grammar decoder's PocketSphinx settings (default ``DecoderParams()``).
     """
 
     def __init__(
@@ -184,11 +186,13 @@ class VoiceChannel:
         min_confidence: float = 0.0,
         recogniser_factory: Callable[..., GrammarRecogniser] | None = None,
         reject: RejectParams | None = None,
+        decoder: DecoderParams | None = None,
     ) -> None:
         self._forms = forms
         self._state = state
         self.min_confidence = float(min_confidence)
         self.reject = reject or RejectParams()
+        self.decoder = decoder or DecoderParams()
         self._open: OpenRecogniser | None = None  # one for every grammar: its model never changes
         self._factory = recogniser_factory or self._build
         self._key: tuple | None = None
@@ -203,7 +207,8 @@ class VoiceChannel:
         with warnings.catch_warnings():  # forms missing from the CMU dictionary are dropped
             warnings.simplefilter("ignore", UserWarning)
             return GrammarRecogniser.from_words(words, templates=templates, weights=weights,
-                                                min_confidence=self.min_confidence)
+                                                min_confidence=self.min_confidence,
+                                                params=self.decoder)
 
     def recogniser(self) -> GrammarRecogniser:
         """The recogniser for the words and state now (rebuilt only when they changed)."""

@@ -164,8 +164,8 @@ def grammar_commands(n: int = 200, split: str = "dev", recogniser=None) -> list[
     return sample_commands(words, CONVERSATION_TEMPLATES, n, GRAMMAR_SEEDS[split])
 
 
-#: check_score thresholds swept for the open decoder's second opinion (chosen on dev: 0.2).
-CHECK_SWEEP = (-1.0, 0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6)
+#: check_score thresholds swept for the open decoder's second opinion (chosen on dev: 0.25).
+CHECK_SWEEP = (-1.0, 0.0, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5, 0.6)
 
 
 def check_sweep(rows: list[dict], thresholds=CHECK_SWEEP) -> list[dict]:

@@ -34,6 +34,59 @@ _WORD = re.compile(r"^[a-z][a-z']*$")
 # seed keeps decoding repeatable.
 DEFAULT_DECODER_OPTIONS: Mapping[str, object] = {"dither": True, "seed": 7}
 
+
+@dataclass(frozen=True)
+class DecoderParams:
+    """Every PocketSphinx setting of the grammar decoder, in one place.
+
+    ``None`` leaves PocketSphinx's own default. Chosen on the dev set (seed 1) of
+    ``teachbot evaluate speech --set grammar``; docs/evaluation/speech.md has the sweep.
+
+    Attributes
+    ----------
+    dither, seed : bool, int
+        PocketSphinx's 1/2-bit dither with a fixed seed (digital silence breaks
+        its noise estimate otherwise).
+    language_weight : float or None
+        ``-lw``, the weight of the grammar's transition probabilities against
+        the acoustic score (PocketSphinx's 6.5). On dev, meaning accuracy of
+        en-us / en-us 140 wpm / klatt3 / mb-us1: 6.5 0.770 / 0.785 / 0.885 / 0.940,
+        **10** 0.830 / 0.835 / 0.905 / 0.950, 13 0.870 / 0.870 / 0.915 / 0.955,
+        16 0.895 / 0.890 / 0.905 / 0.950, 20 collapses (0.700-0.780). 13 and above
+        lose the one-word "stop" (espeak-ng en-us: no path reaches the end), so
+        the default stays at 10, the highest that keeps it.
+    word_insertion : float or None
+        ``-wip``, the word insertion penalty (PocketSphinx's 0.65).
+    beam, wbeam, pbeam : float or None
+        ``-beam`` / ``-wbeam`` / ``-pbeam`` (PocketSphinx's 1e-48 / 7e-29 / 1e-48).
+    use_filler : bool or None
+        ``-fsgusefiller``: silence and noise fillers between grammar words.
+    """
+
+    dither: bool = True
+    seed: int = 7
+    language_weight: float | None = 10.0
+    word_insertion: float | None = None
+    beam: float | None = None
+    wbeam: float | None = None
+    pbeam: float | None = None
+    use_filler: bool | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("language_weight", "word_insertion", "beam", "wbeam", "pbeam"):
+            value = getattr(self, name)
+            if value is not None and not (isinstance(value, (int, float)) and value > 0):
+                raise ValueError(f"{name} must be > 0 or None, got {value!r}")
+
+    def options(self) -> dict[str, object]:
+        """The PocketSphinx ``Decoder`` keyword options these settings ask for."""
+        named = {"lw": self.language_weight, "wip": self.word_insertion, "beam": self.beam,
+                 "wbeam": self.wbeam, "pbeam": self.pbeam, "fsgusefiller": self.use_filler}
+        options: dict[str, object] = {"dither": self.dither, "seed": self.seed}
+        options.update({k: (float(v) if not isinstance(v, bool) else v)
+                        for k, v in named.items() if v is not None})
+        return options
+
 # Command templates: <slot> names a word list, [..] is optional, | alternatives.
 COMMAND_TEMPLATES = (
     "<verb> [the | a] [<size>] [<colour>] <thing> [(on | in | from) the <place>]",
@@ -192,12 +245,12 @@ class GrammarRecogniser:
         PocketSphinx returns when no final state was reached is rejected.
         Built automatically for phrase lists and :meth:`from_words`.
     decoder_options : mapping, optional
-        Extra PocketSphinx options; default :data:`DEFAULT_DECODER_OPTIONS`
-        (dither on, fixed seed). Pass ``{}`` for PocketSphinx's own defaults.
+        PocketSphinx options; default ``DecoderParams().options()`` (dither on,
+        fixed seed, ``-lw`` 10). Pass ``{}`` for PocketSphinx's own defaults.
     language_weight : float, optional
-        PocketSphinx ``-lw`` (its default 6.5). Measured on espeak-ng en-us:
-        10 raised word accuracy 0.57 -> 0.63 (dev) and 0.54 -> 0.62 (held out),
-        20 collapses it to 0.30; see docs/EVALUATION.md ## Speech.
+        PocketSphinx ``-lw`` over ``decoder_options`` (see :class:`DecoderParams`).
+    params : DecoderParams, optional
+        The settings as a dataclass; ``decoder_options`` is taken when both are given.
     """
 
     def __init__(
@@ -209,11 +262,14 @@ class GrammarRecogniser:
         accepts: re.Pattern | None = None,
         language_weight: float | None = None,
         decoder_options: Mapping[str, object] | None = None,
+        params: DecoderParams | None = None,
     ) -> None:
         hmm, dictionary = model_paths(language)
         from pocketsphinx import Decoder
 
-        options = dict(DEFAULT_DECODER_OPTIONS if decoder_options is None else decoder_options)
+        if decoder_options is None:
+            decoder_options = (params or DecoderParams()).options()
+        options = dict(decoder_options)
         if language_weight is not None:
             options["lw"] = float(language_weight)
         self._decoder = Decoder(
@@ -251,6 +307,7 @@ class GrammarRecogniser:
         language_weight: float | None = None,
         decoder_options: Mapping[str, object] | None = None,
         weights: Mapping[str, float] | None = None,
+        params: DecoderParams | None = None,
     ) -> GrammarRecogniser:
         """A recogniser for command templates over word lists (verbs, colours, things...).
 
@@ -268,6 +325,7 @@ class GrammarRecogniser:
             accepts=grammar_regex(kept, templates),
             language_weight=language_weight,
             decoder_options=decoder_options,
+            params=params,
         )
 
     def in_dictionary(self, word: str) -> bool:

@@ -81,6 +81,16 @@ class OpenRecogniser:
         self._decoder = Decoder(hmm=str(hmm), dict=str(dictionary),
                                 lm=str(language_model_path()), loglevel="FATAL", **options)
 
+    def pronunciation(self, word: str) -> str | None:
+        """A word's phones in the CMU dictionary ("HH AH L OW"), None when unknown.
+
+        ``word(2)`` is its second pronunciation, as the decoder marks it in a hypothesis.
+        """
+        if not word or any(c.isspace() for c in word):
+            return None
+        phones = self._decoder.lookup_word(word.lower())
+        return str(phones) if phones else None
+
     def recognise(self, audio: Audio) -> OpenHypothesis:
         """Decode one utterance (any rate; resampled to 16 kHz)."""
         if not isinstance(audio, Audio):

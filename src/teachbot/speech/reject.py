@@ -15,11 +15,20 @@ box"); both lengths count, so a long sentence is not taken for the short
 command hidden in it (on the dev set this lost 0.27 of in-grammar commands at
 0.90 out-of-grammar rejected, against 0.35 for the grammar's share alone).
 The grammar's own lattice posterior adds a little (:func:`check_score`).
+
+By default the two hypotheses are compared as *phones* (each word's first
+pronunciation in the CMU dictionary, ``RejectParams.units``) rather than
+letters: "where is the tray" / "where is the train" or "cans" / "cannes"
+differ in spelling more than in sound. On the dev set (seed 1, -lw 10) this
+lost 0.25 of in-grammar commands at 0.905 out-of-grammar rejected, against
+0.32 for letters (docs/evaluation/speech.md, 2026-12-24); the whole dev sweep
+with the default decoder settings is in the same file (2026-12-25).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from teachbot.speech.asr import GrammarRecogniser, Recognition
@@ -37,22 +46,32 @@ class RejectParams:
         Ask the open decoder at all (it costs about 1 s per second of speech).
     min_score : float
         :func:`check_score` below which an accepted hypothesis is rejected.
-        0.2 (with ``confidence_weight`` 0.2) was chosen on the dev set's sweep
-        as the lowest in-grammar loss that rejects >= 90 % of out-of-grammar
-        sentences (docs/evaluation/speech.md).
+        0.25 (with ``confidence_weight`` 0.2, phones, ``-lw`` 10) was chosen on
+        the dev set's sweep as the lowest threshold that rejects >= 90 % of
+        out-of-grammar sentences (0.920; 0.2 rejects 0.890) over the four voices
+        (docs/evaluation/speech.md, 2026-12-25).
     confidence_weight : float
         Weight of log10 of the grammar's posterior in the score.
+    units : {"phones", "letters"}
+        What :func:`agreement` compares: the words' dictionary phones, or their letters.
     """
 
     enabled: bool = True
-    min_score: float = 0.2
+    min_score: float = 0.25
     confidence_weight: float = 0.2
+    units: str = "phones"
 
     def __post_init__(self) -> None:
         if not -1.0 <= self.min_score <= 1.0:
             raise ValueError(f"min_score must be in -1..1, got {self.min_score!r}")
         if not 0.0 <= self.confidence_weight <= 1.0:
             raise ValueError(f"confidence_weight must be in 0..1, got {self.confidence_weight!r}")
+        if self.units not in UNITS:
+            raise ValueError(f"units must be one of {', '.join(UNITS)}, got {self.units!r}")
+
+
+#: What :func:`agreement` may compare.
+UNITS = ("phones", "letters")
 
 
 def _lcs(a: str, b: str) -> int:
@@ -64,16 +83,37 @@ def _lcs(a: str, b: str) -> int:
     return row[-1]
 
 
-def agreement(grammar_text: str, open_text: str) -> float:
-    """Share (0..1) of letters the two hypotheses have in common, in order.
+def _symbols(text: str, pronounce: Callable[[str], str | None] | None,
+             table: dict[str, str]) -> str:
+    """One character per letter, or per phone when ``pronounce`` knows the word."""
+    out = []
+    for word in text.lower().split():
+        base = word.split("(")[0]
+        if base.startswith(("<", "[")):  # a filler, not a word
+            continue
+        phones = (pronounce(word) or pronounce(base)) if pronounce is not None else None
+        if phones:
+            out += [table.setdefault(p, chr(0x100 + len(table))) for p in phones.split()]
+        else:
+            out.append(base)
+    return "".join(out)
+
+
+def agreement(grammar_text: str, open_text: str,
+              pronounce: Callable[[str], str | None] | None = None) -> float:
+    """Share (0..1) of letters (or phones) the two hypotheses have in common, in order.
+
+    ``pronounce(word)`` gives a word's space-separated phones (None when unknown,
+    whose letters are compared then); without it the letters are compared.
 
     >>> round(agreement("where is the tray", "where is the train"), 3)
     0.897
     >>> agreement("", "anything")
     0.0
     """
-    said = "".join(w.split("(")[0] for w in grammar_text.lower().split())
-    heard = "".join(w.split("(")[0] for w in open_text.lower().split())
+    table: dict[str, str] = {}
+    said = _symbols(grammar_text, pronounce, table)
+    heard = _symbols(open_text, pronounce, table)
     if not said:
         return 0.0
     return 2 * _lcs(said, heard) / (len(said) + len(heard))
@@ -129,6 +169,7 @@ class CheckedRecogniser:
         if first.rejected or not first.text or not self.params.enabled:
             return CheckedRecognition(first, None, 0.0, 0.0, first.rejected or not first.text)
         second = self.open_recogniser.recognise(audio)
-        share = agreement(first.text, second.text)
+        pronounce = self.open_recogniser.pronunciation if self.params.units == "phones" else None
+        share = agreement(first.text, second.text, pronounce)
         score = check_score(share, first.confidence, self.params.confidence_weight)
         return CheckedRecognition(first, second, share, score, score < self.params.min_score)
