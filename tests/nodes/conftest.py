@@ -36,3 +36,4 @@ def node_settings() -> NodesSettings:
     # generous enough for a loaded machine's first answers
     return NodesSettings(robot=f"test{random.randint(0, 10**6)}", base_port=free_base_port(),
                          timeout_s=3.0, stale_s=1.0, frame_hz=10.0)
+

@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 import pytest
+from node_support import wait_for_fleet
 
 from teachbot.agent.controller import Controller
 from teachbot.knowledge.store import KnowledgeStore
@@ -49,6 +50,7 @@ def _fleet(settings, db_url: str) -> tuple[Fleet, RemoteController]:
     fleet = Fleet(settings, NodeOptions(db_url=db_url, scene="demo", mute=True))
     fleet.start_all()
     try:
+        wait_for_fleet(settings)
         return fleet, RemoteController(settings, wait_s=60)
     except Exception:
         fleet.stop()
@@ -169,6 +171,7 @@ def test_teachbot_up_shows_health_serves_and_stops_cleanly(tmp_path, node_settin
         env=settings_env(node_settings), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
         text=True)
     try:
+        wait_for_fleet(node_settings)
         with RemoteController(node_settings, wait_s=120) as client:
             assert "three objects" in client.respond("what do you see?").reply
         time.sleep(2.5)  # a health line with every node up

@@ -14,6 +14,7 @@ import cv2
 import httpx
 import numpy as np
 import pytest
+from node_support import wait_for_fleet
 
 from teachbot.knowledge.store import KnowledgeStore
 from teachbot.nodes.base import NodeOptions
@@ -54,6 +55,7 @@ def test_serve_nodes_answers_the_web_api_from_the_nodes(tmp_path, node_settings)
     fleet.start_all()
     server = None
     try:
+        wait_for_fleet(node_settings)
         server, thread, url = _serve(node_settings)
         with httpx.Client(base_url=url, timeout=60,
                           headers={"authorization": f"Bearer {TOKEN}"}) as web:
