@@ -83,7 +83,7 @@ typecheck: venv
 	$(BIN)/mypy $(TYPED_STRICT)
 
 test: system voices venv lint
-	$(BIN)/pytest -q
+	$(BIN)/pytest -q --durations=15
 
 bench: system venv speech-data
 	@for f in benchmarks/bench_*.py; do echo "== $$f"; $(BIN)/python $$f || exit 1; done
