@@ -107,7 +107,7 @@ def test_evaluate_shapes_grouped_cv_by_drawer(tmp_path, capsys):
     (folder / "labels.csv").write_text("\n".join(rows) + "\n")
     code = main([
         "evaluate", "shapes", "--data", str(folder), "--cv-by", "drawer", "--cv-drawings", "4",
-        "--classifiers", "drawn_contour", "--json", "--quiet",
+        "--train-synthetic", "4", "--classifiers", "drawn_contour", "--json", "--quiet",
     ])
     assert code == 0
     report = json.loads(capsys.readouterr().out)
