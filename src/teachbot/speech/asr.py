@@ -28,11 +28,6 @@ SAMPLE_RATE = 16000
 # default rejects only incomplete paths; raise it to trade recall for safety.
 DEFAULT_MIN_CONFIDENCE = 0.0
 _WORD = re.compile(r"^[a-z][a-z']*$")
-# PocketSphinx's noise estimate breaks on digital silence (synthetic speech, a
-# muted line): adding its own 1/2-bit dither raised espeak-ng en-us word accuracy
-# from 0.56 to 0.92 on the evaluation set (docs/EVALUATION.md ## Speech). A fixed
-# seed keeps decoding repeatable.
-DEFAULT_DECODER_OPTIONS: Mapping[str, object] = {"dither": True, "seed": 7}
 
 
 @dataclass(frozen=True)
@@ -86,6 +81,14 @@ class DecoderParams:
         options.update({k: (float(v) if not isinstance(v, bool) else v)
                         for k, v in named.items() if v is not None})
         return options
+
+
+# PocketSphinx's noise estimate breaks on digital silence (synthetic speech, a
+# muted line): adding its own 1/2-bit dither raised espeak-ng en-us word accuracy
+# from 0.56 to 0.92 on the evaluation set (docs/EVALUATION.md ## Speech). A fixed
+# seed keeps decoding repeatable. The open decoder and the bare baseline of
+# benchmarks/bench_voice.py take these alone (PocketSphinx's own language weight).
+DEFAULT_DECODER_OPTIONS: Mapping[str, object] = DecoderParams(language_weight=None).options()
 
 # Command templates: <slot> names a word list, [..] is optional, | alternatives.
 COMMAND_TEMPLATES = (
