@@ -89,8 +89,10 @@ _NOISE_RECOGNISER = GrammarRecogniser(["yes", "no"])
 
 
 def test_language_weight_reaches_the_decoder():
-    recogniser = GrammarRecogniser(["yes", "no"], language_weight=10.0)
-    assert recogniser._decoder.config["lw"] == 10.0
+    from teachbot.speech.asr import DecoderParams
+
+    recogniser = GrammarRecogniser(["yes", "no"], params=DecoderParams(language_weight=12.0))
+    assert recogniser._decoder.config["lw"] == 12.0
     assert recogniser.recognise(synthesise("no")).text == "no"
 
 

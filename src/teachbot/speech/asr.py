@@ -247,13 +247,9 @@ class GrammarRecogniser:
         Full-match pattern of complete grammar phrases; a partial path that
         PocketSphinx returns when no final state was reached is rejected.
         Built automatically for phrase lists and :meth:`from_words`.
-    decoder_options : mapping, optional
-        PocketSphinx options; default ``DecoderParams().options()`` (dither on,
-        fixed seed, ``-lw`` 10). Pass ``{}`` for PocketSphinx's own defaults.
-    language_weight : float, optional
-        PocketSphinx ``-lw`` over ``decoder_options`` (see :class:`DecoderParams`).
     params : DecoderParams, optional
-        The settings as a dataclass; ``decoder_options`` is taken when both are given.
+        Every PocketSphinx setting (default ``DecoderParams()``: dither on, fixed
+        seed, ``-lw`` 10).
     """
 
     def __init__(
@@ -263,20 +259,15 @@ class GrammarRecogniser:
         language: str = "en",
         min_confidence: float = DEFAULT_MIN_CONFIDENCE,
         accepts: re.Pattern | None = None,
-        language_weight: float | None = None,
-        decoder_options: Mapping[str, object] | None = None,
         params: DecoderParams | None = None,
     ) -> None:
         hmm, dictionary = model_paths(language)
         from pocketsphinx import Decoder
 
-        if decoder_options is None:
-            decoder_options = (params or DecoderParams()).options()
-        options = dict(decoder_options)
-        if language_weight is not None:
-            options["lw"] = float(language_weight)
+        self.params = params or DecoderParams()
         self._decoder = Decoder(
-            hmm=str(hmm), dict=str(dictionary), lm=None, loglevel="FATAL", **options
+            hmm=str(hmm), dict=str(dictionary), lm=None, loglevel="FATAL",
+            **self.params.options()
         )
         if isinstance(grammar, str):
             if not grammar.lstrip().startswith("#JSGF"):
@@ -307,8 +298,6 @@ class GrammarRecogniser:
         templates: Sequence[str] = COMMAND_TEMPLATES,
         language: str = "en",
         min_confidence: float = DEFAULT_MIN_CONFIDENCE,
-        language_weight: float | None = None,
-        decoder_options: Mapping[str, object] | None = None,
         weights: Mapping[str, float] | None = None,
         params: DecoderParams | None = None,
     ) -> GrammarRecogniser:
@@ -326,8 +315,6 @@ class GrammarRecogniser:
             language=language,
             min_confidence=min_confidence,
             accepts=grammar_regex(kept, templates),
-            language_weight=language_weight,
-            decoder_options=decoder_options,
             params=params,
         )
 
