@@ -34,9 +34,33 @@ def test_tiny_round_trip_is_in_range_and_json_round_trips():
 
 def test_grammar_report_json_leaves_out_unavailable_voices():
     report = SpeechGrammarReport(set="dev", commands=2, voices=[{"voice": None, "rate": None}],
-                                 unavailable={"zz": "no such voice"})
+                                 unavailable={"zz": "no such voice"},
+                                 settings={"language_weight": 10.0, "agreement_units": "phones"})
     assert report.to_dict() == {"set": "dev", "commands": 2,
+                                "settings": {"language_weight": 10.0, "agreement_units": "phones"},
                                 "voices": [{"voice": None, "rate": None}]}
+
+
+def test_cli_options_reach_the_decoder_and_the_second_opinion():
+    """--language-weight and --agreement-units make the sweeps of docs/evaluation/speech.md
+    reproducible by the command itself."""
+    import argparse
+
+    from teachbot.evaluation.speech import conversation_recogniser
+    from teachbot.interfaces.evaluate import speech as cli
+
+    parser = argparse.ArgumentParser()
+    cli.register(parser.add_subparsers())
+    args = parser.parse_args(["speech", "--set", "grammar", "--language-weight", "13",
+                              "--agreement-units", "letters"])
+    params = cli.params_from(args)
+    assert params.decoder.language_weight == 13.0 and params.reject.units == "letters"
+    assert conversation_recogniser(params.decoder)._decoder.config["lw"] == 13.0
+    assert conversation_recogniser()._decoder.config["lw"] == 10.0  # the chat's default
+    defaults = cli.params_from(parser.parse_args(["speech", "--set", "grammar"]))
+    assert defaults.decoder is None and defaults.reject is None
+    with pytest.raises(ValueError, match="language_weight must be > 0"):
+        cli.params_from(parser.parse_args(["speech", "--language-weight", "-2"]))
 
 
 def test_each_grammar_set_has_its_own_seed_and_commands():

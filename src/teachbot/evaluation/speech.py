@@ -11,10 +11,14 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from teachbot.config import Settings
 from teachbot.evaluation.progress import Progress, tracked
+
+if TYPE_CHECKING:  # the speech parts load numpy and scipy: only when a set is run
+    from teachbot.speech.asr import DecoderParams
+    from teachbot.speech.reject import RejectParams
 
 # evaluate_speech measures and returns a report; teachbot.interfaces.evaluate.speech
 # parses the options and prints (issue 11 §1).
@@ -142,13 +146,14 @@ GRAMMAR_SEEDS = {"dev": 1, "heldout": 2, "heldout2": 3}
 GRAMMAR_SETS = {"grammar": "dev", "grammar-heldout": "heldout", "grammar-heldout2": "heldout2"}
 
 
-def conversation_recogniser():
-    """The recogniser the chat's voice channel uses in its idle state."""
+def conversation_recogniser(decoder=None):
+    """The recogniser the chat's voice channel uses in its idle state
+    (``decoder``: its :class:`~teachbot.speech.asr.DecoderParams`, default the chat's)."""
     from teachbot.agent.voice import VoiceChannel
     from teachbot.language import Lexicon
 
     lexicon = Lexicon()
-    return VoiceChannel(lambda: lexicon.forms("en"), lambda: "idle").recogniser()
+    return VoiceChannel(lambda: lexicon.forms("en"), lambda: "idle", decoder=decoder).recogniser()
 
 
 def grammar_commands(n: int = 200, split: str = "dev", recogniser=None) -> list[str]:
@@ -340,6 +345,12 @@ class SpeechParams:
         Commands sampled with a grammar set (>= 1).
     grammar_only : bool
         With a grammar set: no second opinion of the open decoder (faster).
+    decoder : DecoderParams or None
+        With a grammar set: the grammar decoder's settings (None: the chat's,
+        ``DecoderParams()``), e.g. another ``language_weight`` for a sweep.
+    reject : RejectParams or None
+        With a grammar set: how the second opinion compares (None: the chat's,
+        ``RejectParams()``), e.g. ``units="letters"``; its thresholds are swept.
     """
 
     set: str = "dev"
@@ -347,6 +358,8 @@ class SpeechParams:
     rate: int | None = None
     n: int = 200
     grammar_only: bool = False
+    decoder: DecoderParams | None = None
+    reject: RejectParams | None = None
 
     def __post_init__(self) -> None:
         if self.set not in SETS:
@@ -376,10 +389,13 @@ class SpeechGrammarReport:
     commands: int
     voices: list[dict[str, Any]] = field(default_factory=list)
     unavailable: dict[str, str] = field(default_factory=dict)
+    settings: dict[str, Any] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
-        """The ``--json`` object: ``{"set", "commands", "voices": [...]}``."""
-        return {"set": self.set, "commands": self.commands, "voices": list(self.voices)}
+        """The ``--json`` object: ``{"set", "commands", "settings", "voices": [...]}``
+        (``settings``: the decoder's ``-lw`` and the second opinion's units)."""
+        return {"set": self.set, "commands": self.commands, "settings": dict(self.settings),
+                "voices": list(self.voices)}
 
 
 @dataclass(frozen=True)
@@ -434,8 +450,9 @@ def _evaluate_grammar(params: SpeechParams, progress: Progress | None) -> Speech
     from teachbot.speech.tts import SpeechUnavailable
 
     split = GRAMMAR_SETS[params.set]
-    recogniser = conversation_recogniser()
-    checker = None if params.grammar_only else CheckedRecogniser(recogniser)
+    recogniser = conversation_recogniser(params.decoder)
+    checker = None if params.grammar_only else CheckedRecogniser(recogniser,
+                                                                 params=params.reject)
     commands = grammar_commands(params.n, split, recogniser)
     voices = [(params.voice, params.rate)] if params.voice else list(ROUND_TRIP_VOICES)
     table, unavailable = [], {}
@@ -448,8 +465,10 @@ def _evaluate_grammar(params: SpeechParams, progress: Progress | None) -> Speech
             continue
         result.pop("rows")
         table.append({"voice": voice, "rate": rate, **result})
+    settings = {"language_weight": recogniser.params.language_weight,
+                "agreement_units": None if checker is None else checker.params.units}
     return SpeechGrammarReport(set=split, commands=len(commands), voices=table,
-                               unavailable=unavailable)
+                               unavailable=unavailable, settings=settings)
 
 
 def unavailable_errors() -> tuple[type[Exception], ...]:

@@ -47,6 +47,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="with --set grammar: no second opinion (faster)")
     parser.add_argument("--n", type=int, default=SpeechParams.n,
                         help="with --set grammar: commands")
+    parser.add_argument("--language-weight", type=float, default=None, metavar="LW",
+                        help="with --set grammar: the grammar decoder's -lw (default: the "
+                        "chat's, 10; PocketSphinx's own is 6.5)")
+    parser.add_argument("--agreement-units", choices=("phones", "letters"), default=None,
+                        help="with --set grammar: what the second opinion compares "
+                        "(default: the chat's, phones)")
     parser.add_argument("--rate", type=int, default=None, help="espeak-ng words per minute")
     parser.add_argument("--rows", action="store_true", help="also print every utterance")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
@@ -54,9 +60,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def params_from(args: argparse.Namespace) -> SpeechParams:
-    """The parameters the options ask for (ValueError on a bad ``--n``)."""
+    """The parameters the options ask for (ValueError on a bad ``--n`` or ``--language-weight``)."""
+    decoder = reject = None
+    if args.language_weight is not None:
+        from teachbot.speech.asr import DecoderParams
+
+        decoder = DecoderParams(language_weight=args.language_weight)
+    if args.agreement_units is not None:
+        from teachbot.speech.reject import RejectParams
+
+        reject = RejectParams(units=args.agreement_units)
     return SpeechParams(set=args.set, voice=args.voice, rate=args.rate, n=args.n,
-                        grammar_only=args.grammar_only)
+                        grammar_only=args.grammar_only, decoder=decoder, reject=reject)
 
 
 def run(args: argparse.Namespace, settings: Settings) -> int:
@@ -107,7 +122,9 @@ def print_round_trip(report: SpeechReport, *, rows: bool = False) -> None:
 
 def print_grammar(report: SpeechGrammarReport, *, second_opinion: bool) -> None:
     print(f"{report.commands} commands ({report.set} seed) and {len(OUT_OF_GRAMMAR_50)} "
-          "out-of-grammar sentences")
+          "out-of-grammar sentences; -lw "
+          f"{report.settings.get('language_weight')}, second opinion compares "
+          f"{report.settings.get('agreement_units') or '-'}")
     print("voice            rate  word acc  sentence  meaning  in-gram rej  out-gram rej")
     for row in report.voices:
         print(f"{row['voice']:16} {row['rate'] or 175:4}  {row['word_accuracy']:8.3f}  "
