@@ -39,11 +39,15 @@ def test_a_pending_question_adds_its_short_answers():
     assert "(yes | no | right | wrong)" in templates_for("classify_confirm")
     assert "<colour>" in templates_for("learn_colour")
     assert "<colour>" not in templates_for("idle")
+    for yes_no in ("did_you_mean", "offer_other"):
+        assert "(yes | no | right | wrong)" in templates_for(yes_no), yes_no
     state = ["learn_colour"]
     lexicon = Lexicon()
     ears = VoiceChannel(lambda: lexicon.forms("en"), lambda: state[0], reject=GRAMMAR_ONLY)
     assert ears.hear(_spoken("red")).text == "red"
     assert ears.hear(_spoken("it is blue")).text == "it is blue"
+    state[0] = "did_you_mean"
+    assert ears.hear(_spoken("yes")).text == "yes"
 
 
 def test_a_learned_word_enters_the_grammar_and_the_grammar_is_rebuilt_once():

@@ -77,6 +77,9 @@ ANSWER_TEMPLATES: Mapping[str, tuple[str, ...]] = {
     "shape": ("<shape>", "(it is | it's) a <shape>"),
     "place": ("[(in | on) the] <place>", "(it is | it's) (in | on) the <place>"),
     "missing": ("[the] [<colour>] <thing>", "[(in | on) the] <place>"),
+    # "did you mean ...?" and "I see a ... instead: shall I?" are answered yes or no
+    "mean": ("(yes | no | right | wrong)",),
+    "other": ("(yes | no | right | wrong)",),
 }
 
 #: States whose answer is a name the grammar may not contain yet.
