@@ -136,12 +136,17 @@ def test_decoder_params_reach_pocketsphinx_and_are_checked():
     from teachbot.speech.asr import DecoderParams
 
     options = DecoderParams(word_insertion=0.5, use_filler=False).options()
-    assert options == {"dither": True, "seed": 7, "lw": 10.0, "wip": 0.5, "fsgusefiller": False}
-    assert DecoderParams(language_weight=None).options() == {"dither": True, "seed": 7}
+    assert options == {"dither": True, "seed": 7, "lw": 10.0, "wip": 0.5, "fsgusefiller": False,
+                       "topn": 8}
+    assert DecoderParams(language_weight=None, top_gaussians=None).options() == {
+        "dither": True, "seed": 7}
     recogniser = GrammarRecogniser(["yes", "no"], params=DecoderParams(language_weight=8.0,
                                                                       pbeam=1e-50))
     assert recogniser._decoder.config["lw"] == 8.0
     assert recogniser._decoder.config["pbeam"] == pytest.approx(1e-50)
     assert GrammarRecogniser(["yes", "no"])._decoder.config["lw"] == 10.0  # the default
+    assert GrammarRecogniser(["yes", "no"])._decoder.config["topn"] == 8
+    with pytest.raises(ValueError, match="top_gaussians must be an int >= 1"):
+        DecoderParams(top_gaussians=0)
     with pytest.raises(ValueError, match="language_weight must be > 0"):
         DecoderParams(language_weight=-1.0)

@@ -56,6 +56,12 @@ class DecoderParams:
         ``-beam`` / ``-wbeam`` / ``-pbeam`` (PocketSphinx's 1e-48 / 7e-29 / 1e-48).
     use_filler : bool or None
         ``-fsgusefiller``: silence and noise fillers between grammar words.
+    top_gaussians : int or None
+        ``-topn``, the Gaussians scored per codebook and frame (PocketSphinx's 4).
+        **8** on dev, grammar alone: en-us / en-us 140 / klatt3 / mb-us1 0.830 /
+        0.835 / 0.905 / 0.950 at 4, 0.880 / 0.855 / 0.915 / 0.965 at 8, 0.880 /
+        0.860 / 0.905 / 0.965 at 16; with the second opinion at 0.25, 0.682 right
+        and 0.925 outside speech rejected (0.664 and 0.920 at 4).
     """
 
     dither: bool = True
@@ -66,12 +72,16 @@ class DecoderParams:
     wbeam: float | None = None
     pbeam: float | None = None
     use_filler: bool | None = None
+    top_gaussians: int | None = 8
 
     def __post_init__(self) -> None:
         for name in ("language_weight", "word_insertion", "beam", "wbeam", "pbeam"):
             value = getattr(self, name)
             if value is not None and not (isinstance(value, (int, float)) and value > 0):
                 raise ValueError(f"{name} must be > 0 or None, got {value!r}")
+        top = self.top_gaussians
+        if top is not None and (isinstance(top, bool) or not isinstance(top, int) or top < 1):
+            raise ValueError(f"top_gaussians must be an int >= 1 or None, got {top!r}")
 
     def options(self) -> dict[str, object]:
         """The PocketSphinx ``Decoder`` keyword options these settings ask for."""
@@ -80,6 +90,8 @@ class DecoderParams:
         options: dict[str, object] = {"dither": self.dither, "seed": self.seed}
         options.update({k: (float(v) if not isinstance(v, bool) else v)
                         for k, v in named.items() if v is not None})
+        if self.top_gaussians is not None:
+            options["topn"] = self.top_gaussians
         return options
 
 
@@ -88,7 +100,8 @@ class DecoderParams:
 # from 0.56 to 0.92 on the evaluation set (docs/EVALUATION.md ## Speech). A fixed
 # seed keeps decoding repeatable. The open decoder and the bare baseline of
 # benchmarks/bench_voice.py take these alone (PocketSphinx's own language weight).
-DEFAULT_DECODER_OPTIONS: Mapping[str, object] = DecoderParams(language_weight=None).options()
+DEFAULT_DECODER_OPTIONS: Mapping[str, object] = DecoderParams(language_weight=None,
+                                                             top_gaussians=None).options()
 
 # Command templates: <slot> names a word list, [..] is optional, | alternatives.
 COMMAND_TEMPLATES = (
