@@ -70,6 +70,6 @@ def test_each_grammar_set_has_its_own_seed_and_commands():
     assert len(set(GRAMMAR_SEEDS.values())) == len(GRAMMAR_SEEDS)
     sets = {split: grammar_commands(30, split) for split in GRAMMAR_SEEDS}
     assert all(len(commands) == 30 for commands in sets.values())
-    assert sets["heldout2"] != sets["dev"] and sets["heldout2"] != sets["heldout"]
+    assert len({tuple(commands) for commands in sets.values()}) == len(sets)  # all differ
     assert grammar_commands(30, "heldout2") == sets["heldout2"]  # seeded: the same again
-    assert SpeechParams(set="grammar-heldout2").set == "grammar-heldout2"
+    assert SpeechParams(set="grammar-heldout3").set == "grammar-heldout3"

@@ -140,10 +140,12 @@ OUT_OF_GRAMMAR_50 = (
 ROUND_TRIP_VOICES = (("en-us", None), ("en-us", 140), ("en-us+klatt3", None), ("mb-us1", None))
 #: Seeds of the sampled command sets: tune on "dev", report a held-out set untouched.
 #: "heldout" (seed 2) was scored twice by 2026-12-24 and is no longer untouched;
-#: "heldout2" (seed 3) was added then and is scored once, after tuning on dev.
-GRAMMAR_SEEDS = {"dev": 1, "heldout": 2, "heldout2": 3}
+#: "heldout2" (seed 3) was added then and scored once, after tuning on dev, on 2026-12-25;
+#: "heldout3" (seed 4) was added after that, for the settings tuned on dev later that day.
+GRAMMAR_SEEDS = {"dev": 1, "heldout": 2, "heldout2": 3, "heldout3": 4}
 #: ``--set`` name of each grammar split.
-GRAMMAR_SETS = {"grammar": "dev", "grammar-heldout": "heldout", "grammar-heldout2": "heldout2"}
+GRAMMAR_SETS = {"grammar": "dev", "grammar-heldout": "heldout", "grammar-heldout2": "heldout2",
+                "grammar-heldout3": "heldout3"}
 
 
 def conversation_recogniser(decoder=None):
@@ -333,8 +335,9 @@ class SpeechParams:
     ----------
     set : str
         One of :data:`SETS`: ``dev`` (20 commands), ``heldout`` (10 written after),
-        ``grammar`` / ``grammar-heldout`` / ``grammar-heldout2`` (``n`` commands
-        sampled from the chat's grammar, seeds 1 / 2 / 3 of :data:`GRAMMAR_SEEDS`,
+        ``grammar`` / ``grammar-heldout`` / ``grammar-heldout2`` / ``grammar-heldout3``
+        (``n`` commands sampled from the chat's grammar, seeds 1 / 2 / 3 / 4 of
+        :data:`GRAMMAR_SEEDS`,
         in every voice of :data:`ROUND_TRIP_VOICES`) or
         ``human`` (pocketsphinx's recordings of people).
     voice : str or None

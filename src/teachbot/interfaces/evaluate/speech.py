@@ -37,10 +37,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         choices=SETS,
         default=SpeechParams.set,
         help="dev: the 20 commands the voice was chosen on; heldout: 10 written after; "
-        "grammar / grammar-heldout / grammar-heldout2: --n commands sampled from the chat's "
-        "conversation grammar (seeds 1 / 2 / 3; tune on grammar only) and 50 sentences "
-        "outside it, in each of 4 voices and speeds, with the open decoder's second opinion "
-        "swept; human: recordings of people from pocketsphinx's "
+        "grammar / grammar-heldout / grammar-heldout2 / grammar-heldout3: --n commands sampled "
+        "from the chat's conversation grammar (seeds 1 / 2 / 3 / 4; tune on grammar only) "
+        "and 50 sentences outside it, in each of 4 voices and speeds, with the open "
+        "decoder's second opinion swept; human: recordings of people from pocketsphinx's "
         "test data (make speech-data)",
     )
     parser.add_argument("--grammar-only", action="store_true",
