@@ -76,3 +76,37 @@ def test_units_must_be_known():
     assert RejectParams().units == "phones" and RejectParams(units="letters").units == "letters"
     with pytest.raises(ValueError, match="units must be one of phones, letters"):
         RejectParams(units="syllables")
+
+
+def test_the_open_decoder_keeps_distinct_alternatives_best_first():
+    from teachbot.speech.openvocab import OpenRecogniser, OpenVocabParams
+
+    heard = OpenRecogniser().recognise(synthesise("pick up the red ball on the table"))
+    assert heard.alternatives[0] == heard.text
+    assert 1 < len(heard.alternatives) <= OpenVocabParams().alternatives
+    assert len(set(heard.alternatives)) == len(heard.alternatives)
+    one = OpenRecogniser(OpenVocabParams(alternatives=1)).recognise(
+        synthesise("pick up the red ball on the table"))
+    assert one.alternatives == (one.text,)
+    with pytest.raises(ValueError, match="alternatives must be an int >= 1"):
+        OpenVocabParams(alternatives=0)
+
+
+def test_a_second_look_is_taken_only_in_doubt_and_never_lowers_the_score():
+    from teachbot.evaluation.speech import conversation_recogniser
+
+    grammar = conversation_recogniser()
+    audio = synthesise("send an email to my boss")  # forced onto a command: in doubt
+    first = grammar.recognise(audio)
+    looks = {mode: CheckedRecogniser(grammar, params=RejectParams(second_look=mode)).check(
+        audio, first) for mode in ("never", "doubt", "always")}
+    assert looks["never"].looks == 1 and looks["always"].looks == 2
+    assert looks["doubt"].looks == 2 and looks["doubt"].rejected  # below the threshold
+    assert looks["doubt"].first_score == pytest.approx(looks["never"].score)
+    assert looks["always"].score >= looks["never"].score
+    assert looks["doubt"].score == pytest.approx(looks["always"].score)
+    sure = grammar.recognise(synthesise("what is that"))
+    assert CheckedRecogniser(grammar, params=RejectParams()).check(
+        synthesise("what is that"), sure).looks == 1  # agreed at once: no second look
+    with pytest.raises(ValueError, match="second_look must be one of doubt, always, never"):
+        RejectParams(second_look="sometimes")

@@ -28,8 +28,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 
 from teachbot.speech.asr import COMMAND_TEMPLATES, DecoderParams, GrammarRecogniser, Recognition
-from teachbot.speech.openvocab import OpenRecogniser
-from teachbot.speech.reject import CheckedRecogniser, CheckedRecognition, RejectParams
+from teachbot.speech.reject import CheckedRecognition, RejectParams, SecondOpinion
 from teachbot.speech.tts import Audio
 
 # Grammar slots (the names speech.asr's templates use) -> the lexicon kinds filling them.
@@ -196,7 +195,8 @@ class VoiceChannel:
         self.min_confidence = float(min_confidence)
         self.reject = reject or RejectParams()
         self.decoder = decoder or DecoderParams()
-        self._open: OpenRecogniser | None = None  # one for every grammar: its model never changes
+        # one for every grammar: the open decoders' model never changes (built on first use)
+        self._opinion = SecondOpinion(params=self.reject)
         self._factory = recogniser_factory or self._build
         self._key: tuple | None = None
         self._recogniser: GrammarRecogniser | None = None
@@ -233,9 +233,7 @@ class VoiceChannel:
         result = grammar.recognise(audio)
         check = None
         if not result.rejected and result.text and self.reject.enabled:
-            if self._open is None:
-                self._open = OpenRecogniser()
-            check = CheckedRecogniser(grammar, self._open, self.reject).check(audio, result)
+            check = self._opinion.check(audio, result)
             if check.rejected:
                 result = replace(result, rejected=True)
         if not result.rejected and result.text:

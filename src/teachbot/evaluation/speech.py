@@ -9,7 +9,7 @@ of what was said). Out-of-grammar sentences measure the rejection rate.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -230,6 +230,7 @@ def round_trip(
         if checker is not None and not result.rejected:
             check = checker.check(audio, result)
             row.update(check_score=round(check.score, 4), agreement=round(check.agreement, 4),
+                       first_score=round(check.first_score, 4),
                        open_heard=check.open.text if check.open else "",
                        open_s=round(check.open.seconds, 3) if check.open else 0.0)
         if in_grammar:
@@ -242,8 +243,12 @@ def round_trip(
     outs = [r for r in rows if not r["in_grammar"]]
     accepted = [r for r in ins if not r["rejected"]]
     open_s = sorted(r["open_s"] for r in rows if "open_s" in r)
+    checked = [r for r in rows if "first_score" in r]
     extra = {} if checker is None else {
         "check_sweep": check_sweep(rows),
+        # how often the chat (second_look="doubt") would decode twice at its threshold
+        "second_look_share": sum(r["first_score"] < checker.params.min_score for r in checked)
+        / max(len(rows), 1),
         "median_second_pass_s": open_s[len(open_s) // 2] if open_s else None,
         "median_speech_s": sorted(r["speech_s"] for r in rows)[len(rows) // 2],
     }
@@ -289,7 +294,8 @@ def evaluate_human(root: Path | None = None) -> dict:
     own = {"goforward": GrammarRecogniser(GOFORWARD_JSGF),
            "cards": GrammarRecogniser(cards_grammar(root))}
     general = {"fast": OpenRecogniser(), "full": OpenRecogniser(OpenVocabParams(fast=False))}
-    chat = CheckedRecogniser(conversation_recogniser(), general["fast"])
+    chat = CheckedRecogniser(conversation_recogniser(), general["fast"],
+                             careful_recogniser=general["full"])
     rows = []
     for rec in recordings:
         said = rec.transcript.replace("mister", "mr")  # the general model's spelling
@@ -449,13 +455,16 @@ def evaluate_speech(
 
 
 def _evaluate_grammar(params: SpeechParams, progress: Progress | None) -> SpeechGrammarReport:
-    from teachbot.speech.reject import CheckedRecogniser
+    from teachbot.speech.reject import CheckedRecogniser, RejectParams
     from teachbot.speech.tts import SpeechUnavailable
 
     split = GRAMMAR_SETS[params.set]
     recogniser = conversation_recogniser(params.decoder)
-    checker = None if params.grammar_only else CheckedRecogniser(recogniser,
-                                                                 params=params.reject)
+    # every accepted utterance gets both looks, so that the sweep is exact for any
+    # threshold: the chat's "doubt" takes the better of the two whenever the first
+    # is below its threshold, which accepts exactly what "always" does
+    reject = replace(params.reject or RejectParams(), second_look="always")
+    checker = None if params.grammar_only else CheckedRecogniser(recogniser, params=reject)
     commands = grammar_commands(params.n, split, recogniser)
     voices = [(params.voice, params.rate)] if params.voice else list(ROUND_TRIP_VOICES)
     table, unavailable = [], {}
@@ -469,7 +478,8 @@ def _evaluate_grammar(params: SpeechParams, progress: Progress | None) -> Speech
         result.pop("rows")
         table.append({"voice": voice, "rate": rate, **result})
     settings = {"language_weight": recogniser.params.language_weight,
-                "agreement_units": None if checker is None else checker.params.units}
+                "agreement_units": None if checker is None else checker.params.units,
+                "min_score": None if checker is None else checker.params.min_score}
     return SpeechGrammarReport(set=split, commands=len(commands), voices=table,
                                unavailable=unavailable, settings=settings)
 

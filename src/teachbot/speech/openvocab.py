@@ -13,6 +13,7 @@ instead of 2-3 (measured in docs/evaluation/speech.md).
 
 from __future__ import annotations
 
+import itertools
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -38,18 +39,34 @@ class OpenVocabParams:
         Use :data:`FAST_LM_OPTIONS` (narrow beams); False is PocketSphinx's defaults.
     options : mapping
         Further PocketSphinx options (override the above).
+    alternatives : int
+        How many distinct hypotheses of the decoder's n-best list to keep (the
+        best first; >= 1). The second opinion agrees with the grammar if any of
+        them does: the general model hears synthetic speech as near-homophones
+        ("the metal" / "the mental" / "the rental"), and its best is often not
+        the nearest (docs/evaluation/speech.md, 2026-12-25).
     """
 
     fast: bool = True
     options: Mapping[str, object] = field(default_factory=dict)
+    alternatives: int = 10
+
+    def __post_init__(self) -> None:
+        n = self.alternatives
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise ValueError(f"alternatives must be an int >= 1, got {n!r}")
 
 
 @dataclass(frozen=True)
 class OpenHypothesis:
-    """What the open-vocabulary decoder heard and how long it took."""
+    """What the open-vocabulary decoder heard and how long it took.
+
+    ``alternatives`` are the distinct hypotheses of its n-best list, ``text`` first.
+    """
 
     text: str
     seconds: float
+    alternatives: tuple[str, ...] = ()
 
     @property
     def words(self) -> list[str]:
@@ -104,4 +121,20 @@ class OpenRecogniser:
         self._decoder.process_raw(audio.samples.astype("<i2").tobytes(), full_utt=True)
         self._decoder.end_utt()
         hyp = self._decoder.hyp()
-        return OpenHypothesis(hyp.hypstr if hyp is not None else "", time.perf_counter() - start)
+        text = hyp.hypstr if hyp is not None else ""
+        return OpenHypothesis(text, time.perf_counter() - start, self._alternatives(text))
+
+    def _alternatives(self, best: str) -> tuple[str, ...]:
+        """Up to ``params.alternatives`` distinct n-best hypotheses, ``best`` first."""
+        seen = [best]
+        wanted = self.params.alternatives
+        if wanted > 1:
+            # the list repeats a text once per segmentation: look a little further
+            for entry in itertools.islice(self._decoder.nbest() or (), 3 * wanted):
+                if entry is None:
+                    break
+                if entry.hypstr not in seen:
+                    seen.append(entry.hypstr)
+                if len(seen) >= wanted:
+                    break
+        return tuple(seen)

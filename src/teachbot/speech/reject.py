@@ -23,6 +23,13 @@ differ in spelling more than in sound. On the dev set (seed 1, -lw 10) this
 lost 0.25 of in-grammar commands at 0.905 out-of-grammar rejected, against
 0.32 for letters (docs/evaluation/speech.md, 2026-12-24); the whole dev sweep
 with the default decoder settings is in the same file (2026-12-25).
+
+The open decoder hears synthetic speech as near-homophones, so the grammar's
+hypothesis is compared with each of the open decoder's n-best hypotheses and
+the best agreement counts; when that is still too low, a second, slower look
+with PocketSphinx's full beams is taken (``RejectParams.second_look``). On dev
+this kept 0.811 of commands right at 0.910 outside speech rejected (threshold
+0.30), against 0.682 at 0.925 (0.25) with the fast 1-best alone.
 """
 
 from __future__ import annotations
@@ -32,7 +39,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from teachbot.speech.asr import GrammarRecogniser, Recognition
-from teachbot.speech.openvocab import OpenHypothesis, OpenRecogniser
+from teachbot.speech.openvocab import OpenHypothesis, OpenRecogniser, OpenVocabParams
 from teachbot.speech.tts import Audio
 
 
@@ -54,12 +61,19 @@ class RejectParams:
         Weight of log10 of the grammar's posterior in the score.
     units : {"phones", "letters"}
         What :func:`agreement` compares: the words' dictionary phones, or their letters.
+    second_look : {"doubt", "always", "never"}
+        When the open decoder is asked again with PocketSphinx's full beams (about 3x
+        slower): ``"doubt"`` only when the fast decode's score is below ``min_score``
+        (the score taken is the better of the two, so this equals ``"always"`` for
+        every threshold, and costs the slow pass for about a fifth of utterances);
+        ``"always"`` for a sweep of thresholds; ``"never"`` for the fast decode alone.
     """
 
     enabled: bool = True
-    min_score: float = 0.25
+    min_score: float = 0.30
     confidence_weight: float = 0.2
     units: str = "phones"
+    second_look: str = "doubt"
 
     def __post_init__(self) -> None:
         if not -1.0 <= self.min_score <= 1.0:
@@ -68,10 +82,15 @@ class RejectParams:
             raise ValueError(f"confidence_weight must be in 0..1, got {self.confidence_weight!r}")
         if self.units not in UNITS:
             raise ValueError(f"units must be one of {', '.join(UNITS)}, got {self.units!r}")
+        if self.second_look not in SECOND_LOOKS:
+            raise ValueError(f"second_look must be one of {', '.join(SECOND_LOOKS)}, "
+                             f"got {self.second_look!r}")
 
 
 #: What :func:`agreement` may compare.
 UNITS = ("phones", "letters")
+#: When the open decoder takes a second, slower look (:attr:`RejectParams.second_look`).
+SECOND_LOOKS = ("doubt", "always", "never")
 
 
 def _lcs(a: str, b: str) -> int:
@@ -126,13 +145,79 @@ def check_score(agreement_share: float, confidence: float, confidence_weight: fl
 
 @dataclass(frozen=True)
 class CheckedRecognition:
-    """A grammar decode with the open decoder's second opinion."""
+    """A grammar decode with the open decoder's second opinion.
+
+    ``open`` is the open decode whose hypotheses agreed best (the fast one or the
+    second look); ``looks`` counts the open decodes made (0, 1 or 2);
+    ``first_score`` is the fast look's score alone.
+    """
 
     recognition: Recognition
     open: OpenHypothesis | None
     agreement: float
     score: float
     rejected: bool
+    looks: int = 0
+    first_score: float = 0.0
+
+
+class SecondOpinion:
+    """The open decoder's opinion on grammar decodes, for any grammar.
+
+    Parameters
+    ----------
+    open_recogniser : OpenRecogniser, optional
+        The fast open decoder; built on first use (it loads the 30 MB language model).
+    careful_recogniser : OpenRecogniser, optional
+        The second look (PocketSphinx's full beams); built on first use.
+    params : RejectParams
+        When the second opinion rejects; ``enabled=False`` skips it.
+    """
+
+    def __init__(self, open_recogniser: OpenRecogniser | None = None,
+                 careful_recogniser: OpenRecogniser | None = None,
+                 params: RejectParams | None = None) -> None:
+        self._open = open_recogniser
+        self._careful = careful_recogniser
+        self.params = params or RejectParams()
+
+    @property
+    def open_recogniser(self) -> OpenRecogniser:
+        if self._open is None:
+            self._open = OpenRecogniser()
+        return self._open
+
+    @property
+    def careful_recogniser(self) -> OpenRecogniser:
+        if self._careful is None:
+            self._careful = OpenRecogniser(OpenVocabParams(fast=False))
+        return self._careful
+
+    def _agreement(self, first: Recognition, heard: OpenHypothesis) -> float:
+        pronounce = self.open_recogniser.pronunciation if self.params.units == "phones" else None
+        return max(agreement(first.text, text, pronounce)
+                   for text in (heard.alternatives or (heard.text,)))
+
+    def check(self, audio: Audio, first: Recognition) -> CheckedRecognition:
+        """The second opinion on a grammar decode ``first`` of ``audio``."""
+        if first.rejected or not first.text or not self.params.enabled:
+            return CheckedRecognition(first, None, 0.0, 0.0, first.rejected or not first.text)
+        weight = self.params.confidence_weight
+        heard = self.open_recogniser.recognise(audio)
+        share = self._agreement(first, heard)
+        score, looks = check_score(share, first.confidence, weight), 1
+        first_score = score
+        look_again = self.params.second_look == "always" or (
+            self.params.second_look == "doubt" and score < self.params.min_score)
+        if look_again:
+            careful = self.careful_recogniser.recognise(audio)
+            looks = 2
+            careful_share = self._agreement(first, careful)
+            if careful_share > share:
+                heard, share = careful, careful_share
+                score = check_score(share, first.confidence, weight)
+        return CheckedRecognition(first, heard, share, score, score < self.params.min_score,
+                                  looks, first_score)
 
 
 class CheckedRecogniser:
@@ -142,34 +227,30 @@ class CheckedRecogniser:
     ----------
     grammar : GrammarRecogniser
         The first opinion (and the text that goes into the conversation).
-    open_recogniser : OpenRecogniser, optional
-        The second opinion; built on first use (it loads the 30 MB language model).
+    open_recogniser, careful_recogniser : OpenRecogniser, optional
+        The second opinion's fast decoder and its second look; built on first use.
     params : RejectParams
         When the second opinion rejects; ``enabled=False`` skips it.
     """
 
     def __init__(self, grammar: GrammarRecogniser, open_recogniser: OpenRecogniser | None = None,
-                 params: RejectParams | None = None) -> None:
+                 params: RejectParams | None = None, *,
+                 careful_recogniser: OpenRecogniser | None = None) -> None:
         self.grammar = grammar
-        self._open = open_recogniser
-        self.params = params or RejectParams()
+        self.opinion = SecondOpinion(open_recogniser, careful_recogniser, params=params)
+
+    @property
+    def params(self) -> RejectParams:
+        return self.opinion.params
 
     @property
     def open_recogniser(self) -> OpenRecogniser:
-        if self._open is None:
-            self._open = OpenRecogniser()
-        return self._open
+        return self.opinion.open_recogniser
 
     def recognise(self, audio: Audio) -> CheckedRecognition:
-        """Decode with the grammar; if accepted, ask the open decoder (costs ~1 s / s of speech)."""
+        """Decode with the grammar; if accepted, ask the open decoder."""
         return self.check(audio, self.grammar.recognise(audio))
 
     def check(self, audio: Audio, first: Recognition) -> CheckedRecognition:
         """The second opinion on a grammar decode ``first`` of ``audio``."""
-        if first.rejected or not first.text or not self.params.enabled:
-            return CheckedRecognition(first, None, 0.0, 0.0, first.rejected or not first.text)
-        second = self.open_recogniser.recognise(audio)
-        pronounce = self.open_recogniser.pronunciation if self.params.units == "phones" else None
-        share = agreement(first.text, second.text, pronounce)
-        score = check_score(share, first.confidence, self.params.confidence_weight)
-        return CheckedRecognition(first, second, share, score, score < self.params.min_score)
+        return self.opinion.check(audio, first)

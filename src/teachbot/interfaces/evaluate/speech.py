@@ -132,8 +132,9 @@ def print_grammar(report: SpeechGrammarReport, *, second_opinion: bool) -> None:
               f"{row['in_grammar_rejected']:11.3f}  {row['out_of_grammar_rejected']:12.3f}")
     for row in report.voices if second_opinion else []:
         print(f"\nsecond opinion, {row['voice']} {row['rate'] or 175} wpm (median "
-              f"{row['median_second_pass_s']:.2f} s per accepted utterance of median "
-              f"{row['median_speech_s']:.2f} s speech)")
+              f"{row['median_second_pass_s']:.2f} s per open decode of median "
+              f"{row['median_speech_s']:.2f} s speech; a second look for "
+              f"{row['second_look_share']:.0%} of utterances at the default threshold)")
         print("min_score  in-gram rej  accepted wrong  meaning acc  out-gram rej")
         for t in row["check_sweep"]:
             print(f"{t['min_score']:9.2f}  {t['in_grammar_rejected']:11.3f}  "
