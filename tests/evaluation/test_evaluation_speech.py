@@ -73,3 +73,19 @@ def test_each_grammar_set_has_its_own_seed_and_commands():
     assert len({tuple(commands) for commands in sets.values()}) == len(sets)  # all differ
     assert grammar_commands(30, "heldout2") == sets["heldout2"]  # seeded: the same again
     assert SpeechParams(set="grammar-heldout3").set == "grammar-heldout3"
+
+
+def test_the_last_held_out_split_has_its_own_outside_sentences():
+    from teachbot.evaluation.speech import (
+        GRAMMAR_OUTSIDE,
+        GRAMMAR_SEEDS,
+        OUT_OF_GRAMMAR_50,
+        conversation_recogniser,
+    )
+
+    assert set(GRAMMAR_OUTSIDE) == set(GRAMMAR_SEEDS)
+    held_out = GRAMMAR_OUTSIDE["heldout3"]
+    assert len(set(held_out)) == 50 and not set(held_out) & set(OUT_OF_GRAMMAR_50)
+    grammar = conversation_recogniser()
+    assert not [s for s in held_out if grammar.accepts.fullmatch(s)]  # truly outside
+    assert all(grammar.in_dictionary(w) for s in held_out for w in s.split())

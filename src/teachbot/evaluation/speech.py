@@ -136,6 +136,32 @@ OUT_OF_GRAMMAR_50 = (
 )
 
 
+#: 50 more sentences outside the grammar, written on 2026-12-25 after every threshold
+#: was chosen on :data:`OUT_OF_GRAMMAR_50`: the outside speech of ``grammar-heldout3``,
+#: so that its rejection rate is held out too (the earlier splits share the first 50).
+OUT_OF_GRAMMAR_HELDOUT_50 = (
+    "the kettle has just boiled", "could you lend me a pen", "our flight was cancelled",
+    "i need a new pair of shoes", "the garden looks lovely in spring", "who is coming to dinner",
+    "my keys must be somewhere", "the baby is crying again", "we ran out of bread",
+    "did anyone feed the cat", "the printer is jammed", "i will call you back later",
+    "the soup needs more salt", "my brother plays the guitar", "the car will not start",
+    "it is too cold to swim", "have you seen my glasses", "the library opens at nine",
+    "she painted the kitchen yellow", "i am learning to cook", "the neighbours are very noisy",
+    "let us watch a film tonight", "the river is flooding", "my back is a bit sore",
+    "we should plant some tomatoes", "the match was a draw", "i lost my umbrella on the bus",
+    "the lights keep flickering", "he speaks three languages", "the cake is in the oven",
+    "tomorrow is a holiday", "my grandmother is ninety", "the tickets were sold out",
+    "i prefer tea to coffee", "the road is closed for repairs", "we met at university",
+    "this jacket is too small", "the doctor will see you now", "my computer is very slow",
+    "the birds are singing outside", "i have a dentist appointment", "the fridge is empty",
+    "she is running a marathon", "we painted the fence last summer", "the queue is very long",
+    "my favourite season is autumn", "the taxi is waiting downstairs", "i can hear thunder",
+    "the paint is still wet", "they moved to a bigger house",
+)
+#: The outside sentences of each grammar split.
+GRAMMAR_OUTSIDE = {"dev": OUT_OF_GRAMMAR_50, "heldout": OUT_OF_GRAMMAR_50,
+                   "heldout2": OUT_OF_GRAMMAR_50, "heldout3": OUT_OF_GRAMMAR_HELDOUT_50}
+
 #: Voices and speeds of the large round trip (issue 15: >= 4 voices and speeds).
 ROUND_TRIP_VOICES = (("en-us", None), ("en-us", 140), ("en-us+klatt3", None), ("mb-us1", None))
 #: Seeds of the sampled command sets: tune on "dev", report a held-out set untouched.
@@ -470,7 +496,7 @@ def _evaluate_grammar(params: SpeechParams, progress: Progress | None) -> Speech
     table, unavailable = [], {}
     for voice, rate in voices:
         try:
-            result = round_trip(commands, OUT_OF_GRAMMAR_50, voice=voice, rate=rate,
+            result = round_trip(commands, GRAMMAR_OUTSIDE[split], voice=voice, rate=rate,
                                 progress=progress, recogniser=recogniser, checker=checker)
         except SpeechUnavailable as exc:
             unavailable[str(voice)] = str(exc)

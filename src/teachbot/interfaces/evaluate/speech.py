@@ -8,7 +8,7 @@ import sys
 
 from teachbot.config import Settings
 from teachbot.evaluation.speech import (
-    OUT_OF_GRAMMAR_50,
+    GRAMMAR_OUTSIDE,
     SETS,
     SpeechGrammarReport,
     SpeechHumanReport,
@@ -121,7 +121,7 @@ def print_round_trip(report: SpeechReport, *, rows: bool = False) -> None:
 
 
 def print_grammar(report: SpeechGrammarReport, *, second_opinion: bool) -> None:
-    print(f"{report.commands} commands ({report.set} seed) and {len(OUT_OF_GRAMMAR_50)} "
+    print(f"{report.commands} commands ({report.set} seed) and {len(GRAMMAR_OUTSIDE[report.set])} "
           "out-of-grammar sentences; -lw "
           f"{report.settings.get('language_weight')}, second opinion compares "
           f"{report.settings.get('agreement_units') or '-'}")
