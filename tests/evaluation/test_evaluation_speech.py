@@ -54,11 +54,11 @@ def test_cli_options_reach_the_decoder_and_the_second_opinion():
     args = parser.parse_args(["speech", "--set", "grammar", "--language-weight", "13",
                               "--agreement-units", "letters"])
     params = cli.params_from(args)
-    assert params.decoder.language_weight == 13.0 and params.reject.units == "letters"
-    assert conversation_recogniser(params.decoder)._decoder.config["lw"] == 13.0
+    assert params.decoder().language_weight == 13.0 and params.reject().units == "letters"
+    assert conversation_recogniser(params.decoder())._decoder.config["lw"] == 13.0
     assert conversation_recogniser()._decoder.config["lw"] == 10.0  # the chat's default
     defaults = cli.params_from(parser.parse_args(["speech", "--set", "grammar"]))
-    assert defaults.decoder is None and defaults.reject is None
+    assert defaults.decoder() is None and defaults.reject() is None
     with pytest.raises(ValueError, match="language_weight must be > 0"):
         cli.params_from(parser.parse_args(["speech", "--language-weight", "-2"]))
 

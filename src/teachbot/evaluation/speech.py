@@ -380,12 +380,12 @@ class SpeechParams:
         Commands sampled with a grammar set (>= 1).
     grammar_only : bool
         With a grammar set: no second opinion of the open decoder (faster).
-    decoder : DecoderParams or None
-        With a grammar set: the grammar decoder's settings (None: the chat's,
-        ``DecoderParams()``), e.g. another ``language_weight`` for a sweep.
-    reject : RejectParams or None
-        With a grammar set: how the second opinion compares (None: the chat's,
-        ``RejectParams()``), e.g. ``units="letters"``; its thresholds are swept.
+    language_weight : float or None
+        With a grammar set: the grammar decoder's ``-lw`` (None: the chat's,
+        ``DecoderParams().language_weight``), for a sweep.
+    agreement_units : {"phones", "letters"} or None
+        With a grammar set: what the second opinion compares (None: the chat's,
+        ``RejectParams().units``); its thresholds are swept.
     """
 
     set: str = "dev"
@@ -393,14 +393,32 @@ class SpeechParams:
     rate: int | None = None
     n: int = 200
     grammar_only: bool = False
-    decoder: DecoderParams | None = None
-    reject: RejectParams | None = None
+    language_weight: float | None = None
+    agreement_units: str | None = None
 
     def __post_init__(self) -> None:
         if self.set not in SETS:
             raise ValueError(f"set must be one of {', '.join(SETS)}, got {self.set!r}")
         if isinstance(self.n, bool) or not isinstance(self.n, int) or self.n < 1:
             raise ValueError(f"--n must be >= 1, got {self.n!r}")
+        self.decoder()  # ValueError now, not after the first voice
+        self.reject()
+
+    def decoder(self) -> DecoderParams | None:
+        """The grammar decoder's settings asked for (None: the chat's)."""
+        if self.language_weight is None:
+            return None
+        from teachbot.speech.asr import DecoderParams
+
+        return DecoderParams(language_weight=self.language_weight)
+
+    def reject(self) -> RejectParams | None:
+        """The second opinion's settings asked for (None: the chat's)."""
+        if self.agreement_units is None:
+            return None
+        from teachbot.speech.reject import RejectParams
+
+        return RejectParams(units=self.agreement_units)
 
 
 @dataclass(frozen=True)
@@ -485,11 +503,11 @@ def _evaluate_grammar(params: SpeechParams, progress: Progress | None) -> Speech
     from teachbot.speech.tts import SpeechUnavailable
 
     split = GRAMMAR_SETS[params.set]
-    recogniser = conversation_recogniser(params.decoder)
+    recogniser = conversation_recogniser(params.decoder())
     # every accepted utterance gets both looks, so that the sweep is exact for any
     # threshold: the chat's "doubt" takes the better of the two whenever the first
     # is below its threshold, which accepts exactly what "always" does
-    reject = replace(params.reject or RejectParams(), second_look="always")
+    reject = replace(params.reject() or RejectParams(), second_look="always")
     checker = None if params.grammar_only else CheckedRecogniser(recogniser, params=reject)
     commands = grammar_commands(params.n, split, recogniser)
     voices = [(params.voice, params.rate)] if params.voice else list(ROUND_TRIP_VOICES)

@@ -61,17 +61,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def params_from(args: argparse.Namespace) -> SpeechParams:
     """The parameters the options ask for (ValueError on a bad ``--n`` or ``--language-weight``)."""
-    decoder = reject = None
-    if args.language_weight is not None:
-        from teachbot.speech.asr import DecoderParams
-
-        decoder = DecoderParams(language_weight=args.language_weight)
-    if args.agreement_units is not None:
-        from teachbot.speech.reject import RejectParams
-
-        reject = RejectParams(units=args.agreement_units)
     return SpeechParams(set=args.set, voice=args.voice, rate=args.rate, n=args.n,
-                        grammar_only=args.grammar_only, decoder=decoder, reject=reject)
+                        grammar_only=args.grammar_only, language_weight=args.language_weight,
+                        agreement_units=args.agreement_units)
 
 
 def run(args: argparse.Namespace, settings: Settings) -> int:
