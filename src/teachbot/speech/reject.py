@@ -28,8 +28,9 @@ The open decoder hears synthetic speech as near-homophones, so the grammar's
 hypothesis is compared with each of the open decoder's n-best hypotheses and
 the best agreement counts; when that is still too low, a second, slower look
 with PocketSphinx's full beams is taken (``RejectParams.second_look``). On dev
-this kept 0.811 of commands right at 0.910 outside speech rejected (threshold
-0.30), against 0.682 at 0.925 (0.25) with the fast 1-best alone.
+(``teachbot evaluate speech --set grammar``) this kept 0.845 of commands right at
+0.905 outside speech rejected (threshold 0.30), against 0.664 at 0.920 (0.25)
+with the fast 1-best alone; held out 0.856 at 0.955 (docs/evaluation/speech.md).
 """
 
 from __future__ import annotations
@@ -53,10 +54,11 @@ class RejectParams:
         Ask the open decoder at all (it costs about 1 s per second of speech).
     min_score : float
         :func:`check_score` below which an accepted hypothesis is rejected.
-        0.25 (with ``confidence_weight`` 0.2, phones, ``-lw`` 10) was chosen on
-        the dev set's sweep as the lowest threshold that rejects >= 90 % of
-        out-of-grammar sentences (0.920; 0.2 rejects 0.890) over the four voices
-        (docs/evaluation/speech.md, 2026-12-25).
+        0.30 (with ``confidence_weight`` 0.2, phones, n-best agreement and the
+        second look, ``-lw`` 10, ``-topn 8``) was chosen on the dev set's sweep as
+        the lowest threshold that rejects >= 90 % of out-of-grammar sentences
+        (0.905; 0.25 rejects 0.860) over the four voices (docs/evaluation/speech.md,
+        2026-12-25, later).
     confidence_weight : float
         Weight of log10 of the grammar's posterior in the score.
     units : {"phones", "letters"}
