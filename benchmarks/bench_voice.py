@@ -7,7 +7,10 @@
    ``REPEATS`` rounds of the utterances, with the second opinion on and off.
    Baseline: a bare ``pocketsphinx.Decoder`` with the same JSGF text on the same
    16 kHz samples (no resampling, no checks).
-2. Speaking latency to first audio: :class:`SpeechQueue` ``say()`` -> the reply's
+2. Hearing speech outside the grammar that the grammar forced onto a command: the
+   open decoder's fast look alone against the chat's default, which takes a
+   second look with full beams when the first is in doubt.
+3. Speaking latency to first audio: :class:`SpeechQueue` ``say()`` -> the reply's
    samples ready to be written / played (``SpokenReply.first_audio_s``; the queue
    synthesises a whole reply before it plays it). Baseline: a bare
    ``espeak-ng -v en-us --stdout`` subprocess of the same text, to its exit.
@@ -29,6 +32,8 @@ from pathlib import Path
 REPEATS = 3
 UTTERANCES = ("describe the scene", "what is this", "where is the red ball", "stop",
               "find the green box")
+#: Outside the grammar, but forced onto a command by it: the second opinion is in doubt.
+OUTSIDE = ("send an email to my boss", "the weather is nice today", "call my mother")
 REPLIES = ("I see a red ball and a green box.", "Sorry, I did not catch that. Please say it again.",
            "The red ball is on the table.")
 
@@ -93,6 +98,30 @@ def bench_listening(repeats: int) -> None:
     print(f"baseline: bare pocketsphinx decode, same JSGF{'':4}: {_stats(times)}")
 
 
+def bench_doubt(repeats: int) -> None:
+    """Hearing outside speech: the fast open look alone, against the chat's default
+    (a second look with full beams when the first is in doubt)."""
+    from teachbot.agent.voice import VoiceChannel
+    from teachbot.language import Lexicon
+    from teachbot.speech.reject import RejectParams
+    from teachbot.speech.tts import resample, synthesise
+
+    audio = [resample(synthesise(text), 16000) for text in OUTSIDE]
+    lexicon = Lexicon()
+    for label, params in (("one look (fast n-best)", RejectParams(second_look="never")),
+                          ("in doubt, a second look", RejectParams())):
+        ears = VoiceChannel(lambda: lexicon.forms("en"), lambda: "idle", reject=params)
+        ears.hear(audio[0])  # warm: grammar built, open models loaded
+        times, rejected = [], 0
+        for _ in range(repeats):
+            for sample in audio:
+                start = time.perf_counter()
+                rejected += ears.hear(sample).text is None
+                times.append(time.perf_counter() - start)
+        print(f"outside speech, hearing, {label:24}: {_stats(times)}  "
+              f"rejected {rejected}/{len(times)}")
+
+
 def bench_speaking(repeats: int) -> None:
     from teachbot.speech.queue import SpeechQueue, VoiceParams
 
@@ -123,6 +152,7 @@ def main(argv: list[str]) -> int:
         print("bench_voice: REPEATS must be >= 1", file=sys.stderr)
         return 2
     bench_listening(repeats)
+    bench_doubt(repeats)
     bench_speaking(repeats)
     return 0
 
