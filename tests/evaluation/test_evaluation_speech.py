@@ -55,6 +55,11 @@ def test_cli_options_reach_the_decoder_and_the_second_opinion():
                               "--agreement-units", "letters"])
     params = cli.params_from(args)
     assert params.decoder().language_weight == 13.0 and params.reject().units == "letters"
+    assert params.decoder().top_gaussians == 8  # left at the chat's
+    topn = cli.params_from(parser.parse_args(["speech", "--top-gaussians", "4"])).decoder()
+    assert topn.top_gaussians == 4 and topn.language_weight == 10.0
+    with pytest.raises(ValueError, match="top_gaussians must be an int >= 1"):
+        cli.params_from(parser.parse_args(["speech", "--top-gaussians", "0"]))
     assert conversation_recogniser(params.decoder())._decoder.config["lw"] == 13.0
     assert conversation_recogniser()._decoder.config["lw"] == 10.0  # the chat's default
     defaults = cli.params_from(parser.parse_args(["speech", "--set", "grammar"]))

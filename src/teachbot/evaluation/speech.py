@@ -383,6 +383,9 @@ class SpeechParams:
     language_weight : float or None
         With a grammar set: the grammar decoder's ``-lw`` (None: the chat's,
         ``DecoderParams().language_weight``), for a sweep.
+    top_gaussians : int or None
+        With a grammar set: the grammar decoder's ``-topn`` (None: the chat's,
+        ``DecoderParams().top_gaussians``), for a sweep.
     agreement_units : {"phones", "letters"} or None
         With a grammar set: what the second opinion compares (None: the chat's,
         ``RejectParams().units``); its thresholds are swept.
@@ -394,6 +397,7 @@ class SpeechParams:
     n: int = 200
     grammar_only: bool = False
     language_weight: float | None = None
+    top_gaussians: int | None = None
     agreement_units: str | None = None
 
     def __post_init__(self) -> None:
@@ -406,11 +410,14 @@ class SpeechParams:
 
     def decoder(self) -> DecoderParams | None:
         """The grammar decoder's settings asked for (None: the chat's)."""
-        if self.language_weight is None:
+        asked = {name: value for name, value in (("language_weight", self.language_weight),
+                                                  ("top_gaussians", self.top_gaussians))
+                 if value is not None}
+        if not asked:
             return None
         from teachbot.speech.asr import DecoderParams
 
-        return DecoderParams(language_weight=self.language_weight)
+        return DecoderParams(**asked)
 
     def reject(self) -> RejectParams | None:
         """The second opinion's settings asked for (None: the chat's)."""
@@ -522,6 +529,7 @@ def _evaluate_grammar(params: SpeechParams, progress: Progress | None) -> Speech
         result.pop("rows")
         table.append({"voice": voice, "rate": rate, **result})
     settings = {"language_weight": recogniser.params.language_weight,
+                "top_gaussians": recogniser.params.top_gaussians,
                 "agreement_units": None if checker is None else checker.params.units,
                 "min_score": None if checker is None else checker.params.min_score}
     return SpeechGrammarReport(set=split, commands=len(commands), voices=table,

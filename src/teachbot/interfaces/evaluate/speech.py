@@ -50,6 +50,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--language-weight", type=float, default=None, metavar="LW",
                         help="with --set grammar: the grammar decoder's -lw (default: the "
                         "chat's, 10; PocketSphinx's own is 6.5)")
+    parser.add_argument("--top-gaussians", type=int, default=None, metavar="N",
+                        help="with --set grammar: the grammar decoder's -topn (default: the "
+                        "chat's, 8; PocketSphinx's own is 4)")
     parser.add_argument("--agreement-units", choices=("phones", "letters"), default=None,
                         help="with --set grammar: what the second opinion compares "
                         "(default: the chat's, phones)")
@@ -63,6 +66,7 @@ def params_from(args: argparse.Namespace) -> SpeechParams:
     """The parameters the options ask for (ValueError on a bad ``--n`` or ``--language-weight``)."""
     return SpeechParams(set=args.set, voice=args.voice, rate=args.rate, n=args.n,
                         grammar_only=args.grammar_only, language_weight=args.language_weight,
+                        top_gaussians=args.top_gaussians,
                         agreement_units=args.agreement_units)
 
 
@@ -115,7 +119,8 @@ def print_round_trip(report: SpeechReport, *, rows: bool = False) -> None:
 def print_grammar(report: SpeechGrammarReport, *, second_opinion: bool) -> None:
     print(f"{report.commands} commands ({report.set} seed) and {len(GRAMMAR_OUTSIDE[report.set])} "
           "out-of-grammar sentences; -lw "
-          f"{report.settings.get('language_weight')}, second opinion compares "
+          f"{report.settings.get('language_weight')}, -topn "
+          f"{report.settings.get('top_gaussians')}, second opinion compares "
           f"{report.settings.get('agreement_units') or '-'}")
     print("voice            rate  word acc  sentence  meaning  in-gram rej  out-gram rej")
     for row in report.voices:
