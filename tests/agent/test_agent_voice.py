@@ -140,3 +140,22 @@ def test_the_decoder_settings_reach_every_grammar_the_channel_builds():
                            reject=GRAMMAR_ONLY)
     assert default.decoder == DecoderParams()
     assert default.recogniser()._decoder.config["lw"] == DecoderParams().language_weight
+
+
+def test_a_typed_misspelling_answered_by_voice_does_the_respelt_command(tmp_path):
+    """Typed "brign the blue square" -> "Did you mean ...?" -> spoken "yes": the respelt
+    command is carried out, and the misspelling is not learned as a word."""
+    from teachbot.agent.controller import Controller
+    from teachbot.agent.voice import VoiceConversation
+
+    with Controller.open(f"sqlite:///{tmp_path / 'memory.db'}", scene="demo") as controller:
+        talk = VoiceConversation(controller, reject=GRAMMAR_ONLY)
+        asked = talk.respond_to_text("brign the blue square")
+        assert asked.reply == 'Did you mean "bring the blue square"?'
+        assert controller.state == "did_you_mean"
+        assert "(yes | no | right | wrong)" in talk.ears.recogniser().jsgf  # its answers
+        done = talk.respond_to(_spoken("yes"))
+        assert done.heard.text == "yes" and controller.state == "idle"
+        assert done.turn.action["name"] == "fetch" and done.turn.action["target"] == "o2"
+        assert "blue square" in done.reply and done.turn.learned == []
+        assert controller.store.concept_for_word("brign", "en") is None
